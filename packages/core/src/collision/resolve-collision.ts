@@ -1,0 +1,72 @@
+import { createHit, type Surface } from '../ray/surface.ts';
+
+export interface CollisionOptions {
+  /** Gap kept before the hit (the paper's collision distance), model units. */
+  distance: number;
+  /** Lift of the self-collision ray along the joint's normal (the paper's collision height). */
+  height: number;
+}
+
+const hit = createHit();
+const origin = [0, 0, 0];
+const dir = [0, 0, 0];
+
+/**
+ * Collision detection (paper §4.2, Figures 6–7), without memory: the joint travels from `from`
+ * (its rest position) toward `to`; along s = to − from a ray is cast against each collider and,
+ * for self-collision, from p_aux = from + n·height against the skin. The first hit p_i, less the
+ * collision distance, is the collision point p_c, and the joint stops there. The result
+ * depends only on the pose, so re-solving, retargeting and animation give the same answer.
+ * Because the ray covers the whole path, a joint that starts outside a closed collider never
+ * ends inside it. Returns true when the joint was stopped; `out` gets the final position.
+ */
+export function resolveCollision(
+  from: ArrayLike<number>,
+  to: ArrayLike<number>,
+  normal: ArrayLike<number>,
+  colliders: readonly Surface[],
+  self: Surface | null,
+  options: CollisionOptions,
+  out: Float64Array,
+  offset = 0,
+): boolean {
+  const sx = to[0] - from[0];
+  const sy = to[1] - from[1];
+  const sz = to[2] - from[2];
+  const len = Math.hypot(sx, sy, sz);
+  out[offset] = to[0];
+  out[offset + 1] = to[1];
+  out[offset + 2] = to[2];
+  if (len < 1e-12) return false;
+  dir[0] = sx / len;
+  dir[1] = sy / len;
+  dir[2] = sz / len;
+  const far = len + options.distance;
+  let allowed = len;
+  for (let i = 0; i < colliders.length; i++) {
+    if (colliders[i].raycast(from, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
+  }
+  if (self) {
+    origin[0] = from[0] + normal[0] * options.height;
+    origin[1] = from[1] + normal[1] * options.height;
+    origin[2] = from[2] + normal[2] * options.height;
+    if (self.raycast(origin, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
+  }
+  if (allowed >= len) return false;
+  const s = Math.max(0, allowed);
+  out[offset] = from[0] + dir[0] * s;
+  out[offset + 1] = from[1] + dir[1] * s;
+  out[offset + 2] = from[2] + dir[2] * s;
+  return true;
+}
+
+/**
+ * The paper's rule for strokes after a collision: with collision vector c = −s (s the direction
+ * that hit), a new direction s′ is refused when the angle between s′ and c exceeds 90°, i.e.
+ * when it would push further into the collision region. Interactive tools use it to freeze a
+ * stopped joint until the user draws away from the obstacle.
+ */
+export function isStrokeAllowedAfterCollision(s: ArrayLike<number>, sNew: ArrayLike<number>): boolean {
+  const dot = -(s[0] * sNew[0] + s[1] * sNew[1] + (s.length > 2 ? s[2] * sNew[2] : 0));
+  return dot >= 0;
+}

@@ -1,0 +1,41 @@
+export { SketchExpressError } from './errors.ts';
+export type { Vec2, Vec3 } from './math.ts';
+
+export type { Stroke, EditPoints, ResampleMode } from './stroke/stroke.ts';
+export { resampleStroke } from './stroke/resample-stroke.ts';
+export { repairStroke, repairStrokeInto, reversePoints, type StrokeRepair, type StrokeRepairStats } from './stroke/repair-stroke.ts';
+
+export type { NurbsCurve } from './nurbs/nurbs-curve.ts';
+export { interpolateNurbs } from './nurbs/interpolate-nurbs.ts';
+export { evaluateNurbs, sampleNurbs } from './nurbs/evaluate-nurbs.ts';
+
+export { computeDeformationWindow, type DeformationWindow } from './window/deformation-window.ts';
+export { mapToWindow, mapFromWindow } from './mapping/map-to-window.ts';
+export { computeJointFrame, type JointFrame } from './mapping/joint-frame.ts';
+export { castZTangent, castZNormal } from './mapping/cast-z-tangent.ts';
+
+export { createHit, type Surface, type SurfaceHit } from './ray/surface.ts';
+export { createBruteForceSurface } from './ray/brute-force-surface.ts';
+
+export { resolveCollision, isStrokeAllowedAfterCollision, type CollisionOptions } from './collision/resolve-collision.ts';
+
+export { CANVAS_DEFAULTS, Z_MODES, getCanvas, type Canvas, type Setup, type ZMode } from './setup/setup.ts';
+export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/parse-setup.ts';
+export { serializeSetup } from './setup/serialize-setup.ts';
+
+export { POSE_FORMAT, type Pose, type CanvasPose } from './pose/pose.ts';
+export { parsePose, serializePose, MAX_POSE_BYTES } from './pose/parse-pose.ts';
+
+export {
+  createSolver,
+  SOLVE_DEFAULTS,
+  type Solver,
+  type SolverInput,
+  type SolverOptions,
+  type CanvasOptions,
+  type RestJoints,
+} from './solver/create-solver.ts';
+export { solvePose } from './retarget/solve-pose.ts';
+
+export type { Keyframe, Interpolation } from './animation/keyframe.ts';
+export { samplePose, type NeutralCanvas } from './animation/sample-pose.ts';

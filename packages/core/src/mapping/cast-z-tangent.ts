@@ -1,0 +1,64 @@
+import { createHit, type Surface } from '../ray/surface.ts';
+import type { JointFrame } from './joint-frame.ts';
+
+const hit = createHit();
+const origin = [0, 0, 0];
+const dir = [0, 0, 0];
+const probe = [0, 0, 0];
+
+/**
+ * Stage 2, Z-tangent (paper §4.1, Figure 5). j1 is the joint after Stage 1 (new X, Y, rest Z).
+ * p_aux = j1 + n·h; a ray from p_aux along −n meets the reference mesh at the skin point below
+ * the new X, Y; the joint goes there plus its rest offset along n. h grows by the joint's rest
+ * depth so the ray starts outside the skin even for joints inside the head.
+ *
+ * When the ray misses (over an eye opening, beyond the silhouette) the joint keeps j1's X, Y
+ * motion and takes its depth from the closest skin point: j = j1 + n·(n·(c − j1) + offset).
+ * Returns false in that case; the result is always finite.
+ */
+export function castZTangent(
+  j1: ArrayLike<number>,
+  frame: JointFrame,
+  skin: Surface,
+  rayHeight: number,
+  out: Float64Array,
+  offset = 0,
+): boolean {
+  const n = frame.normal;
+  const h = rayHeight + Math.max(0, -frame.offset);
+  origin[0] = j1[0] + n[0] * h;
+  origin[1] = j1[1] + n[1] * h;
+  origin[2] = j1[2] + n[2] * h;
+  dir[0] = -n[0];
+  dir[1] = -n[1];
+  dir[2] = -n[2];
+  if (skin.raycast(origin, dir, 0, 2 * h + rayHeight, hit)) {
+    out[offset] = hit.point[0] + n[0] * frame.offset;
+    out[offset + 1] = hit.point[1] + n[1] * frame.offset;
+    out[offset + 2] = hit.point[2] + n[2] * frame.offset;
+    return true;
+  }
+  probe[0] = j1[0];
+  probe[1] = j1[1];
+  probe[2] = j1[2];
+  let along = 0;
+  if (skin.closestPoint(probe, hit)) {
+    along = (hit.point[0] - j1[0]) * n[0] + (hit.point[1] - j1[1]) * n[1] + (hit.point[2] - j1[2]) * n[2] + frame.offset;
+  }
+  out[offset] = j1[0] + n[0] * along;
+  out[offset + 1] = j1[1] + n[1] * along;
+  out[offset + 2] = j1[2] + n[2] * along;
+  return false;
+}
+
+/**
+ * Stage 2, Z-normal (the paper's Pinocchio nose, Figure 4): the joint moves only along its rest
+ * normal, by `displacement` model units (positive = outward). The solver takes the displacement
+ * from the stroke's vertical motion: drawing an edit point above its neutral height pushes the
+ * joint out by that height difference mapped through the window; below pulls it in.
+ */
+export function castZNormal(rest: ArrayLike<number>, frame: JointFrame, displacement: number, out: Float64Array, offset = 0): void {
+  out[offset] = rest[0] + frame.normal[0] * displacement;
+  out[offset + 1] = rest[1] + frame.normal[1] * displacement;
+  out[offset + 2] = rest[2] + frame.normal[2] * displacement;
+}

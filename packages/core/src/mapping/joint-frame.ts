@@ -1,0 +1,46 @@
+import { createHit, type Surface } from '../ray/surface.ts';
+
+/**
+ * What Stage 2 needs to know about a joint at rest: its outward surface normal n and its rest
+ * offset along n (0 for a joint on the skin, negative for one inside the head). Keeping the
+ * offset is what makes the neutral stroke give back the neutral face exactly, even for rigs
+ * whose joints sit under the skin.
+ */
+export interface JointFrame {
+  normal: [number, number, number];
+  offset: number;
+}
+
+const hit = createHit();
+const origin = [0, 0, 0];
+const dir = [0, 0, 0];
+
+/**
+ * The normal is the skin normal at the closest skin point. The offset is measured along that
+ * normal with the same ray the solver casts (from rest + n·h toward −n), so a neutral solve hits
+ * the same point and lands on the rest position to rounding. If that ray finds no skin, the
+ * offset is the signed distance to the closest point.
+ */
+export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHeight: number, out: JointFrame): JointFrame {
+  if (!skin.closestPoint(rest, hit)) {
+    out.normal[0] = 0;
+    out.normal[1] = 0;
+    out.normal[2] = 1;
+    out.offset = 0;
+    return out;
+  }
+  const nx = hit.normal[0], ny = hit.normal[1], nz = hit.normal[2];
+  out.normal[0] = nx;
+  out.normal[1] = ny;
+  out.normal[2] = nz;
+  const signed = (rest[0] - hit.point[0]) * nx + (rest[1] - hit.point[1]) * ny + (rest[2] - hit.point[2]) * nz;
+  const h = rayHeight + Math.max(0, -signed);
+  origin[0] = rest[0] + nx * h;
+  origin[1] = rest[1] + ny * h;
+  origin[2] = rest[2] + nz * h;
+  dir[0] = -nx;
+  dir[1] = -ny;
+  dir[2] = -nz;
+  out.offset = skin.raycast(origin, dir, 0, 2 * h + rayHeight, hit) ? h - hit.distance : signed;
+  return out;
+}

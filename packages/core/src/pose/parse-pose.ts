@@ -1,0 +1,57 @@
+import { SketchExpressError, fileLabel } from '../errors.ts';
+import { Z_MODES, type ZMode } from '../setup/setup.ts';
+import { POSE_FORMAT, type CanvasPose, type Pose } from './pose.ts';
+
+export const MAX_POSE_BYTES = 16 * 1024 * 1024;
+
+/** Reads a pose from JSON text or an already parsed value; errors name the file and the field. */
+export function parsePose(input: string | unknown, fileName?: string): Pose {
+  const where = fileLabel(fileName);
+  const fail = (msg: string): never => {
+    throw new SketchExpressError(`${where}${msg}`, { file: fileName });
+  };
+  let data: unknown = input;
+  if (typeof input === 'string') {
+    if (input.length > MAX_POSE_BYTES) fail(`pose is ${input.length} characters; the limit is ${MAX_POSE_BYTES}`);
+    try {
+      data = JSON.parse(input);
+    } catch (e) {
+      fail(`not valid JSON (${(e as Error).message})`);
+    }
+  }
+  if (!isObject(data)) return fail('a pose must be a JSON object');
+  if (data.format !== undefined && data.format !== POSE_FORMAT) fail(`format is ${JSON.stringify(data.format)}, expected "${POSE_FORMAT}"`);
+  if (data.version !== 1) fail(`unsupported pose version ${JSON.stringify(data.version)}, expected 1`);
+  if (!isObject(data.canvases)) fail('"canvases" must be an object mapping canvas ids to {editPoints, d, z}');
+  const canvases: Record<string, CanvasPose> = {};
+  for (const [id, raw] of Object.entries(data.canvases as Record<string, unknown>)) {
+    const at = `canvases.${id}`;
+    if (!isObject(raw)) fail(`${at} must be an object`);
+    const c = raw as Record<string, unknown>;
+    if (!Array.isArray(c.editPoints) || c.editPoints.length === 0) fail(`${at}.editPoints must be a non-empty array of [u, v]`);
+    const editPoints = (c.editPoints as unknown[]).map((p, i) => {
+      if (!Array.isArray(p) || p.length !== 2 || !p.every((v) => typeof v === 'number' && Number.isFinite(v))) {
+        fail(`${at}.editPoints[${i}] is ${JSON.stringify(p)}, expected [u, v] with finite numbers`);
+      }
+      const q = p as number[];
+      return [q[0], q[1]] as [number, number];
+    });
+    const d = c.d;
+    if (!Array.isArray(d) || d.length !== 2 || !d.every((v) => typeof v === 'number' && Number.isFinite(v) && v >= 0)) {
+      fail(`${at}.d is ${JSON.stringify(d)}, expected [dx, dy] with non-negative numbers`);
+    }
+    const z = (c.z ?? 'tangent') as ZMode;
+    if (!Z_MODES.includes(z)) fail(`${at}.z is ${JSON.stringify(c.z)}, expected "tangent", "normal" or "none"`);
+    canvases[id] = { editPoints, d: [(d as number[])[0], (d as number[])[1]], z };
+  }
+  return { format: POSE_FORMAT, version: 1, name: typeof data.name === 'string' ? data.name : '', canvases };
+}
+
+/** Pose as pretty JSON (stable key order), the format `solve --pose-out` writes. */
+export function serializePose(pose: Pose): string {
+  return JSON.stringify({ format: POSE_FORMAT, version: 1, name: pose.name, canvases: pose.canvases }, null, 2) + '\n';
+}
+
+function isObject(v: unknown): v is Record<string, unknown> {
+  return typeof v === 'object' && v !== null && !Array.isArray(v);
+}

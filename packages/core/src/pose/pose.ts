@@ -1,0 +1,22 @@
+import type { ZMode } from '../setup/setup.ts';
+
+/**
+ * A Pose is the strokes, not the joints (paper §5, Expression Retargeting): per canvas the edit
+ * points, normalised to the canvas (u = x / width, v = y / height, v down), the window expansion
+ * d and the depth mode. Solving it on any character with the same joint names gives that
+ * character's version of the expression.
+ */
+export interface CanvasPose {
+  editPoints: [number, number][];
+  d: [number, number];
+  z: ZMode;
+}
+
+export interface Pose {
+  format: 'sketch-express-pose';
+  version: 1;
+  name: string;
+  canvases: Record<string, CanvasPose>;
+}
+
+export const POSE_FORMAT = 'sketch-express-pose';

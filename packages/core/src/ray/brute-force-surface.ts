@@ -1,0 +1,141 @@
+import { createHit, type Surface, type SurfaceHit } from './surface.ts';
+
+/**
+ * Tests every triangle: the oracle for BVH surfaces, and a fallback for tiny meshes.
+ * positions: flat x,y,z; index: three per triangle (omit for a triangle soup); normals: optional
+ * per-vertex normals, interpolated at hits.
+ */
+export function createBruteForceSurface(
+  positions: ArrayLike<number>,
+  index?: ArrayLike<number> | null,
+  normals?: ArrayLike<number> | null,
+): Surface {
+  const triCount = index ? Math.floor(index.length / 3) : Math.floor(positions.length / 9);
+  const vid = (t: number, k: number) => (index ? index[3 * t + k] : 3 * t + k);
+  const best = createHit();
+  return {
+    raycast(o, d, near, far, out) {
+      let found = false;
+      let bestT = far;
+      let bu = 0;
+      let bv = 0;
+      let bTri = -1;
+      for (let t = 0; t < triCount; t++) {
+        const a = vid(t, 0);
+        const b = vid(t, 1);
+        const c = vid(t, 2);
+        // Möller–Trumbore, both sides.
+        const ax = positions[3 * a], ay = positions[3 * a + 1], az = positions[3 * a + 2];
+        const e1x = positions[3 * b] - ax, e1y = positions[3 * b + 1] - ay, e1z = positions[3 * b + 2] - az;
+        const e2x = positions[3 * c] - ax, e2y = positions[3 * c + 1] - ay, e2z = positions[3 * c + 2] - az;
+        const px = d[1] * e2z - d[2] * e2y, py = d[2] * e2x - d[0] * e2z, pz = d[0] * e2y - d[1] * e2x;
+        const det = e1x * px + e1y * py + e1z * pz;
+        if (Math.abs(det) < 1e-20) continue;
+        const inv = 1 / det;
+        const tx = o[0] - ax, ty = o[1] - ay, tz = o[2] - az;
+        const u = (tx * px + ty * py + tz * pz) * inv;
+        if (u < 0 || u > 1) continue;
+        const qx = ty * e1z - tz * e1y, qy = tz * e1x - tx * e1z, qz = tx * e1y - ty * e1x;
+        const v = (d[0] * qx + d[1] * qy + d[2] * qz) * inv;
+        if (v < 0 || u + v > 1) continue;
+        const s = (e2x * qx + e2y * qy + e2z * qz) * inv;
+        if (s < near || s > bestT) continue;
+        bestT = s;
+        bu = u;
+        bv = v;
+        bTri = t;
+        found = true;
+      }
+      if (!found) return false;
+      out.distance = bestT;
+      out.point[0] = o[0] + d[0] * bestT;
+      out.point[1] = o[1] + d[1] * bestT;
+      out.point[2] = o[2] + d[2] * bestT;
+      writeNormal(bTri, 1 - bu - bv, bu, bv, out);
+      return true;
+    },
+    closestPoint(p, out) {
+      let bestD = Infinity;
+      for (let t = 0; t < triCount; t++) {
+        closestOnTriangle(p, vid(t, 0), vid(t, 1), vid(t, 2), best);
+        if (best.distance < bestD) {
+          bestD = best.distance;
+          out.distance = best.distance;
+          out.point[0] = best.point[0];
+          out.point[1] = best.point[1];
+          out.point[2] = best.point[2];
+          writeNormal(t, best.normal[0], best.normal[1], best.normal[2], out);
+        }
+      }
+      return bestD < Infinity;
+    },
+  };
+
+  function writeNormal(t: number, w0: number, w1: number, w2: number, out: SurfaceHit): void {
+    const a = vid(t, 0), b = vid(t, 1), c = vid(t, 2);
+    let nx: number, ny: number, nz: number;
+    if (normals) {
+      nx = normals[3 * a] * w0 + normals[3 * b] * w1 + normals[3 * c] * w2;
+      ny = normals[3 * a + 1] * w0 + normals[3 * b + 1] * w1 + normals[3 * c + 1] * w2;
+      nz = normals[3 * a + 2] * w0 + normals[3 * b + 2] * w1 + normals[3 * c + 2] * w2;
+    } else {
+      const e1x = positions[3 * b] - positions[3 * a], e1y = positions[3 * b + 1] - positions[3 * a + 1], e1z = positions[3 * b + 2] - positions[3 * a + 2];
+      const e2x = positions[3 * c] - positions[3 * a], e2y = positions[3 * c + 1] - positions[3 * a + 1], e2z = positions[3 * c + 2] - positions[3 * a + 2];
+      nx = e1y * e2z - e1z * e2y;
+      ny = e1z * e2x - e1x * e2z;
+      nz = e1x * e2y - e1y * e2x;
+    }
+    const len = Math.hypot(nx, ny, nz) || 1;
+    out.normal[0] = nx / len;
+    out.normal[1] = ny / len;
+    out.normal[2] = nz / len;
+  }
+
+  /** Closest point on triangle (Ericson, Real-Time Collision Detection §5.1.5); barycentrics in out.normal. */
+  function closestOnTriangle(p: ArrayLike<number>, a: number, b: number, c: number, out: SurfaceHit): void {
+    const ax = positions[3 * a], ay = positions[3 * a + 1], az = positions[3 * a + 2];
+    const bx = positions[3 * b], by = positions[3 * b + 1], bz = positions[3 * b + 2];
+    const cx = positions[3 * c], cy = positions[3 * c + 1], cz = positions[3 * c + 2];
+    const abx = bx - ax, aby = by - ay, abz = bz - az;
+    const acx = cx - ax, acy = cy - ay, acz = cz - az;
+    const apx = p[0] - ax, apy = p[1] - ay, apz = p[2] - az;
+    const d1 = abx * apx + aby * apy + abz * apz;
+    const d2 = acx * apx + acy * apy + acz * apz;
+    let u: number, v: number, w: number;
+    const bpx = p[0] - bx, bpy = p[1] - by, bpz = p[2] - bz;
+    const d3 = abx * bpx + aby * bpy + abz * bpz;
+    const d4 = acx * bpx + acy * bpy + acz * bpz;
+    const cpx = p[0] - cx, cpy = p[1] - cy, cpz = p[2] - cz;
+    const d5 = abx * cpx + aby * cpy + abz * cpz;
+    const d6 = acx * cpx + acy * cpy + acz * cpz;
+    const vc = d1 * d4 - d3 * d2;
+    const vb = d5 * d2 - d1 * d6;
+    const va = d3 * d6 - d5 * d4;
+    if (d1 <= 0 && d2 <= 0) [u, v, w] = [1, 0, 0];
+    else if (d3 >= 0 && d4 <= d3) [u, v, w] = [0, 1, 0];
+    else if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+      const s = d1 / (d1 - d3);
+      [u, v, w] = [1 - s, s, 0];
+    } else if (d6 >= 0 && d5 <= d6) [u, v, w] = [0, 0, 1];
+    else if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+      const s = d2 / (d2 - d6);
+      [u, v, w] = [1 - s, 0, s];
+    } else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+      const s = (d4 - d3) / (d4 - d3 + (d5 - d6));
+      [u, v, w] = [0, 1 - s, s];
+    } else {
+      const den = 1 / (va + vb + vc);
+      v = vb * den;
+      w = vc * den;
+      u = 1 - v - w;
+    }
+    const qx = ax * u + bx * v + cx * w, qy = ay * u + by * v + cy * w, qz = az * u + bz * v + cz * w;
+    out.point[0] = qx;
+    out.point[1] = qy;
+    out.point[2] = qz;
+    out.distance = Math.hypot(p[0] - qx, p[1] - qy, p[2] - qz);
+    out.normal[0] = u;
+    out.normal[1] = v;
+    out.normal[2] = w;
+  }
+}

@@ -1,0 +1,177 @@
+import { SaxesParser, type SaxesTag } from 'saxes';
+import { SketchExpressError, fileLabel } from '../errors.ts';
+import { CANVAS_DEFAULTS, Z_MODES, type Canvas, type Setup, type ZMode } from './setup.ts';
+
+export interface ParseSetupOptions {
+  /** Shown in error messages. */
+  fileName?: string;
+  /** When given, every joint of the setup must be one of these (errors give the line). */
+  jointNames?: Iterable<string>;
+}
+
+/** Larger than any real setup by far; refuses to parse arbitrary big uploads. */
+export const MAX_SETUP_BYTES = 4 * 1024 * 1024;
+
+/**
+ * Parses the XML setup file. The parser never expands or fetches entities: a DOCTYPE is refused
+ * outright, so there is no file disclosure and no entity-expansion blow-up. Every error names
+ * the file, the line and the bad value.
+ */
+export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup {
+  const file = options.fileName ?? null;
+  const fail = (msg: string, line: number | null): never => {
+    throw new SketchExpressError(`${fileLabel(file)}${line ? `line ${line}: ` : ''}${msg}`, { file, line });
+  };
+  if (typeof xml !== 'string') fail('setup must be text (XML)', null);
+  if (xml.length > MAX_SETUP_BYTES) fail(`setup is ${xml.length} characters; the limit is ${MAX_SETUP_BYTES}`, null);
+
+  const parser = new SaxesParser({ position: true });
+  let setup = null as Setup | null;
+  let canvas: Canvas | null = null;
+  let canvasLine = 0;
+  const canvasLines = new Map<string, number>();
+  const jointLines = new Map<string, { line: number; canvas: string }>();
+  const stack: string[] = [];
+  let rootSeen = false;
+
+  parser.on('doctype', () => fail('DOCTYPE declarations are not allowed in a setup file', parser.line));
+  parser.on('error', (e) => fail(`malformed XML: ${e.message.replace(/^[^:]*:\d+:\d+: /, '')}`, parser.line));
+  parser.on('text', (t) => {
+    if (t.trim() && stack.length > 0) fail(`unexpected text "${t.trim().slice(0, 40)}" inside <${stack[stack.length - 1]}>`, parser.line);
+  });
+  parser.on('opentag', (tag: SaxesTag) => {
+    const line = parser.line;
+    const parent = stack[stack.length - 1];
+    stack.push(tag.name);
+    const a = tag.attributes as Record<string, string>;
+    if (!parent) {
+      if (rootSeen) fail('more than one root element', line);
+      rootSeen = true;
+      if (tag.name !== 'sketchExpressSetup') fail(`root element is <${tag.name}>, expected <sketchExpressSetup>`, line);
+      const version = a.version ?? '1';
+      if (version !== '1') fail(`unsupported version "${version}", expected "1"`, line);
+      setup = { version: 1, name: a.name ?? '', drawingWindow: { width: 0, height: 0 }, skinMesh: null, canvases: [] };
+      return;
+    }
+    const s = setup!;
+    if (parent === 'sketchExpressSetup') {
+      if (tag.name === 'drawingWindow') {
+        s.drawingWindow = { width: positive(a, 'width', line), height: positive(a, 'height', line) };
+      } else if (tag.name === 'skin') {
+        s.skinMesh = required(a, 'mesh', line);
+      } else if (tag.name === 'canvas') {
+        canvasLine = line;
+        canvas = readCanvas(a, line);
+        if (canvasLines.has(canvas.id)) fail(`duplicate canvas id "${canvas.id}" (first at line ${canvasLines.get(canvas.id)})`, line);
+        canvasLines.set(canvas.id, line);
+      } else {
+        fail(`unknown element <${tag.name}> in <sketchExpressSetup>; expected <drawingWindow>, <skin> or <canvas>`, line);
+      }
+      return;
+    }
+    if (parent === 'canvas' && canvas) {
+      if (tag.name === 'joint') {
+        const name = required(a, 'name', line);
+        const prev = jointLines.get(name);
+        if (prev) fail(`joint "${name}" is already in canvas "${prev.canvas}" (line ${prev.line}); a joint belongs to one canvas`, line);
+        jointLines.set(name, { line, canvas: canvas.id });
+        canvas.jointNames.push(name);
+      } else if (tag.name === 'collider') {
+        canvas.colliders.push(required(a, 'mesh', line));
+      } else {
+        fail(`unknown element <${tag.name}> in <canvas>; expected <joint> or <collider>`, line);
+      }
+      return;
+    }
+    fail(`unexpected element <${tag.name}> inside <${parent}>`, line);
+  });
+  parser.on('closetag', (tag) => {
+    stack.pop();
+    if (tag.name === 'canvas' && canvas) {
+      if (canvas.jointNames.length === 0) fail(`canvas "${canvas.id}" has no joints; add at least one <joint name="..."/>`, canvasLine);
+      setup!.canvases.push(canvas);
+      canvas = null;
+    }
+  });
+
+  function required(a: Record<string, string>, key: string, line: number): string {
+    const v = a[key];
+    if (v === undefined || v.trim() === '') fail(`missing attribute ${key}`, line);
+    return v.trim();
+  }
+  function num(a: Record<string, string>, key: string, line: number, fallback?: number): number {
+    const raw = a[key];
+    if (raw === undefined) {
+      if (fallback === undefined) fail(`missing attribute ${key}`, line);
+      return fallback!;
+    }
+    const v = Number(raw);
+    if (raw.trim() === '' || !Number.isFinite(v)) fail(`${key}="${raw}" is not a number`, line);
+    return v;
+  }
+  function positive(a: Record<string, string>, key: string, line: number): number {
+    const v = num(a, key, line);
+    if (v <= 0) fail(`${key}="${a[key]}" must be positive`, line);
+    return v;
+  }
+  function nonNegative(a: Record<string, string>, key: string, line: number, fallback?: number | null): number | null {
+    if (a[key] === undefined && fallback !== undefined) return fallback;
+    const v = num(a, key, line);
+    if (v < 0) fail(`${key}="${a[key]}" must not be negative`, line);
+    return v;
+  }
+  function flag(a: Record<string, string>, key: string, line: number, fallback: boolean): boolean {
+    const raw = a[key];
+    if (raw === undefined) return fallback;
+    if (raw === 'on' || raw === 'true') return true;
+    if (raw === 'off' || raw === 'false') return false;
+    return fail(`${key}="${raw}" must be "on" or "off"`, line);
+  }
+  function readCanvas(a: Record<string, string>, line: number): Canvas {
+    const id = required(a, 'id', line);
+    const z = (a.z ?? CANVAS_DEFAULTS.z) as ZMode;
+    if (!Z_MODES.includes(z)) fail(`canvas "${id}": unknown mode z="${a.z}", expected tangent, normal or none`, line);
+    return {
+      id,
+      label: a.label ?? id,
+      x: num(a, 'x', line, CANVAS_DEFAULTS.x),
+      y: num(a, 'y', line, CANVAS_DEFAULTS.y),
+      width: positive(a, 'width', line),
+      height: positive(a, 'height', line),
+      dx: nonNegative(a, 'dx', line)!,
+      dy: nonNegative(a, 'dy', line)!,
+      z,
+      jointNames: [],
+      collisions: flag(a, 'collisions', line, CANVAS_DEFAULTS.collisions),
+      collisionDistance: nonNegative(a, 'collisionDistance', line, null),
+      collisionHeight: nonNegative(a, 'collisionHeight', line, null),
+      selfCollision: flag(a, 'selfCollision', line, CANVAS_DEFAULTS.selfCollision),
+      colliders: [],
+      mirror: a.mirror?.trim() ? a.mirror.trim() : null,
+      rayHeight: nonNegative(a, 'rayHeight', line, null),
+    };
+  }
+
+  parser.write(xml).close();
+  if (!setup) fail('no <sketchExpressSetup> root element', null);
+  const s = setup as unknown as Setup;
+  if (s.canvases.length === 0) fail('the setup has no canvases', null);
+  for (const c of s.canvases) {
+    if (c.mirror !== null && !canvasLines.has(c.mirror)) {
+      fail(`canvas "${c.id}": mirror="${c.mirror}" names no canvas of this setup`, canvasLines.get(c.id)!);
+    }
+  }
+  if (s.drawingWindow.width === 0) {
+    s.drawingWindow = {
+      width: Math.max(...s.canvases.map((c) => c.x + c.width)),
+      height: Math.max(...s.canvases.map((c) => c.y + c.height)),
+    };
+  }
+  if (options.jointNames) {
+    const known = new Set(options.jointNames);
+    for (const [name, where] of jointLines) {
+      if (!known.has(name)) fail(`canvas "${where.canvas}" lists unknown joint "${name}"`, where.line);
+    }
+  }
+  return s;
+}

@@ -1,0 +1,70 @@
+import { SketchExpressError } from '../errors.ts';
+
+/** How a canvas moves its joints in depth (paper §4.1, Stage 2). */
+export type ZMode = 'tangent' | 'normal' | 'none';
+export const Z_MODES: readonly ZMode[] = ['tangent', 'normal', 'none'];
+
+/**
+ * A Canvas: a 2D drawing region bound to an ordered list of rig joints (paper §4). Its position
+ * and size are in drawing-window pixels (y down); stroke points are in its own pixels, with
+ * (0, 0) at its top-left corner.
+ */
+export interface Canvas {
+  id: string;
+  label: string;
+  /** Top-left corner in the drawing window, pixels. */
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+  /** Deformation-window expansion d per axis, model units (metres for glTF). */
+  dx: number;
+  dy: number;
+  z: ZMode;
+  /** Joint names in edit-point order: edit point i drives jointNames[i] (left to right). */
+  jointNames: string[];
+  collisions: boolean;
+  /** Gap kept between a joint and what it collides with, model units; null = automatic (1% of the face size). */
+  collisionDistance: number | null;
+  /** Lift of the self-collision ray above the skin, model units; null = automatic (1.5% of the face size). */
+  collisionHeight: number | null;
+  /** Whether joints also collide with the skin itself (e.g. lower lip against upper lip). */
+  selfCollision: boolean;
+  /** Names of meshes the joints must not enter (eyeballs, teeth). */
+  colliders: string[];
+  /** Id of the mirror twin (left ↔ right), or null. */
+  mirror: string | null;
+  /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (25% of the face size). */
+  rayHeight: number | null;
+}
+
+/** A Setup: which joints belong to which canvas, for every character sharing one rig (paper §5). */
+export interface Setup {
+  version: 1;
+  name: string;
+  drawingWindow: { width: number; height: number };
+  /** Name of the skin mesh used as the Z-tangent reference mesh; null = the largest skinned mesh. */
+  skinMesh: string | null;
+  canvases: Canvas[];
+}
+
+export const CANVAS_DEFAULTS = {
+  x: 0,
+  y: 0,
+  z: 'tangent' as ZMode,
+  collisions: true,
+  collisionDistance: null,
+  collisionHeight: null,
+  selfCollision: false,
+  mirror: null,
+  rayHeight: null,
+} as const;
+
+/** Finds a canvas by id or throws a message listing the ids there are. */
+export function getCanvas(setup: Setup, id: string): Canvas {
+  const c = setup.canvases.find((k) => k.id === id);
+  if (!c) {
+    throw new SketchExpressError(`unknown canvas "${id}"; the setup has ${setup.canvases.map((k) => `"${k.id}"`).join(', ') || 'no canvases'}`);
+  }
+  return c;
+}

@@ -1,0 +1,374 @@
+import { SketchExpressError } from '../errors.ts';
+import { resolveCollision } from '../collision/resolve-collision.ts';
+import { castZNormal, castZTangent } from '../mapping/cast-z-tangent.ts';
+import { computeJointFrame, type JointFrame } from '../mapping/joint-frame.ts';
+import { mapFromWindow, mapToWindow } from '../mapping/map-to-window.ts';
+import type { Surface } from '../ray/surface.ts';
+import type { Canvas, Setup, ZMode } from '../setup/setup.ts';
+import { repairStrokeInto, type StrokeRepairStats } from '../stroke/repair-stroke.ts';
+import { resampleStroke } from '../stroke/resample-stroke.ts';
+import type { ResampleMode } from '../stroke/stroke.ts';
+import { computeDeformationWindow, type DeformationWindow } from '../window/deformation-window.ts';
+import { POSE_FORMAT, type Pose } from '../pose/pose.ts';
+import type { Vec3 } from '../math.ts';
+
+export type RestJoints = Record<string, ArrayLike<number>> | Map<string, ArrayLike<number>>;
+
+export interface SolverInput {
+  setup: Setup;
+  /** Rest world position of every joint the setup names (more are fine). */
+  restJoints: RestJoints;
+  /** The reference mesh: an untouched rest copy of the skin, world space. */
+  skin: Surface;
+  /** Collider meshes by name (eyeballs, teeth), world space, rest. */
+  colliders?: Record<string, Surface>;
+}
+
+export interface SolverOptions {
+  resample: ResampleMode;
+  /** Overrides every canvas's mode when set (CLI --z). */
+  z: ZMode | null;
+  /** Overrides every canvas's collision switch when set (CLI --collisions). */
+  collisions: boolean | null;
+}
+
+export const SOLVE_DEFAULTS: SolverOptions = { resample: 'index', z: null, collisions: null };
+
+export interface CanvasOptions {
+  dx: number;
+  dy: number;
+  z: ZMode;
+  collisions: boolean;
+}
+
+interface CanvasState {
+  canvas: Canvas;
+  joints: Int32Array;
+  rest: Float64Array;
+  editPoints: Float64Array;
+  active: boolean;
+  dirty: boolean;
+  options: CanvasOptions;
+  window: DeformationWindow;
+  mapped: Float64Array;
+  colliders: Surface[];
+  rayHeight: number;
+  collisionDistance: number;
+  collisionHeight: number;
+}
+
+export interface Solver {
+  readonly setup: Setup;
+  /** Every joint of the setup, in setup order (canvas by canvas). */
+  readonly jointNames: readonly string[];
+  /** Solved world positions, x,y,z per joint in jointNames order; valid after solve(). */
+  readonly positions: Float64Array;
+  /** Rest world positions in the same order. */
+  readonly restPositions: Float64Array;
+  /** 1 where the last solve stopped the joint at a collision. */
+  readonly collided: Uint8Array;
+  /** Face size used for automatic distances: diagonal of the box around all setup joints. */
+  readonly faceSize: number;
+  /** Problems that did not stop the solver (e.g. a collider mesh this character lacks). */
+  readonly warnings: readonly string[];
+  jointIndex(name: string): number;
+  window(canvasId: string): DeformationWindow;
+  /** Edit points (canvas px, flat x,y) that give the rest face: the neutral curve. */
+  neutralEditPoints(canvasId: string): Float64Array;
+  /** Resamples a stroke (canvas px, flat x,y; repaired first) into the canvas's edit points. */
+  setStroke(canvasId: string, points: ArrayLike<number>, mode?: ResampleMode): StrokeRepairStats;
+  /** Sets edit points directly (canvas px); null puts the canvas back to rest. */
+  setEditPoints(canvasId: string, editPoints: ArrayLike<number> | null): void;
+  getEditPoints(canvasId: string): Float64Array | null;
+  setCanvasOptions(canvasId: string, options: Partial<CanvasOptions>): void;
+  getCanvasOptions(canvasId: string): CanvasOptions;
+  /** Re-solves the canvases changed since the last call. Returns how many were solved. */
+  solve(): number;
+  /** Every canvas back to rest, options back to the setup's. */
+  reset(): void;
+  getPose(name?: string): Pose;
+  /** Replaces every canvas's state from a pose; canvases the pose lacks return to rest. */
+  loadPose(pose: Pose): void;
+  /** Solved world position of a joint as a new array. */
+  getJointPosition(name: string): Vec3;
+}
+
+/**
+ * Builds the solver for one character: precomputes each canvas's deformation window and each
+ * joint's surface frame, then maps edit points to joints (Stage 1 XY, Stage 2 Z, collisions).
+ * Per-event work (setStroke + solve of one canvas) allocates nothing.
+ */
+export function createSolver(input: SolverInput, options: Partial<SolverOptions> = {}): Solver {
+  const o = { ...SOLVE_DEFAULTS, ...options };
+  const { setup, skin } = input;
+  const restOf = (name: string): ArrayLike<number> | undefined =>
+    input.restJoints instanceof Map ? input.restJoints.get(name) : Object.prototype.hasOwnProperty.call(input.restJoints, name) ? input.restJoints[name] : undefined;
+
+  const jointNames: string[] = [];
+  const missing: string[] = [];
+  for (const c of setup.canvases) {
+    for (const j of c.jointNames) {
+      jointNames.push(j);
+      const r = restOf(j);
+      if (!r || r.length < 3 || !Number.isFinite(r[0]) || !Number.isFinite(r[1]) || !Number.isFinite(r[2])) missing.push(j);
+    }
+  }
+  if (missing.length) {
+    throw new SketchExpressError(
+      `the character lacks ${missing.length} joint${missing.length > 1 ? 's' : ''} the setup needs: ${missing.map((m) => `"${m}"`).join(', ')}`,
+    );
+  }
+  const J = jointNames.length;
+  const index = new Map<string, number>();
+  jointNames.forEach((n, i) => index.set(n, i));
+  const restPositions = new Float64Array(3 * J);
+  jointNames.forEach((n, i) => {
+    const r = restOf(n)!;
+    restPositions[3 * i] = r[0];
+    restPositions[3 * i + 1] = r[1];
+    restPositions[3 * i + 2] = r[2];
+  });
+  const positions = restPositions.slice();
+  const collided = new Uint8Array(J);
+
+  let lo = [Infinity, Infinity, Infinity];
+  let hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < J; i++) {
+    for (let k = 0; k < 3; k++) {
+      lo[k] = Math.min(lo[k], restPositions[3 * i + k]);
+      hi[k] = Math.max(hi[k], restPositions[3 * i + k]);
+    }
+  }
+  const faceSize = Math.max(Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]), 1e-6);
+
+  const warnings: string[] = [];
+  const frames: JointFrame[] = [];
+  const states = new Map<string, CanvasState>();
+  for (const c of setup.canvases) {
+    const joints = Int32Array.from(c.jointNames, (n) => index.get(n)!);
+    const rest = new Float64Array(3 * joints.length);
+    joints.forEach((j, i) => rest.set(restPositions.subarray(3 * j, 3 * j + 3), 3 * i));
+    const colliders: Surface[] = [];
+    for (const m of c.colliders) {
+      const s = input.colliders?.[m];
+      if (s) colliders.push(s);
+      else warnings.push(`canvas "${c.id}": collider mesh "${m}" not found; collisions with it are off`);
+    }
+    const rayHeight = c.rayHeight ?? 0.25 * faceSize;
+    for (let i = 0; i < joints.length; i++) {
+      frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0 });
+    }
+    const st: CanvasState = {
+      canvas: c,
+      joints,
+      rest,
+      editPoints: new Float64Array(2 * joints.length),
+      active: false,
+      dirty: true,
+      options: { dx: c.dx, dy: c.dy, z: o.z ?? c.z, collisions: o.collisions ?? c.collisions },
+      window: { min: [0, 0], max: [0, 0] },
+      mapped: new Float64Array(2 * joints.length),
+      colliders,
+      rayHeight,
+      collisionDistance: c.collisionDistance ?? 0.01 * faceSize,
+      collisionHeight: c.collisionHeight ?? 0.015 * faceSize,
+    };
+    computeDeformationWindow(rest, st.options.dx, st.options.dy, st.window);
+    states.set(c.id, st);
+  }
+
+  const state = (id: string): CanvasState => {
+    const s = states.get(id);
+    if (!s) throw new SketchExpressError(`unknown canvas "${id}"; the setup has ${[...states.keys()].map((k) => `"${k}"`).join(', ')}`);
+    return s;
+  };
+
+  let scratch = new Float64Array(1024);
+  const stats: StrokeRepairStats = { count: 0, reversed: false, clamped: 0, dropped: 0 };
+  const j1 = new Float64Array(3);
+  const target = new Float64Array(3);
+  const restTmp = new Float64Array(3);
+
+  function solveCanvas(st: CanvasState): void {
+    const { joints, rest, options: opt } = st;
+    if (!st.active) {
+      for (let i = 0; i < joints.length; i++) {
+        const j = joints[i];
+        positions[3 * j] = rest[3 * i];
+        positions[3 * j + 1] = rest[3 * i + 1];
+        positions[3 * j + 2] = rest[3 * i + 2];
+        collided[j] = 0;
+      }
+      return;
+    }
+    mapToWindow(st.editPoints, st.canvas.width, st.canvas.height, st.window, st.mapped);
+    for (let i = 0; i < joints.length; i++) {
+      const j = joints[i];
+      const frame = frames[j];
+      restTmp[0] = rest[3 * i];
+      restTmp[1] = rest[3 * i + 1];
+      restTmp[2] = rest[3 * i + 2];
+      j1[0] = st.mapped[2 * i];
+      j1[1] = st.mapped[2 * i + 1];
+      j1[2] = restTmp[2];
+      if (opt.z === 'tangent') castZTangent(j1, frame, skin, st.rayHeight, target);
+      else if (opt.z === 'normal') castZNormal(restTmp, frame, j1[1] - restTmp[1], target);
+      else target.set(j1);
+      collided[j] = 0;
+      if (opt.collisions && (st.colliders.length > 0 || st.canvas.selfCollision)) {
+        const hitSomething = resolveCollision(
+          restTmp,
+          target,
+          frame.normal,
+          st.colliders,
+          st.canvas.selfCollision ? skin : null,
+          { distance: st.collisionDistance, height: st.collisionHeight },
+          positions,
+          3 * j,
+        );
+        collided[j] = hitSomething ? 1 : 0;
+      } else {
+        positions[3 * j] = target[0];
+        positions[3 * j + 1] = target[1];
+        positions[3 * j + 2] = target[2];
+      }
+    }
+  }
+
+  const solver: Solver = {
+    setup,
+    jointNames,
+    positions,
+    restPositions,
+    collided,
+    faceSize,
+    warnings,
+    jointIndex(name) {
+      const i = index.get(name);
+      if (i === undefined) throw new SketchExpressError(`unknown joint "${name}"; it is in no canvas of the setup`);
+      return i;
+    },
+    window: (id) => state(id).window,
+    neutralEditPoints(id) {
+      const st = state(id);
+      const xy = new Float64Array(2 * st.joints.length);
+      for (let i = 0; i < st.joints.length; i++) {
+        xy[2 * i] = st.rest[3 * i];
+        xy[2 * i + 1] = st.rest[3 * i + 1];
+      }
+      return mapFromWindow(xy, st.canvas.width, st.canvas.height, st.window, new Float64Array(xy.length));
+    },
+    setStroke(id, points, mode = o.resample) {
+      const st = state(id);
+      if (scratch.length < points.length) scratch = new Float64Array(Math.max(points.length, 2 * scratch.length));
+      repairStrokeInto(points, st.canvas.width, st.canvas.height, scratch, stats, `stroke on canvas "${id}"`);
+      resampleStroke(scratch, st.joints.length, mode, st.editPoints, stats.count);
+      st.active = true;
+      st.dirty = true;
+      return stats;
+    },
+    setEditPoints(id, ep) {
+      const st = state(id);
+      if (ep === null) {
+        st.active = false;
+      } else {
+        if (ep.length !== st.editPoints.length) {
+          throw new SketchExpressError(`canvas "${id}" has ${st.joints.length} joints, got ${ep.length / 2} edit points`);
+        }
+        for (let i = 0; i < ep.length; i++) {
+          if (!Number.isFinite(ep[i])) throw new SketchExpressError(`canvas "${id}": edit point ${i >> 1} is not finite (${ep[i]})`);
+          st.editPoints[i] = ep[i];
+        }
+        st.active = true;
+      }
+      st.dirty = true;
+    },
+    getEditPoints(id) {
+      const st = state(id);
+      return st.active ? st.editPoints.slice() : null;
+    },
+    setCanvasOptions(id, next) {
+      const st = state(id);
+      const opt = st.options;
+      if (next.dx !== undefined || next.dy !== undefined) {
+        const dx = next.dx ?? opt.dx;
+        const dy = next.dy ?? opt.dy;
+        if (!(dx >= 0 && dy >= 0 && Number.isFinite(dx) && Number.isFinite(dy))) {
+          throw new SketchExpressError(`canvas "${id}": d must be finite and ≥ 0, got (${dx}, ${dy})`);
+        }
+        opt.dx = dx;
+        opt.dy = dy;
+        computeDeformationWindow(st.rest, dx, dy, st.window);
+      }
+      if (next.z !== undefined) opt.z = next.z;
+      if (next.collisions !== undefined) opt.collisions = next.collisions;
+      st.dirty = true;
+    },
+    getCanvasOptions: (id) => ({ ...state(id).options }),
+    solve() {
+      let n = 0;
+      for (const st of states.values()) {
+        if (!st.dirty) continue;
+        solveCanvas(st);
+        st.dirty = false;
+        n++;
+      }
+      return n;
+    },
+    reset() {
+      for (const st of states.values()) {
+        st.active = false;
+        st.dirty = true;
+        st.options = { dx: st.canvas.dx, dy: st.canvas.dy, z: o.z ?? st.canvas.z, collisions: o.collisions ?? st.canvas.collisions };
+        computeDeformationWindow(st.rest, st.options.dx, st.options.dy, st.window);
+      }
+    },
+    getPose(name = '') {
+      const canvases: Pose['canvases'] = {};
+      for (const [id, st] of states) {
+        if (!st.active) continue;
+        const eps: [number, number][] = [];
+        for (let i = 0; i < st.joints.length; i++) {
+          eps.push([st.editPoints[2 * i] / st.canvas.width, st.editPoints[2 * i + 1] / st.canvas.height]);
+        }
+        canvases[id] = { editPoints: eps, d: [st.options.dx, st.options.dy], z: st.options.z };
+      }
+      return { format: POSE_FORMAT, version: 1, name, canvases };
+    },
+    loadPose(pose) {
+      const unknown = Object.keys(pose.canvases).filter((id) => !states.has(id));
+      if (unknown.length) {
+        throw new SketchExpressError(`the pose has canvases this setup lacks: ${unknown.map((u) => `"${u}"`).join(', ')}`);
+      }
+      for (const [id, cp] of Object.entries(pose.canvases)) {
+        const st = states.get(id)!;
+        if (cp.editPoints.length !== st.joints.length) {
+          throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points; this setup's canvas has ${st.joints.length} joints`);
+        }
+      }
+      for (const [id, st] of states) {
+        const cp = pose.canvases[id];
+        if (!cp) {
+          st.active = false;
+          st.dirty = true;
+          continue;
+        }
+        cp.editPoints.forEach(([u, v], i) => {
+          st.editPoints[2 * i] = u * st.canvas.width;
+          st.editPoints[2 * i + 1] = v * st.canvas.height;
+        });
+        st.options.dx = cp.d[0];
+        st.options.dy = cp.d[1];
+        st.options.z = o.z ?? cp.z;
+        computeDeformationWindow(st.rest, st.options.dx, st.options.dy, st.window);
+        st.active = true;
+        st.dirty = true;
+      }
+    },
+    getJointPosition(name) {
+      const i = solver.jointIndex(name);
+      return [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]];
+    },
+  };
+  return solver;
+}
