@@ -3,6 +3,7 @@ export type { Vec2, Vec3 } from './math.ts';
 
 export type { Stroke, EditPoints, ResampleMode } from './stroke/stroke.ts';
 export { resampleStroke } from './stroke/resample-stroke.ts';
+export { parseStrokes, MAX_STROKES_BYTES, type CanvasStroke } from './stroke/parse-strokes.ts';
 export { repairStroke, repairStrokeInto, reversePoints, type StrokeRepair, type StrokeRepairStats } from './stroke/repair-stroke.ts';
 
 export type { NurbsCurve } from './nurbs/nurbs-curve.ts';

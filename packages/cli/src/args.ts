@@ -1,0 +1,24 @@
+import { parseArgs, type ParseArgsConfig } from 'node:util';
+import { UsageError } from './io.ts';
+
+type Options = NonNullable<ParseArgsConfig['options']>;
+
+/** node:util parseArgs with usage errors that say which command and which flag. */
+export function parseCommandArgs<T extends Options>(command: string, argv: string[], options: T, allowPositionals = false) {
+  try {
+    return parseArgs({ args: argv, options: { ...options, verbose: { type: 'boolean' } }, allowPositionals, strict: true });
+  } catch (e) {
+    throw new UsageError(`${command}: ${(e as Error).message.replace(/\. To specify a positional argument.*$/s, '')}`);
+  }
+}
+
+export function requireOption(command: string, value: string | undefined, flag: string): string {
+  if (value === undefined || value === '') throw new UsageError(`${command}: missing --${flag}`);
+  return value;
+}
+
+export function oneOf<T extends string>(command: string, flag: string, value: string | undefined, allowed: readonly T[]): T | undefined {
+  if (value === undefined) return undefined;
+  if (!allowed.includes(value as T)) throw new UsageError(`${command}: --${flag} must be ${allowed.join(' or ')}, got "${value}"`);
+  return value as T;
+}

@@ -1,0 +1,40 @@
+import { readFile } from 'node:fs/promises';
+import { join } from 'node:path';
+import { SketchExpressError } from '@sketch-express/core';
+import { parseCommandArgs } from '../args.ts';
+import type { CliIO } from '../io.ts';
+import { REPO_ROOT } from '../repo-root.ts';
+
+export const CHARACTERS_USAGE = 'sketch-express characters [--json]';
+
+export interface CharacterEntry {
+  name: string;
+  model: string;
+  setup: string;
+  description?: string;
+}
+
+export async function readCharacterIndex(): Promise<CharacterEntry[]> {
+  const file = join(REPO_ROOT, 'assets/characters/index.json');
+  let text: string;
+  try {
+    text = await readFile(file, 'utf8');
+  } catch {
+    throw new SketchExpressError(`assets/characters/index.json: missing; run npm run build:characters`);
+  }
+  const list = JSON.parse(text) as CharacterEntry[];
+  if (!Array.isArray(list)) throw new SketchExpressError('assets/characters/index.json: expected an array');
+  return list;
+}
+
+/** Lists the bundled cast; the first is the default. Paths are relative to the repository root. */
+export async function charactersCommand(argv: string[], io: CliIO): Promise<number> {
+  const { values } = parseCommandArgs('characters', argv, { json: { type: 'boolean' } });
+  const list = await readCharacterIndex();
+  if (values.json) {
+    io.stdout(JSON.stringify(list.map(({ name, model, setup }) => ({ name, model, setup }))) + '\n');
+  } else {
+    for (const [i, c] of list.entries()) io.stdout(`${c.name}${i === 0 ? ' (default)' : ''}\t${c.model}\t${c.setup}${c.description ? `\t${c.description}` : ''}\n`);
+  }
+  return 0;
+}

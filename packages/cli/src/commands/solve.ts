@@ -1,0 +1,115 @@
+import { SketchExpressError, serializePose, Z_MODES, type Pose, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
+import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
+import { UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
+import { createModelSolver } from '../model/create-model-solver.ts';
+import { poseModel } from '../model/pose-model.ts';
+import { createIO } from '../model/read-model.ts';
+
+export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json)
+    [--resample index|arclength] [--z tangent|normal|none] [--collisions on|off]
+    [--json] [--out posed.glb] [--pose-out pose.json]`;
+
+export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
+  const { values } = parseCommandArgs('solve', argv, {
+    model: { type: 'string' },
+    setup: { type: 'string' },
+    strokes: { type: 'string' },
+    pose: { type: 'string' },
+    resample: { type: 'string' },
+    z: { type: 'string' },
+    collisions: { type: 'string' },
+    json: { type: 'boolean' },
+    out: { type: 'string' },
+    'pose-out': { type: 'string' },
+  });
+  const modelFile = requireOption('solve', values.model, 'model');
+  const setupFile = requireOption('solve', values.setup, 'setup');
+  if (!values.strokes === !values.pose) throw new UsageError('solve: give exactly one of --strokes or --pose');
+  const resample = oneOf<ResampleMode>('solve', 'resample', values.resample, ['index', 'arclength']) ?? 'index';
+  const z = oneOf<ZMode>('solve', 'z', values.z, Z_MODES) ?? null;
+  const collisions = oneOf('solve', 'collisions', values.collisions, ['on', 'off'] as const);
+
+  const model = await loadModel(io, modelFile);
+  const setup = await loadSetup(io, setupFile, model);
+  const solver = createModelSolver(model, setup, { resample, z, collisions: collisions === undefined ? null : collisions === 'on' });
+  for (const w of solver.warnings) io.stderr(`warning: ${w}\n`);
+
+  if (values.strokes) {
+    const strokes = await loadStrokes(io, values.strokes);
+    for (const s of strokes) {
+      if (!setup.canvases.some((c) => c.id === s.canvas)) {
+        throw new SketchExpressError(`${values.strokes}: stroke on unknown canvas "${s.canvas}"; ${setupFile} has ${setup.canvases.map((c) => `"${c.id}"`).join(', ')}`);
+      }
+      const stats = solver.setStroke(s.canvas, s.points);
+      if (stats.reversed && !values.json) io.stderr(`note: stroke on "${s.canvas}" was drawn right to left; reversed\n`);
+      if (stats.clamped && !values.json) io.stderr(`note: ${stats.clamped} point(s) of the stroke on "${s.canvas}" were outside the canvas; clamped\n`);
+    }
+  } else {
+    const pose = await loadPose(io, values.pose!);
+    try {
+      solver.loadPose(pose);
+    } catch (e) {
+      throw new SketchExpressError(`${values.pose}: ${(e as Error).message}`, { file: values.pose });
+    }
+  }
+  solver.solve();
+  const pose = solver.getPose(values.pose ? '' : 'strokes');
+
+  if (values.out) {
+    poseModel(model, posedPositions(solver));
+    await writeAtomic(io, values.out, await createIO().writeBinary(model.document));
+  }
+  if (values['pose-out']) await writeAtomic(io, values['pose-out'], serializePose(pose));
+
+  if (values.json) io.stdout(JSON.stringify(solveReport(solver)) + '\n');
+  else io.stdout(summary(solver, values.out, values['pose-out']));
+  return 0;
+}
+
+export function posedPositions(solver: Solver): Record<string, [number, number, number]> {
+  const out: Record<string, [number, number, number]> = {};
+  solver.jointNames.forEach((n, i) => {
+    out[n] = [solver.positions[3 * i], solver.positions[3 * i + 1], solver.positions[3 * i + 2]];
+  });
+  return out;
+}
+
+export function solveReport(solver: Solver) {
+  const joints: Record<string, { rest: number[]; posed: number[] }> = {};
+  solver.jointNames.forEach((n, i) => {
+    joints[n] = { rest: Array.from(solver.restPositions.subarray(3 * i, 3 * i + 3)), posed: Array.from(solver.positions.subarray(3 * i, 3 * i + 3)) };
+  });
+  const canvases: Record<string, { editPoints: number[][]; window: { min: number[]; max: number[] } }> = {};
+  for (const c of solver.setup.canvases) {
+    const ep = solver.getEditPoints(c.id) ?? solver.neutralEditPoints(c.id);
+    const pts: number[][] = [];
+    for (let i = 0; i < ep.length; i += 2) pts.push([ep[i], ep[i + 1]]);
+    const w = solver.window(c.id);
+    canvases[c.id] = { editPoints: pts, window: { min: [...w.min], max: [...w.max] } };
+  }
+  return { joints, canvases };
+}
+
+function summary(solver: Solver, out?: string, poseOut?: string): string {
+  let moved = 0;
+  let max = 0;
+  let maxName = '';
+  solver.jointNames.forEach((n, i) => {
+    const d = Math.hypot(
+      solver.positions[3 * i] - solver.restPositions[3 * i],
+      solver.positions[3 * i + 1] - solver.restPositions[3 * i + 1],
+      solver.positions[3 * i + 2] - solver.restPositions[3 * i + 2],
+    );
+    if (d > 1e-7) moved++;
+    if (d > max) [max, maxName] = [d, n];
+  });
+  const collided = solver.collided.reduce((a, b) => a + b, 0);
+  let s = `solved ${solver.setup.canvases.length} canvases, ${solver.jointNames.length} joints: ${moved} moved`;
+  if (moved) s += `, largest move ${(max * 1000).toFixed(2)} mm (${maxName}, in model units ×1000)`;
+  if (collided) s += `, ${collided} stopped by collisions`;
+  s += '\n';
+  if (out) s += `wrote ${out}\n`;
+  if (poseOut) s += `wrote ${poseOut}\n`;
+  return s;
+}

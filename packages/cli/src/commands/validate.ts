@@ -1,0 +1,63 @@
+import { extname } from 'node:path';
+import { parsePose, parseSetup, parseStrokes, SketchExpressError } from '@sketch-express/core';
+import { parseCommandArgs } from '../args.ts';
+import { readInput, UsageError, type CliIO } from '../io.ts';
+import { readModelBytes } from '../model/read-model.ts';
+
+export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml, pose or strokes .json, model .glb/.gltf)';
+
+/**
+ * Checks one file and says what it is. Models also go through the Khronos glTF validator.
+ * Exit 0 when valid, 1 with `error: …` naming the problem otherwise.
+ */
+export async function validateCommand(argv: string[], io: CliIO): Promise<number> {
+  const { values, positionals } = parseCommandArgs('validate', argv, { json: { type: 'boolean' } }, true);
+  if (positionals.length !== 1) throw new UsageError('validate: give exactly one FILE');
+  const file = positionals[0];
+  const bytes = await readInput(io, file);
+  const ext = extname(file).toLowerCase();
+  let report: Record<string, unknown>;
+  if (ext === '.glb' || ext === '.gltf') {
+    if (ext === '.gltf') throw new SketchExpressError(`${file}: only binary .glb is supported; export as GLB`, { file });
+    const { validateBytes } = await import('gltf-validator');
+    const result = await validateBytes(new Uint8Array(bytes), { maxIssues: 20 });
+    const errors = result.issues.numErrors;
+    if (errors > 0) {
+      const first = result.issues.messages.filter((m: { severity: number }) => m.severity === 0).slice(0, 3);
+      throw new SketchExpressError(
+        `${file}: ${errors} glTF validation error(s): ${first.map((m: { code: string; message: string; pointer?: string }) => `${m.code} ${m.message}${m.pointer ? ` at ${m.pointer}` : ''}`).join('; ')}`,
+        { file },
+      );
+    }
+    const model = await readModelBytes(new Uint8Array(bytes), file);
+    if (model.joints.size === 0) throw new SketchExpressError(`${file}: valid glTF but it has no skin (no joints to pose)`, { file });
+    report = {
+      kind: 'model',
+      joints: model.joints.size,
+      meshes: model.meshes.map((m) => ({ name: m.name, vertices: m.positions.length / 3, triangles: m.index.length / 3, skinned: m.skinned })),
+      warnings: result.issues.numWarnings,
+    };
+  } else if (ext === '.xml') {
+    const setup = parseSetup(bytes.toString('utf8'), { fileName: file });
+    report = { kind: 'setup', canvases: setup.canvases.length, joints: setup.canvases.reduce((s, c) => s + c.jointNames.length, 0) };
+  } else if (ext === '.json') {
+    let data: unknown;
+    try {
+      data = JSON.parse(bytes.toString('utf8'));
+    } catch (e) {
+      throw new SketchExpressError(`${file}: not valid JSON (${(e as Error).message})`, { file });
+    }
+    if (data && typeof data === 'object' && 'strokes' in data) {
+      report = { kind: 'strokes', strokes: parseStrokes(data, file).length };
+    } else if (data && typeof data === 'object' && 'canvases' in data) {
+      report = { kind: 'pose', canvases: Object.keys(parsePose(data, file).canvases).length };
+    } else {
+      throw new SketchExpressError(`${file}: JSON with neither "strokes" (a strokes file) nor "canvases" (a pose)`, { file });
+    }
+  } else {
+    throw new SketchExpressError(`${file}: unknown file type "${ext || '(none)'}"; expected .xml, .json or .glb`, { file });
+  }
+  if (values.json) io.stdout(JSON.stringify({ file, valid: true, ...report }) + '\n');
+  else io.stdout(`${file}: valid ${report.kind} (${Object.entries(report).filter(([k]) => k !== 'kind').map(([k, v]) => `${k}: ${Array.isArray(v) ? v.length : v}`).join(', ')})\n`);
+  return 0;
+}

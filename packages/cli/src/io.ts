@@ -1,0 +1,56 @@
+import { readFile, rename, writeFile, mkdir, unlink } from 'node:fs/promises';
+import { dirname, basename, join, resolve } from 'node:path';
+import { SketchExpressError } from '@sketch-express/core';
+
+/** Where the CLI reads and writes; tests pass their own to run commands in-process. */
+export interface CliIO {
+  stdout(text: string): void;
+  stderr(text: string): void;
+  cwd: string;
+}
+
+export const processIO: CliIO = {
+  stdout: (t) => void process.stdout.write(t),
+  stderr: (t) => void process.stderr.write(t),
+  cwd: process.cwd(),
+};
+
+/** Bad command-line usage: exit code 2. */
+export class UsageError extends Error {
+  constructor(message: string) {
+    super(message);
+    this.name = 'UsageError';
+  }
+}
+
+export async function readInput(io: CliIO, file: string, maxBytes = 200 * 1024 * 1024): Promise<Buffer> {
+  const path = resolve(io.cwd, file);
+  try {
+    const buf = await readFile(path);
+    if (buf.byteLength > maxBytes) throw new SketchExpressError(`${file}: ${buf.byteLength} bytes is over the ${maxBytes}-byte limit`, { file });
+    return buf;
+  } catch (e) {
+    if (e instanceof SketchExpressError) throw e;
+    const code = (e as NodeJS.ErrnoException).code;
+    const why = code === 'ENOENT' ? 'no such file' : code === 'EISDIR' ? 'is a directory' : code === 'EACCES' ? 'permission denied' : (e as Error).message;
+    throw new SketchExpressError(`${file}: cannot read (${why})`, { file });
+  }
+}
+
+export async function readText(io: CliIO, file: string): Promise<string> {
+  return (await readInput(io, file)).toString('utf8');
+}
+
+/** Writes through a temporary file and a rename, so a failed run never leaves a partial output. */
+export async function writeAtomic(io: CliIO, file: string, data: Uint8Array | string): Promise<void> {
+  const path = resolve(io.cwd, file);
+  const tmp = join(dirname(path), `.${basename(path)}.${process.pid}.${Date.now()}.tmp`);
+  try {
+    await mkdir(dirname(path), { recursive: true });
+    await writeFile(tmp, data);
+    await rename(tmp, path);
+  } catch (e) {
+    await unlink(tmp).catch(() => {});
+    throw new SketchExpressError(`${file}: cannot write (${(e as Error).message})`, { file });
+  }
+}

@@ -1,0 +1,1 @@
+export { createBvhSurface, type SurfaceMesh, type SurfaceOptions } from './create-bvh-surface.ts';
