@@ -41,6 +41,6 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   dir[0] = -nx;
   dir[1] = -ny;
   dir[2] = -nz;
-  out.offset = skin.raycast(origin, dir, 0, 2 * h + rayHeight, hit) ? h - hit.distance : signed;
+  out.offset = skin.raycast(origin, dir, 0, 2 * h + rayHeight, hit) ? hit.distance - h : signed;
   return out;
 }

@@ -1,5 +1,7 @@
 import { createHit, type Surface, type SurfaceHit } from './surface.ts';
 
+const EPS = 1e-9;
+
 /**
  * Tests every triangle: the oracle for BVH surfaces, and a fallback for tiny meshes.
  * positions: flat x,y,z; index: three per triangle (omit for a triangle soup); normals: optional
@@ -34,10 +36,11 @@ export function createBruteForceSurface(
         const inv = 1 / det;
         const tx = o[0] - ax, ty = o[1] - ay, tz = o[2] - az;
         const u = (tx * px + ty * py + tz * pz) * inv;
-        if (u < 0 || u > 1) continue;
+        // A hair of tolerance keeps rays through shared edges and vertices from slipping between triangles.
+        if (u < -EPS || u > 1 + EPS) continue;
         const qx = ty * e1z - tz * e1y, qy = tz * e1x - tx * e1z, qz = tx * e1y - ty * e1x;
         const v = (d[0] * qx + d[1] * qy + d[2] * qz) * inv;
-        if (v < 0 || u + v > 1) continue;
+        if (v < -EPS || u + v > 1 + EPS) continue;
         const s = (e2x * qx + e2y * qy + e2z * qz) * inv;
         if (s < near || s > bestT) continue;
         bestT = s;
