@@ -1,0 +1,101 @@
+/**
+ * npm run bench [-- --json]: the engine's per-event cost on a real head.
+ * (a) incremental: one canvas re-solved from a growing stroke, Z-tangent + collisions (what the
+ *     app does on every pointer move); (b) full solve of every canvas; (c) the same full solve with
+ *     three's built-in brute-force raycast, in the same run, as the baseline.
+ * Model: the default bundled character when present, else the MakeHuman rig from ../shared.
+ */
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { parseSetup, type Solver } from '@sketch-express/core';
+import { createModelSolver } from '../src/model/create-model-solver.ts';
+import { readModelBytes } from '../src/model/read-model.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
+
+const json = process.argv.includes('--json');
+
+function pickModel(): { model: string; setup: string } {
+  const index = join(REPO_ROOT, 'assets/characters/index.json');
+  if (existsSync(index)) {
+    const [first] = JSON.parse(readFileSync(index, 'utf8')) as { model: string; setup: string }[];
+    if (first && existsSync(join(REPO_ROOT, first.model))) return { model: join(REPO_ROOT, first.model), setup: join(REPO_ROOT, first.setup) };
+  }
+  return { model: join(REPO_ROOT, '../shared/fixtures/rigs/makehuman_default_rig.glb'), setup: join(REPO_ROOT, 'packages/cli/bench/makehuman-default-rig.xml') };
+}
+
+function percentile(sorted: number[], p: number): number {
+  return sorted[Math.min(sorted.length - 1, Math.floor((p / 100) * sorted.length))];
+}
+
+function time(fn: (i: number) => void, iterations: number): number[] {
+  for (let i = 0; i < Math.min(200, iterations); i++) fn(i); // warm up
+  const out: number[] = [];
+  for (let i = 0; i < iterations; i++) {
+    const t0 = performance.now();
+    fn(i);
+    out.push((performance.now() - t0) * 1000);
+  }
+  return out.sort((a, b) => a - b);
+}
+
+/** A smile-like stroke per canvas, densely sampled like a 240 Hz pen (n points). */
+function stroke(width: number, height: number, n: number, phase: number): Float64Array {
+  const p = new Float64Array(2 * n);
+  for (let i = 0; i < n; i++) {
+    const u = i / (n - 1);
+    p[2 * i] = u * width;
+    p[2 * i + 1] = height * (0.5 + 0.3 * Math.sin(phase) * Math.cos(Math.PI * (u - 0.5)) - 0.2 * Math.cos(2 * Math.PI * u));
+  }
+  return p;
+}
+
+function fullSolve(solver: Solver, strokes: Map<string, Float64Array[]>, i: number): void {
+  for (const [id, list] of strokes) solver.setStroke(id, list[i % list.length]);
+  solver.solve();
+}
+
+const { model: modelFile, setup: setupFile } = pickModel();
+const model = await readModelBytes(new Uint8Array(readFileSync(modelFile)), modelFile);
+const setup = parseSetup(readFileSync(setupFile, 'utf8'), { fileName: setupFile });
+// Collisions on everywhere, so the benchmark pays for them.
+const collide = { ...setup, canvases: setup.canvases.map((c) => ({ ...c, collisions: true, selfCollision: true })) };
+const fast = createModelSolver(model, collide);
+const naive = createModelSolver(model, collide, {}, false);
+
+const strokes = new Map<string, Float64Array[]>();
+for (const c of setup.canvases) strokes.set(c.id, Array.from({ length: 16 }, (_, k) => stroke(c.width, c.height, 120, k)));
+const busiest = setup.canvases.reduce((a, b) => (b.jointNames.length > a.jointNames.length ? b : a));
+// Incremental: the stroke grows point by point as the pen moves.
+const growing = stroke(busiest.width, busiest.height, 400, 1);
+const incremental = time((i) => {
+  const n = 2 + (i % 398);
+  fast.setStroke(busiest.id, growing.subarray(0, 2 * n));
+  fast.solve();
+}, 20000);
+const full = time((i) => fullSolve(fast, strokes, i), 2000);
+const naiveFull = time((i) => fullSolve(naive, strokes, i), 20);
+
+const joints = setup.canvases.reduce((s, c) => s + c.jointNames.length, 0);
+const skinTris = Math.max(...model.meshes.map((m) => m.index.length / 3));
+const rows = [
+  ['incremental (1 canvas, ' + busiest.jointNames.length + ' joints)', incremental],
+  [`full (${setup.canvases.length} canvases, ${joints} joints)`, full],
+  ['full, three brute-force raycast', naiveFull],
+] as const;
+console.log(`model ${modelFile.replace(REPO_ROOT + '/', '')} (${skinTris} skin triangles), setup ${setupFile.replace(REPO_ROOT + '/', '')}`);
+console.log('case'.padEnd(44) + 'p50 µs'.padStart(12) + 'p99 µs'.padStart(12) + 'runs'.padStart(8));
+for (const [name, t] of rows) {
+  console.log(name.padEnd(44) + percentile(t, 50).toFixed(1).padStart(12) + percentile(t, 99).toFixed(1).padStart(12) + String(t.length).padStart(8));
+}
+const speedup = percentile(naiveFull, 50) / percentile(full, 50);
+console.log(`speedup (brute-force full p50 / BVH full p50): ${speedup.toFixed(0)}×`);
+if (json) {
+  console.log(
+    JSON.stringify({
+      incrementalUs: { p50: percentile(incremental, 50), p99: percentile(incremental, 99) },
+      fullUs: { p50: percentile(full, 50), p99: percentile(full, 99) },
+      naiveFullUs: { p50: percentile(naiveFull, 50) },
+      speedup,
+    }),
+  );
+}
