@@ -1,0 +1,907 @@
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { parsePose, serializePose, SketchExpressError, type Canvas, type Pose } from '@sketch-express/core';
+import { applyPositions, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { frameFace, Stage } from './three/stage.ts';
+import { fitFrontCamera } from './three/front-camera.ts';
+import { DrawingWindow } from './ui/drawing-window.ts';
+import { checkDoc, cloneDoc, completeDoc, emptyDoc, History, sameDoc, type Doc } from './state/doc.ts';
+import { deleteValue, readValue, writeValue } from './state/storage.ts';
+import { Messages } from './ui/messages.ts';
+import { $, button } from './ui/dom.ts';
+
+export interface LibraryEntry {
+  id: string;
+  name: string;
+  pose: Pose;
+  thumbnail: string;
+  created: number;
+}
+
+/** What autosave writes to IndexedDB. */
+interface Session {
+  version: 1;
+  savedAt: number;
+  character: string;
+  doc: Doc;
+  mirror: boolean;
+  showJoints: boolean;
+  selected: string;
+  library: LibraryEntry[];
+}
+
+const SESSION_KEY = 'session';
+const SAVE_DELAY_MS = 300;
+
+interface Tile {
+  character: Character;
+  element: HTMLElement;
+  view: HTMLElement;
+  camera: THREE.PerspectiveCamera;
+}
+
+/** The app: the session model, the three views and the controls, wired together. */
+export class App {
+  readonly messages = new Messages($('status'));
+  readonly ready: Promise<void>;
+  readyTimeMs = NaN;
+  /** Pointer-move handler durations (ms): solve + skin update. The benchmark reads these. */
+  readonly handlerMs: number[] = [];
+
+  private entries: CharacterEntry[] = [];
+  private characters = new Map<string, Character>();
+  private main!: Character;
+  private targets: Character[] = [];
+  private doc: Doc = emptyDoc();
+  private readonly history = new History();
+  /** Doc snapshot taken when a continuous edit (slider drag) began. */
+  private pending: Doc | null = null;
+  /** Live, uncommitted edit points (canvas-normalised) while a stroke or drag is in progress. */
+  private readonly live = new Map<string, number[]>();
+  private selected = '';
+  private mirror = false;
+  private showJoints = false;
+  private library: LibraryEntry[] = [];
+  private saveTimer = 0;
+  private saving: Promise<unknown> = Promise.resolve();
+  private storageOk = true;
+
+  private faceStage!: Stage;
+  private faceCamera = new THREE.PerspectiveCamera(28, 1, 0.01, 100);
+  private controls!: OrbitControls;
+  private jointsOverlay: THREE.InstancedMesh | null = null;
+  private retargetStage!: Stage;
+  private tiles: Tile[] = [];
+  private drawing!: DrawingWindow;
+
+  private faceDirty = true;
+  private retargetDirty = true;
+  private targetsDirty = true;
+
+  constructor(private readonly charactersUrl: string) {
+    this.ready = this.start();
+  }
+
+  // ---- start-up -----------------------------------------------------------------------------
+
+  private async start(): Promise<void> {
+    this.faceStage = new Stage();
+    $('face-view').append(this.faceStage.renderer.domElement);
+    this.faceStage.renderer.domElement.setAttribute('aria-label', '3D face: drag to orbit, wheel to zoom');
+    this.controls = new OrbitControls(this.faceCamera, this.faceStage.renderer.domElement);
+    this.controls.addEventListener('change', () => { this.faceDirty = true; });
+    this.retargetStage = new Stage($('retarget-canvas') as HTMLCanvasElement, 0xf7f6f3);
+
+    mark('stages');
+    const sessionRead = this.readSession();
+    const baseUrl = new URL(this.charactersUrl, location.href).href;
+    const rootUrl = new URL('/', location.href).href; // model and setup paths are relative to the repo root
+    this.entries = await this.readIndex();
+    const loads = this.entries.map((e) => loadCharacter(e, e.model.startsWith('assets/') || e.model.startsWith('dev/') ? rootUrl : baseUrl));
+    const session = await sessionRead;
+    mark('session');
+    const wanted = session?.character && this.entries.some((e) => e.name === session.character) ? session.character : this.entries[0].name;
+    const results = await Promise.allSettled(loads);
+    mark('loaded');
+    results.forEach((r, i) => {
+      if (r.status === 'fulfilled') this.characters.set(this.entries[i].name, r.value);
+      else this.messages.error(`Character "${this.entries[i].name}" could not be loaded: ${describe(r.reason)}`);
+    });
+    if (this.characters.size === 0) throw new SketchExpressError('no character could be loaded; see the messages above');
+    this.entries = this.entries.filter((e) => this.characters.has(e.name));
+
+    if (session) {
+      this.doc = session.doc;
+      this.mirror = session.mirror;
+      this.showJoints = session.showJoints;
+      this.library = session.library;
+      this.selected = session.selected;
+    }
+    const first = this.characters.get(wanted) ?? this.characters.values().next().value!;
+    // eslint-disable-next-line @typescript-eslint/no-this-alias -- the drawing model reads live app state
+    const app = this;
+    this.main = first;
+    this.drawing = new DrawingWindow($('drawing-host'), $('drawing-window'), $('ink') as HTMLCanvasElement, $('labels'), {
+      get setup() { return app.main.setup; },
+      get selected() { return app.selected; },
+      editPoints: (id) => this.editPointsPx(id),
+      neutral: (id) => this.main.solver.neutralEditPoints(id),
+    }, {
+      select: (id) => this.select(id),
+      strokeMove: (id, pts, partial) => this.strokeMove(id, pts, partial),
+      strokeEnd: (id, pts, partial) => { this.strokeMove(id, pts, partial); this.commitLive(partial ? 'partial stroke' : 'stroke'); },
+      dragMove: (id, pts) => this.dragMove(id, pts),
+      dragEnd: (id, pts) => { this.dragMove(id, pts); this.commitLive('edit point'); },
+      cancel: () => { this.live.clear(); this.syncAll(); },
+    });
+    this.bindControls();
+    this.useCharacter(first);
+    mark('useCharacter');
+    new ResizeObserver(() => this.resize()).observe($('face-view'));
+    new ResizeObserver(() => this.resize()).observe($('retarget'));
+    this.resize();
+    this.loop();
+    await new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => r())));
+    mark('frames');
+    $('app').setAttribute('aria-busy', 'false');
+    this.readyTimeMs = performance.now();
+  }
+
+  private async readIndex(): Promise<CharacterEntry[]> {
+    const res = await fetch(this.charactersUrl);
+    if (!res.ok) throw new SketchExpressError(`${this.charactersUrl}: HTTP ${res.status}; the bundled characters are missing (run npm run build:characters)`);
+    let list: unknown;
+    try { list = await res.json(); } catch (e) { throw new SketchExpressError(`${this.charactersUrl}: not valid JSON (${describe(e)})`); }
+    if (!Array.isArray(list) || list.length === 0) throw new SketchExpressError(`${this.charactersUrl}: expected a non-empty array of characters`);
+    return list.map((e, i) => {
+      if (!e || typeof e.name !== 'string' || typeof e.model !== 'string' || typeof e.setup !== 'string') {
+        throw new SketchExpressError(`${this.charactersUrl}: entry ${i} needs "name", "model" and "setup" strings`);
+      }
+      return e as CharacterEntry;
+    });
+  }
+
+  // ---- characters ---------------------------------------------------------------------------
+
+  private useCharacter(ch: Character): void {
+    this.live.clear();
+    this.main = ch;
+    this.targets = this.entries.map((e) => this.characters.get(e.name)!).filter((c) => c !== ch);
+    completeDoc(this.doc, ch.setup);
+    for (const t of this.targets) completeDoc(this.doc, t.setup);
+    if (!ch.setup.canvases.some((c) => c.id === this.selected)) this.selected = ch.setup.canvases[0]?.id ?? '';
+    ($('character') as HTMLSelectElement).value = ch.entry.name;
+
+    // The drawing window's picture: this character at rest, seen from the front, scaled so its
+    // joints sit under their canvases.
+    for (const c of this.characters.values()) { c.solver.reset(); c.solver.solve(); applyPositions(c, c.solver.positions); }
+    const { width, height } = ch.setup.drawingWindow;
+    const cam = fitFrontCamera(ch);
+    const scale = 2;
+    const picture = this.faceStage.snapshot([ch.root], cam, Math.round(width * scale), Math.round(height * scale), 0xe9e6e0);
+    ($('face-image') as HTMLImageElement).src = picture.toDataURL('image/png');
+
+    frameFace(this.faceCamera, ch.faceBox, 2.6);
+    this.controls.target.copy(ch.faceBox.getCenter(new THREE.Vector3()));
+    this.controls.update();
+    this.buildJointsOverlay();
+    this.buildTiles();
+    this.fillCanvasSelect();
+    this.drawing.layout();
+    this.syncAll();
+    this.refreshControls();
+  }
+
+  async setCharacter(name: string): Promise<void> {
+    const ch = this.characters.get(name);
+    if (!ch) throw new SketchExpressError(`unknown character "${name}"; there are ${[...this.characters.keys()].map((n) => `"${n}"`).join(', ')}`);
+    if (ch !== this.main) this.useCharacter(ch);
+    this.scheduleSave();
+    await nextFrame();
+  }
+
+  characterNames(): string[] {
+    return this.targets.map((t) => t.entry.name);
+  }
+
+  // ---- the doc → solvers ----------------------------------------------------------------------
+
+  /** Edit points to show for a canvas of the main character, canvas px. */
+  private editPointsPx(id: string): Float64Array | null {
+    const c = this.canvas(this.main, id);
+    const n = this.live.get(id) ?? this.doc.canvases[id]?.editPoints ?? null;
+    return c && n ? denormalise(n, c) : null;
+  }
+
+  private canvas(ch: Character, id: string): Canvas | undefined {
+    return ch.setup.canvases.find((c) => c.id === id);
+  }
+
+  /** Pushes the doc (and any live edit) into one character's solver and poses it. */
+  private sync(ch: Character): void {
+    const isMain = ch === this.main;
+    const t = isMain ? { x: 1, y: 1 } : this.doc.targets[ch.entry.name] ?? { x: 1, y: 1 };
+    for (const c of ch.setup.canvases) {
+      const s = this.doc.canvases[c.id];
+      if (!s) continue;
+      ch.solver.setCanvasOptions(c.id, {
+        dx: s.dx * this.doc.dScale.x * t.x,
+        dy: s.dy * this.doc.dScale.y * t.y,
+        z: s.z,
+        collisions: s.collisions && this.doc.collisions,
+      });
+      const n = this.live.get(c.id) ?? s.editPoints;
+      ch.solver.setEditPoints(c.id, n && n.length === 2 * c.jointNames.length ? denormalise(n, c) : null);
+    }
+    ch.solver.solve();
+    applyPositions(ch, ch.solver.positions);
+  }
+
+  private syncAll(): void {
+    this.sync(this.main);
+    this.targetsDirty = true;
+    this.faceDirty = true;
+    this.drawing.invalidate();
+  }
+
+  private flushTargets(): void {
+    if (!this.targetsDirty) return;
+    this.targetsDirty = false;
+    for (const t of this.targets) this.sync(t);
+    this.retargetDirty = true;
+  }
+
+  // ---- gestures -----------------------------------------------------------------------------
+
+  private select(id: string): void {
+    if (this.selected === id) return;
+    this.selected = id;
+    this.refreshControls();
+    this.drawing.invalidate();
+  }
+
+  /** One pointer move while drawing: solve this canvas (and its mirror twin) and pose the face. */
+  private strokeMove(id: string, polyline: Float64Array, partial: boolean): void {
+    const t0 = performance.now();
+    const c = this.canvas(this.main, id)!;
+    const solver = this.main.solver;
+    try {
+      if (partial) {
+        // The merged curve mixes old samples with fresh pointer samples; spacing by arc length
+        // keeps the unmodified part of the curve where it was.
+        solver.setStroke(id, polyline, 'arclength');
+      } else {
+        solver.setStroke(id, polyline);
+      }
+    } catch (e) {
+      this.messages.error(describe(e));
+      return;
+    }
+    const ep = solver.getEditPoints(id);
+    if (ep) {
+      const n = normalise(ep, c);
+      this.live.set(id, n);
+      this.mirrorLive(id, n);
+    }
+    solver.solve();
+    applyPositions(this.main, solver.positions);
+    this.handlerMs.push(performance.now() - t0);
+    if (this.handlerMs.length > 5000) this.handlerMs.splice(0, 1000);
+    this.targetsDirty = true;
+    this.faceDirty = true;
+    this.drawing.invalidate();
+  }
+
+  private dragMove(id: string, points: Float64Array): void {
+    const c = this.canvas(this.main, id)!;
+    const n = normalise(points, c);
+    this.live.set(id, n);
+    this.main.solver.setEditPoints(id, points);
+    this.mirrorLive(id, n);
+    this.main.solver.solve();
+    applyPositions(this.main, this.main.solver.positions);
+    this.targetsDirty = true;
+    this.faceDirty = true;
+    this.drawing.invalidate();
+  }
+
+  /** Mirror drawing: the twin canvas gets the same curve, flipped left ↔ right. */
+  private mirrorLive(id: string, n: number[]): void {
+    if (!this.mirror) return;
+    const c = this.canvas(this.main, id)!;
+    const twin = c.mirror ? this.canvas(this.main, c.mirror) : undefined;
+    if (!twin || twin.jointNames.length !== c.jointNames.length) return;
+    const m = mirrorNormalised(n);
+    this.live.set(twin.id, m);
+    this.main.solver.setEditPoints(twin.id, denormalise(m, twin));
+  }
+
+  private commitLive(what: string): void {
+    if (this.live.size === 0) return;
+    const before = cloneDoc(this.doc);
+    for (const [id, n] of this.live) {
+      const s = this.doc.canvases[id];
+      if (s) s.editPoints = n;
+    }
+    this.live.clear();
+    this.commit(before, what);
+    this.syncAll();
+  }
+
+  /** Records an undo step from `before` to the current doc, and saves. */
+  private commit(before: Doc, _what: string): void {
+    if (!sameDoc(before, this.doc)) this.history.push(before);
+    this.refreshControls();
+    this.scheduleSave();
+  }
+
+  /** Changes the doc; `live` edits (slider drags) share one undo step until a final call. */
+  private edit(fn: (doc: Doc) => void, live = false): void {
+    this.pending ??= cloneDoc(this.doc);
+    fn(this.doc);
+    if (!live) {
+      const before = this.pending;
+      this.pending = null;
+      this.commit(before, 'edit');
+    }
+    this.syncAll();
+    if (live) this.refreshOutputs();
+  }
+
+  undo(): void {
+    const prev = this.history.undo(this.doc);
+    if (!prev) return;
+    this.doc = prev;
+    this.afterHistory();
+  }
+
+  redo(): void {
+    const next = this.history.redo(this.doc);
+    if (!next) return;
+    this.doc = next;
+    this.afterHistory();
+  }
+
+  private afterHistory(): void {
+    this.live.clear();
+    this.pending = null;
+    completeDoc(this.doc, this.main.setup);
+    this.syncAll();
+    this.refreshControls();
+    this.buildTilesControls();
+    this.scheduleSave();
+  }
+
+  clearCanvas(id = this.selected): void {
+    this.edit((d) => { if (d.canvases[id]) d.canvases[id].editPoints = null; });
+  }
+
+  resetFace(): void {
+    this.edit((d) => { for (const s of Object.values(d.canvases)) s.editPoints = null; });
+  }
+
+  // ---- poses --------------------------------------------------------------------------------
+
+  getPose(name = ''): Pose {
+    const canvases: Pose['canvases'] = {};
+    for (const c of this.main.setup.canvases) {
+      const s = this.doc.canvases[c.id];
+      const n = this.live.get(c.id) ?? s?.editPoints;
+      if (!s || !n) continue;
+      const editPoints: [number, number][] = [];
+      for (let i = 0; i < n.length; i += 2) editPoints.push([n[i], n[i + 1]]);
+      canvases[c.id] = { editPoints, d: [s.dx * this.doc.dScale.x, s.dy * this.doc.dScale.y], z: s.z };
+    }
+    return { format: 'sketch-express-pose', version: 1, name, canvases };
+  }
+
+  /** Applies a pose (an undoable edit). Throws, changing nothing, when it does not fit the setup. */
+  loadPose(input: unknown, fileName?: string): void {
+    const pose = parsePose(input, fileName);
+    const setup = this.main.setup;
+    const problems: string[] = [];
+    const unknown: string[] = [];
+    for (const [id, cp] of Object.entries(pose.canvases)) {
+      const c = this.canvas(this.main, id);
+      if (!c) { unknown.push(id); continue; }
+      if (cp.editPoints.length !== c.jointNames.length) problems.push(`canvas "${id}" has ${cp.editPoints.length} edit points, the setup's has ${c.jointNames.length} joints`);
+    }
+    if (problems.length) throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}${problems.join('; ')}`);
+    if (unknown.length === Object.keys(pose.canvases).length && unknown.length > 0) {
+      throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}none of the pose's canvases (${unknown.join(', ')}) is in setup "${setup.name}"`);
+    }
+    this.live.clear();
+    this.edit((d) => {
+      for (const c of setup.canvases) {
+        const s = d.canvases[c.id];
+        const cp = pose.canvases[c.id];
+        if (!cp) { s.editPoints = null; continue; }
+        s.editPoints = cp.editPoints.flat();
+        s.dx = d.dScale.x > 0 ? cp.d[0] / d.dScale.x : cp.d[0];
+        s.dy = d.dScale.y > 0 ? cp.d[1] / d.dScale.y : cp.d[1];
+        s.z = cp.z;
+      }
+    });
+    if (unknown.length) this.messages.info(`Pose applied; canvases this setup lacks were skipped: ${unknown.join(', ')}`);
+  }
+
+  private thumbnail(): string {
+    const cam = new THREE.PerspectiveCamera(28, 1, 0.01, 100);
+    frameFace(cam, this.main.faceBox, 2.2);
+    return this.faceStage.snapshot([this.main.root], cam, 112, 112).toDataURL('image/jpeg', 0.85);
+  }
+
+  savePose(name: string): LibraryEntry {
+    const clean = name.trim() || `Pose ${this.library.length + 1}`;
+    const entry: LibraryEntry = { id: `${Date.now().toString(36)}-${Math.random().toString(36).slice(2, 7)}`, name: clean, pose: this.getPose(clean), thumbnail: this.thumbnail(), created: Date.now() };
+    this.library.unshift(entry);
+    this.renderLibrary();
+    this.scheduleSave();
+    this.messages.info(`Saved pose "${clean}".`);
+    return entry;
+  }
+
+  private applyEntry(entry: LibraryEntry): void {
+    try {
+      this.loadPose(entry.pose);
+      this.messages.info(`Applied pose "${entry.name}".`);
+    } catch (e) {
+      this.messages.error(describe(e));
+    }
+  }
+
+  private deleteEntry(entry: LibraryEntry): void {
+    const at = this.library.indexOf(entry);
+    if (at < 0) return;
+    this.library.splice(at, 1);
+    this.renderLibrary();
+    this.scheduleSave();
+    this.messages.info(`Deleted pose "${entry.name}".`, {
+      label: 'Undo', run: () => { this.library.splice(Math.min(at, this.library.length), 0, entry); this.renderLibrary(); this.scheduleSave(); },
+    });
+  }
+
+  private download(pose: Pose, name: string): void {
+    const blob = new Blob([serializePose(pose)], { type: 'application/json' });
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = `${name.replace(/[^\w.-]+/g, '_') || 'pose'}.json`;
+    document.body.append(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  }
+
+  /** Reads an uploaded pose file: on success it joins the library and is applied; on failure nothing changes. */
+  async upload(file: File): Promise<void> {
+    try {
+      if (file.size > 16 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for a pose file`);
+      const text = await file.text();
+      const pose = parsePose(text, file.name);
+      this.loadPose(pose, file.name);
+      const name = pose.name || file.name.replace(/\.json$/i, '');
+      this.library.unshift({ id: `${Date.now().toString(36)}-up`, name, pose: { ...pose, name }, thumbnail: this.thumbnail(), created: Date.now() });
+      this.renderLibrary();
+      this.scheduleSave();
+      this.messages.info(`Loaded pose "${name}" from ${file.name}.`);
+    } catch (e) {
+      this.messages.error(`Could not load ${file.name}: ${describe(e).replace(`${file.name}: `, '')}. Nothing was changed.`);
+    }
+  }
+
+  // ---- autosave -----------------------------------------------------------------------------
+
+  private async readSession(): Promise<Session | null> {
+    let raw: unknown;
+    try {
+      raw = await readValue(SESSION_KEY);
+    } catch (e) {
+      this.storageOk = false;
+      this.messages.error(`Autosave is unavailable in this browser (${describe(e)}); your work will not survive a reload.`);
+      return null;
+    }
+    if (raw === undefined) return null;
+    try {
+      return checkSession(raw);
+    } catch (e) {
+      const aside = `corrupt-${new Date().toISOString()}`;
+      try { await writeValue(aside, raw); await deleteValue(SESSION_KEY); } catch { /* keep going: the app must start */ }
+      this.messages.error(`The saved session could not be read (${describe(e)}). It was set aside in IndexedDB as "${aside}"; starting fresh.`);
+      return null;
+    }
+  }
+
+  private scheduleSave(): void {
+    if (!this.storageOk) return;
+    clearTimeout(this.saveTimer);
+    this.saveTimer = window.setTimeout(() => { void this.saveNow(); }, SAVE_DELAY_MS);
+  }
+
+  /** Writes the session now; resolves when it is stored. */
+  saveNow(): Promise<unknown> {
+    clearTimeout(this.saveTimer);
+    if (!this.storageOk || !this.main) return Promise.resolve();
+    const session: Session = {
+      version: 1, savedAt: Date.now(), character: this.main.entry.name, doc: cloneDoc(this.doc),
+      mirror: this.mirror, showJoints: this.showJoints, selected: this.selected, library: this.library,
+    };
+    this.saving = this.saving.then(() => writeValue(SESSION_KEY, session)).catch((e) => {
+      this.messages.error(`Autosave failed (${describe(e)}); download your poses to keep them.`);
+    });
+    return this.saving;
+  }
+
+  // ---- views --------------------------------------------------------------------------------
+
+  private resize(): void {
+    const fv = $('face-view').getBoundingClientRect();
+    this.faceStage.renderer.setSize(Math.max(1, fv.width), Math.max(1, fv.height), false);
+    this.faceCamera.aspect = Math.max(1, fv.width) / Math.max(1, fv.height);
+    this.faceCamera.updateProjectionMatrix();
+    const rv = $('retarget').getBoundingClientRect();
+    this.retargetStage.renderer.setSize(Math.max(1, rv.width), Math.max(1, rv.height), false);
+    this.faceDirty = true;
+    this.retargetDirty = true;
+  }
+
+  private loop = (): void => {
+    requestAnimationFrame(this.loop);
+    this.flushTargets();
+    this.drawing.draw();
+    if (this.faceDirty) {
+      this.faceDirty = false;
+      this.updateJointsOverlay();
+      this.faceStage.render(this.jointsOverlay && this.showJoints ? [this.main.root, this.jointsOverlay] : [this.main.root], this.faceCamera);
+    }
+    if (this.retargetDirty) {
+      this.retargetDirty = false;
+      this.renderTiles();
+    }
+  };
+
+  private buildJointsOverlay(): void {
+    this.jointsOverlay?.dispose();
+    const n = this.main.solver.jointNames.length;
+    const size = this.main.faceBox.getSize(new THREE.Vector3());
+    const r = Math.max(size.x, size.y) * 0.012;
+    const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(r, 12, 8), new THREE.MeshBasicMaterial({ depthTest: false, transparent: true, opacity: 0.9 }), n);
+    mesh.renderOrder = 10;
+    mesh.frustumCulled = false;
+    this.jointsOverlay = mesh;
+  }
+
+  private updateJointsOverlay(): void {
+    const mesh = this.jointsOverlay;
+    if (!mesh || !this.showJoints) return;
+    const p = this.main.solver.positions;
+    const m = new THREE.Matrix4();
+    const color = new THREE.Color();
+    for (let i = 0; i < mesh.count; i++) {
+      m.makeTranslation(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+      mesh.setMatrixAt(i, m);
+      mesh.setColorAt(i, color.set(this.main.solver.collided[i] ? 0xdc2626 : 0xfacc15));
+    }
+    mesh.instanceMatrix.needsUpdate = true;
+    if (mesh.instanceColor) mesh.instanceColor.needsUpdate = true;
+  }
+
+  private buildTiles(): void {
+    const host = $('tiles');
+    host.replaceChildren();
+    this.tiles = this.targets.map((ch) => {
+      const element = document.createElement('div');
+      element.className = 'tile';
+      element.dataset.character = ch.entry.name;
+      const name = document.createElement('div');
+      name.className = 'name';
+      name.textContent = ch.entry.name;
+      if (ch.entry.description) name.title = ch.entry.description;
+      const view = document.createElement('div');
+      view.className = 'tile-view';
+      const d = document.createElement('div');
+      d.className = 'd';
+      element.append(name, view, d);
+      host.append(element);
+      const camera = new THREE.PerspectiveCamera(26, 1, 0.01, 100);
+      frameFace(camera, ch.faceBox, 2.5, 0.3);
+      return { character: ch, element, view, camera };
+    });
+    this.buildTilesControls();
+    host.addEventListener('scroll', () => { this.retargetDirty = true; }, { passive: true });
+    this.retargetDirty = true;
+  }
+
+  /** Per-target d sliders (multipliers of every canvas's d on that character). */
+  private buildTilesControls(): void {
+    for (const tile of this.tiles) {
+      const d = tile.element.querySelector('.d')!;
+      d.replaceChildren();
+      const name = tile.character.entry.name;
+      for (const axis of ['x', 'y'] as const) {
+        const label = document.createElement('label');
+        label.textContent = `d${axis}`;
+        const input = document.createElement('input');
+        input.type = 'range';
+        input.min = '0';
+        input.max = '3';
+        input.step = '0.05';
+        input.value = String(this.doc.targets[name]?.[axis] ?? 1);
+        input.setAttribute('aria-label', `d ${axis} scale for ${name}`);
+        input.title = `d ${axis} × ${input.value} on ${name}`;
+        const set = (live: boolean) => this.edit((doc) => {
+          doc.targets[name] ??= { x: 1, y: 1 };
+          doc.targets[name][axis] = Number(input.value);
+          input.title = `d ${axis} × ${input.value} on ${name}`;
+        }, live);
+        input.addEventListener('input', () => set(true));
+        input.addEventListener('change', () => set(false));
+        label.append(input);
+        d.append(label);
+      }
+    }
+  }
+
+  private renderTiles(): void {
+    const r = this.retargetStage.renderer;
+    const canvasRect = $('retarget').getBoundingClientRect();
+    r.setScissorTest(false);
+    r.setClearColor(0xffffff, 1);
+    r.clear();
+    r.setScissorTest(true);
+    for (const tile of this.tiles) {
+      const v = tile.view.getBoundingClientRect();
+      const x = v.left - canvasRect.left;
+      const y = v.top - canvasRect.top;
+      if (v.width < 2 || v.height < 2 || y + v.height < 0 || y > canvasRect.height) continue;
+      const bottom = canvasRect.height - y - v.height;
+      r.setViewport(x, bottom, v.width, v.height);
+      r.setScissor(x, bottom, v.width, v.height);
+      tile.camera.aspect = v.width / v.height;
+      tile.camera.updateProjectionMatrix();
+      this.retargetStage.render([tile.character.root], tile.camera);
+    }
+    r.setScissorTest(false);
+  }
+
+  // ---- controls -----------------------------------------------------------------------------
+
+  private bindControls(): void {
+    const characterSelect = $('character') as HTMLSelectElement;
+    characterSelect.replaceChildren(...this.entries.map((e) => new Option(e.name, e.name)));
+    characterSelect.addEventListener('change', () => { void this.setCharacter(characterSelect.value).catch((e) => this.messages.error(describe(e))); });
+    button('undo', () => this.undo());
+    button('redo', () => this.redo());
+    button('reset-face', () => this.resetFace());
+    button('clear-canvas', () => this.clearCanvas());
+    const mirror = $('mirror') as HTMLInputElement;
+    mirror.checked = this.mirror;
+    mirror.addEventListener('change', () => { this.mirror = mirror.checked; this.scheduleSave(); });
+    const joints = $('show-joints') as HTMLInputElement;
+    joints.checked = this.showJoints;
+    joints.addEventListener('change', () => { this.showJoints = joints.checked; this.faceDirty = true; this.scheduleSave(); });
+    const collisionsAll = $('collisions-all') as HTMLInputElement;
+    collisionsAll.addEventListener('change', () => this.edit((d) => { d.collisions = collisionsAll.checked; }));
+
+    const canvasSelect = $('canvas-select') as HTMLSelectElement;
+    canvasSelect.addEventListener('change', () => this.select(canvasSelect.value));
+    for (const axis of ['dx', 'dy'] as const) {
+      const input = $(axis) as HTMLInputElement;
+      const set = (live: boolean) => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s[axis] = Number(input.value); }, live);
+      input.addEventListener('input', () => set(true));
+      input.addEventListener('change', () => set(false));
+      const all = $(`${axis}-all`) as HTMLInputElement;
+      const k = axis === 'dx' ? 'x' : 'y';
+      const setAll = (live: boolean) => this.edit((d) => { d.dScale[k] = Number(all.value); }, live);
+      all.addEventListener('input', () => setAll(true));
+      all.addEventListener('change', () => setAll(false));
+    }
+    const z = $('z-mode') as HTMLSelectElement;
+    z.addEventListener('change', () => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s.z = z.value as Doc['canvases'][string]['z']; }));
+    const col = $('collisions') as HTMLInputElement;
+    col.addEventListener('change', () => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s.collisions = col.checked; }));
+
+    $('save-pose-form').addEventListener('submit', (e) => {
+      e.preventDefault();
+      const input = $('pose-name') as HTMLInputElement;
+      this.savePose(input.value);
+      input.value = '';
+    });
+    button('download-pose', () => this.download(this.getPose('pose'), `sketch-express-pose-${new Date().toISOString().slice(0, 19).replace(/[:T]/g, '-')}`));
+    const upload = $('upload-pose') as HTMLInputElement;
+    upload.addEventListener('change', () => {
+      const file = upload.files?.[0];
+      upload.value = '';
+      if (file) void this.upload(file);
+    });
+    $('upload-label').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); upload.click(); } });
+
+    const help = $('help') as HTMLDialogElement;
+    button('help-button', () => help.showModal());
+    window.addEventListener('keydown', (e) => {
+      const typing = e.target instanceof HTMLInputElement && e.target.type === 'text';
+      const mod = e.ctrlKey || e.metaKey;
+      if (mod && !typing && (e.key === 'z' || e.key === 'Z')) { e.preventDefault(); if (e.shiftKey) this.redo(); else this.undo(); }
+      else if (mod && !typing && (e.key === 'y' || e.key === 'Y')) { e.preventDefault(); this.redo(); }
+      else if (!mod && !typing && (e.key === 'Delete' || e.key === 'Backspace') && !(e.target instanceof HTMLSelectElement)) { e.preventDefault(); this.clearCanvas(); }
+      else if (!mod && !typing && e.key === '?') { e.preventDefault(); help.showModal(); }
+    });
+    // Leaving or hiding the page saves at once: a crashed tab loses at most the last few hundred ms.
+    document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') void this.saveNow(); });
+    window.addEventListener('pagehide', () => { void this.saveNow(); });
+    this.renderLibrary();
+  }
+
+  private fillCanvasSelect(): void {
+    const select = $('canvas-select') as HTMLSelectElement;
+    select.replaceChildren(...this.main.setup.canvases.map((c) => new Option(c.label || c.id, c.id)));
+  }
+
+  private refreshControls(): void {
+    ($('undo') as HTMLButtonElement).disabled = !this.history.canUndo;
+    ($('redo') as HTMLButtonElement).disabled = !this.history.canRedo;
+    ($('canvas-select') as HTMLSelectElement).value = this.selected;
+    ($('collisions-all') as HTMLInputElement).checked = this.doc.collisions;
+    const s = this.doc.canvases[this.selected];
+    const c = this.canvas(this.main, this.selected);
+    if (s && c) {
+      const max = Math.max(0.02, c.dx * 4, c.dy * 4, s.dx * 1.5, s.dy * 1.5);
+      for (const axis of ['dx', 'dy'] as const) {
+        const input = $(axis) as HTMLInputElement;
+        input.max = String(max);
+        input.step = String(max / 400);
+        input.value = String(s[axis]);
+      }
+      ($('z-mode') as HTMLSelectElement).value = s.z;
+      ($('collisions') as HTMLInputElement).checked = s.collisions;
+      ($('clear-canvas') as HTMLButtonElement).disabled = !s.editPoints;
+    }
+    ($('dx-all') as HTMLInputElement).value = String(this.doc.dScale.x);
+    ($('dy-all') as HTMLInputElement).value = String(this.doc.dScale.y);
+    this.refreshOutputs();
+    this.drawing.invalidate();
+  }
+
+  private refreshOutputs(): void {
+    const s = this.doc.canvases[this.selected];
+    if (s) {
+      $('dx-out').textContent = formatLength(s.dx);
+      $('dy-out').textContent = formatLength(s.dy);
+    }
+    $('dx-all-out').textContent = `× ${this.doc.dScale.x.toFixed(2)}`;
+    $('dy-all-out').textContent = `× ${this.doc.dScale.y.toFixed(2)}`;
+  }
+
+  private renderLibrary(): void {
+    const list = $('library');
+    list.replaceChildren();
+    if (this.library.length === 0) {
+      const li = document.createElement('li');
+      li.className = 'empty';
+      li.textContent = 'No saved poses yet.';
+      list.append(li);
+      return;
+    }
+    for (const entry of this.library) {
+      const li = document.createElement('li');
+      li.dataset.pose = entry.name;
+      const img = document.createElement('img');
+      img.src = entry.thumbnail;
+      img.alt = '';
+      const name = document.createElement('span');
+      name.className = 'pose-name';
+      name.textContent = entry.name;
+      name.title = entry.name;
+      const mk = (label: string, title: string, fn: () => void) => {
+        const b = document.createElement('button');
+        b.type = 'button';
+        b.textContent = label;
+        b.title = title;
+        b.setAttribute('aria-label', `${title}: ${entry.name}`);
+        b.addEventListener('click', fn);
+        return b;
+      };
+      li.append(img, name,
+        mk('Apply', 'Apply pose', () => this.applyEntry(entry)),
+        mk('Rename', 'Rename pose', () => this.renameInline(entry, li, name)),
+        mk('⤓', 'Download pose', () => this.download(entry.pose, entry.name)),
+        mk('✕', 'Delete pose', () => this.deleteEntry(entry)));
+      list.append(li);
+    }
+  }
+
+  private renameInline(entry: LibraryEntry, li: HTMLElement, name: HTMLElement): void {
+    const input = document.createElement('input');
+    input.type = 'text';
+    input.value = entry.name;
+    input.maxLength = 60;
+    input.setAttribute('aria-label', `New name for ${entry.name}`);
+    let done = false;
+    const finish = (keep: boolean) => {
+      if (done) return;
+      done = true;
+      const v = input.value.trim();
+      if (keep && v) { entry.name = v; entry.pose = { ...entry.pose, name: v }; this.scheduleSave(); }
+      this.renderLibrary();
+    };
+    input.addEventListener('keydown', (e) => { if (e.key === 'Enter') finish(true); else if (e.key === 'Escape') finish(false); });
+    input.addEventListener('blur', () => finish(true));
+    li.replaceChild(input, name);
+    input.focus();
+    input.select();
+  }
+
+  // ---- test API helpers -----------------------------------------------------------------------
+
+  canvasesInfo(): { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }[] {
+    return this.main.setup.canvases.map((c) => ({ id: c.id, label: c.label, rect: this.drawing.pageRect(c), jointNames: [...c.jointNames] }));
+  }
+
+  jointPositions(name?: string): Record<string, [number, number, number]> {
+    let ch = this.main;
+    if (name !== undefined && name !== this.main.entry.name) {
+      const t = this.targets.find((c) => c.entry.name === name);
+      if (!t) throw new SketchExpressError(`unknown character "${name}"; shown are ${[this.main, ...this.targets].map((c) => `"${c.entry.name}"`).join(', ')}`);
+      ch = t;
+    }
+    this.flushTargets();
+    const out: Record<string, [number, number, number]> = {};
+    const p = ch.solver.positions;
+    ch.solver.jointNames.forEach((j, i) => { out[j] = [p[3 * i], p[3 * i + 1], p[3 * i + 2]]; });
+    return out;
+  }
+
+  get mainName(): string { return this.main.entry.name; }
+}
+
+function checkSession(raw: unknown): Session {
+  if (!raw || typeof raw !== 'object') throw new Error('not an object');
+  const s = raw as Session;
+  if (s.version !== 1) throw new Error(`unknown version ${JSON.stringify(s.version)}`);
+  checkDoc(s.doc);
+  if (!Array.isArray(s.library)) throw new Error('the pose library is not a list');
+  s.library = s.library.map((e, i) => {
+    if (!e || typeof e.name !== 'string' || typeof e.id !== 'string') throw new Error(`pose library entry ${i} is damaged`);
+    return { ...e, pose: parsePose(e.pose, `library pose "${e.name}"`), thumbnail: typeof e.thumbnail === 'string' ? e.thumbnail : '' };
+  });
+  s.mirror = !!s.mirror;
+  s.showJoints = !!s.showJoints;
+  s.selected = typeof s.selected === 'string' ? s.selected : '';
+  return s;
+}
+
+export function normalise(px: ArrayLike<number>, c: Canvas): number[] {
+  const out = new Array<number>(px.length);
+  for (let i = 0; i < px.length; i += 2) { out[i] = px[i] / c.width; out[i + 1] = px[i + 1] / c.height; }
+  return out;
+}
+
+export function denormalise(n: ArrayLike<number>, c: Canvas): Float64Array {
+  const out = new Float64Array(n.length);
+  for (let i = 0; i < n.length; i += 2) { out[i] = n[i] * c.width; out[i + 1] = n[i + 1] * c.height; }
+  return out;
+}
+
+/** Left ↔ right: u → 1 − u, and the order reversed so edit point 0 stays leftmost. */
+export function mirrorNormalised(n: ArrayLike<number>): number[] {
+  const k = n.length / 2;
+  const out = new Array<number>(n.length);
+  for (let i = 0; i < k; i++) { out[2 * i] = 1 - n[2 * (k - 1 - i)]; out[2 * i + 1] = n[2 * (k - 1 - i) + 1]; }
+  return out;
+}
+
+function formatLength(m: number): string {
+  return `${(m * 1000).toFixed(1)} mm`;
+}
+
+export function describe(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
+
+const debug = new URLSearchParams(location.search).has('debug');
+function mark(what: string): void {
+  if (debug) console.log(`${what}: ${performance.now().toFixed(0)} ms`);
+}
+
+function nextFrame(): Promise<void> {
+  return new Promise((r) => requestAnimationFrame(() => r()));
+}

@@ -1,0 +1,13 @@
+import './style.css';
+import { App, describe } from './app.ts';
+import { installTestApi } from './test-api.ts';
+
+// ?characters=URL points the app at another character list (dev fixtures, a user's own cast).
+const params = new URLSearchParams(location.search);
+const charactersUrl = params.get('characters') ?? 'assets/characters/index.json';
+const app = new App(charactersUrl);
+installTestApi(app);
+app.ready.catch((e: unknown) => {
+  app.messages.error(`Sketch Express could not start: ${describe(e)}`);
+  document.getElementById('app')?.setAttribute('aria-busy', 'false');
+});

@@ -1,0 +1,92 @@
+import type { Setup } from '@sketch-express/core';
+
+export type ZMode = 'tangent' | 'normal' | 'none';
+
+/** What the user made on one canvas. Edit points are canvas-normalised (u = x/width, v = y/height). */
+export interface CanvasState {
+  editPoints: number[] | null;
+  dx: number;
+  dy: number;
+  z: ZMode;
+  collisions: boolean;
+}
+
+/** Everything undoable: the strokes and their settings. */
+export interface Doc {
+  canvases: Record<string, CanvasState>;
+  /** Multipliers of d for every canvas. */
+  dScale: { x: number; y: number };
+  /** Multipliers of d per retargeting target (character name). */
+  targets: Record<string, { x: number; y: number }>;
+  collisions: boolean;
+}
+
+export function emptyDoc(): Doc {
+  return { canvases: {}, dScale: { x: 1, y: 1 }, targets: {}, collisions: true };
+}
+
+export function cloneDoc(doc: Doc): Doc {
+  return structuredClone(doc);
+}
+
+export function sameDoc(a: Doc, b: Doc): boolean {
+  return JSON.stringify(a) === JSON.stringify(b);
+}
+
+/** Adds the setup's defaults for canvases the doc does not know yet. */
+export function completeDoc(doc: Doc, setup: Setup): Doc {
+  for (const c of setup.canvases) {
+    if (!doc.canvases[c.id]) {
+      doc.canvases[c.id] = { editPoints: null, dx: c.dx, dy: c.dy, z: c.z, collisions: c.collisions };
+    }
+  }
+  return doc;
+}
+
+/** Checks a value read back from storage or a file; throws a readable message when it is not a Doc. */
+export function checkDoc(value: unknown): Doc {
+  const fail = (what: string): never => { throw new Error(`saved strokes: ${what}`); };
+  if (!value || typeof value !== 'object') fail('not an object');
+  const d = value as Doc;
+  if (!d.canvases || typeof d.canvases !== 'object') fail('no canvases');
+  for (const [id, c] of Object.entries(d.canvases)) {
+    if (!c || typeof c !== 'object') fail(`canvas "${id}" is not an object`);
+    if (c.editPoints !== null && (!Array.isArray(c.editPoints) || c.editPoints.some((n) => !Number.isFinite(n)))) fail(`canvas "${id}" has bad edit points`);
+    if (!Number.isFinite(c.dx) || !Number.isFinite(c.dy) || c.dx < 0 || c.dy < 0) fail(`canvas "${id}" has a bad d`);
+    if (!['tangent', 'normal', 'none'].includes(c.z)) fail(`canvas "${id}" has an unknown z mode "${String(c.z)}"`);
+    if (typeof c.collisions !== 'boolean') fail(`canvas "${id}" has a bad collisions flag`);
+  }
+  if (!d.dScale || !Number.isFinite(d.dScale.x) || !Number.isFinite(d.dScale.y)) fail('bad d scale');
+  if (!d.targets || typeof d.targets !== 'object') fail('bad targets');
+  if (typeof d.collisions !== 'boolean') d.collisions = true;
+  return d;
+}
+
+/** Linear undo history of whole-doc snapshots (a doc is a few kB; snapshots keep undo exact). */
+export class History {
+  private past: Doc[] = [];
+  private future: Doc[] = [];
+  constructor(private readonly limit = 200) {}
+
+  /** Records `before` as the state to come back to. */
+  push(before: Doc): void {
+    this.past.push(cloneDoc(before));
+    if (this.past.length > this.limit) this.past.shift();
+    this.future.length = 0;
+  }
+  undo(current: Doc): Doc | null {
+    const prev = this.past.pop();
+    if (!prev) return null;
+    this.future.push(cloneDoc(current));
+    return prev;
+  }
+  redo(current: Doc): Doc | null {
+    const next = this.future.pop();
+    if (!next) return null;
+    this.past.push(cloneDoc(current));
+    return next;
+  }
+  get canUndo(): boolean { return this.past.length > 0; }
+  get canRedo(): boolean { return this.future.length > 0; }
+  clear(): void { this.past.length = 0; this.future.length = 0; }
+}

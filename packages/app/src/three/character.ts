@@ -1,0 +1,226 @@
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { createBvhSurface, type SurfaceMesh } from '@sketch-express/three';
+import { createSolver, parseSetup, SketchExpressError, type Setup, type Solver } from '@sketch-express/core';
+
+/** One entry of assets/characters/index.json. */
+export interface CharacterEntry {
+  name: string;
+  model: string;
+  setup: string;
+  description?: string;
+}
+
+/**
+ * A loaded character: its glTF scene, its setup and solver, and the bones the solver drives.
+ * Posing moves each driven bone so that its world position equals the solved one.
+ */
+export interface Character {
+  entry: CharacterEntry;
+  root: THREE.Object3D;
+  setup: Setup;
+  solver: Solver;
+  /** Bone per solver joint, in solver.jointNames order. */
+  bones: THREE.Object3D[];
+  /** Solver joint indices, parents before children. */
+  order: number[];
+  restLocal: THREE.Vector3[];
+  /** Rest world positions, flat, in solver.jointNames order. */
+  rest: Float64Array;
+  /** World-space box of the facial joints at rest, for framing cameras. */
+  faceBox: THREE.Box3;
+  /** World-space box of the skin at rest. */
+  skinBox: THREE.Box3;
+}
+
+const loader = new GLTFLoader();
+const textCache = new Map<string, Promise<string>>();
+
+export function fetchText(url: string): Promise<string> {
+  let p = textCache.get(url);
+  if (!p) {
+    p = fetch(url).then((r) => {
+      if (!r.ok) throw new SketchExpressError(`${url}: HTTP ${r.status} ${r.statusText}`);
+      return r.text();
+    });
+    p.catch(() => textCache.delete(url));
+    textCache.set(url, p);
+  }
+  return p;
+}
+
+function fileName(url: string): string {
+  return url.split('/').pop() ?? url;
+}
+
+/** World-space copy of a mesh's geometry at its current (rest) pose, skinning and morphs applied. */
+export function worldGeometry(mesh: THREE.Mesh): THREE.BufferGeometry {
+  const src = mesh.geometry;
+  const pos = src.getAttribute('position');
+  const out = new Float32Array(pos.count * 3);
+  const v = new THREE.Vector3();
+  for (let i = 0; i < pos.count; i++) {
+    mesh.getVertexPosition(i, v); // applies morph targets and skinning, in the mesh's space
+    v.applyMatrix4(mesh.matrixWorld);
+    out[3 * i] = v.x; out[3 * i + 1] = v.y; out[3 * i + 2] = v.z;
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(out, 3));
+  if (src.index) g.setIndex(src.index.clone());
+  return g;
+}
+
+function meshesOf(root: THREE.Object3D): THREE.Mesh[] {
+  const list: THREE.Mesh[] = [];
+  root.traverse((o) => { if ((o as THREE.Mesh).isMesh) list.push(o as THREE.Mesh); });
+  return list;
+}
+
+function findMesh(meshes: THREE.Mesh[], name: string): THREE.Mesh[] {
+  // glTF splits multi-primitive meshes into a Group of Meshes: accept the node, the mesh or the group name.
+  return meshes.filter((m) => gltfName(m) === name || (m.parent && gltfName(m.parent) === name) || (m.geometry.name && m.geometry.name === name));
+}
+
+/** GLTFLoader sanitises node names ("eye.L" → "eyeL"); the glTF name is kept in userData. */
+export function gltfName(o: THREE.Object3D): string {
+  return typeof o.userData.name === 'string' ? o.userData.name : o.name;
+}
+
+function mergeWorld(meshes: THREE.Mesh[]): THREE.BufferGeometry {
+  if (meshes.length === 1) return worldGeometry(meshes[0]);
+  const parts = meshes.map(worldGeometry);
+  let count = 0;
+  let indexCount = 0;
+  for (const p of parts) { count += p.getAttribute('position').count; indexCount += p.index ? p.index.count : p.getAttribute('position').count; }
+  const pos = new Float32Array(count * 3);
+  const idx = new Uint32Array(indexCount);
+  let vo = 0; let io = 0;
+  for (const p of parts) {
+    const a = p.getAttribute('position').array as Float32Array;
+    pos.set(a, vo * 3);
+    const n = a.length / 3;
+    if (p.index) { for (let i = 0; i < p.index.count; i++) idx[io++] = p.index.getX(i) + vo; } else { for (let i = 0; i < n; i++) idx[io++] = i + vo; }
+    vo += n;
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  g.setIndex(new THREE.BufferAttribute(idx, 1));
+  return g;
+}
+
+function surfaceMesh(g: THREE.BufferGeometry): SurfaceMesh {
+  g.computeVertexNormals();
+  return {
+    positions: g.getAttribute('position').array,
+    index: g.index ? g.index.array : null,
+    normals: g.getAttribute('normal').array,
+  };
+}
+
+function depth(o: THREE.Object3D): number {
+  let d = 0;
+  for (let p = o.parent; p; p = p.parent) d++;
+  return d;
+}
+
+export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Promise<Character> {
+  const modelUrl = new URL(entry.model, baseUrl).href;
+  const setupUrl = new URL(entry.setup, baseUrl).href;
+  const [gltf, setupText] = await Promise.all([
+    loader.loadAsync(modelUrl).catch((err: unknown) => {
+      throw new SketchExpressError(`${fileName(entry.model)}: could not load the model (${err instanceof Error ? err.message : String(err)})`);
+    }),
+    fetchText(setupUrl),
+  ]);
+  const setup = parseSetup(setupText, { fileName: fileName(entry.setup) });
+  const root = gltf.scene;
+  root.name = entry.name;
+  root.updateMatrixWorld(true);
+
+  const meshes = meshesOf(root);
+  let skinMeshes = setup.skinMesh ? findMesh(meshes, setup.skinMesh) : [];
+  if (setup.skinMesh && skinMeshes.length === 0) {
+    throw new SketchExpressError(`${fileName(entry.model)}: setup "${setup.name}" names skin mesh "${setup.skinMesh}", which the model does not have`);
+  }
+  if (skinMeshes.length === 0) {
+    // No skin named: take the skinned mesh with the most vertices.
+    const skinned = meshes.filter((m) => (m as THREE.SkinnedMesh).isSkinnedMesh);
+    const pool = skinned.length ? skinned : meshes;
+    const size = (m: THREE.Mesh) => m.geometry.index?.count ?? m.geometry.getAttribute('position').count;
+    pool.sort((a, b) => size(b) - size(a));
+    if (pool[0]) skinMeshes = [pool[0]];
+  }
+  if (skinMeshes.length === 0) throw new SketchExpressError(`${fileName(entry.model)}: the model has no mesh to pose`);
+  for (const m of meshes) m.frustumCulled = false; // skinned bounds do not follow the bones
+
+  const colliderNames = new Set<string>();
+  for (const c of setup.canvases) for (const n of c.colliders) colliderNames.add(n);
+  const colliders: Record<string, ReturnType<typeof createBvhSurface>> = {};
+  for (const name of colliderNames) {
+    const found = findMesh(meshes, name);
+    if (found.length) colliders[name] = createBvhSurface(surfaceMesh(mergeWorld(found)));
+  }
+
+  const byName = new Map<string, THREE.Object3D>();
+  root.traverse((o) => {
+    const name = gltfName(o);
+    if (name && !byName.has(name)) byName.set(name, o);
+  });
+  const restJoints: Record<string, [number, number, number]> = {};
+  const missing: string[] = [];
+  const v = new THREE.Vector3();
+  for (const c of setup.canvases) {
+    for (const j of c.jointNames) {
+      const bone = byName.get(j);
+      if (!bone) { missing.push(j); continue; }
+      bone.getWorldPosition(v);
+      restJoints[j] = [v.x, v.y, v.z];
+    }
+  }
+  if (missing.length) {
+    throw new SketchExpressError(`${fileName(entry.model)}: setup "${setup.name}" uses joints the model lacks: ${[...new Set(missing)].join(', ')}`);
+  }
+  const skinGeometry = mergeWorld(skinMeshes);
+  skinGeometry.computeBoundingBox();
+  const solver = createSolver({ setup, restJoints, skin: createBvhSurface(surfaceMesh(skinGeometry)), colliders });
+
+  const bones = solver.jointNames.map((n) => byName.get(n)!);
+  const order = bones.map((_, i) => i).sort((a, b) => depth(bones[a]) - depth(bones[b]));
+  const rest = new Float64Array(solver.jointNames.length * 3);
+  const faceBox = new THREE.Box3();
+  solver.jointNames.forEach((n, i) => {
+    rest.set(restJoints[n], 3 * i);
+    faceBox.expandByPoint(v.fromArray(restJoints[n]));
+  });
+  return {
+    entry, root, setup, solver, bones, order,
+    restLocal: bones.map((b) => b.position.clone()),
+    rest, faceBox, skinBox: skinGeometry.boundingBox!.clone(),
+  };
+}
+
+const scratchTarget = new THREE.Vector3();
+const scratchInverse = new THREE.Matrix4();
+
+/**
+ * Poses the character: each driven bone's local position is set so that its world position equals
+ * positions[3i..3i+2]. Parents go first, so a joint whose parent is also driven lands right too.
+ */
+export function applyPositions(ch: Character, positions: ArrayLike<number>): void {
+  for (const i of ch.order) {
+    const bone = ch.bones[i];
+    const parent = bone.parent;
+    scratchTarget.set(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]);
+    if (parent) {
+      parent.updateWorldMatrix(true, false);
+      scratchTarget.applyMatrix4(scratchInverse.copy(parent.matrixWorld).invert());
+    }
+    bone.position.copy(scratchTarget);
+  }
+  // The renderer refreshes world matrices once per frame; nothing more to do per pointer event.
+}
+
+export function applyRest(ch: Character): void {
+  ch.bones.forEach((b, i) => b.position.copy(ch.restLocal[i]));
+  ch.root.updateMatrixWorld(true);
+}

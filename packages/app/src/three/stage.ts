@@ -1,0 +1,74 @@
+import * as THREE from 'three';
+
+/**
+ * A renderer with soft studio lighting. Characters are attached to the stage only while they are
+ * drawn, so one character can appear in several renderers (each WebGL context owns its textures).
+ */
+export class Stage {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly scene = new THREE.Scene();
+  private readonly key = new THREE.DirectionalLight(0xfff1e0, 1.6);
+  private readonly fill = new THREE.DirectionalLight(0xdfe8ff, 0.6);
+
+  constructor(canvas?: HTMLCanvasElement, background: THREE.ColorRepresentation = 0xf1efea) {
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, alpha: false, preserveDrawingBuffer: false });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer.outputColorSpace = THREE.SRGBColorSpace;
+    this.renderer.toneMapping = THREE.NeutralToneMapping;
+    this.scene.background = new THREE.Color(background);
+    // Soft studio lighting from plain lights: a broad sky/ground fill, a warm key and a cool fill.
+    // (A PMREM environment looks similar but costs seconds of shader compilation on software GL.)
+    this.key.position.set(0.5, 1, 1.2);
+    this.fill.position.set(-1, 0.2, 0.8);
+    this.scene.add(this.key, this.key.target, this.fill, this.fill.target, new THREE.HemisphereLight(0xfff8f0, 0x6f6a66, 1.6));
+  }
+
+  render(objects: THREE.Object3D[], camera: THREE.Camera): void {
+    // Lights ride with the camera: the face is always lit from the front, key slightly above right.
+    const right = new THREE.Vector3(1, 0, 0).applyQuaternion(camera.quaternion);
+    const up = new THREE.Vector3(0, 1, 0).applyQuaternion(camera.quaternion);
+    const back = new THREE.Vector3(0, 0, 1).applyQuaternion(camera.quaternion);
+    this.key.position.copy(back).addScaledVector(right, 0.6).addScaledVector(up, 0.7);
+    this.fill.position.copy(back).addScaledVector(right, -0.9).addScaledVector(up, -0.1);
+    for (const o of objects) this.scene.add(o);
+    this.renderer.render(this.scene, camera);
+    for (const o of objects) this.scene.remove(o);
+  }
+
+  /** Renders to an offscreen target and returns the picture as a 2D canvas (top row first). */
+  snapshot(objects: THREE.Object3D[], camera: THREE.Camera, width: number, height: number, background?: THREE.ColorRepresentation): HTMLCanvasElement {
+    const target = new THREE.WebGLRenderTarget(width, height, { samples: 4, colorSpace: THREE.SRGBColorSpace });
+    const previousBackground = this.scene.background;
+    if (background !== undefined) this.scene.background = new THREE.Color(background);
+    this.renderer.setRenderTarget(target);
+    this.render(objects, camera);
+    const pixels = new Uint8Array(width * height * 4);
+    this.renderer.readRenderTargetPixels(target, 0, 0, width, height, pixels);
+    this.renderer.setRenderTarget(null);
+    this.scene.background = previousBackground;
+    target.dispose();
+    const canvas = document.createElement('canvas');
+    canvas.width = width;
+    canvas.height = height;
+    const ctx = canvas.getContext('2d')!;
+    const image = ctx.createImageData(width, height);
+    const row = width * 4;
+    for (let y = 0; y < height; y++) image.data.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+    ctx.putImageData(image, 0, 0);
+    return canvas;
+  }
+}
+
+/** A perspective camera looking at the face from the front (+Z), framing box with some margin. */
+export function frameFace(camera: THREE.PerspectiveCamera, box: THREE.Box3, margin = 1.6, yaw = 0): THREE.Vector3 {
+  const center = box.getCenter(new THREE.Vector3());
+  const size = box.getSize(new THREE.Vector3());
+  const radius = Math.max(size.x, size.y, 1e-3) * margin * 0.5;
+  const dist = radius / Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2);
+  camera.position.set(center.x + Math.sin(yaw) * dist, center.y, center.z + Math.cos(yaw) * dist);
+  camera.near = dist / 50;
+  camera.far = dist * 50;
+  camera.lookAt(center);
+  camera.updateProjectionMatrix();
+  return center;
+}

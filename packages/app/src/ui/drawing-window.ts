@@ -1,0 +1,379 @@
+import { getStroke } from 'perfect-freehand';
+import { interpolateNurbs, sampleNurbs, type Canvas, type Setup } from '@sketch-express/core';
+
+/** What the drawing window shows; supplied by the app, read every frame. */
+export interface DrawingModel {
+  setup: Setup;
+  selected: string;
+  /** Current edit points (canvas px), live while drawing; null = at rest. */
+  editPoints(canvasId: string): ArrayLike<number> | null;
+  /** Edit points of the neutral curve (canvas px). */
+  neutral(canvasId: string): ArrayLike<number>;
+}
+
+/** High-level gestures the drawing window reports. Points are canvas px (y down), flat x,y. */
+export interface DrawingHandlers {
+  select(canvasId: string): void;
+  /** The stroke so far, already merged with the old curve for a partial modification. */
+  strokeMove(canvasId: string, polyline: Float64Array, partial: boolean): void;
+  strokeEnd(canvasId: string, polyline: Float64Array, partial: boolean): void;
+  /** Edit point `index` dragged: the whole edit point array as it would be. */
+  dragMove(canvasId: string, editPoints: Float64Array): void;
+  dragEnd(canvasId: string, editPoints: Float64Array): void;
+  cancel(canvasId: string): void;
+}
+
+const CURVE_SAMPLES = 96;
+/** How close (CSS px) a stroke end must be to the curve for a partial modification. */
+const PARTIAL_TOLERANCE_CSS = 14;
+/** How close (CSS px) a press must be to an edit point to drag it. */
+const GRAB_TOLERANCE_CSS = 10;
+
+interface Ink { x: number[]; y: number[]; p: number[] }
+
+type Gesture =
+  | { kind: 'stroke'; pointerId: number; canvas: Canvas; ink: Ink; old: Float64Array | null; start: number; simulate: boolean }
+  | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array };
+
+/**
+ * The paper's drawing window: labelled canvases over a picture of the face. Renders the strokes
+ * (perfect-freehand while drawing), each canvas's NURBS with its edit points, and the neutral
+ * curve as a faint ghost. Pointer Events, coalesced, with pressure.
+ */
+export class DrawingWindow {
+  private readonly ctx: CanvasRenderingContext2D;
+  private scale = 1; // CSS px per drawing-window px
+  private dpr = 1;
+  private gesture: Gesture | null = null;
+  private dirty = true;
+  private labels = new Map<string, HTMLElement>();
+  private setupDrawn: Setup | null = null;
+  /** Cached NURBS samples by canvas, keyed on the edit point values. */
+  private curveCache = new Map<string, { key: string; samples: Float64Array }>();
+
+  constructor(
+    private readonly host: HTMLElement,
+    private readonly frame: HTMLElement,
+    private readonly ink: HTMLCanvasElement,
+    private readonly labelLayer: HTMLElement,
+    private readonly model: DrawingModel,
+    private readonly on: DrawingHandlers,
+  ) {
+    this.ctx = ink.getContext('2d')!;
+    new ResizeObserver(() => this.layout()).observe(host);
+    ink.addEventListener('pointerdown', (e) => this.down(e));
+    ink.addEventListener('pointermove', (e) => this.move(e));
+    ink.addEventListener('pointerup', (e) => this.up(e));
+    ink.addEventListener('pointercancel', (e) => this.cancel(e));
+    ink.addEventListener('lostpointercapture', (e) => { if (this.gesture && this.gesture.pointerId === e.pointerId) this.cancel(e); });
+    ink.addEventListener('contextmenu', (e) => e.preventDefault());
+  }
+
+  get drawing(): boolean { return this.gesture !== null; }
+
+  invalidate(): void { this.dirty = true; }
+
+  /** Fits the drawing window into its host, keeping the setup's aspect ratio. */
+  layout(): void {
+    const { width, height } = this.model.setup.drawingWindow;
+    const box = this.host.getBoundingClientRect();
+    this.scale = Math.max(0.1, Math.min(box.width / width, box.height / height));
+    this.dpr = Math.min(window.devicePixelRatio || 1, 2);
+    this.frame.style.width = `${width * this.scale}px`;
+    this.frame.style.height = `${height * this.scale}px`;
+    this.ink.width = Math.round(width * this.scale * this.dpr);
+    this.ink.height = Math.round(height * this.scale * this.dpr);
+    this.placeLabels();
+    this.dirty = true;
+    this.draw();
+  }
+
+  /** Page CSS px rectangle of a canvas (for the test API). */
+  pageRect(c: Canvas): { x: number; y: number; width: number; height: number } {
+    const r = this.ink.getBoundingClientRect();
+    return { x: r.left + window.scrollX + c.x * this.scale, y: r.top + window.scrollY + c.y * this.scale, width: c.width * this.scale, height: c.height * this.scale };
+  }
+
+  private placeLabels(): void {
+    const setup = this.model.setup;
+    if (this.setupDrawn !== setup) {
+      this.labelLayer.replaceChildren();
+      this.labels.clear();
+      for (const c of setup.canvases) {
+        const el = document.createElement('div');
+        el.className = 'canvas-label';
+        el.textContent = c.label || c.id;
+        this.labelLayer.append(el);
+        this.labels.set(c.id, el);
+      }
+      this.setupDrawn = setup;
+      this.curveCache.clear();
+    }
+    for (const c of setup.canvases) {
+      const el = this.labels.get(c.id)!;
+      el.style.left = `${c.x * this.scale}px`;
+      el.style.top = `${c.y * this.scale}px`;
+      el.classList.toggle('selected', c.id === this.model.selected);
+    }
+  }
+
+  // ---- input ---------------------------------------------------------------------------------
+
+  private toWindow(e: PointerEvent): [number, number] {
+    const r = this.ink.getBoundingClientRect();
+    return [(e.clientX - r.left) / this.scale, (e.clientY - r.top) / this.scale];
+  }
+
+  private canvasAt(x: number, y: number): Canvas | null {
+    let best: Canvas | null = null;
+    for (const c of this.model.setup.canvases) {
+      if (x >= c.x && x <= c.x + c.width && y >= c.y && y <= c.y + c.height) {
+        // Overlapping boxes: the one whose centre is nearest (relative to its size) wins.
+        if (!best || centreDistance(c, x, y) < centreDistance(best, x, y)) best = c;
+      }
+    }
+    return best;
+  }
+
+  private grab(x: number, y: number): { canvas: Canvas; index: number; points: Float64Array } | null {
+    const tol = GRAB_TOLERANCE_CSS / this.scale;
+    let found: { canvas: Canvas; index: number; points: Float64Array } | null = null;
+    let bestD = tol;
+    for (const c of this.model.setup.canvases) {
+      const ep = this.model.editPoints(c.id) ?? this.model.neutral(c.id);
+      for (let i = 0; i < ep.length / 2; i++) {
+        const d = Math.hypot(c.x + ep[2 * i] - x, c.y + ep[2 * i + 1] - y);
+        // Prefer the selected canvas when points of two canvases are equally close.
+        const bias = c.id === this.model.selected ? 0.5 : 0;
+        if (d - bias < bestD) { bestD = d - bias; found = { canvas: c, index: i, points: Float64Array.from(ep) }; }
+      }
+    }
+    return found;
+  }
+
+  private down(e: PointerEvent): void {
+    if (this.gesture || (e.pointerType === 'mouse' && e.button !== 0)) return;
+    const [x, y] = this.toWindow(e);
+    const g = this.grab(x, y);
+    if (g) {
+      this.gesture = { kind: 'drag', pointerId: e.pointerId, ...g };
+      this.on.select(g.canvas.id);
+    } else {
+      const c = this.canvasAt(x, y);
+      if (!c) return;
+      const committed = this.model.editPoints(c.id);
+      this.gesture = {
+        kind: 'stroke', pointerId: e.pointerId, canvas: c, ink: { x: [], y: [], p: [] },
+        old: committed ? this.curveSamples(c.id, committed) : null, start: -1,
+        simulate: e.pointerType !== 'pen',
+      };
+      this.on.select(c.id);
+      this.addPoint(x, y, e.pressure);
+    }
+    this.ink.setPointerCapture(e.pointerId);
+    e.preventDefault();
+    this.dirty = true;
+  }
+
+  private addPoint(x: number, y: number, pressure: number): void {
+    const g = this.gesture;
+    if (!g || g.kind !== 'stroke') return;
+    const n = g.ink.x.length;
+    if (n && g.ink.x[n - 1] === x && g.ink.y[n - 1] === y) return;
+    g.ink.x.push(x);
+    g.ink.y.push(y);
+    g.ink.p.push(pressure > 0 ? pressure : 0.5);
+  }
+
+  private move(e: PointerEvent): void {
+    const g = this.gesture;
+    if (!g || g.pointerId !== e.pointerId) return;
+    if (g.kind === 'stroke') {
+      // High-rate pens deliver several samples per event: keep them all for the stroke's shape.
+      const events = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
+      if (events.length) for (const ce of events) { const [x, y] = this.toWindow(ce); this.addPoint(x, y, ce.pressure); }
+      else { const [x, y] = this.toWindow(e); this.addPoint(x, y, e.pressure); }
+      if (g.ink.x.length >= 2) {
+        const { polyline, partial } = this.polyline(g);
+        this.on.strokeMove(g.canvas.id, polyline, partial);
+      }
+    } else {
+      const [x, y] = this.toWindow(e);
+      const c = g.canvas;
+      g.points[2 * g.index] = clamp(x - c.x, 0, c.width);
+      g.points[2 * g.index + 1] = clamp(y - c.y, 0, c.height);
+      this.on.dragMove(c.id, g.points);
+    }
+    this.dirty = true;
+  }
+
+  private up(e: PointerEvent): void {
+    const g = this.gesture;
+    if (!g || g.pointerId !== e.pointerId) return;
+    this.gesture = null;
+    if (g.kind === 'stroke') {
+      if (g.ink.x.length >= 2) {
+        const { polyline, partial } = this.polyline(g);
+        this.on.strokeEnd(g.canvas.id, polyline, partial);
+      } else {
+        this.on.cancel(g.canvas.id); // a tap only selects the canvas
+      }
+    } else {
+      this.on.dragEnd(g.canvas.id, g.points);
+    }
+    this.dirty = true;
+  }
+
+  private cancel(e: PointerEvent): void {
+    const g = this.gesture;
+    if (!g || g.pointerId !== e.pointerId) return;
+    this.gesture = null;
+    this.on.cancel(g.canvas.id);
+    this.dirty = true;
+  }
+
+  /**
+   * The stroke in canvas px. A stroke that starts and ends near the existing curve replaces
+   * only the part between those two places (the paper's partial modification); the old curve's
+   * head and tail are kept around it. Otherwise the stroke replaces the curve.
+   */
+  private polyline(g: Extract<Gesture, { kind: 'stroke' }>): { polyline: Float64Array; partial: boolean } {
+    const c = g.canvas;
+    const n = g.ink.x.length;
+    const stroke = new Float64Array(2 * n);
+    for (let i = 0; i < n; i++) { stroke[2 * i] = g.ink.x[i] - c.x; stroke[2 * i + 1] = g.ink.y[i] - c.y; }
+    const old = g.old;
+    if (!old) return { polyline: stroke, partial: false };
+    const tol = PARTIAL_TOLERANCE_CSS / this.scale;
+    const [i0, d0] = nearest(old, stroke[0], stroke[1]);
+    const [i1, d1] = nearest(old, stroke[2 * n - 2], stroke[2 * n - 1]);
+    const m = old.length / 2;
+    if (d0 > tol || d1 > tol || i0 === i1) return { polyline: stroke, partial: false };
+    const forward = i0 < i1;
+    const a = forward ? i0 : i1;
+    const b = forward ? i1 : i0;
+    // Ends that land on the curve's own ends keep nothing of the old curve there.
+    const edge = Math.max(1, Math.round(m * 0.03));
+    const head = a <= edge ? 0 : a;
+    const tail = b >= m - 1 - edge ? 0 : m - b;
+    if (head === 0 && tail === 0) return { polyline: stroke, partial: false };
+    const out = new Float64Array(2 * (head + n + tail));
+    out.set(old.subarray(0, 2 * head), 0);
+    if (forward) out.set(stroke, 2 * head);
+    else for (let i = 0; i < n; i++) { out[2 * (head + i)] = stroke[2 * (n - 1 - i)]; out[2 * (head + i) + 1] = stroke[2 * (n - 1 - i) + 1]; }
+    out.set(old.subarray(2 * b, 2 * (b + tail)), 2 * (head + n));
+    return { polyline: out, partial: true };
+  }
+
+  private curveSamples(id: string, ep: ArrayLike<number>): Float64Array {
+    let key = '';
+    for (let i = 0; i < ep.length; i++) key += ep[i].toFixed(3) + ',';
+    const hit = this.curveCache.get(id);
+    if (hit && hit.key === key) return hit.samples;
+    const samples = ep.length >= 4 ? sampleNurbs(interpolateNurbs(ep), CURVE_SAMPLES) : Float64Array.from(ep);
+    this.curveCache.set(id, { key, samples });
+    return samples;
+  }
+
+  // ---- drawing -------------------------------------------------------------------------------
+
+  /** Redraws when something changed; call once per animation frame. */
+  draw(): void {
+    if (!this.dirty) return;
+    this.dirty = false;
+    const ctx = this.ctx;
+    const k = this.scale * this.dpr;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, this.ink.width, this.ink.height);
+    ctx.setTransform(k, 0, 0, k, 0, 0);
+    const px = 1 / this.scale; // one CSS pixel in drawing-window units
+    this.placeLabels();
+    for (const c of this.model.setup.canvases) {
+      const selected = c.id === this.model.selected;
+      ctx.fillStyle = selected ? 'rgba(224, 85, 43, 0.08)' : 'rgba(255, 255, 255, 0.10)';
+      ctx.fillRect(c.x, c.y, c.width, c.height);
+      ctx.lineWidth = (selected ? 2 : 1.2) * px;
+      ctx.strokeStyle = selected ? 'rgba(224, 85, 43, 0.95)' : 'rgba(29, 35, 48, 0.55)';
+      ctx.strokeRect(c.x, c.y, c.width, c.height);
+
+      const ghost = this.model.neutral(c.id);
+      this.pathCurve(c, this.curveSamples(`ghost:${c.id}`, ghost));
+      ctx.setLineDash([4 * px, 4 * px]);
+      ctx.lineWidth = 1.5 * px;
+      ctx.strokeStyle = 'rgba(255, 255, 255, 0.85)';
+      ctx.stroke();
+      ctx.strokeStyle = 'rgba(29, 35, 48, 0.35)';
+      ctx.lineWidth = 0.8 * px;
+      ctx.stroke();
+      ctx.setLineDash([]);
+      for (let i = 0; i < ghost.length / 2; i++) {
+        ctx.beginPath();
+        ctx.arc(c.x + ghost[2 * i], c.y + ghost[2 * i + 1], 2.5 * px, 0, Math.PI * 2);
+        ctx.strokeStyle = 'rgba(29, 35, 48, 0.4)';
+        ctx.stroke();
+      }
+
+      const ep = this.model.editPoints(c.id);
+      if (ep) {
+        this.pathCurve(c, this.curveSamples(c.id, ep));
+        ctx.lineWidth = 3.5 * px;
+        ctx.strokeStyle = 'rgba(255, 255, 255, 0.9)';
+        ctx.stroke();
+        ctx.lineWidth = 2 * px;
+        ctx.strokeStyle = selected ? '#c2410c' : '#1d4ed8';
+        ctx.stroke();
+        const dragging = this.gesture?.kind === 'drag' && this.gesture.canvas.id === c.id ? this.gesture.index : -1;
+        for (let i = 0; i < ep.length / 2; i++) {
+          ctx.beginPath();
+          ctx.arc(c.x + ep[2 * i], c.y + ep[2 * i + 1], (i === dragging ? 6 : 4.5) * px, 0, Math.PI * 2);
+          ctx.fillStyle = i === dragging ? '#facc15' : '#ffffff';
+          ctx.fill();
+          ctx.lineWidth = 1.6 * px;
+          ctx.strokeStyle = selected ? '#c2410c' : '#1d4ed8';
+          ctx.stroke();
+        }
+      }
+    }
+    const g = this.gesture;
+    if (g?.kind === 'stroke' && g.ink.x.length) {
+      const pts = g.ink.x.map((x, i) => [x, g.ink.y[i], g.ink.p[i]]);
+      const outline = getStroke(pts, { size: 7 * px, thinning: 0.55, smoothing: 0.5, streamline: 0.35, simulatePressure: g.simulate, last: false });
+      if (outline.length) {
+        ctx.beginPath();
+        ctx.moveTo(outline[0][0], outline[0][1]);
+        for (let i = 1; i < outline.length; i++) ctx.lineTo(outline[i][0], outline[i][1]);
+        ctx.closePath();
+        ctx.fillStyle = 'rgba(29, 35, 48, 0.55)';
+        ctx.fill();
+      }
+    }
+  }
+
+  private pathCurve(c: Canvas, samples: ArrayLike<number>): void {
+    const ctx = this.ctx;
+    ctx.beginPath();
+    for (let i = 0; i < samples.length / 2; i++) {
+      const x = c.x + samples[2 * i];
+      const y = c.y + samples[2 * i + 1];
+      if (i === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+    }
+  }
+}
+
+function centreDistance(c: Canvas, x: number, y: number): number {
+  return Math.hypot((x - c.x - c.width / 2) / c.width, (y - c.y - c.height / 2) / c.height);
+}
+
+function clamp(v: number, lo: number, hi: number): number {
+  return v < lo ? lo : v > hi ? hi : v;
+}
+
+function nearest(samples: Float64Array, x: number, y: number): [number, number] {
+  let best = 0;
+  let bestD = Infinity;
+  for (let i = 0; i < samples.length / 2; i++) {
+    const d = Math.hypot(samples[2 * i] - x, samples[2 * i + 1] - y);
+    if (d < bestD) { bestD = d; best = i; }
+  }
+  return [best, bestD];
+}

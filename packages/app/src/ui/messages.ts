@@ -1,0 +1,35 @@
+/** Short messages at the bottom of the screen: info fades, errors stay until closed. */
+export class Messages {
+  readonly log: { kind: 'info' | 'error'; text: string; time: number }[] = [];
+  constructor(private readonly host: HTMLElement) {}
+
+  info(text: string, action?: { label: string; run: () => void }): void { this.show('info', text, action); }
+  error(text: string, action?: { label: string; run: () => void }): void { this.show('error', text, action); }
+
+  private show(kind: 'info' | 'error', text: string, action?: { label: string; run: () => void }): void {
+    this.log.push({ kind, text, time: Date.now() });
+    const el = document.createElement('div');
+    el.className = `message ${kind}`;
+    el.setAttribute('role', kind === 'error' ? 'alert' : 'status');
+    const span = document.createElement('span');
+    span.textContent = text;
+    el.append(span);
+    const close = () => el.remove();
+    if (action) {
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.textContent = action.label;
+      b.addEventListener('click', () => { action.run(); close(); });
+      el.append(b);
+    }
+    const x = document.createElement('button');
+    x.type = 'button';
+    x.textContent = '✕';
+    x.setAttribute('aria-label', 'Dismiss message');
+    x.addEventListener('click', close);
+    el.append(x);
+    this.host.append(el);
+    while (this.host.children.length > 4) this.host.firstElementChild?.remove();
+    if (kind === 'info') setTimeout(close, action ? 9000 : 4000);
+  }
+}

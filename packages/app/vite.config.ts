@@ -1,0 +1,15 @@
+import { defineConfig } from 'vite';
+
+// The repository's own assets/ (characters, setups) are served next to the app by
+// scripts/start.js, so the bundle goes to app-assets/ to keep the two apart.
+export default defineConfig({
+  root: import.meta.dirname,
+  base: './',
+  build: {
+    outDir: 'dist',
+    assetsDir: 'app-assets',
+    emptyOutDir: true,
+    target: 'es2022',
+    chunkSizeWarningLimit: 1200,
+  },
+});
