@@ -1,0 +1,86 @@
+#!/usr/bin/env node
+// Renders GLBs (front and three-quarter) to PNG with three.js in headless Chromium, and
+// optionally composes a contact sheet.
+//   node tools/render-characters/render.js [--out DIR] [--sheet docs/characters.png] [--chromium PATH] a.glb[=Label] ...
+// With no GLBs, renders every character of assets/characters/index.json.
+import { createServer } from 'node:http';
+import { mkdtempSync, readFileSync, writeFileSync, mkdirSync, existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, extname, join, resolve, relative, basename } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const args = process.argv.slice(2);
+const opt = (name, def) => { const i = args.indexOf(name); if (i < 0) return def; const v = args[i + 1]; args.splice(i, 2); return v; };
+const outDir = resolve(opt('--out', join(root, '.cache/renders')));
+const sheet = opt('--sheet', null);
+const executablePath = opt('--chromium', '/usr/bin/chromium');
+const views = [['front', 0], ['three-quarter', 35]];
+
+let items = args.map((a) => { const [file, label] = a.split('='); return { file: resolve(file), label: label ?? basename(file, '.glb') }; });
+if (!items.length) {
+  items = JSON.parse(readFileSync(join(root, 'assets/characters/index.json'), 'utf8')).map((c) => ({ file: join(root, c.model), label: c.name }));
+}
+
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.glb': 'model/gltf-binary', '.json': 'application/json' };
+const server = createServer((req, res) => {
+  const url = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+  const file = url === '/' ? join(root, 'tools/render-characters/page.html') : url.startsWith('/abs/') ? url.slice(4) : join(root, url);
+  if (!existsSync(file)) { res.writeHead(404); res.end(); return; }
+  res.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' });
+  res.end(readFileSync(file));
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const port = server.address().port;
+
+const browser = await chromium.launch({
+  executablePath,
+  ignoreDefaultArgs: true,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader', '--remote-debugging-pipe',
+    '--user-data-dir=' + mkdtempSync(join(tmpdir(), 'render-characters-'))],
+});
+const outputs = [];
+try {
+  const page = await browser.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') console.error('[page]', m.text()); });
+  await page.goto(`http://127.0.0.1:${port}/`);
+  await page.waitForFunction(() => window.ready === true);
+  mkdirSync(outDir, { recursive: true });
+  for (const it of items) {
+    const rel = relative(root, it.file);
+    const url = rel.startsWith('..') ? `/abs${it.file}` : `/${rel}`;
+    const row = [];
+    for (const [view, yaw] of views) {
+      const data = await page.evaluate(([u, y]) => window.renderGlb(u, y), [url, yaw]);
+      const png = Buffer.from(data.split(',')[1], 'base64');
+      const out = join(outDir, `${it.label}-${view}.png`);
+      writeFileSync(out, png);
+      row.push(out);
+      console.log(out);
+    }
+    outputs.push({ label: it.label, files: row });
+  }
+} finally {
+  await browser.close();
+  server.close();
+}
+
+if (sheet) {
+  const { default: sharp } = await import('sharp');
+  const cell = 256;
+  const rows = views.length;
+  const cols = outputs.length;
+  const composites = [];
+  for (let c = 0; c < cols; c++) {
+    for (let r = 0; r < rows; r++) {
+      composites.push({ input: await sharp(outputs[c].files[r]).resize(cell, cell).toBuffer(), left: c * cell, top: r * cell + 28 });
+    }
+    const svg = `<svg width="${cell}" height="28" xmlns="http://www.w3.org/2000/svg"><rect width="100%" height="100%" fill="#e9e6e1"/><text x="${cell / 2}" y="20" font-family="sans-serif" font-size="16" text-anchor="middle" fill="#333">${outputs[c].label}</text></svg>`;
+    composites.push({ input: Buffer.from(svg), left: c * cell, top: 0 });
+  }
+  await sharp({ create: { width: cols * cell, height: rows * cell + 28, channels: 3, background: '#e9e6e1' } })
+    .composite(composites).png({ compressionLevel: 9, palette: true, quality: 90 }).toFile(resolve(sheet));
+  console.log('sheet', sheet);
+}
