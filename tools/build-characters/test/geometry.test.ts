@@ -1,0 +1,35 @@
+// The kernels the character tests rely on must themselves be able to fail.
+import { describe, expect, it } from 'vitest';
+import { closestPointOnTriangle, flippedTriangles, skinTranslate, triangleGradient } from '../lib/geometry.js';
+
+describe('closestPointOnTriangle', () => {
+  const a = [0, 0, 0], b = [1, 0, 0], c = [0, 1, 0];
+  it('projects onto the face, an edge and a vertex', () => {
+    expect(closestPointOnTriangle([0.2, 0.2, 5], a, b, c)).toEqual([0.2, 0.2, 0]);
+    expect(closestPointOnTriangle([0.5, -1, 0], a, b, c)).toEqual([0.5, 0, 0]);
+    expect(closestPointOnTriangle([-1, -1, 1], a, b, c)).toEqual([0, 0, 0]);
+  });
+});
+
+describe('triangleGradient', () => {
+  it('is |Δw| / distance for a right triangle with w = x', () => {
+    const pos = Float64Array.from([0, 0, 0, 0.01, 0, 0, 0, 0.01, 0]);
+    expect(triangleGradient(pos, Uint32Array.from([0, 1, 2]), 0, 0, 1, 0)).toBeCloseTo(100, 9);
+  });
+});
+
+describe('skinTranslate + flippedTriangles (fixture: a 1 cm strip of two triangles)', () => {
+  const pos = Float64Array.from([0, 0, 0, 0.01, 0, 0, 0.01, 0.01, 0, 0, 0.01, 0]);
+  const idx = Uint32Array.from([0, 1, 2, 0, 2, 3]);
+  const joints = Uint8Array.from([0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0]);
+  const weights = Float32Array.from([1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0]);
+  it('detects the flip when the right edge passes the left one', () => {
+    // joint 1 carries the right edge fully; moving it 15 mm to -X folds the strip over
+    const posed = skinTranslate(pos, joints, weights, new Map([[1, [-0.015, 0, 0]]]));
+    expect(flippedTriangles(pos, posed, idx)).toEqual([0, 1]);
+  });
+  it('reports none for a move the strip can absorb', () => {
+    const posed = skinTranslate(pos, joints, weights, new Map([[1, [-0.005, 0, 0]]]));
+    expect(flippedTriangles(pos, posed, idx)).toEqual([]);
+  });
+});
