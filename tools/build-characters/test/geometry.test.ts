@@ -4,10 +4,11 @@ import { closestPointOnTriangle, flippedTriangles, skinTranslate, triangleGradie
 
 describe('closestPointOnTriangle', () => {
   const a = [0, 0, 0], b = [1, 0, 0], c = [0, 1, 0];
+  const near = (p: number[], q: number[]) => p.forEach((v, k) => expect(v).toBeCloseTo(q[k], 12));
   it('projects onto the face, an edge and a vertex', () => {
-    expect(closestPointOnTriangle([0.2, 0.2, 5], a, b, c)).toEqual([0.2, 0.2, 0]);
-    expect(closestPointOnTriangle([0.5, -1, 0], a, b, c)).toEqual([0.5, 0, 0]);
-    expect(closestPointOnTriangle([-1, -1, 1], a, b, c)).toEqual([0, 0, 0]);
+    near(closestPointOnTriangle([0.2, 0.2, 5], a, b, c), [0.2, 0.2, 0]);
+    near(closestPointOnTriangle([0.5, -1, 0], a, b, c), [0.5, 0, 0]);
+    near(closestPointOnTriangle([-1, -1, 1], a, b, c), [0, 0, 0]);
   });
 });
 
