@@ -4,12 +4,14 @@ import { CHARACTERS_USAGE, charactersCommand } from './commands/characters.ts';
 import { RETARGET_USAGE, retargetCommand } from './commands/retarget.ts';
 import { SOLVE_USAGE, solveCommand } from './commands/solve.ts';
 import { VALIDATE_USAGE, validateCommand } from './commands/validate.ts';
+import { SETUP_USAGE, setupCommand } from './commands/setup.ts';
 
 const COMMANDS: Record<string, { run: (argv: string[], io: CliIO) => Promise<number>; usage: string }> = {
   solve: { run: solveCommand, usage: SOLVE_USAGE },
   retarget: { run: retargetCommand, usage: RETARGET_USAGE },
   validate: { run: validateCommand, usage: VALIDATE_USAGE },
   characters: { run: charactersCommand, usage: CHARACTERS_USAGE },
+  setup: { run: setupCommand, usage: SETUP_USAGE },
 };
 
 export const USAGE = `Sketch Express: pose and animate rigged faces by drawing strokes.

@@ -40,3 +40,24 @@ export { solvePose } from './retarget/solve-pose.ts';
 
 export type { Keyframe, Interpolation } from './animation/keyframe.ts';
 export { samplePose, type NeutralCanvas } from './animation/sample-pose.ts';
+export { suggestSetup, type SuggestSetupInput, type SetupSuggestion, type RigJoint, type FaceRegion } from './setup/suggest-setup.ts';
+export {
+  ANIMATION_FORMAT,
+  ANIMATION_DEFAULTS,
+  INTERPOLATIONS,
+  MAX_ANIMATION_BYTES,
+  MAX_ANIMATION_KEYS,
+  MAX_ANIMATION_SECONDS,
+  MAX_ANIMATION_FPS,
+  MAX_ANIMATION_FRAMES,
+  type Animation,
+} from './animation/animation.ts';
+export { parseAnimation, serializeAnimation } from './animation/parse-animation.ts';
+export {
+  sampleAnimation,
+  animationSampleTimes,
+  neutralCanvasOf,
+  type AnimationSamples,
+  type AnimationSolver,
+  type SampleAnimationOptions,
+} from './animation/sample-animation.ts';

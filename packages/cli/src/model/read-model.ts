@@ -19,6 +19,8 @@ export interface Model {
   document: Document;
   /** Every joint of every skin, by name: rest world position. */
   joints: Map<string, Vec3>;
+  /** Parent node name of each joint (null at the top of the hierarchy). */
+  jointParents: Map<string, string | null>;
   meshes: ModelMesh[];
 }
 
@@ -50,10 +52,12 @@ export async function readModelBytes(bytes: Uint8Array, file: string): Promise<M
 export function describeDocument(document: Document, file: string): Model {
   const root = document.getRoot();
   const joints = new Map<string, Vec3>();
+  const jointParents = new Map<string, string | null>();
   for (const skin of root.listSkins()) {
     for (const j of skin.listJoints()) {
       const w = j.getWorldTranslation();
       joints.set(j.getName(), [w[0], w[1], w[2]]);
+      jointParents.set(j.getName(), j.getParentNode()?.getName() ?? null);
     }
   }
   const meshes: ModelMesh[] = [];
@@ -68,7 +72,7 @@ export function describeDocument(document: Document, file: string): Model {
     if (!parts.length) continue;
     meshes.push({ name: mesh.getName() || node.getName(), nodeName: node.getName(), skinned: !!node.getSkin(), ...merge(parts) });
   }
-  return { file, document, joints, meshes };
+  return { file, document, joints, jointParents, meshes };
 }
 
 function worldPrimitive(node: Node, prim: Primitive): { positions: Float32Array; normals: Float32Array | null; index: Uint32Array } {

@@ -1,0 +1,64 @@
+import { describe, expect, it } from 'vitest';
+import { existsSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { Document, NodeIO } from '@gltf-transform/core';
+import { parseSetup } from '@sketch-express/core';
+import { FIXTURES, runCli, tempDir } from './run-cli.ts';
+
+const RIGS = ['Male_Adult_08.glb', 'makehuman_default_rig.glb'].map((f) => join(FIXTURES, f));
+const HAVE = RIGS.every(existsSync);
+if (!HAVE) console.warn('skipped setup suggest fixture tests: ../shared/fixtures/rigs is absent');
+
+describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
+  for (const rig of RIGS) {
+    it(`${rig.split('/').pop()}: suggest → solve a smile and a raised brow → the mouth corners and brow rise`, async () => {
+      const dir = tempDir();
+      const s = await runCli(['setup', 'suggest', rig], dir);
+      expect(s.code).toBe(0);
+      expect(s.stderr).toMatch(/^note: \d+ canvases/);
+      writeFileSync(join(dir, 'auto.xml'), s.stdout);
+      const setup = parseSetup(s.stdout, { fileName: 'auto.xml' });
+      const lip = setup.canvases.find((c) => c.id === 'upperLip')!;
+      const brow = setup.canvases.find((c) => c.id === 'brows' || c.id === 'browL')!;
+      expect(lip.jointNames.length).toBeGreaterThanOrEqual(3);
+      const smile = { canvas: 'upperLip', points: [[0, 0], [lip.width / 2, lip.height * 0.8], [lip.width, 0]] };
+      const raise = { canvas: brow.id, points: [[0, 0], [brow.width, 0]] };
+      writeFileSync(join(dir, 'strokes.json'), JSON.stringify({ strokes: [smile, raise] }));
+      const r = await runCli(['solve', '--model', rig, '--setup', 'auto.xml', '--strokes', 'strokes.json', '--json'], dir);
+      expect(r.stderr).toBe('');
+      expect(r.code).toBe(0);
+      const joints = JSON.parse(r.stdout).joints as Record<string, { rest: number[]; posed: number[] }>;
+      for (const corner of [lip.jointNames[0], lip.jointNames[lip.jointNames.length - 1]]) {
+        expect(joints[corner].posed[1]).toBeGreaterThan(joints[corner].rest[1]);
+      }
+      for (const b of brow.jointNames) expect(joints[b].posed[1]).toBeGreaterThan(joints[b].rest[1]);
+    });
+  }
+
+  it('a model without facial joints exits 1 with a clear message', async () => {
+    const dir = tempDir();
+    const doc = new Document();
+    const buffer = doc.createBuffer();
+    const hips = doc.createNode('Hips');
+    const spine = doc.createNode('Spine').setTranslation([0, 0.3, 0]);
+    hips.addChild(spine);
+    const skin = doc.createSkin('body').addJoint(hips).addJoint(spine);
+    const pos = doc.createAccessor().setType('VEC3').setArray(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0])).setBuffer(buffer);
+    const joints = doc.createAccessor().setType('VEC4').setArray(new Uint8Array(12)).setBuffer(buffer);
+    const weights = doc.createAccessor().setType('VEC4').setArray(new Float32Array([1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0])).setBuffer(buffer);
+    const prim = doc.createPrimitive().setAttribute('POSITION', pos).setAttribute('JOINTS_0', joints).setAttribute('WEIGHTS_0', weights);
+    const node = doc.createNode('body').setMesh(doc.createMesh('body').addPrimitive(prim)).setSkin(skin);
+    doc.createScene().addChild(hips).addChild(node);
+    writeFileSync(join(dir, 'body.glb'), await new NodeIO().writeBinary(doc));
+    const r = await runCli(['setup', 'suggest', 'body.glb'], dir);
+    expect(r.code).toBe(1);
+    expect(r.stderr).toMatch(/^error: body\.glb: no usable facial joints/);
+    expect(r.stdout).toBe('');
+  });
+
+  it('usage: unknown subcommand exits 2', async () => {
+    const r = await runCli(['setup', 'guess', 'x.glb']);
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/expected "suggest"/);
+  });
+});

@@ -1,0 +1,263 @@
+import { SketchExpressError } from '../errors.ts';
+import type { Vec3 } from '../math.ts';
+import type { Canvas, Setup, ZMode } from './setup.ts';
+
+/** One joint of a rig as the auto-setup sees it: name, rest world position, parent name. */
+export interface RigJoint {
+  name: string;
+  position: Vec3;
+  parent: string | null;
+}
+
+export interface SuggestSetupInput {
+  joints: RigJoint[];
+  /** Mesh names in the model, to pick colliders (eyes for lids, teeth for lips). */
+  meshes?: string[];
+  name?: string;
+}
+
+export type FaceRegion =
+  | 'brows' | 'browR' | 'browL' | 'upperLidR' | 'upperLidL' | 'lowerLidR' | 'lowerLidL'
+  | 'nose' | 'cheekR' | 'cheekL' | 'upperLip' | 'lowerLip' | 'jaw';
+
+export interface SetupSuggestion {
+  setup: Setup;
+  /** Region each assigned joint went to, and why (a name rule or its position). */
+  assigned: { joint: string; region: FaceRegion; by: 'name' | 'position' }[];
+  /** Facial joints left out, with the reason (coincident with another, an eyeball, …). */
+  skipped: { joint: string; reason: string }[];
+}
+
+interface Slot {
+  label: string;
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+  z: ZMode;
+}
+
+/** Where each region's canvas sits on a 600 × 760 drawing window over a front view of the face. */
+const SLOTS: Record<FaceRegion, Slot> = {
+  brows: { label: 'Brows', x: 40, y: 90, width: 520, height: 100, z: 'tangent' },
+  browR: { label: 'Right brow', x: 40, y: 90, width: 230, height: 100, z: 'tangent' },
+  browL: { label: 'Left brow', x: 330, y: 90, width: 230, height: 100, z: 'tangent' },
+  upperLidR: { label: 'Right upper lid', x: 70, y: 205, width: 190, height: 70, z: 'tangent' },
+  upperLidL: { label: 'Left upper lid', x: 340, y: 205, width: 190, height: 70, z: 'tangent' },
+  lowerLidR: { label: 'Right lower lid', x: 70, y: 285, width: 190, height: 60, z: 'tangent' },
+  lowerLidL: { label: 'Left lower lid', x: 340, y: 285, width: 190, height: 60, z: 'tangent' },
+  nose: { label: 'Nose', x: 225, y: 300, width: 150, height: 150, z: 'tangent' },
+  cheekR: { label: 'Right cheek', x: 40, y: 370, width: 170, height: 150, z: 'tangent' },
+  cheekL: { label: 'Left cheek', x: 390, y: 370, width: 170, height: 150, z: 'tangent' },
+  upperLip: { label: 'Upper lip', x: 160, y: 470, width: 280, height: 100, z: 'tangent' },
+  lowerLip: { label: 'Lower lip', x: 160, y: 575, width: 280, height: 90, z: 'tangent' },
+  jaw: { label: 'Jaw', x: 225, y: 675, width: 150, height: 75, z: 'none' },
+};
+const ORDER = Object.keys(SLOTS) as FaceRegion[];
+
+/** Names that are never posed by strokes: eyeballs, tongue, teeth, ears, the head itself, end bones. */
+const NOT_FACIAL = /(^|[^a-z])(eye|eyeball|eye_?[lr]|[lr]_?eye)$|tongue|teeth|tooth|^(head|neck)|[._ ]end$|_end$|headtop|ear|temporalis|special|masseter/;
+
+/** Name rules, most specific first: [pattern, region without side, upper/lower hint]. */
+const RULES: [RegExp, 'brow' | 'lid' | 'nose' | 'cheek' | 'lip' | 'jaw', 'upper' | 'lower' | null][] = [
+  [/lid\.?t|lid_?top|upper_?lid|eyeblinktop|blink_?top|orbicularis03/, 'lid', 'upper'],
+  [/lid\.?b|lid_?bot|lower_?lid|eyeblinkbottom|blink_?bot|orbicularis04/, 'lid', 'lower'],
+  [/lid|blink|orbicularis/, 'lid', null],
+  [/brow\.b/, 'lid', 'upper'],
+  [/brow|oculi|forehead/, 'brow', null],
+  [/nose|nostril|nasal|levator0[26]/, 'nose', null],
+  [/lips\.|corner|lip_?corner|mouthcorner|oris03/, 'lip', 'upper'],
+  [/lip\.t|upper_?lip|upperlip|lip_?upper|lip_?top|oris0[456]/, 'lip', 'upper'],
+  [/lip\.b|lower_?lip|bottomlip|lip_?lower|lip_?bot|mouthbottom|oris0[127]/, 'lip', 'lower'],
+  [/lip|oris|mouth/, 'lip', null],
+  [/cheek|levator|risorius|zygomatic|caninus|sneer|buccinator/, 'cheek', null],
+  [/jaw|chin|mentalis/, 'jaw', null],
+];
+
+/**
+ * Auto-setup (issue: bring your own rig): proposes a complete setup from joint names and
+ * positions. Names are matched first (Rigify face, the MakeHuman default skeleton, 3ds Max
+ * Biped-style facial bones such as Rocketbox's, Mixamo/ARKit-style names); facial joints whose
+ * names say nothing go by their position on the face (bands from chin to brow, side by X).
+ * Joints at the same position as an already assigned joint are skipped (they cannot be told
+ * apart on a canvas). Each canvas lists its joints left to right. Throws when the rig has
+ * fewer than 2 joints usable on canvases.
+ */
+export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
+  const byName = new Map(input.joints.map((j) => [j.name, j]));
+  const head = input.joints.find((j) => /(^|[^a-z])head$/.test(clean(j.name)));
+  const under = (j: RigJoint, root: RigJoint): boolean => {
+    for (let p = j.parent; p; p = byName.get(p)?.parent ?? null) if (p === root.name) return true;
+    return false;
+  };
+  const skipped: SetupSuggestion['skipped'] = [];
+  const candidates: { joint: RigJoint; rule: (typeof RULES)[number] | null }[] = [];
+  for (const j of input.joints) {
+    const n = clean(j.name);
+    if (NOT_FACIAL.test(n)) {
+      if (head && under(j, head) && !/[._ ]end$|_end$|headtop/.test(n)) skipped.push({ joint: j.name, reason: 'not posed by strokes (eye, tongue, teeth, ear or helper)' });
+      continue;
+    }
+    const rule = RULES.find(([re]) => re.test(n)) ?? null;
+    if (rule) candidates.push({ joint: j, rule });
+    else if (head && under(j, head)) candidates.push({ joint: j, rule: null });
+  }
+  if (candidates.length === 0) {
+    throw new SketchExpressError('no usable facial joints: no joint is named like a face part (brow, lid, nose, cheek, lip, jaw…) or sits under a head joint');
+  }
+
+  // Face frame from the candidates: centre line x = median, vertical extent chin → brow.
+  const xs = candidates.map((c) => c.joint.position[0]).sort((a, b) => a - b);
+  const cx = xs[xs.length >> 1];
+  const ys = candidates.map((c) => c.joint.position[1]);
+  const y0 = Math.min(...ys);
+  const y1 = Math.max(...ys);
+  const size = Math.max(y1 - y0, xs[xs.length - 1] - xs[0], 1e-6);
+  const sideOf = (p: Vec3): 'L' | 'R' | 'C' => (p[0] - cx > 0.02 * size ? 'L' : p[0] - cx < -0.02 * size ? 'R' : 'C');
+
+  const assigned: SetupSuggestion['assigned'] = [];
+  const regions = new Map<FaceRegion, RigJoint[]>();
+  const place = (j: RigJoint, r: FaceRegion, by: 'name' | 'position') => {
+    for (const [other, list] of regions) {
+      const twin = list.find((k) => dist(k.position, j.position) < 1e-4 * size + 1e-9);
+      if (twin) {
+        skipped.push({ joint: j.name, reason: `at the same position as "${twin.name}" (${other})` });
+        return;
+      }
+    }
+    if (!regions.has(r)) regions.set(r, []);
+    regions.get(r)!.push(j);
+    assigned.push({ joint: j.name, region: r, by });
+  };
+
+  // Lip joints: split upper/lower by the corners' height when the name does not say.
+  const inLipBand = (c: (typeof candidates)[number]) => {
+    const v = (c.joint.position[1] - y0) / (y1 - y0 || 1);
+    return v > 0.12 && v <= 0.42;
+  };
+  const namedLips = candidates.filter((c) => c.rule?.[1] === 'lip');
+  const lipJoints = namedLips.length ? namedLips : candidates.filter((c) => !c.rule && inLipBand(c));
+  const corners = lipJoints.length ? [...lipJoints].sort((a, b) => Math.abs(b.joint.position[0] - cx) - Math.abs(a.joint.position[0] - cx)).slice(0, 2) : [];
+  const cornerY = corners.length ? corners.reduce((s, c) => s + c.joint.position[1], 0) / corners.length : y0 + 0.25 * size;
+  const eyeY = (side: 'L' | 'R'): number | null => {
+    const lids = candidates.filter((c) => c.rule?.[1] === 'lid' && sideOf(c.joint.position) === side).map((c) => c.joint.position[1]);
+    return lids.length ? lids.reduce((a, b) => a + b, 0) / lids.length : null;
+  };
+
+  const sorted = [...candidates].sort((a, b) => (a.rule ? 0 : 1) - (b.rule ? 0 : 1) || a.joint.name.localeCompare(b.joint.name));
+  for (const { joint, rule } of sorted) {
+    const p = joint.position;
+    const side = sideOf(p);
+    const s = side === 'C' ? null : side;
+    if (rule) {
+      const [, kind, hint] = rule;
+      if (kind === 'brow') place(joint, s === 'L' ? 'browL' : s === 'R' ? 'browR' : p[0] >= cx ? 'browL' : 'browR', 'name');
+      else if (kind === 'lid') {
+        const sd = s ?? (p[0] >= cx ? 'L' : 'R');
+        const upper = hint ? hint === 'upper' : p[1] >= (eyeY(sd) ?? p[1]);
+        place(joint, `${upper ? 'upper' : 'lower'}Lid${sd}` as FaceRegion, 'name');
+      } else if (kind === 'nose') place(joint, 'nose', 'name');
+      else if (kind === 'cheek') place(joint, s === 'L' ? 'cheekL' : s === 'R' ? 'cheekR' : 'nose', 'name');
+      else if (kind === 'lip') place(joint, (hint ? hint === 'upper' : p[1] >= cornerY - 1e-9) ? 'upperLip' : 'lowerLip', 'name');
+      else place(joint, 'jaw', 'name');
+      continue;
+    }
+    // Position bands, v = 0 at the chin, 1 at the top of the brows.
+    const v = (p[1] - y0) / (y1 - y0 || 1);
+    let r: FaceRegion;
+    if (v > 0.82) r = side === 'L' ? 'browL' : side === 'R' ? 'browR' : p[0] >= cx ? 'browL' : 'browR';
+    else if (v > 0.62) r = `${v > 0.7 ? 'upper' : 'lower'}Lid${side === 'C' ? (p[0] >= cx ? 'L' : 'R') : side}` as FaceRegion;
+    else if (v > 0.42) r = side === 'C' || Math.abs(p[0] - cx) < 0.12 * size ? 'nose' : side === 'L' ? 'cheekL' : 'cheekR';
+    else if (v > 0.12) r = p[1] >= cornerY ? 'upperLip' : 'lowerLip';
+    else r = 'jaw';
+    place(joint, r, 'position');
+  }
+
+  // A brow joint on the centre line means the brows are one row: one canvas across the face.
+  if ((regions.get('browL') ?? []).concat(regions.get('browR') ?? []).some((j) => sideOf(j.position) === 'C')) {
+    regions.set('brows', [...(regions.get('browR') ?? []), ...(regions.get('browL') ?? [])]);
+    regions.delete('browL');
+    regions.delete('browR');
+    for (const a of assigned) if (a.region === 'browL' || a.region === 'browR') a.region = 'brows';
+  }
+  // Edit points run left to right, so two joints of one canvas at the same X cannot both follow a
+  // stroke: keep the one nearest the canvas's middle height, skip the other.
+  for (const [r, list] of regions) {
+    const ysSorted = list.map((j) => j.position[1]).sort((a, b) => a - b);
+    const midY = ysSorted[ysSorted.length >> 1];
+    list.sort((a, b) => Math.abs(a.position[1] - midY) - Math.abs(b.position[1] - midY));
+    const kept: RigJoint[] = [];
+    for (const j of list) {
+      const clash = kept.find((k) => Math.abs(k.position[0] - j.position[0]) < 0.01 * size);
+      if (clash) {
+        skipped.push({ joint: j.name, reason: `same X as "${clash.name}" on canvas ${r}; give it a canvas of its own in the wizard` });
+        assigned.splice(assigned.findIndex((a) => a.joint === j.name), 1);
+      } else kept.push(j);
+    }
+    regions.set(r, kept);
+  }
+
+  const meshes = input.meshes ?? [];
+  const eyeMesh = (side: 'L' | 'R') => meshes.filter((m) => /eye/i.test(m) && !/lash|brow|lid/i.test(m) && new RegExp(`(^|[^a-z])${side}([^a-z]|$)|${side === 'L' ? 'left' : 'right'}`, 'i').test(m));
+  const teeth = meshes.filter((m) => /teeth|tooth/i.test(m));
+
+  const canvases: Canvas[] = [];
+  for (const r of ORDER) {
+    const list = regions.get(r);
+    if (!list?.length) continue;
+    list.sort((a, b) => a.position[0] - b.position[0]);
+    const slot = SLOTS[r];
+    let minX = Infinity, maxX = -Infinity, minY = Infinity, maxY = -Infinity;
+    for (const j of list) {
+      minX = Math.min(minX, j.position[0]);
+      maxX = Math.max(maxX, j.position[0]);
+      minY = Math.min(minY, j.position[1]);
+      maxY = Math.max(maxY, j.position[1]);
+    }
+    const floor = 0.04 * size;
+    const side = r.endsWith('R') ? 'R' : r.endsWith('L') ? 'L' : null;
+    const lid = r.includes('Lid');
+    const lip = r.endsWith('Lip');
+    canvases.push({
+      id: r,
+      label: slot.label,
+      x: slot.x,
+      y: slot.y,
+      width: slot.width,
+      height: slot.height,
+      dx: round(Math.max(0.3 * (maxX - minX), floor)),
+      dy: round(Math.max(0.6 * (maxY - minY), lid ? 0.05 * size : floor)),
+      z: slot.z,
+      jointNames: list.map((j) => j.name),
+      collisions: true,
+      collisionDistance: null,
+      collisionHeight: null,
+      selfCollision: lip,
+      colliders: lid && side ? eyeMesh(side) : lip ? teeth : [],
+      mirror: side ? (r.slice(0, -1) + (side === 'L' ? 'R' : 'L')) : null,
+      rayHeight: null,
+    });
+  }
+  for (const c of canvases) if (c.mirror && !canvases.some((k) => k.id === c.mirror)) c.mirror = null;
+  const jointCount = canvases.reduce((s, c) => s + c.jointNames.length, 0);
+  if (jointCount < 2) {
+    throw new SketchExpressError(`no usable facial joints: only ${jointCount} joint could be placed on a canvas (${assigned.map((a) => `"${a.joint}"`).join(', ') || 'none'})`);
+  }
+  return {
+    setup: { version: 1, name: input.name ?? 'Auto-setup', drawingWindow: { width: 600, height: 760 }, skinMesh: null, canvases },
+    assigned,
+    skipped,
+  };
+}
+
+function clean(name: string): string {
+  return name.toLowerCase().replace(/^(bip0?1|mixamorig\d*|def|org|mch)[ :_-]*/, '').replace(/^bip01 /, '');
+}
+
+function dist(a: Vec3, b: Vec3): number {
+  return Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+function round(v: number): number {
+  return Number(v.toPrecision(3));
+}
