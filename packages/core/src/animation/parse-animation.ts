@@ -1,0 +1,117 @@
+import { SketchExpressError, fileLabel } from '../errors.ts';
+import { parsePose } from '../pose/parse-pose.ts';
+import type { Interpolation, Keyframe } from './keyframe.ts';
+import {
+  ANIMATION_DEFAULTS,
+  ANIMATION_FORMAT,
+  INTERPOLATIONS,
+  MAX_ANIMATION_BYTES,
+  MAX_ANIMATION_FPS,
+  MAX_ANIMATION_KEYS,
+  MAX_ANIMATION_SECONDS,
+  type Animation,
+} from './animation.ts';
+
+/**
+ * Reads an animation from JSON text or an already parsed value. Errors name the file, the JSON
+ * path and the bad value, e.g. `walk.json: keys[2].time is 0.5, the same as keys[1].time; …`.
+ * Checks what the file alone can tell: versions, fps, times (≥ 0, strictly increasing), every
+ * pose, and that a canvas has the same edit-point count in every key. Whether the canvases fit
+ * a setup is checked when sampling (sampleAnimation).
+ */
+export function parseAnimation(input: string | unknown, fileName?: string): Animation {
+  const where = fileLabel(fileName);
+  const fail = (msg: string): never => {
+    throw new SketchExpressError(`${where}${msg}`, { file: fileName });
+  };
+  let data: unknown = input;
+  if (typeof input === 'string') {
+    if (input.length > MAX_ANIMATION_BYTES) fail(`animation is ${input.length} characters; the limit is ${MAX_ANIMATION_BYTES}`);
+    try {
+      data = JSON.parse(input);
+    } catch (e) {
+      fail(`not valid JSON (${(e as Error).message})`);
+    }
+  }
+  if (!isObject(data)) return fail('an animation must be a JSON object');
+  if (data.format !== undefined && data.format !== ANIMATION_FORMAT) fail(`format is ${show(data.format)}, expected "${ANIMATION_FORMAT}"`);
+  if (data.version !== 1) fail(`unsupported animation version ${show(data.version)}, expected 1`);
+  if (data.name !== undefined && typeof data.name !== 'string') fail(`name is ${show(data.name)}, expected a string`);
+  const fps = data.fps ?? ANIMATION_DEFAULTS.fps;
+  if (typeof fps !== 'number' || !Number.isFinite(fps) || fps <= 0 || fps > MAX_ANIMATION_FPS) {
+    fail(`fps is ${show(data.fps)}, expected a number > 0 and ≤ ${MAX_ANIMATION_FPS}`);
+  }
+  const interpolation = (data.interpolation ?? ANIMATION_DEFAULTS.interpolation) as Interpolation;
+  if (!INTERPOLATIONS.includes(interpolation)) fail(`interpolation is ${show(data.interpolation)}, expected "linear" or "smooth"`);
+  if (!Array.isArray(data.keys) || data.keys.length === 0) fail(`keys is ${show(data.keys)}, expected a non-empty array of {time, pose}`);
+  const rawKeys = data.keys as unknown[];
+  if (rawKeys.length > MAX_ANIMATION_KEYS) fail(`keys has ${rawKeys.length} entries; the limit is ${MAX_ANIMATION_KEYS}`);
+
+  const keys: Keyframe[] = [];
+  const counts = new Map<string, [number, number]>(); // canvas id → [edit points, first key]
+  rawKeys.forEach((raw, i) => {
+    const at = `keys[${i}]`;
+    if (!isObject(raw)) fail(`${at} is ${show(raw)}, expected an object {time, pose}`);
+    const k = raw as Record<string, unknown>;
+    const t = k.time;
+    if (typeof t !== 'number' || !Number.isFinite(t) || t < 0 || t > MAX_ANIMATION_SECONDS) {
+      fail(`${at}.time is ${show(t)}, expected seconds ≥ 0 and ≤ ${MAX_ANIMATION_SECONDS}`);
+    }
+    const time = t as number;
+    if (i > 0) {
+      const prev = keys[i - 1].timeSec;
+      if (time === prev) fail(`${at}.time is ${time}, the same as keys[${i - 1}].time; two keys cannot share a time`);
+      if (time < prev) fail(`${at}.time is ${time}, before keys[${i - 1}].time ${prev}; keys must be sorted by time`);
+    }
+    if (k.pose === undefined) fail(`${at}.pose is missing; expected a pose as written by solve --pose-out`);
+    let pose;
+    try {
+      pose = parsePose(k.pose);
+    } catch (e) {
+      if (!(e instanceof SketchExpressError)) throw e;
+      return fail(`${at}.pose: ${e.message}`);
+    }
+    for (const [id, c] of Object.entries(pose.canvases)) {
+      const seen = counts.get(id);
+      if (!seen) counts.set(id, [c.editPoints.length, i]);
+      else if (seen[0] !== c.editPoints.length) {
+        fail(`${at}.pose.canvases.${id} has ${c.editPoints.length} edit points, keys[${seen[1]}] has ${seen[0]}; a canvas needs the same count in every key`);
+      }
+    }
+    keys.push({ timeSec: time, pose });
+  });
+  return {
+    format: ANIMATION_FORMAT,
+    version: 1,
+    name: typeof data.name === 'string' ? data.name : '',
+    fps: fps as number,
+    interpolation,
+    keys,
+  };
+}
+
+/** Animation as pretty JSON (stable key order); parseAnimation reads it back unchanged. */
+export function serializeAnimation(animation: Animation): string {
+  const value = {
+    format: ANIMATION_FORMAT,
+    version: 1,
+    name: animation.name,
+    fps: animation.fps,
+    interpolation: animation.interpolation,
+    keys: animation.keys.map((k) => ({
+      time: k.timeSec,
+      pose: { format: k.pose.format, version: 1, name: k.pose.name, canvases: k.pose.canvases },
+    })),
+  };
+  return JSON.stringify(value, null, 2) + '\n';
+}
+
+function show(v: unknown): string {
+  if (v === undefined) return 'missing';
+  const s = JSON.stringify(v);
+  return s === undefined ? String(v) : s.length > 80 ? s.slice(0, 77) + '...' : s;
+}
+
+function isObject(v: unknown): v is Record<string, unknown> {
+  return typeof v === 'object' && v !== null && !Array.isArray(v);
+}

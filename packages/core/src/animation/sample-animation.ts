@@ -1,0 +1,98 @@
+import { SketchExpressError } from '../errors.ts';
+import type { CanvasPose } from '../pose/pose.ts';
+import type { Solver } from '../solver/create-solver.ts';
+import { MAX_ANIMATION_FPS, MAX_ANIMATION_FRAMES, type Animation } from './animation.ts';
+import { samplePose, type NeutralCanvas } from './sample-pose.ts';
+
+/** What sampling needs from a solver (createSolver's Solver has it all). */
+export type AnimationSolver = Pick<Solver, 'setup' | 'jointNames' | 'positions' | 'reset' | 'loadPose' | 'solve' | 'neutralEditPoints' | 'getCanvasOptions'>;
+
+export interface SampleAnimationOptions {
+  /** Overrides the animation's fps. */
+  fps: number;
+}
+
+export interface AnimationSamples {
+  fps: number;
+  /** Sample times in seconds, increasing: every frame k / fps from 0 to the last key, plus every key's own time. */
+  timesSec: Float64Array;
+  /** The solver's joints, in its order. */
+  jointNames: readonly string[];
+  /** Solved world positions, frame-major: positions[3 * (f * jointNames.length + j) + axis]. */
+  positions: Float64Array;
+}
+
+/**
+ * Neutral canvases of the solver's character at the setup's d (the solver is reset first, since
+ * neutral edit points depend on the window, which a loaded pose's d changes).
+ */
+export function neutralCanvasOf(solver: AnimationSolver): NeutralCanvas {
+  solver.reset();
+  const neutral = new Map<string, CanvasPose>();
+  for (const c of solver.setup.canvases) {
+    const ep = solver.neutralEditPoints(c.id);
+    const o = solver.getCanvasOptions(c.id);
+    const editPoints: [number, number][] = [];
+    for (let i = 0; i < ep.length; i += 2) editPoints.push([ep[i] / c.width, ep[i + 1] / c.height]);
+    neutral.set(c.id, { editPoints, d: [o.dx, o.dy], z: o.z });
+  }
+  return (id) => neutral.get(id) ?? null;
+}
+
+/**
+ * Times at which an animation is sampled: k / fps for k = 0 … ⌊last key time · fps⌋, with each
+ * key's exact time merged in (replacing a frame within 1 µs of it), so a player interpolating
+ * linearly between samples still shows every key pose exactly.
+ */
+export function animationSampleTimes(animation: Pick<Animation, 'keys' | 'fps'>, fps = animation.fps): Float64Array {
+  if (!(Number.isFinite(fps) && fps > 0 && fps <= MAX_ANIMATION_FPS)) {
+    throw new SketchExpressError(`fps must be a number > 0 and ≤ ${MAX_ANIMATION_FPS}, got ${fps}`);
+  }
+  if (animation.keys.length === 0) throw new SketchExpressError('the animation has no keys');
+  const eps = 1e-6;
+  const end = animation.keys[animation.keys.length - 1].timeSec;
+  const frames = Math.floor(end * fps + eps) + 1;
+  if (frames > MAX_ANIMATION_FRAMES) {
+    throw new SketchExpressError(`the animation lasts ${end} s: ${frames} frames at ${fps} fps; the limit is ${MAX_ANIMATION_FRAMES} frames`);
+  }
+  const out: number[] = [];
+  let k = 0;
+  for (let f = 0; f < frames; f++) {
+    let t = f / fps;
+    while (k < animation.keys.length && animation.keys[k].timeSec < t - eps) out.push(animation.keys[k++].timeSec);
+    if (k < animation.keys.length && Math.abs(animation.keys[k].timeSec - t) <= eps) t = animation.keys[k++].timeSec;
+    out.push(t);
+  }
+  while (k < animation.keys.length) out.push(animation.keys[k++].timeSec);
+  return Float64Array.from(out);
+}
+
+/**
+ * Samples an animation on one character: at each sample time the pose is interpolated in stroke
+ * space (samplePose, with the character's neutral canvases for keys that lack one) and solved.
+ * Every key is checked against the solver's setup first; an error names the key
+ * (`keys[2].pose: the pose has canvases this setup lacks: "nose"`). Leaves the solver reset.
+ */
+export function sampleAnimation(animation: Animation, solver: AnimationSolver, options: Partial<SampleAnimationOptions> = {}): AnimationSamples {
+  const fps = options.fps ?? animation.fps;
+  const timesSec = animationSampleTimes(animation, fps);
+  animation.keys.forEach((k, i) => {
+    try {
+      solver.loadPose(k.pose);
+    } catch (e) {
+      if (!(e instanceof SketchExpressError)) throw e;
+      throw new SketchExpressError(`keys[${i}].pose: ${e.message}`);
+    }
+  });
+  const neutral = neutralCanvasOf(solver);
+  const J = solver.jointNames.length;
+  const positions = new Float64Array(3 * J * timesSec.length);
+  for (let f = 0; f < timesSec.length; f++) {
+    solver.loadPose(samplePose(animation.keys, timesSec[f], animation.interpolation, neutral));
+    solver.solve();
+    positions.set(solver.positions.subarray(0, 3 * J), 3 * J * f);
+  }
+  solver.reset();
+  solver.solve();
+  return { fps, timesSec, jointNames: solver.jointNames, positions };
+}
