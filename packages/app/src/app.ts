@@ -76,6 +76,9 @@ export class App {
 
   private faceDirty = true;
   private retargetDirty = true;
+  /** The retargeting view waits for its shaders (compiled in parallel) rather than stall a frame. */
+  private retargetCompiled = false;
+  private lastRetargetMs = 0;
   private targetsDirty = true;
 
   constructor(private readonly charactersUrl: string) {
@@ -172,14 +175,9 @@ export class App {
     if (!ch.setup.canvases.some((c) => c.id === this.selected)) this.selected = ch.setup.canvases[0]?.id ?? '';
     ($('character') as HTMLSelectElement).value = ch.entry.name;
 
-    // The drawing window's picture: this character at rest, seen from the front, scaled so its
-    // joints sit under their canvases.
     for (const c of this.characters.values()) { c.solver.reset(); c.solver.solve(); applyPositions(c, c.solver.positions); }
-    const { width, height } = ch.setup.drawingWindow;
-    const cam = fitFrontCamera(ch);
-    const scale = 2;
-    const picture = this.faceStage.snapshot([ch.root], cam, Math.round(width * scale), Math.round(height * scale), 0xe9e6e0);
-    ($('face-image') as HTMLImageElement).src = picture.toDataURL('image/png');
+    this.drawing.layout();
+    this.renderFacePicture();
 
     frameFace(this.faceCamera, ch.faceBox, 2.6);
     this.controls.target.copy(ch.faceBox.getCenter(new THREE.Vector3()));
@@ -187,9 +185,24 @@ export class App {
     this.buildJointsOverlay();
     this.buildTiles();
     this.fillCanvasSelect();
-    this.drawing.layout();
     this.syncAll();
     this.refreshControls();
+  }
+
+  /**
+   * The drawing window's picture: the main character at rest, seen from the front, scaled so its
+   * joints sit under their canvases. Rendered at the size it is shown (a small render is fast on
+   * software GL too). Call with the character at rest.
+   */
+  private renderFacePicture(): void {
+    const { width, height } = this.main.setup.drawingWindow;
+    const k = Math.min(2, this.drawing.pixelScale);
+    const picture = this.faceStage.snapshot([this.main.root], fitFrontCamera(this.main), Math.max(64, Math.round(width * k)), Math.max(64, Math.round(height * k)), 0xe9e6e0);
+    picture.className = 'face-image';
+    picture.id = 'face-image';
+    picture.setAttribute('role', 'img');
+    picture.setAttribute('aria-label', `Front view of ${this.main.entry.name} at rest`);
+    $('face-image').replaceWith(picture);
   }
 
   async setCharacter(name: string): Promise<void> {
@@ -309,7 +322,8 @@ export class App {
   private mirrorLive(id: string, n: number[]): void {
     if (!this.mirror) return;
     const c = this.canvas(this.main, id)!;
-    const twin = c.mirror ? this.canvas(this.main, c.mirror) : undefined;
+    // A setup may name the pair on one side only: look both ways.
+    const twin = c.mirror ? this.canvas(this.main, c.mirror) : this.main.setup.canvases.find((k) => k.mirror === c.id);
     if (!twin || twin.jointNames.length !== c.jointNames.length) return;
     const m = mirrorNormalised(n);
     this.live.set(twin.id, m);
@@ -553,8 +567,11 @@ export class App {
       this.updateJointsOverlay();
       this.faceStage.render(this.jointsOverlay && this.showJoints ? [this.main.root, this.jointsOverlay] : [this.main.root], this.faceCamera);
     }
-    if (this.retargetDirty) {
+    // While a stroke is drawn the main face gets every frame; the side views follow at ~20 fps.
+    const now = performance.now();
+    if (this.retargetDirty && this.retargetCompiled && (!this.drawing.drawing || now - this.lastRetargetMs > 50)) {
       this.retargetDirty = false;
+      this.lastRetargetMs = now;
       this.renderTiles();
     }
   };
@@ -609,6 +626,20 @@ export class App {
     this.buildTilesControls();
     host.addEventListener('scroll', () => { this.retargetDirty = true; }, { passive: true });
     this.retargetDirty = true;
+    this.compileTiles();
+  }
+
+  private compileTiles(): void {
+    const stage = this.retargetStage;
+    const tile = this.tiles[0];
+    if (!tile) return;
+    const roots = this.tiles.map((t) => t.character.root);
+    for (const r of roots) stage.scene.add(r);
+    // Without parallel compilation compileAsync would block just the same: let the first render do it.
+    const parallel = stage.renderer.extensions.has('KHR_parallel_shader_compile');
+    const done = parallel ? stage.renderer.compileAsync(stage.scene, tile.camera) : Promise.resolve();
+    for (const r of roots) stage.scene.remove(r);
+    done.catch(() => {}).finally(() => { this.retargetCompiled = true; this.retargetDirty = true; });
   }
 
   /** Per-target d sliders (multipliers of every canvas's d on that character). */
@@ -851,6 +882,12 @@ export class App {
   }
 
   get mainName(): string { return this.main.entry.name; }
+
+  /** Which joints the last solve stopped at a collision, and the solver's warnings. */
+  diagnostics(): { collided: string[]; warnings: string[] } {
+    const s = this.main.solver;
+    return { collided: s.jointNames.filter((_, i) => s.collided[i]), warnings: [...s.warnings] };
+  }
 }
 
 function checkSession(raw: unknown): Session {

@@ -16,6 +16,7 @@ export interface SketchExpressApi {
   save(): Promise<void>;
   stats(): { readyMs: number; handlerMs: number[] };
   messages(): { kind: string; text: string }[];
+  diagnostics(): { collided: string[]; warnings: string[] };
 }
 
 declare global {
@@ -36,6 +37,7 @@ export function installTestApi(app: App): void {
     redo: () => app.redo(),
     save: async () => { await app.saveNow(); },
     stats: () => ({ readyMs: app.readyTimeMs, handlerMs: [...app.handlerMs] }),
+    diagnostics: () => app.diagnostics(),
     messages: () => app.messages.log.map(({ kind, text }) => ({ kind, text })),
   };
 }

@@ -71,6 +71,9 @@ export class DrawingWindow {
 
   get drawing(): boolean { return this.gesture !== null; }
 
+  /** Device pixels per drawing-window pixel, as laid out now. */
+  get pixelScale(): number { return this.scale * this.dpr; }
+
   invalidate(): void { this.dirty = true; }
 
   /** Fits the drawing window into its host, keeping the setup's aspect ratio. */

@@ -1,0 +1,88 @@
+#!/usr/bin/env node
+// npm run bench:app — headless chromium: pointer-move handler time (solve + skin update) at a
+// 240 Hz input rate, navigation → ready time, and the gzipped JS bundle size (models excluded).
+import { readdirSync, readFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { gzipSync } from 'node:zlib';
+import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
+
+const appDir = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+const json = process.argv.includes('--json');
+const RATE_HZ = 240;
+const SECONDS = 4;
+
+function quantile(sorted, q) {
+  if (!sorted.length) return NaN;
+  const i = Math.min(sorted.length - 1, Math.max(0, Math.round(q * (sorted.length - 1))));
+  return sorted[i];
+}
+
+function bundleGzipBytes() {
+  const dir = join(appDir, 'dist', 'app-assets');
+  let total = 0;
+  for (const f of readdirSync(dir)) if (f.endsWith('.js')) total += gzipSync(readFileSync(join(dir, f)), { level: 9 }).length;
+  return total;
+}
+
+async function main() {
+  if (!chromiumAvailable()) throw new Error('no /usr/bin/chromium (apt-get install -y chromium)');
+  const source = characterSource();
+  if (!source) throw new Error('no characters: neither assets/characters/index.json nor the shared MakeHuman fixture');
+  const server = await startApp({ dev: source.dev });
+  const chrome = await launchBrowser();
+  try {
+    const page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 } });
+    const readyRuns = [];
+    for (let run = 0; run < 3; run++) {
+      await page.goto(server.url + source.query);
+      await page.waitForFunction(() => window.sketchExpress);
+      await page.evaluate(() => window.sketchExpress.ready);
+      readyRuns.push(await page.evaluate(() => window.sketchExpress.stats().readyMs));
+    }
+    const canvases = await page.evaluate(() => window.sketchExpress.getCanvases());
+    const canvas = canvases.find((c) => /upper.?lip/i.test(c.id)) ?? canvases[0];
+    const cdp = await page.context().newCDPSession(page);
+    const { x, y, width: w, height: h } = canvas.rect;
+    const send = (type, px, py) => cdp.send('Input.dispatchMouseEvent', { type, x: px, y: py, button: 'left', buttons: type === 'mouseReleased' ? 0 : 1, clickCount: 1 });
+    const before = (await page.evaluate(() => window.sketchExpress.stats().handlerMs.length));
+    // Strokes of one second each, samples spaced 1/240 s apart in wall-clock time.
+    const period = 1000 / RATE_HZ;
+    for (let s = 0; s < SECONDS; s++) {
+      const n = RATE_HZ;
+      await send('mousePressed', x + w * 0.05, y + h * 0.3);
+      const t0 = performance.now();
+      const pending = [];
+      for (let i = 1; i <= n; i++) {
+        const u = i / n;
+        const target = t0 + i * period;
+        while (performance.now() < target) await new Promise((r) => setImmediate(r));
+        pending.push(send('mouseMoved', x + w * (0.05 + 0.9 * u), y + h * (0.3 + 0.4 * Math.sin(Math.PI * u * (1 + s % 2)))));
+      }
+      await Promise.all(pending);
+      await send('mouseReleased', x + w * 0.95, y + h * 0.3);
+    }
+    await page.waitForTimeout(200);
+    const samples = (await page.evaluate(() => window.sketchExpress.stats().handlerMs)).slice(before).sort((a, b) => a - b);
+    const result = {
+      handlerMs: { p50: quantile(samples, 0.5), p95: quantile(samples, 0.95), max: samples[samples.length - 1], events: samples.length },
+      inputHz: RATE_HZ,
+      readyMs: { first: readyRuns[0], median: [...readyRuns].sort((a, b) => a - b)[1] },
+      bundleGzipKB: bundleGzipBytes() / 1024,
+      characters: source.dev ? 'dev fixture (MakeHuman default rig)' : 'bundled cast',
+    };
+    if (json) console.log(JSON.stringify(result));
+    else {
+      console.log(`Sketch Express app benchmark (headless chromium, software GL; characters: ${result.characters})`);
+      console.log(`  pointer-move handler (solve + skin update), ${RATE_HZ} Hz input, ${samples.length} handler calls:`);
+      console.log(`    p50 ${result.handlerMs.p50.toFixed(3)} ms   p95 ${result.handlerMs.p95.toFixed(3)} ms   max ${result.handlerMs.max.toFixed(3)} ms   (target p95 ≤ 2 ms)`);
+      console.log(`  navigation → ready: first load ${result.readyMs.first.toFixed(0)} ms, median of 3 ${result.readyMs.median.toFixed(0)} ms   (target ≤ 2000 ms)`);
+      console.log(`  JS bundle, gzipped, models excluded: ${result.bundleGzipKB.toFixed(1)} kB   (target ≤ 400 kB)`);
+    }
+  } finally {
+    await chrome.close();
+    await server.close();
+  }
+}
+
+main().catch((e) => { console.error(`error: ${e.message ?? e}`); process.exit(1); });
