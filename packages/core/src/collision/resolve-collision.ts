@@ -13,9 +13,9 @@ const dir = [0, 0, 0];
 
 /**
  * Collision detection (paper §4.2, Figures 6–7), without memory: the joint travels from `from`
- * (its rest position) toward `to`; along s = to − from a ray is cast against each collider and,
- * for self-collision, from p_aux = from + n·height against the skin. The first hit p_i, less the
- * collision distance, is the collision point p_c, and the joint stops there. The result
+ * (its rest position) toward `to`; along s = to − from a ray is cast against each collider. The
+ * first hit p_i, less the collision distance, is the collision point p_c, and the joint stops
+ * there. Self-collision (`self`, the skin) looks ahead from the target instead (see below). The result
  * depends only on the pose, so re-solving, retargeting and animation give the same answer.
  * Because the ray covers the whole path, a joint that starts outside a closed collider never
  * ends inside it. Returns true when the joint was stopped; `out` gets the final position.
@@ -47,10 +47,14 @@ export function resolveCollision(
     if (colliders[i].raycast(from, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
   }
   if (self) {
-    origin[0] = from[0] + normal[0] * options.height;
-    origin[1] = from[1] + normal[1] * options.height;
-    origin[2] = from[2] + normal[2] * options.height;
-    if (self.raycast(origin, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
+    // Self-collision looks ahead from the target, as in the paper: p_aux = j1 + n·height, a ray
+    // along s; skin closer than the collision distance pushes the joint back by the overlap. The
+    // lift keeps the ray off the skin the joint slides on; a path test would hit every concave
+    // fold of the face (mouth corners, nostrils) and freeze the joint.
+    origin[0] = to[0] + normal[0] * options.height;
+    origin[1] = to[1] + normal[1] * options.height;
+    origin[2] = to[2] + normal[2] * options.height;
+    if (self.raycast(origin, dir, 0, options.distance, hit)) allowed = Math.min(allowed, len - (options.distance - hit.distance));
   }
   if (allowed >= len) return false;
   const s = Math.max(0, allowed);

@@ -9,8 +9,9 @@ const probe = [0, 0, 0];
 /**
  * Stage 2, Z-tangent (paper §4.1, Figure 5). j1 is the joint after Stage 1 (new X, Y, rest Z).
  * p_aux = j1 + n·h; a ray from p_aux along −n meets the reference mesh at the skin point below
- * the new X, Y; the joint goes there plus its rest offset along n. h grows by the joint's rest
- * depth so the ray starts outside the skin even for joints inside the head.
+ * the new X, Y; the joint goes there plus its rest offset along n. h (frame.height) is the
+ * canvas's ray height plus the joint's rest depth, so the ray starts outside the skin even for
+ * joints inside the head, and is the same ray that measured the rest offset.
  *
  * When the ray misses (over an eye opening, beyond the silhouette) the joint keeps j1's X, Y
  * motion and takes its depth from the closest skin point: j = j1 + n·(n·(c − j1) + offset).
@@ -20,19 +21,21 @@ export function castZTangent(
   j1: ArrayLike<number>,
   frame: JointFrame,
   skin: Surface,
-  rayHeight: number,
   out: Float64Array,
   offset = 0,
 ): boolean {
   const n = frame.normal;
-  const h = rayHeight + Math.max(0, -frame.offset);
+  // The same height as at rest, so a neutral stroke casts the very ray that measured the offset.
+  const h = frame.height;
   origin[0] = j1[0] + n[0] * h;
   origin[1] = j1[1] + n[1] * h;
   origin[2] = j1[2] + n[2] * h;
   dir[0] = -n[0];
   dir[1] = -n[1];
   dir[2] = -n[2];
-  if (skin.raycast(origin, dir, 0, 2 * h + rayHeight, hit)) {
+  // Hits far below the expected depth are another layer (the inside of the mouth, the back of
+  // the head) seen through a hole: treat them as misses.
+  if (skin.raycast(origin, dir, 0, 2 * h, hit)) {
     out[offset] = hit.point[0] + n[0] * frame.offset;
     out[offset + 1] = hit.point[1] + n[1] * frame.offset;
     out[offset + 2] = hit.point[2] + n[2] * frame.offset;

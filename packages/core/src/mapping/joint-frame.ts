@@ -9,6 +9,8 @@ import { createHit, type Surface } from '../ray/surface.ts';
 export interface JointFrame {
   normal: [number, number, number];
   offset: number;
+  /** Height of p_aux above the joint along n: the canvas's ray height plus the joint's depth under the skin. */
+  height: number;
 }
 
 const hit = createHit();
@@ -27,6 +29,7 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
     out.normal[1] = 0;
     out.normal[2] = 1;
     out.offset = 0;
+    out.height = rayHeight;
     return out;
   }
   const nx = hit.normal[0], ny = hit.normal[1], nz = hit.normal[2];
@@ -35,12 +38,13 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   out.normal[2] = nz;
   const signed = (rest[0] - hit.point[0]) * nx + (rest[1] - hit.point[1]) * ny + (rest[2] - hit.point[2]) * nz;
   const h = rayHeight + Math.max(0, -signed);
+  out.height = h;
   origin[0] = rest[0] + nx * h;
   origin[1] = rest[1] + ny * h;
   origin[2] = rest[2] + nz * h;
   dir[0] = -nx;
   dir[1] = -ny;
   dir[2] = -nz;
-  out.offset = skin.raycast(origin, dir, 0, 2 * h + rayHeight, hit) ? hit.distance - h : signed;
+  out.offset = skin.raycast(origin, dir, 0, 2 * h, hit) ? hit.distance - h : signed;
   return out;
 }

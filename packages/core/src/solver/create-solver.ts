@@ -154,9 +154,9 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       if (s) colliders.push(s);
       else warnings.push(`canvas "${c.id}": collider mesh "${m}" not found; collisions with it are off`);
     }
-    const rayHeight = c.rayHeight ?? 0.25 * faceSize;
+    const rayHeight = c.rayHeight ?? 0.05 * faceSize;
     for (let i = 0; i < joints.length; i++) {
-      frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0 });
+      frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight });
     }
     const st: CanvasState = {
       canvas: c,
@@ -211,7 +211,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       j1[0] = st.mapped[2 * i];
       j1[1] = st.mapped[2 * i + 1];
       j1[2] = restTmp[2];
-      if (opt.z === 'tangent') castZTangent(j1, frame, skin, st.rayHeight, target);
+      if (opt.z === 'tangent') castZTangent(j1, frame, skin, target);
       else if (opt.z === 'normal') castZNormal(restTmp, frame, j1[1] - restTmp[1], target);
       else target.set(j1);
       collided[j] = 0;

@@ -1,0 +1,85 @@
+import { describe, expect, it } from 'vitest';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import fc from 'fast-check';
+import { parseSetup } from '@sketch-express/core';
+import { createModelSolver } from '../src/model/create-model-solver.ts';
+import { readModelBytes } from '../src/model/read-model.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
+import { runCli } from './run-cli.ts';
+
+const cast = JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
+
+async function load(entry: { model: string; setup: string }) {
+  const model = await readModelBytes(new Uint8Array(readFileSync(join(REPO_ROOT, entry.model))), entry.model);
+  const setup = parseSetup(readFileSync(join(REPO_ROOT, entry.setup), 'utf8'), { fileName: entry.setup, jointNames: model.joints.keys() });
+  return { model, setup };
+}
+
+describe('sketch-express characters', () => {
+  it('--json lists the cast with paths relative to the repo root, default first', async () => {
+    const r = await runCli(['characters', '--json']);
+    expect(r.code).toBe(0);
+    const list = JSON.parse(r.stdout);
+    expect(list.length).toBeGreaterThanOrEqual(5);
+    expect(Object.keys(list[0])).toEqual(['name', 'model', 'setup']);
+    expect(list[0]).toEqual({ name: cast[0].name, model: cast[0].model, setup: cast[0].setup });
+    for (const c of list) expect(c.model).toMatch(/^assets\/characters\/.+\.glb$/);
+  });
+});
+
+describe('the engine on every bundled character', () => {
+  for (const entry of cast) {
+    it(`${entry.name}: the neutral curve gives the neutral face within 0.1 mm (Z-tangent, collisions on)`, async () => {
+      const { model, setup } = await load(entry);
+      const solver = createModelSolver(model, setup);
+      expect(solver.warnings).toEqual([]);
+      for (const c of setup.canvases) solver.setEditPoints(c.id, solver.neutralEditPoints(c.id));
+      solver.solve();
+      let worst = 0;
+      for (let i = 0; i < solver.positions.length; i++) worst = Math.max(worst, Math.abs(solver.positions[i] - solver.restPositions[i]));
+      expect(worst).toBeLessThan(1e-4);
+    });
+  }
+
+  it(`seed 2026: random strokes on ${cast[0].name} give finite joints that stay near the face`, async () => {
+    const { model, setup } = await load(cast[0]);
+    const solver = createModelSolver(model, setup);
+    fc.assert(
+      fc.property(
+        fc.constantFrom(...setup.canvases),
+        fc.array(fc.tuple(fc.double({ min: -50, max: 450, noNaN: true }), fc.double({ min: -50, max: 250, noNaN: true })), { minLength: 2, maxLength: 30 }),
+        fc.constantFrom('index' as const, 'arclength' as const),
+        (canvas, points, mode) => {
+          solver.setStroke(canvas.id, points.flat(), mode);
+          solver.solve();
+          for (let i = 0; i < solver.positions.length; i++) {
+            expect(Number.isFinite(solver.positions[i])).toBe(true);
+            // No joint leaves the face by more than the face size.
+            expect(Math.abs(solver.positions[i] - solver.restPositions[i])).toBeLessThan(solver.faceSize);
+          }
+        },
+      ),
+      { seed: 2026, numRuns: 150 },
+    );
+  });
+
+  it('a smile drawn on the upper lip raises both mouth corners on every character (sketch once, use many)', async () => {
+    const pose = {
+      format: 'sketch-express-pose' as const,
+      version: 1 as const,
+      name: 'smile',
+      canvases: { upperLip: { editPoints: [[0, 0.05], [0.17, 0.45], [0.33, 0.6], [0.5, 0.65], [0.67, 0.6], [0.83, 0.45], [1, 0.05]] as [number, number][], d: [0.01, 0.008] as [number, number], z: 'tangent' as const } },
+    };
+    for (const entry of cast) {
+      const { model, setup } = await load(entry);
+      const solver = createModelSolver(model, setup);
+      solver.loadPose(pose);
+      solver.solve();
+      for (const corner of ['lips.L', 'lips.R']) {
+        const i = solver.jointIndex(corner);
+        expect(solver.positions[3 * i + 1] - solver.restPositions[3 * i + 1], `${entry.name} ${corner}`).toBeGreaterThan(0.001);
+      }
+    }
+  });
+});
