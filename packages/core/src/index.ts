@@ -15,7 +15,7 @@ export { mapToWindow, mapFromWindow } from './mapping/map-to-window.ts';
 export { computeJointFrame, type JointFrame } from './mapping/joint-frame.ts';
 export { castZTangent, castZNormal } from './mapping/cast-z-tangent.ts';
 
-export { createHit, type Surface, type SurfaceHit } from './ray/surface.ts';
+export { computeBounds, createHit, segmentHitsBox, type Surface, type SurfaceHit } from './ray/surface.ts';
 export { createBruteForceSurface } from './ray/brute-force-surface.ts';
 
 export { resolveCollision, isStrokeAllowedAfterCollision, type CollisionOptions } from './collision/resolve-collision.ts';

@@ -1,6 +1,6 @@
 import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshBasicMaterial, Ray, Raycaster, Triangle, Vector3 } from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
-import type { Surface, SurfaceHit } from '@sketch-express/core';
+import { computeBounds, type Surface, type SurfaceHit } from '@sketch-express/core';
 
 /** Triangle mesh in world space: flat positions, optional index and vertex normals. */
 export interface SurfaceMesh {
@@ -34,13 +34,14 @@ const _target = { point: new Vector3(), distance: Infinity, faceIndex: -1 };
 export function createBvhSurface(mesh: SurfaceMesh, options: SurfaceOptions = {}): Surface {
   const geometry = new BufferGeometry();
   geometry.setAttribute('position', new BufferAttribute(Float32Array.from(mesh.positions), 3));
-  if (mesh.normals) geometry.setAttribute('normal', new BufferAttribute(Float32Array.from(mesh.normals), 3));
+  // Normals stay out of the BVH's geometry: three-mesh-bvh would interpolate (and allocate) one
+  // per hit; we interpolate only the normal we need, from the hit triangle.
+  const nor = mesh.normals ? new BufferAttribute(Float32Array.from(mesh.normals), 3) : null;
   const vertexCount = mesh.positions.length / 3;
   if (mesh.index) geometry.setIndex(new BufferAttribute(vertexCount > 65535 ? Uint32Array.from(mesh.index) : Uint16Array.from(mesh.index), 1));
   const useBvh = options.bvh !== false;
   const bvh = useBvh ? new MeshBVH(geometry) : null;
   const pos = geometry.attributes.position as BufferAttribute;
-  const nor = (geometry.attributes.normal as BufferAttribute | undefined) ?? null;
   const triangleCount = geometry.index ? geometry.index.count / 3 : pos.count / 3;
 
   const material = new MeshBasicMaterial({ side: DoubleSide });
@@ -75,6 +76,7 @@ export function createBvhSurface(mesh: SurfaceMesh, options: SurfaceOptions = {}
   }
 
   return {
+    bounds: computeBounds(mesh.positions),
     raycast(origin, dir, near, far, out) {
       _ray.origin.set(origin[0], origin[1], origin[2]);
       _ray.direction.set(dir[0], dir[1], dir[2]);

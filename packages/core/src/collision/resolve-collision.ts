@@ -1,4 +1,4 @@
-import { createHit, type Surface } from '../ray/surface.ts';
+import { createHit, segmentHitsBox, type Surface } from '../ray/surface.ts';
 
 export interface CollisionOptions {
   /** Gap kept before the hit (the paper's collision distance), model units. */
@@ -44,7 +44,9 @@ export function resolveCollision(
   const far = len + options.distance;
   let allowed = len;
   for (let i = 0; i < colliders.length; i++) {
-    if (colliders[i].raycast(from, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
+    const c = colliders[i];
+    if (c.bounds && !segmentHitsBox(from, dir, far, c.bounds, 0)) continue;
+    if (c.raycast(from, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
   }
   if (self) {
     // Self-collision looks ahead from the target, as in the paper: p_aux = j1 + n·height, a ray

@@ -1,4 +1,4 @@
-import { createHit, type Surface, type SurfaceHit } from './surface.ts';
+import { computeBounds, createHit, type Surface, type SurfaceHit } from './surface.ts';
 
 const EPS = 1e-9;
 
@@ -16,6 +16,7 @@ export function createBruteForceSurface(
   const vid = (t: number, k: number) => (index ? index[3 * t + k] : 3 * t + k);
   const best = createHit();
   return {
+    bounds: computeBounds(positions),
     raycast(o, d, near, far, out) {
       let found = false;
       let bestT = far;
