@@ -34,8 +34,10 @@ export function segmentHitsBox(
   let t0 = 0;
   let t1 = length;
   for (let k = 0; k < 3; k++) {
-    const lo = box.min[k] - margin;
-    const hi = box.max[k] + margin;
+    // A hair of slack, as in the triangle tests, so grazing rays are never culled.
+    const slack = margin + 1e-9 * (box.max[k] - box.min[k] + 1);
+    const lo = box.min[k] - slack;
+    const hi = box.max[k] + slack;
     if (Math.abs(dir[k]) < 1e-15) {
       if (origin[k] < lo || origin[k] > hi) return false;
       continue;
