@@ -1,5 +1,6 @@
 import { SketchExpressError } from '@sketch-express/core';
 import { processIO, UsageError, type CliIO } from './io.ts';
+import { ANIMATE_USAGE, animateCommand } from './commands/animate.ts';
 import { CHARACTERS_USAGE, charactersCommand } from './commands/characters.ts';
 import { RETARGET_USAGE, retargetCommand } from './commands/retarget.ts';
 import { SOLVE_USAGE, solveCommand } from './commands/solve.ts';
@@ -9,6 +10,7 @@ import { SETUP_USAGE, setupCommand } from './commands/setup.ts';
 const COMMANDS: Record<string, { run: (argv: string[], io: CliIO) => Promise<number>; usage: string }> = {
   solve: { run: solveCommand, usage: SOLVE_USAGE },
   retarget: { run: retargetCommand, usage: RETARGET_USAGE },
+  animate: { run: animateCommand, usage: ANIMATE_USAGE },
   validate: { run: validateCommand, usage: VALIDATE_USAGE },
   characters: { run: charactersCommand, usage: CHARACTERS_USAGE },
   setup: { run: setupCommand, usage: SETUP_USAGE },

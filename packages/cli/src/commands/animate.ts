@@ -1,0 +1,181 @@
+import { basename, extname, join } from 'node:path';
+import { Logger } from '@gltf-transform/core';
+import {
+  parseAnimation,
+  sampleAnimation,
+  SketchExpressError,
+  Z_MODES,
+  MAX_ANIMATION_FPS,
+  type Animation,
+  type Setup,
+  type SolverOptions,
+  type ZMode,
+} from '@sketch-express/core';
+import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
+import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { loadModel, loadSetup } from '../load.ts';
+import { addAnimationClip } from '../model/add-animation-clip.ts';
+import { addKeyMorphTargets } from '../model/add-key-morph-targets.ts';
+import { createModelSolver } from '../model/create-model-solver.ts';
+import { createIO, findSkinMesh } from '../model/read-model.ts';
+import { posedPositions } from './solve.ts';
+
+export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
+    [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--json]
+    or --out-dir D [...] A.glb B.glb ...   (the same animation on many models)`;
+
+/** Relative to the face size: 1e-6 of a 0.2 m face is 0.2 µm, far below float32 precision at 1 m. */
+const MOVE_TOLERANCE = 1e-6;
+
+interface AnimateOptions {
+  setupFile: string;
+  animationFile: string;
+  animation: Animation;
+  fps: number | undefined;
+  blendshapes: boolean;
+  solverOptions: Partial<SolverOptions>;
+}
+
+export interface AnimateResult {
+  model: string;
+  out: string;
+  clip: string;
+  fps: number;
+  samples: number;
+  durationSec: number;
+  channels: number;
+  morphTargets: string[];
+  bytes: number;
+}
+
+/**
+ * Keyframe animation (paper §5, Facial Animation) exported for real players: the animation's key
+ * poses are interpolated in stroke space, solved on the character at every frame and written into
+ * the character's GLB as a named glTF clip of joint translations; optionally every key pose also
+ * becomes a morph target on the skin mesh.
+ */
+export async function animateCommand(argv: string[], io: CliIO): Promise<number> {
+  const { values, positionals } = parseCommandArgs(
+    'animate',
+    argv,
+    {
+      model: { type: 'string' },
+      setup: { type: 'string' },
+      animation: { type: 'string' },
+      fps: { type: 'string' },
+      out: { type: 'string' },
+      'out-dir': { type: 'string' },
+      blendshapes: { type: 'string' },
+      z: { type: 'string' },
+      collisions: { type: 'string' },
+      json: { type: 'boolean' },
+    },
+    true,
+  );
+  const setupFile = requireOption('animate', values.setup, 'setup');
+  const animationFile = requireOption('animate', values.animation, 'animation');
+  if (!values.out === !values['out-dir']) throw new UsageError('animate: give exactly one of --out (one model) or --out-dir (many models)');
+  const models = [...(values.model ? [values.model] : []), ...positionals];
+  if (values.out !== undefined) {
+    if (!values.model) throw new UsageError('animate: missing --model');
+    if (positionals.length) throw new UsageError(`animate: --out writes one model; use --out-dir for ${models.length} models`);
+  } else if (models.length === 0) throw new UsageError('animate: give at least one model (--model M.glb or A.glb B.glb ...)');
+  let fps: number | undefined;
+  if (values.fps !== undefined) {
+    fps = Number(values.fps);
+    if (values.fps.trim() === '' || !Number.isFinite(fps) || fps <= 0 || fps > MAX_ANIMATION_FPS) {
+      throw new UsageError(`animate: --fps must be a number > 0 and ≤ ${MAX_ANIMATION_FPS}, got "${values.fps}"`);
+    }
+  }
+  const blendshapes = (oneOf('animate', 'blendshapes', values.blendshapes, ['keys', 'none'] as const) ?? 'none') === 'keys';
+  const z = oneOf<ZMode>('animate', 'z', values.z, Z_MODES) ?? null;
+  const collisions = oneOf('animate', 'collisions', values.collisions, ['on', 'off'] as const);
+
+  const animation = parseAnimation(await readText(io, animationFile), animationFile);
+  const options: AnimateOptions = {
+    setupFile,
+    animationFile,
+    animation,
+    fps,
+    blendshapes,
+    solverOptions: { z, collisions: collisions === undefined ? null : collisions === 'on' },
+  };
+
+  if (values.out !== undefined) {
+    const r = await animateOne(io, values.model!, values.out, null, options);
+    io.stdout(values.json ? JSON.stringify(r) + '\n' : summary(r));
+    return 0;
+  }
+  // Many models: like retarget, one bad model is reported and the others are still written.
+  const setup = await loadSetup(io, setupFile);
+  const results: (AnimateResult | { model: string; error: string })[] = [];
+  for (const file of models) {
+    const out = join(values['out-dir']!, basename(file, extname(file)) + '.glb');
+    try {
+      const r = await animateOne(io, file, out, setup, options);
+      results.push(r);
+      if (!values.json) io.stdout(summary(r));
+    } catch (e) {
+      if (!(e instanceof SketchExpressError)) throw e;
+      results.push({ model: file, error: e.message });
+      io.stderr(`error: ${e.message}\n`);
+    }
+  }
+  if (values.json) io.stdout(JSON.stringify({ results }) + '\n');
+  return results.some((r) => 'error' in r) ? 1 : 0;
+}
+
+async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Setup | null, o: AnimateOptions): Promise<AnimateResult> {
+  const model = await loadModel(io, file);
+  // One model: check the setup against it for line numbers (like solve); many: name the model.
+  const setup = sharedSetup ?? (await loadSetup(io, o.setupFile, model));
+  let solver;
+  try {
+    solver = createModelSolver(model, setup, o.solverOptions);
+  } catch (e) {
+    if (!(e instanceof SketchExpressError) || !sharedSetup) throw e;
+    throw new SketchExpressError(`${file}: ${e.message}`, { file });
+  }
+  for (const w of solver.warnings) io.stderr(`warning: ${file}: ${w}\n`);
+  let samples;
+  try {
+    samples = sampleAnimation(o.animation, solver, o.fps === undefined ? {} : { fps: o.fps });
+  } catch (e) {
+    if (!(e instanceof SketchExpressError)) throw e;
+    throw new SketchExpressError(`${o.animationFile}: ${e.message}`, { file: o.animationFile });
+  }
+  const tolerance = MOVE_TOLERANCE * solver.faceSize;
+  const clipName = o.animation.name || basename(o.animationFile, extname(o.animationFile));
+  const clip = addAnimationClip(model, samples, clipName, tolerance);
+
+  let morphTargets: string[] = [];
+  if (o.blendshapes) {
+    const poses = o.animation.keys.map((k, i) => {
+      solver.loadPose(k.pose);
+      solver.solve();
+      return { name: k.pose.name || `key${i}`, posed: posedPositions(solver) };
+    });
+    solver.reset();
+    morphTargets = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), poses, tolerance).names;
+  }
+  // gltf-transform's size hint about the character's own sparse blendshapes is not for CLI users.
+  const bytes = await createIO().setLogger(new Logger(Logger.Verbosity.ERROR)).writeBinary(model.document);
+  await writeAtomic(io, out, bytes);
+  return {
+    model: file,
+    out,
+    clip: clip.name,
+    fps: samples.fps,
+    samples: clip.samples,
+    durationSec: clip.durationSec,
+    channels: clip.channels.length,
+    morphTargets,
+    bytes: bytes.byteLength,
+  };
+}
+
+function summary(r: AnimateResult): string {
+  let s = `${r.model} → ${r.out}: clip "${r.clip}", ${r.durationSec.toFixed(3)} s, ${r.samples} samples at ${r.fps} fps, ${r.channels} joint translation channels`;
+  if (r.morphTargets.length) s += `, ${r.morphTargets.length} morph targets (${r.morphTargets.map((n) => `"${n}"`).join(', ')})`;
+  return s + '\n';
+}
