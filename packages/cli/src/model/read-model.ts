@@ -38,7 +38,7 @@ export function createIO(): NodeIO {
  */
 export async function readModelBytes(bytes: Uint8Array, file: string): Promise<Model> {
   if (bytes.byteLength > MAX_MODEL_BYTES) {
-    throw new SketchExpressError(`${file}: ${(bytes.byteLength / 1e6).toFixed(1)} MB is over the ${MAX_MODEL_BYTES / 1e6} MB limit`, { file });
+    throw new SketchExpressError(`${file}: ${(bytes.byteLength / 2 ** 20).toFixed(1)} MiB is over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
   }
   let document: Document;
   try {

@@ -1,0 +1,38 @@
+import { describe, expect, it } from 'vitest';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import fc from 'fast-check';
+import { SketchExpressError } from '@sketch-express/core';
+import { MAX_MODEL_BYTES, readModelBytes } from '../src/model/read-model.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
+
+const GLB = new Uint8Array(readFileSync(join(REPO_ROOT, 'assets/characters/ava.glb')));
+
+describe('model import never crashes on bad bytes', () => {
+  it('seed 808: truncated and byte-flipped GLBs either load or throw SketchExpressError naming the file', async () => {
+    await fc.assert(
+      fc.asyncProperty(fc.integer({ min: 0, max: GLB.length }), fc.array(fc.tuple(fc.nat(GLB.length - 1), fc.integer({ min: 0, max: 255 })), { maxLength: 8 }), async (cut, flips) => {
+        const bytes = GLB.slice(0, cut);
+        for (const [at, v] of flips) if (at < bytes.length) bytes[at] = v;
+        try {
+          const model = await readModelBytes(bytes, 'fuzz.glb');
+          expect(model.joints).toBeInstanceOf(Map);
+        } catch (e) {
+          expect(e).toBeInstanceOf(SketchExpressError);
+          expect((e as Error).message.startsWith('fuzz.glb: ')).toBe(true);
+        }
+      }),
+      { seed: 808, numRuns: 60 },
+    );
+  });
+
+  it('a huge upload is refused before parsing', async () => {
+    const huge = new Uint8Array(MAX_MODEL_BYTES + 1);
+    await expect(readModelBytes(huge, 'huge.glb')).rejects.toThrow(/huge\.glb: 100\.0 MiB is over the 100 MiB limit/);
+  });
+
+  it('empty and non-glTF input get a clear message', async () => {
+    await expect(readModelBytes(new Uint8Array(), 'empty.glb')).rejects.toThrow(/empty\.glb: not a readable GLB/);
+    await expect(readModelBytes(new TextEncoder().encode('{"asset": 1}'), 'text.glb')).rejects.toThrow(/text\.glb: not a readable GLB/);
+  });
+});
