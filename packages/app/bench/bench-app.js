@@ -64,8 +64,41 @@ async function main() {
     }
     await page.waitForTimeout(200);
     const samples = (await page.evaluate(() => window.sketchExpress.stats().handlerMs)).slice(before).sort((a, b) => a - b);
+
+    // The same strokes as pen events dispatched in the page on a 240 Hz clock: Chromium does not
+    // coalesce these, so every sample runs the handler (the worst case for a high-rate pen).
+    const before2 = await page.evaluate(() => window.sketchExpress.stats().handlerMs.length);
+    await page.evaluate(({ x, y, w, h, rate, seconds }) => new Promise((done) => {
+      const ink = document.getElementById('ink');
+      const period = 1000 / rate;
+      const fire = (type, u, s) => ink.dispatchEvent(new PointerEvent(type, {
+        bubbles: true, cancelable: true, pointerId: 7, pointerType: 'pen', isPrimary: true, pressure: type === 'pointerup' ? 0 : 0.6, buttons: type === 'pointerup' ? 0 : 1,
+        clientX: x + w * (0.05 + 0.9 * u), clientY: y + h * (0.3 + 0.4 * Math.sin(Math.PI * u * (1 + s % 2))),
+      }));
+      const channel = new MessageChannel();
+      let stroke = 0, i = 0, t0 = performance.now();
+      fire('pointerdown', 0, 0);
+      channel.port1.onmessage = () => {
+        const due = t0 + (i + 1) * period;
+        if (performance.now() >= due) {
+          i++;
+          fire('pointermove', i / rate, stroke);
+          if (i === rate) {
+            fire('pointerup', 1, stroke);
+            stroke++;
+            if (stroke === seconds) return done();
+            i = 0; t0 = performance.now();
+            fire('pointerdown', 0, stroke);
+          }
+        }
+        channel.port2.postMessage(0);
+      };
+      channel.port2.postMessage(0);
+    }), { x, y, w, h, rate: RATE_HZ, seconds: SECONDS });
+    const paced = (await page.evaluate(() => window.sketchExpress.stats().handlerMs)).slice(before2).sort((a, b) => a - b);
     const result = {
       handlerMs: { p50: quantile(samples, 0.5), p95: quantile(samples, 0.95), max: samples[samples.length - 1], events: samples.length },
+      pacedHandlerMs: { p50: quantile(paced, 0.5), p95: quantile(paced, 0.95), max: paced[paced.length - 1], events: paced.length },
       inputHz: RATE_HZ,
       readyMs: { first: readyRuns[0], median: [...readyRuns].sort((a, b) => a - b)[1] },
       bundleGzipKB: bundleGzipBytes() / 1024,
@@ -74,8 +107,10 @@ async function main() {
     if (json) console.log(JSON.stringify(result));
     else {
       console.log(`Sketch Express app benchmark (headless chromium, software GL; characters: ${result.characters})`);
-      console.log(`  pointer-move handler (solve + skin update), ${RATE_HZ} Hz input, ${samples.length} handler calls:`);
+      console.log(`  pointer-move handler (solve + skin update), mouse input at ${RATE_HZ} Hz through CDP (Chromium coalesces it per frame), ${samples.length} handler calls:`);
       console.log(`    p50 ${result.handlerMs.p50.toFixed(3)} ms   p95 ${result.handlerMs.p95.toFixed(3)} ms   max ${result.handlerMs.max.toFixed(3)} ms   (target p95 ≤ 2 ms)`);
+      console.log(`  the same strokes as pen events dispatched in the page at ${RATE_HZ} Hz (one handler call per sample), ${paced.length} calls:`);
+      console.log(`    p50 ${result.pacedHandlerMs.p50.toFixed(3)} ms   p95 ${result.pacedHandlerMs.p95.toFixed(3)} ms   max ${result.pacedHandlerMs.max.toFixed(3)} ms`);
       console.log(`  navigation → ready: first load ${result.readyMs.first.toFixed(0)} ms, median of 3 ${result.readyMs.median.toFixed(0)} ms   (target ≤ 2000 ms)`);
       console.log(`  JS bundle, gzipped, models excluded: ${result.bundleGzipKB.toFixed(1)} kB   (target ≤ 400 kB)`);
     }

@@ -558,8 +558,17 @@ export class App {
     this.retargetDirty = true;
   }
 
+  /** Duration of the last frames' work (ms), for ?debug. */
+  readonly frameMs: number[] = [];
+
   private loop = (): void => {
     requestAnimationFrame(this.loop);
+    const start = performance.now();
+    this.frame();
+    if (debug) { this.frameMs.push(performance.now() - start); if (this.frameMs.length > 600) this.frameMs.shift(); }
+  };
+
+  private frame(): void {
     this.flushTargets();
     this.drawing.draw();
     if (this.faceDirty) {
@@ -574,7 +583,7 @@ export class App {
       this.lastRetargetMs = now;
       this.renderTiles();
     }
-  };
+  }
 
   private buildJointsOverlay(): void {
     this.jointsOverlay?.dispose();

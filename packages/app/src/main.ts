@@ -7,6 +7,7 @@ const params = new URLSearchParams(location.search);
 const charactersUrl = params.get('characters') ?? 'assets/characters/index.json';
 const app = new App(charactersUrl);
 installTestApi(app);
+if (params.has('debug')) (window as unknown as { __app: App }).__app = app;
 app.ready.catch((e: unknown) => {
   app.messages.error(`Sketch Express could not start: ${describe(e)}`);
   document.getElementById('app')?.setAttribute('aria-busy', 'false');

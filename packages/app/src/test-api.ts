@@ -14,7 +14,7 @@ export interface SketchExpressApi {
   undo(): void;
   redo(): void;
   save(): Promise<void>;
-  stats(): { readyMs: number; handlerMs: number[] };
+  stats(): { readyMs: number; handlerMs: number[]; frameMs: number[] };
   messages(): { kind: string; text: string }[];
   diagnostics(): { collided: string[]; warnings: string[] };
 }
@@ -36,7 +36,7 @@ export function installTestApi(app: App): void {
     undo: () => app.undo(),
     redo: () => app.redo(),
     save: async () => { await app.saveNow(); },
-    stats: () => ({ readyMs: app.readyTimeMs, handlerMs: [...app.handlerMs] }),
+    stats: () => ({ readyMs: app.readyTimeMs, handlerMs: [...app.handlerMs], frameMs: [...app.frameMs] }),
     diagnostics: () => app.diagnostics(),
     messages: () => app.messages.log.map(({ kind, text }) => ({ kind, text })),
   };

@@ -11,8 +11,9 @@ export class Stage {
   private readonly fill = new THREE.DirectionalLight(0xdfe8ff, 0.6);
 
   constructor(canvas?: HTMLCanvasElement, background: THREE.ColorRepresentation = 0xf1efea) {
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, alpha: false, preserveDrawingBuffer: false });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const software = isSoftwareGL();
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !software, alpha: false, preserveDrawingBuffer: false });
+    this.renderer.setPixelRatio(software ? 1 : Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     this.renderer.toneMapping = THREE.NeutralToneMapping;
     this.scene.background = new THREE.Color(background);
@@ -57,6 +58,23 @@ export class Stage {
     ctx.putImageData(image, 0, 0);
     return canvas;
   }
+}
+
+let software: boolean | null = null;
+
+/**
+ * True on a software rasteriser (SwiftShader, llvmpipe). There each frame costs CPU time the
+ * pointer handler needs, and multisampled canvases are the dearest part, so they go without.
+ */
+export function isSoftwareGL(): boolean {
+  if (software === null) {
+    const gl = document.createElement('canvas').getContext('webgl2');
+    const info = gl?.getExtension('WEBGL_debug_renderer_info');
+    const name = gl ? String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER)) : '';
+    software = /swiftshader|llvmpipe|softpipe|software/i.test(name);
+    gl?.getExtension('WEBGL_lose_context')?.loseContext();
+  }
+  return software;
 }
 
 /** A perspective camera looking at the face from the front (+Z), framing box with some margin. */

@@ -173,7 +173,11 @@ export class DrawingWindow {
       this.on.select(c.id);
       this.addPoint(x, y, e.pressure);
     }
-    this.ink.setPointerCapture(e.pointerId);
+    try {
+      this.ink.setPointerCapture(e.pointerId);
+    } catch {
+      // Synthetic events (automation) have no active pointer to capture; the stroke still works.
+    }
     e.preventDefault();
     this.dirty = true;
   }
