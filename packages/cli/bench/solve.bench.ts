@@ -20,7 +20,7 @@ function pickModel(): { model: string; setup: string } {
     const [first] = JSON.parse(readFileSync(index, 'utf8')) as { model: string; setup: string }[];
     if (first && existsSync(join(REPO_ROOT, first.model))) return { model: join(REPO_ROOT, first.model), setup: join(REPO_ROOT, first.setup) };
   }
-  return { model: join(REPO_ROOT, '../shared/fixtures/rigs/makehuman_default_rig.glb'), setup: join(REPO_ROOT, 'packages/cli/bench/makehuman-default-rig.xml') };
+  return { model: join(process.env.SKETCH_EXPRESS_FIXTURES ?? join(REPO_ROOT, '../shared/fixtures/rigs'), 'makehuman_default_rig.glb'), setup: join(REPO_ROOT, 'packages/cli/bench/makehuman-default-rig.xml') };
 }
 
 function percentile(sorted: number[], p: number): number {

@@ -15,4 +15,4 @@ export function tempDir(): string {
   return mkdtempSync(join(tmpdir(), 'sketch-express-cli-'));
 }
 
-export const FIXTURES = new URL('../../../../shared/fixtures/rigs/', import.meta.url).pathname;
+export { FIXTURES } from './fixtures.ts';

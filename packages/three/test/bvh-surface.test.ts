@@ -15,7 +15,9 @@ function rng(seed: number) {
   };
 }
 
-const FIXTURE = new URL('../../../../shared/fixtures/rigs/makehuman_default_rig.glb', import.meta.url);
+import { FIXTURES } from '../../cli/test/fixtures.ts';
+
+const FIXTURE = FIXTURES + 'makehuman_default_rig.glb';
 
 async function headMesh() {
   if (!existsSync(FIXTURE)) return null;

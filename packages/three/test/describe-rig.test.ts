@@ -4,7 +4,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { Bone, BufferGeometry, Group, Mesh, Skeleton, SkinnedMesh } from 'three';
 import { describeRig, inspectImportedRig } from '../src/index.ts';
 
-const RIGS = new URL('../../../../shared/fixtures/rigs/', import.meta.url).pathname;
+import { FIXTURES as RIGS } from '../../cli/test/fixtures.ts';
 
 async function load(path: string) {
   const bytes = readFileSync(path);
