@@ -61,3 +61,4 @@ export {
   type AnimationSolver,
   type SampleAnimationOptions,
 } from './animation/sample-animation.ts';
+export { mirrorJointName, mirrorCanvas, findMissingJoints } from './setup/mirror-canvas.ts';

@@ -1,0 +1,70 @@
+import { SketchExpressError } from '../errors.ts';
+import type { Canvas, Setup } from './setup.ts';
+
+/**
+ * Side markers rigs use, tried in order: `.L`/`.R` (Blender, Rigify), `_L`/`_R`, `-L`/`-R`,
+ * `Left`/`Right` anywhere, `L `/`R ` prefixes (3ds Max Biped, "Bip01 L Eye"), and a bare `L`/`R`
+ * before a capital (Rocketbox "Bip01 LEyeBlinkTop"). Case is kept.
+ */
+const PATTERNS: [RegExp, (m: string) => string][] = [
+  [/([._-])([LlRr])(?=$|[._-]\d*$|\.\d+$)/, (m) => m[0] + swap(m[1])],
+  [/(Left|Right|left|right|LEFT|RIGHT)/, (m) => ({ Left: 'Right', Right: 'Left', left: 'right', right: 'left', LEFT: 'RIGHT', RIGHT: 'LEFT' })[m]!],
+  [/(^|\s)([LR]) /, (m) => m.replace(/[LR]/, (c) => swap(c))],
+  [/(^|\s)([LR])(?=[A-Z])/, (m) => m.replace(/[LR]/, (c) => swap(c))],
+];
+
+function swap(c: string): string {
+  return c === 'L' ? 'R' : c === 'R' ? 'L' : c === 'l' ? 'r' : 'l';
+}
+
+/** The name of the joint on the other side, or null when the name has no side marker. */
+export function mirrorJointName(name: string): string | null {
+  for (const [re, f] of PATTERNS) {
+    const m = re.exec(name);
+    if (m) return name.slice(0, m.index) + f(m[0]) + name.slice(m.index + m[0].length);
+  }
+  return null;
+}
+
+/**
+ * The twin of a canvas on the other side of the face: joints mirrored by name and listed in
+ * reverse (so the twin still runs left to right), placement mirrored across the drawing window,
+ * label and id side-swapped. Joints without a side marker (centre line) are kept. Throws naming
+ * the joints whose mirror the rig lacks.
+ */
+export function mirrorCanvas(canvas: Canvas, setup: Setup, rigJoints: Iterable<string>): Canvas {
+  const known = new Set(rigJoints);
+  const missing: string[] = [];
+  const joints = canvas.jointNames.map((j) => {
+    const m = mirrorJointName(j) ?? j;
+    if (!known.has(m)) missing.push(`"${j}" → "${m}"`);
+    return m;
+  });
+  if (missing.length) throw new SketchExpressError(`cannot mirror canvas "${canvas.id}": the rig has no ${missing.join(', ')}`);
+  const id = mirrorJointName(canvas.id) ?? swapWords(canvas.id) ?? `${canvas.id}Mirror`;
+  return {
+    ...canvas,
+    id,
+    label: swapWords(canvas.label) ?? `${canvas.label} (mirror)`,
+    x: setup.drawingWindow.width - canvas.x - canvas.width,
+    jointNames: joints.reverse(),
+    colliders: canvas.colliders.map((c) => mirrorJointName(c) ?? c),
+    mirror: canvas.id,
+  };
+}
+
+/** "browR" → "browL", "Right brow" → "Left brow"; null when nothing says the side. */
+function swapWords(s: string): string | null {
+  const words = s.replace(/(Left|Right|left|right)/, (w) => ({ Left: 'Right', Right: 'Left', left: 'right', right: 'left' })[w]!);
+  if (words !== s) return words;
+  const tail = s.replace(/([a-z])([LR])$/, (_, a, c) => a + swap(c));
+  return tail !== s ? tail : null;
+}
+
+/** Setup joints a character lacks, canvas by canvas: what to tell a user applying a setup to another rig. */
+export function findMissingJoints(setup: Setup, rigJoints: Iterable<string>): { canvas: string; joints: string[] }[] {
+  const known = new Set(rigJoints);
+  return setup.canvases
+    .map((c) => ({ canvas: c.id, joints: c.jointNames.filter((j) => !known.has(j)) }))
+    .filter((c) => c.joints.length > 0);
+}

@@ -1,0 +1,44 @@
+import { describe, expect, it } from 'vitest';
+import { findMissingJoints, mirrorCanvas, mirrorJointName, parseSetup } from '../src/index.ts';
+
+describe('mirrorJointName', () => {
+  const cases: [string, string | null][] = [
+    ['lip.T.L', 'lip.T.R'],
+    ['lip.T.L.001', 'lip.T.R.001'],
+    ['brow.T.R.003', 'brow.T.L.003'],
+    ['oris03.L', 'oris03.R'],
+    ['eye_l', 'eye_r'],
+    ['Cheek_R', 'Cheek_L'],
+    ['mixamorig:LeftEye', 'mixamorig:RightEye'],
+    ['rightEyeBlink', 'leftEyeBlink'],
+    ['Bip01 L Eye', 'Bip01 R Eye'],
+    ['Bip01 LEyeBlinkTop', 'Bip01 REyeBlinkTop'],
+    ['L brow', 'R brow'],
+    ['nose', null],
+    ['lip.T', null],
+    ['Bip01 MUpperLip', null],
+    ['Lower', null],
+  ];
+  for (const [a, b] of cases) it(`${a} → ${b}`, () => expect(mirrorJointName(a)).toBe(b));
+  it('is an involution where defined', () => {
+    for (const [a, b] of cases) if (b) expect(mirrorJointName(b)).toBe(a);
+  });
+});
+
+describe('mirrorCanvas', () => {
+  const setup = parseSetup(`<sketchExpressSetup version="1"><drawingWindow width="600" height="760"/>
+    <canvas id="browR" label="Right brow" x="40" y="90" width="230" height="100" dx="0.01" dy="0.01"><joint name="brow.T.R.003"/><joint name="brow.T.R.002"/><joint name="brow.T.R.001"/><collider mesh="eye.R"/></canvas>
+  </sketchExpressSetup>`);
+  const rig = ['brow.T.R.003', 'brow.T.R.002', 'brow.T.R.001', 'brow.T.L.003', 'brow.T.L.002', 'brow.T.L.001'];
+  it('mirrors joints (reversed, still left to right), placement, label, id and colliders', () => {
+    const m = mirrorCanvas(setup.canvases[0], setup, rig);
+    expect(m).toMatchObject({ id: 'browL', label: 'Left brow', x: 330, y: 90, jointNames: ['brow.T.L.001', 'brow.T.L.002', 'brow.T.L.003'], colliders: ['eye.L'], mirror: 'browR' });
+  });
+  it('names the joints the rig lacks', () => {
+    expect(() => mirrorCanvas(setup.canvases[0], setup, rig.slice(0, 4))).toThrow(/cannot mirror canvas "browR": the rig has no "brow\.T\.R\.002" → "brow\.T\.L\.002", "brow\.T\.R\.001" → "brow\.T\.L\.001"/);
+  });
+  it('findMissingJoints lists what another character lacks, per canvas', () => {
+    expect(findMissingJoints(setup, ['brow.T.R.003'])).toEqual([{ canvas: 'browR', joints: ['brow.T.R.002', 'brow.T.R.001'] }]);
+    expect(findMissingJoints(setup, rig)).toEqual([]);
+  });
+});
