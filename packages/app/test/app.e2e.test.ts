@@ -4,12 +4,14 @@ import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
+import { interpolateNurbs, sampleNurbs } from '@sketch-express/core';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
 type Vec3 = [number, number, number];
 type Joints = Record<string, Vec3>;
 interface CanvasInfo { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }
+interface PoseJson { canvases: Record<string, { editPoints: [number, number][]; d: [number, number]; z: string }> }
 
 const source = characterSource() as { query: string; dev: boolean } | null;
 const skip = !chromiumAvailable() ? 'no /usr/bin/chromium (apt-get install -y chromium)' : !source ? 'no characters: neither assets/characters/index.json nor the shared MakeHuman fixture' : '';
@@ -130,6 +132,128 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await shot('06-redone');
   });
 
+  /** Edit points of a canvas in page CSS px, from the current pose. */
+  const editPointsOnPage = async (c: CanvasInfo) => {
+    const pose = await api<PoseJson>('getPose');
+    return pose.canvases[c.id].editPoints.map(([u, v]) => [c.rect.x + u * c.rect.width, c.rect.y + v * c.rect.height] as [number, number]);
+  };
+  const drawStroke = async (points: (readonly [number, number])[]) => {
+    await page.mouse.move(points[0][0], points[0][1]);
+    await page.mouse.down();
+    for (const p of points.slice(1)) await page.mouse.move(p[0], p[1]);
+    await page.mouse.up();
+  };
+
+  it('a short stroke from the curve back to the curve replaces just that part', async () => {
+    const eps = await editPointsOnPage(upper);
+    if (eps.length < 5) return; // needs room between the corners (the bundled upper lip has 7)
+    const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    const samples = sampleNurbs(interpolateNurbs(eps.flat()), 400);
+    // Curve samples away from any edit point (a press on an edit point would drag it).
+    const pick = (from: number, to: number) => {
+      let best = from;
+      let bestD = -1;
+      for (let i = Math.round(from * 399); i <= Math.round(to * 399); i++) {
+        const d = Math.min(...eps.map(([x, y]) => Math.hypot(samples[2 * i] - x, samples[2 * i + 1] - y)));
+        if (d > bestD) { bestD = d; best = i; }
+      }
+      return [samples[2 * best], samples[2 * best + 1]] as const;
+    };
+    const a = pick(0.2, 0.4);
+    const b = pick(0.6, 0.8);
+    const lift = upper.rect.height * 0.25;
+    const stroke = Array.from({ length: 9 }, (_, i) => {
+      const u = i / 8;
+      return [a[0] + (b[0] - a[0]) * u, a[1] + (b[1] - a[1]) * u - lift * Math.sin(Math.PI * u)] as const;
+    });
+    await drawStroke(stroke);
+    const after = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    await shot('06b-partial-modification');
+    // The corners stay where they were; the middle rose.
+    expect(after[0][0]).toBeCloseTo(before[0][0], 2);
+    expect(after[0][1]).toBeCloseTo(before[0][1], 2);
+    expect(after.at(-1)![0]).toBeCloseTo(before.at(-1)![0], 2);
+    expect(after.at(-1)![1]).toBeCloseTo(before.at(-1)![1], 2);
+    const mid = after.length >> 1;
+    expect(after[mid][1]).toBeLessThan(before[mid][1] - 0.05);
+    await page.keyboard.press('Control+z');
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
+  });
+
+  it('dragging an edit point moves just that point and its joint', async () => {
+    const eps = await editPointsOnPage(upper);
+    const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    const joints = await api<Joints>('getJointPositions');
+    const k = eps.length >> 1;
+    const [x0, y0] = eps[k];
+    await drawStroke([[x0, y0], [x0, y0 - 4], [x0, y0 - 9], [x0, y0 - 14]]);
+    const after = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    await shot('06c-edit-point-dragged');
+    expect(after[k][1]).toBeCloseTo(before[k][1] - 14 / upper.rect.height, 2);
+    after.forEach((p, i) => { if (i !== k) expect(p).toEqual(before[i]); });
+    const moved = await api<Joints>('getJointPositions');
+    expect(moved[upper.jointNames[k]][1]).toBeGreaterThan(joints[upper.jointNames[k]][1]);
+    await page.getByRole('button', { name: /undo/i }).click();
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
+  });
+
+  it('d, z mode and collisions update the face at once, and undo', async () => {
+    const joints = await api<Joints>('getJointPositions');
+    const [, right] = corners();
+    await page.locator('#canvas-select').selectOption(upper.id);
+    const dx = page.locator('#dx');
+    const max = Number(await dx.getAttribute('max'));
+    await dx.fill(String(max));
+    const wide = await api<Joints>('getJointPositions');
+    expect(Math.abs(wide[right][0])).toBeGreaterThan(Math.abs(joints[right][0]));
+    await page.getByLabel('Z mode of the selected canvas').selectOption('none');
+    const flat = await api<Joints>('getJointPositions');
+    expect(flat[upper.jointNames[1]][2]).not.toBeCloseTo(wide[upper.jointNames[1]][2], 6);
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].z).toBe('none');
+    await page.locator('#dx-all').fill('2');
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].d[0]).toBeCloseTo(2 * max, 9);
+    await shot('06d-settings');
+    for (let i = 0; i < 3; i++) await page.getByRole('button', { name: /undo/i }).click();
+    const back = await api<Joints>('getJointPositions');
+    for (const [name, p] of Object.entries(joints)) expect(back[name]).toEqual(p);
+  });
+
+  it('mirror drawing copies a stroke to the twin canvas, flipped', async () => {
+    const canvases = await api<CanvasInfo[]>('getCanvases');
+    const brow = canvases.find((c) => /brow/i.test(c.id) && canvases.some((k) => k.id !== c.id && /brow/i.test(k.id)))!;
+    const twin = canvases.find((c) => c.id !== brow.id && /brow/i.test(c.id))!;
+    await page.getByLabel('Mirror drawing').check();
+    const { x, y, width: w, height: h } = brow.rect;
+    await drawStroke(Array.from({ length: 7 }, (_, i) => [x + w * (0.1 + 0.8 * i / 6), y + h * (0.7 - 0.5 * i / 6)] as const));
+    const pose = await api<PoseJson>('getPose');
+    await shot('06e-mirror');
+    const a = pose.canvases[brow.id].editPoints;
+    const b = pose.canvases[twin.id]?.editPoints;
+    expect(b, `twin ${twin.id} got a curve`).toBeTruthy();
+    a.forEach(([u, v], i) => {
+      expect(b[a.length - 1 - i][0]).toBeCloseTo(1 - u, 9);
+      expect(b[a.length - 1 - i][1]).toBeCloseTo(v, 9);
+    });
+    await page.getByLabel('Mirror drawing').uncheck();
+    await page.getByRole('button', { name: /undo/i }).click();
+    const undone = await api<PoseJson>('getPose');
+    expect(undone.canvases[brow.id]).toBeUndefined();
+    expect(undone.canvases[twin.id]).toBeUndefined();
+  });
+
+  it('the character picker swaps the main character and keeps the strokes', async () => {
+    const pose = await api<PoseJson>('getPose');
+    const main = await api<string>('getCharacter');
+    const other = characters[0];
+    await page.getByLabel('Character', { exact: true }).selectOption(other);
+    await expect.poll(() => api<string>('getCharacter')).toBe(other);
+    expect(await api<string[]>('getCharacters')).toContain(main);
+    expect(await api('getPose')).toEqual(pose);
+    await shot('06f-other-character');
+    await api('setCharacter', main);
+    expect(await api('getPose')).toEqual(pose);
+  });
+
   it('save, reload, and the pose is back', async () => {
     const pose = await api<unknown>('getPose');
     const joints = await api<Joints>('getJointPositions');
@@ -142,9 +266,27 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await page.evaluate(() => (window as any).sketchExpress.ready);
     expect(await api('getPose')).toEqual(pose);
     const back = await api<Joints>('getJointPositions');
-    for (const [name, p] of Object.entries(joints)) for (let k = 0; k < 3; k++) expect(back[name][k]).toBeCloseTo(p[k], 9);
+    // Within a micrometre: collisions depend a little on the path the joints took to get there.
+    for (const [name, p] of Object.entries(joints)) for (let k = 0; k < 3; k++) expect(back[name][k]).toBeCloseTo(p[k], 6);
     expect(await page.locator('#library li[data-pose="Smile"]').count()).toBe(1);
     await shot('07-reloaded');
+  });
+
+  it('pose library: apply, rename, delete (with undo)', async () => {
+    const smile = await api<PoseJson>('getPose');
+    await page.getByRole('button', { name: 'Reset face' }).click();
+    expect(Object.keys((await api<PoseJson>('getPose')).canvases)).toEqual([]);
+    await page.getByRole('button', { name: 'Apply pose: Smile' }).click();
+    expect(await api('getPose')).toEqual(smile);
+    await page.getByRole('button', { name: 'Rename pose: Smile' }).click();
+    await page.getByLabel('New name for Smile').fill('Big smile');
+    await page.keyboard.press('Enter');
+    await expect.poll(() => page.locator('#library li[data-pose="Big smile"]').count()).toBe(1);
+    await page.getByRole('button', { name: 'Delete pose: Big smile' }).click();
+    expect(await page.locator('#library li[data-pose="Big smile"]').count()).toBe(0);
+    await page.locator('.message button', { hasText: 'Undo' }).click();
+    expect(await page.locator('#library li[data-pose="Big smile"]').count()).toBe(1);
+    await shot('07b-library');
   });
 
   it('a corrupt pose upload gives a clear message and keeps the session', async () => {

@@ -1,5 +1,6 @@
 import { getStroke } from 'perfect-freehand';
 import { interpolateNurbs, sampleNurbs, type Canvas, type Setup } from '@sketch-express/core';
+import { mergePartialStroke } from './merge-partial-stroke.ts';
 
 /** What the drawing window shows; supplied by the app, read every frame. */
 export interface DrawingModel {
@@ -239,37 +240,13 @@ export class DrawingWindow {
     this.dirty = true;
   }
 
-  /**
-   * The stroke in canvas px. A stroke that starts and ends near the existing curve replaces
-   * only the part between those two places (the paper's partial modification); the old curve's
-   * head and tail are kept around it. Otherwise the stroke replaces the curve.
-   */
+  /** The stroke so far in canvas px, merged with the old curve when it is a partial modification. */
   private polyline(g: Extract<Gesture, { kind: 'stroke' }>): { polyline: Float64Array; partial: boolean } {
     const c = g.canvas;
     const n = g.ink.x.length;
     const stroke = new Float64Array(2 * n);
     for (let i = 0; i < n; i++) { stroke[2 * i] = g.ink.x[i] - c.x; stroke[2 * i + 1] = g.ink.y[i] - c.y; }
-    const old = g.old;
-    if (!old) return { polyline: stroke, partial: false };
-    const tol = PARTIAL_TOLERANCE_CSS / this.scale;
-    const [i0, d0] = nearest(old, stroke[0], stroke[1]);
-    const [i1, d1] = nearest(old, stroke[2 * n - 2], stroke[2 * n - 1]);
-    const m = old.length / 2;
-    if (d0 > tol || d1 > tol || i0 === i1) return { polyline: stroke, partial: false };
-    const forward = i0 < i1;
-    const a = forward ? i0 : i1;
-    const b = forward ? i1 : i0;
-    // Ends that land on the curve's own ends keep nothing of the old curve there.
-    const edge = Math.max(1, Math.round(m * 0.03));
-    const head = a <= edge ? 0 : a;
-    const tail = b >= m - 1 - edge ? 0 : m - b;
-    if (head === 0 && tail === 0) return { polyline: stroke, partial: false };
-    const out = new Float64Array(2 * (head + n + tail));
-    out.set(old.subarray(0, 2 * head), 0);
-    if (forward) out.set(stroke, 2 * head);
-    else for (let i = 0; i < n; i++) { out[2 * (head + i)] = stroke[2 * (n - 1 - i)]; out[2 * (head + i) + 1] = stroke[2 * (n - 1 - i) + 1]; }
-    out.set(old.subarray(2 * b, 2 * (b + tail)), 2 * (head + n));
-    return { polyline: out, partial: true };
+    return mergePartialStroke(g.old, stroke, PARTIAL_TOLERANCE_CSS / this.scale);
   }
 
   private curveSamples(id: string, ep: ArrayLike<number>): Float64Array {
@@ -373,14 +350,4 @@ function centreDistance(c: Canvas, x: number, y: number): number {
 
 function clamp(v: number, lo: number, hi: number): number {
   return v < lo ? lo : v > hi ? hi : v;
-}
-
-function nearest(samples: Float64Array, x: number, y: number): [number, number] {
-  let best = 0;
-  let bestD = Infinity;
-  for (let i = 0; i < samples.length / 2; i++) {
-    const d = Math.hypot(samples[2 * i] - x, samples[2 * i + 1] - y);
-    if (d < bestD) { bestD = d; best = i; }
-  }
-  return [best, bestD];
 }
