@@ -28,7 +28,7 @@ const CURVE_SAMPLES = 96;
 /** How close (CSS px) a stroke end must be to the curve for a partial modification. */
 const PARTIAL_TOLERANCE_CSS = 14;
 /** How close (CSS px) a press must be to an edit point to drag it. */
-const GRAB_TOLERANCE_CSS = 10;
+const GRAB_TOLERANCE_CSS = 8;
 
 interface Ink { x: number[]; y: number[]; p: number[] }
 
@@ -144,7 +144,9 @@ export class DrawingWindow {
     let found: { canvas: Canvas; index: number; points: Float64Array } | null = null;
     let bestD = tol;
     for (const c of this.model.setup.canvases) {
-      const ep = this.model.editPoints(c.id) ?? this.model.neutral(c.id);
+      // Only a drawn curve's points are handles: strokes often start on the ghost, and must draw.
+      const ep = this.model.editPoints(c.id);
+      if (!ep) continue;
       for (let i = 0; i < ep.length / 2; i++) {
         const d = Math.hypot(c.x + ep[2 * i] - x, c.y + ep[2 * i + 1] - y);
         // Prefer the selected canvas when points of two canvases are equally close.
