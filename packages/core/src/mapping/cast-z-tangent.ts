@@ -4,7 +4,6 @@ import type { JointFrame } from './joint-frame.ts';
 const hit = createHit();
 const origin = [0, 0, 0];
 const dir = [0, 0, 0];
-const probe = [0, 0, 0];
 
 /**
  * Stage 2, Z-tangent (paper §4.1, Figure 5). j1 is the joint after Stage 1 (new X, Y, rest Z).
@@ -13,9 +12,9 @@ const probe = [0, 0, 0];
  * canvas's ray height plus the joint's rest depth, so the ray starts outside the skin even for
  * joints inside the head, and is the same ray that measured the rest offset.
  *
- * When the ray misses (over an eye opening, beyond the silhouette) the joint keeps j1's X, Y
- * motion and takes its depth from the closest skin point: j = j1 + n·(n·(c − j1) + offset).
- * Returns false in that case; the result is always finite.
+ * When the ray misses within 2h (over the mouth or an eye opening, beyond the silhouette) the
+ * joint stays at j1: the new X, Y at its rest depth. Returns false in that case; the result is
+ * always finite.
  */
 export function castZTangent(
   j1: ArrayLike<number>,
@@ -41,16 +40,11 @@ export function castZTangent(
     out[offset + 2] = hit.point[2] + n[2] * frame.offset;
     return true;
   }
-  probe[0] = j1[0];
-  probe[1] = j1[1];
-  probe[2] = j1[2];
-  let along = 0;
-  if (skin.closestPoint(probe, hit)) {
-    along = (hit.point[0] - j1[0]) * n[0] + (hit.point[1] - j1[1]) * n[1] + (hit.point[2] - j1[2]) * n[2] + frame.offset;
-  }
-  out[offset] = j1[0] + n[0] * along;
-  out[offset + 1] = j1[1] + n[1] * along;
-  out[offset + 2] = j1[2] + n[2] * along;
+  // No skin under the new X, Y: keep Stage 1's position (rest depth). Cheap and continuous
+  // enough at an opening's rim, where the skin sits at about the joint's rest depth.
+  out[offset] = j1[0];
+  out[offset + 1] = j1[1];
+  out[offset + 2] = j1[2];
   return false;
 }
 

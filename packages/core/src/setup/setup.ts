@@ -34,7 +34,7 @@ export interface Canvas {
   colliders: string[];
   /** Id of the mirror twin (left ↔ right), or null. */
   mirror: string | null;
-  /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (5% of the face size). */
+  /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (25% of the face size). */
   rayHeight: number | null;
 }
 

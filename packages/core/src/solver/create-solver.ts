@@ -154,7 +154,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       if (s) colliders.push(s);
       else warnings.push(`canvas "${c.id}": collider mesh "${m}" not found; collisions with it are off`);
     }
-    const rayHeight = c.rayHeight ?? 0.05 * faceSize;
+    const rayHeight = c.rayHeight ?? 0.25 * faceSize;
     for (let i = 0; i < joints.length; i++) {
       frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight });
     }
