@@ -309,6 +309,15 @@ describe.skipIf(!HAVE_MH)('animate on the MakeHuman rig', () => {
     expect(Array.from(input)).toEqual([0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.71, 0.8, 0.9, 1, 1.1, 1.2, 1.25].map(Math.fround));
   });
 
+  it('--blendshapes: a pose used by several keys is one target; another pose under a used name gets ".2"', async () => {
+    const keys = [KEYS[0], { ...KEYS[1] }, { time: 0.9, pose: KEYS[0].pose }, { time: 1.2, pose: { ...KEYS[3].pose, name: 'open' } }, { time: 1.5, pose: { ...KEYS[1].pose, name: '' } }];
+    writeFileSync(join(dir, 'repeat.json'), JSON.stringify(animation({ keys })));
+    const r = await runCli(['animate', '--model', MH, '--setup', 'setup.xml', '--animation', 'repeat.json', '--out', 'repeat.glb', '--blendshapes', 'keys', '--json'], dir);
+    expect(r.code).toBe(0);
+    expect(JSON.parse(r.stdout).morphTargets).toEqual(['smile', 'open', 'open.2', 'key4']);
+    expect((await validateBytes(new Uint8Array(readFileSync(join(dir, 'repeat.glb'))))).issues.numErrors).toBe(0);
+  });
+
   it('animating an animated output replaces the clip of the same name', async () => {
     const r = await runCli(['animate', '--model', 'talk10.glb', '--setup', 'setup.xml', '--animation', 'talk.json', '--out', 'again.glb', '--fps', '10'], dir);
     expect(r.code).toBe(0);

@@ -150,10 +150,17 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
 
   let morphTargets: string[] = [];
   if (o.blendshapes) {
-    const poses = o.animation.keys.map((k, i) => {
+    // A pose used by several keys (same name, same strokes) is one target, not one per key.
+    const seen = new Set<string>();
+    const poses: { name: string; posed: ReturnType<typeof posedPositions> }[] = [];
+    o.animation.keys.forEach((k, i) => {
+      const name = k.pose.name || `key${i}`;
+      const id = JSON.stringify([name, k.pose.canvases]);
+      if (seen.has(id)) return;
+      seen.add(id);
       solver.loadPose(k.pose);
       solver.solve();
-      return { name: k.pose.name || `key${i}`, posed: posedPositions(solver) };
+      poses.push({ name, posed: posedPositions(solver) });
     });
     solver.reset();
     morphTargets = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), poses, tolerance).names;

@@ -79,7 +79,7 @@ export function addAnimationClip(model: Model, samples: AnimationSamples, name: 
       clip.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(nodes.get(n)!).setTargetPath('translation').setSampler(sampler));
     }
   }
-  return { name, samples: keep.length, durationSec: times.length ? times[times.length - 1] : 0, channels };
+  return { name, samples: keep.length, durationSec: keep.length ? samples.timesSec[keep[keep.length - 1]] : 0, channels };
 }
 
 function disposeAnimation(anim: ReturnType<Model['document']['createAnimation']>): void {
