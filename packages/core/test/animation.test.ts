@@ -35,6 +35,8 @@ const solverInput = { setup: SETUP, restJoints: REST, skin };
 const cp = (editPoints: [number, number][], z: CanvasPose['z'] = 'none', d: [number, number] = [0.01, 0.01]): CanvasPose => ({ editPoints, d, z });
 const pose = (name: string, canvases: Pose['canvases']): Pose => ({ format: 'sketch-express-pose', version: 1, name, canvases });
 const NO_NEUTRAL = () => null;
+// The core compiles without DOM or Node types; the test runner still has a console.
+const log = (text: string) => (globalThis as unknown as { console: { log(t: string): void } }).console.log(text);
 
 // Named fixtures: two lip poses and a brow pose on the flat canvas.
 const SMILE = pose('smile', { mouth: cp([[0, 0.2], [0.5, 0.6], [1, 0.2]], 'tangent'), flat: cp([[0.1, 0.2], [0.9, 0.3]]) });
@@ -356,6 +358,49 @@ describe('sampleAnimation on a sphere head', () => {
     expect(() => sampleAnimation(anim({ keys }), solver)).toThrow('keys[1].pose: the pose has canvases this setup lacks: "nose"');
     const wrong = [{ timeSec: 0, pose: pose('x', { flat: cp([[0, 0], [0.5, 0.5], [1, 1]]) }) }];
     expect(() => sampleAnimation(anim({ keys: wrong }), solver)).toThrow('keys[0].pose: pose canvas "flat" has 3 edit points; this setup\'s canvas has 2 joints');
+  });
+
+  it('oracle (seed 515): windowed sampling equals samplePose over all keys + solve, bit for bit', () => {
+    const solver = createSolver(solverInput);
+    const oracle = createSolver(solverInput);
+    fc.assert(
+      fc.property(
+        fc.array(fc.record({ dt: fc.double({ min: 0.01, max: 0.3, noNaN: true }), v: fc.array(fc.double({ min: 0, max: 1, noNaN: true }), { minLength: 6, maxLength: 6 }), has: fc.array(fc.boolean(), { minLength: 2, maxLength: 2 }) }), { minLength: 1, maxLength: 12 }),
+        fc.constantFrom('linear' as const, 'smooth' as const),
+        (raw, interpolation) => {
+          let t = 0;
+          const keys = raw.map((r, i) => {
+            const canvases: Pose['canvases'] = {};
+            if (r.has[0]) canvases.mouth = cp([[0, r.v[0]], [0.5, r.v[1]], [1, r.v[2]]], 'tangent');
+            if (r.has[1]) canvases.flat = cp([[r.v[3], r.v[4]], [1, r.v[5]]], 'none', [0.01 + 0.01 * r.v[5], 0.01]);
+            return { timeSec: i === 0 ? 0 : (t += r.dt), pose: pose(`k${i}`, canvases) };
+          });
+          const a = anim({ keys, interpolation, fps: 20 });
+          const s = sampleAnimation(a, solver);
+          const neutral = neutralCanvasOf(oracle);
+          s.timesSec.forEach((time, f) => {
+            oracle.loadPose(samplePose(keys, time, interpolation, neutral));
+            oracle.solve();
+            expect(Array.from(s.positions.subarray(f * oracle.positions.length, (f + 1) * oracle.positions.length))).toEqual(Array.from(oracle.positions));
+          });
+        },
+      ),
+      { seed: 515, numRuns: 25 },
+    );
+  });
+
+  it('the largest animation allowed (10 000 keys, 30 001 frames) samples in linear time', () => {
+    const solver = createSolver(solverInput);
+    const keys = Array.from({ length: 10_000 }, (_, i) => ({ timeSec: i / 10, pose: pose('', { flat: cp([[0.1 * (i % 7), 0.5], [0.9, 0.1 * (i % 5)]]) }) }));
+    keys.push({ timeSec: 1000, pose: keys[0].pose });
+    keys.splice(0, 1); // 10 000 keys from 0.1 s to 1000 s
+    const start = Date.now();
+    const s = sampleAnimation(anim({ keys, interpolation: 'smooth' }), solver);
+    const ms = Date.now() - start;
+    log(`sampled ${keys.length} keys into ${s.timesSec.length} frames in ${ms.toFixed(0)} ms`);
+    expect(s.timesSec.length).toBe(30_001);
+    expect(s.positions.every(Number.isFinite)).toBe(true);
+    expect(ms).toBeLessThan(20_000); // O(frames · keys) took minutes
   });
 
   it('neutralCanvasOf gives edit points that solve to the rest face, at the setup d', () => {

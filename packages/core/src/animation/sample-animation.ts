@@ -2,6 +2,7 @@ import { SketchExpressError } from '../errors.ts';
 import type { CanvasPose } from '../pose/pose.ts';
 import type { Solver } from '../solver/create-solver.ts';
 import { MAX_ANIMATION_FPS, MAX_ANIMATION_FRAMES, type Animation } from './animation.ts';
+import type { Keyframe } from './keyframe.ts';
 import { samplePose, type NeutralCanvas } from './sample-pose.ts';
 
 /** What sampling needs from a solver (createSolver's Solver has it all). */
@@ -85,10 +86,27 @@ export function sampleAnimation(animation: Animation, solver: AnimationSolver, o
     }
   });
   const neutral = neutralCanvasOf(solver);
+  // Every key gets every animated canvas (its own, else the neutral one), which is what
+  // samplePose would look up anyway; then each frame needs only the ≤ 4 keys around it, so a
+  // long animation costs O(frames + keys), not O(frames · keys).
+  const ids = new Set<string>();
+  for (const k of animation.keys) for (const id of Object.keys(k.pose.canvases)) ids.add(id);
+  const keys: Keyframe[] = animation.keys.map((k) => {
+    const canvases: Record<string, CanvasPose> = {};
+    for (const id of ids) {
+      const c = k.pose.canvases[id] ?? neutral(id);
+      if (c) canvases[id] = c;
+    }
+    return { timeSec: k.timeSec, pose: { ...k.pose, canvases } };
+  });
   const J = solver.jointNames.length;
   const positions = new Float64Array(3 * J * timesSec.length);
+  let seg = 0;
   for (let f = 0; f < timesSec.length; f++) {
-    solver.loadPose(samplePose(animation.keys, timesSec[f], animation.interpolation, neutral));
+    const t = timesSec[f];
+    while (seg < keys.length - 2 && t >= keys[seg + 1].timeSec) seg++;
+    const window = keys.slice(Math.max(0, seg - 1), Math.min(keys.length, seg + 3));
+    solver.loadPose(samplePose(window, t, animation.interpolation, neutral));
     solver.solve();
     positions.set(solver.positions.subarray(0, 3 * J), 3 * J * f);
   }
