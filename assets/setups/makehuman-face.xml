@@ -4,32 +4,32 @@
   <drawingWindow width="600" height="760"/>
   <skin mesh="skin"/>
   <canvas id="browR" label="Right brow" x="61" y="30" width="222" height="130"
-          dx="0.008" dy="0.012" z="tangent"
+          dx="0.008" dy="0.012" z="tangent" rayHeight="0.006"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
-          mirror="">
+          mirror="browL">
     <joint name="brow.T.R.001"/>
     <joint name="brow.T.R.002"/>
     <joint name="brow.T.R.003"/>
   </canvas>
   <canvas id="browL" label="Left brow" x="317" y="30" width="222" height="130"
-          dx="0.008" dy="0.012" z="tangent"
+          dx="0.008" dy="0.012" z="tangent" rayHeight="0.006"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="browR">
     <joint name="brow.T.L.003"/>
     <joint name="brow.T.L.002"/>
     <joint name="brow.T.L.001"/>
   </canvas>
-  <canvas id="upperLidR" label="Right upper lid" x="127" y="175" width="125" height="95"
-          dx="0.004" dy="0.009" z="tangent"
+  <canvas id="upperLidR" label="Right upper lid" x="127" y="175" width="126" height="95"
+          dx="0.004" dy="0.009" z="tangent" rayHeight="0.003"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
-          mirror="">
+          mirror="upperLidL">
     <joint name="lid.T.R.003"/>
     <joint name="lid.T.R.002"/>
     <joint name="lid.T.R.001"/>
     <collider mesh="eye.R"/>
   </canvas>
-  <canvas id="upperLidL" label="Left upper lid" x="348" y="175" width="125" height="95"
-          dx="0.004" dy="0.009" z="tangent"
+  <canvas id="upperLidL" label="Left upper lid" x="347" y="175" width="126" height="95"
+          dx="0.004" dy="0.009" z="tangent" rayHeight="0.003"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
           mirror="upperLidR">
     <joint name="lid.T.L.001"/>
@@ -37,17 +37,17 @@
     <joint name="lid.T.L.003"/>
     <collider mesh="eye.L"/>
   </canvas>
-  <canvas id="lowerLidR" label="Right lower lid" x="108" y="280" width="161" height="75"
-          dx="0.004" dy="0.005" z="tangent"
+  <canvas id="lowerLidR" label="Right lower lid" x="112" y="280" width="155" height="75"
+          dx="0.004" dy="0.005" z="tangent" rayHeight="0.003"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
-          mirror="">
+          mirror="lowerLidL">
     <joint name="lid.B.R.001"/>
     <joint name="lid.B.R.002"/>
     <joint name="lid.B.R.003"/>
     <collider mesh="eye.R"/>
   </canvas>
-  <canvas id="lowerLidL" label="Left lower lid" x="331" y="280" width="161" height="75"
-          dx="0.004" dy="0.005" z="tangent"
+  <canvas id="lowerLidL" label="Left lower lid" x="333" y="280" width="155" height="75"
+          dx="0.004" dy="0.005" z="tangent" rayHeight="0.003"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
           mirror="lowerLidR">
     <joint name="lid.B.L.003"/>
@@ -56,14 +56,14 @@
     <collider mesh="eye.L"/>
   </canvas>
   <canvas id="cheekR" label="Right cheek" x="86" y="370" width="82" height="120"
-          dx="0.008" dy="0.008" z="tangent"
+          dx="0.008" dy="0.008" z="tangent" rayHeight="0.006"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
-          mirror="">
+          mirror="cheekL">
     <joint name="cheek.B.R"/>
     <joint name="cheek.T.R"/>
   </canvas>
   <canvas id="nose" label="Nose" x="219" y="394" width="163" height="73"
-          dx="0.006" dy="0.006" z="tangent"
+          dx="0.006" dy="0.006" z="tangent" rayHeight="0.006"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="">
     <joint name="nose.R.001"/>
@@ -71,14 +71,14 @@
     <joint name="nose.L.001"/>
   </canvas>
   <canvas id="cheekL" label="Left cheek" x="432" y="370" width="82" height="120"
-          dx="0.008" dy="0.008" z="tangent"
+          dx="0.008" dy="0.008" z="tangent" rayHeight="0.006"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="cheekR">
     <joint name="cheek.T.L"/>
     <joint name="cheek.B.L"/>
   </canvas>
-  <canvas id="upperLip" label="Upper lip" x="168" y="505" width="264" height="95"
-          dx="0.01" dy="0.008" z="tangent"
+  <canvas id="upperLip" label="Upper lip" x="154" y="505" width="292" height="95"
+          dx="0.01" dy="0.008" z="tangent" rayHeight="0.004"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
           mirror="">
     <joint name="lips.R"/>
@@ -91,8 +91,8 @@
     <collider mesh="teeth.upper"/>
     <collider mesh="teeth.lower"/>
   </canvas>
-  <canvas id="lowerLip" label="Lower lip" x="201" y="610" width="199" height="80"
-          dx="0.01" dy="0.01" z="tangent"
+  <canvas id="lowerLip" label="Lower lip" x="208" y="610" width="185" height="80"
+          dx="0.01" dy="0.01" z="tangent" rayHeight="0.004"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
           mirror="">
     <joint name="lip.B.R.001"/>
@@ -104,7 +104,7 @@
     <collider mesh="teeth.upper"/>
   </canvas>
   <canvas id="jaw" label="Jaw" x="265" y="700" width="71" height="52"
-          dx="0.008" dy="0.02" z="none"
+          dx="0.008" dy="0.02" z="none" rayHeight="0.006"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="">
     <joint name="chin.R"/>

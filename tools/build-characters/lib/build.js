@@ -17,7 +17,10 @@ export const NECK_CUT = { slope: 0.4, height: 5.97 };
 const DM_TO_M = 0.1;
 // A 10 mm move of one joint must flip no triangle: weight gradients stay below 1/0.01 m,
 // with margin.
-export const WEIGHT_GRADIENT_LIMIT = 88;
+export const WEIGHT_GRADIENT_LIMIT = 95;
+// Weight smoothing (rig.js smoothWeights): geodesic Gaussian blur, Lipschitz envelope per joint
+// (per metre along edges), local relaxation of what is still too steep, then 4 influences.
+export const WEIGHT_SMOOTHING = { sigma: 0.005, envelope: 50, limit: WEIGHT_GRADIENT_LIMIT };
 
 const toLinear = (c) => c.map((v) => Math.pow(v, 2.2));
 
@@ -68,6 +71,59 @@ function groupTriangles(obj, accept) {
     } else for (let k = 1; k + 1 < f.v.length; k++) tris.push(f.v[0], f.v[k], f.v[k + 1]);
   }
   return { tris, uvOf };
+}
+
+// Edge flips on the shaped mesh: a triangle with an angle over 140° (a sliver, left by hm08's
+// triangles and poles) has its long edge flipped when that makes both new triangles fatter and
+// the pair is nearly flat. Slivers turn small weight differences into steep gradients, i.e.
+// flips under skinning.
+function flipSlivers(tris, P) {
+  const pt = (i) => [P[3 * i], P[3 * i + 1], P[3 * i + 2]];
+  const angleAt = (a, b, c) => { // angle at a
+    const u = pt(b).map((v, k) => v - P[3 * a + k]), w = pt(c).map((v, k) => v - P[3 * a + k]);
+    return Math.acos(Math.max(-1, Math.min(1, (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) / (Math.hypot(...u) * Math.hypot(...w)))));
+  };
+  const normal = (a, b, c) => {
+    const u = pt(b).map((v, k) => v - P[3 * a + k]), w = pt(c).map((v, k) => v - P[3 * a + k]);
+    const n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+    const l = Math.hypot(...n) || 1;
+    return n.map((v) => v / l);
+  };
+  const minAngle = (a, b, c) => Math.min(angleAt(a, b, c), angleAt(b, c, a), angleAt(c, a, b));
+  for (let round = 0; round < 4; round++) {
+    const edgeTris = new Map();
+    const key = (a, b) => (a < b ? `${a},${b}` : `${b},${a}`);
+    for (let t = 0; t < tris.length; t += 3) for (let k = 0; k < 3; k++) {
+      const kk = key(tris[t + k], tris[t + (k + 1) % 3]);
+      if (!edgeTris.has(kk)) edgeTris.set(kk, []);
+      edgeTris.get(kk).push(t);
+    }
+    let flips = 0;
+    const done = new Set();
+    for (let t = 0; t < tris.length; t += 3) {
+      if (done.has(t)) continue;
+      const v = [tris[t], tris[t + 1], tris[t + 2]];
+      for (let k = 0; k < 3; k++) {
+        const a = v[k], b = v[(k + 1) % 3], c = v[(k + 2) % 3]; // edge a-b, opposite c
+        if (angleAt(c, a, b) < (140 * Math.PI) / 180) continue;
+        const other = (edgeTris.get(key(a, b)) ?? []).filter((x) => x !== t);
+        if (other.length !== 1 || done.has(other[0])) continue;
+        const o = other[0];
+        const d = [tris[o], tris[o + 1], tris[o + 2]].find((x) => x !== a && x !== b);
+        // new triangles (c, a, d) and (c, d, b) keep the winding of (a, b, c)
+        const n0 = normal(a, b, c), n1 = normal(c, a, d), n2 = normal(c, d, b);
+        const flat = (x, y) => x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+        if (flat(n0, n1) < 0.9 || flat(n0, n2) < 0.9) continue;
+        if (Math.min(minAngle(c, a, d), minAngle(c, d, b)) <= Math.min(minAngle(a, b, c), minAngle(...[tris[o], tris[o + 1], tris[o + 2]]))) continue;
+        tris.splice(t, 3, c, a, d);
+        tris.splice(o, 3, c, d, b);
+        done.add(t); done.add(o); flips++;
+        break;
+      }
+    }
+    if (!flips) break;
+  }
+  return tris;
 }
 
 /** Compact full-mesh triangles into a standalone mesh; positions mapped by `xf`. */
@@ -159,22 +215,24 @@ export async function buildCharacter(src, ch, masks) {
   const bodyRange = groups.body[0];
   const above = (v) => base[3 * v + 1] + NECK_CUT.slope * base[3 * v + 2] >= NECK_CUT.height;
   const skinSel = groupTriangles(obj, (f) => f.group === 'body' && f.v.every((v) => v >= bodyRange[0] && v <= bodyRange[1] && above(v)));
-  const skin = compact(skinSel.tris, full, xf);
+  const skin = compact(flipSlivers(skinSel.tris, full), full, xf);
   const nv = skin.positions.length / 3;
   flattenNeckCut(skin);
   skin.normals = vertexNormals(skin.positions, skin.indices);
 
   // joints
-  const joints = placeJoints(bones, full, groups, xf, skin.positions, skin.indices);
-  joints.set('head', [0, 0, 0]);
-  const eyeL = fitSphere(full.map((v) => v), groupIndices(groups, 'helper-l-eye'));
+  const eyeL = fitSphere(full, groupIndices(groups, 'helper-l-eye'));
   const eyeR = fitSphere(full, groupIndices(groups, 'helper-r-eye'));
   const ipdDm = Math.hypot(eyeL.center[0] - eyeR.center[0], eyeL.center[1] - eyeR.center[1], eyeL.center[2] - eyeR.center[2]);
-  const sizeFactor = (ipdDm * scale) / 0.062; // weight-falloff radii scale with the face
+  const sizeFactor = (ipdDm * scale) / 0.062; // offsets and weight-falloff radii scale with the face
+  const joints = placeJoints(bones, full, groups, xf, skin.positions, skin.indices, sizeFactor);
+  joints.set('head', [0, 0, 0]);
 
   // weights
   const W = mapDefWeights(defWeights, skin.toFull, skin.positions, joints, sizeFactor);
-  const smooth = smoothWeights(W, skin.positions, skin.indices, { limit: WEIGHT_GRADIENT_LIMIT });
+  const smooth = process.env.SKETCH_RAW_WEIGHTS // debugging aid: the unsmoothed DEF-derived weights
+    ? { passes: 0, worst: NaN, bad: new Set() }
+    : smoothWeights(W, skin.positions, skin.indices, { ...WEIGHT_SMOOTHING });
   const packed = packWeights(W, nv);
   fixUnusedSlots(packed.joints, packed.weights);
 

@@ -6,37 +6,48 @@ import { closestPointOnMesh, triangleGradient } from './geometry.js';
 
 const SIDES = [['L', 1], ['R', -1]];
 
+// The metarig's lip and lid chains run along the lip seam and the lid margins, where the skin
+// turns into the mouth slit / eye opening and its normal points anywhere. The sketching method
+// needs each joint's normal to face the viewer (Z-tangent ray casting, paper §4.1), so these
+// joints move to the closest front-facing skin point near an offset of the seam point
+// (metres for a 62 mm interpupillary distance; scaled with the face).
+const LIP_T = [0, 0.0008, 0.0015];
+const LIP_B = [0, -0.0008, 0.0015];
+const LID_T = [0, 0.001, 0.001];
+const LID_B = [0, -0.001, 0.001];
+const FRONT_MIN_NZ = 0.45;
+
 // Joint placement. `at: [end, bone]` = that end of a metarig bone; `along: [chain, t]` = the
 // point at arc-length fraction t of a polyline of metarig points. Every joint is then snapped
 // onto the skin surface.
 function jointSpecs() {
   const specs = [];
-  for (const [s] of SIDES) {
+  for (const [s, sign] of SIDES) {
     specs.push(
       { name: `brow.T.${s}.001`, at: ['head', `brow.T.${s}.001`] },
       { name: `brow.T.${s}.002`, at: ['head', `brow.T.${s}.002`] },
       { name: `brow.T.${s}.003`, at: ['head', `brow.T.${s}.003`] },
-      { name: `lid.T.${s}.001`, at: ['head', `lid.T.${s}.001`] },
-      { name: `lid.T.${s}.002`, at: ['head', `lid.T.${s}.002`] },
-      { name: `lid.T.${s}.003`, at: ['head', `lid.T.${s}.003`] },
-      { name: `lid.B.${s}.001`, at: ['head', `lid.B.${s}.001`] },
-      { name: `lid.B.${s}.002`, at: ['head', `lid.B.${s}.002`] },
-      { name: `lid.B.${s}.003`, at: ['head', `lid.B.${s}.003`] },
+      { name: `lid.T.${s}.001`, at: ['head', `lid.T.${s}.001`], front: LID_T },
+      { name: `lid.T.${s}.002`, at: ['head', `lid.T.${s}.002`], front: LID_T },
+      { name: `lid.T.${s}.003`, at: ['head', `lid.T.${s}.003`], front: LID_T },
+      { name: `lid.B.${s}.001`, at: ['head', `lid.B.${s}.001`], front: LID_B },
+      { name: `lid.B.${s}.002`, at: ['head', `lid.B.${s}.002`], front: LID_B },
+      { name: `lid.B.${s}.003`, at: ['head', `lid.B.${s}.003`], front: LID_B },
       { name: `nose.${s}.001`, at: ['head', `nose.${s}.001`] },
       { name: `cheek.T.${s}`, at: ['tail', `cheek.T.${s}`] },
       { name: `cheek.B.${s}`, at: ['tail', `cheek.B.${s}`] },
-      { name: `lip.T.${s}`, along: [[['head', `lip.T.${s}`], ['tail', `lip.T.${s}`], ['tail', `lip.T.${s}.001`]], 1 / 3] },
-      { name: `lip.T.${s}.001`, along: [[['head', `lip.T.${s}`], ['tail', `lip.T.${s}`], ['tail', `lip.T.${s}.001`]], 2 / 3] },
-      { name: `lips.${s}`, at: ['tail', `lip.T.${s}.001`] },
-      { name: `lip.B.${s}`, along: [[['head', `lip.B.${s}`], ['tail', `lip.B.${s}`], ['tail', `lip.B.${s}.001`]], 1 / 3] },
-      { name: `lip.B.${s}.001`, along: [[['head', `lip.B.${s}`], ['tail', `lip.B.${s}`], ['tail', `lip.B.${s}.001`]], 2 / 3] },
+      { name: `lip.T.${s}`, along: [[['head', `lip.T.${s}`], ['tail', `lip.T.${s}`], ['tail', `lip.T.${s}.001`]], 1 / 3], front: LIP_T },
+      { name: `lip.T.${s}.001`, along: [[['head', `lip.T.${s}`], ['tail', `lip.T.${s}`], ['tail', `lip.T.${s}.001`]], 2 / 3], front: LIP_T },
+      { name: `lips.${s}`, at: ['tail', `lip.T.${s}.001`], front: [-0.0012 * sign, 0, 0.0015] },
+      { name: `lip.B.${s}`, along: [[['head', `lip.B.${s}`], ['tail', `lip.B.${s}`], ['tail', `lip.B.${s}.001`]], 1 / 3], front: LIP_B },
+      { name: `lip.B.${s}.001`, along: [[['head', `lip.B.${s}`], ['tail', `lip.B.${s}`], ['tail', `lip.B.${s}.001`]], 2 / 3], front: LIP_B },
       { name: `chin.${s}`, at: ['head', `chin.${s}`] },
     );
   }
   specs.push(
     { name: 'nose', at: ['head', 'nose.002'] }, // the tip (Rigify's nose.002 head)
-    { name: 'lip.T', at: ['head', 'lip.T.L'] },
-    { name: 'lip.B', at: ['head', 'lip.B.L'] },
+    { name: 'lip.T', at: ['head', 'lip.T.L'], front: LIP_T },
+    { name: 'lip.B', at: ['head', 'lip.B.L'], front: LIP_B },
     { name: 'jaw', at: ['tail', 'jaw'] }, // the chin point the jaw bone ends on
   );
   return specs;
@@ -73,13 +84,24 @@ function alongPolyline(pts, t) {
  * Joint rest positions on a shaped full-body mesh (any units): metarig points snapped onto
  * the given skin triangles (positions/indices of the output skin, same units).
  */
-export function placeJoints(bones, fullPositions, groups, toSkin, skinPositions, skinIndices) {
+export function placeJoints(bones, fullPositions, groups, toSkin, skinPositions, skinIndices, scale = 1) {
   const out = new Map();
+  const frontTris = [];
+  for (let t = 0; t < skinIndices.length; t += 3) {
+    const P = (k) => [skinPositions[3 * skinIndices[t + k]], skinPositions[3 * skinIndices[t + k] + 1], skinPositions[3 * skinIndices[t + k] + 2]];
+    const [a, b, c] = [P(0), P(1), P(2)];
+    const u = a.map((v, k) => b[k] - v), w = a.map((v, k) => c[k] - v);
+    const n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+    if (n[2] / Math.hypot(...n) >= FRONT_MIN_NZ) frontTris.push(skinIndices[t], skinIndices[t + 1], skinIndices[t + 2]);
+  }
+  const front = Uint32Array.from(frontTris);
   for (const spec of jointSpecs()) {
     let p;
     if (spec.at) p = metarigPoint(bones, spec.at, fullPositions, groups);
     else p = alongPolyline(spec.along[0].map((e) => metarigPoint(bones, e, fullPositions, groups)), spec.along[1]);
-    const q = closestPointOnMesh(toSkin(p), skinPositions, skinIndices).point;
+    let q = toSkin(p);
+    if (spec.front) q = closestPointOnMesh(q.map((v, k) => v + spec.front[k] * scale), skinPositions, front).point;
+    else q = closestPointOnMesh(q, skinPositions, skinIndices).point;
     out.set(spec.name, q);
   }
   return out;
@@ -129,6 +151,8 @@ export function mapDefWeights(defWeights, skinToFull, skinPositions, joints, sca
   const W = new Float64Array(nv * nj);
   const map = weightMap();
   for (const [bone, list] of Object.entries(defWeights)) {
+    // mhmask-* are MakeHuman's smoothing / volume-preservation masks, not bones
+    if (bone.startsWith('mhmask-')) continue;
     const rule = map.get(bone);
     for (const [fi, w] of list) {
       const v = fullToSkin.get(fi);
@@ -154,7 +178,7 @@ export function mapDefWeights(defWeights, skinToFull, skinPositions, joints, sca
   return W;
 }
 
-function adjacency(nv, indices) {
+export function adjacency(nv, indices) {
   const nb = Array.from({ length: nv }, () => new Set());
   for (let t = 0; t < indices.length; t += 3) {
     const [a, b, c] = [indices[t], indices[t + 1], indices[t + 2]];
@@ -183,6 +207,128 @@ function keepTop4(W, nv, nj) {
   }
 }
 
+// Gaussian blur of every joint's weight over geodesic (edge-path) distance: the mouth slit and
+// the eye openings are not crossed, so upper and lower lips / lids stay independent. A step
+// blurred with sigma has a largest gradient of 1/(sigma·sqrt(2π)), which is what bounds the
+// weight gradients (sigma = 5 mm gives < 80 per metre).
+export function geodesicBlur(W, nj, positions, nb, sigma) {
+  const nv = positions.length / 3;
+  const radius = 3 * sigma;
+  const out = new Float64Array(W.length);
+  const dist = new Float64Array(nv).fill(Infinity);
+  const touched = [];
+  const heap = []; // [d, v]
+  const push = (d, v) => {
+    heap.push([d, v]);
+    let i = heap.length - 1;
+    while (i > 0) { const p = (i - 1) >> 1; if (heap[p][0] <= heap[i][0]) break; [heap[p], heap[i]] = [heap[i], heap[p]]; i = p; }
+  };
+  const pop = () => {
+    const top = heap[0], last = heap.pop();
+    if (heap.length) {
+      heap[0] = last;
+      let i = 0;
+      for (;;) {
+        const l = 2 * i + 1, r = l + 1;
+        let m = i;
+        if (l < heap.length && heap[l][0] < heap[m][0]) m = l;
+        if (r < heap.length && heap[r][0] < heap[m][0]) m = r;
+        if (m === i) break;
+        [heap[m], heap[i]] = [heap[i], heap[m]]; i = m;
+      }
+    }
+    return top;
+  };
+  const edge = (a, b) => Math.hypot(positions[3 * a] - positions[3 * b], positions[3 * a + 1] - positions[3 * b + 1], positions[3 * a + 2] - positions[3 * b + 2]);
+  for (let v = 0; v < nv; v++) {
+    dist[v] = 0; touched.push(v); push(0, v);
+    let ks = 0;
+    while (heap.length) {
+      const [d, u] = pop();
+      if (d > dist[u]) continue;
+      const k = Math.exp(-(d * d) / (2 * sigma * sigma));
+      ks += k;
+      for (let j = 0; j < nj; j++) out[v * nj + j] += k * W[u * nj + j];
+      for (const x of nb[u]) {
+        const nd = d + edge(u, x);
+        if (nd < dist[x] && nd <= radius) { if (dist[x] === Infinity) touched.push(x); dist[x] = nd; push(nd, x); }
+      }
+    }
+    for (let j = 0; j < nj; j++) out[v * nj + j] /= ks;
+    for (const t of touched) dist[t] = Infinity;
+    touched.length = 0;
+  }
+  W.set(out);
+}
+
+// The largest function below each facial joint's weight that changes by at most `L` per metre
+// along any mesh edge (a distance transform seeded with the weights); `head` takes what is cut
+// off, so the weights still sum to one.
+export function lipschitzEnvelope(W, nj, positions, nb, L) {
+  const nv = positions.length / 3;
+  const edge = (a, b) => Math.hypot(positions[3 * a] - positions[3 * b], positions[3 * a + 1] - positions[3 * b + 1], positions[3 * a + 2] - positions[3 * b + 2]);
+  const U = new Float64Array(nv);
+  for (let j = 1; j < nj; j++) {
+    for (let v = 0; v < nv; v++) U[v] = W[v * nj + j];
+    // vertices in increasing order of U; a bucket-free Dijkstra with a sorted array is enough
+    const heap = [];
+    const push = (d, v) => {
+      heap.push([d, v]);
+      let i = heap.length - 1;
+      while (i > 0) { const p = (i - 1) >> 1; if (heap[p][0] <= heap[i][0]) break; [heap[p], heap[i]] = [heap[i], heap[p]]; i = p; }
+    };
+    const pop = () => {
+      const top = heap[0], last = heap.pop();
+      if (heap.length) {
+        heap[0] = last;
+        let i = 0;
+        for (;;) {
+          const l = 2 * i + 1, r = l + 1;
+          let m = i;
+          if (l < heap.length && heap[l][0] < heap[m][0]) m = l;
+          if (r < heap.length && heap[r][0] < heap[m][0]) m = r;
+          if (m === i) break;
+          [heap[m], heap[i]] = [heap[i], heap[m]]; i = m;
+        }
+      }
+      return top;
+    };
+    for (let v = 0; v < nv; v++) if (U[v] < 1) push(U[v], v);
+    while (heap.length) {
+      const [d, u] = pop();
+      if (d > U[u]) continue;
+      for (const x of nb[u]) {
+        const nd = d + L * edge(u, x);
+        if (nd < U[x]) { U[x] = nd; push(nd, x); }
+      }
+    }
+    for (let v = 0; v < nv; v++) {
+      const cut = W[v * nj + j] - U[v];
+      W[v * nj + j] = U[v];
+      W[v * nj] += cut;
+    }
+  }
+}
+
+// Four influences: \`head\` (joint 0) always keeps a slot, so the envelope can hand it weight,
+// plus the three largest facial joints, soft-thresholded by the fourth largest (continuous).
+function keepHeadAnd3(W, nv, nj) {
+  const idx = Array.from({ length: nj - 1 }, (_, j) => j + 1);
+  for (let v = 0; v < nv; v++) {
+    const row = v * nj;
+    const sorted = idx.slice().sort((a, b) => W[row + b] - W[row + a] || a - b);
+    const fourth = W[row + sorted[3]];
+    let s = W[row];
+    for (let k = 0; k < sorted.length; k++) {
+      const j = sorted[k];
+      W[row + j] = k < 3 ? Math.max(0, W[row + j] - fourth) : 0;
+      s += W[row + j];
+    }
+    if (s <= 1e-12) { W.fill(0, row, row + nj); W[row] = 1; continue; }
+    for (let j = 0; j < nj; j++) W[row + j] /= s;
+  }
+}
+
 /** Max over joints and triangles of the tangential weight gradient, and the offending vertices. */
 export function weightSteepness(W, nj, positions, indices, limit) {
   let worst = 0;
@@ -207,7 +353,7 @@ export function weightSteepness(W, nj, positions, indices, limit) {
  * and unit sums, until no joint's weight changes faster than `limit` per metre on any triangle.
  * `pinned` vertices keep their weights (e.g. none); returns the final steepness.
  */
-export function smoothWeights(W, positions, indices, { globalPasses = 4, limit = 80, maxPasses = 400 } = {}) {
+export function smoothWeights(W, positions, indices, { sigma = 0, envelope = 0, limit = 95, maxPasses = 300, flattenAfter = 150, lambda = 0.5 } = {}) {
   const nj = JOINT_NAMES.length;
   const nv = positions.length / 3;
   const nb = adjacency(nv, indices);
@@ -232,23 +378,21 @@ export function smoothWeights(W, positions, indices, { globalPasses = 4, limit =
     }
     W.set(next);
   };
-  const all = Array.from({ length: nv }, (_, i) => i);
-  for (let p = 0; p < globalPasses; p++) relax(all, 0.5);
-  keepTop4(W, nv, nj);
+  const dbg = process.env.SKETCH_DEBUG_WEIGHTS ? (...a) => console.error('[weights]', ...a) : () => {};
+  if (sigma > 0) geodesicBlur(W, nj, positions, nb, sigma);
+  keepHeadAnd3(W, nv, nj);
+  if (envelope > 0) lipschitzEnvelope(W, nj, positions, nb, envelope);
   let st = weightSteepness(W, nj, positions, indices, limit);
+  dbg('blur + 4 influences + envelope: worst', st.worst.toFixed(1), 'bad', st.bad.size);
+  // what is left (slivers, and head where several cut joints meet): relax there, re-cut and
+  // re-envelope
   let passes = 0;
   while (st.bad.size && passes < maxPasses) {
-    // the offending vertices and their 2-ring
-    let region = new Set(st.bad);
-    for (let r = 0; r < 2; r++) {
-      const grown = new Set(region);
-      for (const v of region) for (const u of nb[v]) grown.add(u);
-      region = grown;
-    }
-    relax([...region].sort((a, b) => a - b), 0.8);
-    if (passes >= 100) {
-      // what smoothing cannot fix (slivers, whose far vertex also belongs to a smooth region):
-      // give the triangle's vertices one common weight
+    const region = new Set(st.bad);
+    for (const v of st.bad) for (const u of nb[v]) region.add(u);
+    relax([...region].sort((a, b) => a - b), lambda);
+    if (passes >= flattenAfter) {
+      // slivers: one common weight for the offending triangle's three vertices
       for (const t of st.badTriangles) {
         const vs = [indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]];
         for (let j = 0; j < nj; j++) {
@@ -257,10 +401,12 @@ export function smoothWeights(W, positions, indices, { globalPasses = 4, limit =
         }
       }
     }
-    keepTop4(W, nv, nj);
+    keepHeadAnd3(W, nv, nj);
+    if (envelope > 0 && passes % 10 === 9 && passes < flattenAfter) lipschitzEnvelope(W, nj, positions, nb, envelope);
     st = weightSteepness(W, nj, positions, indices, limit);
     passes++;
   }
+  dbg('after', passes, 'passes: worst', st.worst.toFixed(1), 'bad', st.bad.size);
   return { ...st, passes };
 }
 
