@@ -66,18 +66,17 @@ export class App {
   private saving: Promise<unknown> = Promise.resolve();
   private storageOk = true;
 
-  private faceStage!: Stage;
+  private stage!: Stage;
+  /** The layout moved: clear the shared canvas and redraw every view. */
+  private layoutDirty = true;
   private faceCamera = new THREE.PerspectiveCamera(28, 1, 0.01, 100);
   private controls!: OrbitControls;
   private jointsOverlay: THREE.InstancedMesh | null = null;
-  private retargetStage!: Stage;
   private tiles: Tile[] = [];
   private drawing!: DrawingWindow;
 
   private faceDirty = true;
   private retargetDirty = true;
-  /** The retargeting view waits for its shaders (compiled in parallel) rather than stall a frame. */
-  private retargetCompiled = false;
   private lastRetargetMs = 0;
   private targetsDirty = true;
 
@@ -88,12 +87,9 @@ export class App {
   // ---- start-up -----------------------------------------------------------------------------
 
   private async start(): Promise<void> {
-    this.faceStage = new Stage();
-    $('face-view').append(this.faceStage.renderer.domElement);
-    this.faceStage.renderer.domElement.setAttribute('aria-label', '3D face: drag to orbit, wheel to zoom');
-    this.controls = new OrbitControls(this.faceCamera, this.faceStage.renderer.domElement);
+    this.stage = new Stage($('gl') as HTMLCanvasElement);
+    this.controls = new OrbitControls(this.faceCamera, $('face-view'));
     this.controls.addEventListener('change', () => { this.faceDirty = true; });
-    this.retargetStage = new Stage($('retarget-canvas') as HTMLCanvasElement, 0xf7f6f3);
 
     mark('stages');
     const sessionRead = this.readSession();
@@ -140,8 +136,10 @@ export class App {
     this.bindControls();
     this.useCharacter(first);
     mark('useCharacter');
-    new ResizeObserver(() => this.resize()).observe($('face-view'));
-    new ResizeObserver(() => this.resize()).observe($('retarget'));
+    const observer = new ResizeObserver(() => this.resize());
+    for (const id of ['face-view', 'retarget', 'drawing-host']) observer.observe($(id));
+    window.addEventListener('resize', () => this.resize());
+    window.addEventListener('scroll', () => { this.layoutDirty = true; }, { passive: true });
     this.resize();
     this.loop();
     await new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => r())));
@@ -176,14 +174,18 @@ export class App {
     ($('character') as HTMLSelectElement).value = ch.entry.name;
 
     for (const c of this.characters.values()) { c.solver.reset(); c.solver.solve(); applyPositions(c, c.solver.positions); }
+    mark('  rest solves');
     this.drawing.layout();
+    mark('  layout');
     this.renderFacePicture();
+    mark('  face picture');
 
     frameFace(this.faceCamera, ch.faceBox, 2.6);
     this.controls.target.copy(ch.faceBox.getCenter(new THREE.Vector3()));
     this.controls.update();
     this.buildJointsOverlay();
     this.buildTiles();
+    mark('  tiles');
     this.fillCanvasSelect();
     this.syncAll();
     this.refreshControls();
@@ -197,7 +199,7 @@ export class App {
   private renderFacePicture(): void {
     const { width, height } = this.main.setup.drawingWindow;
     const k = Math.min(2, this.drawing.pixelScale);
-    const picture = this.faceStage.snapshot([this.main.root], fitFrontCamera(this.main), Math.max(64, Math.round(width * k)), Math.max(64, Math.round(height * k)), 0xe9e6e0);
+    const picture = this.stage.snapshot([this.main.root], fitFrontCamera(this.main), Math.max(64, Math.round(width * k)), Math.max(64, Math.round(height * k)), 0xe9e6e0);
     picture.className = 'face-image';
     picture.id = 'face-image';
     picture.setAttribute('role', 'img');
@@ -442,7 +444,7 @@ export class App {
   private thumbnail(): string {
     const cam = new THREE.PerspectiveCamera(28, 1, 0.01, 100);
     frameFace(cam, this.main.faceBox, 2.2);
-    return this.faceStage.snapshot([this.main.root], cam, 112, 112).toDataURL('image/jpeg', 0.85);
+    return this.stage.snapshot([this.main.root], cam, 112, 112).toDataURL('image/jpeg', 0.85);
   }
 
   savePose(name: string): LibraryEntry {
@@ -548,14 +550,11 @@ export class App {
   // ---- views --------------------------------------------------------------------------------
 
   private resize(): void {
+    this.stage.renderer.setSize(Math.max(1, window.innerWidth), Math.max(1, window.innerHeight), false);
     const fv = $('face-view').getBoundingClientRect();
-    this.faceStage.renderer.setSize(Math.max(1, fv.width), Math.max(1, fv.height), false);
     this.faceCamera.aspect = Math.max(1, fv.width) / Math.max(1, fv.height);
     this.faceCamera.updateProjectionMatrix();
-    const rv = $('retarget').getBoundingClientRect();
-    this.retargetStage.renderer.setSize(Math.max(1, rv.width), Math.max(1, rv.height), false);
-    this.faceDirty = true;
-    this.retargetDirty = true;
+    this.layoutDirty = true;
   }
 
   /** Duration of the last frames' work (ms), for ?debug. */
@@ -571,14 +570,22 @@ export class App {
   private frame(): void {
     this.flushTargets();
     this.drawing.draw();
+    if (this.layoutDirty) {
+      this.layoutDirty = false;
+      this.stage.clearAll();
+      this.faceDirty = true;
+      this.retargetDirty = true;
+      this.lastRetargetMs = 0;
+    }
     if (this.faceDirty) {
       this.faceDirty = false;
       this.updateJointsOverlay();
-      this.faceStage.render(this.jointsOverlay && this.showJoints ? [this.main.root, this.jointsOverlay] : [this.main.root], this.faceCamera);
+      const objects = this.jointsOverlay && this.showJoints ? [this.main.root, this.jointsOverlay] : [this.main.root];
+      this.stage.renderRegion(objects, this.faceCamera, $('face-view').getBoundingClientRect(), 0xf1efea);
     }
     // While a stroke is drawn the main face gets every frame; the side views follow at ~20 fps.
     const now = performance.now();
-    if (this.retargetDirty && this.retargetCompiled && (!this.drawing.drawing || now - this.lastRetargetMs > 50)) {
+    if (this.retargetDirty && (!this.drawing.drawing || now - this.lastRetargetMs > 50)) {
       this.retargetDirty = false;
       this.lastRetargetMs = now;
       this.renderTiles();
@@ -633,22 +640,8 @@ export class App {
       return { character: ch, element, view, camera };
     });
     this.buildTilesControls();
-    host.addEventListener('scroll', () => { this.retargetDirty = true; }, { passive: true });
-    this.retargetDirty = true;
-    this.compileTiles();
-  }
-
-  private compileTiles(): void {
-    const stage = this.retargetStage;
-    const tile = this.tiles[0];
-    if (!tile) return;
-    const roots = this.tiles.map((t) => t.character.root);
-    for (const r of roots) stage.scene.add(r);
-    // Without parallel compilation compileAsync would block just the same: let the first render do it.
-    const parallel = stage.renderer.extensions.has('KHR_parallel_shader_compile');
-    const done = parallel ? stage.renderer.compileAsync(stage.scene, tile.camera) : Promise.resolve();
-    for (const r of roots) stage.scene.remove(r);
-    done.catch(() => {}).finally(() => { this.retargetCompiled = true; this.retargetDirty = true; });
+    host.onscroll = () => { this.layoutDirty = true; };
+    this.layoutDirty = true;
   }
 
   /** Per-target d sliders (multipliers of every canvas's d on that character). */
@@ -682,25 +675,14 @@ export class App {
   }
 
   private renderTiles(): void {
-    const r = this.retargetStage.renderer;
-    const canvasRect = $('retarget').getBoundingClientRect();
-    r.setScissorTest(false);
-    r.setClearColor(0xffffff, 1);
-    r.clear();
-    r.setScissorTest(true);
+    const clip = $('retarget').getBoundingClientRect();
     for (const tile of this.tiles) {
       const v = tile.view.getBoundingClientRect();
-      const x = v.left - canvasRect.left;
-      const y = v.top - canvasRect.top;
-      if (v.width < 2 || v.height < 2 || y + v.height < 0 || y > canvasRect.height) continue;
-      const bottom = canvasRect.height - y - v.height;
-      r.setViewport(x, bottom, v.width, v.height);
-      r.setScissor(x, bottom, v.width, v.height);
+      if (v.width < 2 || v.height < 2) continue;
       tile.camera.aspect = v.width / v.height;
       tile.camera.updateProjectionMatrix();
-      this.retargetStage.render([tile.character.root], tile.camera);
+      this.stage.renderRegion([tile.character.root], tile.camera, v, 0xf7f6f3, clip);
     }
-    r.setScissorTest(false);
   }
 
   // ---- controls -----------------------------------------------------------------------------

@@ -206,14 +206,18 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await dx.fill(String(max));
     const wide = await api<Joints>('getJointPositions');
     expect(Math.abs(wide[right][0])).toBeGreaterThan(Math.abs(joints[right][0]));
-    await page.getByLabel('Z mode of the selected canvas').selectOption('none');
-    const flat = await api<Joints>('getJointPositions');
-    expect(flat[upper.jointNames[1]][2]).not.toBeCloseTo(wide[upper.jointNames[1]][2], 6);
-    expect((await api<PoseJson>('getPose')).canvases[upper.id].z).toBe('none');
+    // Collisions off for this canvas (the bundled lips rest on the teeth, which would decide depth).
+    await page.locator('#collisions').uncheck();
+    const free = await api<Joints>('getJointPositions');
+    await page.getByLabel('Z mode of the selected canvas').selectOption('normal');
+    const pushed = await api<Joints>('getJointPositions');
+    // Z-normal moves the joints along their rest normals only: the face changes at once.
+    expect(Math.max(...upper.jointNames.map((j) => Math.hypot(...pushed[j].map((v, k) => v - free[j][k]))))).toBeGreaterThan(1e-4);
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].z).toBe('normal');
     await page.locator('#dx-all').fill('2');
     expect((await api<PoseJson>('getPose')).canvases[upper.id].d[0]).toBeCloseTo(2 * max, 9);
     await shot('06d-settings');
-    for (let i = 0; i < 3; i++) await page.getByRole('button', { name: /undo/i }).click();
+    for (let i = 0; i < 4; i++) await page.getByRole('button', { name: /undo/i }).click();
     const back = await api<Joints>('getJointPositions');
     for (const [name, p] of Object.entries(joints)) expect(back[name]).toEqual(p);
   });

@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createBvhSurface, type SurfaceMesh } from '@sketch-express/three';
-import { createSolver, parseSetup, SketchExpressError, type Setup, type Solver } from '@sketch-express/core';
+import { createSolver, parseSetup, SketchExpressError, type Setup, type Solver, type Surface } from '@sketch-express/core';
 
 /** One entry of assets/characters/index.json. */
 export interface CharacterEntry {
@@ -31,6 +31,8 @@ export interface Character {
   faceBox: THREE.Box3;
   /** World-space box of the skin at rest. */
   skinBox: THREE.Box3;
+  /** The reference mesh the solver casts onto (rest skin, world space). */
+  skin: Surface;
 }
 
 const loader = new GLTFLoader();
@@ -151,7 +153,16 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
     if (pool[0]) skinMeshes = [pool[0]];
   }
   if (skinMeshes.length === 0) throw new SketchExpressError(`${fileName(entry.model)}: the model has no mesh to pose`);
-  for (const m of meshes) m.frustumCulled = false; // skinned bounds do not follow the bones
+  for (const m of meshes) {
+    m.frustumCulled = false; // skinned bounds do not follow the bones
+    // The bundled faces carry 52 blendshapes that posing by joints never uses; left in, every
+    // vertex walks all of them each frame (seconds of software GL per stroke).
+    if (Object.keys(m.geometry.morphAttributes).length) {
+      m.geometry.morphAttributes = {};
+      m.morphTargetInfluences = undefined;
+      m.morphTargetDictionary = undefined;
+    }
+  }
 
   const colliderNames = new Set<string>();
   for (const c of setup.canvases) for (const n of c.colliders) colliderNames.add(n);
@@ -182,7 +193,8 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
   }
   const skinGeometry = mergeWorld(skinMeshes);
   skinGeometry.computeBoundingBox();
-  const solver = createSolver({ setup, restJoints, skin: createBvhSurface(surfaceMesh(skinGeometry)), colliders });
+  const skin = createBvhSurface(surfaceMesh(skinGeometry));
+  const solver = createSolver({ setup, restJoints, skin, colliders });
 
   const bones = solver.jointNames.map((n) => byName.get(n)!);
   const order = bones.map((_, i) => i).sort((a, b) => depth(bones[a]) - depth(bones[b]));
@@ -195,7 +207,7 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
   return {
     entry, root, setup, solver, bones, order,
     restLocal: bones.map((b) => b.position.clone()),
-    rest, faceBox, skinBox: skinGeometry.boundingBox!.clone(),
+    rest, faceBox, skinBox: skinGeometry.boundingBox!.clone(), skin,
   };
 }
 

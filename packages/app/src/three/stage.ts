@@ -1,8 +1,11 @@
 import * as THREE from 'three';
 
 /**
- * A renderer with soft studio lighting. Characters are attached to the stage only while they are
- * drawn, so one character can appear in several renderers (each WebGL context owns its textures).
+ * One renderer for every 3D view, with soft studio lighting. Its canvas covers the window above
+ * the panels (pointer events pass through) and each view is a scissored region of it, so the
+ * shaders compile once and one WebGL context serves the face, the retargeting tiles, the
+ * drawing-window picture and the pose thumbnails. Characters are attached to the stage only
+ * while they are drawn. The drawing buffer is preserved so one region can be redrawn alone.
  */
 export class Stage {
   readonly renderer: THREE.WebGLRenderer;
@@ -10,13 +13,12 @@ export class Stage {
   private readonly key = new THREE.DirectionalLight(0xfff1e0, 1.6);
   private readonly fill = new THREE.DirectionalLight(0xdfe8ff, 0.6);
 
-  constructor(canvas?: HTMLCanvasElement, background: THREE.ColorRepresentation = 0xf1efea) {
+  constructor(canvas: HTMLCanvasElement) {
     const software = isSoftwareGL();
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !software, alpha: false, preserveDrawingBuffer: false });
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !software, alpha: true, premultipliedAlpha: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(software ? 1 : Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     this.renderer.toneMapping = THREE.NeutralToneMapping;
-    this.scene.background = new THREE.Color(background);
     // Soft studio lighting from plain lights: a broad sky/ground fill, a warm key and a cool fill.
     // (A PMREM environment looks similar but costs seconds of shader compilation on software GL.)
     this.key.position.set(0.5, 1, 1.2);
@@ -36,17 +38,44 @@ export class Stage {
     for (const o of objects) this.scene.remove(o);
   }
 
+  /** Clears the whole canvas to transparent. */
+  clearAll(): void {
+    const r = this.renderer;
+    r.setScissorTest(false);
+    r.setClearColor(0x000000, 0);
+    r.clear();
+  }
+
+  /**
+   * Renders into the part of the window `rect` covers (CSS px, viewport coordinates), drawing
+   * only where it overlaps `clip` (e.g. a scrolled list's visible area).
+   */
+  renderRegion(objects: THREE.Object3D[], camera: THREE.Camera, rect: DOMRect, background: THREE.ColorRepresentation, clip?: DOMRect): boolean {
+    const r = this.renderer;
+    const height = r.domElement.clientHeight;
+    const left = Math.max(rect.left, clip?.left ?? -Infinity, 0);
+    const right = Math.min(rect.right, clip?.right ?? Infinity, r.domElement.clientWidth);
+    const top = Math.max(rect.top, clip?.top ?? -Infinity, 0);
+    const bottom = Math.min(rect.bottom, clip?.bottom ?? Infinity, height);
+    if (right - left < 1 || bottom - top < 1) return false;
+    r.setViewport(rect.left, height - rect.bottom, rect.width, rect.height);
+    r.setScissor(left, height - bottom, right - left, bottom - top);
+    r.setScissorTest(true);
+    r.setClearColor(background, 1);
+    this.render(objects, camera);
+    r.setScissorTest(false);
+    return true;
+  }
+
   /** Renders to an offscreen target and returns the picture as a 2D canvas (top row first). */
   snapshot(objects: THREE.Object3D[], camera: THREE.Camera, width: number, height: number, background?: THREE.ColorRepresentation): HTMLCanvasElement {
     const target = new THREE.WebGLRenderTarget(width, height, { samples: 4, colorSpace: THREE.SRGBColorSpace });
-    const previousBackground = this.scene.background;
-    if (background !== undefined) this.scene.background = new THREE.Color(background);
+    this.renderer.setClearColor(background ?? 0xf1efea, 1);
     this.renderer.setRenderTarget(target);
     this.render(objects, camera);
     const pixels = new Uint8Array(width * height * 4);
     this.renderer.readRenderTargetPixels(target, 0, 0, width, height, pixels);
     this.renderer.setRenderTarget(null);
-    this.scene.background = previousBackground;
     target.dispose();
     const canvas = document.createElement('canvas');
     canvas.width = width;
