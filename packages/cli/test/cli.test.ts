@@ -3,6 +3,7 @@ import { existsSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { validateBytes } from 'gltf-validator';
 import { readModelBytes } from '../src/model/read-model.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
 
 const MH = join(FIXTURES, 'makehuman_default_rig.glb');
@@ -25,6 +26,7 @@ beforeAll(() => {
   dir = tempDir();
   writeFileSync(join(dir, 'setup.xml'), SETUP);
   writeFileSync(join(dir, 'smile.json'), JSON.stringify(SMILE));
+  writeFileSync(join(dir, 'none.json'), JSON.stringify({ version: 1, canvases: {} }));
   writeFileSync(join(dir, 'dot.json'), JSON.stringify({ strokes: [{ canvas: 'upperLip', points: [[10, 10]] }] }));
   writeFileSync(join(dir, 'elsewhere.json'), JSON.stringify({ strokes: [{ canvas: 'nose', points: [[10, 10], [20, 20]] }] }));
   writeFileSync(join(dir, 'bad-joint.xml'), SETUP.replace('oris05', 'oris99'));
@@ -63,6 +65,8 @@ describe.skipIf(!HAVE_FIXTURES)('solve on the MakeHuman rig', () => {
     const r = await runCli(['solve', '--model', MH, '--setup', 'setup.xml', '--strokes', 'smile.json', '--json'], dir);
     expect(r.code).toBe(0);
     expect(r.stderr).toBe('');
+    const written = await runCli(['solve', '--model', join(REPO_ROOT, 'assets/characters/ava.glb'), '--setup', join(REPO_ROOT, 'assets/setups/makehuman-face.xml'), '--pose', 'none.json', '--out', 'ava.glb'], dir);
+    expect(written.stderr).toBe(''); // no glTF-Transform notices on stderr
     const out = JSON.parse(r.stdout);
     expect(Object.keys(out)).toEqual(['joints', 'canvases']);
     expect(Object.keys(out.joints)).toHaveLength(6);
@@ -141,6 +145,13 @@ describe.skipIf(!HAVE_FIXTURES)('retarget and validate', () => {
     expect((await runCli(['validate', 'setup.xml'], dir)).stdout).toMatch(/setup\.xml: valid setup \(canvases: 2, joints: 6\)/);
     expect((await runCli(['validate', 'smile.json'], dir)).stdout).toMatch(/valid strokes/);
     expect((await runCli(['validate', 'smile-pose.json'], dir)).stdout).toMatch(/valid pose \(canvases: 1\)/);
+    const pose = JSON.parse(readFileSync(join(dir, 'smile-pose.json'), 'utf8'));
+    writeFileSync(join(dir, 'anim.json'), JSON.stringify({ version: 1, fps: 24, interpolation: 'smooth', keys: [{ time: 0, pose }, { time: 1, pose }] }));
+    expect((await runCli(['validate', 'anim.json'], dir)).stdout).toMatch(/anim\.json: valid animation \(keys: 2, fps: 24, interpolation: smooth\)/);
+    writeFileSync(join(dir, 'anim-bad.json'), JSON.stringify({ version: 1, keys: [{ time: 1, pose }, { time: 0, pose }] }));
+    const badAnim = await runCli(['validate', 'anim-bad.json'], dir);
+    expect(badAnim.code).toBe(1);
+    expect(badAnim.stderr).toMatch(/^error: anim-bad\.json: keys\[1\]\.time/);
     const m = await runCli(['validate', MH, '--json'], dir);
     expect(JSON.parse(m.stdout)).toMatchObject({ valid: true, kind: 'model', joints: 163 });
     const bad = await runCli(['validate', 'corrupt.glb'], dir);

@@ -1,5 +1,4 @@
 import { basename, extname, join } from 'node:path';
-import { Logger } from '@gltf-transform/core';
 import {
   parseAnimation,
   sampleAnimation,
@@ -166,7 +165,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     morphTargets = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), poses, tolerance).names;
   }
   // gltf-transform's size hint about the character's own sparse blendshapes is not for CLI users.
-  const bytes = await createIO().setLogger(new Logger(Logger.Verbosity.ERROR)).writeBinary(model.document);
+  const bytes = await createIO().writeBinary(model.document);
   await writeAtomic(io, out, bytes);
   return {
     model: file,

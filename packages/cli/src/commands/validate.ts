@@ -1,10 +1,10 @@
 import { extname } from 'node:path';
-import { parsePose, parseSetup, parseStrokes, SketchExpressError } from '@sketch-express/core';
+import { parseAnimation, parsePose, parseSetup, parseStrokes, SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs } from '../args.ts';
 import { readInput, UsageError, type CliIO } from '../io.ts';
 import { readModelBytes } from '../model/read-model.ts';
 
-export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml, pose or strokes .json, model .glb/.gltf)';
+export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml; pose, strokes or animation .json; model .glb)';
 
 /**
  * Checks one file and says what it is. Models also go through the Khronos glTF validator.
@@ -49,10 +49,13 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
     }
     if (data && typeof data === 'object' && 'strokes' in data) {
       report = { kind: 'strokes', strokes: parseStrokes(data, file).length };
+    } else if (data && typeof data === 'object' && 'keys' in data) {
+      const animation = parseAnimation(data, file);
+      report = { kind: 'animation', keys: animation.keys.length, fps: animation.fps, interpolation: animation.interpolation };
     } else if (data && typeof data === 'object' && 'canvases' in data) {
       report = { kind: 'pose', canvases: Object.keys(parsePose(data, file).canvases).length };
     } else {
-      throw new SketchExpressError(`${file}: JSON with neither "strokes" (a strokes file) nor "canvases" (a pose)`, { file });
+      throw new SketchExpressError(`${file}: JSON with none of "strokes" (a strokes file), "canvases" (a pose) or "keys" (an animation)`, { file });
     }
   } else {
     throw new SketchExpressError(`${file}: unknown file type "${ext || '(none)'}"; expected .xml, .json or .glb`, { file });

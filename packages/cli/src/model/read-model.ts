@@ -1,4 +1,4 @@
-import { Document, NodeIO, type Node, type Primitive } from '@gltf-transform/core';
+import { Document, Logger, NodeIO, type Node, type Primitive } from '@gltf-transform/core';
 import { Matrix3, Matrix4, Vector3 } from 'three';
 import { SketchExpressError, type Vec3 } from '@sketch-express/core';
 import type { SurfaceMesh } from '@sketch-express/three';
@@ -27,8 +27,11 @@ export interface Model {
 /** Larger than any face model we expect; refuses to parse arbitrary huge files. */
 export const MAX_MODEL_BYTES = 100 * 1024 * 1024;
 
+/** glTF I/O for the CLI. Its logger only reports errors: notices such as "sparse accessors have
+ * >50% non-zero elements" are about files we pass through untouched and would break `--json`-
+ * style output on stderr-watching tools. */
 export function createIO(): NodeIO {
-  return new NodeIO();
+  return new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR));
 }
 
 /**
