@@ -443,7 +443,7 @@ export class App {
 
   private thumbnail(): string {
     const cam = new THREE.PerspectiveCamera(28, 1, 0.01, 100);
-    frameFace(cam, this.main.faceBox, 2.2);
+    frameFace(cam, this.main.faceBox, 1.8);
     return this.stage.snapshot([this.main.root], cam, 112, 112).toDataURL('image/jpeg', 0.85);
   }
 
