@@ -18,22 +18,25 @@ const sheet = opt('--sheet', null);
 const executablePath = opt('--chromium', '/usr/bin/chromium');
 const views = [['front', 0], ['three-quarter', 35]];
 
-let items = args.map((a) => { const [file, label] = a.split('='); return { file: resolve(file), label: label ?? basename(file, '.glb') }; });
-if (!items.length) {
+const isMain = process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url);
+let items = !isMain ? [] : args.map((a) => { const [file, label] = a.split('='); return { file: resolve(file), label: label ?? basename(file, '.glb') }; });
+if (isMain && !items.length) {
   items = JSON.parse(readFileSync(join(root, 'assets/characters/index.json'), 'utf8')).map((c) => ({ file: join(root, c.model), label: c.name }));
 }
 
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.glb': 'model/gltf-binary', '.json': 'application/json' };
-const server = createServer((req, res) => {
+const server = !isMain ? null : createServer((req, res) => {
   const url = decodeURIComponent(new URL(req.url, 'http://x').pathname);
   const file = url === '/' ? join(root, 'tools/render-characters/page.html') : url.startsWith('/abs/') ? url.slice(4) : join(root, url);
   if (!existsSync(file)) { res.writeHead(404); res.end(); return; }
   res.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' });
   res.end(readFileSync(file));
 });
+
+const outputs = [];
+if (isMain) {
 await new Promise((r) => server.listen(0, '127.0.0.1', r));
 const port = server.address().port;
-
 const browser = await chromium.launch({
   executablePath,
   ignoreDefaultArgs: true,
@@ -41,7 +44,6 @@ const browser = await chromium.launch({
     '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader', '--remote-debugging-pipe',
     '--user-data-dir=' + mkdtempSync(join(tmpdir(), 'render-characters-'))],
 });
-const outputs = [];
 try {
   const page = await browser.newPage();
   page.on('console', (m) => { if (m.type() === 'error') console.error('[page]', m.text()); });
@@ -66,21 +68,27 @@ try {
   await browser.close();
   server.close();
 }
+}
 
-if (sheet) {
+if (sheet) await composeSheet(outputs.map((o) => ({ label: o.label, cells: o.files })), resolve(sheet));
+
+/** Columns of images (one per character) with a label on top → one PNG. */
+export async function composeSheet(columns, file, { cell = 256, rowLabels = [] } = {}) {
   const { default: sharp } = await import('sharp');
-  const cell = 256;
-  const rows = views.length;
-  const cols = outputs.length;
+  const rows = Math.max(...columns.map((c) => c.cells.length));
+  const head = 28, side = rowLabels.length ? 90 : 0;
   const composites = [];
-  for (let c = 0; c < cols; c++) {
-    for (let r = 0; r < rows; r++) {
-      composites.push({ input: await sharp(outputs[c].files[r]).resize(cell, cell).toBuffer(), left: c * cell, top: r * cell + 28 });
+  const text = (w, h, s, anchor = 'middle') => Buffer.from(`<svg width="${w}" height="${h}" xmlns="http://www.w3.org/2000/svg"><text x="${anchor === 'middle' ? w / 2 : 6}" y="${h / 2 + 6}" font-family="sans-serif" font-size="16" text-anchor="${anchor}" fill="#333">${s}</text></svg>`);
+  columns.forEach((c, i) => {
+    composites.push({ input: text(cell, head, c.label), left: side + i * cell, top: 0 });
+  });
+  for (let i = 0; i < columns.length; i++) {
+    for (let r = 0; r < columns[i].cells.length; r++) {
+      composites.push({ input: await sharp(columns[i].cells[r]).resize(cell, cell).toBuffer(), left: side + i * cell, top: head + r * cell });
     }
-    const svg = `<svg width="${cell}" height="28" xmlns="http://www.w3.org/2000/svg"><rect width="100%" height="100%" fill="#e9e6e1"/><text x="${cell / 2}" y="20" font-family="sans-serif" font-size="16" text-anchor="middle" fill="#333">${outputs[c].label}</text></svg>`;
-    composites.push({ input: Buffer.from(svg), left: c * cell, top: 0 });
   }
-  await sharp({ create: { width: cols * cell, height: rows * cell + 28, channels: 3, background: '#e9e6e1' } })
-    .composite(composites).png({ compressionLevel: 9, palette: true, quality: 90 }).toFile(resolve(sheet));
-  console.log('sheet', sheet);
+  rowLabels.forEach((l, r) => composites.push({ input: text(side, cell, l, 'start'), left: 0, top: head + r * cell }));
+  await sharp({ create: { width: side + columns.length * cell, height: head + rows * cell, channels: 3, background: '#e9e6e1' } })
+    .composite(composites).png({ compressionLevel: 9, palette: true, colours: 128, dither: 0.6 }).toFile(file);
+  console.log('sheet', file);
 }

@@ -199,6 +199,21 @@ function fixUnusedSlots(joints, weights) {
   for (let i = 0; i < joints.length; i++) if (!(weights[i] > 0)) { joints[i] = 0; weights[i] = 0; }
 }
 
+// Cartoon eyes beyond what MakeHuman's eye-scale targets reach: scale everything around an
+// eyeball's centre by `factor`, fading out smoothly between 1.1 and 3 eyeball radii, so the
+// lids, socket and eyeball grow together and the rest of the face is untouched.
+function exaggerateEye(P, groups, group, factor) {
+  const { center: c, radius: r } = fitSphere(P, groupIndices(groups, group));
+  const r0 = 1.1 * r, r1 = 3 * r;
+  for (let v = 0; v < P.length / 3; v++) {
+    const d = Math.hypot(P[3 * v] - c[0], P[3 * v + 1] - c[1], P[3 * v + 2] - c[2]);
+    if (d >= r1) continue;
+    const t = d <= r0 ? 1 : 1 - (d - r0) / (r1 - r0);
+    const k = 1 + (factor - 1) * t * t * (3 - 2 * t);
+    for (let a = 0; a < 3; a++) P[3 * v + a] = c[a] + (P[3 * v + a] - c[a]) * k;
+  }
+}
+
 /** Builds one character → { glb: Uint8Array, info } */
 export async function buildCharacter(src, ch, masks) {
   const { obj, groups, bones, defWeights, faceUnits, target } = src;
@@ -206,6 +221,7 @@ export async function buildCharacter(src, ch, masks) {
   for (const [rel, w] of macroTargets(ch.phenotype)) addTarget(full, target(rel), w);
   for (const [rel, w] of Object.entries(ch.targets)) addTarget(full, target(`${rel}.target.gz`), w);
 
+  if (ch.eyeScale) for (const g of ['helper-l-eye', 'helper-r-eye']) exaggerateEye(full, groups, g, ch.eyeScale);
   const scale = (ch.scale ?? 1) * DM_TO_M;
   const headDm = rigPoint({ strategy: 'CUBE', cube_name: 'joint-head' }, full, groups);
   const xf = (p) => [(p[0] - headDm[0]) * scale, (p[1] - headDm[1]) * scale, (p[2] - headDm[2]) * scale];
