@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { parsePose, serializePose, SketchExpressError, type Canvas, type Pose } from '@sketch-express/core';
-import { applyPositions, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { applyPositions, applyRest, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow } from './ui/drawing-window.ts';
@@ -196,9 +196,13 @@ export class App {
    * joints sit under their canvases. Rendered at the size it is shown (a small render is fast on
    * software GL too). Call with the character at rest.
    */
+  private pictureScale = 0;
+  private pictureTimer = 0;
+
   private renderFacePicture(): void {
     const { width, height } = this.main.setup.drawingWindow;
     const k = Math.min(2, this.drawing.pixelScale);
+    this.pictureScale = k;
     const picture = this.stage.snapshot([this.main.root], fitFrontCamera(this.main), Math.max(64, Math.round(width * k)), Math.max(64, Math.round(height * k)), 0xe9e6e0);
     picture.className = 'face-image';
     picture.id = 'face-image';
@@ -550,6 +554,16 @@ export class App {
   // ---- views --------------------------------------------------------------------------------
 
   private resize(): void {
+    // The drawing window grew well past the picture's resolution: render a sharper one at rest.
+    if (this.drawing && this.pictureScale && Math.min(2, this.drawing.pixelScale) > this.pictureScale * 1.25) {
+      clearTimeout(this.pictureTimer);
+      this.pictureTimer = window.setTimeout(() => {
+        if (this.drawing.drawing) return;
+        applyRest(this.main);
+        this.renderFacePicture();
+        applyPositions(this.main, this.main.solver.positions);
+      }, 300);
+    }
     this.stage.renderer.setSize(Math.max(1, window.innerWidth), Math.max(1, window.innerHeight), false);
     const fv = $('face-view').getBoundingClientRect();
     this.faceCamera.aspect = Math.max(1, fv.width) / Math.max(1, fv.height);
@@ -741,10 +755,11 @@ export class App {
     button('help-button', () => help.showModal());
     window.addEventListener('keydown', (e) => {
       const typing = e.target instanceof HTMLInputElement && e.target.type === 'text';
+      const inControl = e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement;
       const mod = e.ctrlKey || e.metaKey;
       if (mod && !typing && (e.key === 'z' || e.key === 'Z')) { e.preventDefault(); if (e.shiftKey) this.redo(); else this.undo(); }
       else if (mod && !typing && (e.key === 'y' || e.key === 'Y')) { e.preventDefault(); this.redo(); }
-      else if (!mod && !typing && (e.key === 'Delete' || e.key === 'Backspace') && !(e.target instanceof HTMLSelectElement)) { e.preventDefault(); this.clearCanvas(); }
+      else if (!mod && !inControl && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
       else if (!mod && !typing && e.key === '?') { e.preventDefault(); help.showModal(); }
     });
     // Leaving or hiding the page saves at once: a crashed tab loses at most the last few hundred ms.

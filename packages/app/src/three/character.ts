@@ -33,6 +33,8 @@ export interface Character {
   skinBox: THREE.Box3;
   /** The reference mesh the solver casts onto (rest skin, world space). */
   skin: Surface;
+  /** BVHs built so far for this model, reused when it gets another setup. */
+  surfaces: SurfaceCache;
 }
 
 const loader = new GLTFLoader();
@@ -135,8 +137,23 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
     fetchText(setupUrl),
   ]);
   const setup = parseSetup(setupText, { fileName: fileName(entry.setup) });
-  const root = gltf.scene;
-  root.name = entry.name;
+  gltf.scene.name = entry.name;
+  return buildCharacter(entry, gltf.scene, setup);
+}
+
+/** Surfaces (BVHs) of one model at rest, kept so a new setup for it is built without recomputing them. */
+export interface SurfaceCache {
+  skinMesh?: string | null;
+  skin?: Surface;
+  skinBox?: THREE.Box3;
+  colliders: Record<string, Surface>;
+}
+
+/**
+ * A character from a loaded scene and a setup (the setup wizard calls this for each change). The
+ * scene must be at rest (applyRest first when it was posed). Throws naming the joints it lacks.
+ */
+export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setup: Setup, cache: SurfaceCache = { colliders: {} }): Character {
   root.updateMatrixWorld(true);
 
   const meshes = meshesOf(root);
@@ -153,6 +170,7 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
     if (pool[0]) skinMeshes = [pool[0]];
   }
   if (skinMeshes.length === 0) throw new SketchExpressError(`${fileName(entry.model)}: the model has no mesh to pose`);
+  const reuseSkin = cache.skin && cache.skinBox && (cache.skinMesh ?? null) === setup.skinMesh;
   for (const m of meshes) {
     m.frustumCulled = false; // skinned bounds do not follow the bones
     // The bundled faces carry 52 blendshapes that posing by joints never uses; left in, every
@@ -168,8 +186,9 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
   for (const c of setup.canvases) for (const n of c.colliders) colliderNames.add(n);
   const colliders: Record<string, ReturnType<typeof createBvhSurface>> = {};
   for (const name of colliderNames) {
+    if (cache.colliders[name]) { colliders[name] = cache.colliders[name]; continue; }
     const found = findMesh(meshes, name);
-    if (found.length) colliders[name] = createBvhSurface(surfaceMesh(mergeWorld(found)));
+    if (found.length) colliders[name] = cache.colliders[name] = createBvhSurface(surfaceMesh(mergeWorld(found)));
   }
 
   const byName = new Map<string, THREE.Object3D>();
@@ -191,9 +210,18 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
   if (missing.length) {
     throw new SketchExpressError(`${fileName(entry.model)}: setup "${setup.name}" uses joints the model lacks: ${[...new Set(missing)].join(', ')}`);
   }
-  const skinGeometry = mergeWorld(skinMeshes);
-  skinGeometry.computeBoundingBox();
-  const skin = createBvhSurface(surfaceMesh(skinGeometry));
+  let skin: Surface;
+  let skinBox: THREE.Box3;
+  if (reuseSkin) {
+    skin = cache.skin!;
+    skinBox = cache.skinBox!;
+  } else {
+    const skinGeometry = mergeWorld(skinMeshes);
+    skinGeometry.computeBoundingBox();
+    skin = createBvhSurface(surfaceMesh(skinGeometry));
+    skinBox = skinGeometry.boundingBox!.clone();
+    Object.assign(cache, { skin, skinBox, skinMesh: setup.skinMesh });
+  }
   const solver = createSolver({ setup, restJoints, skin, colliders });
 
   const bones = solver.jointNames.map((n) => byName.get(n)!);
@@ -207,7 +235,7 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
   return {
     entry, root, setup, solver, bones, order,
     restLocal: bones.map((b) => b.position.clone()),
-    rest, faceBox, skinBox: skinGeometry.boundingBox!.clone(), skin,
+    rest, faceBox, skinBox, skin, surfaces: cache,
   };
 }
 
