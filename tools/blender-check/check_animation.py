@@ -1,0 +1,54 @@
+"""Imports a GLB written by `sketch-express animate` into Blender (the bpy module) and checks that
+the clip became an action on the armature that plays the same motion: at each given time the
+world position of every listed joint equals the expected one.
+
+usage: python check_animation.py anim.glb expected.json
+expected.json: {"fps": 24, "samples": [{"time": 1.0, "joints": {"lips.L": [x, y, z], ...}}, ...]}
+               (glTF coordinates: +Y up; Blender's importer converts to +Z up)
+Prints one JSON line with the worst error in metres; exit 1 if it exceeds 1e-4 m.
+"""
+import json
+import os
+import sys
+
+import bpy
+
+glb, expected_file = sys.argv[1], sys.argv[2]
+expected = json.load(open(expected_file))
+
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.import_scene.gltf(filepath=glb)
+scene = bpy.context.scene
+scene.render.fps = int(expected["fps"])
+
+armatures = [o for o in scene.objects if o.type == "ARMATURE"]
+if not armatures:
+    print(json.dumps({"ok": False, "error": "no armature imported"}), flush=True)
+    os._exit(1)
+arm = armatures[0]
+actions = [a.name for a in bpy.data.actions]
+action = arm.animation_data.action.name if arm.animation_data and arm.animation_data.action else None
+# Blender names imported bones after the glTF node names.
+worst = 0.0
+missing = []
+checked = 0
+for sample in expected["samples"]:
+    frame = sample["time"] * expected["fps"]
+    scene.frame_set(int(round(frame)), subframe=frame - int(round(frame)))
+    for name, (x, y, z) in sample["joints"].items():
+        pb = arm.pose.bones.get(name)
+        if pb is None:
+            missing.append(name)
+            continue
+        head = arm.matrix_world @ pb.head
+        # Blender (x, y, z) = glTF (x, -z, y)
+        got = (head.x, head.z, -head.y)
+        err = max(abs(got[0] - x), abs(got[1] - y), abs(got[2] - z))
+        worst = max(worst, err)
+        checked += 1
+
+ok = bool(action) and not missing and checked > 0 and worst < 1e-4
+print(json.dumps({"ok": ok, "blender": bpy.app.version_string, "action": action, "actions": actions, "checked": checked, "missing": sorted(set(missing)), "worstErrorM": worst}))
+sys.stdout.flush()
+# bpy can crash while tearing down at interpreter exit; leave before that.
+os._exit(0 if ok else 1)
