@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { parsePose, serializePose, SketchExpressError, type Canvas, type Pose } from '@sketch-express/core';
-import { applyPositions, applyRest, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { parsePose, serializePose, SketchExpressError, type Canvas, type Pose, type Setup } from '@sketch-express/core';
+import { applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow } from './ui/drawing-window.ts';
@@ -189,6 +189,7 @@ export class App {
     this.fillCanvasSelect();
     this.syncAll();
     this.refreshControls();
+    this.onChange?.();
   }
 
   /**
@@ -277,6 +278,7 @@ export class App {
     this.selected = id;
     this.refreshControls();
     this.drawing.invalidate();
+    this.onChange?.();
   }
 
   /** One pointer move while drawing: solve this canvas (and its mirror twin) and pose the face. */
@@ -595,6 +597,7 @@ export class App {
       this.faceDirty = false;
       this.updateJointsOverlay();
       const objects = this.jointsOverlay && this.showJoints ? [this.main.root, this.jointsOverlay] : [this.main.root];
+      if (this.faceExtras) objects.push(...this.faceExtras());
       this.stage.renderRegion(objects, this.faceCamera, $('face-view').getBoundingClientRect(), 0xf1efea);
     }
     // While a stroke is drawn the main face gets every frame; the side views follow at ~20 fps.
@@ -865,6 +868,67 @@ export class App {
     li.replaceChild(input, name);
     input.focus();
     input.select();
+  }
+
+  // ---- setup wizard hooks (ui/setup-wizard.ts) --------------------------------------------------
+
+  /** Called after the main character or the selected canvas changed. */
+  onChange: (() => void) | null = null;
+  /** Extra objects drawn in the 3D face view (joint markers); called on each redraw of it. */
+  faceExtras: (() => THREE.Object3D[]) | null = null;
+
+  get mainCharacter(): Character { return this.main; }
+  get selectedCanvas(): string { return this.selected; }
+  get faceViewCamera(): THREE.PerspectiveCamera { return this.faceCamera; }
+  invalidateFace(): void { this.faceDirty = true; }
+  invalidateDrawing(): void { this.drawing.invalidate(); }
+  selectCanvas(id: string): void { this.select(id); }
+
+  /** Adds an imported character and makes it the main one; the strokes stay (they are normalised). */
+  addCharacter(ch: Character): void {
+    this.entries.push(ch.entry);
+    this.characters.set(ch.entry.name, ch);
+    ($('character') as HTMLSelectElement).append(new Option(ch.entry.name, ch.entry.name));
+    this.useCharacter(ch);
+    this.scheduleSave();
+  }
+
+  /**
+   * Gives the main character another setup (wizard edits, a loaded XML). The face camera stays
+   * where the user put it; canvases whose defaults changed take the new d, z and collisions, and
+   * canvases whose joint count changed lose their stroke. Throws, changing nothing, when the
+   * character lacks joints the setup names.
+   */
+  replaceSetup(setup: Setup): Character {
+    const old = this.main;
+    applyRest(old);
+    let ch: Character;
+    try {
+      ch = buildCharacter(old.entry, old.root, setup, old.surfaces);
+    } catch (e) {
+      applyPositions(old, old.solver.positions);
+      throw e;
+    }
+    const before = new Map(old.setup.canvases.map((c) => [c.id, c]));
+    for (const c of setup.canvases) {
+      const s = this.doc.canvases[c.id];
+      const prev = before.get(c.id);
+      if (!s || !prev) continue;
+      if (prev.dx !== c.dx || prev.dy !== c.dy) { s.dx = c.dx; s.dy = c.dy; }
+      if (prev.z !== c.z) s.z = c.z;
+      if (prev.collisions !== c.collisions) s.collisions = c.collisions;
+      if (prev.jointNames.length !== c.jointNames.length && s.editPoints) s.editPoints = null;
+    }
+    this.characters.set(ch.entry.name, ch);
+    const position = this.faceCamera.position.clone();
+    const target = this.controls.target.clone();
+    this.useCharacter(ch);
+    this.faceCamera.position.copy(position);
+    this.controls.target.copy(target);
+    this.controls.update();
+    this.refreshControls();
+    this.scheduleSave();
+    return ch;
   }
 
   // ---- test API helpers -----------------------------------------------------------------------
