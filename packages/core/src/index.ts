@@ -62,3 +62,4 @@ export {
   type SampleAnimationOptions,
 } from './animation/sample-animation.ts';
 export { mirrorJointName, mirrorCanvas, findMissingJoints } from './setup/mirror-canvas.ts';
+export { curveHeightAt, restSide, clampToCurveSide } from './collision/stop-at-curve.ts';

@@ -149,6 +149,7 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
       colliders: [],
       mirror: a.mirror?.trim() ? a.mirror.trim() : null,
       rayHeight: nonNegative(a, 'rayHeight', line, null),
+      ...(a.stopAt?.trim() ? { stopAt: a.stopAt.trim() } : {}),
     };
   }
 
@@ -159,6 +160,9 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
   for (const c of s.canvases) {
     if (c.mirror !== null && !canvasLines.has(c.mirror)) {
       fail(`canvas "${c.id}": mirror="${c.mirror}" names no canvas of this setup`, canvasLines.get(c.id)!);
+    }
+    if (c.stopAt && (!canvasLines.has(c.stopAt) || c.stopAt === c.id)) {
+      fail(`canvas "${c.id}": stopAt="${c.stopAt}" must name another canvas of this setup`, canvasLines.get(c.id)!);
     }
   }
   if (s.drawingWindow.width === 0) {

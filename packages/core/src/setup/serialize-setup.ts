@@ -34,6 +34,7 @@ function canvasAttributes(c: Canvas): string {
   a.push(['selfCollision', c.selfCollision ? 'on' : 'off']);
   if (c.rayHeight !== null) a.push(['rayHeight', c.rayHeight]);
   if (c.mirror) a.push(['mirror', c.mirror]);
+  if (c.stopAt) a.push(['stopAt', c.stopAt]);
   return a.map(([k, v]) => `${k}="${esc(String(v))}"`).join(' ');
 }
 

@@ -34,6 +34,12 @@ export interface Canvas {
   colliders: string[];
   /** Id of the mirror twin (left ↔ right), or null. */
   mirror: string | null;
+  /**
+   * Id of a canvas whose posed curve this canvas's joints may touch but never cross (lower lip
+   * against upper lip, upper lid against lower lid), keeping the collision distance. Checked
+   * against the other canvas's *posed* joints, so it holds however both are drawn.
+   */
+  stopAt?: string | null;
   /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (25% of the face size). */
   rayHeight: number | null;
 }

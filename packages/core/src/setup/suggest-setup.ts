@@ -239,6 +239,13 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     });
   }
   for (const c of canvases) if (c.mirror && !canvases.some((k) => k.id === c.mirror)) c.mirror = null;
+  // Curves that touch but must not cross: the lower lip stays under the upper lip, the upper lid
+  // above the lower lid (a blink closes onto it).
+  const has = (id: string) => canvases.some((k) => k.id === id);
+  for (const c of canvases) {
+    const twin = c.id === 'lowerLip' ? 'upperLip' : c.id.startsWith('upperLid') ? c.id.replace('upper', 'lower') : null;
+    if (twin && has(twin)) c.stopAt = twin;
+  }
   const jointCount = canvases.reduce((s, c) => s + c.jointNames.length, 0);
   if (jointCount < 2) {
     throw new SketchExpressError(`no usable facial joints: only ${jointCount} joint could be placed on a canvas (${assigned.map((a) => `"${a.joint}"`).join(', ') || 'none'})`);

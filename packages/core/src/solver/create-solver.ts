@@ -1,5 +1,6 @@
 import { SketchExpressError } from '../errors.ts';
 import { resolveCollision } from '../collision/resolve-collision.ts';
+import { clampToCurveSide, restSide } from '../collision/stop-at-curve.ts';
 import { castZNormal, castZTangent } from '../mapping/cast-z-tangent.ts';
 import { computeJointFrame, type JointFrame } from '../mapping/joint-frame.ts';
 import { mapFromWindow, mapToWindow } from '../mapping/map-to-window.ts';
@@ -55,6 +56,9 @@ interface CanvasState {
   rayHeight: number;
   collisionDistance: number;
   collisionHeight: number;
+  /** The canvas this one stops at (setup stopAt), its joints left to right, and each joint's rest side of it. */
+  stopAt: CanvasState | null;
+  sides: Int8Array;
 }
 
 export interface Solver {
@@ -172,9 +176,18 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       rayHeight,
       collisionDistance: c.collisionDistance ?? 0.01 * faceSize,
       collisionHeight: c.collisionHeight ?? 0.015 * faceSize,
+      stopAt: null,
+      sides: new Int8Array(joints.length),
     };
     computeDeformationWindow(rest, st.options.dx, st.options.dy, st.window);
     states.set(c.id, st);
+  }
+
+  for (const st of states.values()) {
+    const other = st.canvas.stopAt ? states.get(st.canvas.stopAt) : undefined;
+    if (!other) continue;
+    st.stopAt = other;
+    st.joints.forEach((j, i) => (st.sides[i] = restSide(restPositions, j, other.joints)));
   }
 
   const state = (id: string): CanvasState => {
@@ -231,6 +244,34 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         positions[3 * j] = target[0];
         positions[3 * j + 1] = target[1];
         positions[3 * j + 2] = target[2];
+      }
+    }
+  }
+
+  /**
+   * Keeps the canvas's joints on their rest side of the other canvas's posed curve, a collision
+   * distance apart (after both are solved, in setup order). A clamped joint is re-projected onto
+   * the skin at its new height in tangent mode.
+   */
+  function applyStopAt(st: CanvasState): void {
+    const other = st.stopAt!;
+    for (let i = 0; i < st.joints.length; i++) {
+      const j = st.joints[i];
+      const x = positions[3 * j];
+      const y = positions[3 * j + 1];
+      const yc = clampToCurveSide(positions, other.joints, x, y, st.sides[i], st.collisionDistance);
+      if (yc === y) continue;
+      collided[j] = 1;
+      if (st.options.z === 'tangent') {
+        j1[0] = x;
+        j1[1] = yc;
+        j1[2] = st.rest[3 * i + 2];
+        castZTangent(j1, frames[j], skin, target);
+        positions[3 * j] = target[0];
+        positions[3 * j + 1] = target[1];
+        positions[3 * j + 2] = target[2];
+      } else {
+        positions[3 * j + 1] = yc;
       }
     }
   }
@@ -306,13 +347,18 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     },
     getCanvasOptions: (id) => ({ ...state(id).options }),
     solve() {
+      // A canvas that stops at another must be re-solved whenever that one moves.
+      for (const st of states.values()) if (st.stopAt?.dirty) st.dirty = true;
       let n = 0;
       for (const st of states.values()) {
         if (!st.dirty) continue;
         solveCanvas(st);
-        st.dirty = false;
         n++;
       }
+      for (const st of states.values()) {
+        if (st.dirty && st.stopAt && st.options.collisions && st.options.z !== 'normal') applyStopAt(st);
+      }
+      for (const st of states.values()) st.dirty = false;
       return n;
     },
     reset() {

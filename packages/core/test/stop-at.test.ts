@@ -1,0 +1,82 @@
+import { describe, expect, it } from 'vitest';
+import fc from 'fast-check';
+import { clampToCurveSide, createBruteForceSurface, createSolver, curveHeightAt, parseSetup, serializeSetup } from '../src/index.ts';
+import { sphereMesh } from './sphere-mesh.ts';
+
+describe('curveHeightAt / clampToCurveSide', () => {
+  const pos = [0, 0, 0, 1, 1, 0, 2, 0, 0];
+  it('interpolates the polyline and is NaN outside it', () => {
+    expect(curveHeightAt(pos, [0, 1, 2], 0.5)).toBe(0.5);
+    expect(curveHeightAt(pos, [0, 1, 2], 1.5)).toBe(0.5);
+    expect(curveHeightAt(pos, [0, 1, 2], 3)).toBeNaN();
+  });
+  it('clamps only joints on the wrong side', () => {
+    expect(clampToCurveSide(pos, [0, 1, 2], 1, 2, -1, 0.1)).toBe(0.9); // below the curve: at most 1 − gap
+    expect(clampToCurveSide(pos, [0, 1, 2], 1, 0.5, -1, 0.1)).toBe(0.5);
+    expect(clampToCurveSide(pos, [0, 1, 2], 1, 0.5, 1, 0.1)).toBe(1.1);
+    expect(clampToCurveSide(pos, [0, 1, 2], 5, 9, -1, 0.1)).toBe(9); // outside: free
+  });
+});
+
+describe('setup stopAt: lips never cross', () => {
+  const R = 0.1;
+  const head = sphereMesh(R);
+  const skin = createBruteForceSurface(head.positions, head.index, head.normals);
+  const on = (x: number, y: number): [number, number, number] => [x, y, Math.sqrt(R * R - x * x - y * y)];
+  const xml = `<sketchExpressSetup version="1">
+    <canvas id="upperLip" width="300" height="100" dx="0.01" dy="0.01" z="none"><joint name="u0"/><joint name="u1"/><joint name="u2"/></canvas>
+    <canvas id="lowerLip" width="300" height="100" dx="0.01" dy="0.02" z="none" collisionDistance="0.001" stopAt="upperLip"><joint name="l0"/><joint name="l1"/></canvas>
+  </sketchExpressSetup>`;
+  const setup = parseSetup(xml);
+  const rest = { u0: on(-0.03, 0), u1: on(0, 0.004), u2: on(0.03, 0), l0: on(-0.015, -0.006), l1: on(0.015, -0.006) };
+
+  it('round-trips through the XML and refuses a bad reference', () => {
+    expect(parseSetup(serializeSetup(setup))).toEqual(setup);
+    expect(() => parseSetup(xml.replace('stopAt="upperLip"', 'stopAt="nose"'))).toThrow(/stopAt="nose" must name another canvas/);
+  });
+
+  it('the lower lip drawn far up stops a collision distance under the posed upper lip, and is free again when drawn back', () => {
+    const solver = createSolver({ setup, restJoints: rest, skin });
+    solver.setStroke('lowerLip', [0, 0, 300, 0]); // top of the window: 2 cm up
+    solver.solve();
+    const upperAt = (x: number) => curveHeightAt(solver.positions, [0, 1, 2], x);
+    for (const name of ['l0', 'l1']) {
+      const [x, y] = solver.getJointPosition(name);
+      expect(y).toBeCloseTo(upperAt(x) - 0.001, 9);
+      expect(solver.collided[solver.jointIndex(name)]).toBe(1);
+    }
+    solver.setStroke('lowerLip', [0, 100, 300, 100]); // bottom: away from the upper lip
+    solver.solve();
+    expect(solver.collided[solver.jointIndex('l0')]).toBe(0);
+    expect(solver.getJointPosition('l0')[1]).toBeLessThan(rest.l0[1]);
+  });
+
+  it('drawing the upper lip down pushes the resting lower lip, and collisions off lets them cross', () => {
+    const solver = createSolver({ setup, restJoints: rest, skin });
+    solver.setStroke('upperLip', [0, 100, 300, 100]);
+    solver.solve();
+    const l1 = solver.getJointPosition('l1');
+    expect(l1[1]).toBeLessThan(rest.l1[1]);
+    solver.setCanvasOptions('lowerLip', { collisions: false });
+    solver.solve();
+    expect(solver.getJointPosition('l1')[1]).toBe(rest.l1[1]);
+  });
+
+  it('property (seed 61): whatever both strokes, lower-lip joints stay under the upper lip', () => {
+    const solver = createSolver({ setup, restJoints: rest, skin });
+    const stroke = fc.array(fc.tuple(fc.integer({ min: 0, max: 300 }), fc.integer({ min: 0, max: 100 })), { minLength: 2, maxLength: 8 });
+    fc.assert(
+      fc.property(stroke, stroke, (a, b) => {
+        solver.setStroke('upperLip', a.flat());
+        solver.setStroke('lowerLip', b.flat());
+        solver.solve();
+        for (const name of ['l0', 'l1']) {
+          const [x, y] = solver.getJointPosition(name);
+          const c = curveHeightAt(solver.positions, [0, 1, 2], x);
+          if (!Number.isNaN(c)) expect(y).toBeLessThanOrEqual(c - 0.001 + 1e-12);
+        }
+      }),
+      { seed: 61, numRuns: 300 },
+    );
+  });
+});
