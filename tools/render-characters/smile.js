@@ -2,7 +2,7 @@
 // Sketches one smile (strokes on upperLip, lowerLip, both cheeks and lower lids) in canvas
 // pixels from the default character's rest joints, solves it on every character with the CLI
 // (`sketch-express solve --out`), so the posed GLBs can be rendered. Sketch once, use many.
-//   node tools/render-characters/smile.js [--out DIR]
+//   node tools/render-characters/smile.js [--out DIR] [--expr smile|blink|surprise]
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
@@ -23,13 +23,29 @@ const canvases = [...xml.matchAll(/<canvas ([^>]*)>([\s\S]*?)<\/canvas>/g)].map(
 const doc = await new NodeIO().read(join(root, index[0].model));
 const world = new Map(doc.getRoot().listNodes().map((n) => [n.getName(), n.getWorldTranslation()]));
 
-// Offsets in metres per edit point, as functions of u ∈ [-1, 1] (left → right along the canvas)
-const SMILE = {
-  upperLip: (u) => [0.005 * u * Math.abs(u), 0.008 * u * u + 0.0008],
-  lowerLip: (u) => [0.004 * u * Math.abs(u), 0.005 * u * u - 0.001],
-  cheekL: () => [0.0015, 0.004], cheekR: () => [-0.0015, 0.004],
-  lowerLidL: () => [0, 0.0015], lowerLidR: () => [0, 0.0015],
+// Expressions as offsets in metres per edit point, functions of u ∈ [-1, 1] (left → right
+// along the canvas). The smile is the default; the others help tune the setup.
+const EXPRESSIONS = {
+  smile: {
+    upperLip: (u) => [0.005 * u * Math.abs(u), 0.008 * u * u + 0.0008],
+    lowerLip: (u) => [0.004 * u * Math.abs(u), 0.005 * u * u - 0.001],
+    cheekL: () => [0.0015, 0.004], cheekR: () => [-0.0015, 0.004],
+    lowerLidL: () => [0, 0.0015], lowerLidR: () => [0, 0.0015],
+  },
+  blink: {
+    upperLidL: (u) => [0, -0.012 * (1 - 0.3 * u * u)], upperLidR: (u) => [0, -0.012 * (1 - 0.3 * u * u)],
+    lowerLidL: () => [0, 0.002], lowerLidR: () => [0, 0.002],
+  },
+  surprise: {
+    browL: (u) => [0, 0.009 - 0.002 * u], browR: (u) => [0, 0.009 + 0.002 * u],
+    upperLidL: () => [0, 0.003], upperLidR: () => [0, 0.003],
+    jaw: () => [0, -0.015],
+    lowerLip: (u) => [0, -0.004 * (1 - u * u)],
+  },
 };
+const exprName = args.includes('--expr') ? args[args.indexOf('--expr') + 1] : 'smile';
+const SMILE = EXPRESSIONS[exprName];
+if (!SMILE) throw new Error(`smile.js: unknown --expr "${exprName}"; known: ${Object.keys(EXPRESSIONS).join(', ')}`);
 
 const strokes = [];
 for (const c of canvases) {
@@ -58,14 +74,14 @@ for (const c of canvases) {
   strokes.push({ canvas: c.id, points });
 }
 mkdirSync(outDir, { recursive: true });
-const strokesFile = join(outDir, 'smile.strokes.json');
+const strokesFile = join(outDir, `${exprName}.strokes.json`);
 writeFileSync(strokesFile, JSON.stringify({ strokes }, null, 1));
 console.log(strokesFile);
 for (const c of index) {
   const id = c.model.split('/').pop().replace('.glb', '');
-  const out = join(outDir, `${id}-smile.glb`);
+  const out = join(outDir, `${id}-${exprName}.glb`);
   const report = execFileSync('node', [join(root, 'packages/cli/bin/sketch-express.js'), 'solve', '--model', join(root, c.model), '--setup', setupPath,
     '--strokes', strokesFile, '--out', out, '--json'], { encoding: 'utf8' });
-  writeFileSync(join(outDir, `${id}-smile.json`), report);
+  writeFileSync(join(outDir, `${id}-${exprName}.json`), report);
   console.log(out);
 }

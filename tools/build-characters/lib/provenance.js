@@ -2,6 +2,7 @@
 // they always match the data the GLBs were built from.
 import { MPFB } from './makehuman.js';
 import { CAST } from './cast.js';
+import { WEIGHT_GRADIENT_LIMIT } from './build.js';
 
 export function provenance({ zip, version, wheel, sha256, infos }) {
   const cc0 = zip.readText(`${MPFB}/LICENSE.md`);
@@ -51,16 +52,20 @@ The derived GLBs are released under CC0 as well (the project's own code is MIT).
 
 1. Blends MakeHuman macro targets (gender, age, muscle, weight, ethnicity) and detail targets
    (\`head/\`, \`eyes/\`, \`nose/\`, \`mouth/\`, \`chin/\`, \`cheek/\`, \`ears/\`, \`eyebrows/\`) per character
-   (\`tools/build-characters/lib/cast.js\`).
+   (\`tools/build-characters/lib/cast.js\`); the cartoon's eyes are additionally scaled about each
+   eyeball centre with a smooth falloff (\`exaggerateEye\` in \`lib/build.js\`).
 2. Keeps the head and neck: body faces above hm08's neck edge loop on the plane y + 0.4 z = 5.97 dm,
    flattened onto that plane; decimetres → metres, +Y up, facing +Z, \`head\` joint at the origin.
 3. Eyeballs: spheres fitted to the \`helper-l-eye\` / \`helper-r-eye\` proxies, with vertex-coloured
    sclera, iris and pupil; teeth and tongue: the \`helper-upper-teeth\`, \`helper-lower-teeth\`,
    \`helper-tongue\` proxies.
 4. Joints: Rigify metarig points (placed by base-mesh vertex indices, so they follow every shape),
-   snapped onto the skin. Skin weights: the Rigify DEF weights redistributed onto those joints,
-   normalised, at most 4 influences, smoothed until no joint's weight changes faster than
-   88 per metre on any triangle (so a 10 mm joint move cannot flip a triangle).
+   snapped onto the skin (lip and lid joints onto the nearest front-facing skin next to the lip
+   seam / lid margin). Skin weights: the Rigify DEF weights (not MakeHuman's \`mhmask-*\` masks)
+   redistributed onto those joints, blurred over geodesic distance (sigma 5 mm), capped by a
+   Lipschitz envelope, normalised, at most 4 influences (\`head\` plus 3), and relaxed until no
+   joint's weight changes faster than ${WEIGHT_GRADIENT_LIMIT} per metre on any triangle — so a 10 mm move of one
+   joint, in any direction, cannot flip a triangle (1 − 0.01 × ${WEIGHT_GRADIENT_LIMIT} > 0).
 5. The 52 Face Units as sparse morph targets on \`skin\` (and on \`teeth.lower\` / \`tongue\` where they
    move them), names in \`mesh.extras.targetNames\`.
 6. Vertex colours: skin tone, lips and mouth from MPFB's UV masks, eyebrows along the Rigify brow chain.
