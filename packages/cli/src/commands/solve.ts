@@ -1,3 +1,4 @@
+import { basename, extname } from 'node:path';
 import { SketchExpressError, serializePose, Z_MODES, type Pose, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
@@ -35,6 +36,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   const solver = createModelSolver(model, setup, { resample, z, collisions: collisions === undefined ? null : collisions === 'on' });
   for (const w of solver.warnings) io.stderr(`warning: ${w}\n`);
 
+  let poseName = values.strokes ? basename(values.strokes, extname(values.strokes)) : '';
   if (values.strokes) {
     const strokes = await loadStrokes(io, values.strokes);
     for (const s of strokes) {
@@ -47,6 +49,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
     }
   } else {
     const pose = await loadPose(io, values.pose!);
+    poseName = pose.name;
     try {
       solver.loadPose(pose);
     } catch (e) {
@@ -54,7 +57,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
     }
   }
   solver.solve();
-  const pose = solver.getPose(values.pose ? '' : 'strokes');
+  const pose = solver.getPose(poseName);
 
   if (values.out) {
     poseModel(model, posedPositions(solver));
@@ -106,7 +109,8 @@ function summary(solver: Solver, out?: string, poseOut?: string): string {
   });
   const collided = solver.collided.reduce((a, b) => a + b, 0);
   let s = `solved ${solver.setup.canvases.length} canvases, ${solver.jointNames.length} joints: ${moved} moved`;
-  if (moved) s += `, largest move ${(max * 1000).toFixed(2)} mm (${maxName}, in model units ×1000)`;
+  // glTF units are metres.
+  if (moved) s += `, largest move ${(max * 1000).toFixed(2)} mm (${maxName})`;
   if (collided) s += `, ${collided} stopped by collisions`;
   s += '\n';
   if (out) s += `wrote ${out}\n`;
