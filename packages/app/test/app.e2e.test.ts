@@ -293,6 +293,18 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await shot('07b-library');
   });
 
+  it('downloads the pose as JSON and uploads it back into the library', async () => {
+    const pose = await api<PoseJson>('getPose');
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Download', exact: true }).click()]);
+    const file = await download.path();
+    const text = (await import('node:fs')).readFileSync(file, 'utf8');
+    expect(JSON.parse(text).canvases).toEqual(pose.canvases);
+    await page.getByRole('button', { name: 'Reset face' }).click();
+    await page.setInputFiles('#upload-pose', { name: 'my-smile.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+    await expect.poll(() => page.locator('#library li[data-pose="pose"], #library li[data-pose="my-smile"]').count()).toBe(1);
+    expect((await api<PoseJson>('getPose')).canvases).toEqual(pose.canvases);
+  });
+
   it('a corrupt pose upload gives a clear message and keeps the session', async () => {
     const pose = await api<unknown>('getPose');
     const library = await page.locator('#library li').count();

@@ -1,0 +1,112 @@
+import { sampleAnimation, SketchExpressError, type Animation, type AnimationSolver, type Pose, type Setup, type Vec3 } from '@sketch-express/core';
+import type { Document } from '@gltf-transform/core';
+// The clip and blendshape layout is the CLI's (`sketch-express animate`), so the app's export and
+// the CLI's are the same file for the same animation. These three modules need only glTF-Transform
+// and three's math (their Node-only neighbour read-model.ts is imported for types alone).
+// TODO: they belong in packages/three, shared by both; until then the app reaches into the CLI.
+import type { Model, ModelMesh } from '../../../cli/src/model/read-model.ts';
+
+export type BlendshapeChoice = 'none' | 'current' | 'keys';
+
+export interface ExportGlbOptions {
+  /** Morph targets on the skin: none, the current pose, or one per distinct key pose (as `animate --blendshapes keys`). */
+  blendshapes: BlendshapeChoice;
+}
+
+export interface ExportGlbResult {
+  bytes: Uint8Array;
+  clip: string;
+  fps: number;
+  samples: number;
+  durationSec: number;
+  /** Joints with a translation channel. */
+  channels: string[];
+  morphTargets: string[];
+}
+
+/** Relative to the face size, like the CLI's MOVE_TOLERANCE. */
+const MOVE_TOLERANCE = 1e-6;
+
+/**
+ * The character's GLB (read from `modelUrl`, everything in it preserved) with the animation as a
+ * named glTF clip of joint translations sampled at the animation's fps, and optionally morph
+ * targets. The animation is sampled by the core on `solver` (its state is left reset: re-sync it).
+ */
+export async function exportAnimatedGlb(
+  modelUrl: string,
+  setup: Setup,
+  solver: AnimationSolver & { faceSize: number },
+  animation: Animation,
+  currentPose: Pose,
+  options: ExportGlbOptions,
+): Promise<ExportGlbResult> {
+  const file = decodeURIComponent(modelUrl.split('/').pop() ?? 'model.glb');
+  const [{ WebIO, Logger }, { addAnimationClip }, { addKeyMorphTargets }] = await Promise.all([
+    import('@gltf-transform/core'),
+    import('../../../cli/src/model/add-animation-clip.ts'),
+    import('../../../cli/src/model/add-key-morph-targets.ts'),
+  ]);
+  const res = await fetch(modelUrl);
+  if (!res.ok) throw new SketchExpressError(`${file}: HTTP ${res.status} while reading the model for export`);
+  const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR));
+  let document: Document;
+  try {
+    document = await io.readBinary(new Uint8Array(await res.arrayBuffer()));
+  } catch (e) {
+    throw new SketchExpressError(`${file}: not a readable GLB (${(e as Error).message})`);
+  }
+  // The CLI's functions read only the document and the file name of a Model.
+  const model = { file, document } as unknown as Model;
+  const samples = sampleAnimation(animation, solver);
+  const tolerance = MOVE_TOLERANCE * solver.faceSize;
+  const clip = addAnimationClip(model, samples, animation.name || 'animation', tolerance);
+
+  let morphTargets: string[] = [];
+  if (options.blendshapes !== 'none') {
+    const poses: { name: string; posed: Record<string, Vec3> }[] = [];
+    const solveTo = (pose: Pose, name: string) => {
+      solver.reset();
+      solver.loadPose(pose);
+      solver.solve();
+      poses.push({ name, posed: positionsOf(solver) });
+    };
+    if (options.blendshapes === 'current') solveTo(currentPose, currentPose.name || 'current');
+    else {
+      // As the CLI: a pose used by several keys (same name, same strokes) is one target.
+      const seen = new Set<string>();
+      animation.keys.forEach((k, i) => {
+        const name = k.pose.name || `key${i}`;
+        const id = JSON.stringify([name, k.pose.canvases]);
+        if (seen.has(id)) return;
+        seen.add(id);
+        solveTo(k.pose, name);
+      });
+    }
+    solver.reset();
+    morphTargets = addKeyMorphTargets(model, skinMeshOf(document, setup.skinMesh, file), poses, tolerance).names;
+  }
+  const bytes = await io.writeBinary(document);
+  return { bytes, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };
+}
+
+function positionsOf(solver: AnimationSolver): Record<string, Vec3> {
+  const out: Record<string, Vec3> = {};
+  solver.jointNames.forEach((n, i) => { out[n] = [solver.positions[3 * i], solver.positions[3 * i + 1], solver.positions[3 * i + 2]]; });
+  return out;
+}
+
+/** The setup's skin mesh (by mesh or node name), else the skinned mesh with the most indices: the CLI's findSkinMesh. */
+function skinMeshOf(document: Document, name: string | null, file: string): ModelMesh {
+  const nodes = document.getRoot().listNodes().filter((n) => n.getMesh());
+  const meshName = (n: (typeof nodes)[number]) => n.getMesh()!.getName() || n.getName();
+  const size = (n: (typeof nodes)[number]) => n.getMesh()!.listPrimitives().reduce((s, p) => s + (p.getIndices()?.getCount() ?? p.getAttribute('POSITION')?.getCount() ?? 0), 0);
+  let node = name ? nodes.find((n) => meshName(n) === name || n.getName() === name) : undefined;
+  if (name && !node) throw new SketchExpressError(`${file}: the setup's skin mesh "${name}" is not in the model`);
+  if (!node) {
+    const skinned = nodes.filter((n) => n.getSkin());
+    const pool = skinned.length ? skinned : nodes;
+    node = pool.reduce<(typeof nodes)[number] | undefined>((a, b) => (!a || size(b) > size(a) ? b : a), undefined);
+  }
+  if (!node) throw new SketchExpressError(`${file}: the model has no mesh for blendshapes`);
+  return { name: meshName(node), nodeName: node.getName() } as ModelMesh;
+}

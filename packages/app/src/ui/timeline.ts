@@ -1,0 +1,676 @@
+import {
+  MAX_ANIMATION_FPS,
+  MAX_ANIMATION_SECONDS,
+  parseAnimation,
+  samplePose,
+  serializeAnimation,
+  SketchExpressError,
+  type Interpolation,
+  type NeutralCanvas,
+  type Pose,
+  type Setup,
+} from '@sketch-express/core';
+import {
+  animationFile,
+  checkAnimationFits,
+  deleteKey,
+  isNeutral,
+  keyIndexAt,
+  moveKey,
+  neighbourKeys,
+  setKey,
+  snapToFrame,
+  type TimelineAnimation,
+} from '../state/animation.ts';
+import type { BlendshapeChoice, ExportGlbResult } from '../three/export-glb.ts';
+import type { Messages } from './messages.ts';
+import { OnionSkin } from './onion-skin.ts';
+
+/** What the timeline needs from the app. */
+export interface TimelineHost {
+  readonly setup: Setup;
+  readonly characterName: string;
+  /** The doc's animation (undoable state). */
+  animation(): TimelineAnimation;
+  /** An undoable edit of the animation (one undo step). */
+  editAnimation(fn: (a: TimelineAnimation) => void): void;
+  /** The pose drawn now (the doc), as the pose file has it. */
+  currentPose(name?: string): Pose;
+  /** Shows a pose on every character without an undo step; false while a stroke is being drawn. */
+  showPose(pose: Pose): boolean;
+  /** The main character's neutral canvases at the setup's d. */
+  neutral(): NeutralCanvas;
+  exportGlb(animation: TimelineAnimation, blendshapes: BlendshapeChoice): Promise<ExportGlbResult>;
+  readonly messages: Messages;
+}
+
+const FPS_CHOICES = [12, 15, 24, 25, 30, 48, 50, 60];
+const DEFAULT_LENGTH_SEC = 2;
+
+/**
+ * The timeline under the views (paper §5, Facial Animation): keys are whole poses at times,
+ * interpolated in stroke space by the core's samplePose, so every character plays along. The
+ * playhead shows the animation's pose at its time (as the doc's strokes, no undo step); drawing
+ * then changes the current pose, and "Add key" stores it at the playhead.
+ */
+export class Timeline {
+  timeSec = 0;
+  playing = false;
+  loop = true;
+  lengthSec = DEFAULT_LENGTH_SEC;
+  onion = true;
+  blendshapes: BlendshapeChoice = 'none';
+  /** Time of the selected key (keys move, so the time, not an index); NaN = none. */
+  private selectedSec = NaN;
+  private clipboard: Pose | null = null;
+  private playStartMs = 0;
+  private playStartSec = 0;
+  private raf = 0;
+  private drag: { pointerId: number; index: number; fromSec: number; toSec: number; handle: HTMLElement; moved: boolean } | null = null;
+  private scrubbing: number | null = null;
+  private lastExportUrl = '';
+
+  private readonly el: Record<string, HTMLElement> = {};
+  private readonly onionSkin: OnionSkin | null;
+
+  constructor(private readonly host: TimelineHost, private readonly root: HTMLElement, onionLayer: HTMLCanvasElement | null) {
+    this.onionSkin = onionLayer ? new OnionSkin(onionLayer) : null;
+    this.build();
+    this.bindKeys();
+    this.refresh();
+  }
+
+  // ---- model -----------------------------------------------------------------------------------
+
+  private get anim(): TimelineAnimation { return this.host.animation(); }
+  private get fps(): number { return this.anim.fps; }
+
+  /** Visible span: the set length, extended to show the last key. */
+  get spanSec(): number {
+    const keys = this.anim.keys;
+    const last = keys.length ? keys[keys.length - 1].timeSec : 0;
+    return Math.max(this.lengthSec, last + (last > 0 ? 0.25 : 0), 0.5);
+  }
+
+  /** End of playback: the last key, or the set length when it is longer. */
+  private get endSec(): number {
+    const keys = this.anim.keys;
+    return Math.max(this.lengthSec, keys.length ? keys[keys.length - 1].timeSec : 0);
+  }
+
+  /** The animation's pose at timeSec, sampled in stroke space; canvases that are neutral stay at rest. */
+  sample(timeSec: number): Pose | null {
+    const a = this.anim;
+    if (!a.keys.length) return null;
+    const neutral = this.host.neutral();
+    const pose = samplePose(a.keys, timeSec, a.interpolation, neutral);
+    for (const [id, c] of Object.entries(pose.canvases)) if (isNeutral(c, neutral(id))) delete pose.canvases[id];
+    return pose;
+  }
+
+  /** Moves the playhead (snapped to the frame grid) and shows the pose there. */
+  setTime(timeSec: number, snap = true): void {
+    const t = snap ? snapToFrame(timeSec, this.fps) : Math.min(MAX_ANIMATION_SECONDS, Math.max(0, timeSec));
+    this.timeSec = t;
+    const pose = this.sample(t);
+    if (pose) this.host.showPose(pose);
+    this.render();
+  }
+
+  addKey(timeSec = this.timeSec): void {
+    const t = snapToFrame(timeSec, this.fps);
+    const pose = this.host.currentPose();
+    const existed = keyIndexAt(this.anim, t) >= 0;
+    this.host.editAnimation((a) => { setKey(a, t, { ...pose, name: pose.name || `key ${formatTime(t)}` }); });
+    this.selectedSec = t;
+    this.timeSec = t;
+    if (t > this.lengthSec) this.lengthSec = t;
+    this.host.messages.info(`${existed ? 'Replaced the key' : 'Added a key'} at ${formatTime(t)} s.`);
+    this.refresh();
+  }
+
+  selectedIndex(): number {
+    return Number.isNaN(this.selectedSec) ? -1 : keyIndexAt(this.anim, this.selectedSec);
+  }
+
+  deleteSelected(): void {
+    const i = this.selectedIndex();
+    if (i < 0) return;
+    const t = this.anim.keys[i].timeSec;
+    this.host.editAnimation((a) => deleteKey(a, i));
+    this.selectedSec = NaN;
+    this.host.messages.info(`Deleted the key at ${formatTime(t)} s (Undo brings it back).`);
+    this.refresh();
+  }
+
+  copySelected(): void {
+    const i = this.selectedIndex();
+    if (i < 0) return;
+    this.clipboard = structuredClone(this.anim.keys[i].pose);
+    this.host.messages.info(`Copied the key at ${formatTime(this.anim.keys[i].timeSec)} s; move the playhead and Paste.`);
+    this.render();
+  }
+
+  paste(timeSec = this.timeSec): void {
+    if (!this.clipboard) return;
+    const t = snapToFrame(timeSec, this.fps);
+    const pose = this.clipboard;
+    this.host.editAnimation((a) => { setKey(a, t, pose); });
+    this.selectedSec = t;
+    if (t > this.lengthSec) this.lengthSec = t;
+    this.setTime(t);
+  }
+
+  moveKeyTo(index: number, timeSec: number): void {
+    const t = snapToFrame(timeSec, this.fps);
+    let replaced = false;
+    this.host.editAnimation((a) => { replaced = moveKey(a, index, t).replaced; });
+    this.selectedSec = t;
+    if (replaced) this.host.messages.info(`The moved key replaced the one at ${formatTime(t)} s (Undo restores it).`);
+    this.setTime(this.timeSec);
+  }
+
+  setFps(fps: number): void {
+    if (!(fps > 0 && fps <= MAX_ANIMATION_FPS)) return;
+    this.host.editAnimation((a) => { a.fps = fps; });
+    this.refresh();
+  }
+
+  setInterpolation(i: Interpolation): void {
+    this.host.editAnimation((a) => { a.interpolation = i; });
+    this.setTime(this.timeSec);
+  }
+
+  play(): void {
+    if (this.playing) return;
+    if (!this.anim.keys.length) { this.host.messages.info('Add a key first: draw a pose, then press "+ Key".'); return; }
+    if (this.timeSec >= this.endSec - 1e-9) this.timeSec = 0;
+    this.playing = true;
+    this.playStartMs = performance.now();
+    this.playStartSec = this.timeSec;
+    this.raf = requestAnimationFrame(this.tick);
+    this.render();
+  }
+
+  pause(): void {
+    if (!this.playing) return;
+    this.playing = false;
+    cancelAnimationFrame(this.raf);
+    this.render();
+  }
+
+  toggle(): void { if (this.playing) this.pause(); else this.play(); }
+
+  private tick = (now: number): void => {
+    if (!this.playing) return;
+    const end = this.endSec;
+    let t = this.playStartSec + (now - this.playStartMs) / 1000;
+    if (t >= end) {
+      if (this.loop && end > 0) {
+        t %= end;
+        this.playStartSec = t;
+        this.playStartMs = now;
+      } else {
+        this.playing = false;
+        this.setTime(end);
+        return;
+      }
+    }
+    // Played at the animation's frame rate: the pose changes once per frame of the animation.
+    this.setTime(Math.floor(t * this.fps + 1e-6) / this.fps, false);
+    this.raf = requestAnimationFrame(this.tick);
+  };
+
+  /** Called after undo/redo, a character change or a loaded animation. */
+  refresh(): void {
+    if (!Number.isNaN(this.selectedSec) && keyIndexAt(this.anim, this.selectedSec) < 0) this.selectedSec = NaN;
+    (this.el.fps as HTMLSelectElement).value = String(this.anim.fps);
+    if (!FPS_CHOICES.includes(this.anim.fps)) {
+      const s = this.el.fps as HTMLSelectElement;
+      if (![...s.options].some((o) => o.value === String(this.anim.fps))) s.append(new Option(`${this.anim.fps} fps`, String(this.anim.fps)));
+      s.value = String(this.anim.fps);
+    }
+    (this.el.interpolation as HTMLSelectElement).value = this.anim.interpolation;
+    (this.el.length as HTMLInputElement).value = String(this.lengthSec);
+    this.render();
+  }
+
+  // ---- files -----------------------------------------------------------------------------------
+
+  /** The animation file's JSON text; throws when there are no keys. */
+  fileText(): string {
+    const file = animationFile(this.anim);
+    if (!file) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
+    return serializeAnimation(file);
+  }
+
+  /** Replaces the animation (one undo step). Throws, changing nothing, when it is invalid or does not fit the setup. */
+  load(input: unknown, fileName?: string): void {
+    const a = parseAnimation(input, fileName);
+    try {
+      checkAnimationFits(a, this.host.setup);
+    } catch (e) {
+      throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}${(e as Error).message}`);
+    }
+    this.host.editAnimation((cur) => { Object.assign(cur, a, { keys: a.keys }); });
+    this.selectedSec = NaN;
+    this.lengthSec = Math.max(DEFAULT_LENGTH_SEC, a.keys[a.keys.length - 1].timeSec);
+    this.refresh();
+    this.setTime(0);
+  }
+
+  private download(): void {
+    let text: string;
+    try { text = this.fileText(); } catch (e) { this.host.messages.error((e as Error).message); return; }
+    const name = this.anim.name || `sketch-express-animation-${new Date().toISOString().slice(0, 19).replace(/[:T]/g, '-')}`;
+    saveBlob(new Blob([text], { type: 'application/json' }), `${safeName(name)}.json`);
+  }
+
+  private async upload(file: File): Promise<void> {
+    try {
+      if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for an animation file`);
+      this.load(await file.text(), file.name);
+      this.host.messages.info(`Loaded the animation from ${file.name}: ${this.anim.keys.length} keys.`);
+    } catch (e) {
+      this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}. Nothing was changed.`);
+    }
+  }
+
+  /** Exports the main character with the animation as a GLB; returns it and a Blob URL for it. */
+  async exportGlb(blendshapes = this.blendshapes): Promise<ExportGlbResult & { url: string }> {
+    const a = this.anim;
+    if (!a.keys.length) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
+    this.pause();
+    const r = await this.host.exportGlb(a, blendshapes);
+    if (this.lastExportUrl) URL.revokeObjectURL(this.lastExportUrl);
+    this.lastExportUrl = URL.createObjectURL(new Blob([r.bytes as BlobPart], { type: 'model/gltf-binary' }));
+    this.setTime(this.timeSec); // sampling used the main solver: show the playhead's pose again
+    return { ...r, url: this.lastExportUrl };
+  }
+
+  private async exportAndDownload(): Promise<void> {
+    const b = this.el.export as HTMLButtonElement;
+    b.disabled = true;
+    b.textContent = 'Exporting…';
+    try {
+      const r = await this.exportGlb();
+      const a = document.createElement('a');
+      a.href = r.url;
+      a.download = `${safeName(`${this.host.characterName}-${r.clip}`)}.glb`;
+      document.body.append(a);
+      a.click();
+      a.remove();
+      const morph = r.morphTargets.length ? `, ${r.morphTargets.length} blendshapes` : '';
+      this.host.messages.info(`Exported ${this.host.characterName}: clip "${r.clip}", ${r.durationSec.toFixed(2)} s at ${r.fps} fps, ${r.channels.length} joint channels${morph} (${(r.bytes.byteLength / 1048576).toFixed(1)} MB).`);
+    } catch (e) {
+      this.host.messages.error(`Export failed: ${(e as Error).message}`);
+    } finally {
+      b.disabled = false;
+      b.textContent = 'Export GLB';
+      this.render();
+    }
+  }
+
+  // ---- DOM -------------------------------------------------------------------------------------
+
+  private build(): void {
+    const r = this.root;
+    r.replaceChildren();
+    const bar = div('timeline-bar');
+    const mkButton = (id: string, label: string, title: string, fn: () => void, keys?: string) => {
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.id = `tl-${id}`;
+      b.textContent = label;
+      b.title = title;
+      if (keys) b.setAttribute('aria-keyshortcuts', keys);
+      b.addEventListener('click', fn);
+      this.el[id] = b;
+      return b;
+    };
+    const play = mkButton('play', '▶ Play', 'Play / pause (Space)', () => this.toggle(), 'Space');
+    play.classList.add('primary');
+    const loop = check('tl-loop', 'Loop', this.loop, (v) => { this.loop = v; });
+    const time = document.createElement('output');
+    time.id = 'tl-time';
+    time.className = 'tl-time';
+    time.setAttribute('aria-live', 'off');
+    this.el.time = time;
+    const g1 = group(play, loop.label, time);
+
+    const g2 = group(
+      mkButton('add', '+ Key', 'Add the current pose as a key at the playhead (K)', () => this.addKey(), 'K'),
+      mkButton('copy', 'Copy', 'Copy the selected key', () => this.copySelected()),
+      mkButton('paste', 'Paste', 'Paste the copied key at the playhead', () => this.paste()),
+      mkButton('delete', 'Delete', 'Delete the selected key (Delete on a focused key)', () => this.deleteSelected()),
+    );
+
+    const fps = document.createElement('select');
+    fps.id = 'tl-fps';
+    fps.setAttribute('aria-label', 'Frame rate');
+    for (const f of FPS_CHOICES) fps.append(new Option(`${f} fps`, String(f)));
+    fps.addEventListener('change', () => this.setFps(Number(fps.value)));
+    this.el.fps = fps;
+    const interp = document.createElement('select');
+    interp.id = 'tl-interpolation';
+    interp.setAttribute('aria-label', 'Interpolation between keys');
+    interp.append(new Option('Linear', 'linear'), new Option('Smooth', 'smooth'));
+    interp.addEventListener('change', () => this.setInterpolation(interp.value as Interpolation));
+    this.el.interpolation = interp;
+    const length = document.createElement('input');
+    length.type = 'number';
+    length.id = 'tl-length';
+    length.min = '0.1';
+    length.max = String(MAX_ANIMATION_SECONDS);
+    length.step = '0.1';
+    length.setAttribute('aria-label', 'Timeline length in seconds');
+    length.addEventListener('change', () => {
+      const v = Number(length.value);
+      if (Number.isFinite(v) && v > 0) { this.lengthSec = Math.min(MAX_ANIMATION_SECONDS, v); this.render(); } else length.value = String(this.lengthSec);
+    });
+    this.el.length = length;
+    const lengthLabel = document.createElement('label');
+    lengthLabel.className = 'field';
+    lengthLabel.append(length, ' s');
+    const onion = check('tl-onion', 'Onion skin', this.onion, (v) => { this.onion = v; this.render(); });
+    const g3 = group(fps, interp, lengthLabel, onion.label);
+
+    const upload = document.createElement('input');
+    upload.type = 'file';
+    upload.accept = '.json,application/json';
+    upload.id = 'tl-upload';
+    upload.className = 'visually-hidden';
+    upload.addEventListener('change', () => { const f = upload.files?.[0]; upload.value = ''; if (f) void this.upload(f); });
+    const uploadLabel = document.createElement('label');
+    uploadLabel.className = 'button';
+    uploadLabel.htmlFor = 'tl-upload';
+    uploadLabel.tabIndex = 0;
+    uploadLabel.setAttribute('role', 'button');
+    uploadLabel.textContent = 'Load…';
+    uploadLabel.title = 'Load an animation file (JSON)';
+    uploadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); e.stopPropagation(); upload.click(); } });
+    const blend = document.createElement('select');
+    blend.id = 'tl-blendshapes';
+    blend.setAttribute('aria-label', 'Blendshapes in the exported GLB');
+    blend.append(new Option('No blendshapes', 'none'), new Option('+ current pose', 'current'), new Option('+ every key', 'keys'));
+    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB';
+    blend.addEventListener('change', () => { this.blendshapes = blend.value as BlendshapeChoice; });
+    const g4 = group(
+      mkButton('save', 'Save', 'Download the animation file (JSON)', () => this.download()),
+      uploadLabel, upload,
+      mkButton('export', 'Export GLB', 'Download the character as GLB with this animation as a glTF clip', () => { void this.exportAndDownload(); }),
+      blend,
+    );
+    g4.classList.add('tl-files');
+    bar.append(g1, g2, g3, g4);
+
+    const track = div('timeline-track');
+    track.id = 'tl-track';
+    track.tabIndex = 0;
+    track.setAttribute('role', 'slider');
+    track.setAttribute('aria-label', 'Playhead: drag to scrub; arrow keys step one frame');
+    track.setAttribute('aria-valuemin', '0');
+    const ruler = div('tl-ruler');
+    const keys = div('tl-keys');
+    const head = div('tl-playhead');
+    head.setAttribute('aria-hidden', 'true');
+    track.append(ruler, keys, head);
+    this.el.track = track;
+    this.el.ruler = ruler;
+    this.el.keys = keys;
+    this.el.head = head;
+    track.addEventListener('pointerdown', (e) => this.scrubDown(e));
+    track.addEventListener('pointermove', (e) => this.scrubMove(e));
+    track.addEventListener('pointerup', (e) => this.scrubUp(e));
+    track.addEventListener('pointercancel', (e) => this.scrubUp(e));
+    track.addEventListener('keydown', (e) => this.trackKey(e));
+    r.append(bar, track);
+    new ResizeObserver(() => this.render()).observe(track);
+  }
+
+  /** Global keys: Space plays/pauses and K adds a key unless typing in a text field. */
+  private bindKeys(): void {
+    const typing = (t: EventTarget | null) =>
+      t instanceof HTMLTextAreaElement || (t instanceof HTMLElement && t.isContentEditable) ||
+      (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'submit', 'file'].includes(t.type)) || t instanceof HTMLSelectElement;
+    window.addEventListener('keydown', (e) => {
+      if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || typing(e.target)) return;
+      if (document.querySelector('dialog[open]')) return;
+      if (e.key === ' ') { e.preventDefault(); if (!e.repeat) this.toggle(); }
+      else if (e.key === 'k' || e.key === 'K') { e.preventDefault(); this.addKey(); }
+    });
+    // Space on a focused button would also click it on key-up: that is not what the user meant.
+    window.addEventListener('keyup', (e) => { if (e.key === ' ' && !typing(e.target) && !document.querySelector('dialog[open]')) e.preventDefault(); });
+  }
+
+  private trackKey(e: KeyboardEvent): void {
+    const frame = 1 / this.fps;
+    const step = e.shiftKey ? 10 * frame : frame;
+    let t: number | null = null;
+    if (e.key === 'ArrowLeft' || e.key === 'ArrowDown') t = this.timeSec - step;
+    else if (e.key === 'ArrowRight' || e.key === 'ArrowUp') t = this.timeSec + step;
+    else if (e.key === 'Home') t = 0;
+    else if (e.key === 'End') t = this.endSec;
+    else if (e.key === 'PageUp' || e.key === 'PageDown') {
+      const { prev, next } = neighbourKeys(this.anim, this.timeSec);
+      const k = e.key === 'PageUp' ? prev : next;
+      if (k) t = k.timeSec;
+    }
+    if (t === null) return;
+    e.preventDefault();
+    this.pause();
+    this.setTime(t);
+  }
+
+  private timeAt(clientX: number): number {
+    const r = this.el.track.getBoundingClientRect();
+    const pad = 12;
+    const f = (clientX - r.left - pad) / Math.max(1, r.width - 2 * pad);
+    return Math.min(1, Math.max(0, f)) * this.spanSec;
+  }
+
+  private xOf(timeSec: number): number {
+    const w = this.el.track.clientWidth;
+    const pad = 12;
+    return pad + (timeSec / this.spanSec) * Math.max(1, w - 2 * pad);
+  }
+
+  private scrubDown(e: PointerEvent): void {
+    if (e.target instanceof HTMLElement && e.target.closest('.tl-key')) return;
+    if (e.pointerType === 'mouse' && e.button !== 0) return;
+    this.pause();
+    this.scrubbing = e.pointerId;
+    try { this.el.track.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
+    this.setTime(this.timeAt(e.clientX));
+    e.preventDefault();
+  }
+
+  private scrubMove(e: PointerEvent): void {
+    if (this.scrubbing !== e.pointerId) return;
+    this.setTime(this.timeAt(e.clientX));
+  }
+
+  private scrubUp(e: PointerEvent): void {
+    if (this.scrubbing === e.pointerId) this.scrubbing = null;
+  }
+
+  private keyHandle(index: number): HTMLButtonElement {
+    const k = this.anim.keys[index];
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = 'tl-key';
+    b.dataset.time = String(k.timeSec);
+    b.setAttribute('aria-label', `Key at ${formatTime(k.timeSec)} s${k.pose.name ? ` (${k.pose.name})` : ''}: Enter goes there, arrows move it, Delete removes it`);
+    b.title = `Key at ${formatTime(k.timeSec)} s: drag to move, tap to go there`;
+    b.addEventListener('pointerdown', (e) => {
+      if (e.pointerType === 'mouse' && e.button !== 0) return;
+      e.stopPropagation();
+      e.preventDefault();
+      this.pause();
+      this.selectedSec = k.timeSec;
+      this.drag = { pointerId: e.pointerId, index, fromSec: k.timeSec, toSec: k.timeSec, handle: b, moved: false };
+      try { b.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
+      b.focus();
+      this.render();
+    });
+    b.addEventListener('pointermove', (e) => {
+      const d = this.drag;
+      if (!d || d.pointerId !== e.pointerId) return;
+      const t = snapToFrame(this.timeAt(e.clientX), this.fps);
+      if (Math.abs(t - d.fromSec) > 1e-9) d.moved = true;
+      d.toSec = t;
+      b.style.left = `${this.xOf(t)}px`;
+      this.el.time.textContent = `${formatTime(t)} s`;
+    });
+    const end = (e: PointerEvent, cancel: boolean) => {
+      const d = this.drag;
+      if (!d || d.pointerId !== e.pointerId) return;
+      this.drag = null;
+      if (!cancel && d.moved) this.moveKeyTo(d.index, d.toSec);
+      else this.setTime(d.fromSec); // a tap: go to the key
+    };
+    b.addEventListener('pointerup', (e) => end(e, false));
+    b.addEventListener('pointercancel', (e) => end(e, true));
+    b.addEventListener('click', (e) => e.stopPropagation());
+    b.addEventListener('keydown', (e) => {
+      const frame = 1 / this.fps;
+      if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
+        e.preventDefault();
+        e.stopPropagation();
+        const dt = (e.key === 'ArrowLeft' ? -1 : 1) * (e.shiftKey ? 10 : 1) * frame;
+        this.selectedSec = k.timeSec;
+        this.moveKeyTo(index, Math.max(0, k.timeSec + dt));
+        this.focusKey(this.selectedSec);
+      } else if (e.key === 'Delete' || e.key === 'Backspace') {
+        e.preventDefault();
+        e.stopPropagation(); // the app's Delete clears a canvas; here it deletes the key
+        this.selectedSec = k.timeSec;
+        this.deleteSelected();
+        (this.el.track as HTMLElement).focus();
+      } else if (e.key === 'Enter') {
+        e.preventDefault();
+        e.stopPropagation();
+        this.selectedSec = k.timeSec;
+        this.setTime(k.timeSec);
+        this.focusKey(k.timeSec);
+      }
+    });
+    return b;
+  }
+
+  private focusKey(timeSec: number): void {
+    const el = [...this.el.keys.querySelectorAll<HTMLElement>('.tl-key')].find((b) => Math.abs(Number(b.dataset.time) - timeSec) < 1e-9);
+    el?.focus();
+  }
+
+  /** Redraws the track, the keys, the playhead and the buttons' states; cheap enough per frame. */
+  render(): void {
+    const a = this.anim;
+    const span = this.spanSec;
+    const track = this.el.track;
+    if (!track) return;
+    // Ruler: a tick per second (per 0.5 s on short spans), frame ticks when they are far enough apart.
+    const width = track.clientWidth;
+    const rulerKey = `${width}|${span}|${a.fps}`;
+    if (this.el.ruler.dataset.key !== rulerKey) {
+      this.el.ruler.dataset.key = rulerKey;
+      const ruler = this.el.ruler;
+      ruler.replaceChildren();
+      const major = span <= 3 ? 0.5 : span <= 12 ? 1 : span <= 60 ? 5 : 30;
+      const pxPerFrame = (width - 24) / (span * a.fps);
+      if (pxPerFrame >= 5) {
+        for (let f = 0; f <= span * a.fps + 1e-6; f++) {
+          const t = div('tl-tick minor');
+          t.style.left = `${this.xOf(f / a.fps)}px`;
+          ruler.append(t);
+        }
+      }
+      for (let s = 0; s <= span + 1e-9; s += major) {
+        const t = div('tl-tick major');
+        t.style.left = `${this.xOf(s)}px`;
+        const label = document.createElement('span');
+        label.textContent = `${Number(s.toFixed(2))} s`;
+        t.append(label);
+        ruler.append(t);
+      }
+    }
+    const sel = this.selectedIndex();
+    const keys = this.el.keys;
+    // Rebuilt only when the keys change, so a focused key handle keeps the focus.
+    const signature = a.keys.map((k) => `${k.timeSec}:${k.pose.name}`).join('|');
+    if (!this.drag && keys.dataset.signature !== signature) {
+      keys.dataset.signature = signature;
+      keys.replaceChildren(...a.keys.map((_, i) => this.keyHandle(i)));
+    }
+    [...keys.children].forEach((el, i) => {
+      const b = el as HTMLElement;
+      if (this.drag && this.drag.handle === b) return;
+      const k = a.keys[i];
+      if (!k) return;
+      b.style.left = `${this.xOf(k.timeSec)}px`;
+      b.classList.toggle('selected', i === sel);
+      b.classList.toggle('current', Math.abs(k.timeSec - this.timeSec) < 1e-6);
+      b.setAttribute('aria-pressed', String(i === sel));
+    });
+    this.el.head.style.left = `${this.xOf(Math.min(this.timeSec, span))}px`;
+    track.setAttribute('aria-valuemax', String(span));
+    track.setAttribute('aria-valuenow', String(this.timeSec));
+    track.setAttribute('aria-valuetext', `${formatTime(this.timeSec)} seconds, frame ${Math.round(this.timeSec * a.fps)}`);
+    if (!this.drag) this.el.time.textContent = `${formatTime(this.timeSec)} s · f ${Math.round(this.timeSec * a.fps)}`;
+    this.el.play.textContent = this.playing ? '❚❚ Pause' : '▶ Play';
+    this.el.play.setAttribute('aria-pressed', String(this.playing));
+    (this.el.play as HTMLButtonElement).disabled = a.keys.length === 0;
+    (this.el.copy as HTMLButtonElement).disabled = sel < 0;
+    (this.el.delete as HTMLButtonElement).disabled = sel < 0;
+    (this.el.paste as HTMLButtonElement).disabled = !this.clipboard;
+    (this.el.save as HTMLButtonElement).disabled = a.keys.length === 0;
+    if (this.el.export.textContent === 'Export GLB') (this.el.export as HTMLButtonElement).disabled = a.keys.length === 0;
+    this.root.classList.toggle('empty', a.keys.length === 0);
+    if (this.onionSkin) {
+      const { prev, next } = this.onion ? neighbourKeys(a, this.timeSec) : { prev: null, next: null };
+      this.onionSkin.draw(this.host.setup, prev?.pose ?? null, next?.pose ?? null);
+    }
+  }
+}
+
+function div(className: string): HTMLDivElement {
+  const d = document.createElement('div');
+  d.className = className;
+  return d;
+}
+
+function group(...children: HTMLElement[]): HTMLDivElement {
+  const g = div('group');
+  g.append(...children);
+  return g;
+}
+
+function check(id: string, text: string, value: boolean, fn: (v: boolean) => void): { label: HTMLLabelElement; input: HTMLInputElement } {
+  const label = document.createElement('label');
+  label.className = 'check';
+  const input = document.createElement('input');
+  input.type = 'checkbox';
+  input.id = id;
+  input.checked = value;
+  input.addEventListener('change', () => fn(input.checked));
+  label.append(input, ` ${text}`);
+  return { label, input };
+}
+
+export function formatTime(t: number): string {
+  return t.toFixed(t < 10 ? 2 : 1);
+}
+
+function safeName(name: string): string {
+  return name.replace(/[^\w.-]+/g, '_') || 'animation';
+}
+
+function saveBlob(blob: Blob, name: string): void {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
