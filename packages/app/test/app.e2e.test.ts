@@ -337,6 +337,38 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await shot('09-corrupt-session');
   });
 
+  it('draws with touch on a tablet', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1024, height: 768 }, hasTouch: true, isMobile: false });
+    const tablet = await context.newPage();
+    try {
+      await tablet.goto(server.url + source!.query);
+      await tablet.waitForFunction(() => (window as any).sketchExpress);
+      await tablet.evaluate(() => (window as any).sketchExpress.ready);
+      const canvases = await tablet.evaluate(() => (window as any).sketchExpress.getCanvases()) as CanvasInfo[];
+      const c = canvases.find((k) => k.id === upper.id)!;
+      const rest = await tablet.evaluate(() => (window as any).sketchExpress.getJointPositions()) as Joints;
+      const cdp = await context.newCDPSession(tablet);
+      const touch = (type: 'touchStart' | 'touchMove' | 'touchEnd', x: number, y: number) => cdp.send('Input.dispatchTouchEvent', {
+        type, touchPoints: type === 'touchEnd' ? [] : [{ x, y, radiusX: 4, radiusY: 4, force: 0.7, id: 1 }],
+      });
+      const { x, y, width: w, height: h } = c.rect;
+      await touch('touchStart', x + w * 0.04, y + h * 0.12);
+      for (let i = 1; i <= 12; i++) {
+        const u = i / 12;
+        await touch('touchMove', x + w * (0.04 + 0.92 * u), y + h * (0.12 + 0.62 * Math.sin(Math.PI * u)));
+      }
+      await touch('touchEnd', 0, 0);
+      await expect.poll(async () => Object.keys(((await tablet.evaluate(() => (window as any).sketchExpress.getPose())) as PoseJson).canvases)).toContain(upper.id);
+      const after = await tablet.evaluate(() => (window as any).sketchExpress.getJointPositions()) as Joints;
+      const [left, right] = corners();
+      expect(after[left][1]).toBeGreaterThan(rest[left][1]);
+      expect(after[right][1]).toBeGreaterThan(rest[right][1]);
+      await tablet.screenshot({ path: join(out, '11-touch.png') });
+    } finally {
+      await context.close();
+    }
+  });
+
   it('fits a tablet-sized viewport', async () => {
     await page.setViewportSize({ width: 1024, height: 768 });
     await page.waitForTimeout(200);
