@@ -16,7 +16,8 @@ const opt = (name, def) => { const i = args.indexOf(name); if (i < 0) return def
 const outDir = resolve(opt('--out', join(root, '.cache/renders')));
 const sheet = opt('--sheet', null);
 const executablePath = opt('--chromium', '/usr/bin/chromium');
-const views = [['front', 0], ['three-quarter', 35]];
+const viewArg = opt('--views', null); // JSON: [[name, yawDeg, morphs?, {focus, zoom, pitchDeg}?], ...]
+const views = viewArg ? JSON.parse(viewArg) : [['front', 0], ['three-quarter', 35]];
 
 const isMain = process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url);
 let items = !isMain ? [] : args.map((a) => { const [file, label] = a.split('='); return { file: resolve(file), label: label ?? basename(file, '.glb') }; });
@@ -54,8 +55,8 @@ try {
     const rel = relative(root, it.file);
     const url = rel.startsWith('..') ? `/abs${it.file}` : `/${rel}`;
     const row = [];
-    for (const [view, yaw] of views) {
-      const data = await page.evaluate(([u, y]) => window.renderGlb(u, y), [url, yaw]);
+    for (const [view, yaw, morphs = {}, cam = {}] of views) {
+      const data = await page.evaluate(([u, y, m, c]) => window.renderGlb(u, y, m, c), [url, yaw, morphs, cam]);
       const png = Buffer.from(data.split(',')[1], 'base64');
       const out = join(outDir, `${it.label}-${view}.png`);
       writeFileSync(out, png);

@@ -8,6 +8,7 @@ import { JOINT_NAMES, placeJoints, mapDefWeights, smoothWeights, packWeights } f
 import { vertexNormals } from './geometry.js';
 import { fitSphere, makeEyeball } from './eyes.js';
 import { writeGlb } from './glb.js';
+import { catmullClark, applyStencil } from './subdivide.js';
 
 // Faces of the body kept for the head: all their vertices on or above the slanted plane
 // y + 0.4·z = 5.97 dm of the base mesh, which is where one of hm08's neck edge loops runs
@@ -306,13 +307,26 @@ export async function buildCharacter(src, ch, masks) {
     ['teeth.lower', 'helper-lower-teeth', [0.93, 0.9, 0.82], jawIndex],
     ['tongue', 'helper-tongue', [0.78, 0.4, 0.42], jawIndex],
   ]) {
-    const sel = groupTriangles(obj, (f) => f.group === group);
-    const m = compact(sel.tris, full, xf);
-    const n = m.positions.length / 3;
+    // hm08's proxies are a few dozen quads: two Catmull-Clark levels make them read as teeth
+    // and a tongue (the stencil also carries the Face Unit deltas)
+    const srcFaces = obj.faces.filter((f) => f.group === group).map((f) => f.v);
+    const toLocal = new Map();
+    const order = [];
+    let faces = srcFaces.map((f) => f.map((v) => { if (!toLocal.has(v)) { toLocal.set(v, order.length); order.push(v); } return toLocal.get(v); }));
+    let positions = new Float64Array(order.length * 3);
+    order.forEach((v, i) => positions.set(xf([full[3 * v], full[3 * v + 1], full[3 * v + 2]]), 3 * i));
+    let targets = faceUnitDeltas(faceUnits, toLocal, order.length, fuScale).filter((t) => t.delta.some((x) => x !== 0));
+    for (let level = 0; level < 2; level++) {
+      const cc = catmullClark(positions.length / 3, faces);
+      positions = applyStencil(cc.stencil, positions, 3);
+      targets = targets.map((t) => ({ name: t.name, delta: Float32Array.from(applyStencil(cc.stencil, t.delta, 3)) }));
+      faces = cc.faces;
+    }
+    const indices = Uint32Array.from(faces.flatMap(([a, b, c, d]) => [a, b, c, a, c, d]));
+    const n = positions.length / 3;
     const lin = toLinear(color);
-    const targets = faceUnitDeltas(faceUnits, m.toLocal, n, fuScale).filter((t) => t.delta.some((x) => x !== 0));
     meshes.push({
-      name, ...m, normals: vertexNormals(m.positions, m.indices),
+      name, positions, indices, normals: vertexNormals(positions, indices),
       colors: Float64Array.from({ length: n * 3 }, (_, i) => lin[i % 3]),
       ...uniform(n, jointIndex), material: { color: [1, 1, 1], roughness: name === 'tongue' ? 0.5 : 0.3 },
       targets,
