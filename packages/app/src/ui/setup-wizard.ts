@@ -1,0 +1,693 @@
+import type * as THREE from 'three';
+import {
+  CANVAS_DEFAULTS, findMissingJoints, mirrorCanvas, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
+  type Canvas, type RigJoint, type Setup, type ZMode,
+} from '@sketch-express/core';
+import { describeRig, gltfName, MAX_IMPORT_BYTES } from '@sketch-express/three';
+import type { App } from '../app.ts';
+import { applyPositions, applyRest, buildCharacter, type Character } from '../three/character.ts';
+import { importModel } from '../three/import-model.ts';
+import { facialJointNames, JointMarkers } from '../three/joint-markers.ts';
+import { CanvasFrames } from './canvas-frames.ts';
+import { $ } from './dom.ts';
+
+interface Rig { joints: RigJoint[]; meshes: string[] }
+
+const COLOR_SELECTED = 0xe0552b;
+const COLOR_ASSIGNED = 0x2563eb;
+const COLOR_FREE = 0x94a3b8;
+/** A click on the face view shorter than this (CSS px of travel) picks a joint; longer is an orbit. */
+const CLICK_SLOP_CSS = 5;
+
+/**
+ * The setup wizard (paper §5): import a rigged face, review the auto-setup, create / rename /
+ * delete / mirror canvases, place and size them on the drawing window, pick each canvas's joints
+ * in 3D or from a searchable list and order them, set d, z mode and colliders, and save or load
+ * the setup XML. Every edit is applied to the main character at once, so drawing previews it.
+ */
+export class SetupWizard {
+  private open = false;
+  private draft!: Setup;
+  /** The character the draft was made for. */
+  private owner: Character | null = null;
+  private selected = '';
+  private picking = true;
+  private applying = false;
+  private markers: JointMarkers | null = null;
+  private readonly frames: CanvasFrames;
+  private readonly rigs = new WeakMap<THREE.Object3D, Rig>();
+  private readonly panel: HTMLElement;
+  private readonly el: Record<string, HTMLElement> = {};
+  private summary = '';
+  private problems: string[] = [];
+
+  constructor(private readonly app: App) {
+    this.panel = $('setup-panel');
+    this.build();
+    this.frames = new CanvasFrames($('drawing-window'), {
+      setup: () => this.draft,
+      selected: () => this.selected,
+      select: (id) => this.select(id),
+      changed: (c, live) => this.placed(c, live),
+    });
+    app.onChange = () => this.appChanged();
+    app.faceExtras = () => {
+      if (!this.open || !this.markers) return [];
+      this.markers.update((n) => this.colorOf(n));
+      return [this.markers.mesh];
+    };
+    this.bindFaceView();
+    this.bindImport();
+  }
+
+  get isOpen(): boolean { return this.open; }
+
+  // ---- open / close -----------------------------------------------------------------------------
+
+  show(summary = ''): void {
+    this.open = true;
+    this.summary = summary;
+    this.panel.hidden = false;
+    $('app').classList.add('setup-mode');
+    $('setup-button').setAttribute('aria-pressed', 'true');
+    this.adopt(this.app.mainCharacter);
+    this.frames.show(true);
+    this.render();
+    this.app.invalidateFace();
+    window.dispatchEvent(new Event('resize')); // the side column changed: views re-layout
+  }
+
+  hide(): void {
+    this.open = false;
+    this.panel.hidden = true;
+    $('app').classList.remove('setup-mode');
+    $('setup-button').setAttribute('aria-pressed', 'false');
+    this.frames.show(false);
+    this.app.invalidateFace();
+    window.dispatchEvent(new Event('resize'));
+  }
+
+  /** Takes the main character's setup as the draft and its joints as markers. */
+  private adopt(ch: Character): void {
+    this.owner = ch;
+    this.draft = structuredClone(ch.setup);
+    this.problems = [];
+    if (!this.draft.canvases.some((c) => c.id === this.selected)) this.selected = this.app.selectedCanvas || this.draft.canvases[0]?.id || '';
+    this.markers?.dispose();
+    this.markers = new JointMarkers(ch.root, facialJointNames(this.rigOf(ch).joints));
+  }
+
+  private appChanged(): void {
+    if (this.applying) return;
+    const ch = this.app.mainCharacter;
+    if (this.open && ch !== this.owner) this.adopt(ch);
+    const id = this.app.selectedCanvas;
+    if (id && id !== this.selected && this.draft?.canvases.some((c) => c.id === id)) this.selected = id;
+    if (this.open) this.render();
+  }
+
+  /** The rig as the auto-setup sees it, read once per model at rest. */
+  private rigOf(ch: Character): Rig {
+    let rig = this.rigs.get(ch.root);
+    if (!rig) {
+      applyRest(ch);
+      const d = describeRig(ch.root);
+      applyPositions(ch, ch.solver.positions);
+      rig = { joints: d.joints, meshes: [...new Set(d.meshes)] };
+      this.rigs.set(ch.root, rig);
+    }
+    return rig;
+  }
+
+  // ---- edits ------------------------------------------------------------------------------------
+
+  private canvas(id = this.selected): Canvas | undefined {
+    return this.draft.canvases.find((c) => c.id === id);
+  }
+
+  private select(id: string): void {
+    this.selected = id;
+    if (this.owner?.setup.canvases.some((c) => c.id === id)) this.app.selectCanvas(id);
+    this.render();
+    this.app.invalidateFace();
+  }
+
+  /** Applies the draft to the main character (canvases without joints wait in the draft). */
+  apply(): boolean {
+    const setup = structuredClone(this.draft);
+    setup.canvases = setup.canvases.filter((c) => c.jointNames.length > 0);
+    const ids = new Set(setup.canvases.map((c) => c.id));
+    for (const c of setup.canvases) if (c.mirror && !ids.has(c.mirror)) c.mirror = null;
+    if (setup.canvases.length === 0) {
+      this.problems = ['A setup needs at least one canvas with a joint; pick some joints.'];
+      this.render();
+      return false;
+    }
+    this.applying = true;
+    try {
+      this.owner = this.app.replaceSetup(setup);
+      this.problems = [];
+      if (ids.has(this.selected)) this.app.selectCanvas(this.selected);
+      return true;
+    } catch (e) {
+      this.problems = [describe(e)];
+      this.app.messages.error(`The setup could not be applied: ${describe(e)}`);
+      return false;
+    } finally {
+      this.applying = false;
+      this.render();
+      this.app.invalidateFace();
+    }
+  }
+
+  private newCanvas(): void {
+    let n = this.draft.canvases.length + 1;
+    while (this.canvas(`canvas${n}`)) n++;
+    const { width: W, height: H } = this.draft.drawingWindow;
+    const c: Canvas = {
+      ...CANVAS_DEFAULTS, id: `canvas${n}`, label: `Canvas ${n}`,
+      x: Math.round(W / 2 - 80), y: Math.round(H / 2 - 45), width: 160, height: 90,
+      dx: this.defaultD(), dy: this.defaultD(), jointNames: [], colliders: [],
+    };
+    this.draft.canvases.push(c);
+    this.select(c.id);
+    this.frames.render();
+    this.app.messages.info(`Added "${c.label}": pick its joints in 3D or from the list.`);
+    (this.el.name as HTMLInputElement).focus();
+  }
+
+  private defaultD(): number {
+    const ds = this.draft.canvases.map((c) => c.dx).filter((d) => d > 0).sort((a, b) => a - b);
+    return ds.length ? ds[ds.length >> 1] : 0.005;
+  }
+
+  private deleteCanvas(): void {
+    const c = this.canvas();
+    if (!c) return;
+    const at = this.draft.canvases.indexOf(c);
+    this.draft.canvases.splice(at, 1);
+    for (const k of this.draft.canvases) if (k.mirror === c.id) k.mirror = null;
+    this.selected = this.draft.canvases[Math.min(at, this.draft.canvases.length - 1)]?.id ?? '';
+    if (this.apply()) this.app.messages.info(`Deleted canvas "${c.label || c.id}".`);
+  }
+
+  private mirror(): void {
+    const c = this.canvas();
+    if (!c || !this.owner) return;
+    let twin: Canvas;
+    try {
+      twin = mirrorCanvas(c, this.draft, nodeNames(this.owner.root));
+    } catch (e) {
+      this.app.messages.error(describe(e));
+      return;
+    }
+    if (twin.id === c.id) twin.id = `${c.id}Mirror`;
+    const existing = this.draft.canvases.findIndex((k) => k.id === twin.id || (c.mirror && k.id === c.mirror));
+    if (existing >= 0) twin.id = this.draft.canvases[existing].id;
+    // A joint belongs to one canvas: the twin's joints leave wherever else they were.
+    const taken = new Set(twin.jointNames);
+    for (const k of this.draft.canvases) if (k !== c && k.id !== twin.id) k.jointNames = k.jointNames.filter((j) => !taken.has(j));
+    if (twin.jointNames.some((j) => c.jointNames.includes(j))) {
+      this.app.messages.error(`Canvas "${c.label}" has no side in its joint names (${c.jointNames.join(', ')}), so its mirror would be itself.`);
+      return;
+    }
+    c.mirror = twin.id;
+    if (existing >= 0) this.draft.canvases[existing] = twin; else this.draft.canvases.splice(this.draft.canvases.indexOf(c) + 1, 0, twin);
+    this.selected = twin.id;
+    if (this.apply()) this.app.messages.info(`Mirrored "${c.label}" to "${twin.label}".`);
+  }
+
+  /** Adds a joint to the selected canvas (last), or removes it when it is there already. */
+  toggleJoint(name: string): void {
+    const c = this.canvas();
+    if (!c) { this.app.messages.error('Select or create a canvas first.'); return; }
+    if (c.jointNames.includes(name)) {
+      c.jointNames = c.jointNames.filter((j) => j !== name);
+    } else {
+      const other = this.draft.canvases.find((k) => k.jointNames.includes(name));
+      if (other) {
+        other.jointNames = other.jointNames.filter((j) => j !== name);
+        this.app.messages.info(`Moved "${name}" from "${other.label || other.id}" to "${c.label || c.id}".`);
+      }
+      c.jointNames.push(name);
+    }
+    this.apply();
+  }
+
+  private moveJoint(i: number, by: number): void {
+    const c = this.canvas();
+    if (!c || i + by < 0 || i + by >= c.jointNames.length) return;
+    const j = c.jointNames;
+    [j[i], j[i + by]] = [j[i + by], j[i]];
+    this.apply();
+    (this.el.joints.querySelectorAll<HTMLButtonElement>(by < 0 ? 'button.up' : 'button.down')[i + by])?.focus();
+  }
+
+  /** Edit points run left to right on the drawing window: from the character's right (−X) to its left. */
+  private sortJoints(): void {
+    const c = this.canvas();
+    if (!c || !this.owner) return;
+    const x = new Map(this.rigOf(this.owner).joints.map((j) => [j.name, j.position[0]]));
+    c.jointNames.sort((a, b) => (x.get(a) ?? 0) - (x.get(b) ?? 0));
+    this.apply();
+  }
+
+  private placed(c: Canvas, live: boolean): void {
+    // While dragging, move the live canvas too so the drawing window follows; the solver and the
+    // picture are rebuilt on release.
+    const shown = this.owner?.setup.canvases.find((k) => k.id === c.id);
+    if (shown) Object.assign(shown, { x: c.x, y: c.y, width: c.width, height: c.height });
+    this.app.invalidateDrawing();
+    this.renderFields();
+    if (!live) this.apply();
+  }
+
+  proposeAgain(): void {
+    if (!this.owner) return;
+    try {
+      const s = suggestSetup({ ...this.rigOf(this.owner), name: this.draft.name || `Auto-setup for ${this.owner.entry.name}` });
+      this.draft = s.setup;
+      this.selected = this.draft.canvases[0]?.id ?? '';
+      this.summary = summarise(s.setup, s.skipped.length);
+      this.apply();
+    } catch (e) {
+      this.app.messages.error(`Auto-setup: ${describe(e)}`);
+    }
+  }
+
+  // ---- import, save, load ----------------------------------------------------------------------
+
+  async importFile(file: File): Promise<string> {
+    if (file.size > MAX_IMPORT_BYTES) {
+      // Refused before reading: a huge file must not stall the tab.
+      const e = new SketchExpressError(`${file.name}: ${(file.size / 2 ** 20).toFixed(1)} MiB is over the ${MAX_IMPORT_BYTES / 2 ** 20} MiB limit for imported models`);
+      this.importFailed(file.name, e);
+      throw e;
+    }
+    return this.importBytes(new Uint8Array(await file.arrayBuffer()), file.name);
+  }
+
+  /** Imports a model; on failure shows why and leaves the session exactly as it was. */
+  async importBytes(bytes: Uint8Array, fileName: string): Promise<string> {
+    this.app.messages.info(`Reading ${fileName}…`);
+    try {
+      const model = await importModel(bytes, fileName);
+      const taken = new Set([this.app.mainName, ...this.app.characterNames()]);
+      const base = fileName.replace(/\.(glb|gltf)$/i, '') || 'Imported';
+      let name = base;
+      for (let i = 2; taken.has(name); i++) name = `${base} ${i}`;
+      const ch = buildCharacter({ name, model: fileName, setup: '(auto-setup)', description: `Imported from ${fileName}` }, model.root, model.suggestion.setup);
+      model.root.name = name;
+      this.rigs.set(model.root, { joints: model.rig.joints, meshes: [...new Set(model.rig.meshes)] });
+      this.app.addCharacter(ch);
+      const summary = summarise(model.suggestion.setup, model.suggestion.skipped.length);
+      this.show(summary);
+      this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.`);
+      return name;
+    } catch (e) {
+      this.importFailed(fileName, e);
+      throw e;
+    }
+  }
+
+  private importFailed(fileName: string, e: unknown): void {
+    const text = describe(e).replace(`${fileName}: `, '');
+    this.app.messages.error(`Could not import ${fileName}: ${text}. Your session is unchanged.`);
+  }
+
+  /** The main character's setup as XML (what Save writes). */
+  setupXml(): string {
+    return serializeSetup(this.open ? this.appliedDraft() : this.app.mainCharacter.setup);
+  }
+
+  private appliedDraft(): Setup {
+    const s = structuredClone(this.draft);
+    s.canvases = s.canvases.filter((c) => c.jointNames.length > 0);
+    return s;
+  }
+
+  /** Applies a setup XML to the main character; throws with the list of missing joints when it does not fit. */
+  loadSetupXml(text: string, fileName = 'setup.xml'): void {
+    const ch = this.app.mainCharacter;
+    const setup = parseSetup(text, { fileName });
+    const missing = findMissingJoints(setup, nodeNames(ch.root));
+    if (missing.length) {
+      const n = missing.reduce((k, m) => k + m.joints.length, 0);
+      const list = missing.map((m) => `${m.canvas}: ${m.joints.map((j) => `"${j}"`).join(', ')}`);
+      this.problems = [`${fileName} does not fit ${ch.entry.name}; missing joints:`, ...list];
+      if (this.open) this.render();
+      throw new SketchExpressError(`${fileName}: setup "${setup.name}" does not fit ${ch.entry.name}: ${n} joint${n > 1 ? 's are' : ' is'} missing (${list.join('; ')})`, { file: fileName });
+    }
+    this.applying = true;
+    try {
+      this.owner = this.app.replaceSetup(setup);
+    } finally {
+      this.applying = false;
+    }
+    this.draft = structuredClone(this.owner.setup);
+    this.selected = this.app.selectedCanvas;
+    this.problems = [];
+    this.summary = `Loaded ${fileName}: ${summarise(setup, 0)}`;
+    if (this.open) this.render();
+  }
+
+  private saveXml(): void {
+    const blob = new Blob([this.setupXml()], { type: 'application/xml' });
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = `${(this.draft.name || 'setup').replace(/[^\w.-]+/g, '_')}.xml`;
+    document.body.append(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  }
+
+  private bindImport(): void {
+    const input = $('import-model') as HTMLInputElement;
+    input.addEventListener('change', () => {
+      const file = input.files?.[0];
+      input.value = '';
+      if (file) void this.importFile(file).catch(() => { /* reported */ });
+    });
+    $('import-label').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); input.click(); } });
+    $('setup-button').addEventListener('click', () => { if (this.open) this.hide(); else this.show(); });
+    let depth = 0;
+    const hasFiles = (e: DragEvent) => !!e.dataTransfer && [...e.dataTransfer.types].includes('Files');
+    window.addEventListener('dragenter', (e) => { if (hasFiles(e)) { depth++; $('app').classList.add('dropping'); } });
+    window.addEventListener('dragleave', () => { if (--depth <= 0) { depth = 0; $('app').classList.remove('dropping'); } });
+    window.addEventListener('dragover', (e) => { if (hasFiles(e)) { e.preventDefault(); e.dataTransfer!.dropEffect = 'copy'; } });
+    window.addEventListener('drop', (e) => {
+      depth = 0;
+      $('app').classList.remove('dropping');
+      if (!hasFiles(e)) return;
+      e.preventDefault();
+      const file = e.dataTransfer!.files[0];
+      if (!file) return;
+      if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXml(t, file.name)).catch((err) => this.app.messages.error(`Could not load ${file.name}: ${describe(err)}`));
+      else void this.importFile(file).catch(() => { /* reported */ });
+    });
+  }
+
+  // ---- 3D picking ------------------------------------------------------------------------------
+
+  private bindFaceView(): void {
+    const view = $('face-view');
+    const tip = document.createElement('div');
+    tip.className = 'joint-tip';
+    tip.hidden = true;
+    view.parentElement!.append(tip);
+    let down: { x: number; y: number; id: number } | null = null;
+    view.addEventListener('pointerdown', (e) => { down = { x: e.clientX, y: e.clientY, id: e.pointerId }; });
+    view.addEventListener('pointerup', (e) => {
+      const d = down;
+      down = null;
+      if (!d || d.id !== e.pointerId || !this.open || !this.picking || !this.markers) return;
+      if (Math.hypot(e.clientX - d.x, e.clientY - d.y) > CLICK_SLOP_CSS) return;
+      const name = this.markers.pick(e.clientX, e.clientY, this.app.faceViewCamera, view.getBoundingClientRect());
+      if (name) this.toggleJoint(name);
+    });
+    view.addEventListener('pointermove', (e) => {
+      if (!this.open || !this.markers || e.buttons) { tip.hidden = true; return; }
+      const r = view.getBoundingClientRect();
+      const name = this.markers.pick(e.clientX, e.clientY, this.app.faceViewCamera, r);
+      tip.hidden = !name;
+      if (name) {
+        const owner = this.draft.canvases.find((c) => c.jointNames.includes(name));
+        tip.textContent = owner ? `${name} · ${owner.label || owner.id}` : name;
+        tip.style.left = `${e.clientX - r.left + 12}px`;
+        tip.style.top = `${e.clientY - r.top + 12}px`;
+      }
+    });
+    view.addEventListener('pointerleave', () => { tip.hidden = true; });
+  }
+
+  private colorOf(name: string): number {
+    const c = this.canvas();
+    if (c?.jointNames.includes(name)) return COLOR_SELECTED;
+    return this.draft.canvases.some((k) => k.jointNames.includes(name)) ? COLOR_ASSIGNED : COLOR_FREE;
+  }
+
+  /** Client CSS px of a joint's marker in the face view (automation clicks it), or null. */
+  jointScreenPoint(name: string): { x: number; y: number } | null {
+    if (!this.markers) return null;
+    return this.markers.screenPoint(name, this.app.faceViewCamera, $('face-view').getBoundingClientRect());
+  }
+
+  pickableJoints(): string[] {
+    return this.markers ? [...this.markers.names] : [];
+  }
+
+  // ---- the panel -------------------------------------------------------------------------------
+
+  private build(): void {
+    const p = this.panel;
+    p.replaceChildren();
+    const h = (tag: string, props: Record<string, string> = {}, text = ''): HTMLElement => {
+      const e = document.createElement(tag);
+      for (const [k, v] of Object.entries(props)) e.setAttribute(k, v);
+      if (text) e.textContent = text;
+      return e;
+    };
+    const btn = (id: string, text: string, title: string, fn: () => void): HTMLButtonElement => {
+      const b = h('button', { id, type: 'button', title }, text) as HTMLButtonElement;
+      b.addEventListener('click', fn);
+      this.el[id] = b;
+      return b;
+    };
+    const head = h('div', { class: 'wiz-head' });
+    head.append(h('h2', { id: 'wiz-title' }, 'Setup'), btn('wiz-done', 'Done', 'Close the setup wizard (the setup stays applied)', () => this.hide()));
+    this.el.summary = h('p', { class: 'wiz-note', id: 'wiz-summary', 'aria-live': 'polite' });
+    this.el.problems = h('ul', { class: 'wiz-problems', id: 'wiz-problems', role: 'alert' });
+
+    // Canvases
+    const canvases = h('fieldset', { class: 'wiz-section' });
+    canvases.append(h('legend', {}, 'Canvases'));
+    const list = h('select', { id: 'wiz-canvas-list', size: '5', 'aria-label': 'Canvases of the setup' }) as HTMLSelectElement;
+    list.addEventListener('change', () => this.select(list.value));
+    this.el.list = list;
+    const row = h('div', { class: 'row' });
+    row.append(
+      btn('wiz-new', '+ New', 'Create a canvas', () => this.newCanvas()),
+      btn('wiz-delete', 'Delete', 'Delete the selected canvas', () => this.deleteCanvas()),
+      btn('wiz-mirror', 'Mirror ⇄', 'Create or update the left ↔ right twin of the selected canvas (by joint names)', () => this.mirror()),
+    );
+    const name = h('input', { id: 'wiz-canvas-name', type: 'text', maxlength: '40', 'aria-label': 'Name of the selected canvas' }) as HTMLInputElement;
+    name.addEventListener('change', () => { const c = this.canvas(); if (c && name.value.trim()) { c.label = name.value.trim(); this.apply(); } });
+    const nameLabel = h('label', { class: 'field wiz-wide' }, 'Name ');
+    nameLabel.append(name);
+    this.el.name = name;
+    canvases.append(list, row, nameLabel);
+
+    // Joints
+    const joints = h('fieldset', { class: 'wiz-section' });
+    this.el.jointsLegend = h('legend', {}, 'Joints');
+    const ol = h('ol', { class: 'wiz-joints', id: 'wiz-joints', 'aria-label': 'Joints of the selected canvas, left to right' });
+    this.el.joints = ol;
+    const pickRow = h('div', { class: 'row' });
+    const pick = h('input', { type: 'checkbox', id: 'wiz-pick' }) as HTMLInputElement;
+    pick.checked = true;
+    pick.addEventListener('change', () => { this.picking = pick.checked; });
+    const pickLabel = h('label', { class: 'check' });
+    pickLabel.append(pick, ' Click joints in 3D');
+    pickRow.append(pickLabel, btn('wiz-sort', 'Sort ←→', 'Order the joints left to right as seen from the front', () => this.sortJoints()));
+    const search = h('input', { type: 'search', id: 'wiz-joint-search', placeholder: 'Search joints…', 'aria-label': 'Search the rig\'s joints', 'aria-controls': 'wiz-joint-list' }) as HTMLInputElement;
+    search.addEventListener('input', () => this.renderJointList());
+    this.el.search = search;
+    const jl = h('ul', { class: 'wiz-joint-list', id: 'wiz-joint-list', 'aria-label': 'Joints of the rig: press one to add it to (or remove it from) the selected canvas' });
+    this.el.jointList = jl;
+    joints.append(this.el.jointsLegend, ol, pickRow, search, jl);
+
+    // Settings
+    const settings = h('fieldset', { class: 'wiz-section wiz-grid' });
+    settings.append(h('legend', {}, 'Selected canvas settings'));
+    const num = (id: string, label: string, step: string, set: (c: Canvas, v: number) => void) => {
+      const l = h('label', { class: 'field' }, `${label} `);
+      const i = h('input', { type: 'number', id, step, min: '0', 'aria-label': label }) as HTMLInputElement;
+      i.addEventListener('change', () => { const c = this.canvas(); const v = Number(i.value); if (c && Number.isFinite(v) && v >= 0) { set(c, v); this.apply(); } });
+      l.append(i);
+      this.el[id] = i;
+      return l;
+    };
+    const z = h('select', { id: 'wiz-z', 'aria-label': 'Z mode' }) as HTMLSelectElement;
+    for (const m of Z_MODES) z.append(new Option(m, m));
+    z.addEventListener('change', () => { const c = this.canvas(); if (c) { c.z = z.value as ZMode; this.apply(); } });
+    this.el.z = z;
+    const zl = h('label', { class: 'field' }, 'z ');
+    zl.append(z);
+    const check = (id: string, label: string, set: (c: Canvas, v: boolean) => void) => {
+      const l = h('label', { class: 'check' });
+      const i = h('input', { type: 'checkbox', id }) as HTMLInputElement;
+      i.addEventListener('change', () => { const c = this.canvas(); if (c) { set(c, i.checked); this.apply(); } });
+      l.append(i, ` ${label}`);
+      this.el[id] = i;
+      return l;
+    };
+    const colliders = h('div', { class: 'wiz-colliders', id: 'wiz-colliders', role: 'group', 'aria-label': 'Colliders: meshes the joints must not enter' });
+    this.el.colliders = colliders;
+    settings.append(
+      num('wiz-dx', 'd x (mm)', '0.1', (c, v) => { c.dx = v / 1000; }),
+      num('wiz-dy', 'd y (mm)', '0.1', (c, v) => { c.dy = v / 1000; }),
+      zl,
+      check('wiz-collisions', 'Collisions', (c, v) => { c.collisions = v; }),
+      check('wiz-self', 'Self-collision', (c, v) => { c.selfCollision = v; }),
+      colliders,
+      num('wiz-x', 'x', '1', (c, v) => { c.x = Math.round(v); }),
+      num('wiz-y', 'y', '1', (c, v) => { c.y = Math.round(v); }),
+      num('wiz-w', 'width', '1', (c, v) => { c.width = Math.max(30, Math.round(v)); }),
+      num('wiz-h', 'height', '1', (c, v) => { c.height = Math.max(20, Math.round(v)); }),
+    );
+
+    // File
+    const file = h('div', { class: 'row wiz-files' });
+    const load = h('input', { type: 'file', id: 'wiz-load-input', accept: '.xml,application/xml,text/xml', class: 'visually-hidden' }) as HTMLInputElement;
+    load.addEventListener('change', () => {
+      const f = load.files?.[0];
+      load.value = '';
+      if (f) void f.text().then((t) => { this.loadSetupXml(t, f.name); this.app.messages.info(`Loaded setup ${f.name}.`); }).catch((e) => this.app.messages.error(`Could not load ${f.name}: ${describe(e).replace(`${f.name}: `, '')}. Nothing was changed.`));
+    });
+    const loadLabel = h('label', { class: 'button', for: 'wiz-load-input', tabindex: '0', role: 'button', id: 'wiz-load' }, 'Load XML…');
+    loadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); load.click(); } });
+    file.append(
+      btn('wiz-auto', 'Auto-setup', 'Propose a complete setup from the joint names and positions (replaces the canvases)', () => this.proposeAgain()),
+      btn('wiz-save', 'Save XML', 'Download the setup as an XML file', () => this.saveXml()),
+      loadLabel, load,
+    );
+    p.append(head, this.el.summary, this.el.problems, canvases, joints, settings, file);
+  }
+
+  private render(): void {
+    if (!this.open || !this.draft) return;
+    ($('wiz-title')).textContent = `Setup · ${this.owner?.entry.name ?? ''}`;
+    this.el.summary.textContent = this.summary || summarise(this.draft, 0);
+    this.el.problems.replaceChildren(...this.problems.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
+    const list = this.el.list as HTMLSelectElement;
+    list.replaceChildren(...this.draft.canvases.map((c) => new Option(`${c.label || c.id} (${c.jointNames.length})`, c.id)));
+    list.value = this.selected;
+    this.renderJoints();
+    this.renderJointList();
+    this.renderFields();
+    this.frames.render();
+  }
+
+  private renderJoints(): void {
+    const c = this.canvas();
+    this.el.jointsLegend.textContent = c ? `Joints of ${c.label || c.id}, left → right` : 'Joints';
+    const ol = this.el.joints;
+    ol.replaceChildren();
+    if (!c) return;
+    if (c.jointNames.length === 0) {
+      const li = document.createElement('li');
+      li.className = 'empty';
+      li.textContent = 'None yet: click joints on the 3D face or in the list below.';
+      ol.append(li);
+    }
+    c.jointNames.forEach((j, i) => {
+      const li = document.createElement('li');
+      const span = document.createElement('span');
+      span.className = 'joint-name';
+      span.textContent = j;
+      span.title = j;
+      const mk = (cls: string, text: string, label: string, fn: () => void, disabled = false) => {
+        const b = document.createElement('button');
+        b.type = 'button';
+        b.className = cls;
+        b.textContent = text;
+        b.setAttribute('aria-label', `${label} ${j}`);
+        b.disabled = disabled;
+        b.addEventListener('click', fn);
+        return b;
+      };
+      li.append(span,
+        mk('up', '↑', 'Move up', () => this.moveJoint(i, -1), i === 0),
+        mk('down', '↓', 'Move down', () => this.moveJoint(i, 1), i === c.jointNames.length - 1),
+        mk('remove', '✕', 'Remove', () => this.toggleJoint(j)));
+      ol.append(li);
+    });
+  }
+
+  private renderJointList(): void {
+    const ul = this.el.jointList;
+    ul.replaceChildren();
+    const q = (this.el.search as HTMLInputElement).value.trim().toLowerCase();
+    const names = this.markers?.names ?? [];
+    const c = this.canvas();
+    const shown = names.filter((n) => !q || n.toLowerCase().includes(q)).slice(0, 200);
+    for (const n of shown) {
+      const li = document.createElement('li');
+      const b = document.createElement('button');
+      b.type = 'button';
+      const owner = this.draft.canvases.find((k) => k.jointNames.includes(n));
+      const mine = !!c && owner === c;
+      b.className = mine ? 'mine' : owner ? 'taken' : '';
+      b.textContent = `${mine ? '✓ ' : '+ '}${n}${owner && !mine ? ` · ${owner.label || owner.id}` : ''}`;
+      b.setAttribute('aria-pressed', String(mine));
+      b.setAttribute('aria-label', `${mine ? 'Remove' : 'Add'} ${n}${owner && !mine ? ` (now in ${owner.label || owner.id})` : ''}`);
+      b.dataset.joint = n;
+      b.addEventListener('click', () => { this.toggleJoint(n); (ul.querySelector(`button[data-joint="${CSS.escape(n)}"]`) as HTMLButtonElement | null)?.focus(); });
+      li.append(b);
+      ul.append(li);
+    }
+    if (shown.length === 0) {
+      const li = document.createElement('li');
+      li.className = 'empty';
+      li.textContent = q ? `No joint matches "${q}".` : 'No joints.';
+      ul.append(li);
+    }
+  }
+
+  private renderFields(): void {
+    const c = this.canvas();
+    const set = (id: string, v: string) => { const i = this.el[id] as HTMLInputElement; if (document.activeElement !== i) i.value = v; };
+    for (const id of ['wiz-canvas-name', 'wiz-dx', 'wiz-dy', 'wiz-x', 'wiz-y', 'wiz-w', 'wiz-h', 'wiz-z', 'wiz-collisions', 'wiz-self', 'wiz-delete', 'wiz-mirror', 'wiz-sort']) {
+      (this.el[id === 'wiz-canvas-name' ? 'name' : id === 'wiz-z' ? 'z' : id] as HTMLInputElement).disabled = !c;
+    }
+    if (!c) return;
+    set('name', c.label);
+    set('wiz-dx', (c.dx * 1000).toFixed(2));
+    set('wiz-dy', (c.dy * 1000).toFixed(2));
+    set('wiz-x', String(c.x));
+    set('wiz-y', String(c.y));
+    set('wiz-w', String(c.width));
+    set('wiz-h', String(c.height));
+    (this.el.z as HTMLSelectElement).value = c.z;
+    (this.el['wiz-collisions'] as HTMLInputElement).checked = c.collisions;
+    (this.el['wiz-self'] as HTMLInputElement).checked = c.selfCollision;
+    const box = this.el.colliders;
+    box.replaceChildren();
+    const meshes = this.owner ? this.rigOf(this.owner).meshes : [];
+    const skin = this.owner?.setup.skinMesh;
+    const candidates = meshes.filter((m) => m !== skin);
+    if (candidates.length === 0) { box.textContent = 'Colliders: the model has no other mesh.'; return; }
+    box.append('Colliders: ');
+    for (const m of candidates) {
+      const l = document.createElement('label');
+      l.className = 'check';
+      const i = document.createElement('input');
+      i.type = 'checkbox';
+      i.checked = c.colliders.includes(m);
+      i.setAttribute('aria-label', `Collider ${m}`);
+      i.addEventListener('change', () => {
+        c.colliders = i.checked ? [...c.colliders, m] : c.colliders.filter((k) => k !== m);
+        this.apply();
+      });
+      l.append(i, ` ${m}`);
+      box.append(l);
+    }
+  }
+}
+
+function summarise(setup: Setup, skipped: number): string {
+  const joints = setup.canvases.reduce((n, c) => n + c.jointNames.length, 0);
+  return `${setup.canvases.length} canvases, ${joints} joints${skipped ? ` (${skipped} facial joints left out: eyes, tongue, helpers)` : ''}.`;
+}
+
+/** Every node name of a model (glTF names): what a setup may refer to. */
+function nodeNames(root: THREE.Object3D): string[] {
+  const names: string[] = [];
+  root.traverse((o) => { const n = gltfName(o); if (n) names.push(n); });
+  return names;
+}
+
+function describe(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
