@@ -69,7 +69,7 @@ export class Stage {
 
   /** Renders to an offscreen target and returns the picture as a 2D canvas (top row first). */
   snapshot(objects: THREE.Object3D[], camera: THREE.Camera, width: number, height: number, background?: THREE.ColorRepresentation): HTMLCanvasElement {
-    const target = new THREE.WebGLRenderTarget(width, height, { samples: 4, colorSpace: THREE.SRGBColorSpace });
+    const target = new THREE.WebGLRenderTarget(width, height, { samples: isSoftwareGL() ? 0 : 4, colorSpace: THREE.SRGBColorSpace });
     this.renderer.setClearColor(background ?? 0xf1efea, 1);
     this.renderer.setRenderTarget(target);
     this.render(objects, camera);
