@@ -163,6 +163,7 @@ export class DrawingWindow {
     const g = this.grab(x, y);
     if (g) {
       this.gesture = { kind: 'drag', pointerId: e.pointerId, ...g };
+      this.ink.style.cursor = 'grabbing';
       this.on.select(g.canvas.id);
     } else {
       const c = this.canvasAt(x, y);
@@ -197,7 +198,15 @@ export class DrawingWindow {
 
   private move(e: PointerEvent): void {
     const g = this.gesture;
-    if (!g || g.pointerId !== e.pointerId) return;
+    if (!g) {
+      // Hovering a handle shows that it can be dragged.
+      if (e.pointerType !== 'touch') {
+        const [x, y] = this.toWindow(e);
+        this.ink.style.cursor = this.grab(x, y) ? 'grab' : 'crosshair';
+      }
+      return;
+    }
+    if (g.pointerId !== e.pointerId) return;
     if (g.kind === 'stroke') {
       // High-rate pens deliver several samples per event: keep them all for the stroke's shape.
       const events = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
