@@ -146,7 +146,8 @@ export class DrawingWindow {
     for (const c of this.model.setup.canvases) {
       // Only a drawn curve's points are handles: strokes often start on the ghost, and must draw.
       const ep = this.model.editPoints(c.id);
-      if (!ep) continue;
+      // A curve saved for another joint count (the setup changed) is redrawn, not dragged.
+      if (!ep || ep.length !== 2 * c.jointNames.length) continue;
       for (let i = 0; i < ep.length / 2; i++) {
         const d = Math.hypot(c.x + ep[2 * i] - x, c.y + ep[2 * i + 1] - y);
         // Prefer the selected canvas when points of two canvases are equally close.
