@@ -100,11 +100,32 @@ export function placeJoints(bones, fullPositions, groups, toSkin, skinPositions,
     if (spec.at) p = metarigPoint(bones, spec.at, fullPositions, groups);
     else p = alongPolyline(spec.along[0].map((e) => metarigPoint(bones, e, fullPositions, groups)), spec.along[1]);
     let q = toSkin(p);
-    if (spec.front) q = closestPointOnMesh(q.map((v, k) => v + spec.front[k] * scale), skinPositions, front).point;
-    else q = closestPointOnMesh(q, skinPositions, skinIndices).point;
+    const tris = spec.front ? front : skinIndices;
+    if (spec.front) q = q.map((v, k) => v + spec.front[k] * scale);
+    // joints on the symmetry plane stay on it: closest point on the skin's midline edges
+    q = Math.abs(q[0]) < 1e-6 ? closestOnMidline(q, skinPositions, tris) : closestPointOnMesh(q, skinPositions, tris).point;
     out.set(spec.name, q);
   }
   return out;
+}
+
+function closestOnMidline(p, P, tris) {
+  let best = null, bd = Infinity;
+  const onMid = (i) => Math.abs(P[3 * i]) < 1e-5;
+  for (let t = 0; t < tris.length; t += 3) {
+    for (let k = 0; k < 3; k++) {
+      const a = tris[t + k], b = tris[t + (k + 1) % 3];
+      if (!onMid(a) || !onMid(b)) continue;
+      const A = [P[3 * a], P[3 * a + 1], P[3 * a + 2]], B = [P[3 * b], P[3 * b + 1], P[3 * b + 2]];
+      const ab = B.map((v, i) => v - A[i]);
+      const l2 = ab[0] ** 2 + ab[1] ** 2 + ab[2] ** 2;
+      const u = l2 ? Math.max(0, Math.min(1, ((p[0] - A[0]) * ab[0] + (p[1] - A[1]) * ab[1] + (p[2] - A[2]) * ab[2]) / l2)) : 0;
+      const q = A.map((v, i) => v + u * ab[i]);
+      const d = Math.hypot(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
+      if (d < bd) { bd = d; best = q; }
+    }
+  }
+  return best ?? closestPointOnMesh(p, P, tris).point;
 }
 
 // How each Rigify DEF bone's weight is handed to our joints: `to` candidates share the

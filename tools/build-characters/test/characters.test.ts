@@ -50,6 +50,21 @@ describe('GLB files', () => {
     }
   });
 
+  it('place the rig symmetrically: centre joints at x = 0, .L/.R twins mirrored within 0.5 mm', () => {
+    for (const c of cast) {
+      for (const [n, p] of c.jointWorld) {
+        if (n === 'head') continue;
+        const twin = n.replace(/\.L(\.|$)/, '.R$1');
+        if (twin !== n) {
+          const q = c.jointWorld.get(twin)!;
+          expect(Math.hypot(p[0] + q[0], p[1] - q[1], p[2] - q[2]), `${c.name} ${n}`).toBeLessThan(0.0005);
+        } else if (!/\.R(\.|$)/.test(n)) {
+          expect(Math.abs(p[0]), `${c.name} ${n}`).toBeLessThan(1e-6);
+        }
+      }
+    }
+  });
+
   it('carry the 52 Face Units as sparse morph targets on the skin', () => {
     for (const c of cast) {
       const skin = c.meshes.get('skin')!;
