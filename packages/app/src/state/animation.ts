@@ -12,6 +12,7 @@ import {
   type Pose,
   type Setup,
 } from '@sketch-express/core';
+import type { Doc } from './doc.ts';
 
 /**
  * The timeline's undoable part, kept in the doc (so undo/redo covers key edits): the animation
@@ -138,3 +139,21 @@ export function isNeutral(c: CanvasPose, n: CanvasPose | null): boolean {
 }
 
 export const INTERPOLATION_LABELS: Record<Interpolation, string> = { linear: 'Linear', smooth: 'Smooth' };
+
+/**
+ * Writes a pose into the doc's canvases for `setup` (no undo step): its edit points, d (as the
+ * canvas's own d, so the all-canvases multiplier still applies once) and z; canvases the pose
+ * lacks are at rest. What loadPose does inside its undoable edit.
+ */
+export function applyPoseToDoc(doc: Doc, setup: Setup, pose: Pose): void {
+  for (const c of setup.canvases) {
+    const s = doc.canvases[c.id];
+    if (!s) continue;
+    const cp = pose.canvases[c.id];
+    if (!cp || cp.editPoints.length !== c.jointNames.length) { s.editPoints = null; continue; }
+    s.editPoints = cp.editPoints.flat();
+    s.dx = doc.dScale.x > 0 ? cp.d[0] / doc.dScale.x : cp.d[0];
+    s.dy = doc.dScale.y > 0 ? cp.d[1] / doc.dScale.y : cp.d[1];
+    s.z = cp.z;
+  }
+}

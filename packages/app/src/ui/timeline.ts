@@ -83,6 +83,8 @@ export class Timeline {
   // ---- model -----------------------------------------------------------------------------------
 
   private get anim(): TimelineAnimation { return this.host.animation(); }
+  /** The doc's animation (keys may be empty). */
+  get animation(): TimelineAnimation { return this.anim; }
   private get fps(): number { return this.anim.fps; }
 
   /** Visible span: the set length, extended to show the last key. */
@@ -125,7 +127,8 @@ export class Timeline {
     this.selectedSec = t;
     this.timeSec = t;
     if (t > this.lengthSec) this.lengthSec = t;
-    this.host.messages.info(`${existed ? 'Replaced the key' : 'Added a key'} at ${formatTime(t)} s.`);
+    // The new diamond is the feedback; only an overwritten key is worth a message.
+    if (existed) this.host.messages.info(`Replaced the key at ${formatTime(t)} s (Undo restores it).`);
     this.refresh();
   }
 
@@ -392,7 +395,7 @@ export class Timeline {
     const blend = document.createElement('select');
     blend.id = 'tl-blendshapes';
     blend.setAttribute('aria-label', 'Blendshapes in the exported GLB');
-    blend.append(new Option('No blendshapes', 'none'), new Option('+ current pose', 'current'), new Option('+ every key', 'keys'));
+    blend.append(new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'));
     blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB';
     blend.addEventListener('change', () => { this.blendshapes = blend.value as BlendshapeChoice; });
     const g4 = group(

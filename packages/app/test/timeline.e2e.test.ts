@@ -1,0 +1,403 @@
+// End-to-end: the timeline in headless chromium. Key, key, scrub, play, onion skin, undo, move,
+// copy, export GLB (read back with three.js GLTFLoader + AnimationMixer and the Khronos
+// validator), save/load the file, reload, a corrupt saved animation, a tablet.
+// Screenshots of each step go to packages/app/test/output/timeline-*.png: look at them.
+import { mkdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Browser, Page } from 'playwright-core';
+import { AnimationMixer, LoopOnce, PropertyBinding, Vector3, type AnimationClip, type Object3D, type SkinnedMesh } from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { validateBytes } from 'gltf-validator';
+import { parseAnimation } from '@sketch-express/core';
+// @ts-expect-error -- plain JS helper shared with the benchmark
+import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
+
+type Vec3 = [number, number, number];
+type Joints = Record<string, Vec3>;
+interface CanvasInfo { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }
+interface AnimationJson { name: string; fps: number; interpolation: string; keys: { time: number; pose: { name: string; canvases: Record<string, unknown> } }[] }
+
+const source = characterSource() as { query: string; dev: boolean } | null;
+const skip = !chromiumAvailable() ? 'no /usr/bin/chromium (apt-get install -y chromium)' : !source ? 'no characters: neither assets/characters/index.json nor the shared MakeHuman fixture' : '';
+if (skip) console.warn(`timeline e2e tests skipped: ${skip}`);
+
+const out = join(import.meta.dirname, 'output');
+mkdirSync(out, { recursive: true });
+
+const dist = (a: Vec3, b: Vec3) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+function maxError(a: Record<string, ArrayLike<number>>, b: Record<string, ArrayLike<number>>, joints: string[]): number {
+  return worstJoint(a, b, joints).error;
+}
+function worstJoint(a: Record<string, ArrayLike<number>>, b: Record<string, ArrayLike<number>>, joints: string[]): { error: number; joint: string } {
+  let worst = { error: 0, joint: '' };
+  for (const j of joints) for (let k = 0; k < 3; k++) if (Math.abs(a[j][k] - b[j][k]) > worst.error) worst = { error: Math.abs(a[j][k] - b[j][k]), joint: j };
+  return worst;
+}
+
+describe.skipIf(!!skip)('timeline end to end', () => {
+  let server: { url: string; close(): Promise<void> };
+  let chrome: { browser: Browser; close(): Promise<void> };
+  let page: Page;
+  let upper: CanvasInfo;
+  let characters: string[];
+  let rest: Joints;
+  /** Main and every retargeting character, per key. */
+  const keyA: Record<string, Joints> = {};
+  const keyB: Record<string, Joints> = {};
+  const errors: string[] = [];
+
+  const api = <T>(fn: string, ...args: unknown[]): Promise<T> =>
+    page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+  const shot = (name: string, p = page) => p.screenshot({ path: join(out, `timeline-${name}.png`) });
+  const open = async (p = page) => {
+    await p.goto(server.url + source!.query);
+    await p.waitForFunction(() => (window as any).sketchExpress);
+    await p.evaluate(() => (window as any).sketchExpress.ready);
+  };
+  const corner = () => upper.jointNames[upper.jointNames.length - 1];
+  const keyTimes = async () => (await api<AnimationJson>('getAnimation')).keys.map((k) => k.time);
+  const allJoints = async () => {
+    const j: Record<string, Joints> = { main: await api<Joints>('getJointPositions') };
+    for (const n of characters) j[n] = await api<Joints>('getJointPositions', n);
+    return j;
+  };
+  /** Draws on the upper lip with the mouse: v(u) gives the height (0 top … 1 bottom) along the stroke. */
+  const draw = async (v: (u: number) => number) => {
+    const { x, y, width: w, height: h } = upper.rect;
+    const pts = Array.from({ length: 31 }, (_, i) => [x + w * (0.04 + 0.92 * (i / 30)), y + h * v(i / 30)] as const);
+    await page.mouse.move(pts[0][0], pts[0][1]);
+    await page.mouse.down();
+    for (const [px, py] of pts.slice(1)) await page.mouse.move(px, py);
+    await page.mouse.up();
+  };
+
+  beforeAll(async () => {
+    server = await startApp({ dev: source!.dev });
+    chrome = await launchBrowser();
+    page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
+    page.on('pageerror', (e) => errors.push(e.message));
+    await open();
+    upper = (await api<CanvasInfo[]>('getCanvases')).find((c) => /upper.?lip/i.test(c.id))!;
+    expect(upper, 'an upper-lip canvas').toBeTruthy();
+    characters = await api<string[]>('getCharacters');
+    rest = await api<Joints>('getJointPositions');
+  });
+
+  afterAll(async () => {
+    await chrome?.close();
+    await server?.close();
+  });
+
+  it('fits under the views at 1280×720 with every control labelled', async () => {
+    await shot('01-start');
+    const box = (sel: string) => page.locator(sel).boundingBox();
+    const tl = (await box('#timeline'))!;
+    expect(tl.y + tl.height, 'timeline bottom inside the window').toBeLessThanOrEqual(720);
+    expect(tl.width).toBeGreaterThan(1000);
+    for (const sel of ['#drawing-host', '#face-view']) {
+      const b = (await box(sel))!;
+      expect(b.height, `${sel} keeps its height`).toBeGreaterThan(300);
+      expect(b.y + b.height).toBeLessThanOrEqual(tl.y);
+    }
+    for (const name of ['▶ Play', '+ Key', 'Copy', 'Paste', 'Delete', 'Save', 'Export GLB']) {
+      await expect(page.getByRole('button', { name, exact: true }).count(), name).resolves.toBe(1);
+    }
+    expect(await page.getByRole('slider', { name: /Playhead/ }).count()).toBe(1);
+    expect(errors).toEqual([]);
+  });
+
+  it('keys a smile at 0 s and a frown at 1 s', async () => {
+    await draw((u) => 0.12 + 0.62 * Math.sin(Math.PI * u)); // ∪: corners up
+    keyA.main = await api<Joints>('getJointPositions');
+    expect(keyA.main[corner()][1]).toBeGreaterThan(rest[corner()][1]);
+    Object.assign(keyA, await allJoints());
+    await page.getByRole('button', { name: '+ Key', exact: true }).click();
+    expect(await keyTimes()).toEqual([0]);
+    await shot('02-key-0');
+
+    await api('setTime', 1);
+    await draw((u) => 0.88 - 0.62 * Math.sin(Math.PI * u)); // ∩: corners down
+    Object.assign(keyB, await allJoints());
+    expect(keyB.main[corner()][1]).toBeLessThan(rest[corner()][1]);
+    await page.keyboard.press('k'); // the keyboard way: K adds a key at the playhead
+    expect(await keyTimes()).toEqual([0, 1]);
+    expect(await page.locator('.tl-key').count()).toBe(2);
+    await shot('03-key-1');
+  });
+
+  it('scrubbing: the key poses at the key times, the midpoint region at 0.5 s (linear), every character moves', async () => {
+    const joints = Object.keys(keyA.main);
+    await api('setTime', 0);
+    const at0 = await allJoints();
+    await api('setTime', 1);
+    const at1 = await allJoints();
+    for (const name of ['main', ...characters]) {
+      expect(maxError(at0[name], keyA[name], joints), `${name} at 0 s = key 0`).toBeLessThan(1e-9);
+      expect(maxError(at1[name], keyB[name], joints), `${name} at 1 s = key 1`).toBeLessThan(1e-9);
+    }
+    // Scrub with the mouse on the track to about half way.
+    const track = (await page.locator('#tl-track').boundingBox())!;
+    const key0 = (await page.locator('.tl-key[data-time="0"]').boundingBox())!;
+    const key1 = (await page.locator('.tl-key[data-time="1"]').boundingBox())!;
+    const xMid = (key0.x + key0.width / 2 + key1.x + key1.width / 2) / 2;
+    await page.mouse.move(xMid - 40, track.y + track.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(xMid, track.y + track.height / 2, { steps: 4 });
+    await page.mouse.up();
+    expect(Math.abs((await api<number>('getTime')) - 0.5)).toBeLessThanOrEqual(1 / 30 + 1e-9);
+    await api('setTime', 0.5);
+    const mid = await allJoints();
+    const j = corner();
+    const a = keyA.main[j];
+    const b = keyB.main[j];
+    const m = mid.main[j];
+    const centre: Vec3 = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2];
+    console.log(`mouth corner ${j}: key 0 y=${a[1].toFixed(5)}, key 1 y=${b[1].toFixed(5)}, 0.5 s y=${m[1].toFixed(5)}; ` +
+      `off the midpoint by ${(dist(m, centre) / dist(a, b) * 100).toFixed(1)}% of the key distance (z tangent)`);
+    expect(m[1]).toBeLessThan(Math.max(a[1], b[1]));
+    expect(m[1]).toBeGreaterThan(Math.min(a[1], b[1]));
+    expect(dist(m, centre)).toBeLessThan(0.25 * dist(a, b));
+    for (const name of characters) {
+      expect(dist(mid[name][j], keyA[name][j]), `${name} moved from key 0`).toBeGreaterThan(0.1 * dist(keyA[name][j], keyB[name][j]));
+      expect(dist(mid[name][j], keyB[name][j]), `${name} moved from key 1`).toBeGreaterThan(0.1 * dist(keyA[name][j], keyB[name][j]));
+    }
+    // Onion skin: at 0.5 s the smile (previous key, red) and the frown (next key, green) show as ghosts.
+    const ghost = await page.evaluate(() => {
+      const c = document.getElementById('onion') as HTMLCanvasElement;
+      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+      let red = 0; let green = 0;
+      for (let i = 0; i < d.length; i += 4) { if (d[i + 3] > 60 && d[i] > 150 && d[i + 1] < 90) red++; if (d[i + 3] > 60 && d[i + 1] > 120 && d[i] < 60) green++; }
+      return { red, green };
+    });
+    expect(ghost.red).toBeGreaterThan(50);
+    expect(ghost.green).toBeGreaterThan(50);
+    await shot('04-scrub-midpoint-onion');
+  });
+
+  it('plays and pauses with Space, looping; the face and the retargeting view move', async () => {
+    await api('setTime', 0);
+    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur()); // Space must work with no control focused
+    await page.keyboard.press('Space');
+    expect(await api<boolean>('isPlaying')).toBe(true);
+    const seen = new Set<string>();
+    const seenTarget = new Set<string>();
+    for (let i = 0; i < 8; i++) {
+      await page.waitForTimeout(150);
+      seen.add((await api<Joints>('getJointPositions'))[corner()][1].toFixed(6));
+      seenTarget.add((await api<Joints>('getJointPositions', characters[0]))[corner()][1].toFixed(6));
+      if (i === 3) await shot('05-playing');
+    }
+    expect(seen.size).toBeGreaterThan(2);
+    expect(seenTarget.size).toBeGreaterThan(2);
+    await page.keyboard.press('Space');
+    expect(await api<boolean>('isPlaying')).toBe(false);
+    const t = await api<number>('getTime');
+    await page.waitForTimeout(200);
+    expect(await api<number>('getTime')).toBe(t);
+  });
+
+  it('selects, deletes, undoes, moves and copies keys', async () => {
+    // Tap the key at 1 s: it is selected and the playhead goes there.
+    await page.locator('.tl-key[data-time="1"]').click();
+    expect(await api<number>('getTime')).toBe(1);
+    await page.getByRole('button', { name: 'Delete', exact: true }).click();
+    expect(await keyTimes()).toEqual([0]);
+    await page.getByRole('button', { name: /Undo/ }).click();
+    expect(await keyTimes()).toEqual([0, 1]);
+    await page.keyboard.press('Control+Shift+Z');
+    expect(await keyTimes()).toEqual([0]);
+    await page.keyboard.press('Control+Z');
+    expect(await keyTimes()).toEqual([0, 1]);
+
+    // Drag the key at 1 s to about 1.5 s.
+    const k1 = (await page.locator('.tl-key[data-time="1"]').boundingBox())!;
+    const k0 = (await page.locator('.tl-key[data-time="0"]').boundingBox())!;
+    const pxPerSec = k1.x - k0.x;
+    await page.mouse.move(k1.x + k1.width / 2, k1.y + k1.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(k1.x + k1.width / 2 + pxPerSec * 0.5, k1.y + k1.height / 2, { steps: 6 });
+    await shot('06-dragging-key');
+    await page.mouse.up();
+    const moved = await keyTimes();
+    expect(moved.length).toBe(2);
+    expect(Math.abs(moved[1] - 1.5)).toBeLessThanOrEqual(2 / 30);
+    await api('undo');
+    expect(await keyTimes()).toEqual([0, 1]);
+
+    // Keyboard on a focused key: → moves it one frame, Delete removes it (not the canvas stroke).
+    await page.locator('.tl-key[data-time="1"]').focus();
+    await page.keyboard.press('ArrowRight');
+    expect((await keyTimes())[1]).toBeCloseTo(1 + 1 / 30, 6);
+    await page.keyboard.press('Delete');
+    expect(await keyTimes()).toEqual([0]);
+    expect(Object.keys((await api<{ canvases: object }>('getPose')).canvases).length).toBeGreaterThan(0);
+    await api('undo');
+    await api('undo');
+    expect(await keyTimes()).toEqual([0, 1]);
+
+    // Copy the smile to 2 s: a smile–frown–smile animation.
+    await page.locator('.tl-key[data-time="0"]').click();
+    await page.getByRole('button', { name: 'Copy', exact: true }).click();
+    await api('setTime', 2);
+    await page.getByRole('button', { name: 'Paste', exact: true }).click();
+    expect(await keyTimes()).toEqual([0, 1, 2]);
+    expect(maxError(await api<Joints>('getJointPositions'), keyA.main, Object.keys(keyA.main))).toBeLessThan(1e-9);
+    await shot('07-pasted');
+    await api('undo');
+    expect(await keyTimes()).toEqual([0, 1]);
+  });
+
+  it('exports the character as GLB: a named clip that plays the key poses in three.js, blendshapes per key, 0 validator errors', async () => {
+    const r = await api<{ url: string; byteLength: number; clip: string; fps: number; samples: number; channels: string[]; morphTargets: string[] }>('exportGlb', { blendshapes: 'keys' });
+    expect(r.byteLength).toBeGreaterThan(1000);
+    expect(r.fps).toBe(30);
+    expect(r.samples).toBe(31);
+    expect(r.channels.length).toBeGreaterThan(0);
+    expect(r.morphTargets.length).toBe(2);
+    const b64 = await page.evaluate(async (url) => {
+      const buf = new Uint8Array(await (await fetch(url)).arrayBuffer());
+      let s = '';
+      for (let i = 0; i < buf.length; i += 0x8000) s += String.fromCharCode(...buf.subarray(i, i + 0x8000));
+      return btoa(s);
+    }, r.url);
+    const bytes = new Uint8Array(Buffer.from(b64, 'base64'));
+    expect(bytes.byteLength).toBe(r.byteLength);
+
+    const report = await validateBytes(bytes, { maxIssues: 20 });
+    console.log(`exported GLB: ${(bytes.byteLength / 1048576).toFixed(2)} MB, clip "${r.clip}", ${r.samples} samples, ${r.channels.length} channels, ` +
+      `morph targets ${r.morphTargets.join(', ')}; validator: ${report.issues.numErrors} errors, ${report.issues.numWarnings} warnings`);
+    expect(report.issues.numErrors).toBe(0);
+
+    const gltf = await new Promise<{ scene: Object3D; animations: AnimationClip[] }>((ok, fail) =>
+      new GLTFLoader().parse(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer, '', ok as never, fail));
+    const clip = gltf.animations.find((a) => a.name === r.clip)!;
+    expect(clip, `clip "${r.clip}" in ${gltf.animations.map((a) => a.name).join(', ')}`).toBeTruthy();
+    expect(clip.duration).toBeCloseTo(1, 5);
+    const joints = Object.keys(keyA.main);
+    const world = (t: number) => {
+      const mixer = new AnimationMixer(gltf.scene);
+      const action = mixer.clipAction(clip);
+      action.setLoop(LoopOnce, 1);
+      action.clampWhenFinished = true;
+      action.play();
+      mixer.setTime(t);
+      gltf.scene.updateMatrixWorld(true);
+      const o: Record<string, number[]> = {};
+      for (const j of joints) o[j] = gltf.scene.getObjectByName(PropertyBinding.sanitizeNodeName(j))!.getWorldPosition(new Vector3()).toArray();
+      mixer.stopAllAction();
+      mixer.uncacheRoot(gltf.scene);
+      return o;
+    };
+    const e0 = maxError(world(0), keyA.main, joints);
+    const e1 = maxError(world(1), keyB.main, joints);
+    console.log(`three.js AnimationMixer vs the app's key poses: max |error| ${e0.toExponential(2)} m at 0 s, ${e1.toExponential(2)} m at 1 s`);
+    expect(e0).toBeLessThan(1e-5);
+    expect(e1).toBeLessThan(1e-5);
+    let skin: SkinnedMesh | null = null;
+    gltf.scene.traverse((o) => { if ((o as SkinnedMesh).morphTargetDictionary && Object.keys((o as SkinnedMesh).morphTargetDictionary!).length) skin ??= o as SkinnedMesh; });
+    expect(skin, 'a mesh with morph targets').toBeTruthy();
+    for (const n of r.morphTargets) expect(Object.keys(skin!.morphTargetDictionary!)).toContain(n);
+    // The button path downloads a file too.
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Export GLB', exact: true }).click()]);
+    expect(download.suggestedFilename()).toMatch(/\.glb$/);
+    expect(readFileSync((await download.path())!).byteLength).toBeGreaterThan(1000);
+    await shot('08-exported');
+  });
+
+  it('saves the animation file and loads it back (smooth), a broken file changes nothing', async () => {
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Save', exact: true }).click()]);
+    const text = readFileSync((await download.path())!, 'utf8');
+    const anim = parseAnimation(text, download.suggestedFilename());
+    expect(anim.keys.map((k) => k.timeSec)).toEqual([0, 1]);
+    expect(anim.fps).toBe(30);
+    const json = JSON.parse(text);
+    json.interpolation = 'smooth';
+    json.keys.push({ time: 2, pose: json.keys[0].pose });
+    await page.setInputFiles('#tl-upload', { name: 'talk.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(json)) });
+    await page.waitForFunction(() => (window as any).sketchExpress.getAnimation().keys.length === 3);
+    expect(await page.locator('#tl-interpolation').inputValue()).toBe('smooth');
+    await api('setTime', 1);
+    expect(maxError(await api<Joints>('getJointPositions'), keyB.main, Object.keys(keyB.main))).toBeLessThan(1e-9);
+    await shot('09-loaded-smooth');
+    await page.setInputFiles('#tl-upload', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1, "keys": [{"time": 1}, {"time": 0.5}]') });
+    await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => m.kind === 'error' && /broken\.json/.test(m.text)));
+    expect((await api<AnimationJson>('getAnimation')).keys.length).toBe(3);
+    await api('undo'); // back to the two linear keys
+    const back = await api<AnimationJson>('getAnimation');
+    expect(back.keys.length).toBe(2);
+    expect(back.interpolation).toBe('linear');
+  });
+
+  it('reload: the animation is still there', async () => {
+    await api('save');
+    await page.reload();
+    await page.waitForFunction(() => (window as any).sketchExpress);
+    await page.evaluate(() => (window as any).sketchExpress.ready);
+    const anim = await api<AnimationJson>('getAnimation');
+    expect(anim.keys.map((k) => k.time)).toEqual([0, 1]);
+    await api('setTime', 1);
+    const w = worstJoint(await api<Joints>('getJointPositions'), keyB.main, Object.keys(keyB.main));
+    expect(w.error, JSON.stringify(w)).toBeLessThan(1e-9);
+    await api('setTime', 0.5);
+    await shot('10-reloaded');
+    expect(errors).toEqual([]);
+  });
+
+  it('a corrupt saved animation is reported and set aside; the strokes still load', async () => {
+    await api('save');
+    await page.goto(server.url + 'not-the-app');
+    await page.evaluate(() => new Promise<void>((ok, fail) => {
+      const req = indexedDB.open('sketch-express', 1);
+      req.onsuccess = () => {
+        const store = req.result.transaction('kv', 'readwrite').objectStore('kv');
+        const get = store.get('session');
+        get.onsuccess = () => {
+          const s = get.result;
+          s.doc.animation.keys[1].timeSec = -5;
+          const put = store.put(s, 'session');
+          put.onsuccess = () => { req.result.close(); ok(); };
+          put.onerror = () => fail(put.error);
+        };
+      };
+      req.onerror = () => fail(req.error);
+    }));
+    await open();
+    const messages = await api<{ kind: string; text: string }[]>('messages');
+    expect(messages.some((m) => m.kind === 'error' && /saved animation could not be read.*set aside.*corrupt-animation-/.test(m.text)), JSON.stringify(messages)).toBe(true);
+    expect((await api<AnimationJson>('getAnimation')).keys).toEqual([]);
+    expect(Object.keys((await api<{ canvases: object }>('getPose')).canvases).length).toBeGreaterThan(0);
+    const aside = await page.evaluate(() => new Promise<string[]>((ok) => {
+      const req = indexedDB.open('sketch-express', 1);
+      req.onsuccess = () => { const k = req.result.transaction('kv').objectStore('kv').getAllKeys(); k.onsuccess = () => ok((k.result as string[]).filter((n) => n.startsWith('corrupt-animation-'))); };
+    }));
+    expect(aside.length).toBeGreaterThan(0);
+    await shot('11-corrupt-animation');
+  });
+
+  it('works on a tablet: touch-sized key handles, tap a key, scrub with a finger', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1024, height: 768 }, hasTouch: true });
+    const tablet = await context.newPage();
+    try {
+      await open(tablet);
+      const tapi = <T>(fn: string, ...args: unknown[]) => tablet.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+      await tapi('loadAnimation', { version: 1, fps: 24, keys: [{ time: 0, pose: { version: 1, canvases: {} } }, { time: 1, pose: { version: 1, canvases: {} } }] });
+      await tablet.locator('#timeline').scrollIntoViewIfNeeded();
+      const key = (await tablet.locator('.tl-key[data-time="1"]').boundingBox())!;
+      expect(key.width).toBeGreaterThanOrEqual(32);
+      expect(key.height).toBeGreaterThanOrEqual(32);
+      await tablet.touchscreen.tap(key.x + key.width / 2, key.y + key.height / 2);
+      expect(await tapi<number>('getTime')).toBe(1);
+      // A finger on the track between the keys (not on a diamond) moves the playhead there.
+      const key0 = (await tablet.locator('.tl-key[data-time="0"]').boundingBox())!;
+      const x = key0.x + key0.width / 2 + (key.x - key0.x) * 0.25;
+      await tablet.touchscreen.tap(x, key.y + key.height / 2);
+      expect(Math.abs((await tapi<number>('getTime')) - 0.25)).toBeLessThanOrEqual(1 / 24 + 1e-9);
+      const tl = (await tablet.locator('#timeline').boundingBox())!;
+      expect(tl.width).toBeLessThanOrEqual(1024);
+      await shot('12-tablet', tablet);
+    } finally {
+      await context.close();
+    }
+  });
+});
