@@ -1,4 +1,5 @@
 import type { Setup } from '@sketch-express/core';
+import type { TimelineAnimation } from './animation.ts';
 
 export type ZMode = 'tangent' | 'normal' | 'none';
 
@@ -19,6 +20,8 @@ export interface Doc {
   /** Multipliers of d per retargeting target (character name). */
   targets: Record<string, { x: number; y: number }>;
   collisions: boolean;
+  /** The timeline's keys, fps and interpolation (ui/timeline.ts); undoable like the strokes. */
+  animation?: TimelineAnimation;
 }
 
 export function emptyDoc(): Doc {
