@@ -2,12 +2,10 @@
 // npm run bench:app — headless chromium: pointer-move handler time (solve + skin update) at a
 // 240 Hz input rate, navigation → ready time, and the gzipped JS bundle size (models excluded).
 import { readdirSync, readFileSync } from 'node:fs';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
-const appDir = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const json = process.argv.includes('--json');
 const RATE_HZ = 240;
 const SECONDS = 4;
@@ -18,8 +16,8 @@ function quantile(sorted, q) {
   return sorted[i];
 }
 
-function bundleGzipBytes() {
-  const dir = join(appDir, 'dist', 'app-assets');
+function bundleGzipBytes(dist) {
+  const dir = join(dist, 'app-assets');
   let total = 0;
   for (const f of readdirSync(dir)) if (f.endsWith('.js')) total += gzipSync(readFileSync(join(dir, f)), { level: 9 }).length;
   return total;
@@ -101,7 +99,7 @@ async function main() {
       pacedHandlerMs: { p50: quantile(paced, 0.5), p95: quantile(paced, 0.95), max: paced[paced.length - 1], events: paced.length },
       inputHz: RATE_HZ,
       readyMs: { first: readyRuns[0], median: [...readyRuns].sort((a, b) => a - b)[1] },
-      bundleGzipKB: bundleGzipBytes() / 1024,
+      bundleGzipKB: bundleGzipBytes(server.dist) / 1024,
       characters: source.dev ? 'dev fixture (MakeHuman default rig)' : 'bundled cast',
     };
     if (json) console.log(JSON.stringify(result));

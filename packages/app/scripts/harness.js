@@ -18,12 +18,18 @@ export function characterSource() {
   return null;
 }
 
-/** Starts scripts/start.js on a free port; resolves once it prints its URL. */
+/**
+ * Starts scripts/start.js on a free port; resolves once it prints its URL. Each server builds
+ * into its own temporary folder (`dist` in the result), removed by close(), so test files that
+ * run in parallel never serve each other's half-written build.
+ */
 export function startApp({ dev = false, build = true } = {}) {
+  const dist = build ? mkdtempSync(join(tmpdir(), 'sketch-express-dist-')) : join(appDir, 'dist');
   const child = spawn(process.execPath, [join(appDir, 'scripts', 'start.js')], {
-    env: { ...process.env, PORT: '0', SKETCH_EXPRESS_DEV: dev ? '1' : '0', SKETCH_EXPRESS_NO_BUILD: build ? '0' : '1' },
+    env: { ...process.env, PORT: '0', SKETCH_EXPRESS_DEV: dev ? '1' : '0', SKETCH_EXPRESS_NO_BUILD: build ? '0' : '1', SKETCH_EXPRESS_DIST: dist },
     stdio: ['ignore', 'pipe', 'pipe'],
   });
+  const cleanup = () => { if (build) rmSync(dist, { recursive: true, force: true }); };
   let log = '';
   return new Promise((ok, fail) => {
     const timer = setTimeout(() => { child.kill(); fail(new Error(`app server did not start in 60 s:\n${log}`)); }, 60_000);
@@ -34,13 +40,18 @@ export function startApp({ dev = false, build = true } = {}) {
         clearTimeout(timer);
         ok({
           url: m[1],
-          close: () => new Promise((done) => { if (child.exitCode !== null) return done(); child.once('exit', () => done()); child.kill(); }),
+          dist,
+          close: () => new Promise((done) => {
+            if (child.exitCode !== null) { cleanup(); return done(); }
+            child.once('exit', () => { cleanup(); done(); });
+            child.kill();
+          }),
         });
       }
     };
     child.stdout.on('data', onData);
     child.stderr.on('data', (c) => { log += c; });
-    child.once('exit', (code) => { clearTimeout(timer); fail(new Error(`app server exited with ${code}:\n${log}`)); });
+    child.once('exit', (code) => { clearTimeout(timer); cleanup(); fail(new Error(`app server exited with ${code}:\n${log}`)); });
   });
 }
 

@@ -10,7 +10,9 @@ import { fileURLToPath } from 'node:url';
 
 const appDir = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const repoDir = resolve(appDir, '..', '..');
-const distDir = join(appDir, 'dist');
+// SKETCH_EXPRESS_DIST builds and serves elsewhere: test servers started side by side each get
+// their own, so one build never empties the folder another server is serving.
+const distDir = resolve(process.env.SKETCH_EXPRESS_DIST ?? join(appDir, 'dist'));
 const assetsDir = join(repoDir, 'assets');
 const fixturesDir = resolve(process.env.SKETCH_EXPRESS_FIXTURES ?? join(repoDir, '..', 'shared', 'fixtures', 'rigs'));
 const devDir = join(appDir, 'test', 'fixtures');
@@ -26,7 +28,7 @@ const TYPES = {
 async function buildApp() {
   if (process.env.SKETCH_EXPRESS_NO_BUILD === '1' && existsSync(join(distDir, 'index.html'))) return;
   const { build } = await import('vite');
-  await build({ configFile: join(appDir, 'vite.config.ts'), logLevel: 'warn' });
+  await build({ configFile: join(appDir, 'vite.config.ts'), logLevel: 'warn', build: { outDir: distDir } });
 }
 
 /** Maps a URL path into base, refusing anything that climbs out of it. */
