@@ -299,6 +299,8 @@ export class SetupWizard {
       const ch = buildCharacter({ name, model: fileName, setup: '(auto-setup)', description: `Imported from ${fileName}` }, model.root, model.suggestion.setup);
       model.root.name = name;
       this.rigs.set(model.root, { joints: model.rig.joints, meshes: [...new Set(model.rig.meshes)] });
+      // The timeline's GLB export re-reads a character's model; an imported one has no URL.
+      (this.app as { modelBytes?: Map<string, Uint8Array> }).modelBytes?.set(name, bytes);
       this.app.addCharacter(ch);
       const summary = summarise(model.suggestion.setup, model.suggestion.skipped.length);
       this.show(summary);
@@ -525,8 +527,8 @@ export class SetupWizard {
     const colliders = h('div', { class: 'wiz-colliders', id: 'wiz-colliders', role: 'group', 'aria-label': 'Colliders: meshes the joints must not enter' });
     this.el.colliders = colliders;
     settings.append(
-      num('wiz-dx', 'd x (mm)', '0.1', (c, v) => { c.dx = v / 1000; }),
-      num('wiz-dy', 'd y (mm)', '0.1', (c, v) => { c.dy = v / 1000; }),
+      num('wiz-dx', 'd x, mm', '0.1', (c, v) => { c.dx = v / 1000; }),
+      num('wiz-dy', 'd y, mm', '0.1', (c, v) => { c.dy = v / 1000; }),
       zl,
       check('wiz-collisions', 'Collisions', (c, v) => { c.collisions = v; }),
       check('wiz-self', 'Self-collision', (c, v) => { c.selfCollision = v; }),

@@ -1,0 +1,340 @@
+// End-to-end: bring your own rigged face (issue 5) in headless chromium. Imports the third-party
+// rigs of ../shared/fixtures/rigs through the file picker, accepts the auto-setup, draws, edits
+// the setup in the wizard (3D picking, list, mirror, grips), saves the XML and loads it on the
+// bundled cast, and checks that bad files leave the session alone. Screenshots go to
+// packages/app/test/output/wizard-*.png: look at them.
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, truncateSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Browser, Page } from 'playwright-core';
+import { FIXTURES } from '../../cli/test/fixtures.ts';
+// @ts-expect-error -- plain JS helper shared with the benchmark
+import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
+
+type Vec3 = [number, number, number];
+type Joints = Record<string, Vec3>;
+interface CanvasInfo { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }
+interface PoseJson { canvases: Record<string, { editPoints: [number, number][] }> }
+
+const ROCKETBOX = join(FIXTURES, 'Male_Adult_08.glb');
+const MAKEHUMAN = join(FIXTURES, 'makehuman_default_rig.glb');
+const source = characterSource() as { query: string; dev: boolean } | null;
+const skip = !chromiumAvailable() ? 'no /usr/bin/chromium (apt-get install -y chromium)'
+  : !source || source.dev ? 'needs the bundled cast (assets/characters/index.json; npm run build:characters)'
+  : !existsSync(ROCKETBOX) || !existsSync(MAKEHUMAN) ? `no third-party rigs in ${FIXTURES} (../shared/fixtures/rigs: Male_Adult_08.glb, makehuman_default_rig.glb)` : '';
+if (skip) console.warn(`setup wizard e2e tests skipped: ${skip}`);
+
+const out = join(import.meta.dirname, 'output');
+mkdirSync(out, { recursive: true });
+
+/** A valid GLB with one triangle mesh and no skin. */
+function glbWithoutSkin(): Buffer {
+  const bin = Buffer.from(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]).buffer);
+  const json = {
+    asset: { version: '2.0' }, scene: 0, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0, name: 'Triangle' }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }],
+    accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0] }],
+    bufferViews: [{ buffer: 0, byteLength: 36 }], buffers: [{ byteLength: 36 }],
+  };
+  let text = JSON.stringify(json);
+  while (text.length % 4) text += ' ';
+  const jsonChunk = Buffer.from(text);
+  const header = Buffer.alloc(12);
+  const total = 12 + 8 + jsonChunk.length + 8 + bin.length;
+  header.writeUInt32LE(0x46546c67, 0); header.writeUInt32LE(2, 4); header.writeUInt32LE(total, 8);
+  const c0 = Buffer.alloc(8); c0.writeUInt32LE(jsonChunk.length, 0); c0.writeUInt32LE(0x4e4f534a, 4);
+  const c1 = Buffer.alloc(8); c1.writeUInt32LE(bin.length, 0); c1.writeUInt32LE(0x004e4942, 4);
+  return Buffer.concat([header, c0, jsonChunk, c1, bin]);
+}
+
+/** Deterministic RNG (mulberry32) so a failing fuzz case can be replayed from the seed in the test name. */
+function rng(seed: number): () => number {
+  return () => {
+    seed |= 0; seed = (seed + 0x6d2b79f5) | 0;
+    let t = Math.imul(seed ^ (seed >>> 15), 1 | seed);
+    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+describe.skipIf(!!skip)('setup wizard end to end', () => {
+  let server: { url: string; close(): Promise<void> };
+  let chrome: { browser: Browser; close(): Promise<void> };
+  let page: Page;
+  let tmp: string;
+  const errors: string[] = [];
+  const xml: Record<string, string> = {};
+
+  const api = <T>(fn: string, ...args: unknown[]): Promise<T> =>
+    page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+  /** Calls the API and returns the rejection message ('' when it resolved). */
+  const apiError = (fn: string, ...args: unknown[]): Promise<string> =>
+    page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args).then(() => '', (e: Error) => e.message || String(e)), { fn, args });
+  const shot = (name: string) => page.screenshot({ path: join(out, `wizard-${name}.png`) });
+  const lastError = async () => (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'error').at(-1)?.text ?? '';
+  const canvases = () => api<CanvasInfo[]>('getCanvases');
+  /** The drawing window re-lays out one frame after the side column changes (ResizeObserver). */
+  const settle = () => page.evaluate(() => new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(r, 50)))));
+
+  const drawStroke = async (c: CanvasInfo, f: (u: number) => [number, number]) => {
+    const { x, y, width: w, height: h } = c.rect;
+    const at = (u: number) => { const [a, b] = f(u); return [x + w * a, y + h * b] as const; };
+    await page.mouse.move(...at(0));
+    await page.mouse.down();
+    for (let i = 1; i <= 24; i++) await page.mouse.move(...at(i / 24));
+    await page.mouse.up();
+  };
+  const moved = (a: Joints, b: Joints, names: string[]) => Math.max(...names.map((n) => Math.hypot(a[n][0] - b[n][0], a[n][1] - b[n][1], a[n][2] - b[n][2])));
+
+  /** The session a user would lose: the pose and the pose library. */
+  const session = async () => ({
+    pose: await api<PoseJson>('getPose'),
+    library: await page.locator('#library li[data-pose]').count(),
+    character: await api<string>('getCharacter'),
+  });
+
+  beforeAll(async () => {
+    tmp = mkdtempSync(join(tmpdir(), 'sketch-express-wizard-'));
+    server = await startApp({ dev: false });
+    chrome = await launchBrowser();
+    page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 } });
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(server.url);
+    await page.waitForFunction(() => (window as any).sketchExpress);
+    await page.evaluate(() => (window as any).sketchExpress.ready);
+    // A session worth keeping: a smile on the bundled character, saved to the library.
+    const upper = (await canvases()).find((c) => c.id === 'upperLip')!;
+    await drawStroke(upper, (u) => [0.05 + 0.9 * u, 0.15 + 0.6 * Math.sin(Math.PI * u)]);
+    await page.fill('#pose-name', 'before import');
+    await page.click('#save-pose');
+  });
+
+  afterAll(async () => {
+    await chrome?.close();
+    await server?.close();
+    if (tmp) rmSync(tmp, { recursive: true, force: true });
+  });
+
+  for (const [file, character, brow] of [[ROCKETBOX, 'Male_Adult_08', 'brows'], [MAKEHUMAN, 'makehuman_default_rig', 'browL']] as const) {
+    it(`imports ${character} with the file picker, accepts the auto-setup, and draws on the mouth and a brow`, async () => {
+      const t0 = Date.now();
+      await page.setInputFiles('#import-model', file);
+      await expect.poll(() => api<string>('getCharacter'), { timeout: 30_000 }).toBe(character);
+      const importMs = Date.now() - t0;
+      console.log(`import ${character}: ${importMs} ms to the main character (SwiftShader)`);
+      await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(true);
+      await page.waitForTimeout(300);
+      await shot(`${character}-1-imported`);
+      const pickable = await api<string[]>('setupPickableJoints');
+      expect(pickable.length).toBeGreaterThan(10);
+      // Markers are on the face view.
+      const p = await api<{ x: number; y: number } | null>('setupJointScreenPoint', pickable[0]);
+      const view = await page.locator('#face-view').boundingBox();
+      expect(p).toBeTruthy();
+      expect(p!.x).toBeGreaterThan(view!.x);
+      expect(p!.x).toBeLessThan(view!.x + view!.width);
+
+      await page.click('#wiz-done');
+      await settle(); // accept the proposal
+      await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(false);
+      const list = await canvases();
+      const upper = list.find((c) => c.id === 'upperLip')!;
+      const browC = list.find((c) => c.id === brow)!;
+      expect(upper, list.map((c) => c.id).join(', ')).toBeTruthy();
+      expect(browC).toBeTruthy();
+      const rest = await api<Joints>('getJointPositions');
+      // The auto-setup's cheek boxes overlap the lip boxes' ends; a press there goes to the nearer
+      // centre, so the stroke starts inside the lip box only.
+      await drawStroke(upper, (u) => [0.2 + 0.6 * u, 0.1 + 0.65 * Math.sin(Math.PI * u)]);
+      const smile = await api<Joints>('getJointPositions');
+      expect(moved(smile, rest, upper.jointNames)).toBeGreaterThan(1e-4);
+      // The corners (first and last edit point) rise for a U-shaped stroke.
+      expect(smile[upper.jointNames[0]][1]).toBeGreaterThan(rest[upper.jointNames[0]][1]);
+      await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
+      const browUp = await api<Joints>('getJointPositions');
+      expect(moved(browUp, smile, browC.jointNames)).toBeGreaterThan(1e-4);
+      await page.waitForTimeout(300);
+      await shot(`${character}-2-drawn`);
+      xml[character] = await api<string>('getSetup');
+      expect(xml[character]).toContain('<canvas id="upperLip"');
+      expect(errors).toEqual([]);
+    });
+  }
+
+  it('picks joints in 3D and from the list, reorders, mirrors, renames, places and deletes canvases', async () => {
+    await api('setCharacter', 'Male_Adult_08');
+    await page.click('#setup-button');
+    await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(true);
+    await settle();
+    await page.click('#wiz-new');
+    await page.fill('#wiz-canvas-name', 'Right masseter');
+    await page.press('#wiz-canvas-name', 'Enter');
+    // Into the free top-left corner with the number fields.
+    for (const [id, v] of [['#wiz-x', '0'], ['#wiz-y', '0'], ['#wiz-w', '140'], ['#wiz-h', '80']]) { await page.fill(id, v); await page.press(id, 'Tab'); }
+    // Click a joint the auto-setup left out, on the 3D face (raycast against its marker).
+    const p = await api<{ x: number; y: number } | null>('setupJointScreenPoint', 'Bip01 RMasseter');
+    expect(p).toBeTruthy();
+    await page.mouse.click(p!.x, p!.y);
+    await expect.poll(async () => (await canvases()).find((c) => c.label === 'Right masseter')?.jointNames).toEqual(['Bip01 RMasseter']);
+    // And one from the searchable list.
+    await page.fill('#wiz-joint-search', 'rcheek');
+    await page.getByRole('button', { name: /Add Bip01 RCheek/ }).click();
+    let mine = (await canvases()).find((c) => c.label === 'Right masseter')!;
+    expect(mine.jointNames).toEqual(['Bip01 RMasseter', 'Bip01 RCheek']);
+    await page.getByRole('button', { name: 'Move up Bip01 RCheek' }).click();
+    mine = (await canvases()).find((c) => c.label === 'Right masseter')!;
+    expect(mine.jointNames).toEqual(['Bip01 RCheek', 'Bip01 RMasseter']);
+    await page.waitForTimeout(300);
+    await shot('3-picked');
+    // Move with the keyboard on the move grip, resize by dragging the resize grip.
+    const before = (await canvases()).find((c) => c.label === 'Right masseter')!;
+    await page.getByRole('button', { name: /^Move canvas Right masseter/ }).focus();
+    await page.keyboard.press('Shift+ArrowRight');
+    await page.keyboard.press('ArrowRight');
+    await expect.poll(async () => (await canvases()).find((c) => c.label === 'Right masseter')!.rect.x).toBeGreaterThan(before.rect.x + 5);
+    // Mirror left ↔ right by names.
+    await page.click('#wiz-mirror');
+    const twin = (await canvases()).find((c) => c.jointNames.includes('Bip01 LMasseter'))!;
+    expect(twin.jointNames).toEqual(['Bip01 LMasseter', 'Bip01 LCheek']);
+    expect(twin.label).toMatch(/mirror|Left/i);
+    const grip = await page.getByRole('button', { name: /^Resize canvas Right masseter/ }).boundingBox();
+    await page.mouse.move(grip!.x + grip!.width / 2, grip!.y + grip!.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(grip!.x + 40, grip!.y + 30, { steps: 4 });
+    await page.mouse.up();
+    const after = (await canvases()).find((c) => c.label === 'Right masseter')!;
+    expect(after.rect.width).toBeGreaterThan(before.rect.width + 20);
+    await page.waitForTimeout(300);
+    await shot('4-mirrored-placed');
+    // Draw on the new canvas while setting up: the face moves.
+    const rest = await api<Joints>('getJointPositions');
+    await drawStroke(after, (u) => [0.1 + 0.8 * u, 0.7 - 0.4 * u]);
+    expect(moved(await api<Joints>('getJointPositions'), rest, after.jointNames)).toBeGreaterThan(1e-5);
+    // Delete both new canvases again; the joints go back to nobody.
+    await page.selectOption('#wiz-canvas-list', { label: `${twin.label} (2)` });
+    await page.click('#wiz-delete');
+    await page.selectOption('#wiz-canvas-list', { label: 'Right masseter (2)' });
+    await page.click('#wiz-delete');
+    const ids = (await canvases()).map((c) => c.label);
+    expect(ids).not.toContain('Right masseter');
+    expect(errors).toEqual([]);
+  });
+
+  it('shows the wizard usably on a tablet viewport', async () => {
+    await page.setViewportSize({ width: 1024, height: 768 });
+    await page.waitForTimeout(400);
+    await page.locator('#setup-panel').scrollIntoViewIfNeeded();
+    await shot('5-tablet');
+    for (const id of ['#wiz-canvas-list', '#wiz-joint-search', '#wiz-done', '#wiz-save']) {
+      const b = await page.locator(id).boundingBox();
+      expect(b, id).toBeTruthy();
+      expect(b!.x + b!.width, id).toBeLessThanOrEqual(1024);
+      expect(b!.width, id).toBeGreaterThan(20);
+    }
+    await page.setViewportSize({ width: 1280, height: 720 });
+    await page.waitForTimeout(300);
+    await page.click('#wiz-done');
+  });
+
+  it('saves the setup XML and loads it on a bundled character; a setup that does not fit lists the missing joints', async () => {
+    const cast = (await api<string[]>('getCharacters')).filter((n) => !/Male_Adult|makehuman/.test(n));
+    const [first, second] = cast;
+    // A setup made in the wizard on one character of the cast: auto-setup, one canvas renamed.
+    await api('setCharacter', first);
+    await page.click('#setup-button');
+    await settle();
+    await page.click('#wiz-auto');
+    await page.selectOption('#wiz-canvas-list', 'upperLip');
+    await page.fill('#wiz-canvas-name', 'Top lip');
+    await page.press('#wiz-canvas-name', 'Enter');
+    await page.click('#wiz-done');
+    await settle();
+    const made = await api<string>('getSetup');
+    expect(made).toContain('label="Top lip"');
+    const madeLip = (await canvases()).find((c) => c.id === 'upperLip')!;
+    // …applies to another character with the same joint names.
+    await api('setCharacter', second);
+    await api('loadSetup', made, 'cast-setup.xml');
+    await settle();
+    const list = await canvases();
+    expect(list.find((c) => c.id === 'upperLip')!.label).toBe('Top lip');
+    expect(list.find((c) => c.id === 'upperLip')!.jointNames).toEqual(madeLip.jointNames);
+    const rest = await api<Joints>('getJointPositions');
+    const upper = list.find((c) => c.id === 'upperLip')!;
+    await drawStroke(upper, (u) => [0.2 + 0.6 * u, 0.1 + 0.65 * Math.sin(Math.PI * u)]);
+    expect(moved(await api<Joints>('getJointPositions'), rest, upper.jointNames)).toBeGreaterThan(1e-4);
+    await page.waitForTimeout(300);
+    await shot('6-setup-on-cast');
+    // The Rocketbox setup on the same character: every missing joint is named, nothing changes.
+    const setupBefore = await api<string>('getSetup');
+    const file = join(tmp, 'rocketbox-auto.xml');
+    writeFileSync(file, xml.Male_Adult_08);
+    await page.click('#setup-button');
+    await page.setInputFiles('#wiz-load-input', file);
+    await expect.poll(lastError).toMatch(/rocketbox-auto\.xml.*does not fit/);
+    const text = await lastError();
+    for (const j of ['Bip01 MUpperLip', 'Bip01 LMouthCorner', 'Bip01 MJaw']) expect(text).toContain(j);
+    expect(await page.locator('#wiz-problems').textContent()).toContain('Bip01 MUpperLip');
+    expect(await api<string>('getSetup')).toBe(setupBefore);
+    const viaApi = await apiError('loadSetup', xml.makehuman_default_rig, 'makehuman-auto.xml');
+    expect(viaApi).toMatch(/makehuman-auto\.xml.*missing.*"oris05"/);
+    expect(await api<string>('getSetup')).toBe(setupBefore);
+    await page.waitForTimeout(200);
+    await shot('7-missing-joints');
+    await page.click('#wiz-done');
+  });
+
+  it('a truncated GLB, a GLB without skin and an oversized file each get a clear message; the session stays', async () => {
+    const before = await session();
+    const cases: [string, string | { name: string; mimeType: string; buffer: Buffer }, RegExp][] = [];
+    const glb = readFileSync(ROCKETBOX);
+    cases.push(['truncated', { name: 'truncated.glb', mimeType: 'model/gltf-binary', buffer: glb.subarray(0, glb.length >> 1) }, /truncated\.glb.*truncated/]);
+    cases.push(['no-skin', { name: 'triangle.glb', mimeType: 'model/gltf-binary', buffer: glbWithoutSkin() }, /triangle\.glb.*no skin/]);
+    const huge = join(tmp, 'huge.glb');
+    writeFileSync(huge, '');
+    truncateSync(huge, 101 * 2 ** 20); // sparse: 101 MiB
+    cases.push(['oversized', huge, /huge\.glb.*over the 100 MiB limit/]);
+    const gltf = { asset: { version: '2.0' }, buffers: [{ uri: 'scene.bin', byteLength: 10 }] };
+    cases.push(['external-buffers', { name: 'scene.gltf', mimeType: 'model/gltf+json', buffer: Buffer.from(JSON.stringify(gltf)) }, /scene\.gltf.*separate files/]);
+    const draco = { asset: { version: '2.0' }, extensionsRequired: ['KHR_draco_mesh_compression'], extensionsUsed: ['KHR_draco_mesh_compression'] };
+    cases.push(['draco', { name: 'draco.gltf', mimeType: 'model/gltf+json', buffer: Buffer.from(JSON.stringify(draco)) }, /draco\.gltf.*Draco/]);
+    for (const [name, input, re] of cases) {
+      const n = (await api<unknown[]>('messages')).length;
+      await page.setInputFiles('#import-model', input as never);
+      await expect.poll(async () => (await api<{ kind: string; text: string }[]>('messages')).slice(n).find((m) => m.kind === 'error')?.text ?? '', { timeout: 20_000 }).toMatch(re);
+      expect(await lastError()).toContain('Your session is unchanged');
+      expect(await session(), name).toEqual(before);
+      await shot(`8-bad-${name}`);
+    }
+    expect(errors).toEqual([]);
+  });
+
+  it('fuzz (seed 5): truncated, bit-flipped and garbage bytes → a message, no crash, no hang', async () => {
+    const random = rng(5);
+    const glb = readFileSync(ROCKETBOX);
+    const before = await session();
+    const inputs: [string, Buffer][] = [['empty', Buffer.alloc(0)], ['magic only', Buffer.from('glTF')]];
+    for (let i = 0; i < 8; i++) inputs.push([`truncated ${i}`, glb.subarray(0, Math.floor(random() * 4000))]);
+    for (let i = 0; i < 8; i++) {
+      const b = Buffer.from(glb.subarray(0, 6000));
+      for (let k = 0; k < 4; k++) b[Math.floor(random() * 2000)] ^= 1 << Math.floor(random() * 8);
+      inputs.push([`flipped ${i}`, b]);
+    }
+    for (let i = 0; i < 6; i++) inputs.push([`garbage ${i}`, Buffer.from(Array.from({ length: 1 + Math.floor(random() * 3000) }, () => Math.floor(random() * 256)))]);
+    inputs.push(['json garbage', Buffer.from('{"asset":{"version":"2.0"},"nodes":[{"mesh":99}],"scenes":[{"nodes":[0]}]}')]);
+    let maxMs = 0;
+    for (const [name, bytes] of inputs) {
+      const t = Date.now();
+      const message = await apiError('importModel', bytes.toString('base64'), `fuzz-${name.replace(/ /g, '-')}.glb`);
+      maxMs = Math.max(maxMs, Date.now() - t);
+      expect(message, name).toMatch(/^fuzz-/);
+      expect(await lastError(), name).toContain('Your session is unchanged');
+    }
+    console.log(`importer fuzz: ${inputs.length} inputs, slowest ${maxMs} ms`);
+    expect(await session()).toEqual(before);
+    expect(Object.keys(await api<Joints>('getJointPositions')).length).toBeGreaterThan(5);
+    expect(errors).toEqual([]);
+    await shot('9-after-fuzz');
+  });
+});
