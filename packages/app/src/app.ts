@@ -9,6 +9,10 @@ import { checkDoc, cloneDoc, completeDoc, emptyDoc, History, sameDoc, type Doc }
 import { deleteValue, readValue, writeValue } from './state/storage.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button } from './ui/dom.ts';
+import { Timeline, type TimelineHost } from './ui/timeline.ts';
+import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
+import { setAsideBadAnimation } from './state/saved-animation.ts';
+import { exportAnimatedGlb } from './three/export-glb.ts';
 
 export interface LibraryEntry {
   id: string;
@@ -74,6 +78,8 @@ export class App {
   private jointsOverlay: THREE.InstancedMesh | null = null;
   private tiles: Tile[] = [];
   private drawing!: DrawingWindow;
+  /** The timeline under the views (ui/timeline.ts); its keys live in the doc. */
+  timeline!: Timeline;
 
   private faceDirty = true;
   private retargetDirty = true;
@@ -134,6 +140,7 @@ export class App {
       cancel: () => { this.live.clear(); this.syncAll(); },
     });
     this.bindControls();
+    this.timeline = new Timeline(this.timelineHost(), $('timeline'), document.getElementById('onion') as HTMLCanvasElement | null);
     this.useCharacter(first);
     mark('useCharacter');
     const observer = new ResizeObserver(() => this.resize());
@@ -189,6 +196,7 @@ export class App {
     this.fillCanvasSelect();
     this.syncAll();
     this.refreshControls();
+    this.timeline?.refresh();
     this.onChange?.();
   }
 
@@ -391,6 +399,7 @@ export class App {
     this.syncAll();
     this.refreshControls();
     this.buildTilesControls();
+    this.timeline.refresh();
     this.scheduleSave();
   }
 
@@ -523,6 +532,7 @@ export class App {
       return null;
     }
     if (raw === undefined) return null;
+    await setAsideBadAnimation(raw, this.messages);
     try {
       return checkSession(raw);
     } catch (e) {
@@ -929,6 +939,76 @@ export class App {
     this.refreshControls();
     this.scheduleSave();
     return ch;
+  }
+
+  // ---- timeline (ui/timeline.ts) ----------------------------------------------------------------
+
+  /** GLB bytes of characters imported from a file, by name (they have no URL to re-read for export). */
+  readonly modelBytes = new Map<string, Uint8Array>();
+
+  private timelineHost(): TimelineHost {
+    // eslint-disable-next-line @typescript-eslint/no-this-alias -- the host reads live app state
+    const app = this;
+    let neutral: { ch: Character; table: NeutralTable } | null = null;
+    return {
+      get setup() { return app.main.setup; },
+      get characterName() { return app.main.entry.name; },
+      messages: this.messages,
+      animation: () => (this.doc.animation ??= emptyAnimation()),
+      editAnimation: (fn) => this.edit((d) => fn(d.animation ??= emptyAnimation())),
+      currentPose: (name) => this.getPose(name),
+      showPose: (pose) => {
+        if (this.live.size || this.drawing.drawing || this.pending) return false;
+        applyPoseToDoc(this.doc, this.main.setup, pose);
+        this.syncAll();
+        this.refreshControls();
+        return true;
+      },
+      neutral: () => {
+        // At the setup's d (the solver's current window follows the doc's d): what a key without a canvas means.
+        if (neutral?.ch !== this.main) {
+          const s = this.main.solver;
+          const table: NeutralTable = new Map();
+          for (const c of this.main.setup.canvases) {
+            const o = s.getCanvasOptions(c.id);
+            s.setCanvasOptions(c.id, { dx: c.dx, dy: c.dy });
+            const ep = s.neutralEditPoints(c.id);
+            s.setCanvasOptions(c.id, { dx: o.dx, dy: o.dy });
+            const editPoints: [number, number][] = [];
+            for (let i = 0; i < ep.length; i += 2) editPoints.push([ep[i] / c.width, ep[i + 1] / c.height]);
+            table.set(c.id, { editPoints, d: [c.dx, c.dy], z: c.z });
+          }
+          neutral = { ch: this.main, table };
+        }
+        return neutralOf(neutral.table);
+      },
+      exportGlb: async (animation, blendshapes) => {
+        const ch = this.main;
+        const s = ch.solver;
+        const doc = this.doc;
+        // Sampled on the main solver with the doc's collision switches, so the clip shows what the app shows.
+        const solver = {
+          setup: s.setup, jointNames: s.jointNames, positions: s.positions, faceSize: s.faceSize,
+          loadPose: s.loadPose, solve: s.solve, neutralEditPoints: s.neutralEditPoints, getCanvasOptions: s.getCanvasOptions,
+          reset: () => {
+            s.reset();
+            for (const c of ch.setup.canvases) {
+              const st = doc.canvases[c.id];
+              if (st) s.setCanvasOptions(c.id, { collisions: st.collisions && doc.collisions });
+            }
+          },
+        };
+        const m = ch.entry.model;
+        const base = /^[a-z]+:/i.test(m) ? location.href : m.startsWith('assets/') || m.startsWith('dev/') ? new URL('/', location.href).href : new URL(this.charactersUrl, location.href).href;
+        try {
+          return await exportAnimatedGlb({ url: new URL(m, base).href, bytes: this.modelBytes.get(ch.entry.name) }, ch.setup, solver, { ...animation, keys: animation.keys }, this.getPose('current'), { blendshapes });
+        } finally {
+          // The samples went through the main solver: put the doc's pose back on it.
+          for (const c of ch.setup.canvases) s.setCanvasOptions(c.id, { dx: c.dx, dy: c.dy });
+          this.syncAll();
+        }
+      },
+    };
   }
 
   // ---- test API helpers -----------------------------------------------------------------------

@@ -1,4 +1,4 @@
-import type { Pose } from '@sketch-express/core';
+import { serializeAnimation, type Pose } from '@sketch-express/core';
 import type { App } from './app.ts';
 
 /** `window.sketchExpress`: the documented automation API (see DEVELOPERS.md). */
@@ -17,6 +17,16 @@ export interface SketchExpressApi {
   stats(): { readyMs: number; handlerMs: number[]; frameMs: number[] };
   messages(): { kind: string; text: string }[];
   diagnostics(): { collided: string[]; warnings: string[] };
+  // Timeline (ui/timeline.ts); times in seconds.
+  addKey(timeSec?: number): Promise<void>;
+  getAnimation(): unknown;
+  loadAnimation(json: unknown): Promise<void>;
+  setTime(timeSec: number): Promise<void>;
+  getTime(): number;
+  play(): void;
+  pause(): void;
+  isPlaying(): boolean;
+  exportGlb(options?: { blendshapes?: 'none' | 'current' | 'keys' }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[] }>;
 }
 
 declare global {
@@ -39,5 +49,17 @@ export function installTestApi(app: App): void {
     stats: () => ({ readyMs: app.readyTimeMs, handlerMs: [...app.handlerMs], frameMs: [...app.frameMs] }),
     diagnostics: () => app.diagnostics(),
     messages: () => app.messages.log.map(({ kind, text }) => ({ kind, text })),
+    addKey: async (t) => { app.timeline.addKey(t); },
+    getAnimation: () => JSON.parse(serializeAnimation({ ...app.timeline.animation })),
+    loadAnimation: async (json) => { app.timeline.load(typeof json === 'string' ? json : structuredClone(json)); },
+    setTime: async (t) => { app.timeline.pause(); app.timeline.setTime(t, false); },
+    getTime: () => app.timeline.timeSec,
+    play: () => app.timeline.play(),
+    pause: () => app.timeline.pause(),
+    isPlaying: () => app.timeline.playing,
+    exportGlb: async (o) => {
+      const { bytes, ...r } = await app.timeline.exportGlb(o?.blendshapes);
+      return { ...r, byteLength: bytes.byteLength };
+    },
   };
 }

@@ -28,38 +28,42 @@ export interface ExportGlbResult {
 const MOVE_TOLERANCE = 1e-6;
 
 /**
- * The character's GLB (read from `modelUrl`, everything in it preserved) with the animation as a
+ * The character's GLB (its bytes, or read from `model` when that is a URL; everything in it preserved) with the animation as a
  * named glTF clip of joint translations sampled at the animation's fps, and optionally morph
  * targets. The animation is sampled by the core on `solver` (its state is left reset: re-sync it).
  */
 export async function exportAnimatedGlb(
-  modelUrl: string,
+  model: { url: string; bytes?: Uint8Array | null },
   setup: Setup,
   solver: AnimationSolver & { faceSize: number },
   animation: Animation,
   currentPose: Pose,
   options: ExportGlbOptions,
 ): Promise<ExportGlbResult> {
-  const file = decodeURIComponent(modelUrl.split('/').pop() ?? 'model.glb');
+  const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
   const [{ WebIO, Logger }, { addAnimationClip }, { addKeyMorphTargets }] = await Promise.all([
     import('@gltf-transform/core'),
     import('../../../cli/src/model/add-animation-clip.ts'),
     import('../../../cli/src/model/add-key-morph-targets.ts'),
   ]);
-  const res = await fetch(modelUrl);
-  if (!res.ok) throw new SketchExpressError(`${file}: HTTP ${res.status} while reading the model for export`);
+  let bytes = model.bytes ?? null;
+  if (!bytes) {
+    const res = await fetch(model.url).catch(() => null);
+    if (!res?.ok) throw new SketchExpressError(`${file}: the model could not be read again for export (${res ? `HTTP ${res.status}` : 'network error'}); a character imported from a file must be imported again in this session`);
+    bytes = new Uint8Array(await res.arrayBuffer());
+  }
   const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR));
   let document: Document;
   try {
-    document = await io.readBinary(new Uint8Array(await res.arrayBuffer()));
+    document = await io.readBinary(bytes);
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable GLB (${(e as Error).message})`);
   }
   // The CLI's functions read only the document and the file name of a Model.
-  const model = { file, document } as unknown as Model;
+  const gltf = { file, document } as unknown as Model;
   const samples = sampleAnimation(animation, solver);
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
-  const clip = addAnimationClip(model, samples, animation.name || 'animation', tolerance);
+  const clip = addAnimationClip(gltf, samples, animation.name || 'animation', tolerance);
 
   let morphTargets: string[] = [];
   if (options.blendshapes !== 'none') {
@@ -83,10 +87,10 @@ export async function exportAnimatedGlb(
       });
     }
     solver.reset();
-    morphTargets = addKeyMorphTargets(model, skinMeshOf(document, setup.skinMesh, file), poses, tolerance).names;
+    morphTargets = addKeyMorphTargets(gltf, skinMeshOf(document, setup.skinMesh, file), poses, tolerance).names;
   }
-  const bytes = await io.writeBinary(document);
-  return { bytes, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };
+  const out = await io.writeBinary(document);
+  return { bytes: out, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };
 }
 
 function positionsOf(solver: AnimationSolver): Record<string, Vec3> {

@@ -219,8 +219,9 @@ export class Timeline {
         return;
       }
     }
-    // Played at the animation's frame rate: the pose changes once per frame of the animation.
-    this.setTime(Math.floor(t * this.fps + 1e-6) / this.fps, false);
+    // Played at the animation's frame rate: the pose changes (and is solved) once per frame of the animation.
+    const frame = Math.floor(t * this.fps + 1e-6) / this.fps;
+    if (frame !== this.timeSec) this.setTime(frame, false);
     this.raf = requestAnimationFrame(this.tick);
   };
 
