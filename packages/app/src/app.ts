@@ -238,7 +238,7 @@ export class App {
   private editPointsPx(id: string): Float64Array | null {
     const c = this.canvas(this.main, id);
     const n = this.live.get(id) ?? this.doc.canvases[id]?.editPoints ?? null;
-    return c && n ? denormalise(n, c) : null;
+    return c && n && n.length === 2 * c.jointNames.length ? denormalise(n, c) : null; // another setup's stroke: at rest here
   }
 
   private canvas(ch: Character, id: string): Canvas | undefined {

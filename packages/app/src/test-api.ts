@@ -1,5 +1,7 @@
 import { serializeAnimation, type Pose } from '@sketch-express/core';
 import type { App } from './app.ts';
+import type { SetupWizard } from './ui/setup-wizard.ts';
+import { toBytes } from './three/import-model.ts';
 
 /** `window.sketchExpress`: the documented automation API (see DEVELOPERS.md). */
 export interface SketchExpressApi {
@@ -17,6 +19,14 @@ export interface SketchExpressApi {
   stats(): { readyMs: number; handlerMs: number[]; frameMs: number[] };
   messages(): { kind: string; text: string }[];
   diagnostics(): { collided: string[]; warnings: string[] };
+  // Import and setup wizard (ui/setup-wizard.ts).
+  importModel(bytes: ArrayBuffer | Uint8Array | number[] | string, fileName: string): Promise<string>;
+  getSetup(): string;
+  loadSetup(xml: string, fileName?: string): Promise<void>;
+  openSetup(): void;
+  closeSetup(): void;
+  setupJointScreenPoint(jointName: string): { x: number; y: number } | null;
+  setupPickableJoints(): string[];
   // Timeline (ui/timeline.ts); times in seconds.
   addKey(timeSec?: number): Promise<void>;
   getAnimation(): unknown;
@@ -33,7 +43,7 @@ declare global {
   interface Window { sketchExpress: SketchExpressApi }
 }
 
-export function installTestApi(app: App): void {
+export function installTestApi(app: App, wizard: SetupWizard): void {
   window.sketchExpress = {
     ready: app.ready,
     getCanvases: () => app.canvasesInfo(),
@@ -49,6 +59,13 @@ export function installTestApi(app: App): void {
     stats: () => ({ readyMs: app.readyTimeMs, handlerMs: [...app.handlerMs], frameMs: [...app.frameMs] }),
     diagnostics: () => app.diagnostics(),
     messages: () => app.messages.log.map(({ kind, text }) => ({ kind, text })),
+    importModel: (bytes, fileName) => wizard.importBytes(toBytes(bytes), fileName),
+    getSetup: () => wizard.setupXml(),
+    loadSetup: async (xml, fileName) => { wizard.loadSetupXml(xml, fileName); },
+    openSetup: () => wizard.show(),
+    closeSetup: () => wizard.hide(),
+    setupJointScreenPoint: (name) => wizard.jointScreenPoint(name),
+    setupPickableJoints: () => wizard.pickableJoints(),
     addKey: async (t) => { app.timeline.addKey(t); },
     getAnimation: () => JSON.parse(serializeAnimation({ ...app.timeline.animation })),
     loadAnimation: async (json) => { app.timeline.load(typeof json === 'string' ? json : structuredClone(json)); },
