@@ -1,0 +1,53 @@
+// readGltfJson: the checks a dropped file gets before three.js parses it (named fixtures).
+import { describe, expect, it } from 'vitest';
+import { readGltfJson } from '../src/three/import-model.ts';
+
+function glb(json: object, { declared, version = 2 }: { declared?: number; version?: number } = {}): Uint8Array {
+  let text = JSON.stringify(json);
+  while (text.length % 4) text += ' ';
+  const body = new TextEncoder().encode(text);
+  const out = new Uint8Array(20 + body.length);
+  const v = new DataView(out.buffer);
+  v.setUint32(0, 0x46546c67, true);
+  v.setUint32(4, version, true);
+  v.setUint32(8, declared ?? out.length, true);
+  v.setUint32(12, body.length, true);
+  v.setUint32(16, 0x4e4f534a, true);
+  out.set(body, 20);
+  return out;
+}
+const text = (s: string) => new TextEncoder().encode(s);
+const asset = { asset: { version: '2.0' } };
+
+describe('readGltfJson', () => {
+  it('reads a minimal GLB and a minimal .gltf', () => {
+    expect(readGltfJson(glb(asset), 'a.glb')).toEqual({ json: asset, binary: true });
+    expect(readGltfJson(text(JSON.stringify(asset)), 'a.gltf')).toEqual({ json: asset, binary: false });
+  });
+  it('accepts embedded (data:) buffers', () => {
+    const json = { ...asset, buffers: [{ uri: 'data:application/octet-stream;base64,AAAA', byteLength: 3 }] };
+    expect(readGltfJson(text(JSON.stringify(json)), 'a.gltf').json).toEqual(json);
+  });
+  const cases: [string, Uint8Array, RegExp][] = [
+    ['empty', new Uint8Array(0), /^x\.glb: the file is empty$/],
+    ['magic only', text('glTF'), /truncated \(4 bytes/],
+    ['declared longer than the file', glb(asset, { declared: 1000 }), /header says 1000 bytes, the file has \d+/],
+    ['GLB version 1', glb(asset, { version: 1 }), /GLB version 1 is not supported/],
+    ['JSON chunk past the end', glb(asset).subarray(0, 24), /truncated|header says/],
+    ['not glTF at all', text('PK\u0003\u0004zip'), /not a glTF model/],
+    ['damaged JSON', text('{"asset": {"version": "2.0"'), /glTF JSON is damaged/],
+    ['glTF 1.0', text('{"asset":{"version":"1.0"}}'), /glTF 1\.0 is not supported/],
+    ['no asset', text('{}'), /no asset\.version/],
+    ['Draco', text(JSON.stringify({ ...asset, extensionsUsed: ['KHR_draco_mesh_compression'] })), /Draco mesh compression, which this app cannot decode/],
+    ['meshopt required', glb({ ...asset, extensionsRequired: ['EXT_meshopt_compression'] }), /meshopt compression/],
+    ['external buffer', text(JSON.stringify({ ...asset, buffers: [{ uri: 'scene.bin', byteLength: 4 }] })), /buffers are in separate files \(scene\.bin\); export a single \.glb/],
+  ];
+  for (const [name, bytes, re] of cases) {
+    it(`refuses: ${name}`, () => {
+      expect(() => readGltfJson(bytes, 'x.glb')).toThrow(re);
+    });
+  }
+  it('names the file in every message', () => {
+    for (const [, bytes] of cases) expect(() => readGltfJson(bytes, 'my face.glb')).toThrow(/^my face\.glb: /);
+  });
+});
