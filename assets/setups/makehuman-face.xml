@@ -19,19 +19,19 @@
     <joint name="brow.T.L.002"/>
     <joint name="brow.T.L.001"/>
   </canvas>
-  <canvas id="upperLidR" label="Right upper lid" x="127" y="175" width="126" height="95"
-          dx="0.004" dy="0.009" z="tangent" rayHeight="0.003"
+  <canvas id="upperLidR" label="Right upper lid" x="148" y="175" width="83" height="95"
+          dx="0.004" dy="0.014" z="tangent" rayHeight="0.003"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
-          mirror="upperLidL">
+          mirror="upperLidL" stopAt="lowerLidR">
     <joint name="lid.T.R.003"/>
     <joint name="lid.T.R.002"/>
     <joint name="lid.T.R.001"/>
     <collider mesh="eye.R"/>
   </canvas>
-  <canvas id="upperLidL" label="Left upper lid" x="347" y="175" width="126" height="95"
-          dx="0.004" dy="0.009" z="tangent" rayHeight="0.003"
+  <canvas id="upperLidL" label="Left upper lid" x="368" y="175" width="83" height="95"
+          dx="0.004" dy="0.014" z="tangent" rayHeight="0.003"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
-          mirror="upperLidR">
+          mirror="upperLidR" stopAt="lowerLidL">
     <joint name="lid.T.L.001"/>
     <joint name="lid.T.L.002"/>
     <joint name="lid.T.L.003"/>
@@ -77,7 +77,7 @@
     <joint name="cheek.T.L"/>
     <joint name="cheek.B.L"/>
   </canvas>
-  <canvas id="upperLip" label="Upper lip" x="154" y="505" width="292" height="95"
+  <canvas id="upperLip" label="Upper lip" x="153" y="505" width="293" height="95"
           dx="0.01" dy="0.008" z="tangent" rayHeight="0.004"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
           mirror="">
@@ -94,7 +94,7 @@
   <canvas id="lowerLip" label="Lower lip" x="208" y="610" width="185" height="80"
           dx="0.01" dy="0.01" z="tangent" rayHeight="0.004"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
-          mirror="">
+          mirror="" stopAt="upperLip">
     <joint name="lip.B.R.001"/>
     <joint name="lip.B.R"/>
     <joint name="lip.B"/>

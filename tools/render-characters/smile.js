@@ -33,7 +33,7 @@ const EXPRESSIONS = {
     lowerLidL: () => [0, 0.0015], lowerLidR: () => [0, 0.0015],
   },
   blink: {
-    upperLidL: (u) => [0, -0.012 * (1 - 0.3 * u * u)], upperLidR: (u) => [0, -0.012 * (1 - 0.3 * u * u)],
+    upperLidL: () => [0, -0.03], upperLidR: () => [0, -0.03], // past the lower lid: stopAt closes the eye
     lowerLidL: () => [0, 0.002], lowerLidR: () => [0, 0.002],
   },
   surprise: {
@@ -58,7 +58,8 @@ for (const c of canvases) {
   const targets = ps.map((p, i) => {
     const u = ps.length === 1 ? 0 : (2 * i) / (ps.length - 1) - 1;
     const [dx, dy] = f(u);
-    return toCanvas(p[0] + dx, p[1] + dy);
+    const [x, y] = toCanvas(p[0] + dx, p[1] + dy);
+    return [Math.min(+c.width, Math.max(0, x)), Math.min(+c.height, Math.max(0, y))];
   });
   // equal sample counts between consecutive targets: index resampling (paper Eq. 1) then puts
   // the edit points exactly on the targets

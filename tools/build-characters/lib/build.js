@@ -247,6 +247,8 @@ export async function buildCharacter(src, ch, masks) {
 
   // weights
   const W = mapDefWeights(defWeights, skin.toFull, skin.positions, joints, sizeFactor);
+  // eyeballs: spheres fitted to hm08's eye helpers (the lid margins rest just outside them)
+  const eyeballs = [eyeL, eyeR].map((e) => ({ center: xf(e.center), radius: e.radius * scale }));
   const smooth = process.env.SKETCH_RAW_WEIGHTS // debugging aid: the unsmoothed DEF-derived weights
     ? { passes: 0, worst: NaN, bad: new Set() }
     : smoothWeights(W, skin.positions, skin.indices, { ...WEIGHT_SMOOTHING });
@@ -296,8 +298,7 @@ export async function buildCharacter(src, ch, masks) {
     material: { color: [1, 1, 1], roughness: 0.6 },
     targets: faceUnitDeltas(faceUnits, skin.toLocal, nv, fuScale),
   });
-  for (const [name, sphere] of [['eye.L', eyeL], ['eye.R', eyeR]]) {
-    const s = { center: xf(sphere.center), radius: sphere.radius * scale };
+  for (const [name, s] of [['eye.L', eyeballs[0]], ['eye.R', eyeballs[1]]]) {
     const e = makeEyeball(s, ch.iris);
     meshes.push({ name, ...e, ...uniform(e.positions.length / 3, 0), material: { color: [1, 1, 1], roughness: 0.15 } });
   }
