@@ -319,6 +319,15 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(await page.locator('#tl-interpolation').inputValue()).toBe('smooth');
     await api('setTime', 1);
     expect(maxError(await api<Joints>('getJointPositions'), keyB.main, Object.keys(keyB.main))).toBeLessThan(1e-9);
+    // Smooth (Catmull–Rom) over smile–frown–smile: the tangent at the frown is flat, so at 0.5 s the
+    // strokes are 0.375·smile + 0.625·frown, where linear is half way.
+    await api('setTime', 0.5);
+    const j = corner();
+    const f = ((await api<Joints>('getJointPositions'))[j][1] - keyA.main[j][1]) / (keyB.main[j][1] - keyA.main[j][1]);
+    console.log(`smooth at 0.5 s: the mouth corner is ${(f * 100).toFixed(1)}% of the way from key 0 to key 1 (stroke space: 62.5%)`);
+    expect(f).toBeGreaterThan(0.57);
+    expect(f).toBeLessThan(0.68);
+    await api('setTime', 1);
     await shot('09-loaded-smooth');
     await page.setInputFiles('#tl-upload', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1, "keys": [{"time": 1}, {"time": 0.5}]') });
     await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => m.kind === 'error' && /broken\.json/.test(m.text)));

@@ -75,6 +75,8 @@ export class Timeline {
 
   constructor(private readonly host: TimelineHost, private readonly root: HTMLElement, onionLayer: HTMLCanvasElement | null) {
     this.onionSkin = onionLayer ? new OnionSkin(onionLayer) : null;
+    // Drawing while it plays would be overwritten by the next frame: a pen down pauses playback.
+    onionLayer?.parentElement?.addEventListener('pointerdown', () => this.pause(), { capture: true });
     this.build();
     this.bindKeys();
     this.refresh();
