@@ -46,7 +46,8 @@ export function setKey(anim: TimelineAnimation, timeSec: number, pose: Pose): nu
   const key: Keyframe = { timeSec, pose: structuredClone(pose) };
   const at = keyIndexAt(anim, timeSec);
   if (at >= 0) {
-    anim.keys[at] = key;
+    // Same time to within a µs: keep the existing key's time, so times never drift.
+    anim.keys[at] = { ...key, timeSec: anim.keys[at].timeSec };
     return at;
   }
   let i = 0;

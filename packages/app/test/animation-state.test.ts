@@ -1,0 +1,147 @@
+import { describe, expect, it } from 'vitest';
+import { parseSetup, type Pose } from '@sketch-express/core';
+import {
+  applyPoseToDoc,
+  checkAnimationFits,
+  deleteKey,
+  emptyAnimation,
+  isNeutral,
+  keyIndexAt,
+  moveKey,
+  neighbourKeys,
+  readStoredAnimation,
+  setKey,
+  snapToFrame,
+} from '../src/state/animation.ts';
+import { completeDoc, emptyDoc } from '../src/state/doc.ts';
+
+const pose = (name: string, v = 0.5): Pose => ({
+  format: 'sketch-express-pose', version: 1, name,
+  canvases: { mouth: { editPoints: [[0, v], [0.5, v], [1, v]], d: [0.01, 0.02], z: 'tangent' } },
+});
+const times = (a: ReturnType<typeof emptyAnimation>) => a.keys.map((k) => k.timeSec);
+
+const SETUP = `<?xml version="1.0"?>
+<sketchExpressSetup version="1" name="tiny"><drawingWindow width="200" height="100"/>
+  <canvas id="mouth" x="0" y="0" width="100" height="50" dx="0.01" dy="0.01"><joint name="a"/><joint name="b"/><joint name="c"/></canvas>
+  <canvas id="brow" x="100" y="0" width="100" height="50" dx="0.01" dy="0.01"><joint name="d"/><joint name="e"/></canvas>
+</sketchExpressSetup>`;
+
+describe('snapToFrame', () => {
+  it('rounds to the nearest frame and to µs', () => {
+    expect(snapToFrame(0.51, 30)).toBe(0.5);
+    expect(snapToFrame(1 / 30 + 0.001, 30)).toBe(0.033333);
+    expect(snapToFrame(-1, 24)).toBe(0);
+  });
+});
+
+describe('setKey / moveKey / deleteKey', () => {
+  it('keeps keys sorted and replaces a key at the same time', () => {
+    const a = emptyAnimation();
+    expect(setKey(a, 1, pose('b'))).toBe(0);
+    expect(setKey(a, 0, pose('a'))).toBe(0);
+    expect(setKey(a, 2, pose('c'))).toBe(2);
+    expect(times(a)).toEqual([0, 1, 2]);
+    setKey(a, 1 + 1e-7, pose('b2'));
+    expect(times(a)).toEqual([0, 1, 2]);
+    expect(a.keys[1].pose.name).toBe('b2');
+  });
+
+  it('stores a copy of the pose', () => {
+    const a = emptyAnimation();
+    const p = pose('a');
+    setKey(a, 0, p);
+    p.canvases.mouth.editPoints[0][1] = 9;
+    expect(a.keys[0].pose.canvases.mouth.editPoints[0][1]).toBe(0.5);
+  });
+
+  it('moves a key past its neighbour, and onto one (the moved key wins)', () => {
+    const a = emptyAnimation();
+    setKey(a, 0, pose('a'));
+    setKey(a, 1, pose('b'));
+    setKey(a, 2, pose('c'));
+    expect(moveKey(a, 0, 1.5)).toEqual({ index: 1, replaced: false });
+    expect(a.keys.map((k) => k.pose.name)).toEqual(['b', 'a', 'c']);
+    expect(moveKey(a, 1, 2)).toEqual({ index: 1, replaced: true });
+    expect(times(a)).toEqual([1, 2]);
+    expect(a.keys[1].pose.name).toBe('a');
+    expect(moveKey(a, 0, 1)).toEqual({ index: 0, replaced: false });
+    deleteKey(a, 0);
+    deleteKey(a, 5);
+    expect(times(a)).toEqual([2]);
+    expect(keyIndexAt(a, 2)).toBe(0);
+    expect(keyIndexAt(a, 1)).toBe(-1);
+  });
+});
+
+describe('neighbourKeys', () => {
+  it('names the keys strictly before and after the time', () => {
+    const a = emptyAnimation();
+    for (const t of [0, 1, 2]) setKey(a, t, pose(`k${t}`));
+    const at = (t: number) => { const n = neighbourKeys(a, t); return [n.prev?.timeSec ?? null, n.next?.timeSec ?? null]; };
+    expect(at(1)).toEqual([0, 2]);
+    expect(at(0.5)).toEqual([0, 1]);
+    expect(at(0)).toEqual([null, 1]);
+    expect(at(3)).toEqual([2, null]);
+  });
+});
+
+describe('readStoredAnimation', () => {
+  it('reads back what the app stores, keys empty or not', () => {
+    const a = emptyAnimation();
+    expect(readStoredAnimation(structuredClone(a)).keys).toEqual([]);
+    setKey(a, 0, pose('a'));
+    setKey(a, 0.5, pose('b', 0.7));
+    const back = readStoredAnimation(structuredClone(a));
+    expect(times(back)).toEqual([0, 0.5]);
+    expect(back.keys[1].pose.canvases.mouth.editPoints[1]).toEqual([0.5, 0.7]);
+  });
+
+  it('throws a readable message for damaged records', () => {
+    const a = emptyAnimation();
+    setKey(a, 0, pose('a'));
+    setKey(a, 1, pose('b'));
+    const bad = structuredClone(a);
+    bad.keys[1].timeSec = -5;
+    expect(() => readStoredAnimation(bad)).toThrow(/keys\[1\]\.time is -5/);
+    expect(() => readStoredAnimation({ ...a, fps: 0 })).toThrow(/fps is 0/);
+    expect(() => readStoredAnimation({ ...emptyAnimation(), interpolation: 'cubic' })).toThrow(/interpolation/);
+    expect(() => readStoredAnimation('garbage')).toThrow(/not an object/);
+    expect(() => readStoredAnimation({ keys: 3 })).toThrow(/no list of keys/);
+  });
+});
+
+describe('checkAnimationFits / applyPoseToDoc / isNeutral', () => {
+  const setup = parseSetup(SETUP);
+
+  it('names the key that does not fit the setup', () => {
+    const a = emptyAnimation();
+    setKey(a, 0, pose('a'));
+    expect(() => checkAnimationFits(a, setup)).not.toThrow();
+    const p = pose('b');
+    p.canvases.nose = p.canvases.mouth;
+    setKey(a, 1, p);
+    expect(() => checkAnimationFits(a, setup)).toThrow(/keys\[1\]\.pose: the pose has canvases setup "tiny" lacks: "nose"/);
+    const q = pose('c');
+    q.canvases.brow = q.canvases.mouth;
+    expect(() => checkAnimationFits({ keys: [{ timeSec: 0, pose: q }] }, setup)).toThrow(/canvas "brow" has 3 edit points, setup "tiny" has 2 joints/);
+  });
+
+  it('writes the pose into the doc: d back through the all-canvases multiplier, missing canvases at rest', () => {
+    const doc = completeDoc(emptyDoc(), setup);
+    doc.dScale = { x: 2, y: 1 };
+    doc.canvases.brow.editPoints = [0, 0, 1, 1];
+    applyPoseToDoc(doc, setup, pose('a', 0.25));
+    expect(doc.canvases.mouth.editPoints).toEqual([0, 0.25, 0.5, 0.25, 1, 0.25]);
+    expect([doc.canvases.mouth.dx, doc.canvases.mouth.dy]).toEqual([0.005, 0.02]);
+    expect(doc.canvases.brow.editPoints).toBeNull();
+  });
+
+  it('tells a neutral canvas from a stroke', () => {
+    const n = pose('n').canvases.mouth;
+    expect(isNeutral(structuredClone(n), n)).toBe(true);
+    expect(isNeutral({ ...n, d: [0.01, 0.03] }, n)).toBe(false);
+    expect(isNeutral(pose('x', 0.6).canvases.mouth, n)).toBe(false);
+    expect(isNeutral(n, null)).toBe(false);
+  });
+});
