@@ -215,6 +215,53 @@ function exaggerateEye(P, groups, group, factor) {
   }
 }
 
+// The Face Units turn hm08's eye helpers (eyeLook*); the same turn, measured as the rotation
+// of the helper's front cap direction about the eyeball centre, becomes a morph target of the
+// rebuilt eyeball.
+function eyeRotationTargets(faceUnits, full, helper, xf, center, eyePositions) {
+  const rest = helper.map((v) => xf([full[3 * v], full[3 * v + 1], full[3 * v + 2]]));
+  const zMax = Math.max(...rest.map((p) => p[2]));
+  const zMin = Math.min(...rest.map((p) => p[2]));
+  const cap = helper.map((v, i) => i).filter((i) => rest[i][2] > zMax - 0.15 * (zMax - zMin));
+  const dirOf = (pts) => {
+    const m = [0, 0, 0];
+    for (const i of cap) for (let k = 0; k < 3; k++) m[k] += (pts[i][k] - center[k]) / cap.length;
+    const l = Math.hypot(...m);
+    return m.map((x) => x / l);
+  };
+  const d0 = dirOf(rest);
+  const out = [];
+  for (const { name, target } of faceUnits) {
+    const moved = rest.map((p) => p.slice());
+    const local = new Map(helper.map((v, i) => [v, i]));
+    let touched = false;
+    for (let k = 0; k < target.index.length; k++) {
+      const i = local.get(target.index[k]);
+      if (i === undefined) continue;
+      touched = true;
+      const q = xf([full[3 * target.index[k]] + target.delta[3 * k], full[3 * target.index[k] + 1] + target.delta[3 * k + 1], full[3 * target.index[k] + 2] + target.delta[3 * k + 2]]);
+      moved[i] = q;
+    }
+    if (!touched) continue;
+    const d1 = dirOf(moved);
+    // rotation taking d0 to d1 (Rodrigues)
+    const axis = [d0[1] * d1[2] - d0[2] * d1[1], d0[2] * d1[0] - d0[0] * d1[2], d0[0] * d1[1] - d0[1] * d1[0]];
+    const sin = Math.hypot(...axis), cos = d0[0] * d1[0] + d0[1] * d1[1] + d0[2] * d1[2];
+    if (sin < 1e-6) continue;
+    const u = axis.map((x) => x / sin);
+    const delta = new Float32Array(eyePositions.length);
+    for (let v = 0; v < eyePositions.length / 3; v++) {
+      const p = [eyePositions[3 * v] - center[0], eyePositions[3 * v + 1] - center[1], eyePositions[3 * v + 2] - center[2]];
+      const ux = u[1] * p[2] - u[2] * p[1], uy = u[2] * p[0] - u[0] * p[2], uz = u[0] * p[1] - u[1] * p[0];
+      const ud = u[0] * p[0] + u[1] * p[1] + u[2] * p[2];
+      const r = [p[0] * cos + ux * sin + u[0] * ud * (1 - cos), p[1] * cos + uy * sin + u[1] * ud * (1 - cos), p[2] * cos + uz * sin + u[2] * ud * (1 - cos)];
+      for (let k = 0; k < 3; k++) delta[3 * v + k] = r[k] - p[k];
+    }
+    out.push({ name, delta });
+  }
+  return out;
+}
+
 /** Builds one character → { glb: Uint8Array, info } */
 export async function buildCharacter(src, ch, masks) {
   const { obj, groups, bones, defWeights, faceUnits, target } = src;
@@ -298,9 +345,10 @@ export async function buildCharacter(src, ch, masks) {
     material: { color: [1, 1, 1], roughness: 0.6 },
     targets: faceUnitDeltas(faceUnits, skin.toLocal, nv, fuScale),
   });
-  for (const [name, s] of [['eye.L', eyeballs[0]], ['eye.R', eyeballs[1]]]) {
+  for (const [name, s, group] of [['eye.L', eyeballs[0], 'helper-l-eye'], ['eye.R', eyeballs[1], 'helper-r-eye']]) {
     const e = makeEyeball(s, ch.iris);
-    meshes.push({ name, ...e, ...uniform(e.positions.length / 3, 0), material: { color: [1, 1, 1], roughness: 0.15 } });
+    const targets = eyeRotationTargets(faceUnits, full, groupIndices(groups, group), xf, s.center, e.positions);
+    meshes.push({ name, ...e, ...uniform(e.positions.length / 3, 0), material: { color: [1, 1, 1], roughness: 0.15 }, targets });
   }
   const jawIndex = JOINT_NAMES.indexOf('jaw');
   for (const [name, group, color, jointIndex] of [

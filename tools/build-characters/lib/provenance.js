@@ -66,8 +66,9 @@ The derived GLBs are released under CC0 as well (the project's own code is MIT).
    Lipschitz envelope, normalised, at most 4 influences (\`head\` plus 3), and relaxed until no
    joint's weight changes faster than ${WEIGHT_GRADIENT_LIMIT} per metre on any triangle — so a 10 mm move of one
    joint, in any direction, cannot flip a triangle (1 − 0.01 × ${WEIGHT_GRADIENT_LIMIT} > 0).
-5. The 52 Face Units as sparse morph targets on \`skin\` (and on \`teeth.lower\` / \`tongue\` where they
-   move them), names in \`mesh.extras.targetNames\`.
+5. The 52 Face Units as sparse morph targets on \`skin\` (and on \`teeth.*\` / \`tongue\` where they
+   move them; the \`eyeLook*\` turns of the eye helpers as rotations of the eyeballs), names in
+   \`mesh.extras.targetNames\`.
 6. Vertex colours: skin tone, lips and mouth from MPFB's UV masks, eyebrows along the Rigify brow chain.
 
 ## Characters
