@@ -2,14 +2,18 @@
 // copy, export GLB (read back with three.js GLTFLoader + AnimationMixer and the Khronos
 // validator), save/load the file, reload, a corrupt saved animation, a tablet.
 // Screenshots of each step go to packages/app/test/output/timeline-*.png: look at them.
-import { mkdirSync, readFileSync } from 'node:fs';
-import { join } from 'node:path';
+/// <reference path="../../cli/src/gltf-validator.d.ts" />
+import { mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { AnimationMixer, LoopOnce, PropertyBinding, Vector3, type AnimationClip, type Object3D, type SkinnedMesh } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { validateBytes } from 'gltf-validator';
 import { parseAnimation } from '@sketch-express/core';
+// The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
+import { main as cli } from '../../cli/src/main.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -35,6 +39,28 @@ function worstJoint(a: Record<string, ArrayLike<number>>, b: Record<string, Arra
   return worst;
 }
 
+const repo = resolve(import.meta.dirname, '..', '..', '..');
+
+function loadGltf(bytes: Uint8Array): Promise<{ scene: Object3D; animations: AnimationClip[] }> {
+  return new Promise((ok, fail) => new GLTFLoader().parse(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer, '', ok as never, fail));
+}
+
+/** three.js: the clip played by an AnimationMixer at t; joint world positions. */
+function playAt(gltf: { scene: Object3D }, clip: AnimationClip, t: number, joints: string[]): Record<string, number[]> {
+  const mixer = new AnimationMixer(gltf.scene);
+  const action = mixer.clipAction(clip);
+  action.setLoop(LoopOnce, 1); // so t = duration shows the last frame instead of wrapping to 0
+  action.clampWhenFinished = true;
+  action.play();
+  mixer.setTime(t);
+  gltf.scene.updateMatrixWorld(true);
+  const o: Record<string, number[]> = {};
+  for (const j of joints) o[j] = gltf.scene.getObjectByName(PropertyBinding.sanitizeNodeName(j))!.getWorldPosition(new Vector3()).toArray();
+  mixer.stopAllAction();
+  mixer.uncacheRoot(gltf.scene);
+  return o;
+}
+
 describe.skipIf(!!skip)('timeline end to end', () => {
   let server: { url: string; close(): Promise<void> };
   let chrome: { browser: Browser; close(): Promise<void> };
@@ -42,6 +68,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
   let upper: CanvasInfo;
   let characters: string[];
   let rest: Joints;
+  let mainName: string;
   /** Main and every retargeting character, per key. */
   const keyA: Record<string, Joints> = {};
   const keyB: Record<string, Joints> = {};
@@ -82,6 +109,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(upper, 'an upper-lip canvas').toBeTruthy();
     characters = await api<string[]>('getCharacters');
     rest = await api<Joints>('getJointPositions');
+    mainName = await api<string>('getCharacter');
   });
 
   afterAll(async () => {
@@ -269,27 +297,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       `morph targets ${r.morphTargets.join(', ')}; validator: ${report.issues.numErrors} errors, ${report.issues.numWarnings} warnings`);
     expect(report.issues.numErrors).toBe(0);
 
-    const gltf = await new Promise<{ scene: Object3D; animations: AnimationClip[] }>((ok, fail) =>
-      new GLTFLoader().parse(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer, '', ok as never, fail));
+    const gltf = await loadGltf(bytes);
     const clip = gltf.animations.find((a) => a.name === r.clip)!;
     expect(clip, `clip "${r.clip}" in ${gltf.animations.map((a) => a.name).join(', ')}`).toBeTruthy();
     expect(clip.duration).toBeCloseTo(1, 5);
     const joints = Object.keys(keyA.main);
-    const world = (t: number) => {
-      const mixer = new AnimationMixer(gltf.scene);
-      const action = mixer.clipAction(clip);
-      action.setLoop(LoopOnce, 1);
-      action.clampWhenFinished = true;
-      action.play();
-      mixer.setTime(t);
-      gltf.scene.updateMatrixWorld(true);
-      const o: Record<string, number[]> = {};
-      for (const j of joints) o[j] = gltf.scene.getObjectByName(PropertyBinding.sanitizeNodeName(j))!.getWorldPosition(new Vector3()).toArray();
-      mixer.stopAllAction();
-      mixer.uncacheRoot(gltf.scene);
-      return o;
-    };
+    const world = (t: number) => playAt(gltf, clip, t, joints);
     const e0 = maxError(world(0), keyA.main, joints);
+
     const e1 = maxError(world(1), keyB.main, joints);
     console.log(`three.js AnimationMixer vs the app's key poses: max |error| ${e0.toExponential(2)} m at 0 s, ${e1.toExponential(2)} m at 1 s`);
     expect(e0).toBeLessThan(1e-5);
@@ -298,6 +313,29 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     gltf.scene.traverse((o) => { if ((o as SkinnedMesh).morphTargetDictionary && Object.keys((o as SkinnedMesh).morphTargetDictionary!).length) skin ??= o as SkinnedMesh; });
     expect(skin, 'a mesh with morph targets').toBeTruthy();
     for (const n of r.morphTargets) expect(Object.keys(skin!.morphTargetDictionary!)).toContain(n);
+
+    // The same animation through `sketch-express animate`: the same clip, channel for channel.
+    const entries = JSON.parse(readFileSync(join(repo, 'assets', 'characters', 'index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
+    const entry = entries.find((e) => e.name === mainName);
+    if (entry && !source!.dev) {
+      const dir = mkdtempSync(join(tmpdir(), 'sketch-express-timeline-'));
+      writeFileSync(join(dir, 'animation.json'), JSON.stringify(await api('getAnimation')));
+      let log = '';
+      const code = await cli(['animate', '--model', entry.model, '--setup', entry.setup, '--animation', join(dir, 'animation.json'), '--blendshapes', 'keys', '--out', join(dir, 'cli.glb'), '--json'],
+        { stdout: (t: string) => { log += t; }, stderr: (t: string) => { log += t; }, cwd: repo });
+      expect(code, log).toBe(0);
+      const report = JSON.parse(log.trim().split('\n').pop()!);
+      expect(report.clip).toBe(r.clip);
+      expect(report.samples).toBe(r.samples);
+      expect(report.morphTargets).toEqual(r.morphTargets);
+      const cliGltf = await loadGltf(new Uint8Array(readFileSync(join(dir, 'cli.glb'))));
+      const cliClip = cliGltf.animations.find((a) => a.name === report.clip)!;
+      expect(cliClip.tracks.map((t) => t.name).sort()).toEqual(clip.tracks.map((t) => t.name).sort());
+      let worst = 0;
+      for (const t of [0, 0.25, 0.5, 0.75, 1]) worst = Math.max(worst, maxError(playAt(cliGltf, cliClip, t, joints), world(t), joints));
+      console.log(`app export vs sketch-express animate on ${entry.model}: ${cliClip.tracks.length} tracks each, max |joint difference| ${worst.toExponential(2)} m over 0…1 s`);
+      expect(worst).toBeLessThan(1e-5);
+    }
     // The button path downloads a file too.
     const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Export GLB', exact: true }).click()]);
     expect(download.suggestedFilename()).toMatch(/\.glb$/);
