@@ -77,7 +77,7 @@
     <joint name="cheek.T.L"/>
     <joint name="cheek.B.L"/>
   </canvas>
-  <canvas id="upperLip" label="Upper lip" x="153" y="505" width="293" height="95"
+  <canvas id="upperLip" label="Upper lip" x="161" y="505" width="278" height="90"
           dx="0.01" dy="0.008" z="tangent" rayHeight="0.004"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
           mirror="">
@@ -91,7 +91,7 @@
     <collider mesh="teeth.upper"/>
     <collider mesh="teeth.lower"/>
   </canvas>
-  <canvas id="lowerLip" label="Lower lip" x="208" y="610" width="185" height="80"
+  <canvas id="lowerLip" label="Lower lip" x="213" y="605" width="173" height="75"
           dx="0.01" dy="0.01" z="tangent" rayHeight="0.004"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
           mirror="" stopAt="upperLip">
@@ -103,7 +103,7 @@
     <collider mesh="teeth.lower"/>
     <collider mesh="teeth.upper"/>
   </canvas>
-  <canvas id="jaw" label="Jaw" x="265" y="700" width="71" height="52"
+  <canvas id="jaw" label="Jaw" x="255" y="690" width="90" height="66"
           dx="0.008" dy="0.02" z="none" rayHeight="0.006"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="">

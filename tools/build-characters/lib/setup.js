@@ -6,7 +6,7 @@ export const DRAWING_WINDOW = { width: 600, height: 760 };
 // rows: [top, bottom] in drawing-window pixels
 const ROWS = {
   brow: [30, 160], upperLid: [175, 270], lowerLid: [280, 355], mid: [370, 490],
-  upperLip: [505, 600], lowerLip: [610, 690], jaw: [700, 752],
+  upperLip: [505, 595], lowerLip: [605, 680], jaw: [690, 756],
 };
 
 export const CANVASES = [
