@@ -65,6 +65,7 @@ export class SetupWizard {
   // ---- open / close -----------------------------------------------------------------------------
 
   show(summary = ''): void {
+    if (!this.app.mainCharacter) return; // still starting
     this.open = true;
     this.summary = summary;
     this.panel.hidden = false;
@@ -291,6 +292,7 @@ export class SetupWizard {
   async importBytes(bytes: Uint8Array, fileName: string): Promise<string> {
     this.app.messages.info(`Reading ${fileName}…`);
     try {
+      await this.app.ready; // a file dropped while the cast loads waits for it
       const model = await importModel(bytes, fileName);
       const taken = new Set([this.app.mainName, ...this.app.characterNames()]);
       const base = fileName.replace(/\.(glb|gltf)$/i, '') || 'Imported';
@@ -560,7 +562,9 @@ export class SetupWizard {
   private render(): void {
     if (!this.open || !this.draft) return;
     ($('wiz-title')).textContent = `Setup · ${this.owner?.entry.name ?? ''}`;
-    this.el.summary.textContent = this.summary || summarise(this.draft, 0);
+    const overlapping = overlaps(this.draft);
+    this.el.summary.textContent = (this.summary || summarise(this.draft, 0)) +
+      (overlapping.length ? ` Overlapping boxes: ${overlapping.join(', ')}; a press where boxes overlap draws on the one whose centre is nearer.` : '');
     this.el.problems.replaceChildren(...this.problems.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
     const list = this.el.list as HTMLSelectElement;
     list.replaceChildren(...this.draft.canvases.map((c) => new Option(`${c.label || c.id} (${c.jointNames.length})`, c.id)));
@@ -676,6 +680,22 @@ export class SetupWizard {
       box.append(l);
     }
   }
+}
+
+/** Pairs of canvases whose boxes overlap (by more than 2 px), by label. */
+export function overlaps(setup: Setup): string[] {
+  const out: string[] = [];
+  const cs = setup.canvases;
+  for (let i = 0; i < cs.length; i++) {
+    for (let k = i + 1; k < cs.length; k++) {
+      const a = cs[i];
+      const b = cs[k];
+      const w = Math.min(a.x + a.width, b.x + b.width) - Math.max(a.x, b.x);
+      const h = Math.min(a.y + a.height, b.y + b.height) - Math.max(a.y, b.y);
+      if (w > 2 && h > 2) out.push(`${a.label || a.id} × ${b.label || b.id}`);
+    }
+  }
+  return out;
 }
 
 function summarise(setup: Setup, skipped: number): string {
