@@ -238,6 +238,7 @@ export class Timeline {
     }
     (this.el.interpolation as HTMLSelectElement).value = this.anim.interpolation;
     (this.el.length as HTMLInputElement).value = String(this.lengthSec);
+    if (document.activeElement !== this.el.name) (this.el.name as HTMLInputElement).value = this.anim.name;
     this.render();
   }
 
@@ -378,7 +379,8 @@ export class Timeline {
     const lengthLabel = document.createElement('label');
     lengthLabel.className = 'field';
     lengthLabel.append(length, ' s');
-    const onion = check('tl-onion', 'Onion skin', this.onion, (v) => { this.onion = v; this.render(); });
+    const onion = check('tl-onion', 'Onion', this.onion, (v) => { this.onion = v; this.render(); });
+    onion.label.title = 'Onion skin: the previous (red) and next (green) keys as ghost curves';
     const g3 = group(fps, interp, lengthLabel, onion.label);
 
     const upload = document.createElement('input');
@@ -401,7 +403,21 @@ export class Timeline {
     blend.append(new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'));
     blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB';
     blend.addEventListener('change', () => { this.blendshapes = blend.value as BlendshapeChoice; });
+    const name = document.createElement('input');
+    name.type = 'text';
+    name.id = 'tl-name';
+    name.className = 'tl-name';
+    name.placeholder = 'Clip name';
+    name.maxLength = 60;
+    name.setAttribute('aria-label', 'Animation name (names the glTF clip and the file)');
+    name.addEventListener('change', () => {
+      const v = name.value.trim();
+      if (v !== this.anim.name) this.host.editAnimation((a) => { a.name = v; });
+    });
+    name.addEventListener('keydown', (e) => { if (e.key === 'Enter') name.blur(); });
+    this.el.name = name;
     const g4 = group(
+      name,
       mkButton('save', 'Save', 'Download the animation file (JSON)', () => this.download()),
       uploadLabel, upload,
       mkButton('export', 'Export GLB', 'Download the character as GLB with this animation as a glTF clip', () => { void this.exportAndDownload(); }),
