@@ -69,6 +69,7 @@ export class Timeline {
   private drag: { pointerId: number; index: number; fromSec: number; toSec: number; handle: HTMLElement; moved: boolean } | null = null;
   private scrubbing: number | null = null;
   private lastExportUrl = '';
+  private lastSampleError = '';
 
   private readonly el: Record<string, HTMLElement> = {};
   private readonly onionSkin: OnionSkin | null;
@@ -116,7 +117,16 @@ export class Timeline {
   setTime(timeSec: number, snap = true): void {
     const t = snap ? snapToFrame(timeSec, this.fps) : Math.min(MAX_ANIMATION_SECONDS, Math.max(0, timeSec));
     this.timeSec = t;
-    const pose = this.sample(t);
+    let pose: Pose | null = null;
+    try {
+      pose = this.sample(t);
+    } catch (e) {
+      // Keys that no longer fit (the setup changed under them): say so once, keep the strokes.
+      this.pause();
+      const text = `The animation cannot be shown at ${formatTime(t)} s: ${(e as Error).message}`;
+      if (text !== this.lastSampleError) this.host.messages.error(text);
+      this.lastSampleError = text;
+    }
     if (pose) this.host.showPose(pose);
     this.render();
   }
