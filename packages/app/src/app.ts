@@ -894,13 +894,13 @@ export class App {
   invalidateDrawing(): void { this.drawing.invalidate(); }
   selectCanvas(id: string): void { this.select(id); }
 
-  /** Adds an imported character and makes it the main one; the strokes stay (they are normalised). */
-  addCharacter(ch: Character): void {
+  /** Adds an imported character, by default as the main one; the strokes stay (they are normalised). */
+  addCharacter(ch: Character, makeMain = true): void {
     this.entries.push(ch.entry);
     this.characters.set(ch.entry.name, ch);
     ($('character') as HTMLSelectElement).append(new Option(ch.entry.name, ch.entry.name));
-    this.useCharacter(ch);
-    this.scheduleSave();
+    this.useCharacter(makeMain ? ch : this.main); // rebuilds the retargeting tiles either way
+    if (makeMain) this.scheduleSave();
   }
 
   /**

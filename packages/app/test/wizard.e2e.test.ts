@@ -310,6 +310,18 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     expect(errors).toEqual([]);
   });
 
+  it('drag-and-drop: a dropped GLB is imported the same way (here one without skin: a message, nothing changes)', async () => {
+    const before = await session();
+    const n = (await api<unknown[]>('messages')).length;
+    await page.evaluate((bytes) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([new Uint8Array(bytes)], 'dropped.glb', { type: 'model/gltf-binary' }));
+      for (const type of ['dragenter', 'dragover', 'drop']) window.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, [...glbWithoutSkin()]);
+    await expect.poll(async () => (await api<{ kind: string; text: string }[]>('messages')).slice(n).find((m) => m.kind === 'error')?.text ?? '').toMatch(/dropped\.glb.*no skin/);
+    expect(await session()).toEqual(before);
+  });
+
   it('fuzz (seed 5): truncated, bit-flipped and garbage bytes → a message, no crash, no hang', async () => {
     const random = rng(5);
     const glb = readFileSync(ROCKETBOX);
@@ -336,5 +348,24 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     expect(Object.keys(await api<Joints>('getJointPositions')).length).toBeGreaterThan(5);
     expect(errors).toEqual([]);
     await shot('9-after-fuzz');
+  });
+
+  it('after a reload the imported models are back with the setups edited in the wizard', async () => {
+    await api('save');
+    await page.reload();
+    await page.waitForFunction(() => (window as any).sketchExpress);
+    await page.evaluate(() => (window as any).sketchExpress.ready);
+    await expect.poll(async () => [await api<string>('getCharacter'), ...await api<string[]>('getCharacters')].sort().join(','), { timeout: 30_000 })
+      .toContain('Male_Adult_08');
+    await expect.poll(async () => [await api<string>('getCharacter'), ...await api<string[]>('getCharacters')].join(','), { timeout: 30_000 })
+      .toContain('makehuman_default_rig');
+    await api('setCharacter', 'Male_Adult_08');
+    const restored = await api<string>('getSetup');
+    // The wizard test moved the cheek joints into canvases it then deleted: the kept setup says so.
+    expect(restored).toContain('Bip01 MUpperLip');
+    expect(restored).not.toContain('Bip01 RCheek');
+    await settle();
+    await shot('10-restored');
+    expect(errors).toEqual([]);
   });
 });

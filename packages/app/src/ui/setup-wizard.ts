@@ -9,6 +9,8 @@ import { applyPositions, applyRest, buildCharacter, type Character } from '../th
 import { importModel } from '../three/import-model.ts';
 import { facialJointNames, JointMarkers } from '../three/joint-markers.ts';
 import { CanvasFrames } from './canvas-frames.ts';
+import { forgetImported, keepImported, listImported, readImportedBytes, type ImportedRecord } from '../state/imported-models.ts';
+import { readValue } from '../state/storage.ts';
 import { $ } from './dom.ts';
 
 interface Rig { joints: RigJoint[]; meshes: string[] }
@@ -40,6 +42,8 @@ export class SetupWizard {
   private readonly el: Record<string, HTMLElement> = {};
   private summary = '';
   private problems: string[] = [];
+  /** Imported characters kept in IndexedDB, by name. */
+  private readonly kept = new Map<string, ImportedRecord>();
 
   constructor(private readonly app: App) {
     this.panel = $('setup-panel');
@@ -58,6 +62,7 @@ export class SetupWizard {
     };
     this.bindFaceView();
     this.bindImport();
+    void app.ready.then(() => this.restoreImported(), () => { /* start-up failed: reported */ });
   }
 
   get isOpen(): boolean { return this.open; }
@@ -147,6 +152,7 @@ export class SetupWizard {
     this.applying = true;
     try {
       this.owner = this.app.replaceSetup(setup);
+      this.keepSetup(this.owner);
       this.problems = [];
       if (ids.has(this.selected)) this.app.selectCanvas(this.selected);
       return true;
@@ -304,6 +310,7 @@ export class SetupWizard {
       // The timeline's GLB export re-reads a character's model; an imported one has no URL.
       (this.app as { modelBytes?: Map<string, Uint8Array> }).modelBytes?.set(name, bytes);
       this.app.addCharacter(ch);
+      this.keep({ name, fileName, setup: serializeSetup(ch.setup), savedAt: Date.now() }, bytes);
       const summary = summarise(model.suggestion.setup, model.suggestion.skipped.length);
       this.show(summary);
       this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.`);
@@ -312,6 +319,54 @@ export class SetupWizard {
       this.importFailed(fileName, e);
       throw e;
     }
+  }
+
+  // ---- imported models survive a reload (state/imported-models.ts) -----------------------------
+
+  private storing: Promise<unknown> = Promise.resolve();
+
+  private keep(record: ImportedRecord, bytes?: Uint8Array): void {
+    this.kept.set(record.name, record);
+    // One write at a time: each rewrites the index.
+    this.storing = this.storing.then(() => keepImported(record, bytes)).then(
+      (dropped) => { for (const n of dropped) this.kept.delete(n); },
+      (e) => this.app.messages.error(`${record.fileName} could not be kept in this browser (${describe(e)}); import it again after a reload.`),
+    );
+  }
+
+  private keepSetup(ch: Character): void {
+    const r = this.kept.get(ch.entry.name);
+    if (r) this.keep({ ...r, setup: serializeSetup(ch.setup) });
+  }
+
+  /** Re-imports the models kept from earlier visits, each with its last setup; the last main character comes back too. */
+  private async restoreImported(): Promise<void> {
+    let list: ImportedRecord[];
+    try { list = await listImported(); } catch { return; /* no IndexedDB: the app said so at start */ }
+    const taken = new Set([this.app.mainName, ...this.app.characterNames()]);
+    for (const r of list) {
+      if (taken.has(r.name)) continue;
+      try {
+        const bytes = await readImportedBytes(r.name);
+        if (!bytes) throw new SketchExpressError('its bytes are gone');
+        const model = await importModel(bytes, r.fileName);
+        const setup = parseSetup(r.setup, { fileName: `${r.name} setup` });
+        const ch = buildCharacter({ name: r.name, model: r.fileName, setup: '(wizard)', description: `Imported from ${r.fileName}` }, model.root, setup);
+        model.root.name = r.name;
+        this.rigs.set(model.root, { joints: model.rig.joints, meshes: [...new Set(model.rig.meshes)] });
+        (this.app as { modelBytes?: Map<string, Uint8Array> }).modelBytes?.set(r.name, bytes);
+        this.app.addCharacter(ch, false);
+        this.kept.set(r.name, r);
+      } catch (e) {
+        this.app.messages.error(`The imported model "${r.name}" could not be restored (${describe(e)}); it was removed from this browser.`);
+        void forgetImported(r.name).catch(() => {});
+      }
+    }
+    try {
+      const session = await readValue('session') as { character?: unknown } | undefined;
+      const name = typeof session?.character === 'string' ? session.character : '';
+      if (this.kept.has(name) && this.app.mainName !== name) await this.app.setCharacter(name);
+    } catch { /* the session stays on the character it started with */ }
   }
 
   private importFailed(fileName: string, e: unknown): void {
@@ -345,6 +400,7 @@ export class SetupWizard {
     this.applying = true;
     try {
       this.owner = this.app.replaceSetup(setup);
+      this.keepSetup(this.owner);
     } finally {
       this.applying = false;
     }
