@@ -218,6 +218,12 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await page.click('#wiz-delete');
     const ids = (await canvases()).map((c) => c.label);
     expect(ids).not.toContain('Right masseter');
+    // A centre canvas has no twin: a message, nothing changes.
+    const setup = await api<string>('getSetup');
+    await page.selectOption('#wiz-canvas-list', 'upperLip');
+    await page.click('#wiz-mirror');
+    expect(await lastError()).toMatch(/Upper lip.*spans both sides/);
+    expect(await api<string>('getSetup')).toBe(setup);
     expect(errors).toEqual([]);
   });
 

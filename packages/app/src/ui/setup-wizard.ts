@@ -211,13 +211,14 @@ export class SetupWizard {
     if (twin.id === c.id) twin.id = `${c.id}Mirror`;
     const existing = this.draft.canvases.findIndex((k) => k.id === twin.id || (c.mirror && k.id === c.mirror));
     if (existing >= 0) twin.id = this.draft.canvases[existing].id;
+    const shared = twin.jointNames.filter((j) => c.jointNames.includes(j));
+    if (shared.length) {
+      this.app.messages.error(`Canvas "${c.label || c.id}" spans both sides or the centre (${shared.join(', ')} would be in both), so it has no mirror twin.`);
+      return;
+    }
     // A joint belongs to one canvas: the twin's joints leave wherever else they were.
     const taken = new Set(twin.jointNames);
     for (const k of this.draft.canvases) if (k !== c && k.id !== twin.id) k.jointNames = k.jointNames.filter((j) => !taken.has(j));
-    if (twin.jointNames.some((j) => c.jointNames.includes(j))) {
-      this.app.messages.error(`Canvas "${c.label}" has no side in its joint names (${c.jointNames.join(', ')}), so its mirror would be itself.`);
-      return;
-    }
     c.mirror = twin.id;
     if (existing >= 0) this.draft.canvases[existing] = twin; else this.draft.canvases.splice(this.draft.canvases.indexOf(c) + 1, 0, twin);
     this.selected = twin.id;
