@@ -55,9 +55,11 @@ export async function exportAnimatedGlb(
   const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR));
   let document: Document;
   try {
-    document = await io.readBinary(bytes);
+    // GLB, or a .gltf with its buffers embedded as data: URIs (what the importer accepts).
+    const glb = bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46; // "glTF"
+    document = glb ? await io.readBinary(bytes) : await io.readJSON({ json: JSON.parse(new TextDecoder().decode(bytes)), resources: {} });
   } catch (e) {
-    throw new SketchExpressError(`${file}: not a readable GLB (${(e as Error).message})`);
+    throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`);
   }
   // The CLI's functions read only the document and the file name of a Model.
   const gltf = { file, document } as unknown as Model;
