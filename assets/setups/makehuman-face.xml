@@ -4,7 +4,7 @@
   <drawingWindow width="600" height="760"/>
   <skin mesh="skin"/>
   <canvas id="browR" label="Right brow" x="61" y="30" width="222" height="130"
-          dx="0.008" dy="0.012" z="tangent" rayHeight="0.006"
+          dx="0.008" dy="0.012" z="tangent"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="browL">
     <joint name="brow.T.R.001"/>
@@ -12,15 +12,15 @@
     <joint name="brow.T.R.003"/>
   </canvas>
   <canvas id="browL" label="Left brow" x="317" y="30" width="222" height="130"
-          dx="0.008" dy="0.012" z="tangent" rayHeight="0.006"
+          dx="0.008" dy="0.012" z="tangent"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="browR">
     <joint name="brow.T.L.003"/>
     <joint name="brow.T.L.002"/>
     <joint name="brow.T.L.001"/>
   </canvas>
-  <canvas id="upperLidR" label="Right upper lid" x="148" y="175" width="83" height="95"
-          dx="0.004" dy="0.014" z="tangent" rayHeight="0.003"
+  <canvas id="upperLidR" label="Right upper lid" x="128" y="175" width="124" height="95"
+          dx="0.004" dy="0.03" z="tangent"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
           mirror="upperLidL" stopAt="lowerLidR">
     <joint name="lid.T.R.003"/>
@@ -28,8 +28,8 @@
     <joint name="lid.T.R.001"/>
     <collider mesh="eye.R"/>
   </canvas>
-  <canvas id="upperLidL" label="Left upper lid" x="368" y="175" width="83" height="95"
-          dx="0.004" dy="0.014" z="tangent" rayHeight="0.003"
+  <canvas id="upperLidL" label="Left upper lid" x="348" y="175" width="124" height="95"
+          dx="0.004" dy="0.03" z="tangent"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
           mirror="upperLidR" stopAt="lowerLidL">
     <joint name="lid.T.L.001"/>
@@ -38,7 +38,7 @@
     <collider mesh="eye.L"/>
   </canvas>
   <canvas id="lowerLidR" label="Right lower lid" x="112" y="280" width="155" height="75"
-          dx="0.004" dy="0.005" z="tangent" rayHeight="0.003"
+          dx="0.004" dy="0.005" z="tangent"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
           mirror="lowerLidL">
     <joint name="lid.B.R.001"/>
@@ -47,7 +47,7 @@
     <collider mesh="eye.R"/>
   </canvas>
   <canvas id="lowerLidL" label="Left lower lid" x="333" y="280" width="155" height="75"
-          dx="0.004" dy="0.005" z="tangent" rayHeight="0.003"
+          dx="0.004" dy="0.005" z="tangent"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
           mirror="lowerLidR">
     <joint name="lid.B.L.003"/>
@@ -55,30 +55,30 @@
     <joint name="lid.B.L.001"/>
     <collider mesh="eye.L"/>
   </canvas>
-  <canvas id="cheekR" label="Right cheek" x="86" y="370" width="82" height="120"
-          dx="0.008" dy="0.008" z="tangent" rayHeight="0.006"
+  <canvas id="cheekR" label="Right cheek" x="49" y="370" width="156" height="120"
+          dx="0.008" dy="0.008" z="tangent"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="cheekL">
     <joint name="cheek.B.R"/>
     <joint name="cheek.T.R"/>
   </canvas>
   <canvas id="nose" label="Nose" x="219" y="394" width="163" height="73"
-          dx="0.006" dy="0.006" z="tangent" rayHeight="0.006"
+          dx="0.006" dy="0.006" z="tangent"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="">
     <joint name="nose.R.001"/>
     <joint name="nose"/>
     <joint name="nose.L.001"/>
   </canvas>
-  <canvas id="cheekL" label="Left cheek" x="432" y="370" width="82" height="120"
-          dx="0.008" dy="0.008" z="tangent" rayHeight="0.006"
+  <canvas id="cheekL" label="Left cheek" x="395" y="370" width="156" height="120"
+          dx="0.008" dy="0.008" z="tangent"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="cheekR">
     <joint name="cheek.T.L"/>
     <joint name="cheek.B.L"/>
   </canvas>
   <canvas id="upperLip" label="Upper lip" x="161" y="505" width="278" height="90"
-          dx="0.01" dy="0.008" z="tangent" rayHeight="0.004"
+          dx="0.01" dy="0.008" z="tangent"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
           mirror="">
     <joint name="lips.R"/>
@@ -92,7 +92,7 @@
     <collider mesh="teeth.lower"/>
   </canvas>
   <canvas id="lowerLip" label="Lower lip" x="213" y="605" width="173" height="75"
-          dx="0.01" dy="0.01" z="tangent" rayHeight="0.004"
+          dx="0.01" dy="0.01" z="tangent"
           collisions="on" collisionDistance="0.0015" collisionHeight="0.002" selfCollision="on"
           mirror="" stopAt="upperLip">
     <joint name="lip.B.R.001"/>
@@ -104,7 +104,7 @@
     <collider mesh="teeth.upper"/>
   </canvas>
   <canvas id="jaw" label="Jaw" x="255" y="690" width="90" height="66"
-          dx="0.008" dy="0.02" z="none" rayHeight="0.006"
+          dx="0.008" dy="0.02" z="none"
           collisions="off" collisionDistance="0" collisionHeight="0" selfCollision="off"
           mirror="">
     <joint name="chin.R"/>

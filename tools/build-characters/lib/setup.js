@@ -12,15 +12,15 @@ const ROWS = {
 export const CANVASES = [
   { id: 'browR', label: 'Right brow', row: 'brow', joints: ['brow.T.R.001', 'brow.T.R.002', 'brow.T.R.003'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browL' },
   { id: 'browL', label: 'Left brow', row: 'brow', joints: ['brow.T.L.003', 'brow.T.L.002', 'brow.T.L.001'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browR' },
-  { id: 'upperLidR', label: 'Right upper lid', row: 'upperLid', joints: ['lid.T.R.003', 'lid.T.R.002', 'lid.T.R.001'], dx: 0.004, dy: 0.014, z: 'tangent', ray: 0.003, collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'upperLidL', stopAt: 'lowerLidR' },
-  { id: 'upperLidL', label: 'Left upper lid', row: 'upperLid', joints: ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003'], dx: 0.004, dy: 0.014, z: 'tangent', ray: 0.003, collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'upperLidR', stopAt: 'lowerLidL' },
-  { id: 'lowerLidR', label: 'Right lower lid', row: 'lowerLid', joints: ['lid.B.R.001', 'lid.B.R.002', 'lid.B.R.003'], dx: 0.004, dy: 0.005, z: 'tangent', ray: 0.003, collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidL' },
-  { id: 'lowerLidL', label: 'Left lower lid', row: 'lowerLid', joints: ['lid.B.L.003', 'lid.B.L.002', 'lid.B.L.001'], dx: 0.004, dy: 0.005, z: 'tangent', ray: 0.003, collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidR' },
+  { id: 'upperLidR', label: 'Right upper lid', row: 'upperLid', joints: ['lid.T.R.003', 'lid.T.R.002', 'lid.T.R.001'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'upperLidL', stopAt: 'lowerLidR' },
+  { id: 'upperLidL', label: 'Left upper lid', row: 'upperLid', joints: ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'upperLidR', stopAt: 'lowerLidL' },
+  { id: 'lowerLidR', label: 'Right lower lid', row: 'lowerLid', joints: ['lid.B.R.001', 'lid.B.R.002', 'lid.B.R.003'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidL' },
+  { id: 'lowerLidL', label: 'Left lower lid', row: 'lowerLid', joints: ['lid.B.L.003', 'lid.B.L.002', 'lid.B.L.001'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidR' },
   { id: 'cheekR', label: 'Right cheek', row: 'mid', joints: ['cheek.B.R', 'cheek.T.R'], dx: 0.008, dy: 0.008, z: 'tangent', mirror: 'cheekL' },
   { id: 'nose', label: 'Nose', row: 'mid', joints: ['nose.R.001', 'nose', 'nose.L.001'], dx: 0.006, dy: 0.006, z: 'tangent' },
   { id: 'cheekL', label: 'Left cheek', row: 'mid', joints: ['cheek.T.L', 'cheek.B.L'], dx: 0.008, dy: 0.008, z: 'tangent', mirror: 'cheekR' },
-  { id: 'upperLip', label: 'Upper lip', row: 'upperLip', joints: ['lips.R', 'lip.T.R.001', 'lip.T.R', 'lip.T', 'lip.T.L', 'lip.T.L.001', 'lips.L'], dx: 0.01, dy: 0.008, z: 'tangent', ray: 0.004, collide: ['teeth.upper', 'teeth.lower'], distance: 0.0015, height: 0.002 },
-  { id: 'lowerLip', label: 'Lower lip', row: 'lowerLip', joints: ['lip.B.R.001', 'lip.B.R', 'lip.B', 'lip.B.L', 'lip.B.L.001'], dx: 0.01, dy: 0.01, z: 'tangent', ray: 0.004, collide: ['teeth.lower', 'teeth.upper'], distance: 0.0015, height: 0.002, stopAt: 'upperLip' },
+  { id: 'upperLip', label: 'Upper lip', row: 'upperLip', joints: ['lips.R', 'lip.T.R.001', 'lip.T.R', 'lip.T', 'lip.T.L', 'lip.T.L.001', 'lips.L'], dx: 0.01, dy: 0.008, z: 'tangent', collide: ['teeth.upper', 'teeth.lower'], distance: 0.0015, height: 0.002 },
+  { id: 'lowerLip', label: 'Lower lip', row: 'lowerLip', joints: ['lip.B.R.001', 'lip.B.R', 'lip.B', 'lip.B.L', 'lip.B.L.001'], dx: 0.01, dy: 0.01, z: 'tangent', collide: ['teeth.lower', 'teeth.upper'], distance: 0.0015, height: 0.002, stopAt: 'upperLip' },
   { id: 'jaw', label: 'Jaw', row: 'jaw', joints: ['chin.R', 'jaw', 'chin.L'], dx: 0.008, dy: 0.02, z: 'none' },
 ];
 
@@ -38,7 +38,9 @@ export function layoutCanvases(joints) {
   const rows = new Map();
   for (const c of CANVASES) {
     const w = windowOf(c, joints);
-    const aspect = (w.x1 - w.x0) / (w.y1 - w.y0);
+    // Canvases follow their window's shape, but never narrower than 1.3 : 1 so there is room to
+    // draw (a tall lid window, made tall so big eyes can close, would give a sliver).
+    const aspect = Math.max(1.3, (w.x1 - w.x0) / (w.y1 - w.y0));
     const centre = cx + ((w.x0 + w.x1) / 2) * pxPerM;
     if (!rows.has(c.row)) rows.set(c.row, []);
     rows.get(c.row).push({ c, aspect, centre });
@@ -78,7 +80,8 @@ export function setupXml(joints) {
     const r = rects.get(c.id);
     const coll = c.collide ? 'on' : 'off';
     lines.push(`  <canvas id="${c.id}" label="${c.label}" x="${r.x}" y="${r.y}" width="${r.width}" height="${r.height}"`);
-    lines.push(`          dx="${fmt(c.dx)}" dy="${fmt(c.dy)}" z="${c.z}" rayHeight="${fmt(c.ray ?? 0.006)}"`);
+    // rayHeight is left to the engine (3% of the face size) unless a canvas needs its own.
+    lines.push(`          dx="${fmt(c.dx)}" dy="${fmt(c.dy)}" z="${c.z}"${c.ray ? ` rayHeight="${fmt(c.ray)}"` : ''}`);
     lines.push(`          collisions="${coll}" collisionDistance="${fmt(c.distance ?? 0)}" collisionHeight="${fmt(c.height ?? 0)}" selfCollision="${coll}"`);
     lines.push(`          mirror="${c.mirror ?? ''}"${c.stopAt ? ` stopAt="${c.stopAt}"` : ''}>`);
     for (const j of c.joints) lines.push(`    <joint name="${j}"/>`);

@@ -15,7 +15,9 @@ const dir = [0, 0, 0];
  * Collision detection (paper §4.2, Figures 6–7), without memory: the joint travels from `from`
  * (its rest position) toward `to`; along s = to − from a ray is cast against each collider. The
  * first hit p_i, less the collision distance, is the collision point p_c, and the joint stops
- * there. Self-collision (`self`, the skin) looks ahead from the target instead (see below). The result
+ * there. Self-collision (`self`, the skin) looks ahead from the target instead (see below).
+ * `skip` is the index of a collider the joint slides on (Z-tangent over an opening): that one is
+ * its surface, not an obstacle. The result
  * depends only on the pose, so re-solving, retargeting and animation give the same answer.
  * Because the ray covers the whole path, a joint that starts outside a closed collider never
  * ends inside it. Returns true when the joint was stopped; `out` gets the final position.
@@ -29,6 +31,7 @@ export function resolveCollision(
   options: CollisionOptions,
   out: Float64Array,
   offset = 0,
+  skip = -1,
 ): boolean {
   const sx = to[0] - from[0];
   const sy = to[1] - from[1];
@@ -44,6 +47,7 @@ export function resolveCollision(
   const far = len + options.distance;
   let allowed = len;
   for (let i = 0; i < colliders.length; i++) {
+    if (i === skip) continue;
     const c = colliders[i];
     if (c.bounds && !segmentHitsBox(from, dir, far, c.bounds, 0)) continue;
     if (c.raycast(from, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);

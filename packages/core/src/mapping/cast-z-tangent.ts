@@ -4,17 +4,22 @@ import type { JointFrame } from './joint-frame.ts';
 const hit = createHit();
 const origin = [0, 0, 0];
 const dir = [0, 0, 0];
+const NONE: readonly Surface[] = [];
 
 /**
  * Stage 2, Z-tangent (paper §4.1, Figure 5). j1 is the joint after Stage 1 (new X, Y, rest Z).
  * p_aux = j1 + n·h; a ray from p_aux along −n meets the reference mesh at the skin point below
  * the new X, Y; the joint goes there plus its rest offset along n. h (frame.height) is the
  * canvas's ray height plus the joint's rest depth, so the ray starts outside the skin even for
- * joints inside the head, and is the same ray that measured the rest offset.
+ * joints inside the head, and is the same ray that measured the rest offset. If that ray finds
+ * nothing (the skin at the new X, Y rises above p_aux), it is cast once more from 4h.
  *
- * When the ray misses within 2h (over the mouth or an eye opening, beyond the silhouette) the
- * joint stays at j1: the new X, Y at its rest depth. Returns false in that case; the result is
- * always finite.
+ * Over an opening of the skin (an eye, the mouth) the ray finds no skin within 2h. Then the same
+ * ray is tried on the `slide` meshes (the canvas's colliders: eyeballs, teeth), and the joint
+ * slides over the first one hit, `gap` above it along that mesh's normal: a lid drawn down
+ * glides over the eyeball and can close. If nothing is hit the joint stays at j1 (the new X, Y
+ * at its rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
+ * the result is always finite.
  */
 export function castZTangent(
   j1: ArrayLike<number>,
@@ -22,30 +27,58 @@ export function castZTangent(
   skin: Surface,
   out: Float64Array,
   offset = 0,
-): boolean {
+  slide: readonly Surface[] = NONE,
+  gap = 0,
+): number {
   const n = frame.normal;
-  // The same height as at rest, so a neutral stroke casts the very ray that measured the offset.
-  const h = frame.height;
-  origin[0] = j1[0] + n[0] * h;
-  origin[1] = j1[1] + n[1] * h;
-  origin[2] = j1[2] + n[2] * h;
   dir[0] = -n[0];
   dir[1] = -n[1];
   dir[2] = -n[2];
-  // Hits far below the expected depth are another layer (the inside of the mouth, the back of
-  // the head) seen through a hole: treat them as misses.
-  if (skin.raycast(origin, dir, 0, 2 * h, hit)) {
-    out[offset] = hit.point[0] + n[0] * frame.offset;
-    out[offset + 1] = hit.point[1] + n[1] * frame.offset;
-    out[offset + 2] = hit.point[2] + n[2] * frame.offset;
-    return true;
+  // First with the rest height, so a neutral stroke casts the very ray that measured the offset;
+  // if the skin at the new X, Y rises above p_aux (the ray then starts inside the head), again
+  // from four times higher. A short ray keeps the hit near j1: a long one along a tilted normal
+  // can land on the cheek or the nose.
+  for (let attempt = 0; attempt < 2; attempt++) {
+    const h = attempt === 0 ? frame.height : 4 * frame.height;
+    origin[0] = j1[0] + n[0] * h;
+    origin[1] = j1[1] + n[1] * h;
+    origin[2] = j1[2] + n[2] * h;
+    // Hits far below the expected depth are another layer (the inside of the mouth, the back of
+    // the head) seen through a hole: treat them as misses. The second ray only looks for skin
+    // above the first one's origin.
+    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * frame.height, hit)) {
+      out[offset] = hit.point[0] + n[0] * frame.offset;
+      out[offset + 1] = hit.point[1] + n[1] * frame.offset;
+      out[offset + 2] = hit.point[2] + n[2] * frame.offset;
+      return 0;
+    }
   }
-  // No skin under the new X, Y: keep Stage 1's position (rest depth). Cheap and continuous
+  // Over an opening: the same two rays against the slide meshes; the nearest hit wins.
+  for (let attempt = 0; attempt < 2; attempt++) {
+    const h = attempt === 0 ? frame.height : 4 * frame.height;
+    origin[0] = j1[0] + n[0] * h;
+    origin[1] = j1[1] + n[1] * h;
+    origin[2] = j1[2] + n[2] * h;
+    let best = -1;
+    let bestDistance = attempt === 0 ? 2 * h : 3 * frame.height;
+    for (let k = 0; k < slide.length; k++) {
+      if (slide[k].raycast(origin, dir, 0, bestDistance, hit) && hit.distance <= bestDistance) {
+        best = k;
+        bestDistance = hit.distance;
+        const lift = Math.max(frame.offset, gap);
+        out[offset] = hit.point[0] + hit.normal[0] * lift;
+        out[offset + 1] = hit.point[1] + hit.normal[1] * lift;
+        out[offset + 2] = hit.point[2] + hit.normal[2] * lift;
+      }
+    }
+    if (best >= 0) return best + 1;
+  }
+  // Nothing under the new X, Y: keep Stage 1's position (rest depth). Cheap and continuous
   // enough at an opening's rim, where the skin sits at about the joint's rest depth.
   out[offset] = j1[0];
   out[offset + 1] = j1[1];
   out[offset + 2] = j1[2];
-  return false;
+  return -1;
 }
 
 /**

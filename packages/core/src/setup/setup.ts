@@ -40,7 +40,7 @@ export interface Canvas {
    * against the other canvas's *posed* joints, so it holds however both are drawn.
    */
   stopAt?: string | null;
-  /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (25% of the face size). */
+  /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (3% of the face size). */
   rayHeight: number | null;
 }
 

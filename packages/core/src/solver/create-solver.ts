@@ -13,6 +13,10 @@ import { computeDeformationWindow, type DeformationWindow } from '../window/defo
 import { POSE_FORMAT, type Pose } from '../pose/pose.ts';
 import type { Vec3 } from '../math.ts';
 
+/** Steps of the surface path when a collider stop must be confirmed (see collideAlongPath). */
+const PATH_STEPS = 8;
+const NO_SURFACES: readonly Surface[] = [];
+
 export type RestJoints = Record<string, ArrayLike<number>> | Map<string, ArrayLike<number>>;
 
 export interface SolverInput {
@@ -158,7 +162,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       if (s) colliders.push(s);
       else warnings.push(`canvas "${c.id}": collider mesh "${m}" not found; collisions with it are off`);
     }
-    const rayHeight = c.rayHeight ?? 0.25 * faceSize;
+    const rayHeight = c.rayHeight ?? 0.03 * faceSize;
     for (let i = 0; i < joints.length; i++) {
       frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight });
     }
@@ -202,6 +206,40 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
   const target = new Float64Array(3);
   const restTmp = new Float64Array(3);
 
+  const free = new Float64Array(3);
+  const prev = new Float64Array(3);
+  const step = new Float64Array(3);
+  const stepXY = new Float64Array(3);
+
+  /**
+   * Walks the joint from rest to its target in PATH_STEPS equal XY steps, each projected onto the
+   * skin (or slid over a collider), and stops it on the first step whose chord meets a collider.
+   * Writes the end position into `out`; returns whether it was stopped. The polyline starts
+   * outside every collider and no chord of it enters one, so the joint never ends inside.
+   */
+  function collideAlongPath(
+    restP: Float64Array,
+    goal: Float64Array,
+    frame: JointFrame,
+    st: CanvasState,
+    options: { distance: number; height: number },
+    out: Float64Array,
+    target: Float64Array,
+  ): boolean {
+    prev.set(restP);
+    for (let k = 1; k <= PATH_STEPS; k++) {
+      const f = k / PATH_STEPS;
+      stepXY[0] = restP[0] + (goal[0] - restP[0]) * f;
+      stepXY[1] = restP[1] + (goal[1] - restP[1]) * f;
+      stepXY[2] = restP[2];
+      const slid = castZTangent(stepXY, frame, skin, step, 0, st.colliders, st.collisionDistance) - 1;
+      if (resolveCollision(prev, step, frame.normal, st.colliders, null, options, out, 0, slid)) return true;
+      prev.set(step);
+    }
+    out.set(target);
+    return false;
+  }
+
   function solveCanvas(st: CanvasState): void {
     const { joints, rest, options: opt } = st;
     if (!st.active) {
@@ -224,22 +262,30 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       j1[0] = st.mapped[2 * i];
       j1[1] = st.mapped[2 * i + 1];
       j1[2] = restTmp[2];
-      if (opt.z === 'tangent') castZTangent(j1, frame, skin, target);
+      let slid = -1;
+      if (opt.z === 'tangent') slid = castZTangent(j1, frame, skin, target, 0, st.colliders, st.collisionDistance) - 1;
       else if (opt.z === 'normal') castZNormal(restTmp, frame, j1[1] - restTmp[1], target);
       else target.set(j1);
       collided[j] = 0;
       if (opt.collisions && (st.colliders.length > 0 || st.canvas.selfCollision)) {
-        const hitSomething = resolveCollision(
-          restTmp,
-          target,
-          frame.normal,
-          st.colliders,
-          st.canvas.selfCollision ? skin : null,
-          { distance: st.collisionDistance, height: st.collisionHeight },
-          positions,
-          3 * j,
-        );
-        collided[j] = hitSomething ? 1 : 0;
+        const options = { distance: st.collisionDistance, height: st.collisionHeight };
+        let stopped = false;
+        free.set(target);
+        if (st.colliders.length > 0) {
+          stopped = resolveCollision(restTmp, target, frame.normal, st.colliders, null, options, free, 0, slid);
+          // A joint sliding over the skin follows a curve, and the straight chord from rest can
+          // dip into a collider the curve never touches (a lid over the eyeball). Confirm the
+          // stop along the surface path: PATH_STEPS short chords between Z-tangent positions.
+          if (stopped && opt.z === 'tangent') stopped = collideAlongPath(restTmp, j1, frame, st, options, free, target);
+        }
+        // Self-collision looks ahead from wherever the joint ended up.
+        if (st.canvas.selfCollision) stopped = resolveCollision(restTmp, free, frame.normal, NO_SURFACES, skin, options, positions, 3 * j) || stopped;
+        else {
+          positions[3 * j] = free[0];
+          positions[3 * j + 1] = free[1];
+          positions[3 * j + 2] = free[2];
+        }
+        collided[j] = stopped ? 1 : 0;
       } else {
         positions[3 * j] = target[0];
         positions[3 * j + 1] = target[1];
@@ -266,7 +312,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         j1[0] = x;
         j1[1] = yc;
         j1[2] = st.rest[3 * i + 2];
-        castZTangent(j1, frames[j], skin, target);
+        castZTangent(j1, frames[j], skin, target, 0, st.colliders, st.collisionDistance);
         positions[3 * j] = target[0];
         positions[3 * j + 1] = target[1];
         positions[3 * j + 2] = target[2];
