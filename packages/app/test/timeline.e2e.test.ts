@@ -376,11 +376,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(back.interpolation).toBe('linear');
   });
 
-  it('reload: the animation is still there', async () => {
+  it('reload: the animation is still there, and the playhead where it was', async () => {
+    await api('setTime', 0.5);
+    await page.waitForTimeout(700); // the timeline's view settings are written 0.5 s after a change
     await api('save');
     await page.reload();
     await page.waitForFunction(() => (window as any).sketchExpress);
     await page.evaluate(() => (window as any).sketchExpress.ready);
+    await page.waitForFunction(() => (window as any).sketchExpress.getTime() === 0.5, null, { timeout: 5000 });
     const anim = await api<AnimationJson>('getAnimation');
     expect(anim.keys.map((k) => k.time)).toEqual([0, 1]);
     await api('setTime', 1);

@@ -23,6 +23,7 @@ import {
   type TimelineAnimation,
 } from '../state/animation.ts';
 import type { BlendshapeChoice, ExportGlbResult } from '../three/export-glb.ts';
+import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
 
@@ -45,6 +46,9 @@ export interface TimelineHost {
 }
 
 const FPS_CHOICES = [12, 15, 24, 25, 30, 48, 50, 60];
+/** IndexedDB key of the timeline's view settings (not undoable, not part of the animation file). */
+const PREFS_KEY = 'timeline';
+const PREFS_DELAY_MS = 500;
 const DEFAULT_LENGTH_SEC = 2;
 
 /**
@@ -70,6 +74,7 @@ export class Timeline {
   private scrubbing: number | null = null;
   private lastExportUrl = '';
   private lastSampleError = '';
+  private prefsTimer = 0;
 
   private readonly el: Record<string, HTMLElement> = {};
   private readonly onionSkin: OnionSkin | null;
@@ -81,6 +86,37 @@ export class Timeline {
     this.build();
     this.bindKeys();
     this.refresh();
+    void this.readPrefs();
+  }
+
+  /**
+   * Playhead, length, loop, onion skin and the export choice come back after a reload. The
+   * playhead is only placed: the strokes shown are the saved session's, which may hold a drawing
+   * not keyed yet.
+   */
+  private async readPrefs(): Promise<void> {
+    let v: unknown;
+    try { v = await readValue(PREFS_KEY); } catch { return; }
+    if (!v || typeof v !== 'object') return;
+    const p = v as Record<string, unknown>;
+    const num = (x: unknown, lo: number, hi: number) => (typeof x === 'number' && Number.isFinite(x) && x >= lo && x <= hi ? x : null);
+    this.lengthSec = num(p.lengthSec, 0.1, MAX_ANIMATION_SECONDS) ?? this.lengthSec;
+    this.timeSec = num(p.timeSec, 0, MAX_ANIMATION_SECONDS) ?? this.timeSec;
+    if (typeof p.loop === 'boolean') this.loop = p.loop;
+    if (typeof p.onion === 'boolean') this.onion = p.onion;
+    if (p.blendshapes === 'none' || p.blendshapes === 'current' || p.blendshapes === 'keys') this.blendshapes = p.blendshapes;
+    (document.getElementById('tl-loop') as HTMLInputElement).checked = this.loop;
+    (document.getElementById('tl-onion') as HTMLInputElement).checked = this.onion;
+    (document.getElementById('tl-blendshapes') as HTMLSelectElement).value = this.blendshapes;
+    this.refresh();
+  }
+
+  private savePrefs(): void {
+    clearTimeout(this.prefsTimer);
+    this.prefsTimer = window.setTimeout(() => {
+      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes };
+      writeValue(PREFS_KEY, prefs).catch(() => { /* view settings only: the session's autosave reports storage trouble */ });
+    }, PREFS_DELAY_MS);
   }
 
   // ---- model -----------------------------------------------------------------------------------
@@ -347,7 +383,7 @@ export class Timeline {
     };
     const play = mkButton('play', '▶ Play', 'Play / pause (Space)', () => this.toggle(), 'Space');
     play.classList.add('primary');
-    const loop = check('tl-loop', 'Loop', this.loop, (v) => { this.loop = v; });
+    const loop = check('tl-loop', 'Loop', this.loop, (v) => { this.loop = v; this.savePrefs(); });
     const time = document.createElement('output');
     time.id = 'tl-time';
     time.className = 'tl-time';
@@ -412,7 +448,7 @@ export class Timeline {
     blend.setAttribute('aria-label', 'Blendshapes in the exported GLB');
     blend.append(new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'));
     blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB';
-    blend.addEventListener('change', () => { this.blendshapes = blend.value as BlendshapeChoice; });
+    blend.addEventListener('change', () => { this.blendshapes = blend.value as BlendshapeChoice; this.savePrefs(); });
     const name = document.createElement('input');
     name.type = 'text';
     name.id = 'tl-name';
@@ -658,6 +694,7 @@ export class Timeline {
     (this.el.save as HTMLButtonElement).disabled = a.keys.length === 0;
     if (this.el.export.textContent === 'Export GLB') (this.el.export as HTMLButtonElement).disabled = a.keys.length === 0;
     this.root.classList.toggle('empty', a.keys.length === 0);
+    this.savePrefs();
     if (this.onionSkin) {
       const { prev, next } = this.onion ? neighbourKeys(a, this.timeSec) : { prev: null, next: null };
       this.onionSkin.draw(this.host.setup, prev?.pose ?? null, next?.pose ?? null);
