@@ -29,6 +29,15 @@ describe('suggestSetup', () => {
     expect(byId.upperLip.selfCollision).toBe(true);
     expect(byId.browR.mirror).toBe('browL');
     expect(skipped.map((s) => s.joint).sort()).toEqual(['eye.L', 'tongue']);
+    // no two canvases overlap on the drawing window (a stroke must land on one canvas)
+    for (const a of setup.canvases) {
+      expect(a.x >= 0 && a.y >= 0 && a.x + a.width <= setup.drawingWindow.width && a.y + a.height <= setup.drawingWindow.height).toBe(true);
+      for (const b of setup.canvases) {
+        if (a === b) continue;
+        const apart = a.x + a.width <= b.x || b.x + b.width <= a.x || a.y + a.height <= b.y || b.y + b.height <= a.y;
+        expect(apart, `${a.id} overlaps ${b.id}`).toBe(true);
+      }
+    }
     // valid for the parser, with the model's joints
     expect(parseSetup(serializeSetup(setup), { jointNames: joints.map((k) => k.name) })).toEqual(setup);
   });

@@ -37,21 +37,21 @@ interface Slot {
   z: ZMode;
 }
 
-/** Where each region's canvas sits on a 600 × 760 drawing window over a front view of the face. */
+/** Where each region's canvas sits on a 600 × 760 drawing window over a front view of the face; no two overlap. */
 const SLOTS: Record<FaceRegion, Slot> = {
-  brows: { label: 'Brows', x: 40, y: 90, width: 520, height: 100, z: 'tangent' },
-  browR: { label: 'Right brow', x: 40, y: 90, width: 230, height: 100, z: 'tangent' },
-  browL: { label: 'Left brow', x: 330, y: 90, width: 230, height: 100, z: 'tangent' },
-  upperLidR: { label: 'Right upper lid', x: 70, y: 205, width: 190, height: 70, z: 'tangent' },
-  upperLidL: { label: 'Left upper lid', x: 340, y: 205, width: 190, height: 70, z: 'tangent' },
-  lowerLidR: { label: 'Right lower lid', x: 70, y: 285, width: 190, height: 60, z: 'tangent' },
-  lowerLidL: { label: 'Left lower lid', x: 340, y: 285, width: 190, height: 60, z: 'tangent' },
-  nose: { label: 'Nose', x: 225, y: 300, width: 150, height: 150, z: 'tangent' },
-  cheekR: { label: 'Right cheek', x: 40, y: 370, width: 170, height: 150, z: 'tangent' },
-  cheekL: { label: 'Left cheek', x: 390, y: 370, width: 170, height: 150, z: 'tangent' },
-  upperLip: { label: 'Upper lip', x: 160, y: 470, width: 280, height: 100, z: 'tangent' },
-  lowerLip: { label: 'Lower lip', x: 160, y: 575, width: 280, height: 90, z: 'tangent' },
-  jaw: { label: 'Jaw', x: 225, y: 675, width: 150, height: 75, z: 'none' },
+  brows: { label: 'Brows', x: 40, y: 60, width: 520, height: 100, z: 'tangent' },
+  browR: { label: 'Right brow', x: 40, y: 60, width: 230, height: 100, z: 'tangent' },
+  browL: { label: 'Left brow', x: 330, y: 60, width: 230, height: 100, z: 'tangent' },
+  upperLidR: { label: 'Right upper lid', x: 80, y: 175, width: 180, height: 70, z: 'tangent' },
+  upperLidL: { label: 'Left upper lid', x: 340, y: 175, width: 180, height: 70, z: 'tangent' },
+  lowerLidR: { label: 'Right lower lid', x: 80, y: 255, width: 180, height: 60, z: 'tangent' },
+  lowerLidL: { label: 'Left lower lid', x: 340, y: 255, width: 180, height: 60, z: 'tangent' },
+  nose: { label: 'Nose', x: 230, y: 325, width: 140, height: 120, z: 'tangent' },
+  cheekR: { label: 'Right cheek', x: 40, y: 330, width: 170, height: 140, z: 'tangent' },
+  cheekL: { label: 'Left cheek', x: 390, y: 330, width: 170, height: 140, z: 'tangent' },
+  upperLip: { label: 'Upper lip', x: 170, y: 480, width: 260, height: 90, z: 'tangent' },
+  lowerLip: { label: 'Lower lip', x: 190, y: 580, width: 220, height: 80, z: 'tangent' },
+  jaw: { label: 'Jaw', x: 230, y: 670, width: 140, height: 75, z: 'none' },
 };
 const ORDER = Object.keys(SLOTS) as FaceRegion[];
 
