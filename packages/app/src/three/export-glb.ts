@@ -1,10 +1,8 @@
 import { sampleAnimation, SketchExpressError, type Animation, type AnimationSolver, type Pose, type Setup, type Vec3 } from '@sketch-express/core';
 import type { Document } from '@gltf-transform/core';
-// The clip and blendshape layout is the CLI's (`sketch-express animate`), so the app's export and
-// the CLI's are the same file for the same animation. These three modules need only glTF-Transform
-// and three's math (their Node-only neighbour read-model.ts is imported for types alone).
-// TODO: they belong in packages/three, shared by both; until then the app reaches into the CLI.
-import type { Model, ModelMesh } from '../../../cli/src/model/read-model.ts';
+// The clip and blendshape layout is the CLI's (`sketch-express animate`): both use the same
+// glTF-Transform helpers from @sketch-express/three/gltf, so the app's export and the CLI's are the
+// same file for the same animation. That entry is imported lazily, on the first export.
 
 export type BlendshapeChoice = 'none' | 'current' | 'keys';
 
@@ -41,10 +39,9 @@ export async function exportAnimatedGlb(
   options: ExportGlbOptions,
 ): Promise<ExportGlbResult> {
   const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
-  const [{ WebIO, Logger }, { addAnimationClip }, { addKeyMorphTargets }] = await Promise.all([
+  const [{ WebIO, Logger }, { addAnimationClip, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
     import('@gltf-transform/core'),
-    import('../../../cli/src/model/add-animation-clip.ts'),
-    import('../../../cli/src/model/add-key-morph-targets.ts'),
+    import('@sketch-express/three/gltf'),
   ]);
   let bytes = model.bytes ?? null;
   if (!bytes) {
@@ -61,8 +58,7 @@ export async function exportAnimatedGlb(
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`);
   }
-  // The CLI's functions read only the document and the file name of a Model.
-  const gltf = { file, document } as unknown as Model;
+  const gltf = describeDocument(document, file);
   const samples = sampleAnimation(animation, solver);
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
   const clip = addAnimationClip(gltf, samples, animation.name || 'animation', tolerance);
@@ -89,7 +85,7 @@ export async function exportAnimatedGlb(
       });
     }
     solver.reset();
-    morphTargets = addKeyMorphTargets(gltf, skinMeshOf(document, setup.skinMesh, file), poses, tolerance).names;
+    morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), poses, tolerance).names;
   }
   const out = await io.writeBinary(document);
   return { bytes: out, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };
@@ -99,20 +95,4 @@ function positionsOf(solver: AnimationSolver): Record<string, Vec3> {
   const out: Record<string, Vec3> = {};
   solver.jointNames.forEach((n, i) => { out[n] = [solver.positions[3 * i], solver.positions[3 * i + 1], solver.positions[3 * i + 2]]; });
   return out;
-}
-
-/** The setup's skin mesh (by mesh or node name), else the skinned mesh with the most indices: the CLI's findSkinMesh. */
-function skinMeshOf(document: Document, name: string | null, file: string): ModelMesh {
-  const nodes = document.getRoot().listNodes().filter((n) => n.getMesh());
-  const meshName = (n: (typeof nodes)[number]) => n.getMesh()!.getName() || n.getName();
-  const size = (n: (typeof nodes)[number]) => n.getMesh()!.listPrimitives().reduce((s, p) => s + (p.getIndices()?.getCount() ?? p.getAttribute('POSITION')?.getCount() ?? 0), 0);
-  let node = name ? nodes.find((n) => meshName(n) === name || n.getName() === name) : undefined;
-  if (name && !node) throw new SketchExpressError(`${file}: the setup's skin mesh "${name}" is not in the model`);
-  if (!node) {
-    const skinned = nodes.filter((n) => n.getSkin());
-    const pool = skinned.length ? skinned : nodes;
-    node = pool.reduce<(typeof nodes)[number] | undefined>((a, b) => (!a || size(b) > size(a) ? b : a), undefined);
-  }
-  if (!node) throw new SketchExpressError(`${file}: the model has no mesh for blendshapes`);
-  return { name: meshName(node), nodeName: node.getName() } as ModelMesh;
 }

@@ -13,9 +13,9 @@ import {
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
-import { addAnimationClip } from '../model/add-animation-clip.ts';
-import { addKeyMorphTargets } from '../model/add-key-morph-targets.ts';
-import { createModelSolver } from '../model/create-model-solver.ts';
+import { addAnimationClip } from '@sketch-express/three/gltf';
+import { addKeyMorphTargets } from '@sketch-express/three/gltf';
+import { createModelSolver } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { posedPositions } from './solve.ts';
 

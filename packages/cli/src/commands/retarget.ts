@@ -3,8 +3,8 @@ import { SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
-import { createModelSolver } from '../model/create-model-solver.ts';
-import { poseModel } from '../model/pose-model.ts';
+import { createModelSolver } from '@sketch-express/three/gltf';
+import { poseModel } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 import { posedPositions } from './solve.ts';
 

@@ -3,8 +3,8 @@ import { SketchExpressError, serializePose, Z_MODES, type Pose, type ResampleMod
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
-import { createModelSolver } from '../model/create-model-solver.ts';
-import { poseModel } from '../model/pose-model.ts';
+import { createModelSolver } from '@sketch-express/three/gltf';
+import { poseModel } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 
 export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json)

@@ -2,7 +2,7 @@ import type { Node, Primitive } from '@gltf-transform/core';
 import { Matrix4 } from 'three';
 import { SketchExpressError, type Vec3 } from '@sketch-express/core';
 import { poseModel } from './pose-model.ts';
-import type { Model, ModelMesh } from './read-model.ts';
+import type { Model, ModelMesh } from './describe-document.ts';
 
 export interface MorphTargetReport {
   mesh: string;

@@ -1,7 +1,7 @@
 import { Matrix4, Vector3 } from 'three';
 import type { Node } from '@gltf-transform/core';
 import type { Vec3 } from '@sketch-express/core';
-import type { Model } from './read-model.ts';
+import type { Model } from './describe-document.ts';
 
 /**
  * Moves joints of the model's document to posed world positions by changing their local

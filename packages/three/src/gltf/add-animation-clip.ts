@@ -1,7 +1,7 @@
 import type { Node } from '@gltf-transform/core';
 import type { AnimationSamples } from '@sketch-express/core';
 import { jointNodes, poseModel } from './pose-model.ts';
-import type { Model } from './read-model.ts';
+import type { Model } from './describe-document.ts';
 
 export interface AnimationClipReport {
   name: string;

@@ -1,6 +1,6 @@
 import { createSolver, type Setup, type Solver, type SolverOptions, type Surface } from '@sketch-express/core';
-import { createBvhSurface } from '@sketch-express/three';
-import { findSkinMesh, type Model } from './read-model.ts';
+import { createBvhSurface } from '../create-bvh-surface.ts';
+import { findSkinMesh, type Model } from './describe-document.ts';
 
 /**
  * Wires a model to the engine: its skin as the reference mesh, the setup's collider meshes,

@@ -1,0 +1,146 @@
+import type { Document, Node, Primitive } from '@gltf-transform/core';
+import { Matrix3, Matrix4, Vector3 } from 'three';
+import { SketchExpressError, type Vec3 } from '@sketch-express/core';
+import type { SurfaceMesh } from '../create-bvh-surface.ts';
+
+export interface ModelMesh extends SurfaceMesh {
+  /** Mesh name, or the node's name when the mesh has none. */
+  name: string;
+  nodeName: string;
+  skinned: boolean;
+  positions: Float32Array;
+  index: Uint32Array;
+  normals: Float32Array | null;
+}
+
+/** What the engine needs from a rigged character, read from glTF. World space, model units, rest. */
+export interface Model {
+  file: string;
+  document: Document;
+  /** Every joint of every skin, by name: rest world position. */
+  joints: Map<string, Vec3>;
+  /** Parent node name of each joint (null at the top of the hierarchy). */
+  jointParents: Map<string, string | null>;
+  meshes: ModelMesh[];
+}
+
+/**
+ * Reads a glTF document's joints (rest world positions from the node hierarchy) and its meshes in
+ * world space at rest: skinned primitives through their skin (joint world × inverse bind matrix),
+ * others through their node's world matrix. Works on any glTF-Transform Document (Node or browser).
+ */
+export function describeDocument(document: Document, file: string): Model {
+  const root = document.getRoot();
+  const joints = new Map<string, Vec3>();
+  const jointParents = new Map<string, string | null>();
+  for (const skin of root.listSkins()) {
+    for (const j of skin.listJoints()) {
+      const w = j.getWorldTranslation();
+      joints.set(j.getName(), [w[0], w[1], w[2]]);
+      jointParents.set(j.getName(), j.getParentNode()?.getName() ?? null);
+    }
+  }
+  const meshes: ModelMesh[] = [];
+  for (const node of root.listNodes()) {
+    const mesh = node.getMesh();
+    if (!mesh) continue;
+    const parts: { positions: Float32Array; normals: Float32Array | null; index: Uint32Array }[] = [];
+    for (const prim of mesh.listPrimitives()) {
+      if (prim.getMode() !== 4) continue; // triangles only
+      parts.push(worldPrimitive(node, prim));
+    }
+    if (!parts.length) continue;
+    meshes.push({ name: mesh.getName() || node.getName(), nodeName: node.getName(), skinned: !!node.getSkin(), ...merge(parts) });
+  }
+  return { file, document, joints, jointParents, meshes };
+}
+
+function worldPrimitive(node: Node, prim: Primitive): { positions: Float32Array; normals: Float32Array | null; index: Uint32Array } {
+  const pos = prim.getAttribute('POSITION');
+  if (!pos) throw new SketchExpressError(`mesh of node "${node.getName()}" has a primitive without POSITION`);
+  const n = pos.getCount();
+  const nor = prim.getAttribute('NORMAL');
+  const positions = new Float32Array(3 * n);
+  const normals = nor ? new Float32Array(3 * n) : null;
+  const skin = node.getSkin();
+  const joints0 = prim.getAttribute('JOINTS_0');
+  const weights0 = prim.getAttribute('WEIGHTS_0');
+  const v = new Vector3();
+  const d = new Vector3();
+  const m = new Matrix4();
+  const nm = new Matrix3();
+  const p = [0, 0, 0];
+  if (skin && joints0 && weights0) {
+    const ibm = skin.getInverseBindMatrices();
+    const jointMats = skin.listJoints().map((j, i) => {
+      const inv = new Matrix4();
+      if (ibm) inv.fromArray(ibm.getElement(i, new Array(16)));
+      return new Matrix4().fromArray(j.getWorldMatrix()).multiply(inv);
+    });
+    const ji = [0, 0, 0, 0];
+    const wi = [0, 0, 0, 0];
+    for (let i = 0; i < n; i++) {
+      joints0.getElement(i, ji);
+      weights0.getElement(i, wi);
+      const e = m.elements;
+      e.fill(0);
+      for (let k = 0; k < 4; k++) {
+        if (wi[k] === 0) continue;
+        const je = jointMats[ji[k]].elements;
+        for (let c = 0; c < 16; c++) e[c] += je[c] * wi[k];
+      }
+      v.fromArray(pos.getElement(i, p)).applyMatrix4(m).toArray(positions, 3 * i);
+      if (nor && normals) {
+        nm.getNormalMatrix(m);
+        d.fromArray(nor.getElement(i, p)).applyMatrix3(nm).normalize().toArray(normals, 3 * i);
+      }
+    }
+  } else {
+    m.fromArray(node.getWorldMatrix());
+    nm.getNormalMatrix(m);
+    for (let i = 0; i < n; i++) {
+      v.fromArray(pos.getElement(i, p)).applyMatrix4(m).toArray(positions, 3 * i);
+      if (nor && normals) d.fromArray(nor.getElement(i, p)).applyMatrix3(nm).normalize().toArray(normals, 3 * i);
+    }
+  }
+  const idx = prim.getIndices();
+  const index = idx ? Uint32Array.from(idx.getArray() as ArrayLike<number>) : Uint32Array.from({ length: n }, (_, i) => i);
+  return { positions, normals, index };
+}
+
+function merge(parts: { positions: Float32Array; normals: Float32Array | null; index: Uint32Array }[]) {
+  if (parts.length === 1) return parts[0];
+  const vCount = parts.reduce((s, p) => s + p.positions.length, 0);
+  const iCount = parts.reduce((s, p) => s + p.index.length, 0);
+  const positions = new Float32Array(vCount);
+  const normals = parts.every((p) => p.normals) ? new Float32Array(vCount) : null;
+  const index = new Uint32Array(iCount);
+  let vo = 0;
+  let io = 0;
+  for (const p of parts) {
+    positions.set(p.positions, vo);
+    if (normals && p.normals) normals.set(p.normals, vo);
+    for (let i = 0; i < p.index.length; i++) index[io + i] = p.index[i] + vo / 3;
+    vo += p.positions.length;
+    io += p.index.length;
+  }
+  return { positions, normals, index };
+}
+
+/** The mesh to use as skin: the setup's named mesh, else the skinned mesh with most triangles. */
+export function findSkinMesh(model: Model, name: string | null): ModelMesh {
+  if (name) {
+    const m = model.meshes.find((k) => k.name === name || k.nodeName === name);
+    if (!m) {
+      throw new SketchExpressError(
+        `${model.file}: the setup's skin mesh "${name}" is not in the model; it has ${model.meshes.map((k) => `"${k.name}"`).join(', ') || 'no meshes'}`,
+        { file: model.file },
+      );
+    }
+    return m;
+  }
+  const skinned = model.meshes.filter((m) => m.skinned);
+  const pool = skinned.length ? skinned : model.meshes;
+  if (!pool.length) throw new SketchExpressError(`${model.file}: the model has no triangle mesh`, { file: model.file });
+  return pool.reduce((a, b) => (b.index.length > a.index.length ? b : a));
+}
