@@ -1,5 +1,5 @@
 import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshBasicMaterial, Ray, Raycaster, Triangle, Vector3 } from 'three';
-import { MeshBVH } from 'three-mesh-bvh';
+import { MeshBVH, SAH } from 'three-mesh-bvh';
 import { computeBounds, type Surface, type SurfaceHit } from '@sketch-express/core';
 
 /** Triangle mesh in world space: flat positions, optional index and vertex normals. */
@@ -40,7 +40,8 @@ export function createBvhSurface(mesh: SurfaceMesh, options: SurfaceOptions = {}
   const vertexCount = mesh.positions.length / 3;
   if (mesh.index) geometry.setIndex(new BufferAttribute(vertexCount > 65535 ? Uint32Array.from(mesh.index) : Uint16Array.from(mesh.index), 1));
   const useBvh = options.bvh !== false;
-  const bvh = useBvh ? new MeshBVH(geometry) : null;
+  // SAH splits trace ~10–20% faster than the default centre split on a head; building costs a few ms once.
+  const bvh = useBvh ? new MeshBVH(geometry, { strategy: SAH }) : null;
   const pos = geometry.attributes.position as BufferAttribute;
   const triangleCount = geometry.index ? geometry.index.count / 3 : pos.count / 3;
 
