@@ -238,28 +238,7 @@ export function geodesicBlur(W, nj, positions, nb, sigma) {
   const out = new Float64Array(W.length);
   const dist = new Float64Array(nv).fill(Infinity);
   const touched = [];
-  const heap = []; // [d, v]
-  const push = (d, v) => {
-    heap.push([d, v]);
-    let i = heap.length - 1;
-    while (i > 0) { const p = (i - 1) >> 1; if (heap[p][0] <= heap[i][0]) break; [heap[p], heap[i]] = [heap[i], heap[p]]; i = p; }
-  };
-  const pop = () => {
-    const top = heap[0], last = heap.pop();
-    if (heap.length) {
-      heap[0] = last;
-      let i = 0;
-      for (;;) {
-        const l = 2 * i + 1, r = l + 1;
-        let m = i;
-        if (l < heap.length && heap[l][0] < heap[m][0]) m = l;
-        if (r < heap.length && heap[r][0] < heap[m][0]) m = r;
-        if (m === i) break;
-        [heap[m], heap[i]] = [heap[i], heap[m]]; i = m;
-      }
-    }
-    return top;
-  };
+  const { heap, push, pop } = minHeap();
   const edge = (a, b) => Math.hypot(positions[3 * a] - positions[3 * b], positions[3 * a + 1] - positions[3 * b + 1], positions[3 * a + 2] - positions[3 * b + 2]);
   for (let v = 0; v < nv; v++) {
     dist[v] = 0; touched.push(v); push(0, v);
@@ -282,6 +261,36 @@ export function geodesicBlur(W, nj, positions, nb, sigma) {
   W.set(out);
 }
 
+/**
+ * A binary min-heap of [key, value] pairs for the Dijkstra walks below (the order of equal keys is
+ * part of what makes rebuilds byte-identical, so both walks share this one).
+ */
+function minHeap() {
+  const heap = [];
+  const push = (d, v) => {
+    heap.push([d, v]);
+    let i = heap.length - 1;
+    while (i > 0) { const p = (i - 1) >> 1; if (heap[p][0] <= heap[i][0]) break; [heap[p], heap[i]] = [heap[i], heap[p]]; i = p; }
+  };
+  const pop = () => {
+    const top = heap[0], last = heap.pop();
+    if (heap.length) {
+      heap[0] = last;
+      let i = 0;
+      for (;;) {
+        const l = 2 * i + 1, r = l + 1;
+        let m = i;
+        if (l < heap.length && heap[l][0] < heap[m][0]) m = l;
+        if (r < heap.length && heap[r][0] < heap[m][0]) m = r;
+        if (m === i) break;
+        [heap[m], heap[i]] = [heap[i], heap[m]]; i = m;
+      }
+    }
+    return top;
+  };
+  return { heap, push, pop };
+}
+
 // The largest function below each facial joint's weight that changes by at most `L` per metre
 // along any mesh edge (a distance transform seeded with the weights); `head` takes what is cut
 // off, so the weights still sum to one.
@@ -292,28 +301,7 @@ export function lipschitzEnvelope(W, nj, positions, nb, L) {
   for (let j = 1; j < nj; j++) {
     for (let v = 0; v < nv; v++) U[v] = W[v * nj + j];
     // vertices in increasing order of U; a bucket-free Dijkstra with a sorted array is enough
-    const heap = [];
-    const push = (d, v) => {
-      heap.push([d, v]);
-      let i = heap.length - 1;
-      while (i > 0) { const p = (i - 1) >> 1; if (heap[p][0] <= heap[i][0]) break; [heap[p], heap[i]] = [heap[i], heap[p]]; i = p; }
-    };
-    const pop = () => {
-      const top = heap[0], last = heap.pop();
-      if (heap.length) {
-        heap[0] = last;
-        let i = 0;
-        for (;;) {
-          const l = 2 * i + 1, r = l + 1;
-          let m = i;
-          if (l < heap.length && heap[l][0] < heap[m][0]) m = l;
-          if (r < heap.length && heap[r][0] < heap[m][0]) m = r;
-          if (m === i) break;
-          [heap[m], heap[i]] = [heap[i], heap[m]]; i = m;
-        }
-      }
-      return top;
-    };
+    const { heap, push, pop } = minHeap();
     for (let v = 0; v < nv; v++) if (U[v] < 1) push(U[v], v);
     while (heap.length) {
       const [d, u] = pop();
