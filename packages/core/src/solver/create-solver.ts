@@ -1,5 +1,5 @@
 import { SketchExpressError } from '../errors.ts';
-import { resolveCollision } from '../collision/resolve-collision.ts';
+import { resolveCollision, type CollisionOptions } from '../collision/resolve-collision.ts';
 import { clampToCurveSide, restSide } from '../collision/stop-at-curve.ts';
 import { castZNormal, castZTangent } from '../mapping/cast-z-tangent.ts';
 import { computeJointFrame, type JointFrame } from '../mapping/joint-frame.ts';
@@ -57,9 +57,10 @@ interface CanvasState {
   window: DeformationWindow;
   mapped: Float64Array;
   colliders: Surface[];
-  rayHeight: number;
   collisionDistance: number;
   collisionHeight: number;
+  /** Both of the above, as resolveCollision takes them (built once: no allocation per event). */
+  collision: CollisionOptions;
   /** The canvas this one stops at (setup stopAt), its joints left to right, and each joint's rest side of it. */
   stopAt: CanvasState | null;
   sides: Int8Array;
@@ -177,9 +178,9 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       window: { min: [0, 0], max: [0, 0] },
       mapped: new Float64Array(2 * joints.length),
       colliders,
-      rayHeight,
       collisionDistance: c.collisionDistance ?? 0.01 * faceSize,
       collisionHeight: c.collisionHeight ?? 0.015 * faceSize,
+      collision: { distance: c.collisionDistance ?? 0.01 * faceSize, height: c.collisionHeight ?? 0.015 * faceSize },
       stopAt: null,
       sides: new Int8Array(joints.length),
     };
@@ -222,7 +223,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     goal: Float64Array,
     frame: JointFrame,
     st: CanvasState,
-    options: { distance: number; height: number },
+    options: CollisionOptions,
     out: Float64Array,
     target: Float64Array,
   ): boolean {
@@ -268,7 +269,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       else target.set(j1);
       collided[j] = 0;
       if (opt.collisions && (st.colliders.length > 0 || st.canvas.selfCollision)) {
-        const options = { distance: st.collisionDistance, height: st.collisionHeight };
+        const options = st.collision;
         let stopped = false;
         free.set(target);
         if (st.colliders.length > 0) {
