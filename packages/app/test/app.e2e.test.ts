@@ -270,9 +270,8 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await page.evaluate(() => (window as any).sketchExpress.ready);
     expect(await api('getPose')).toEqual(pose);
     const back = await api<Joints>('getJointPositions');
-    // The strokes come back exactly; the joints within 0.2 mm: where a collision stopped a joint,
-    // the core remembers the direction it came from, so a fresh solve may stop it a hair apart.
-    for (const [name, p] of Object.entries(joints)) for (let k = 0; k < 3; k++) expect(Math.abs(back[name][k] - p[k]), name).toBeLessThan(2e-4);
+    // The strokes come back exactly, and so do the joints: the solve depends only on the pose.
+    for (const [name, p] of Object.entries(joints)) for (let k = 0; k < 3; k++) expect(Math.abs(back[name][k] - p[k]), name).toBeLessThan(1e-9);
     expect(await page.locator('#library li[data-pose="Smile"]').count()).toBe(1);
     await shot('07-reloaded');
   });
