@@ -5,16 +5,19 @@ import { sphereMesh } from './sphere-mesh.ts';
 
 describe('curveHeightAt / clampToCurveSide', () => {
   const pos = [0, 0, 0, 1, 1, 0, 2, 0, 0];
-  it('interpolates the polyline and is NaN outside it', () => {
+  it('interpolates the polyline, holds its end heights for a quarter of its width, and is NaN beyond', () => {
     expect(curveHeightAt(pos, [0, 1, 2], 0.5)).toBe(0.5);
     expect(curveHeightAt(pos, [0, 1, 2], 1.5)).toBe(0.5);
+    expect(curveHeightAt([0, 2, 0, 1, 1, 0, 2, 3, 0], [0, 1, 2], 2.4)).toBe(3); // within 0.5 of the right end
+    expect(curveHeightAt([0, 2, 0, 1, 1, 0, 2, 3, 0], [0, 1, 2], -0.5)).toBe(2);
+    expect(curveHeightAt(pos, [0, 1, 2], 2.6)).toBeNaN();
     expect(curveHeightAt(pos, [0, 1, 2], 3)).toBeNaN();
   });
   it('clamps only joints on the wrong side', () => {
     expect(clampToCurveSide(pos, [0, 1, 2], 1, 2, -1, 0.1)).toBe(0.9); // below the curve: at most 1 − gap
     expect(clampToCurveSide(pos, [0, 1, 2], 1, 0.5, -1, 0.1)).toBe(0.5);
     expect(clampToCurveSide(pos, [0, 1, 2], 1, 0.5, 1, 0.1)).toBe(1.1);
-    expect(clampToCurveSide(pos, [0, 1, 2], 5, 9, -1, 0.1)).toBe(9); // outside: free
+    expect(clampToCurveSide(pos, [0, 1, 2], 5, 9, -1, 0.1)).toBe(9); // far outside: free
   });
 });
 

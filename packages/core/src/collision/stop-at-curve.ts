@@ -1,8 +1,19 @@
 /**
  * Height of a polyline at x: the posed joints `order` of another canvas (indices into flat x,y,z
- * `positions`, left to right) joined in XY. NaN outside the polyline's X range.
+ * `positions`, left to right) joined in XY. Past either end the end's height holds for a quarter
+ * of the polyline's width (where two lids meet at the eye corners, each curve's end joints lie a
+ * little beyond the other's); further out the result is NaN.
  */
 export function curveHeightAt(positions: ArrayLike<number>, order: ArrayLike<number>, x: number): number {
+  let minX = Infinity;
+  let maxX = -Infinity;
+  let yMin = NaN;
+  let yMax = NaN;
+  for (let i = 0; i < order.length; i++) {
+    const px = positions[3 * order[i]];
+    if (px < minX) [minX, yMin] = [px, positions[3 * order[i] + 1]];
+    if (px > maxX) [maxX, yMax] = [px, positions[3 * order[i] + 1]];
+  }
   for (let i = 0; i + 1 < order.length; i++) {
     const a = order[i];
     const b = order[i + 1];
@@ -15,6 +26,9 @@ export function curveHeightAt(positions: ArrayLike<number>, order: ArrayLike<num
     const yb = positions[3 * b + 1];
     return hi - lo < 1e-12 ? Math.min(ya, yb) : ya + ((yb - ya) * (x - xa)) / (xb - xa);
   }
+  const margin = 0.25 * (maxX - minX);
+  if (x < minX && x >= minX - margin) return yMin;
+  if (x > maxX && x <= maxX + margin) return yMax;
   return NaN;
 }
 
