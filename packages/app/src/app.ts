@@ -896,6 +896,14 @@ export class App {
 
   /** Adds an imported character, by default as the main one; the strokes stay (they are normalised). */
   addCharacter(ch: Character, makeMain = true): void {
+    if (makeMain) {
+      // Canvas settings are kept per canvas id; a canvas with no stroke yet takes the imported
+      // setup's own d, z and collisions instead of those of the character it replaces.
+      for (const c of ch.setup.canvases) {
+        const s = this.doc.canvases[c.id];
+        if (s && !s.editPoints) Object.assign(s, { dx: c.dx, dy: c.dy, z: c.z, collisions: c.collisions });
+      }
+    }
     this.entries.push(ch.entry);
     this.characters.set(ch.entry.name, ch);
     ($('character') as HTMLSelectElement).append(new Option(ch.entry.name, ch.entry.name));

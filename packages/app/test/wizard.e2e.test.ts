@@ -143,9 +143,12 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       const browC = list.find((c) => c.id === brow)!;
       expect(upper, list.map((c) => c.id).join(', ')).toBeTruthy();
       expect(browC).toBeTruthy();
+      // A canvas without a stroke takes the imported setup's own d, not the previous character's
+      // for the same canvas id (the upper lip keeps the stroke drawn before, and its d).
+      const proposed = Number(/<canvas id="lowerLip"[^>]* dx="([^"]+)"/.exec(await api<string>('getSetup'))![1]);
+      await page.locator('#canvas-select').selectOption('lowerLip');
+      await expect.poll(() => page.locator('#dx-out').textContent()).toBe(`${(proposed * 1000).toFixed(1)} mm`);
       const rest = await api<Joints>('getJointPositions');
-      // The auto-setup's cheek boxes overlap the lip boxes' ends; a press there goes to the nearer
-      // centre, so the stroke starts inside the lip box only.
       await drawStroke(upper, (u) => [0.2 + 0.6 * u, 0.1 + 0.65 * Math.sin(Math.PI * u)]);
       const smile = await api<Joints>('getJointPositions');
       expect(moved(smile, rest, upper.jointNames)).toBeGreaterThan(1e-4);
