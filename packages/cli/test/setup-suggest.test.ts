@@ -3,6 +3,9 @@ import { existsSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Document, NodeIO } from '@gltf-transform/core';
 import { parseSetup } from '@sketch-express/core';
+import { createModelSolver } from '@sketch-express/three/gltf';
+import { readModelBytes } from '../src/model/read-model.ts';
+import { readFileSync } from 'node:fs';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
 
 const RIGS = ['Male_Adult_08.glb', 'makehuman_default_rig.glb'].map((f) => join(FIXTURES, f));
@@ -32,6 +35,21 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
         expect(joints[corner].posed[1]).toBeGreaterThan(joints[corner].rest[1]);
       }
       for (const b of brow.jointNames) expect(joints[b].posed[1]).toBeGreaterThan(joints[b].rest[1]);
+    });
+  }
+
+  for (const rig of RIGS) {
+    it(`${rig.split('/').pop()}: the neutral curve gives the rest face within 0.1 mm with the auto-setup (joints inside the head too)`, async () => {
+      // Regression: the MakeHuman lids sit at the eyeball's centre, 12 mm inside; their rest
+      // offset was measured with a different ray than the solve cast, and the neutral was 28 mm off.
+      const s = await runCli(['setup', 'suggest', rig]);
+      const model = await readModelBytes(new Uint8Array(readFileSync(rig)), rig);
+      const solver = createModelSolver(model, parseSetup(s.stdout));
+      for (const c of solver.setup.canvases) solver.setEditPoints(c.id, solver.neutralEditPoints(c.id));
+      solver.solve();
+      let worst = 0;
+      for (let i = 0; i < solver.positions.length; i++) worst = Math.max(worst, Math.abs(solver.positions[i] - solver.restPositions[i]));
+      expect(worst).toBeLessThan(1e-4);
     });
   }
 

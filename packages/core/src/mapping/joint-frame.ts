@@ -39,12 +39,21 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   const signed = (rest[0] - hit.point[0]) * nx + (rest[1] - hit.point[1]) * ny + (rest[2] - hit.point[2]) * nz;
   const h = rayHeight + Math.max(0, -signed);
   out.height = h;
-  origin[0] = rest[0] + nx * h;
-  origin[1] = rest[1] + ny * h;
-  origin[2] = rest[2] + nz * h;
   dir[0] = -nx;
   dir[1] = -ny;
   dir[2] = -nz;
-  out.offset = skin.raycast(origin, dir, 0, 2 * h, hit) ? hit.distance - h : signed;
+  // Exactly the rays castZTangent casts (from h, then from 4h down to h), so that a neutral stroke
+  // finds the same skin point and lands on the rest position.
+  for (let attempt = 0; attempt < 2; attempt++) {
+    const H = attempt === 0 ? h : 4 * h;
+    origin[0] = rest[0] + nx * H;
+    origin[1] = rest[1] + ny * H;
+    origin[2] = rest[2] + nz * H;
+    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * h, hit)) {
+      out.offset = hit.distance - H;
+      return out;
+    }
+  }
+  out.offset = signed;
   return out;
 }
