@@ -1,4 +1,5 @@
-import { SketchExpressError, fileLabel } from '../errors.ts';
+import { SketchExpressError } from '../errors.ts';
+import { readJsonInput } from '../json-input.ts';
 import { parsePose } from '../pose/parse-pose.ts';
 import type { Interpolation, Keyframe } from './keyframe.ts';
 import {
@@ -20,19 +21,7 @@ import {
  * a setup is checked when sampling (sampleAnimation).
  */
 export function parseAnimation(input: string | unknown, fileName?: string): Animation {
-  const where = fileLabel(fileName);
-  const fail = (msg: string): never => {
-    throw new SketchExpressError(`${where}${msg}`, { file: fileName });
-  };
-  let data: unknown = input;
-  if (typeof input === 'string') {
-    if (input.length > MAX_ANIMATION_BYTES) fail(`animation is ${input.length} characters; the limit is ${MAX_ANIMATION_BYTES}`);
-    try {
-      data = JSON.parse(input);
-    } catch (e) {
-      fail(`not valid JSON (${(e as Error).message})`);
-    }
-  }
+  const { data, fail } = readJsonInput(input, fileName, MAX_ANIMATION_BYTES, 'animation');
   if (!isObject(data)) return fail('an animation must be a JSON object');
   if (data.format !== undefined && data.format !== ANIMATION_FORMAT) fail(`format is ${show(data.format)}, expected "${ANIMATION_FORMAT}"`);
   if (data.version !== 1) fail(`unsupported animation version ${show(data.version)}, expected 1`);

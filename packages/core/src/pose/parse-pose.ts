@@ -1,4 +1,4 @@
-import { SketchExpressError, fileLabel } from '../errors.ts';
+import { readJsonInput } from '../json-input.ts';
 import { Z_MODES, type ZMode } from '../setup/setup.ts';
 import { POSE_FORMAT, type CanvasPose, type Pose } from './pose.ts';
 
@@ -6,19 +6,7 @@ export const MAX_POSE_BYTES = 16 * 1024 * 1024;
 
 /** Reads a pose from JSON text or an already parsed value; errors name the file and the field. */
 export function parsePose(input: string | unknown, fileName?: string): Pose {
-  const where = fileLabel(fileName);
-  const fail = (msg: string): never => {
-    throw new SketchExpressError(`${where}${msg}`, { file: fileName });
-  };
-  let data: unknown = input;
-  if (typeof input === 'string') {
-    if (input.length > MAX_POSE_BYTES) fail(`pose is ${input.length} characters; the limit is ${MAX_POSE_BYTES}`);
-    try {
-      data = JSON.parse(input);
-    } catch (e) {
-      fail(`not valid JSON (${(e as Error).message})`);
-    }
-  }
+  const { data, fail } = readJsonInput(input, fileName, MAX_POSE_BYTES, 'pose');
   if (!isObject(data)) return fail('a pose must be a JSON object');
   if (data.format !== undefined && data.format !== POSE_FORMAT) fail(`format is ${JSON.stringify(data.format)}, expected "${POSE_FORMAT}"`);
   if (data.version !== 1) fail(`unsupported pose version ${JSON.stringify(data.version)}, expected 1`);

@@ -1,4 +1,4 @@
-import { SketchExpressError, fileLabel } from '../errors.ts';
+import { readJsonInput } from '../json-input.ts';
 
 /** A strokes file entry: one stroke on one canvas, flat x,y canvas pixels (y down). */
 export interface CanvasStroke {
@@ -14,19 +14,7 @@ export const MAX_STROKES_BYTES = 64 * 1024 * 1024;
  * as when drawing again replaces a canvas's stroke.
  */
 export function parseStrokes(input: string | unknown, fileName?: string): CanvasStroke[] {
-  const where = fileLabel(fileName);
-  const fail = (msg: string): never => {
-    throw new SketchExpressError(`${where}${msg}`, { file: fileName });
-  };
-  let data: unknown = input;
-  if (typeof input === 'string') {
-    if (input.length > MAX_STROKES_BYTES) fail(`strokes file is ${input.length} characters; the limit is ${MAX_STROKES_BYTES}`);
-    try {
-      data = JSON.parse(input);
-    } catch (e) {
-      fail(`not valid JSON (${(e as Error).message})`);
-    }
-  }
+  const { data, fail } = readJsonInput(input, fileName, MAX_STROKES_BYTES, 'strokes file');
   if (typeof data !== 'object' || data === null || !Array.isArray((data as { strokes?: unknown }).strokes)) {
     fail('expected {"strokes": [{"canvas": "<id>", "points": [[x, y], ...]}]}');
   }
