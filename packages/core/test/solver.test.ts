@@ -93,7 +93,7 @@ describe('createSolver on a sphere head', () => {
     expect(Math.hypot(...moved)).toBeCloseTo(expected, 4);
     // parallel to n
     expect(moved[0] * n[0] + moved[1] * n[1] + moved[2] * n[2]).toBeCloseTo(expected, 4);
-    const f = solver.getJointPosition('flat' === 'flat' ? 'f' : 'f');
+    const f = solver.getJointPosition('f');
     expect(f[2]).toBe(REST.f[2]);
     expect(f[0]).toBeGreaterThan(REST.f[0]);
   });
