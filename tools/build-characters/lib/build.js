@@ -21,7 +21,10 @@ const DM_TO_M = 0.1;
 export const WEIGHT_GRADIENT_LIMIT = 95;
 // Weight smoothing (rig.js smoothWeights): geodesic Gaussian blur, Lipschitz envelope per joint
 // (per metre along edges), local relaxation of what is still too steep, then 4 influences.
-export const WEIGHT_SMOOTHING = { sigma: 0.005, envelope: 50, limit: WEIGHT_GRADIENT_LIMIT };
+// The lightest smoothing that meets the limit keeps the most of each joint's own weight under
+// it: with (3 mm, 80 /m) a blink's lid margin follows its joints by 71–111 % (was 21–94 % with
+// (5 mm, 50 /m)), so the eye closes.
+export const WEIGHT_SMOOTHING = { sigma: 0.003, envelope: 80, limit: WEIGHT_GRADIENT_LIMIT };
 
 const toLinear = (c) => c.map((v) => Math.pow(v, 2.2));
 

@@ -2,7 +2,7 @@
 // they always match the data the GLBs were built from.
 import { MPFB } from './makehuman.js';
 import { CAST } from './cast.js';
-import { WEIGHT_GRADIENT_LIMIT } from './build.js';
+import { WEIGHT_GRADIENT_LIMIT, WEIGHT_SMOOTHING } from './build.js';
 
 export function provenance({ zip, version, wheel, sha256, infos }) {
   const cc0 = zip.readText(`${MPFB}/LICENSE.md`);
@@ -62,10 +62,11 @@ The derived GLBs are released under CC0 as well (the project's own code is MIT).
 4. Joints: Rigify metarig points (placed by base-mesh vertex indices, so they follow every shape),
    snapped onto the skin (lip and lid joints onto the nearest front-facing skin next to the lip
    seam / lid margin). Skin weights: the Rigify DEF weights (not MakeHuman's \`mhmask-*\` masks)
-   redistributed onto those joints, blurred over geodesic distance (sigma 5 mm), capped by a
-   Lipschitz envelope, normalised, at most 4 influences (\`head\` plus 3), and relaxed until no
-   joint's weight changes faster than ${WEIGHT_GRADIENT_LIMIT} per metre on any triangle — so a 10 mm move of one
-   joint, in any direction, cannot flip a triangle (1 − 0.01 × ${WEIGHT_GRADIENT_LIMIT} > 0).
+   redistributed onto those joints, blurred over geodesic distance (sigma ${WEIGHT_SMOOTHING.sigma * 1000} mm), capped by a
+   Lipschitz envelope (${WEIGHT_SMOOTHING.envelope} per metre), normalised, at most 4 influences (\`head\` plus 3), and relaxed
+   until no facial joint's weight changes faster than ${WEIGHT_GRADIENT_LIMIT} per metre on any triangle — so a 10 mm
+   move of one joint, in any direction, cannot flip a triangle (1 − 0.01 × ${WEIGHT_GRADIENT_LIMIT} > 0). Every facial
+   joint is a child of \`head\`, so moving \`head\` moves the whole skin rigidly.
 5. The 52 Face Units as sparse morph targets on \`skin\` (and on \`teeth.*\` / \`tongue\` where they
    move them; the \`eyeLook*\` turns of the eye helpers as rotations of the eyeballs), names in
    \`mesh.extras.targetNames\`.

@@ -338,7 +338,12 @@ function keepHeadAnd3(W, nv, nj) {
   }
 }
 
-/** Max over joints and triangles of the tangential weight gradient, and the offending vertices. */
+/**
+ * Max over the facial joints (index ≥ 1) and triangles of the tangential weight gradient, and the
+ * offending vertices. `head` (joint 0) is left out: every facial joint is its child, so moving
+ * `head` moves the whole skin rigidly, and a facial joint's move displaces the skin by that
+ * joint's weight alone — only the facial weights' gradients can flip a triangle.
+ */
 export function weightSteepness(W, nj, positions, indices, limit) {
   let worst = 0;
   const bad = new Set();
@@ -346,7 +351,7 @@ export function weightSteepness(W, nj, positions, indices, limit) {
   const nt = indices.length / 3;
   for (let t = 0; t < nt; t++) {
     const [a, b, c] = [indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]];
-    for (let j = 0; j < nj; j++) {
+    for (let j = 1; j < nj; j++) {
       const wa = W[a * nj + j], wb = W[b * nj + j], wc = W[c * nj + j];
       if (wa === wb && wb === wc) continue;
       const g = triangleGradient(positions, indices, t, wa, wb, wc);
@@ -357,12 +362,35 @@ export function weightSteepness(W, nj, positions, indices, limit) {
   return { worst, bad, badTriangles };
 }
 
+// A triangle the relaxation cannot fix (a sliver at the lip corner or a lid margin): each facial
+// joint too steep on it has its weights there pulled towards their smallest value, just enough to
+// meet the limit, and `head` takes the difference. Zero weights stay zero (no new influence) and
+// only the steep joint and `head` change, so the neighbourhood is barely touched.
+function contractSteep(W, nj, positions, indices, triangles, limit) {
+  for (const t of triangles) {
+    const vs = [indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]];
+    for (let j = 1; j < nj; j++) {
+      const w = vs.map((v) => W[v * nj + j]);
+      if (w[0] === w[1] && w[1] === w[2]) continue;
+      const g = triangleGradient(positions, indices, t, w[0], w[1], w[2]);
+      if (g <= limit) continue;
+      const lo = Math.min(...w), c = (0.98 * limit) / g;
+      vs.forEach((v, k) => {
+        const next = lo + c * (w[k] - lo);
+        W[v * nj] += w[k] - next;
+        W[v * nj + j] = next;
+      });
+    }
+  }
+}
+
 /**
- * Smooth the weights (Laplacian, then locally where still too steep), keeping ≤ 4 influences
- * and unit sums, until no joint's weight changes faster than `limit` per metre on any triangle.
- * `pinned` vertices keep their weights (e.g. none); returns the final steepness.
+ * Smooth the weights (geodesic blur, Lipschitz envelope, then local relaxation where still too
+ * steep and, for what relaxation cannot fix, `contractSteep`), keeping ≤ 4 influences and unit
+ * sums, until no facial joint's weight changes faster than `limit` per metre on any triangle.
+ * Returns the final steepness and the number of passes.
  */
-export function smoothWeights(W, positions, indices, { sigma = 0, envelope = 0, limit = 95, maxPasses = 300, flattenAfter = 150, lambda = 0.5 } = {}) {
+export function smoothWeights(W, positions, indices, { sigma = 0, envelope = 0, limit = 95, maxPasses = 300, contractAfter = 40, lambda = 0.5 } = {}) {
   const nj = JOINT_NAMES.length;
   const nv = positions.length / 3;
   const nb = adjacency(nv, indices);
@@ -393,25 +421,16 @@ export function smoothWeights(W, positions, indices, { sigma = 0, envelope = 0, 
   if (envelope > 0) lipschitzEnvelope(W, nj, positions, nb, envelope);
   let st = weightSteepness(W, nj, positions, indices, limit);
   dbg('blur + 4 influences + envelope: worst', st.worst.toFixed(1), 'bad', st.bad.size);
-  // what is left (slivers, and head where several cut joints meet): relax there, re-cut and
-  // re-envelope
+  // what is left (slivers, and where several cut joints meet): relax there, re-cut and
+  // re-envelope; after `contractAfter` passes, contract the triangles still too steep
   let passes = 0;
   while (st.bad.size && passes < maxPasses) {
     const region = new Set(st.bad);
     for (const v of st.bad) for (const u of nb[v]) region.add(u);
-    relax([...region].sort((a, b) => a - b), lambda);
-    if (passes >= flattenAfter) {
-      // slivers: one common weight for the offending triangle's three vertices
-      for (const t of st.badTriangles) {
-        const vs = [indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]];
-        for (let j = 0; j < nj; j++) {
-          const m = (W[vs[0] * nj + j] + W[vs[1] * nj + j] + W[vs[2] * nj + j]) / 3;
-          for (const v of vs) W[v * nj + j] = m;
-        }
-      }
-    }
+    if (passes < contractAfter) relax([...region].sort((a, b) => a - b), lambda);
+    else contractSteep(W, nj, positions, indices, st.badTriangles, limit);
     keepHeadAnd3(W, nv, nj);
-    if (envelope > 0 && passes % 10 === 9 && passes < flattenAfter) lipschitzEnvelope(W, nj, positions, nb, envelope);
+    if (envelope > 0 && passes % 10 === 9 && passes < contractAfter) lipschitzEnvelope(W, nj, positions, nb, envelope);
     st = weightSteepness(W, nj, positions, indices, limit);
     passes++;
   }

@@ -107,20 +107,46 @@ describe('GLB files', () => {
     expect(worst).toBeLessThanOrEqual(0.001);
   });
 
+  // the skin point a joint sits on must follow it: smoothing that levels a joint's weight away
+  // leaves a control that does nothing (Walter's lower lip and Milo's lids once had < 0.05)
+  it('give every facial joint at least 0.3 of its own weight on the skin vertex under it', () => {
+    for (const c of cast) {
+      const s = c.meshes.get('skin')!;
+      const nv = s.positions.length / 3;
+      c.jointNames.forEach((n, j) => {
+        if (j === 0) return;
+        const q = c.jointWorld.get(n)!;
+        let best = 0, bd = Infinity;
+        for (let v = 0; v < nv; v++) {
+          const d = Math.hypot(s.positions[3 * v] - q[0], s.positions[3 * v + 1] - q[1], s.positions[3 * v + 2] - q[2]);
+          if (d < bd) { bd = d; best = v; }
+        }
+        let own = 0;
+        for (let k = 0; k < 4; k++) if (s.joints[4 * best + k] === j) own += s.weights[4 * best + k];
+        expect(own, `${c.name} ${n}`).toBeGreaterThanOrEqual(0.3);
+      });
+    }
+  });
+
   it('flip no skin triangle when any single joint moves 10 mm along ±X, ±Y or ±Z', () => {
     const dirs = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]];
     for (const c of cast) {
       const s = c.meshes.get('skin')!;
       c.jointNames.forEach((n, j) => {
+        // a node's translation moves its subtree: moving `head` moves every facial joint with it
+        const moved = n === 'head' ? [j, ...c.headChildren.map((m) => c.jointNames.indexOf(m))] : [j];
+        expect(moved.every((k) => k >= 0)).toBe(true);
         for (const d of dirs) {
-          const posed = skinTranslate(s.positions, s.joints, s.weights, new Map([[j, d.map((x) => x * 0.01)]]));
+          const offsets = new Map(moved.map((k) => [k, d.map((x) => x * 0.01)]));
+          const posed = skinTranslate(s.positions, s.joints, s.weights, offsets);
           expect(flippedTriangles(s.positions, posed, s.indices).length, `${c.name} ${n} ${d}`).toBe(0);
         }
       });
     }
   });
 
-  it('keep every joint weight gradient under 100 /m, so no 10 mm move in any direction flips a triangle', () => {
+  // `head` is left out: its move is rigid (above), so only the facial weights' gradients matter
+  it('keep every facial joint weight gradient under 100 /m, so no 10 mm move in any direction flips a triangle', () => {
     for (const c of cast) {
       const s = c.meshes.get('skin')!;
       const nv = s.positions.length / 3, nj = c.jointNames.length;
@@ -129,7 +155,7 @@ describe('GLB files', () => {
       let worst = 0;
       for (let t = 0; t < s.indices.length / 3; t++) {
         const [a, b, cc] = [s.indices[3 * t], s.indices[3 * t + 1], s.indices[3 * t + 2]];
-        for (let j = 0; j < nj; j++) {
+        for (let j = 1; j < nj; j++) {
           const wa = W[a * nj + j], wb = W[b * nj + j], wc = W[cc * nj + j];
           if (wa === wb && wb === wc) continue;
           worst = Math.max(worst, triangleGradient(s.positions, s.indices, t, wa, wb, wc));
