@@ -3,14 +3,20 @@
  * (a) incremental: one canvas re-solved from a growing stroke, Z-tangent + collisions (what the
  *     app does on every pointer move); (b) full solve of every canvas; (c) the same full solve with
  *     three's built-in brute-force raycast, in the same run, as the baseline.
+ * (d) heap bytes allocated per incremental event, with the real surfaces and with their answers
+ *     replayed from a tape (what the engine itself allocates).
  * Model: the default bundled character when present, else the MakeHuman rig from ../shared.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { PerformanceObserver } from 'node:perf_hooks';
+import { setFlagsFromString } from 'node:v8';
+import { runInNewContext } from 'node:vm';
 import { parseSetup, type Solver } from '@sketch-express/core';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
+import { createSurfaceTape } from './replay-surface.ts';
 
 const json = process.argv.includes('--json');
 
@@ -60,20 +66,59 @@ const setup = parseSetup(readFileSync(setupFile, 'utf8'), { fileName: setupFile 
 // Collisions on everywhere, so the benchmark pays for them.
 const collide = { ...setup, canvases: setup.canvases.map((c) => ({ ...c, collisions: true, selfCollision: true })) };
 const fast = createModelSolver(model, collide);
-const naive = createModelSolver(model, collide, {}, false);
+const naive = createModelSolver(model, collide, {}, { bvh: false });
 
 const strokes = new Map<string, Float64Array[]>();
 for (const c of setup.canvases) strokes.set(c.id, Array.from({ length: 16 }, (_, k) => stroke(c.width, c.height, 120, k)));
 const busiest = setup.canvases.reduce((a, b) => (b.jointNames.length > a.jointNames.length ? b : a));
 // Incremental: the stroke grows point by point as the pen moves.
 const growing = stroke(busiest.width, busiest.height, 400, 1);
-const incremental = time((i) => {
-  const n = 2 + (i % 398);
-  fast.setStroke(busiest.id, growing.subarray(0, 2 * n));
-  fast.solve();
-}, 20000);
+const penEvent = (solver: Solver, i: number): void => {
+  solver.setStroke(busiest.id, growing.subarray(0, 2 * (2 + (i % 398))));
+  solver.solve();
+};
+const incremental = time((i) => penEvent(fast, i), 20000);
 const full = time((i) => fullSolve(fast, strokes, i), 2000);
 const naiveFull = time((i) => fullSolve(naive, strokes, i), 20);
+
+// (d) Allocation: heap growth over windows of events between which no garbage collection ran
+// (collections are observed and such windows dropped); the median window, per event.
+setFlagsFromString('--expose-gc');
+const gc = runInNewContext('gc') as () => void;
+const gcTimes: number[] = [];
+const gcObserver = new PerformanceObserver((list) => { for (const e of list.getEntries()) gcTimes.push(e.startTime, e.startTime + e.duration); });
+gcObserver.observe({ entryTypes: ['gc'] });
+const WARM = 400, WINDOW = 50, WINDOWS = 15;
+async function bytesPerEvent(solver: Solver): Promise<number> {
+  for (let i = 0; i < WARM; i++) penEvent(solver, i);
+  const perEvent: number[] = [];
+  for (let w = 0; w < WINDOWS; w++) {
+    gc();
+    await new Promise((r) => setImmediate(r)); // let the observer see the forced collection first
+    gcTimes.length = 0;
+    const t0 = performance.now();
+    const h0 = process.memoryUsage().heapUsed;
+    for (let i = 0; i < WINDOW; i++) penEvent(solver, WARM + w * WINDOW + i);
+    const h1 = process.memoryUsage().heapUsed;
+    const t1 = performance.now();
+    await new Promise((r) => setImmediate(r));
+    if (gcTimes.some((t) => t >= t0 && t <= t1)) continue;
+    perEvent.push((h1 - h0) / WINDOW);
+  }
+  if (!perEvent.length) return NaN;
+  return perEvent.sort((a, b) => a - b)[perEvent.length >> 1];
+}
+const tape = createSurfaceTape(400_000);
+const recorded = createModelSolver(model, collide, {}, { wrap: (s) => tape.record(s) });
+const allocReal = await bytesPerEvent(recorded);
+const replayed = createModelSolver(model, collide, {}, { wrap: (s) => tape.replay(s.bounds) });
+const allocEngine = await bytesPerEvent(replayed);
+gcObserver.disconnect();
+for (const name of recorded.jointNames) {
+  const a = recorded.positions, b = replayed.positions;
+  const j = recorded.jointNames.indexOf(name);
+  for (let k = 0; k < 3; k++) if (a[3 * j + k] !== b[3 * j + k]) throw new Error(`bench: the replayed solve differs from the recorded one at joint ${name}`);
+}
 
 const joints = setup.canvases.reduce((s, c) => s + c.jointNames.length, 0);
 const skinTris = Math.max(...model.meshes.map((m) => m.index.length / 3));
@@ -89,6 +134,9 @@ for (const [name, t] of rows) {
 }
 const speedup = percentile(naiveFull, 50) / percentile(full, 50);
 console.log(`speedup (brute-force full p50 / BVH full p50): ${speedup.toFixed(0)}×`);
+const queriesPerEvent = tape.queries / (2 * (WARM + WINDOW * WINDOWS)); // both runs asked the same
+console.log(`heap allocated per incremental event: ${allocEngine.toFixed(0)} B in the engine (surface answers replayed), ` +
+  `${allocReal.toFixed(0)} B with three-mesh-bvh's raycastFirst (~${queriesPerEvent.toFixed(1)} surface queries per event)`);
 if (json) {
   console.log(
     JSON.stringify({
@@ -96,6 +144,7 @@ if (json) {
       fullUs: { p50: percentile(full, 50), p99: percentile(full, 99) },
       naiveFullUs: { p50: percentile(naiveFull, 50) },
       speedup,
+      allocBytesPerEvent: { engine: allocEngine, withBvh: allocReal },
     }),
   );
 }

@@ -36,7 +36,7 @@ export function resolveCollision(
   const sx = to[0] - from[0];
   const sy = to[1] - from[1];
   const sz = to[2] - from[2];
-  const len = Math.hypot(sx, sy, sz);
+  const len = Math.sqrt(sx * sx + sy * sy + sz * sz); // Math.hypot boxes its result: this runs per event
   out[offset] = to[0];
   out[offset + 1] = to[1];
   out[offset + 2] = to[2];

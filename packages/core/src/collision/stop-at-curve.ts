@@ -11,8 +11,15 @@ export function curveHeightAt(positions: ArrayLike<number>, order: ArrayLike<num
   let yMax = NaN;
   for (let i = 0; i < order.length; i++) {
     const px = positions[3 * order[i]];
-    if (px < minX) [minX, yMin] = [px, positions[3 * order[i] + 1]];
-    if (px > maxX) [maxX, yMax] = [px, positions[3 * order[i] + 1]];
+    // plain assignments: a destructuring swap builds an array on every call (this runs per event)
+    if (px < minX) {
+      minX = px;
+      yMin = positions[3 * order[i] + 1];
+    }
+    if (px > maxX) {
+      maxX = px;
+      yMax = positions[3 * order[i] + 1];
+    }
   }
   for (let i = 0; i + 1 < order.length; i++) {
     const a = order[i];

@@ -2,19 +2,27 @@ import { createSolver, type Setup, type Solver, type SolverOptions, type Surface
 import { createBvhSurface } from '../create-bvh-surface.ts';
 import { findSkinMesh, type Model } from './describe-document.ts';
 
+export interface ModelSurfaceOptions {
+  /** false = three's brute-force raycast (the benchmark baseline). Default true. */
+  bvh?: boolean;
+  /** Wraps each surface the solver gets (skin and colliders), e.g. to count or record its casts. */
+  wrap?: (surface: Surface, meshName: string) => Surface;
+}
+
 /**
  * Wires a model to the engine: its skin as the reference mesh, the setup's collider meshes,
- * its rest joints. `bvh: false` uses three's brute-force raycast (benchmark baseline).
+ * its rest joints.
  */
-export function createModelSolver(model: Model, setup: Setup, options: Partial<SolverOptions> = {}, bvh = true): Solver {
+export function createModelSolver(model: Model, setup: Setup, options: Partial<SolverOptions> = {}, surfaces: ModelSurfaceOptions = {}): Solver {
+  const { bvh = true, wrap = (s: Surface) => s } = surfaces;
   const skinMesh = findSkinMesh(model, setup.skinMesh);
-  const skin = createBvhSurface(skinMesh, { bvh });
+  const skin = wrap(createBvhSurface(skinMesh, { bvh }), skinMesh.name);
   const colliders: Record<string, Surface> = {};
   for (const c of setup.canvases) {
     for (const name of c.colliders) {
       if (colliders[name]) continue;
       const m = model.meshes.find((k) => k.name === name || k.nodeName === name);
-      if (m) colliders[name] = createBvhSurface(m, { bvh });
+      if (m) colliders[name] = wrap(createBvhSurface(m, { bvh }), name);
     }
   }
   return createSolver({ setup, restJoints: model.joints, skin, colliders }, options);

@@ -2,6 +2,6 @@
 // a separate entry point so the app's main bundle does not carry glTF-Transform.
 export { describeDocument, findSkinMesh, type Model, type ModelMesh } from './describe-document.ts';
 export { poseModel, jointNodes } from './pose-model.ts';
-export { createModelSolver } from './create-model-solver.ts';
+export { createModelSolver, type ModelSurfaceOptions } from './create-model-solver.ts';
 export { addAnimationClip, type AnimationClipReport } from './add-animation-clip.ts';
 export { addKeyMorphTargets, type MorphTargetReport } from './add-key-morph-targets.ts';
