@@ -6,6 +6,13 @@ import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow } from './ui/drawing-window.ts';
 import { checkDoc, cloneDoc, completeDoc, emptyDoc, History, sameDoc, type Doc } from './state/doc.ts';
+
+/** One undo step: the doc and the main character's setup at that time. */
+interface HistoryState {
+  doc: Doc;
+  character: string;
+  setup: Setup;
+}
 import { deleteValue, readValue, writeValue } from './state/storage.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button } from './ui/dom.ts';
@@ -57,7 +64,10 @@ export class App {
   private main!: Character;
   private targets: Character[] = [];
   private doc: Doc = emptyDoc();
-  private readonly history = new History();
+  /** Undo steps: the doc, and the main character's setup (the wizard's edits are undoable too). */
+  private readonly history = new History<HistoryState>((s) => structuredClone(s));
+  /** The main setup as it was when a continuous setup edit (a canvas drag in the wizard) began. */
+  private pendingSetup: Setup | null = null;
   /** Doc snapshot taken when a continuous edit (slider drag) began. */
   private pending: Doc | null = null;
   /** Live, uncommitted edit points (canvas-normalised) while a stroke or drag is in progress. */
@@ -360,9 +370,13 @@ export class App {
 
   /** Records an undo step from `before` to the current doc, and saves. */
   private commit(before: Doc, _what: string): void {
-    if (!sameDoc(before, this.doc)) this.history.push(before);
+    if (!sameDoc(before, this.doc)) this.history.push({ doc: before, character: this.main.entry.name, setup: this.main.setup });
     this.refreshControls();
     this.scheduleSave();
+  }
+
+  private historyState(): HistoryState {
+    return { doc: this.doc, character: this.main.entry.name, setup: this.main.setup };
   }
 
   /** Changes the doc; `live` edits (slider drags) share one undo step until a final call. */
@@ -379,16 +393,29 @@ export class App {
   }
 
   undo(): void {
-    const prev = this.history.undo(this.doc);
-    if (!prev) return;
-    this.doc = prev;
-    this.afterHistory();
+    const prev = this.history.undo(this.historyState());
+    if (prev) this.restore(prev);
   }
 
   redo(): void {
-    const next = this.history.redo(this.doc);
-    if (!next) return;
-    this.doc = next;
+    const next = this.history.redo(this.historyState());
+    if (next) this.restore(next);
+  }
+
+  /**
+   * Back to a recorded state: its setup first when it differs (a wizard edit; only for the
+   * character it was made on, still the main one), then its doc, since a setup change adjusts
+   * the doc.
+   */
+  private restore(state: HistoryState): void {
+    if (state.character === this.main.entry.name && JSON.stringify(state.setup) !== JSON.stringify(this.main.setup)) {
+      try {
+        this.replaceSetup(state.setup, false);
+      } catch (e) {
+        this.messages.error(`The earlier setup could not be restored: ${(e as Error).message}`);
+      }
+    }
+    this.doc = state.doc;
     this.afterHistory();
   }
 
@@ -917,8 +944,17 @@ export class App {
    * canvases whose joint count changed lose their stroke. Throws, changing nothing, when the
    * character lacks joints the setup names.
    */
-  replaceSetup(setup: Setup): Character {
+  /**
+   * The wizard is about to change the main setup in place while a canvas is dragged: the undo
+   * step made on release must go back to the setup from before the drag.
+   */
+  beginSetupEdit(): void {
+    this.pendingSetup ??= structuredClone(this.main.setup);
+  }
+
+  replaceSetup(setup: Setup, record = true): Character {
     const old = this.main;
+    const before: HistoryState = { doc: cloneDoc(this.doc), character: old.entry.name, setup: this.pendingSetup ?? structuredClone(old.setup) };
     applyRest(old);
     let ch: Character;
     try {
@@ -927,10 +963,11 @@ export class App {
       applyPositions(old, old.solver.positions);
       throw e;
     }
-    const before = new Map(old.setup.canvases.map((c) => [c.id, c]));
+    this.pendingSetup = null;
+    const prevCanvases = new Map(old.setup.canvases.map((c) => [c.id, c]));
     for (const c of setup.canvases) {
       const s = this.doc.canvases[c.id];
-      const prev = before.get(c.id);
+      const prev = prevCanvases.get(c.id);
       if (!s || !prev) continue;
       if (prev.dx !== c.dx || prev.dy !== c.dy) { s.dx = c.dx; s.dy = c.dy; }
       if (prev.z !== c.z) s.z = c.z;
@@ -944,6 +981,7 @@ export class App {
     this.faceCamera.position.copy(position);
     this.controls.target.copy(target);
     this.controls.update();
+    if (record && JSON.stringify(before.setup) !== JSON.stringify(ch.setup)) this.history.push(before);
     this.refreshControls();
     this.scheduleSave();
     return ch;

@@ -208,6 +208,19 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await page.mouse.up();
     const after = (await canvases()).find((c) => c.label === 'Right masseter')!;
     expect(after.rect.width).toBeGreaterThan(before.rect.width + 20);
+    // Setup edits undo like strokes, one step each: the resize (one step for the whole drag),
+    // then the mirror; redo brings both back.
+    const masseter = async () => (await canvases()).find((c) => c.label === 'Right masseter')!;
+    const hasTwin = async () => (await canvases()).some((c) => c.jointNames.includes('Bip01 LMasseter'));
+    await page.keyboard.press('Control+z');
+    await expect.poll(async () => (await masseter()).rect.width).toBeCloseTo(before.rect.width, 0);
+    expect(await hasTwin()).toBe(true);
+    await page.keyboard.press('Control+z');
+    await expect.poll(hasTwin).toBe(false);
+    await page.keyboard.press('Control+Shift+z');
+    await expect.poll(hasTwin).toBe(true);
+    await page.keyboard.press('Control+Shift+z');
+    await expect.poll(async () => (await masseter()).rect.width).toBeCloseTo(after.rect.width, 0);
     await page.waitForTimeout(300);
     await shot('4-mirrored-placed');
     // Draw on the new canvas while setting up: the face moves.
@@ -221,6 +234,11 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await page.click('#wiz-delete');
     const ids = (await canvases()).map((c) => c.label);
     expect(ids).not.toContain('Right masseter');
+    // Undo brings the last deleted canvas back with its joints; redo deletes it again.
+    await page.click('#undo');
+    await expect.poll(async () => (await canvases()).find((c) => c.label === 'Right masseter')?.jointNames).toEqual(['Bip01 RCheek', 'Bip01 RMasseter']);
+    await page.click('#redo');
+    await expect.poll(async () => (await canvases()).map((c) => c.label)).not.toContain('Right masseter');
     // A centre canvas has no twin: a message, nothing changes.
     const setup = await api<string>('getSetup');
     await page.selectOption('#wiz-canvas-list', 'upperLip');

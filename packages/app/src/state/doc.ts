@@ -65,28 +65,31 @@ export function checkDoc(value: unknown): Doc {
   return d;
 }
 
-/** Linear undo history of whole-doc snapshots (a doc is a few kB; snapshots keep undo exact). */
-export class History {
-  private past: Doc[] = [];
-  private future: Doc[] = [];
-  constructor(private readonly limit = 200) {}
+/**
+ * Linear undo history of whole snapshots (a doc with its setup is a few kB; snapshots keep undo
+ * exact). `clone` copies a state so later edits cannot reach into the history.
+ */
+export class History<T> {
+  private past: T[] = [];
+  private future: T[] = [];
+  constructor(private readonly clone: (state: T) => T, private readonly limit = 200) {}
 
   /** Records `before` as the state to come back to. */
-  push(before: Doc): void {
-    this.past.push(cloneDoc(before));
+  push(before: T): void {
+    this.past.push(this.clone(before));
     if (this.past.length > this.limit) this.past.shift();
     this.future.length = 0;
   }
-  undo(current: Doc): Doc | null {
+  undo(current: T): T | null {
     const prev = this.past.pop();
-    if (!prev) return null;
-    this.future.push(cloneDoc(current));
+    if (prev === undefined) return null;
+    this.future.push(this.clone(current));
     return prev;
   }
-  redo(current: Doc): Doc | null {
+  redo(current: T): T | null {
     const next = this.future.pop();
-    if (!next) return null;
-    this.past.push(cloneDoc(current));
+    if (next === undefined) return null;
+    this.past.push(this.clone(current));
     return next;
   }
   get canUndo(): boolean { return this.past.length > 0; }

@@ -106,7 +106,12 @@ export class SetupWizard {
   private appChanged(): void {
     if (this.applying) return;
     const ch = this.app.mainCharacter;
-    if (this.open && ch !== this.owner) this.adopt(ch);
+    if (ch !== this.owner) {
+      // The same character rebuilt outside the wizard (undo or redo of a setup edit): an
+      // imported model keeps that setup for the next visit too.
+      if (this.owner && ch.entry.name === this.owner.entry.name) this.keepSetup(ch);
+      if (this.open) this.adopt(ch);
+    }
     const id = this.app.selectedCanvas;
     if (id && id !== this.selected && this.draft?.canvases.some((c) => c.id === id)) this.selected = id;
     if (this.open) this.render();
@@ -264,7 +269,10 @@ export class SetupWizard {
     // While dragging, move the live canvas too so the drawing window follows; the solver and the
     // picture are rebuilt on release.
     const shown = this.owner?.setup.canvases.find((k) => k.id === c.id);
-    if (shown) Object.assign(shown, { x: c.x, y: c.y, width: c.width, height: c.height });
+    if (shown) {
+      this.app.beginSetupEdit(); // the undo step on release goes back to before the drag
+      Object.assign(shown, { x: c.x, y: c.y, width: c.width, height: c.height });
+    }
     this.app.invalidateDrawing();
     this.renderFields();
     if (!live) this.apply();
