@@ -330,7 +330,7 @@ describe.skipIf(!HAVE_MH)('animate on the MakeHuman rig', () => {
     ['a missing animation', 'nope.json', /^error: nope\.json: cannot read \(no such file\)\n$/],
     ['malformed JSON', 'broken.json', /^error: broken\.json: not valid JSON \(/],
     ['unsorted key times', 'unsorted.json', /^error: unsorted\.json: keys\[2\]\.time is 0\.5, before keys\[1\]\.time 0\.71; keys must be sorted by time\n$/],
-    ['a key on a canvas the setup lacks', 'nose.json', /^error: nose\.json: keys\[1\]\.pose: the pose has canvases this setup lacks: "nose"\n$/],
+    ['a key on a canvas the setup lacks', 'nose.json', /^error: nose\.json: keys\[1\]\.pose: the pose has canvases this setup lacks: "nose" \(made on another rig\? --transfer carries it over by canvas id\)\n$/],
   ];
   for (const [what, file, re] of inputErrors) {
     it(`exit 1 for ${what}: one error line, no output file`, async () => {

@@ -37,6 +37,8 @@ export {
   type RestJoints,
 } from './solver/create-solver.ts';
 export { solvePose } from './retarget/solve-pose.ts';
+export { transferEditPoints } from './retarget/transfer-edit-points.ts';
+export { transferPose, type PoseTransferReport, type TransferTarget } from './retarget/transfer-pose.ts';
 
 export type { Keyframe, Interpolation } from './animation/keyframe.ts';
 export { samplePose, type NeutralCanvas } from './animation/sample-pose.ts';

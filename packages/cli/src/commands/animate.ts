@@ -17,10 +17,10 @@ import { addAnimationClip } from '@sketch-express/three/gltf';
 import { addKeyMorphTargets } from '@sketch-express/three/gltf';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
-import { posedPositions } from './solve.ts';
+import { posedPositions, TRANSFER_HINT } from './solve.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
-    [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--json]
+    [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--transfer] [--json]
     or --out-dir D [...] A.glb B.glb ...   (the same animation on many models)`;
 
 /** Relative to the face size: 1e-6 of a 0.2 m face is 0.2 µm, far below float32 precision at 1 m. */
@@ -32,6 +32,8 @@ interface AnimateOptions {
   animation: Animation;
   fps: number | undefined;
   blendshapes: boolean;
+  /** Keys made on another rig are carried over by canvas id (transferPose). */
+  transfer: boolean;
   solverOptions: Partial<SolverOptions>;
 }
 
@@ -68,6 +70,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
       z: { type: 'string' },
       collisions: { type: 'string' },
       json: { type: 'boolean' },
+      transfer: { type: 'boolean' },
     },
     true,
   );
@@ -97,6 +100,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
     animation,
     fps,
     blendshapes,
+    transfer: !!values.transfer,
     solverOptions: { z, collisions: collisions === undefined ? null : collisions === 'on' },
   };
 
@@ -138,10 +142,10 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
   for (const w of solver.warnings) io.stderr(`warning: ${file}: ${w}\n`);
   let samples;
   try {
-    samples = sampleAnimation(o.animation, solver, o.fps === undefined ? {} : { fps: o.fps });
+    samples = sampleAnimation(o.animation, solver, { transfer: o.transfer, ...(o.fps === undefined ? {} : { fps: o.fps }) });
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
-    throw new SketchExpressError(`${o.animationFile}: ${e.message}`, { file: o.animationFile });
+    throw new SketchExpressError(`${o.animationFile}: ${e.message}${o.transfer ? '' : TRANSFER_HINT}`, { file: o.animationFile });
   }
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
   const clipName = o.animation.name || basename(o.animationFile, extname(o.animationFile));
@@ -157,7 +161,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
       const id = JSON.stringify([name, k.pose.canvases]);
       if (seen.has(id)) return;
       seen.add(id);
-      solver.loadPose(k.pose);
+      solver.loadPose(k.pose, { transfer: o.transfer });
       solver.solve();
       poses.push({ name, posed: posedPositions(solver) });
     });

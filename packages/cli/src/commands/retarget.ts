@@ -6,16 +6,16 @@ import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { poseModel } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
-import { posedPositions } from './solve.ts';
+import { posedPositions, TRANSFER_HINT, transferNotes } from './solve.ts';
 
-export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--json] A.glb B.glb ...`;
+export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--transfer] [--json] A.glb B.glb ...`;
 
 /** Sketch once, use many: one pose solved on every model, each written posed to the output folder. */
 export async function retargetCommand(argv: string[], io: CliIO): Promise<number> {
   const { values, positionals } = parseCommandArgs(
     'retarget',
     argv,
-    { pose: { type: 'string' }, setup: { type: 'string' }, 'out-dir': { type: 'string' }, json: { type: 'boolean' } },
+    { pose: { type: 'string' }, setup: { type: 'string' }, 'out-dir': { type: 'string' }, json: { type: 'boolean' }, transfer: { type: 'boolean' } },
     true,
   );
   const poseFile = requireOption('retarget', values.pose, 'pose');
@@ -31,9 +31,10 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
       let solver;
       try {
         solver = createModelSolver(model, setup);
-        solver.loadPose(pose);
+        const report = solver.loadPose(pose, { transfer: !!values.transfer });
+        if (!values.json) transferNotes(io, report, `${file}: `);
       } catch (e) {
-        throw new SketchExpressError(`${file}: ${(e as Error).message}`, { file });
+        throw new SketchExpressError(`${file}: ${(e as Error).message}${values.transfer ? '' : TRANSFER_HINT}`, { file });
       }
       solver.solve();
       poseModel(model, posedPositions(solver));

@@ -1,5 +1,5 @@
 import { basename, extname } from 'node:path';
-import { SketchExpressError, serializePose, Z_MODES, type Pose, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
+import { SketchExpressError, serializePose, Z_MODES, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
@@ -7,7 +7,7 @@ import { createModelSolver } from '@sketch-express/three/gltf';
 import { poseModel } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 
-export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json)
+export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json [--transfer])
     [--resample index|arclength] [--z tangent|normal|none] [--collisions on|off]
     [--json] [--out posed.glb] [--pose-out pose.json]`;
 
@@ -23,10 +23,12 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
     json: { type: 'boolean' },
     out: { type: 'string' },
     'pose-out': { type: 'string' },
+    transfer: { type: 'boolean' },
   });
   const modelFile = requireOption('solve', values.model, 'model');
   const setupFile = requireOption('solve', values.setup, 'setup');
   if (!values.strokes === !values.pose) throw new UsageError('solve: give exactly one of --strokes or --pose');
+  if (values.transfer && !values.pose) throw new UsageError('solve: --transfer applies to --pose (a pose made on another rig)');
   const resample = oneOf<ResampleMode>('solve', 'resample', values.resample, ['index', 'arclength']) ?? 'index';
   const z = oneOf<ZMode>('solve', 'z', values.z, Z_MODES) ?? null;
   const collisions = oneOf('solve', 'collisions', values.collisions, ['on', 'off'] as const);
@@ -51,9 +53,10 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
     const pose = await loadPose(io, values.pose!);
     poseName = pose.name;
     try {
-      solver.loadPose(pose);
+      const report = solver.loadPose(pose, { transfer: !!values.transfer });
+      if (!values.json) transferNotes(io, report);
     } catch (e) {
-      throw new SketchExpressError(`${values.pose}: ${(e as Error).message}`, { file: values.pose });
+      throw new SketchExpressError(`${values.pose}: ${(e as Error).message}${values.transfer ? '' : TRANSFER_HINT}`, { file: values.pose });
     }
   }
   solver.solve();
@@ -68,6 +71,15 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   if (values.json) io.stdout(JSON.stringify(solveReport(solver)) + '\n');
   else io.stdout(summary(solver, values.out, values['pose-out']));
   return 0;
+}
+
+/** Appended to a pose that does not fit: the way to use it anyway. */
+export const TRANSFER_HINT = ' (made on another rig? --transfer carries it over by canvas id)';
+
+/** What --transfer did, on stderr. */
+export function transferNotes(io: CliIO, report: PoseTransferReport, prefix = ''): void {
+  if (report.transferred.length) io.stderr(`note: ${prefix}transferred ${report.transferred.map((c) => `"${c}"`).join(', ')} to this setup's joint counts\n`);
+  if (report.skipped.length) io.stderr(`note: ${prefix}skipped ${report.skipped.map((c) => `"${c}"`).join(', ')}: not in this setup\n`);
 }
 
 export function posedPositions(solver: Solver): Record<string, [number, number, number]> {

@@ -4,6 +4,7 @@ import type { Solver } from '../solver/create-solver.ts';
 import { MAX_ANIMATION_FPS, MAX_ANIMATION_FRAMES, type Animation } from './animation.ts';
 import type { Keyframe } from './keyframe.ts';
 import { samplePose, type NeutralCanvas } from './sample-pose.ts';
+import { transferPose } from '../retarget/transfer-pose.ts';
 
 /** What sampling needs from a solver (createSolver's Solver has it all). */
 export type AnimationSolver = Pick<Solver, 'setup' | 'jointNames' | 'positions' | 'reset' | 'loadPose' | 'solve' | 'neutralEditPoints' | 'getCanvasOptions'>;
@@ -11,6 +12,8 @@ export type AnimationSolver = Pick<Solver, 'setup' | 'jointNames' | 'positions' 
 export interface SampleAnimationOptions {
   /** Overrides the animation's fps. */
   fps: number;
+  /** Keys made on another rig are fitted to this setup first (transferPose). */
+  transfer: boolean;
 }
 
 export interface AnimationSamples {
@@ -35,7 +38,7 @@ export function neutralCanvasOf(solver: AnimationSolver): NeutralCanvas {
     const o = solver.getCanvasOptions(c.id);
     const editPoints: [number, number][] = [];
     for (let i = 0; i < ep.length; i += 2) editPoints.push([ep[i] / c.width, ep[i + 1] / c.height]);
-    neutral.set(c.id, { editPoints, d: [o.dx, o.dy], z: o.z });
+    neutral.set(c.id, { editPoints, d: [o.dx, o.dy], z: o.z, neutral: editPoints.map(([u, v]) => [u, v] as [number, number]) });
   }
   return (id) => neutral.get(id) ?? null;
 }
@@ -77,6 +80,18 @@ export function animationSampleTimes(animation: Pick<Animation, 'keys' | 'fps'>,
 export function sampleAnimation(animation: Animation, solver: AnimationSolver, options: Partial<SampleAnimationOptions> = {}): AnimationSamples {
   const fps = options.fps ?? animation.fps;
   const timesSec = animationSampleTimes(animation, fps);
+  if (options.transfer) {
+    solver.reset();
+    const fitted = animation.keys.map((k, i) => {
+      try {
+        return { ...k, pose: transferPose(k.pose, solver).pose };
+      } catch (e) {
+        if (!(e instanceof SketchExpressError)) throw e;
+        throw new SketchExpressError(`keys[${i}].pose: ${e.message}`);
+      }
+    });
+    animation = { ...animation, keys: fitted };
+  }
   animation.keys.forEach((k, i) => {
     try {
       solver.loadPose(k.pose);

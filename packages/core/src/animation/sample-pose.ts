@@ -58,8 +58,10 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
       canvases[id] = clone(c1);
       continue;
     }
-    const flat1 = flatten(c1);
-    const flat2 = flatten(c2);
+    // Neutral curves (for transfer across rigs) blend along when both keys carry one.
+    const withNeutral = !!c1.neutral && !!c2.neutral && c1.neutral.length === c1.editPoints.length && c2.neutral.length === c2.editPoints.length;
+    const flat1 = flatten(c1, withNeutral);
+    const flat2 = flatten(c2, withNeutral);
     if (flat1.length !== flat2.length) {
       throw new SketchExpressError(`samplePose: canvas "${id}" has ${c1.editPoints.length} edit points in key ${seg} and ${c2.editPoints.length} in key ${seg + 1}`);
     }
@@ -71,8 +73,8 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
       // gives a one-sided tangent; the same rule on both sides of a key keeps it C1.
       const c0 = at(seg - 1);
       const c3 = at(seg + 2);
-      const f0 = c0 ? flatten(c0) : null;
-      const f3 = c3 ? flatten(c3) : null;
+      const f0 = c0 && (!withNeutral || c0.neutral?.length === c0.editPoints.length) ? flatten(c0, withNeutral) : null;
+      const f3 = c3 && (!withNeutral || c3.neutral?.length === c3.editPoints.length) ? flatten(c3, withNeutral) : null;
       const has0 = f0 !== null && f0.length === flat1.length;
       const has3 = f3 !== null && f3.length === flat2.length;
       const t1 = k1.timeSec;
@@ -97,17 +99,25 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
     for (let i = 0; i < n; i++) editPoints.push([out[2 * i], out[2 * i + 1]]);
     // Smooth curves may overshoot; d is a distance, so it stays ≥ 0.
     canvases[id] = { editPoints, d: [Math.max(0, out[2 * n]), Math.max(0, out[2 * n + 1])], z: c1.z };
+    if (withNeutral) {
+      const neutral: [number, number][] = [];
+      for (let i = 0; i < n; i++) neutral.push([out[2 * n + 2 + 2 * i], out[2 * n + 3 + 2 * i]]);
+      canvases[id].neutral = neutral;
+    }
   }
   return { format: POSE_FORMAT, version: 1, name: '', canvases };
 }
 
-function flatten(c: CanvasPose): number[] {
+function flatten(c: CanvasPose, withNeutral: boolean): number[] {
   const f: number[] = [];
   for (const [u, v] of c.editPoints) f.push(u, v);
   f.push(c.d[0], c.d[1]);
+  if (withNeutral) for (const [u, v] of c.neutral!) f.push(u, v);
   return f;
 }
 
 function clone(c: CanvasPose): CanvasPose {
-  return { editPoints: c.editPoints.map(([u, v]) => [u, v] as [number, number]), d: [c.d[0], c.d[1]], z: c.z };
+  const out: CanvasPose = { editPoints: c.editPoints.map(([u, v]) => [u, v] as [number, number]), d: [c.d[0], c.d[1]], z: c.z };
+  if (c.neutral) out.neutral = c.neutral.map(([u, v]) => [u, v] as [number, number]);
+  return out;
 }

@@ -17,20 +17,28 @@ export function parsePose(input: string | unknown, fileName?: string): Pose {
     if (!isObject(raw)) fail(`${at} must be an object`);
     const c = raw as Record<string, unknown>;
     if (!Array.isArray(c.editPoints) || c.editPoints.length === 0) fail(`${at}.editPoints must be a non-empty array of [u, v]`);
-    const editPoints = (c.editPoints as unknown[]).map((p, i) => {
+    const points = (field: string, list: unknown[]) => list.map((p, i) => {
       if (!Array.isArray(p) || p.length !== 2 || !p.every((v) => typeof v === 'number' && Number.isFinite(v))) {
-        fail(`${at}.editPoints[${i}] is ${JSON.stringify(p)}, expected [u, v] with finite numbers`);
+        fail(`${at}.${field}[${i}] is ${JSON.stringify(p)}, expected [u, v] with finite numbers`);
       }
       const q = p as number[];
       return [q[0], q[1]] as [number, number];
     });
+    const editPoints = points('editPoints', c.editPoints as unknown[]);
+    let neutral: [number, number][] | undefined;
+    if (c.neutral !== undefined) {
+      if (!Array.isArray(c.neutral) || c.neutral.length !== editPoints.length) {
+        fail(`${at}.neutral must be an array of ${editPoints.length} [u, v] (one per edit point), got ${Array.isArray(c.neutral) ? c.neutral.length : JSON.stringify(c.neutral)}`);
+      }
+      neutral = points('neutral', c.neutral as unknown[]);
+    }
     const d = c.d;
     if (!Array.isArray(d) || d.length !== 2 || !d.every((v) => typeof v === 'number' && Number.isFinite(v) && v >= 0)) {
       fail(`${at}.d is ${JSON.stringify(d)}, expected [dx, dy] with non-negative numbers`);
     }
     const z = (c.z ?? 'tangent') as ZMode;
     if (!Z_MODES.includes(z)) fail(`${at}.z is ${JSON.stringify(c.z)}, expected "tangent", "normal" or "none"`);
-    canvases[id] = { editPoints, d: [(d as number[])[0], (d as number[])[1]], z };
+    canvases[id] = { editPoints, d: [(d as number[])[0], (d as number[])[1]], z, ...(neutral ? { neutral } : {}) };
   }
   return { format: POSE_FORMAT, version: 1, name: typeof data.name === 'string' ? data.name : '', canvases };
 }

@@ -10,6 +10,12 @@ export interface CanvasPose {
   editPoints: [number, number][];
   d: [number, number];
   z: ZMode;
+  /**
+   * The neutral curve of the character the pose was made on (normalised like the edit points, at
+   * this d): what lets `loadPose(pose, { transfer: true })` carry the canvas to a rig with another
+   * joint count (transferEditPoints). Optional; same-rig retargeting does not need it.
+   */
+  neutral?: [number, number][];
 }
 
 export interface Pose {

@@ -9,6 +9,7 @@ import type { Canvas, Setup, ZMode } from '../setup/setup.ts';
 import { repairStrokeInto, type StrokeRepairStats } from '../stroke/repair-stroke.ts';
 import { resampleStroke } from '../stroke/resample-stroke.ts';
 import type { ResampleMode } from '../stroke/stroke.ts';
+import { transferPose, type PoseTransferReport } from '../retarget/transfer-pose.ts';
 import { computeDeformationWindow, type DeformationWindow } from '../window/deformation-window.ts';
 import { POSE_FORMAT, type Pose } from '../pose/pose.ts';
 import type { Vec3 } from '../math.ts';
@@ -82,8 +83,11 @@ export interface Solver {
   readonly warnings: readonly string[];
   jointIndex(name: string): number;
   window(canvasId: string): DeformationWindow;
-  /** Edit points (canvas px, flat x,y) that give the rest face: the neutral curve. */
-  neutralEditPoints(canvasId: string): Float64Array;
+  /**
+   * Edit points (canvas px, flat x,y) that give the rest face: the neutral curve, for the
+   * canvas's current d, or for `d` when given.
+   */
+  neutralEditPoints(canvasId: string, d?: readonly [number, number]): Float64Array;
   /** Resamples a stroke (canvas px, flat x,y; repaired first) into the canvas's edit points. */
   setStroke(canvasId: string, points: ArrayLike<number>, mode?: ResampleMode): StrokeRepairStats;
   /** Sets edit points directly (canvas px); null puts the canvas back to rest. */
@@ -96,8 +100,14 @@ export interface Solver {
   /** Every canvas back to rest, options back to the setup's. */
   reset(): void;
   getPose(name?: string): Pose;
-  /** Replaces every canvas's state from a pose; canvases the pose lacks return to rest. */
-  loadPose(pose: Pose): void;
+  /**
+   * Replaces every canvas's state from a pose; canvases the pose lacks return to rest. By default
+   * the pose must fit the setup (its canvases exist, one edit point per joint). With `transfer`,
+   * a pose made on another rig applies too (transferPose): canvases this setup lacks are
+   * skipped, and a canvas with another edit point count is carried by its neutral curve.
+   * Returns which canvases were transferred and skipped.
+   */
+  loadPose(pose: Pose, options?: { transfer?: boolean }): PoseTransferReport;
   /** Solved world position of a joint as a new array. */
   getJointPosition(name: string): Vec3;
 }
@@ -337,14 +347,15 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       return i;
     },
     window: (id) => state(id).window,
-    neutralEditPoints(id) {
+    neutralEditPoints(id, d) {
       const st = state(id);
       const xy = new Float64Array(2 * st.joints.length);
       for (let i = 0; i < st.joints.length; i++) {
         xy[2 * i] = st.rest[3 * i];
         xy[2 * i + 1] = st.rest[3 * i + 1];
       }
-      return mapFromWindow(xy, st.canvas.width, st.canvas.height, st.window, new Float64Array(xy.length));
+      const window = d ? computeDeformationWindow(st.rest, d[0], d[1]) : st.window;
+      return mapFromWindow(xy, st.canvas.width, st.canvas.height, window, new Float64Array(xy.length));
     },
     setStroke(id, points, mode = o.resample) {
       const st = state(id);
@@ -424,11 +435,17 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         for (let i = 0; i < st.joints.length; i++) {
           eps.push([st.editPoints[2 * i] / st.canvas.width, st.editPoints[2 * i + 1] / st.canvas.height]);
         }
-        canvases[id] = { editPoints: eps, d: [st.options.dx, st.options.dy], z: st.options.z };
+        const neutral = solver.neutralEditPoints(id);
+        const nrm: [number, number][] = [];
+        for (let i = 0; i < st.joints.length; i++) nrm.push([neutral[2 * i] / st.canvas.width, neutral[2 * i + 1] / st.canvas.height]);
+        canvases[id] = { editPoints: eps, d: [st.options.dx, st.options.dy], z: st.options.z, neutral: nrm };
       }
       return { format: POSE_FORMAT, version: 1, name, canvases };
     },
-    loadPose(pose) {
+    loadPose(input, { transfer = false } = {}) {
+      let report: PoseTransferReport = { transferred: [], skipped: [] };
+      let pose = input;
+      if (transfer) ({ pose, ...report } = transferPose(input, solver));
       const unknown = Object.keys(pose.canvases).filter((id) => !states.has(id));
       if (unknown.length) {
         throw new SketchExpressError(`the pose has canvases this setup lacks: ${unknown.map((u) => `"${u}"`).join(', ')}`);
@@ -457,6 +474,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         st.active = true;
         st.dirty = true;
       }
+      return report;
     },
     getJointPosition(name) {
       const i = solver.jointIndex(name);

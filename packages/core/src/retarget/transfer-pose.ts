@@ -1,0 +1,52 @@
+import { SketchExpressError } from '../errors.ts';
+import { POSE_FORMAT, type CanvasPose, type Pose } from '../pose/pose.ts';
+import type { Setup } from '../setup/setup.ts';
+import { transferEditPoints } from './transfer-edit-points.ts';
+
+/** What transferPose needs of the target: its setup and its neutral curves (a Solver has both). */
+export interface TransferTarget {
+  readonly setup: Setup;
+  neutralEditPoints(canvasId: string, d?: readonly [number, number]): Float64Array;
+}
+
+export interface PoseTransferReport {
+  /** Canvases whose edit points were carried to the target's joint count. */
+  transferred: string[];
+  /** Canvases of the pose the target's setup does not have. */
+  skipped: string[];
+}
+
+/**
+ * A pose made on one rig, fitted to another rig's setup by canvas id (transfer across rigs,
+ * beyond the paper): canvases the target lacks are dropped; a canvas with the target's joint
+ * count keeps its edit points (the paper's retargeting); one with another count is carried by
+ * its neutral curve (transferEditPoints, which needs the pose's `neutral`). d and z carry over;
+ * the result's `neutral` curves are the target's. Throws, naming the canvas, when a canvas of
+ * another count has no neutral curve.
+ */
+export function transferPose(pose: Pose, target: TransferTarget): PoseTransferReport & { pose: Pose } {
+  const report: PoseTransferReport = { transferred: [], skipped: [] };
+  const canvases: Record<string, CanvasPose> = {};
+  for (const [id, cp] of Object.entries(pose.canvases)) {
+    const c = target.setup.canvases.find((k) => k.id === id);
+    if (!c) {
+      report.skipped.push(id);
+      continue;
+    }
+    const k = c.jointNames.length;
+    const neutralPx = target.neutralEditPoints(id, cp.d);
+    const neutral: [number, number][] = [];
+    for (let i = 0; i < k; i++) neutral.push([neutralPx[2 * i] / c.width, neutralPx[2 * i + 1] / c.height]);
+    let editPoints = cp.editPoints.map(([u, v]) => [u, v] as [number, number]);
+    if (editPoints.length !== k) {
+      if (!cp.neutral || cp.neutral.length !== cp.editPoints.length) {
+        throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points for ${k} joints here and no neutral curve to transfer it by (poses saved by this version carry one)`);
+      }
+      const out = transferEditPoints(cp.editPoints.flat(), cp.neutral.flat(), neutral.flat());
+      editPoints = neutral.map((_, i) => [out[2 * i], out[2 * i + 1]] as [number, number]);
+      report.transferred.push(id);
+    }
+    canvases[id] = { editPoints, d: [cp.d[0], cp.d[1]], z: cp.z, neutral };
+  }
+  return { ...report, pose: { format: POSE_FORMAT, version: 1, name: pose.name, canvases } };
+}
