@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { parsePose, serializePose, SketchExpressError, type Canvas, type Pose, type Setup } from '@sketch-express/core';
+import { parsePose, serializePose, SketchExpressError, transferEditPoints, transferPose, type Canvas, type Pose, type Setup } from '@sketch-express/core';
 import { applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
@@ -269,10 +269,23 @@ export class App {
         collisions: s.collisions && this.doc.collisions,
       });
       const n = this.live.get(c.id) ?? s.editPoints;
-      ch.solver.setEditPoints(c.id, n && n.length === 2 * c.jointNames.length ? denormalise(n, c) : null);
+      ch.solver.setEditPoints(c.id, n ? this.editPointsFor(ch, c, n) : null);
     }
     ch.solver.solve();
     applyPositions(ch, ch.solver.positions);
+  }
+
+  /**
+   * A canvas's edit points (doc: normalised, laid out for the main setup) for character `ch`,
+   * canvas px. Another rig's canvas of another joint count gets the drawing transferred by the
+   * neutral curves (transferEditPoints): the main's neutral and ch's own, at their current d.
+   */
+  private editPointsFor(ch: Character, c: Canvas, n: ArrayLike<number>): Float64Array | null {
+    if (n.length === 2 * c.jointNames.length) return denormalise(n, c);
+    const m = ch === this.main ? undefined : this.canvas(this.main, c.id);
+    if (!m || n.length !== 2 * m.jointNames.length) return null; // another setup's stroke: at rest here
+    const source = normalise(this.main.solver.neutralEditPoints(m.id), m);
+    return denormalise(transferEditPoints(n, source, normalise(ch.solver.neutralEditPoints(c.id), c)), c);
   }
 
   private syncAll(): void {
@@ -448,24 +461,29 @@ export class App {
       if (!s || !n) continue;
       const editPoints: [number, number][] = [];
       for (let i = 0; i < n.length; i += 2) editPoints.push([n[i], n[i + 1]]);
-      canvases[c.id] = { editPoints, d: [s.dx * this.doc.dScale.x, s.dy * this.doc.dScale.y], z: s.z };
+      const d: [number, number] = [s.dx * this.doc.dScale.x, s.dy * this.doc.dScale.y];
+      // the neutral curve lets the pose transfer to rigs with other joint counts
+      const nn = normalise(this.main.solver.neutralEditPoints(c.id, d), c);
+      const neutral: [number, number][] = [];
+      for (let i = 0; i < nn.length; i += 2) neutral.push([nn[i], nn[i + 1]]);
+      canvases[c.id] = { editPoints, d, z: s.z, neutral };
     }
     return { format: 'sketch-express-pose', version: 1, name, canvases };
   }
 
   /** Applies a pose (an undoable edit). Throws, changing nothing, when it does not fit the setup. */
   loadPose(input: unknown, fileName?: string): void {
-    const pose = parsePose(input, fileName);
+    const parsed = parsePose(input, fileName);
     const setup = this.main.setup;
-    const problems: string[] = [];
-    const unknown: string[] = [];
-    for (const [id, cp] of Object.entries(pose.canvases)) {
-      const c = this.canvas(this.main, id);
-      if (!c) { unknown.push(id); continue; }
-      if (cp.editPoints.length !== c.jointNames.length) problems.push(`canvas "${id}" has ${cp.editPoints.length} edit points, the setup's has ${c.jointNames.length} joints`);
+    // A pose made on another rig fits by canvas id; other joint counts go by the neutral curves.
+    let fitted;
+    try {
+      fitted = transferPose(parsed, this.main.solver);
+    } catch (e) {
+      throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}${(e as Error).message}`);
     }
-    if (problems.length) throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}${problems.join('; ')}`);
-    if (unknown.length === Object.keys(pose.canvases).length && unknown.length > 0) {
+    const { pose, skipped: unknown, transferred } = fitted;
+    if (unknown.length === Object.keys(parsed.canvases).length && unknown.length > 0) {
       throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}none of the pose's canvases (${unknown.join(', ')}) is in setup "${setup.name}"`);
     }
     this.live.clear();
@@ -480,7 +498,11 @@ export class App {
         s.z = cp.z;
       }
     });
-    if (unknown.length) this.messages.info(`Pose applied; canvases this setup lacks were skipped: ${unknown.join(', ')}`);
+    const notes = [
+      transferred.length ? `carried to this rig's joints by the neutral curves: ${transferred.join(', ')}` : '',
+      unknown.length ? `canvases this setup lacks were skipped: ${unknown.join(', ')}` : '',
+    ].filter(Boolean);
+    if (notes.length) this.messages.info(`Pose applied; ${notes.join('; ')}`);
   }
 
   private thumbnail(): string {

@@ -148,12 +148,24 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       const proposed = Number(/<canvas id="lowerLip"[^>]* dx="([^"]+)"/.exec(await api<string>('getSetup'))![1]);
       await page.locator('#canvas-select').selectOption('lowerLip');
       await expect.poll(() => page.locator('#dx-out').textContent()).toBe(`${(proposed * 1000).toFixed(1)} mm`);
+      // The bundled cast in the retargeting view has another rig: clear the stroke drawn on Ava
+      // first, so its upper lip is at rest too.
+      await page.locator('#canvas-select').selectOption('upperLip');
+      await page.click('#clear-canvas');
       const rest = await api<Joints>('getJointPositions');
+      expect(await api<string[]>('getCharacters')).toContain('Ava');
+      const avaRest = await api<Joints>('getJointPositions', 'Ava');
       await drawStroke(upper, (u) => [0.2 + 0.6 * u, 0.1 + 0.65 * Math.sin(Math.PI * u)]);
       const smile = await api<Joints>('getJointPositions');
       expect(moved(smile, rest, upper.jointNames)).toBeGreaterThan(1e-4);
       // The corners (first and last edit point) rise for a U-shaped stroke.
       expect(smile[upper.jointNames[0]][1]).toBeGreaterThan(rest[upper.jointNames[0]][1]);
+      // ... and Ava smiles along: the stroke transfers to her 7-joint upper lip by the neutral
+      // curves (sketched on one rig, used on another).
+      await expect.poll(async () => {
+        const ava = await api<Joints>('getJointPositions', 'Ava');
+        return Math.min(...['lips.L', 'lips.R'].map((j) => ava[j][1] - avaRest[j][1]));
+      }).toBeGreaterThan(5e-4);
       await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
       const browUp = await api<Joints>('getJointPositions');
       expect(moved(browUp, smile, browC.jointNames)).toBeGreaterThan(1e-4);

@@ -17,8 +17,9 @@ const NONE: readonly Surface[] = [];
  * Over an opening of the skin (an eye, the mouth) the ray finds no skin within 2h. Then the same
  * ray is tried on the `slide` meshes (the canvas's colliders: eyeballs, teeth), and the joint
  * slides over the first one hit, `gap` above it along that mesh's normal: a lid drawn down
- * glides over the eyeball and can close. If nothing is hit the joint stays at j1 (the new X, Y
- * at its rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
+ * glides over the eyeball and can close. Hits that land more than h away from the new X, Y
+ * count as misses (driftsAway). If nothing is hit the joint stays at j1 (the new X, Y at its
+ * rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
  * the result is always finite.
  */
 export function castZTangent(
@@ -46,7 +47,7 @@ export function castZTangent(
     // Hits far below the expected depth are another layer (the inside of the mouth, the back of
     // the head) seen through a hole: treat them as misses. The second ray only looks for skin
     // above the first one's origin.
-    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * frame.height, hit)) {
+    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * frame.height, hit) && !driftsAway(hit.point, j1, frame.height)) {
       out[offset] = hit.point[0] + n[0] * frame.offset;
       out[offset + 1] = hit.point[1] + n[1] * frame.offset;
       out[offset + 2] = hit.point[2] + n[2] * frame.offset;
@@ -62,7 +63,7 @@ export function castZTangent(
     let best = -1;
     let bestDistance = attempt === 0 ? 2 * h : 3 * frame.height;
     for (let k = 0; k < slide.length; k++) {
-      if (slide[k].raycast(origin, dir, 0, bestDistance, hit) && hit.distance <= bestDistance) {
+      if (slide[k].raycast(origin, dir, 0, bestDistance, hit) && hit.distance <= bestDistance && !driftsAway(hit.point, j1, frame.height)) {
         best = k;
         bestDistance = hit.distance;
         const lift = Math.max(frame.offset, gap);
@@ -79,6 +80,18 @@ export function castZTangent(
   out[offset + 1] = j1[1];
   out[offset + 2] = j1[2];
   return -1;
+}
+
+/**
+ * Z-tangent keeps the new X, Y: a hit further than `limit` from j1 in X, Y is not the skin under
+ * the joint but another part of the face met by a ray along a tilted normal (a raised mouth
+ * corner's normal points sideways; its ray from 4h lands 10 mm away on the lower lip). Such hits
+ * count as misses. A rest joint's own hit is within its depth under the skin, which is < h.
+ */
+export function driftsAway(point: ArrayLike<number>, j1: ArrayLike<number>, limit: number): boolean {
+  const dx = point[0] - j1[0];
+  const dy = point[1] - j1[1];
+  return dx * dx + dy * dy > limit * limit;
 }
 
 /**

@@ -1,4 +1,5 @@
 import { createHit, type Surface } from '../ray/surface.ts';
+import { driftsAway } from './cast-z-tangent.ts';
 
 /**
  * What Stage 2 needs to know about a joint at rest: its outward surface normal n and its rest
@@ -42,14 +43,14 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   dir[0] = -nx;
   dir[1] = -ny;
   dir[2] = -nz;
-  // Exactly the rays castZTangent casts (from h, then from 4h down to h), so that a neutral stroke
-  // finds the same skin point and lands on the rest position.
+  // Exactly the rays castZTangent casts (from h, then from 4h down to h, hits near the joint's
+  // X, Y only), so that a neutral stroke finds the same skin point and lands on the rest position.
   for (let attempt = 0; attempt < 2; attempt++) {
     const H = attempt === 0 ? h : 4 * h;
     origin[0] = rest[0] + nx * H;
     origin[1] = rest[1] + ny * H;
     origin[2] = rest[2] + nz * H;
-    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * h, hit)) {
+    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * h, hit) && !driftsAway(hit.point, rest, h)) {
       out.offset = hit.distance - H;
       return out;
     }
