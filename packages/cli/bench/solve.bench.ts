@@ -110,7 +110,9 @@ async function bytesPerEvent(solver: Solver): Promise<number> {
 }
 const tape = createSurfaceTape(400_000);
 const recorded = createModelSolver(model, collide, {}, { wrap: (s) => tape.record(s) });
+const setupQueries = tape.queries; // rest offsets and normals, asked once at creation
 const allocReal = await bytesPerEvent(recorded);
+const queriesPerEvent = (tape.queries - setupQueries) / (WARM + WINDOW * WINDOWS);
 const replayed = createModelSolver(model, collide, {}, { wrap: (s) => tape.replay(s.bounds) });
 const allocEngine = await bytesPerEvent(replayed);
 gcObserver.disconnect();
@@ -134,7 +136,6 @@ for (const [name, t] of rows) {
 }
 const speedup = percentile(naiveFull, 50) / percentile(full, 50);
 console.log(`speedup (brute-force full p50 / BVH full p50): ${speedup.toFixed(0)}×`);
-const queriesPerEvent = tape.queries / (2 * (WARM + WINDOW * WINDOWS)); // both runs asked the same
 console.log(`heap allocated per incremental event: ${allocEngine.toFixed(0)} B in the engine (surface answers replayed), ` +
   `${allocReal.toFixed(0)} B with three-mesh-bvh's raycastFirst (~${queriesPerEvent.toFixed(1)} surface queries per event)`);
 if (json) {
