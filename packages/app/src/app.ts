@@ -472,7 +472,7 @@ export class App {
   }
 
   /** Applies a pose (an undoable edit). Throws, changing nothing, when it does not fit the setup. */
-  loadPose(input: unknown, fileName?: string): void {
+  loadPose(input: unknown, fileName?: string, quiet = false): string[] {
     const parsed = parsePose(input, fileName);
     const setup = this.main.setup;
     // A pose made on another rig fits by canvas id; other joint counts go by the neutral curves.
@@ -502,7 +502,8 @@ export class App {
       transferred.length ? `carried to this rig's joints by the neutral curves: ${transferred.join(', ')}` : '',
       unknown.length ? `canvases this setup lacks were skipped: ${unknown.join(', ')}` : '',
     ].filter(Boolean);
-    if (notes.length) this.messages.info(`Pose applied; ${notes.join('; ')}`);
+    if (notes.length && !quiet) this.messages.info(`Pose applied; ${notes.join('; ')}`);
+    return notes;
   }
 
   private thumbnail(): string {
@@ -523,8 +524,8 @@ export class App {
 
   private applyEntry(entry: LibraryEntry): void {
     try {
-      this.loadPose(entry.pose);
-      this.messages.info(`Applied pose "${entry.name}".`);
+      const notes = this.loadPose(entry.pose, undefined, true);
+      this.messages.info(`Applied pose "${entry.name}"${notes.length ? `; ${notes.join('; ')}` : ''}.`);
     } catch (e) {
       this.messages.error(describe(e));
     }

@@ -11,7 +11,7 @@ import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../
 type Vec3 = [number, number, number];
 type Joints = Record<string, Vec3>;
 interface CanvasInfo { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }
-interface PoseJson { canvases: Record<string, { editPoints: [number, number][]; d: [number, number]; z: string }> }
+interface PoseJson { canvases: Record<string, { editPoints: [number, number][]; d: [number, number]; z: string; neutral?: [number, number][] }> }
 
 const source = characterSource() as { query: string; dev: boolean } | null;
 const skip = !chromiumAvailable() ? 'no /usr/bin/chromium (apt-get install -y chromium)' : !source ? 'no characters: neither assets/characters/index.json nor the shared MakeHuman fixture' : '';
@@ -252,7 +252,14 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await page.getByLabel('Character', { exact: true }).selectOption(other);
     await expect.poll(() => api<string>('getCharacter')).toBe(other);
     expect(await api<string[]>('getCharacters')).toContain(main);
-    expect(await api('getPose')).toEqual(pose);
+    // the strokes stay; each canvas's neutral curve is the new main character's own
+    const strokesOf = (p: PoseJson) => Object.fromEntries(Object.entries(p.canvases).map(([id, { neutral, ...c }]) => {
+      expect(neutral).toHaveLength(c.editPoints.length);
+      return [id, c];
+    }));
+    const onOther = await api<PoseJson>('getPose');
+    expect(strokesOf(onOther)).toEqual(strokesOf(pose));
+    expect(onOther.canvases.upperLip.neutral).not.toEqual(pose.canvases.upperLip.neutral);
     await shot('06f-other-character');
     await api('setCharacter', main);
     expect(await api('getPose')).toEqual(pose);

@@ -166,6 +166,13 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
         const ava = await api<Joints>('getJointPositions', 'Ava');
         return Math.min(...['lips.L', 'lips.R'].map((j) => ava[j][1] - avaRest[j][1]));
       }).toBeGreaterThan(5e-4);
+      // The library pose saved on Ava applies to this rig: its upper lip (7 edit points) is
+      // carried to this rig's joints, and the mouth moves; undo goes back to the drawn smile.
+      await page.getByRole('button', { name: 'Apply pose: before import' }).click();
+      expect((await api<{ kind: string; text: string }[]>('messages')).at(-1)!.text).toMatch(/^Applied pose "before import"; carried to this rig's joints by the neutral curves: upperLip\.$/);
+      expect(moved(await api<Joints>('getJointPositions'), rest, upper.jointNames)).toBeGreaterThan(1e-4);
+      await api('undo');
+      expect(moved(await api<Joints>('getJointPositions'), smile, upper.jointNames)).toBeLessThan(1e-9);
       await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
       const browUp = await api<Joints>('getJointPositions');
       expect(moved(browUp, smile, browC.jointNames)).toBeGreaterThan(1e-4);
