@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { parsePose, serializePose, SketchExpressError, transferEditPoints, transferPose, type Canvas, type Pose, type Setup } from '@sketch-express/core';
+import { parsePose, serializePose, SketchExpressError, transferEditPoints, transferPose, type Canvas, type NeutralCanvas, type Pose, type Setup } from '@sketch-express/core';
 import { applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
@@ -259,15 +259,22 @@ export class App {
   private sync(ch: Character): void {
     const isMain = ch === this.main;
     const t = isMain ? { x: 1, y: 1 } : this.doc.targets[ch.entry.name] ?? { x: 1, y: 1 };
+    // On the timeline, a retargeting character plays its own sample (its own rest in the blends).
+    const sampled = isMain ? null : this.sampleForCharacter(ch);
     for (const c of ch.setup.canvases) {
       const s = this.doc.canvases[c.id];
       if (!s) continue;
+      const cp = sampled?.canvases[c.id];
       ch.solver.setCanvasOptions(c.id, {
-        dx: s.dx * this.doc.dScale.x * t.x,
-        dy: s.dy * this.doc.dScale.y * t.y,
-        z: s.z,
+        dx: (cp ? cp.d[0] : s.dx * this.doc.dScale.x) * t.x,
+        dy: (cp ? cp.d[1] : s.dy * this.doc.dScale.y) * t.y,
+        z: cp ? cp.z : s.z,
         collisions: s.collisions && this.doc.collisions,
       });
+      if (sampled) {
+        ch.solver.setEditPoints(c.id, cp ? denormalise(cp.editPoints.flat(), c) : null);
+        continue;
+      }
       const n = this.live.get(c.id) ?? s.editPoints;
       ch.solver.setEditPoints(c.id, n ? this.editPointsFor(ch, c, n) : null);
     }
@@ -1012,13 +1019,54 @@ export class App {
 
   // ---- timeline (ui/timeline.ts) ----------------------------------------------------------------
 
+  /** The timeline's sample on show, while the doc still holds it: re-sampled per character. */
+  private shownSample: { doc: string; sampleFor: (neutral: NeutralCanvas) => Pose | null; poses: Map<string, Pose | null> } | null = null;
+  private readonly neutralTables = new WeakMap<Character, NeutralTable>();
+
+  private docKey(): string {
+    return JSON.stringify([this.doc.canvases, this.doc.dScale]);
+  }
+
+  /** A character's neutral canvases at its setup's d: what a key without that canvas means for it. */
+  private neutralOfCharacter(ch: Character): NeutralCanvas {
+    let table = this.neutralTables.get(ch);
+    if (!table) {
+      table = new Map();
+      for (const c of ch.setup.canvases) {
+        const ep = ch.solver.neutralEditPoints(c.id, [c.dx, c.dy]);
+        const editPoints: [number, number][] = [];
+        for (let i = 0; i < ep.length; i += 2) editPoints.push([ep[i] / c.width, ep[i + 1] / c.height]);
+        table.set(c.id, { editPoints, d: [c.dx, c.dy], z: c.z, neutral: editPoints.map(([u, v]) => [u, v] as [number, number]) });
+      }
+      this.neutralTables.set(ch, table);
+    }
+    return neutralOf(table);
+  }
+
+  /**
+   * The timeline's pose at the shown time sampled for a retargeting character of the same rig
+   * (its own neutral canvases), or null: nothing shown, the doc edited since, or another rig.
+   */
+  private sampleForCharacter(ch: Character): Pose | null {
+    const shown = this.shownSample;
+    if (!shown || this.live.size || shown.doc !== this.docKey()) return null;
+    if (!shown.poses.has(ch.entry.name)) {
+      let pose: Pose | null = null;
+      const sameRig = ch.setup.canvases.every((c) => { const m = this.canvas(this.main, c.id); return !m || m.jointNames.length === c.jointNames.length; });
+      if (sameRig) {
+        try { pose = shown.sampleFor(this.neutralOfCharacter(ch)); } catch { pose = null; /* keys that do not fit this character: the doc's strokes */ }
+      }
+      shown.poses.set(ch.entry.name, pose);
+    }
+    return shown.poses.get(ch.entry.name) ?? null;
+  }
+
   /** GLB bytes of characters imported from a file, by name (they have no URL to re-read for export). */
   readonly modelBytes = new Map<string, Uint8Array>();
 
   private timelineHost(): TimelineHost {
     // eslint-disable-next-line @typescript-eslint/no-this-alias -- the host reads live app state
     const app = this;
-    let neutral: { ch: Character; table: NeutralTable } | null = null;
     return {
       get setup() { return app.main.setup; },
       get characterName() { return app.main.entry.name; },
@@ -1026,31 +1074,15 @@ export class App {
       animation: () => (this.doc.animation ??= emptyAnimation()),
       editAnimation: (fn) => this.edit((d) => fn(d.animation ??= emptyAnimation())),
       currentPose: (name) => this.getPose(name),
-      showPose: (pose) => {
+      showPose: (pose, sampleFor) => {
         if (this.live.size || this.drawing.drawing || this.pending) return false;
         applyPoseToDoc(this.doc, this.main.setup, pose);
+        this.shownSample = sampleFor ? { doc: this.docKey(), sampleFor, poses: new Map() } : null;
         this.syncAll();
         this.refreshControls();
         return true;
       },
-      neutral: () => {
-        // At the setup's d (the solver's current window follows the doc's d): what a key without a canvas means.
-        if (neutral?.ch !== this.main) {
-          const s = this.main.solver;
-          const table: NeutralTable = new Map();
-          for (const c of this.main.setup.canvases) {
-            const o = s.getCanvasOptions(c.id);
-            s.setCanvasOptions(c.id, { dx: c.dx, dy: c.dy });
-            const ep = s.neutralEditPoints(c.id);
-            s.setCanvasOptions(c.id, { dx: o.dx, dy: o.dy });
-            const editPoints: [number, number][] = [];
-            for (let i = 0; i < ep.length; i += 2) editPoints.push([ep[i] / c.width, ep[i + 1] / c.height]);
-            table.set(c.id, { editPoints, d: [c.dx, c.dy], z: c.z });
-          }
-          neutral = { ch: this.main, table };
-        }
-        return neutralOf(neutral.table);
-      },
+      neutral: () => this.neutralOfCharacter(this.main),
       exportGlb: async (animation, blendshapes) => {
         const ch = this.main;
         const s = ch.solver;

@@ -11,7 +11,7 @@ import type { Browser, Page } from 'playwright-core';
 import { AnimationMixer, LoopOnce, PropertyBinding, Vector3, type AnimationClip, type Object3D, type SkinnedMesh } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { validateBytes } from 'gltf-validator';
-import { parseAnimation } from '@sketch-express/core';
+import { parseAnimation, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
 import { main as cli } from '../../cli/src/main.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
@@ -423,6 +423,44 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     }));
     expect(aside.length).toBeGreaterThan(0);
     await shot('11-corrupt-animation');
+  });
+
+  it('between a stroke key and a neutral key every retargeting character fades to its own rest (= animate on that model)', async () => {
+    // A fresh session: key 0 smiles on the upper lip, key 1 has no stroke there (neutral).
+    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const p = await context.newPage();
+    try {
+      await open(p);
+      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+      const index = JSON.parse(readFileSync(join(repo, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
+      if (source!.dev || !index.length) return; // the oracle below needs the bundled cast
+      const setupXml = readFileSync(join(repo, index[0].setup), 'utf8');
+      const lip = parseSetup(setupXml).canvases.find((c) => c.id === upper.id)!;
+      const editPoints = lip.jointNames.map((_, i, a) => { const u = i / (a.length - 1); return [u, 0.55 - 0.35 * (2 * u - 1) ** 2]; });
+      const animation = { version: 1, fps: 2, interpolation: 'linear', keys: [
+        { time: 0, pose: { version: 1, canvases: { [lip.id]: { editPoints, d: [lip.dx, lip.dy], z: lip.z } } } },
+        { time: 1, pose: { version: 1, canvases: {} } },
+      ] };
+      await papi('loadAnimation', animation);
+      await papi('setTime', 0.5);
+      const tiles = await papi<string[]>('getCharacters');
+      const { createModelSolver } = await import('@sketch-express/three/gltf');
+      const { readModelBytes } = await import('../../cli/src/model/read-model.ts');
+      for (const name of [await papi<string>('getCharacter'), ...tiles]) {
+        const entry = index.find((e) => e.name === name)!;
+        const model = await readModelBytes(new Uint8Array(readFileSync(join(repo, entry.model))), entry.model);
+        const solver = createModelSolver(model, parseSetup(readFileSync(join(repo, entry.setup), 'utf8')));
+        const samples = sampleAnimation(parseAnimation(animation), solver);
+        const f = [...samples.timesSec].indexOf(0.5);
+        const expected: Joints = {};
+        samples.jointNames.forEach((j, k) => { expected[j] = [0, 1, 2].map((a) => samples.positions[3 * (f * samples.jointNames.length + k) + a]) as Vec3; });
+        const got = await papi<Joints>('getJointPositions', name);
+        const w = worstJoint(got, expected, lip.jointNames);
+        expect(w.error, `${name} at 0.5 s, worst ${w.joint}`).toBeLessThan(1e-6);
+      }
+    } finally {
+      await context.close();
+    }
   });
 
   it('works on a tablet: touch-sized key handles, tap a key, scrub with a finger', async () => {

@@ -37,8 +37,12 @@ export interface TimelineHost {
   editAnimation(fn: (a: TimelineAnimation) => void): void;
   /** The pose drawn now (the doc), as the pose file has it. */
   currentPose(name?: string): Pose;
-  /** Shows a pose on every character without an undo step; false while a stroke is being drawn. */
-  showPose(pose: Pose): boolean;
+  /**
+   * Shows a pose on every character without an undo step; false while a stroke is being drawn.
+   * `sampleFor` samples the same time with another character's neutral canvases, so a canvas
+   * fading to or from rest fades to that character's own rest.
+   */
+  showPose(pose: Pose, sampleFor?: (neutral: NeutralCanvas) => Pose | null): boolean;
   /** The main character's neutral canvases at the setup's d. */
   neutral(): NeutralCanvas;
   exportGlb(animation: TimelineAnimation, blendshapes: BlendshapeChoice): Promise<ExportGlbResult>;
@@ -140,10 +144,9 @@ export class Timeline {
   }
 
   /** The animation's pose at timeSec, sampled in stroke space; canvases that are neutral stay at rest. */
-  sample(timeSec: number): Pose | null {
+  sample(timeSec: number, neutral: NeutralCanvas = this.host.neutral()): Pose | null {
     const a = this.anim;
     if (!a.keys.length) return null;
-    const neutral = this.host.neutral();
     const pose = samplePose(a.keys, timeSec, a.interpolation, neutral);
     for (const [id, c] of Object.entries(pose.canvases)) if (isNeutral(c, neutral(id))) delete pose.canvases[id];
     return pose;
@@ -163,7 +166,7 @@ export class Timeline {
       if (text !== this.lastSampleError) this.host.messages.error(text);
       this.lastSampleError = text;
     }
-    if (pose) this.host.showPose(pose);
+    if (pose) this.host.showPose(pose, (neutral) => this.sample(t, neutral));
     this.render();
   }
 
