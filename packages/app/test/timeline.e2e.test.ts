@@ -8,8 +8,8 @@ import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
-import { AnimationMixer, LoopOnce, PropertyBinding, Vector3, type AnimationClip, type Object3D, type SkinnedMesh } from 'three';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import type { SkinnedMesh } from 'three';
+import { clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
 import { validateBytes } from 'gltf-validator';
 import { parseAnimation, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
@@ -40,26 +40,6 @@ function worstJoint(a: Record<string, ArrayLike<number>>, b: Record<string, Arra
 }
 
 const repo = resolve(import.meta.dirname, '..', '..', '..');
-
-function loadGltf(bytes: Uint8Array): Promise<{ scene: Object3D; animations: AnimationClip[] }> {
-  return new Promise((ok, fail) => new GLTFLoader().parse(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer, '', ok as never, fail));
-}
-
-/** three.js: the clip played by an AnimationMixer at t; joint world positions. */
-function playAt(gltf: { scene: Object3D }, clip: AnimationClip, t: number, joints: string[]): Record<string, number[]> {
-  const mixer = new AnimationMixer(gltf.scene);
-  const action = mixer.clipAction(clip);
-  action.setLoop(LoopOnce, 1); // so t = duration shows the last frame instead of wrapping to 0
-  action.clampWhenFinished = true;
-  action.play();
-  mixer.setTime(t);
-  gltf.scene.updateMatrixWorld(true);
-  const o: Record<string, number[]> = {};
-  for (const j of joints) o[j] = gltf.scene.getObjectByName(PropertyBinding.sanitizeNodeName(j))!.getWorldPosition(new Vector3()).toArray();
-  mixer.stopAllAction();
-  mixer.uncacheRoot(gltf.scene);
-  return o;
-}
 
 describe.skipIf(!!skip)('timeline end to end', () => {
   let server: { url: string; close(): Promise<void> };
@@ -297,12 +277,12 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       `morph targets ${r.morphTargets.join(', ')}; validator: ${report.issues.numErrors} errors, ${report.issues.numWarnings} warnings`);
     expect(report.issues.numErrors).toBe(0);
 
-    const gltf = await loadGltf(bytes);
+    const gltf = await loadGltfInThree(bytes);
     const clip = gltf.animations.find((a) => a.name === r.clip)!;
     expect(clip, `clip "${r.clip}" in ${gltf.animations.map((a) => a.name).join(', ')}`).toBeTruthy();
     expect(clip.duration).toBeCloseTo(1, 5);
     const joints = Object.keys(keyA.main);
-    const world = (t: number) => playAt(gltf, clip, t, joints);
+    const world = (t: number) => clipWorldPositions(gltf, clip, t, joints);
     const e0 = maxError(world(0), keyA.main, joints);
 
     const e1 = maxError(world(1), keyB.main, joints);
@@ -328,11 +308,11 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(report.clip).toBe(r.clip);
       expect(report.samples).toBe(r.samples);
       expect(report.morphTargets).toEqual(r.morphTargets);
-      const cliGltf = await loadGltf(new Uint8Array(readFileSync(join(dir, 'cli.glb'))));
+      const cliGltf = await loadGltfInThree(new Uint8Array(readFileSync(join(dir, 'cli.glb'))));
       const cliClip = cliGltf.animations.find((a) => a.name === report.clip)!;
       expect(cliClip.tracks.map((t) => t.name).sort()).toEqual(clip.tracks.map((t) => t.name).sort());
       let worst = 0;
-      for (const t of [0, 0.25, 0.5, 0.75, 1]) worst = Math.max(worst, maxError(playAt(cliGltf, cliClip, t, joints), world(t), joints));
+      for (const t of [0, 0.25, 0.5, 0.75, 1]) worst = Math.max(worst, maxError(clipWorldPositions(cliGltf, cliClip, t, joints), world(t), joints));
       console.log(`app export vs sketch-express animate on ${entry.model}: ${cliClip.tracks.length} tracks each, max |joint difference| ${worst.toExponential(2)} m over 0…1 s`);
       expect(worst).toBeLessThan(1e-5);
     }

@@ -3,8 +3,8 @@ import { existsSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { NodeIO, type Document, type Node } from '@gltf-transform/core';
 import { validateBytes } from 'gltf-validator';
-import { AnimationMixer, LoopOnce, PropertyBinding, Vector3, type AnimationClip, type Object3D, type SkinnedMesh } from 'three';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { Vector3, type SkinnedMesh } from 'three';
+import { clipWorldPositions, loadGltfInThree, type LoadedGltf } from '../../three/test/support/play-gltf-clip.ts';
 import { parseSetup } from '@sketch-express/core';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
@@ -107,31 +107,11 @@ function maxError(a: Record<string, number[]>, b: Record<string, number[]>): num
   return worst;
 }
 
-async function loadInThree(bytes: Uint8Array) {
-  const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;
-  return new Promise<{ scene: Object3D; animations: AnimationClip[] }>((resolve, reject) => new GLTFLoader().parse(ab, '', resolve as never, reject));
-}
-
-/** three.js: plays the clip with an AnimationMixer at time t, returns joint world positions. */
-function threeWorld(gltf: { scene: Object3D; animations: AnimationClip[] }, clipName: string, t: number, joints: string[]): Record<string, number[]> {
+/** three.js: plays the named clip with an AnimationMixer at time t, returns joint world positions. */
+function threeWorld(gltf: LoadedGltf, clipName: string, t: number, joints: string[]): Record<string, number[]> {
   const clip = gltf.animations.find((a) => a.name === clipName)!;
   expect(clip, `three.js clip "${clipName}"`).toBeTruthy();
-  const mixer = new AnimationMixer(gltf.scene);
-  const action = mixer.clipAction(clip);
-  action.setLoop(LoopOnce, 1); // so t = duration shows the last frame instead of wrapping to 0
-  action.clampWhenFinished = true;
-  action.play();
-  mixer.setTime(t);
-  gltf.scene.updateMatrixWorld(true);
-  const out: Record<string, number[]> = {};
-  for (const j of joints) {
-    const o = gltf.scene.getObjectByName(PropertyBinding.sanitizeNodeName(j));
-    expect(o, `three.js node for "${j}"`).toBeTruthy();
-    out[j] = o!.getWorldPosition(new Vector3()).toArray();
-  }
-  mixer.stopAllAction();
-  mixer.uncacheRoot(gltf.scene);
-  return out;
+  return clipWorldPositions(gltf, clip, t, joints);
 }
 
 describe('animate: usage errors exit 2', () => {
@@ -213,7 +193,7 @@ describe.skipIf(!HAVE_MH)('animate on the MakeHuman rig', () => {
   });
 
   it('three.js GLTFLoader + AnimationMixer: at each key time the joints are at the key pose', async () => {
-    const gltf = await loadInThree(talk);
+    const gltf = await loadGltfInThree(talk);
     expect(gltf.animations.map((a) => a.name)).toEqual(['talk']);
     expect(gltf.animations[0].duration).toBeCloseTo(1.25, 6);
     let worst = 0;
@@ -235,7 +215,7 @@ describe.skipIf(!HAVE_MH)('animate on the MakeHuman rig', () => {
     const mid = Object.fromEntries(['oris07.R', 'oris02', 'oris07.L', 'oris01'].map((j) => [j, a[j].map((v, k) => (v + b[j][k]) / 2)]));
     // 0.5 s is not a sample at 3 fps (0, 1/3, 2/3, 1): the LINEAR sampler interpolates there
     const viaImport = maxError(await importedWorld(bytes, 'mid', 0.5, Object.keys(mid)), mid);
-    const viaThree = maxError(threeWorld(await loadInThree(bytes), 'mid', 0.5, Object.keys(mid)), mid);
+    const viaThree = maxError(threeWorld(await loadGltfInThree(bytes), 'mid', 0.5, Object.keys(mid)), mid);
     console.log(`linear midpoint, max |error|: import ${viaImport.toExponential(2)} m, three.js ${viaThree.toExponential(2)} m`);
     expect(viaImport).toBeLessThan(2e-6);
     expect(viaThree).toBeLessThan(2e-6);
@@ -265,7 +245,7 @@ describe.skipIf(!HAVE_MH)('animate on the MakeHuman rig', () => {
   });
 
   it('--blendshapes keys: each key pose is a morph target that reproduces solve --out\'s posed skin (three.js, skeleton at rest)', async () => {
-    const gltf = await loadInThree(talk);
+    const gltf = await loadGltfInThree(talk);
     const meshes: SkinnedMesh[] = [];
     gltf.scene.traverse((o) => {
       if ((o as SkinnedMesh).isSkinnedMesh) meshes.push(o as SkinnedMesh);
@@ -388,7 +368,7 @@ describe.skipIf(!HAVE_CAST)('animate the bundled cast with the shared face setup
     expect(v.issues.numErrors).toBe(0);
     const joints = setup.canvases.flatMap((c) => c.jointNames);
     expect(rep.channels).toBeGreaterThan(joints.length / 2);
-    const gltf = await loadInThree(bytes);
+    const gltf = await loadGltfInThree(bytes);
     let worst = 0;
     for (const k of keys) {
       const solved = await solvedPose(`cast-${k.pose.name}`, k.pose, model, 'face.xml');
