@@ -5,6 +5,10 @@ const hit = createHit();
 const origin = [0, 0, 0];
 const dir = [0, 0, 0];
 const NONE: readonly Surface[] = [];
+/** The retry ray's direction: −Z, the view axis (the character faces +Z). */
+export const DOWN: readonly number[] = [0, 0, -1];
+/** The retry ray starts 4h above the joint in Z and looks this many h down (to h below it). */
+export const RETRY_FAR = 5;
 
 /**
  * Stage 2, Z-tangent (paper §4.1, Figure 5). j1 is the joint after Stage 1 (new X, Y, rest Z).
@@ -12,12 +16,15 @@ const NONE: readonly Surface[] = [];
  * the new X, Y; the joint goes there plus its rest offset along n. h (frame.height) is the
  * canvas's ray height plus the joint's rest depth, so the ray starts outside the skin even for
  * joints inside the head, and is the same ray that measured the rest offset. If that ray finds
- * nothing (the skin at the new X, Y rises above p_aux), it is cast once more from 4h.
+ * nothing (the skin at the new X, Y rises above p_aux), a second ray looks straight down the view
+ * axis (−Z) from 4h above j1, and the joint keeps its rest depth under the skin along Z
+ * (frame.depthZ): the new X, Y is kept exactly, where a long ray along a tilted normal would meet
+ * another part of the face.
  *
  * Over an opening of the skin (an eye, the mouth) the ray finds no skin within 2h. Then the same
- * ray is tried on the `slide` meshes (the canvas's colliders: eyeballs, teeth), and the joint
- * slides over the first one hit, `gap` above it along that mesh's normal: a lid drawn down
- * glides over the eyeball and can close. Hits that land more than h away from the new X, Y
+ * ray is tried on the `slide` meshes (the canvas's colliders: eyeballs, teeth) before the retry,
+ * and the joint slides over the first one hit, `gap` above it along that mesh's normal: a lid
+ * drawn down glides over the eyeball and can close. The retry is tried on them too. Hits that land more than h away from the new X, Y
  * count as misses (driftsAway). If nothing is hit the joint stays at j1 (the new X, Y at its
  * rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
  * the result is always finite.
@@ -39,31 +46,33 @@ export function castZTangent(
   // if the skin at the new X, Y rises above p_aux (the ray then starts inside the head), again
   // from four times higher. A short ray keeps the hit near j1: a long one along a tilted normal
   // can land on the cheek or the nose.
+  // Hits far below the expected depth are another layer (the inside of the mouth, the back of
+  // the head) seen through a hole: treat them as misses.
+  const h = frame.height;
   for (let attempt = 0; attempt < 2; attempt++) {
-    const h = attempt === 0 ? frame.height : 4 * frame.height;
-    origin[0] = j1[0] + n[0] * h;
-    origin[1] = j1[1] + n[1] * h;
-    origin[2] = j1[2] + n[2] * h;
-    // Hits far below the expected depth are another layer (the inside of the mouth, the back of
-    // the head) seen through a hole: treat them as misses. The second ray only looks for skin
-    // above the first one's origin.
-    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * frame.height, hit) && !driftsAway(hit.point, j1, frame.height)) {
-      out[offset] = hit.point[0] + n[0] * frame.offset;
-      out[offset + 1] = hit.point[1] + n[1] * frame.offset;
-      out[offset + 2] = hit.point[2] + n[2] * frame.offset;
+    setRay(j1, n, h, attempt);
+    if (attempt === 0 ? skin.raycast(origin, dir, 0, 2 * h, hit) && !driftsAway(hit.point, j1, h) : skin.raycast(origin, DOWN, 0, RETRY_FAR * h, hit)) {
+      if (attempt === 0) {
+        out[offset] = hit.point[0] + n[0] * frame.offset;
+        out[offset + 1] = hit.point[1] + n[1] * frame.offset;
+        out[offset + 2] = hit.point[2] + n[2] * frame.offset;
+      } else {
+        // The retry looks straight down the view axis from 4h above: it keeps the new X, Y
+        // exactly, where a long ray along a tilted normal (a raised mouth corner's) would land on
+        // another part of the face. The joint keeps its rest depth under the skin along Z.
+        out[offset] = j1[0];
+        out[offset + 1] = j1[1];
+        out[offset + 2] = hit.point[2] + frame.depthZ;
+      }
       return 0;
     }
-  }
-  // Over an opening: the same two rays against the slide meshes; the nearest hit wins.
-  for (let attempt = 0; attempt < 2; attempt++) {
-    const h = attempt === 0 ? frame.height : 4 * frame.height;
-    origin[0] = j1[0] + n[0] * h;
-    origin[1] = j1[1] + n[1] * h;
-    origin[2] = j1[2] + n[2] * h;
+    // Over an opening: the same ray against the slide meshes (before the retry, which could reach
+    // skin through the opening); the nearest hit wins.
     let best = -1;
-    let bestDistance = attempt === 0 ? 2 * h : 3 * frame.height;
+    let bestDistance = attempt === 0 ? 2 * h : RETRY_FAR * h;
+    const rayDir = attempt === 0 ? dir : DOWN;
     for (let k = 0; k < slide.length; k++) {
-      if (slide[k].raycast(origin, dir, 0, bestDistance, hit) && hit.distance <= bestDistance && !driftsAway(hit.point, j1, frame.height)) {
+      if (slide[k].raycast(origin, rayDir, 0, bestDistance, hit) && hit.distance <= bestDistance && !driftsAway(hit.point, j1, h)) {
         best = k;
         bestDistance = hit.distance;
         const lift = Math.max(frame.offset, gap);
@@ -80,6 +89,19 @@ export function castZTangent(
   out[offset + 1] = j1[1];
   out[offset + 2] = j1[2];
   return -1;
+}
+
+/** The ray origin for an attempt: p_aux = j1 + n·h (first), or 4h above j1 along Z (retry). */
+function setRay(j1: ArrayLike<number>, n: ArrayLike<number>, h: number, attempt: number): void {
+  if (attempt === 0) {
+    origin[0] = j1[0] + n[0] * h;
+    origin[1] = j1[1] + n[1] * h;
+    origin[2] = j1[2] + n[2] * h;
+  } else {
+    origin[0] = j1[0];
+    origin[1] = j1[1];
+    origin[2] = j1[2] + 4 * h;
+  }
 }
 
 /**

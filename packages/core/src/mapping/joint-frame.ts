@@ -1,5 +1,5 @@
 import { createHit, type Surface } from '../ray/surface.ts';
-import { driftsAway } from './cast-z-tangent.ts';
+import { driftsAway, DOWN, RETRY_FAR } from './cast-z-tangent.ts';
 
 /**
  * What Stage 2 needs to know about a joint at rest: its outward surface normal n and its rest
@@ -12,6 +12,11 @@ export interface JointFrame {
   offset: number;
   /** Height of p_aux above the joint along n: the canvas's ray height plus the joint's depth under the skin. */
   height: number;
+  /**
+   * For Z-tangent's retry ray, cast along −Z (the view axis) from 4h above the joint: the joint's
+   * rest Z minus the Z of the skin that ray meets at rest (0 on the skin, negative inside).
+   */
+  depthZ: number;
 }
 
 const hit = createHit();
@@ -21,8 +26,9 @@ const dir = [0, 0, 0];
 /**
  * The normal is the skin normal at the closest skin point. The offset is measured along that
  * normal with the same ray the solver casts (from rest + n·h toward −n), so a neutral solve hits
- * the same point and lands on the rest position to rounding. If that ray finds no skin, the
- * offset is the signed distance to the closest point.
+ * the same point and lands on the rest position to rounding; if that ray finds no skin, the
+ * offset is the signed distance to the closest point. depthZ is measured the same way with the
+ * retry ray (along −Z).
  */
 export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHeight: number, out: JointFrame): JointFrame {
   if (!skin.closestPoint(rest, hit)) {
@@ -31,6 +37,7 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
     out.normal[2] = 1;
     out.offset = 0;
     out.height = rayHeight;
+    out.depthZ = 0;
     return out;
   }
   const nx = hit.normal[0], ny = hit.normal[1], nz = hit.normal[2];
@@ -43,18 +50,18 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   dir[0] = -nx;
   dir[1] = -ny;
   dir[2] = -nz;
-  // Exactly the rays castZTangent casts (from h, then from 4h down to h, hits near the joint's
-  // X, Y only), so that a neutral stroke finds the same skin point and lands on the rest position.
-  for (let attempt = 0; attempt < 2; attempt++) {
-    const H = attempt === 0 ? h : 4 * h;
-    origin[0] = rest[0] + nx * H;
-    origin[1] = rest[1] + ny * H;
-    origin[2] = rest[2] + nz * H;
-    if (skin.raycast(origin, dir, 0, attempt === 0 ? 2 * h : 3 * h, hit) && !driftsAway(hit.point, rest, h)) {
-      out.offset = hit.distance - H;
-      return out;
-    }
-  }
+  // Exactly the rays castZTangent casts, so that a neutral stroke finds the same skin point and
+  // lands on the rest position: along −n from h (hits near the joint's X, Y only), and the retry
+  // along −Z from 4h.
   out.offset = signed;
+  origin[0] = rest[0] + nx * h;
+  origin[1] = rest[1] + ny * h;
+  origin[2] = rest[2] + nz * h;
+  if (skin.raycast(origin, dir, 0, 2 * h, hit) && !driftsAway(hit.point, rest, h)) out.offset = hit.distance - h;
+  out.depthZ = signed * nz;
+  origin[0] = rest[0];
+  origin[1] = rest[1];
+  origin[2] = rest[2] + 4 * h;
+  if (skin.raycast(origin, DOWN, 0, RETRY_FAR * h, hit)) out.depthZ = rest[2] - hit.point[2];
   return out;
 }

@@ -175,7 +175,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     }
     const rayHeight = c.rayHeight ?? 0.03 * faceSize;
     for (let i = 0; i < joints.length; i++) {
-      frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight });
+      frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight, depthZ: 0 });
     }
     const st: CanvasState = {
       canvas: c,
