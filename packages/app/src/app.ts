@@ -490,9 +490,6 @@ export class App {
       throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}${(e as Error).message}`);
     }
     const { pose, skipped: unknown, transferred } = fitted;
-    if (unknown.length === Object.keys(parsed.canvases).length && unknown.length > 0) {
-      throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}none of the pose's canvases (${unknown.join(', ')}) is in setup "${setup.name}"`);
-    }
     this.live.clear();
     this.edit((d) => {
       for (const c of setup.canvases) {

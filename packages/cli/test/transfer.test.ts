@@ -80,6 +80,17 @@ describe.skipIf(!HAVE)('solve --pose --transfer: a pose made on the cast, on oth
     });
   }
 
+  it('a pose with no canvas of the setup is an error even with --transfer', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'brows.pose.json'), JSON.stringify({ version: 1, canvases: { browL: { editPoints: [[0, 0.5], [1, 0.5]], d: [0.01, 0.01], z: 'tangent' } } }));
+    const s = await runCli(['setup', 'suggest', RIGS[0]], dir);
+    writeFileSync(join(dir, 'auto.xml'), s.stdout);
+    const r = await runCli(['solve', '--model', RIGS[0], '--setup', 'auto.xml', '--pose', 'brows.pose.json', '--transfer', '--out', 'x.glb'], dir);
+    expect(r.code).toBe(1);
+    expect(r.stderr).toMatch(/^error: brows\.pose\.json: none of the pose's canvases \("browL"\) is in setup "[^"]+"\n$/);
+    expect(existsSync(join(dir, 'x.glb'))).toBe(false);
+  });
+
   it('a pose without neutral curves cannot transfer a canvas of another joint count: the error names it', async () => {
     const dir = tempDir();
     const pose = await smileOnAva(dir);

@@ -65,6 +65,7 @@ describe('transferPose', () => {
   // A target rig: upperLip with 3 joints on a 200×100 canvas, jaw with 1; neutral curves in px.
   const target = {
     setup: {
+      name: 'rig A',
       canvases: [
         { id: 'upperLip', width: 200, height: 100, jointNames: ['a', 'b', 'c'] },
         { id: 'jaw', width: 100, height: 100, jointNames: ['j'] },
@@ -96,6 +97,13 @@ describe('transferPose', () => {
     expect(r.pose.canvases.jaw.editPoints).toEqual([[0.5, 0.9]]);
     expect(r.pose.canvases.jaw.neutral).toEqual([[0.5, 0.4]]);
     expect(Object.keys(r.pose.canvases)).toEqual(['upperLip', 'jaw']);
+  });
+
+  it('refuses a pose none of whose canvases is in the setup; an empty pose (a neutral key) is fine', () => {
+    const target2 = { ...target, setup: { ...(target.setup as object), name: 'rig B' } as never };
+    const only = { format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { browL: cp([[0, 0]]), nose: cp([[0, 0]]) } };
+    expect(() => transferPose(only, target2)).toThrow(/none of the pose's canvases \("browL", "nose"\) is in setup "rig B"/);
+    expect(transferPose({ ...only, canvases: {} }, target2).pose.canvases).toEqual({});
   });
 
   it('names the canvas when another count has no neutral curve', () => {

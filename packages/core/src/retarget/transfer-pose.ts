@@ -22,7 +22,7 @@ export interface PoseTransferReport {
  * count keeps its edit points (the paper's retargeting); one with another count is carried by
  * its neutral curve (transferEditPoints, which needs the pose's `neutral`). d and z carry over;
  * the result's `neutral` curves are the target's. Throws, naming the canvas, when a canvas of
- * another count has no neutral curve.
+ * another count has no neutral curve, and when no canvas of the pose is in the target's setup.
  */
 export function transferPose(pose: Pose, target: TransferTarget): PoseTransferReport & { pose: Pose } {
   const report: PoseTransferReport = { transferred: [], skipped: [] };
@@ -47,6 +47,9 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
       report.transferred.push(id);
     }
     canvases[id] = { editPoints, d: [cp.d[0], cp.d[1]], z: cp.z, neutral };
+  }
+  if (report.skipped.length > 0 && report.skipped.length === Object.keys(pose.canvases).length) {
+    throw new SketchExpressError(`none of the pose's canvases (${report.skipped.map((c) => `"${c}"`).join(', ')}) is in setup "${target.setup.name}"`);
   }
   return { ...report, pose: { format: POSE_FORMAT, version: 1, name: pose.name, canvases } };
 }
