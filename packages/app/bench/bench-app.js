@@ -32,11 +32,15 @@ async function main() {
   try {
     const page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 } });
     const readyRuns = [];
+    const castRuns = [];
     for (let run = 0; run < 3; run++) {
       await page.goto(server.url + source.query);
       await page.waitForFunction(() => window.sketchExpress);
       await page.evaluate(() => window.sketchExpress.ready);
       readyRuns.push(await page.evaluate(() => window.sketchExpress.stats().readyMs));
+      // the rest of the cast joins the retargeting view after ready; measure input with it there
+      await page.evaluate(() => window.sketchExpress.castReady);
+      castRuns.push(await page.evaluate(() => window.sketchExpress.stats().castMs));
     }
     const canvases = await page.evaluate(() => window.sketchExpress.getCanvases());
     const canvas = canvases.find((c) => /upper.?lip/i.test(c.id)) ?? canvases[0];
@@ -99,6 +103,7 @@ async function main() {
       pacedHandlerMs: { p50: quantile(paced, 0.5), p95: quantile(paced, 0.95), max: paced[paced.length - 1], events: paced.length },
       inputHz: RATE_HZ,
       readyMs: { first: readyRuns[0], median: [...readyRuns].sort((a, b) => a - b)[1] },
+      castMs: { first: castRuns[0], median: [...castRuns].sort((a, b) => a - b)[1] },
       bundleGzipKB: bundleGzipBytes(server.dist) / 1024,
       characters: source.dev ? 'dev fixture (MakeHuman default rig)' : 'bundled cast',
     };
@@ -110,6 +115,7 @@ async function main() {
       console.log(`  the same strokes as pen events dispatched in the page at ${RATE_HZ} Hz (one handler call per sample), ${paced.length} calls:`);
       console.log(`    p50 ${result.pacedHandlerMs.p50.toFixed(3)} ms   p95 ${result.pacedHandlerMs.p95.toFixed(3)} ms   max ${result.pacedHandlerMs.max.toFixed(3)} ms`);
       console.log(`  navigation → ready: first load ${result.readyMs.first.toFixed(0)} ms, median of 3 ${result.readyMs.median.toFixed(0)} ms   (target ≤ 2000 ms)`);
+      console.log(`  navigation → whole cast in the retargeting view: first load ${result.castMs.first.toFixed(0)} ms, median of 3 ${result.castMs.median.toFixed(0)} ms`);
       console.log(`  JS bundle, gzipped, models excluded: ${result.bundleGzipKB.toFixed(1)} kB   (target ≤ 400 kB)`);
     }
   } finally {

@@ -14,7 +14,7 @@ try {
   const page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 } });
   await page.goto(server.url + source.query);
   await page.waitForFunction(() => window.sketchExpress);
-  await page.evaluate(() => window.sketchExpress.ready);
+  await page.evaluate(async () => { await window.sketchExpress.ready; await window.sketchExpress.castReady; });
   const canvases = await page.evaluate(() => window.sketchExpress.getCanvases());
   const draw = async (id, f, n = 14) => {
     const c = canvases.find((k) => k.id === id);

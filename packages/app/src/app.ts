@@ -56,6 +56,8 @@ export class App {
   readonly messages = new Messages($('status'));
   readonly ready: Promise<void>;
   readyTimeMs = NaN;
+  /** When the last bundled character joined the retargeting view (ms since navigation). */
+  castTimeMs = NaN;
   /** Pointer-move handler durations (ms): solve + skin update. The benchmark reads these. */
   readonly handlerMs: number[] = [];
 
@@ -98,6 +100,7 @@ export class App {
 
   constructor(private readonly charactersUrl: string) {
     this.ready = this.start();
+    this.ready.catch(() => this.resolveCast());
   }
 
   // ---- start-up -----------------------------------------------------------------------------
@@ -111,19 +114,27 @@ export class App {
     const sessionRead = this.readSession();
     const baseUrl = new URL(this.charactersUrl, location.href).href;
     const rootUrl = new URL('/', location.href).href; // model and setup paths are relative to the repo root
-    this.entries = await this.readIndex();
-    const loads = this.entries.map((e) => loadCharacter(e, e.model.startsWith('assets/') || e.model.startsWith('dev/') ? rootUrl : baseUrl));
+    const cast = await this.readIndex();
+    const load = (e: CharacterEntry) => loadCharacter(e, e.model.startsWith('assets/') || e.model.startsWith('dev/') ? rootUrl : baseUrl);
     const session = await sessionRead;
     mark('session');
-    const wanted = session?.character && this.entries.some((e) => e.name === session.character) ? session.character : this.entries[0].name;
-    const results = await Promise.allSettled(loads);
+    const wanted = session?.character && cast.some((e) => e.name === session.character) ? session.character : cast[0].name;
+    // The main character first: the app is ready once it is; the rest of the cast joins the
+    // retargeting view right after (joinCast), so the first load does not wait for every model.
+    const order = [...cast.filter((e) => e.name === wanted), ...cast.filter((e) => e.name !== wanted)];
+    const failed = new Set<string>();
+    for (const e of order) {
+      try {
+        this.characters.set(e.name, await load(e));
+        this.entries = [e];
+        break;
+      } catch (err) {
+        failed.add(e.name);
+        this.messages.error(`Character "${e.name}" could not be loaded: ${describe(err)}`);
+      }
+    }
     mark('loaded');
-    results.forEach((r, i) => {
-      if (r.status === 'fulfilled') this.characters.set(this.entries[i].name, r.value);
-      else this.messages.error(`Character "${this.entries[i].name}" could not be loaded: ${describe(r.reason)}`);
-    });
     if (this.characters.size === 0) throw new SketchExpressError('no character could be loaded; see the messages above');
-    this.entries = this.entries.filter((e) => this.characters.has(e.name));
 
     if (session) {
       this.doc = session.doc;
@@ -163,6 +174,49 @@ export class App {
     mark('frames');
     $('app').setAttribute('aria-busy', 'false');
     this.readyTimeMs = performance.now();
+    if (this.targets.length === 0 && cast.length > 1) {
+      const note = document.createElement('p');
+      note.className = 'tiles-loading';
+      note.textContent = 'Loading the other characters…';
+      $('tiles').append(note);
+    }
+    void this.joinCast(cast, load, failed).finally(() => {
+      this.castTimeMs = performance.now();
+      document.querySelector('.tiles-loading')?.remove();
+      this.resolveCast();
+    });
+  }
+
+  private resolveCast!: () => void;
+  /** Resolves once every bundled character has joined the retargeting view (or failed to load: a message says so). */
+  readonly castReady = new Promise<void>((r) => { this.resolveCast = r; });
+
+  /** Loads the rest of the cast one by one (each parse and BVH build is a short main-thread task) and adds them to the retargeting view in index order. */
+  private async joinCast(cast: CharacterEntry[], load: (e: CharacterEntry) => Promise<Character>, failed: Set<string>): Promise<void> {
+    for (const e of cast) {
+      if (this.characters.has(e.name) || failed.has(e.name)) continue;
+      let ch: Character;
+      try {
+        ch = await load(e);
+      } catch (err) {
+        this.messages.error(`Character "${e.name}" could not be loaded: ${describe(err)}`);
+        continue;
+      }
+      this.characters.set(e.name, ch);
+      // index order first, imported characters after
+      const at = this.entries.findIndex((x) => { const k = cast.findIndex((c) => c.name === x.name); return k < 0 || k > cast.indexOf(e); });
+      this.entries.splice(at < 0 ? this.entries.length : at, 0, e);
+      const select = $('character') as HTMLSelectElement;
+      select.replaceChildren(...this.entries.map((x) => new Option(x.name, x.name)));
+      select.value = this.main.entry.name;
+      this.targets = this.entries.map((x) => this.characters.get(x.name)!).filter((c) => c !== this.main);
+      completeDoc(this.doc, ch.setup);
+      this.buildTiles();
+      this.sync(ch);
+      this.retargetDirty = true;
+      this.onChange?.();
+      await nextFrame();
+    }
   }
 
   private async readIndex(): Promise<CharacterEntry[]> {
@@ -231,6 +285,7 @@ export class App {
   }
 
   async setCharacter(name: string): Promise<void> {
+    if (!this.characters.has(name)) await this.castReady; // still joining?
     const ch = this.characters.get(name);
     if (!ch) throw new SketchExpressError(`unknown character "${name}"; there are ${[...this.characters.keys()].map((n) => `"${n}"`).join(', ')}`);
     if (ch !== this.main) this.useCharacter(ch);

@@ -6,6 +6,8 @@ import { toBytes } from './three/import-model.ts';
 /** `window.sketchExpress`: the documented automation API (see DEVELOPERS.md). */
 export interface SketchExpressApi {
   ready: Promise<void>;
+  /** Resolves once every bundled character is in the retargeting view (they join after `ready`). */
+  castReady: Promise<void>;
   getCanvases(): { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }[];
   getJointPositions(characterName?: string): Record<string, [number, number, number]>;
   getPose(): Pose;
@@ -16,7 +18,7 @@ export interface SketchExpressApi {
   undo(): void;
   redo(): void;
   save(): Promise<void>;
-  stats(): { readyMs: number; handlerMs: number[]; frameMs: number[] };
+  stats(): { readyMs: number; castMs: number; handlerMs: number[]; frameMs: number[] };
   messages(): { kind: string; text: string }[];
   diagnostics(): { collided: string[]; warnings: string[] };
   // Import and setup wizard (ui/setup-wizard.ts).
@@ -46,6 +48,7 @@ declare global {
 export function installTestApi(app: App, wizard: SetupWizard): void {
   window.sketchExpress = {
     ready: app.ready,
+    castReady: app.castReady,
     getCanvases: () => app.canvasesInfo(),
     getJointPositions: (name) => app.jointPositions(name),
     getPose: () => app.getPose(),
@@ -56,7 +59,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     undo: () => app.undo(),
     redo: () => app.redo(),
     save: async () => { await app.saveNow(); },
-    stats: () => ({ readyMs: app.readyTimeMs, handlerMs: [...app.handlerMs], frameMs: [...app.frameMs] }),
+    stats: () => ({ readyMs: app.readyTimeMs, castMs: app.castTimeMs, handlerMs: [...app.handlerMs], frameMs: [...app.frameMs] }),
     diagnostics: () => app.diagnostics(),
     messages: () => app.messages.log.map(({ kind, text }) => ({ kind, text })),
     importModel: (bytes, fileName) => wizard.importBytes(toBytes(bytes), fileName),

@@ -37,7 +37,7 @@ describe.skipIf(!!skip)('web app end to end', () => {
   const open = async () => {
     await page.goto(server.url + source!.query);
     await page.waitForFunction(() => (window as any).sketchExpress);
-    await page.evaluate(() => (window as any).sketchExpress.ready);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
   };
 
   beforeAll(async () => {
@@ -274,7 +274,7 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await api('save');
     await page.reload();
     await page.waitForFunction(() => (window as any).sketchExpress);
-    await page.evaluate(() => (window as any).sketchExpress.ready);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
     expect(await api('getPose')).toEqual(pose);
     const back = await api<Joints>('getJointPositions');
     // The strokes come back exactly, and so do the joints: the solve depends only on the pose.
@@ -350,7 +350,7 @@ describe.skipIf(!!skip)('web app end to end', () => {
     try {
       await tablet.goto(server.url + source!.query);
       await tablet.waitForFunction(() => (window as any).sketchExpress);
-      await tablet.evaluate(() => (window as any).sketchExpress.ready);
+      await tablet.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
       const canvases = await tablet.evaluate(() => (window as any).sketchExpress.getCanvases()) as CanvasInfo[];
       const c = canvases.find((k) => k.id === upper.id)!;
       const rest = await tablet.evaluate(() => (window as any).sketchExpress.getJointPositions()) as Joints;

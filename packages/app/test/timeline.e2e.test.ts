@@ -60,7 +60,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
   const open = async (p = page) => {
     await p.goto(server.url + source!.query);
     await p.waitForFunction(() => (window as any).sketchExpress);
-    await p.evaluate(() => (window as any).sketchExpress.ready);
+    await p.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
   };
   const corner = () => upper.jointNames[upper.jointNames.length - 1];
   const keyTimes = async () => (await api<AnimationJson>('getAnimation')).keys.map((k) => k.time);
@@ -362,7 +362,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await api('save');
     await page.reload();
     await page.waitForFunction(() => (window as any).sketchExpress);
-    await page.evaluate(() => (window as any).sketchExpress.ready);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
     await page.waitForFunction(() => (window as any).sketchExpress.getTime() === 0.5, null, { timeout: 5000 });
     const anim = await api<AnimationJson>('getAnimation');
     expect(anim.keys.map((k) => k.time)).toEqual([0, 1]);

@@ -102,7 +102,7 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     page.on('pageerror', (e) => errors.push(e.message));
     await page.goto(server.url);
     await page.waitForFunction(() => (window as any).sketchExpress);
-    await page.evaluate(() => (window as any).sketchExpress.ready);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
     // A session worth keeping: a smile on the bundled character, saved to the library.
     const upper = (await canvases()).find((c) => c.id === 'upperLip')!;
     await drawStroke(upper, (u) => [0.05 + 0.9 * u, 0.15 + 0.6 * Math.sin(Math.PI * u)]);
@@ -400,7 +400,7 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await api('save');
     await page.reload();
     await page.waitForFunction(() => (window as any).sketchExpress);
-    await page.evaluate(() => (window as any).sketchExpress.ready);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
     await expect.poll(async () => [await api<string>('getCharacter'), ...await api<string[]>('getCharacters')].sort().join(','), { timeout: 30_000 })
       .toContain('Male_Adult_08');
     await expect.poll(async () => [await api<string>('getCharacter'), ...await api<string[]>('getCharacters')].join(','), { timeout: 30_000 })
