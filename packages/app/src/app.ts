@@ -1021,12 +1021,6 @@ export class App {
   }
 
   /**
-   * Gives the main character another setup (wizard edits, a loaded XML). The face camera stays
-   * where the user put it; canvases whose defaults changed take the new d, z and collisions, and
-   * canvases whose joint count changed lose their stroke. Throws, changing nothing, when the
-   * character lacks joints the setup names.
-   */
-  /**
    * The wizard is about to change the main setup in place while a canvas is dragged: the undo
    * step made on release must go back to the setup from before the drag.
    */
@@ -1034,6 +1028,13 @@ export class App {
     this.pendingSetup ??= structuredClone(this.main.setup);
   }
 
+  /**
+   * Gives the main character another setup (wizard edits, a loaded XML). The face camera stays
+   * where the user put it; canvases whose defaults changed take the new d, z and collisions, and
+   * canvases whose joint count changed lose their stroke. Throws, changing nothing, when the
+   * character lacks joints the setup names. Records one undo step unless `record` is false (undo
+   * and redo restoring a setup).
+   */
   replaceSetup(setup: Setup, record = true): Character {
     const old = this.main;
     const before: HistoryState = { doc: cloneDoc(this.doc), character: old.entry.name, setup: this.pendingSetup ?? structuredClone(old.setup) };
@@ -1135,6 +1136,7 @@ export class App {
         return true;
       },
       neutral: () => this.neutralOfCharacter(this.main),
+      fitPose: (pose) => transferPose(pose, this.main.solver),
       exportGlb: async (animation, blendshapes) => {
         const ch = this.main;
         const s = ch.solver;

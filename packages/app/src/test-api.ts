@@ -32,7 +32,8 @@ export interface SketchExpressApi {
   // Timeline (ui/timeline.ts); times in seconds.
   addKey(timeSec?: number): Promise<void>;
   getAnimation(): unknown;
-  loadAnimation(json: unknown): Promise<void>;
+  /** Resolves to a note on canvases carried over from another rig or skipped ('' if none). */
+  loadAnimation(json: unknown): Promise<string>;
   setTime(timeSec: number): Promise<void>;
   getTime(): number;
   play(): void;
@@ -71,7 +72,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     setupPickableJoints: () => wizard.pickableJoints(),
     addKey: async (t) => { app.timeline.addKey(t); },
     getAnimation: () => JSON.parse(serializeAnimation({ ...app.timeline.animation })),
-    loadAnimation: async (json) => { app.timeline.load(typeof json === 'string' ? json : structuredClone(json)); },
+    loadAnimation: async (json) => app.timeline.load(typeof json === 'string' ? json : structuredClone(json)),
     setTime: async (t) => { app.timeline.pause(); app.timeline.setTime(t, false); },
     getTime: () => app.timeline.timeSec,
     play: () => app.timeline.play(),

@@ -65,6 +65,8 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
   let tmp: string;
   const errors: string[] = [];
   const xml: Record<string, string> = {};
+  /** The smile drawn on the bundled character before any import (with its neutral curves). */
+  let avaPose: PoseJson;
 
   const api = <T>(fn: string, ...args: unknown[]): Promise<T> =>
     page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
@@ -108,6 +110,7 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await drawStroke(upper, (u) => [0.05 + 0.9 * u, 0.15 + 0.6 * Math.sin(Math.PI * u)]);
     await page.fill('#pose-name', 'before import');
     await page.click('#save-pose');
+    avaPose = await api<PoseJson>('getPose');
   });
 
   afterAll(async () => {
@@ -173,6 +176,13 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       expect(moved(await api<Joints>('getJointPositions'), rest, upper.jointNames)).toBeGreaterThan(1e-4);
       await api('undo');
       expect(moved(await api<Joints>('getJointPositions'), smile, upper.jointNames)).toBeLessThan(1e-9);
+      // So does an animation keyed on Ava: every key is carried over; at its smile key the mouth moves.
+      const note = await api<string>('loadAnimation', { version: 1, fps: 30, keys: [{ time: 0, pose: { version: 1, canvases: {} } }, { time: 1, pose: avaPose }] });
+      expect(note).toBe("carried to this rig's joints by the neutral curves: upperLip");
+      await api('setTime', 1);
+      expect(moved(await api<Joints>('getJointPositions'), rest, upper.jointNames)).toBeGreaterThan(1e-4);
+      await api('undo'); // the animation load
+      await api('setTime', 0);
       await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
       const browUp = await api<Joints>('getJointPositions');
       expect(moved(browUp, smile, browC.jointNames)).toBeGreaterThan(1e-4);

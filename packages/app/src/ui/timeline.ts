@@ -7,6 +7,7 @@ import {
   SketchExpressError,
   type Interpolation,
   type NeutralCanvas,
+  type PoseTransferReport,
   type Pose,
   type Setup,
 } from '@sketch-express/core';
@@ -45,6 +46,8 @@ export interface TimelineHost {
   showPose(pose: Pose, sampleFor?: (neutral: NeutralCanvas) => Pose | null): boolean;
   /** The main character's neutral canvases at the setup's d. */
   neutral(): NeutralCanvas;
+  /** A pose (a key) fitted to the main setup by canvas id, made on this rig or another (transferPose). */
+  fitPose(pose: Pose): PoseTransferReport & { pose: Pose };
   exportGlb(animation: TimelineAnimation, blendshapes: BlendshapeChoice): Promise<ExportGlbResult>;
   readonly messages: Messages;
 }
@@ -301,9 +304,27 @@ export class Timeline {
   }
 
   /** Replaces the animation (one undo step). Throws, changing nothing, when it is invalid or does not fit the setup. */
-  load(input: unknown, fileName?: string): void {
+  /**
+   * Loads an animation file as one undoable edit. Keys made on another rig are fitted to this
+   * setup by canvas id (transferPose); returns what was carried over or skipped, as a note ('' when
+   * nothing was). Throws, changing nothing, when a key does not fit.
+   */
+  load(input: unknown, fileName?: string): string {
     const a = parseAnimation(input, fileName);
+    const transferred = new Set<string>();
+    const skipped = new Set<string>();
     try {
+      a.keys = a.keys.map((k, i) => {
+        if (Object.keys(k.pose.canvases).length === 0) return k;
+        try {
+          const fit = this.host.fitPose(k.pose);
+          fit.transferred.forEach((c) => transferred.add(c));
+          fit.skipped.forEach((c) => skipped.add(c));
+          return { ...k, pose: fit.pose };
+        } catch (e) {
+          throw new SketchExpressError(`keys[${i}].pose: ${(e as Error).message}`);
+        }
+      });
       checkAnimationFits(a, this.host.setup);
     } catch (e) {
       throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}${(e as Error).message}`);
@@ -313,6 +334,10 @@ export class Timeline {
     this.lengthSec = Math.max(DEFAULT_LENGTH_SEC, a.keys[a.keys.length - 1].timeSec);
     this.refresh();
     this.setTime(0);
+    return [
+      transferred.size ? `carried to this rig's joints by the neutral curves: ${[...transferred].join(', ')}` : '',
+      skipped.size ? `canvases this setup lacks were skipped: ${[...skipped].join(', ')}` : '',
+    ].filter(Boolean).join('; ');
   }
 
   private download(): void {
@@ -325,8 +350,8 @@ export class Timeline {
   private async upload(file: File): Promise<void> {
     try {
       if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for an animation file`);
-      this.load(await file.text(), file.name);
-      this.host.messages.info(`Loaded the animation from ${file.name}: ${this.anim.keys.length} keys.`);
+      const note = this.load(await file.text(), file.name);
+      this.host.messages.info(`Loaded the animation from ${file.name}: ${this.anim.keys.length} keys${note ? `; ${note}` : ''}.`);
     } catch (e) {
       this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}. Nothing was changed.`);
     }
