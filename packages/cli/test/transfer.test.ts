@@ -80,6 +80,29 @@ describe.skipIf(!HAVE)('solve --pose --transfer: a pose made on the cast, on oth
     });
   }
 
+  it('retarget --transfer and animate --transfer carry the cast\'s smile to Rocketbox; without the flag each exits 1 with the hint', async () => {
+    const dir = tempDir();
+    await smileOnAva(dir);
+    const s = await runCli(['setup', 'suggest', RIGS[0]], dir);
+    writeFileSync(join(dir, 'auto.xml'), s.stdout);
+    const strict = await runCli(['retarget', '--pose', 'smile.pose.json', '--setup', 'auto.xml', '--out-dir', 'out', RIGS[0]], dir);
+    expect(strict.code).toBe(1);
+    expect(strict.stderr).toMatch(/--transfer carries it over by canvas id\)\n$/);
+    const r = await runCli(['retarget', '--pose', 'smile.pose.json', '--setup', 'auto.xml', '--out-dir', 'out', '--transfer', RIGS[0]], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(r.stderr).toMatch(/^note: .*Male_Adult_08\.glb: transferred "upperLip", "lowerLip" to this setup's joint counts\n/);
+    expect(existsSync(join(dir, 'out', 'Male_Adult_08.glb'))).toBe(true);
+
+    const pose = JSON.parse(readFileSync(join(dir, 'smile.pose.json'), 'utf8'));
+    writeFileSync(join(dir, 'smile.anim.json'), JSON.stringify({ version: 1, fps: 10, keys: [{ time: 0, pose: { version: 1, canvases: {} } }, { time: 1, pose }] }));
+    const a0 = await runCli(['animate', '--model', RIGS[0], '--setup', 'auto.xml', '--animation', 'smile.anim.json', '--out', 'a.glb'], dir);
+    expect(a0.code).toBe(1);
+    expect(a0.stderr).toMatch(/^error: smile\.anim\.json: keys\[1\]\.pose: pose canvas "upperLip" has 7 edit points; .*--transfer carries it over by canvas id\)\n$/);
+    const a1 = await runCli(['animate', '--model', RIGS[0], '--setup', 'auto.xml', '--animation', 'smile.anim.json', '--out', 'a.glb', '--transfer', '--json'], dir);
+    expect(a1.code, a1.stderr).toBe(0);
+    expect(existsSync(join(dir, 'a.glb'))).toBe(true);
+  });
+
   it('a pose with no canvas of the setup is an error even with --transfer', async () => {
     const dir = tempDir();
     writeFileSync(join(dir, 'brows.pose.json'), JSON.stringify({ version: 1, canvases: { browL: { editPoints: [[0, 0.5], [1, 0.5]], d: [0.01, 0.01], z: 'tangent' } } }));

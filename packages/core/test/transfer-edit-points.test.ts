@@ -54,6 +54,25 @@ describe('transferEditPoints', () => {
     );
   });
 
+  it('property (seeded): any counts, any finite values: k finite points, and endpoints carry the end displacements', () => {
+    const pt = fc.tuple(fc.double({ min: -2, max: 2, noNaN: true }), fc.double({ min: -2, max: 2, noNaN: true }));
+    fc.assert(
+      fc.property(fc.array(fc.tuple(pt, pt), { minLength: 1, maxLength: 15 }), fc.array(pt, { minLength: 1, maxLength: 15 }), (pairs, dst) => {
+        const ep = pairs.map(([a]) => a), src = pairs.map(([, b]) => b);
+        const out = transferEditPoints(flat(ep), flat(src), flat(dst));
+        expect(out.length).toBe(2 * dst.length);
+        expect(out.every(Number.isFinite)).toBe(true);
+        if (ep.length > 1 && dst.length > 1) {
+          // first and last target points take the first and last source displacements (Eq. 1)
+          for (const [si, ti] of [[0, 0], [ep.length - 1, dst.length - 1]]) {
+            for (let a = 0; a < 2; a++) expect(out[2 * ti + a]).toBeCloseTo(dst[ti][a] + ep[si][a] - src[si][a], 12);
+          }
+        }
+      }),
+      { seed: 23, numRuns: 300 },
+    );
+  });
+
   it('names the problem for mismatched or empty input', () => {
     expect(() => transferEditPoints(flat([[0, 0], [1, 1]]), flat([[0, 0]]), flat([[0, 0]]))).toThrow(/source neutral curve has 1 points for 2 edit points/);
     expect(() => transferEditPoints([], [], flat([[0, 0]]))).toThrow(/expected flat u,v pairs/);
