@@ -772,7 +772,7 @@ export class App {
       element.append(name, view, d);
       host.append(element);
       const camera = new THREE.PerspectiveCamera(26, 1, 0.01, 100);
-      frameFace(camera, ch.faceBox, 2.5, 0.3);
+      frameFace(camera, ch.faceBox, 1.8, 0.3);
       return { character: ch, element, view, camera };
     });
     this.buildTilesControls();
