@@ -96,8 +96,16 @@ describe.skipIf(!!skip)('web app end to end', () => {
     const after = await api<Joints>('getJointPositions');
     expect(after[left][1]).toBeGreaterThan(rest[left][1]);
     expect(after[right][1]).toBeGreaterThan(rest[right][1]);
-    const pose = await api<{ canvases: Record<string, unknown> }>('getPose');
+    const pose = await api<PoseJson>('getPose');
     expect(Object.keys(pose.canvases)).toContain(upper.id);
+    // The canvas label moved to a corner away from the curve: no edit point under it.
+    await page.waitForTimeout(50);
+    const label = (await page.locator('.canvas-label', { hasText: upper.label }).boundingBox())!;
+    for (const [u, v] of pose.canvases[upper.id].editPoints) {
+      const [px, py] = [x + u * w, y + v * h];
+      const under = px >= label.x && px <= label.x + label.width && py >= label.y && py <= label.y + label.height;
+      expect(under, `edit point (${u.toFixed(2)}, ${v.toFixed(2)}) under the "${upper.label}" label`).toBe(false);
+    }
     await shot('03-smile');
   });
 

@@ -48,6 +48,8 @@ export class DrawingWindow {
   private gesture: Gesture | null = null;
   private dirty = true;
   private labels = new Map<string, HTMLElement>();
+  /** Which inner corner each label sits in (bit 0: right, bit 1: bottom), away from the curve. */
+  private labelCorner = new Map<string, number>();
   private setupDrawn: Setup | null = null;
   /** Cached NURBS samples by canvas, keyed on the edit point values. */
   private curveCache = new Map<string, { key: string; samples: Float64Array }>();
@@ -115,10 +117,55 @@ export class DrawingWindow {
     }
     for (const c of setup.canvases) {
       const el = this.labels.get(c.id)!;
-      el.style.left = `${c.x * this.scale}px`;
-      el.style.top = `${c.y * this.scale}px`;
+      // Label size in drawing-window units (its CSS size is fixed, the window scales).
+      const w = el.offsetWidth / this.scale;
+      const h = el.offsetHeight / this.scale;
+      // Not while a stroke is drawn: a label jumping corners under the pen distracts.
+      if (!this.drawing || !this.labelCorner.has(c.id)) this.labelCorner.set(c.id, this.labelCornerFor(c, w, h));
+      const corner = this.labelCorner.get(c.id)!;
+      el.style.left = `${(corner & 1 ? c.x + c.width - w : c.x) * this.scale}px`;
+      el.style.top = `${(corner & 2 ? c.y + c.height - h : c.y) * this.scale}px`;
+      el.dataset.corner = String(corner);
       el.classList.toggle('selected', c.id === this.model.selected);
     }
+  }
+
+  /**
+   * The inner corner of canvas `c` whose label box (w × h) lies farthest from the canvas's curve
+   * (its edit points and the midpoints between them, or the neutral curve's): the label never
+   * hides the stroke or an edit point to grab while another corner is free; when none is, the
+   * corner that hides the fewest. Top left on ties.
+   */
+  private labelCornerFor(c: Canvas, w: number, h: number): number {
+    const ep = this.model.editPoints(c.id) ?? this.model.neutral(c.id);
+    let best = 0;
+    let bestScore = -Infinity;
+    for (let corner = 0; corner < 4; corner++) {
+      const x0 = corner & 1 ? c.width - w : 0;
+      const y0 = corner & 2 ? c.height - h : 0;
+      let score = Infinity;
+      let inside = 0;
+      const n = ep.length >> 1;
+      for (let i = 0; i < 2 * n - 1; i++) {
+        // even i: edit point i/2; odd i: the midpoint between two edit points
+        const a = i >> 1;
+        const b = Math.min(n - 1, a + (i & 1));
+        const x = (ep[2 * a] + ep[2 * b]) / 2;
+        const y = (ep[2 * a + 1] + ep[2 * b + 1]) / 2;
+        const dx = Math.max(x0 - x, 0, x - (x0 + w));
+        const dy = Math.max(y0 - y, 0, y - (y0 + h));
+        const d = Math.hypot(dx, dy);
+        if (d === 0) inside++;
+        score = Math.min(score, d);
+      }
+      // A free corner scores its clearance; when every corner is crowded, the fewest points hidden.
+      if (score === 0) score = -inside;
+      if (score > bestScore + (bestScore > 0 ? 1 : 0)) {
+        best = corner;
+        bestScore = score;
+      }
+    }
+    return best;
   }
 
   // ---- input ---------------------------------------------------------------------------------
