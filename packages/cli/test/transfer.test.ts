@@ -60,7 +60,8 @@ describe.skipIf(!HAVE)('solve --pose --transfer: a pose made on the cast, on oth
       const dy = (j: string) => joints[j].posed[1] - joints[j].rest[1];
       const corners = [lipJoints[0], lipJoints.at(-1)!];
       for (const c of corners) expect(dy(c), c).toBeGreaterThan(0.002);
-      if (lipJoints.length % 2 === 1) expect(Math.abs(dy(lipJoints[lipJoints.length >> 1]))).toBeLessThan(0.5 * Math.min(...corners.map(dy)));
+      expect(lipJoints.length % 2, 'an upper lip with a middle joint').toBe(1);
+      expect(Math.abs(dy(lipJoints[lipJoints.length >> 1]))).toBeLessThan(0.5 * Math.min(...corners.map(dy)));
       const notes = await runCli(['solve', '--model', rig, '--setup', 'auto.xml', '--pose', 'smile.pose.json', '--transfer'], dir);
       expect(notes.stderr).toMatch(/^note: transferred "upperLip", "lowerLip" to this setup's joint counts\n/);
     });
