@@ -46,10 +46,10 @@ export function createSurfaceTape(capacity: number): SurfaceTape {
   return {
     record: (s) => ({
       bounds: s.bounds,
-      raycast: (origin, dir, near, far, out) => write(s.raycast(origin, dir, near, far, out), out),
+      raycast: (ray, out) => write(s.raycast(ray, out), out),
       closestPoint: (p, out) => write(s.closestPoint(p, out), out),
     }),
-    replay: (bounds) => ({ bounds, raycast: (_o, _d, _n, _f, out) => play(out), closestPoint: (_p, out) => play(out) }),
+    replay: (bounds) => ({ bounds, raycast: (_ray, out) => play(out), closestPoint: (_p, out) => play(out) }),
     rewind: () => { read = 0; },
     get queries() { return written; },
   };

@@ -73,8 +73,11 @@ for (const c of setup.canvases) strokes.set(c.id, Array.from({ length: 16 }, (_,
 const busiest = setup.canvases.reduce((a, b) => (b.jointNames.length > a.jointNames.length ? b : a));
 // Incremental: the stroke grows point by point as the pen moves.
 const growing = stroke(busiest.width, busiest.height, 400, 1);
+// The prefixes are views made once: a view made per event would be the harness's allocation,
+// not the engine's.
+const prefixes = Array.from({ length: 398 }, (_, k) => growing.subarray(0, 2 * (2 + k)));
 const penEvent = (solver: Solver, i: number): void => {
-  solver.setStroke(busiest.id, growing.subarray(0, 2 * (2 + (i % 398))));
+  solver.setStroke(busiest.id, prefixes[i % 398]);
   solver.solve();
 };
 const incremental = time((i) => penEvent(fast, i), 20000);

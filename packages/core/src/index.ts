@@ -15,7 +15,7 @@ export { mapToWindow, mapFromWindow } from './mapping/map-to-window.ts';
 export { computeJointFrame, type JointFrame } from './mapping/joint-frame.ts';
 export { castZTangent, castZNormal } from './mapping/cast-z-tangent.ts';
 
-export { computeBounds, createHit, segmentHitsBox, type Surface, type SurfaceHit } from './ray/surface.ts';
+export { computeBounds, createHit, createRay, RAY_FAR, RAY_NEAR, segmentHitsBox, setRay, type Ray, type Surface, type SurfaceHit } from './ray/surface.ts';
 export { createBruteForceSurface } from './ray/brute-force-surface.ts';
 
 export { resolveCollision, isStrokeAllowedAfterCollision, type CollisionOptions } from './collision/resolve-collision.ts';
@@ -64,4 +64,4 @@ export {
   type SampleAnimationOptions,
 } from './animation/sample-animation.ts';
 export { mirrorJointName, mirrorCanvas, findMissingJoints } from './setup/mirror-canvas.ts';
-export { curveHeightAt, restSide, clampToCurveSide } from './collision/stop-at-curve.ts';
+export { curveHeightAt, restSide, clampToCurveSide, clampJointToCurveSide } from './collision/stop-at-curve.ts';

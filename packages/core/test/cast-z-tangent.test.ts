@@ -25,7 +25,8 @@ describe('castZTangent keeps the new X, Y', () => {
   });
 
   it('driftsAway measures X, Y only', () => {
-    expect(driftsAway([0.003, 0.004, 9], [0, 0, 0], 0.005)).toBe(false);
-    expect(driftsAway([0.003, 0.0041, 0], [0, 0, 0], 0.005)).toBe(true);
+    const h5 = { ...frame, height: 0.005 };
+    expect(driftsAway([0.003, 0.004, 9], [0, 0, 0], h5)).toBe(false);
+    expect(driftsAway([0.003, 0.0041, 0], [0, 0, 0], h5)).toBe(true);
   });
 });

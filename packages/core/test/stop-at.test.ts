@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { clampToCurveSide, createBruteForceSurface, createSolver, curveHeightAt, parseSetup, serializeSetup } from '../src/index.ts';
+import { clampJointToCurveSide, clampToCurveSide, createBruteForceSurface, createSolver, curveHeightAt, parseSetup, serializeSetup } from '../src/index.ts';
 import { sphereMesh } from './sphere-mesh.ts';
 
 describe('curveHeightAt / clampToCurveSide', () => {
@@ -18,6 +18,35 @@ describe('curveHeightAt / clampToCurveSide', () => {
     expect(clampToCurveSide(pos, [0, 1, 2], 1, 0.5, -1, 0.1)).toBe(0.5);
     expect(clampToCurveSide(pos, [0, 1, 2], 1, 0.5, 1, 0.1)).toBe(1.1);
     expect(clampToCurveSide(pos, [0, 1, 2], 5, 9, -1, 0.1)).toBe(9); // far outside: free
+  });
+  it('clampJointToCurveSide (the in-place per-event form) gives clampToCurveSide for a joint, seed 31', () => {
+    fc.assert(
+      fc.property(
+        fc.array(fc.double({ min: -1, max: 1, noNaN: true }), { minLength: 12, maxLength: 12 }),
+        fc.double({ min: -1.5, max: 1.5, noNaN: true }),
+        fc.double({ min: -1.5, max: 1.5, noNaN: true }),
+        fc.constantFrom(-1, 0, 1),
+        fc.double({ min: 0, max: 0.2, noNaN: true }),
+        (curve, x, y, side, gap) => {
+          // Joints 0..3 are the other canvas's curve (x, y from the draw; z = 0); joint 4 is clamped.
+          const positions = new Float64Array(15);
+          for (let i = 0; i < 4; i++) {
+            positions[3 * i] = curve[3 * i];
+            positions[3 * i + 1] = curve[3 * i + 1];
+          }
+          positions[12] = x;
+          positions[13] = y;
+          positions[14] = 0.25;
+          const order = [0, 1, 2, 3].sort((a, b) => positions[3 * a] - positions[3 * b]);
+          const expected = clampToCurveSide(positions, order, x, y, side, gap);
+          const moved = clampJointToCurveSide(positions, order, 4, side, { distance: gap });
+          expect(positions[13]).toBe(expected);
+          expect(moved).toBe(expected !== y);
+          expect([positions[12], positions[14]]).toEqual([x, 0.25]);
+        },
+      ),
+      { seed: 31, numRuns: 400 },
+    );
   });
 });
 

@@ -1,6 +1,6 @@
 import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshBasicMaterial, Ray, Raycaster, Triangle, Vector3 } from 'three';
 import { MeshBVH, SAH } from 'three-mesh-bvh';
-import { computeBounds, type Surface, type SurfaceHit } from '@sketch-express/core';
+import { computeBounds, RAY_FAR, RAY_NEAR, type Surface, type SurfaceHit } from '@sketch-express/core';
 
 /** Triangle mesh in world space: flat positions, optional index and vertex normals. */
 export interface SurfaceMesh {
@@ -19,7 +19,6 @@ const _p = new Vector3();
 const _a = new Vector3();
 const _b = new Vector3();
 const _c = new Vector3();
-const _bary = new Vector3();
 const _n = new Vector3();
 const _tri = new Triangle();
 const _target = { point: new Vector3(), distance: Infinity, faceIndex: -1 };
@@ -50,37 +49,61 @@ export function createBvhSurface(mesh: SurfaceMesh, options: SurfaceOptions = {}
   const raycaster = new Raycaster();
   const hits: { distance: number; point: Vector3; faceIndex?: number | null }[] = [];
 
-  function vertexIds(face: number): [number, number, number] {
-    const idx = geometry.index;
-    return idx ? [idx.getX(3 * face), idx.getX(3 * face + 1), idx.getX(3 * face + 2)] : [3 * face, 3 * face + 1, 3 * face + 2];
+  const indexArray = geometry.index ? (geometry.index.array as ArrayLike<number>) : null;
+  /** Vertex k (0, 1, 2) of a triangle of the BVH's (reordered) geometry. */
+  function vertexOf(face: number, k: number): number {
+    return indexArray ? indexArray[3 * face + k] : 3 * face + k;
   }
+  const P = pos.array as ArrayLike<number>;
+  const N = nor ? (nor.array as ArrayLike<number>) : null;
 
-  function writeNormal(face: number, point: Vector3, out: SurfaceHit): void {
-    const [ia, ib, ic] = vertexIds(face);
-    _a.fromBufferAttribute(pos, ia);
-    _b.fromBufferAttribute(pos, ib);
-    _c.fromBufferAttribute(pos, ic);
-    if (nor) {
-      _tri.set(_a, _b, _c);
-      _tri.getBarycoord(point, _bary);
-      _n.set(0, 0, 0);
-      _n.addScaledVector(_a.fromBufferAttribute(nor, ia), _bary.x);
-      _n.addScaledVector(_b.fromBufferAttribute(nor, ib), _bary.y);
-      _n.addScaledVector(_c.fromBufferAttribute(nor, ic), _bary.z);
-    } else {
-      Triangle.getNormal(_a, _b, _c, _n);
+  /**
+   * The unit normal at out.point on a triangle: vertex normals blended by the point's barycentric
+   * coordinates, else the face normal. Plain arithmetic on the arrays: this runs for every hit on
+   * the per-event path, and numbers returned from calls that are not inlined (BufferAttribute.getX,
+   * Triangle.getBarycoord's helpers) are heap allocations there.
+   */
+  function writeNormal(face: number, out: SurfaceHit): void {
+    const px = out.point[0], py = out.point[1], pz = out.point[2];
+    const a = 3 * vertexOf(face, 0);
+    const b = 3 * vertexOf(face, 1);
+    const c = 3 * vertexOf(face, 2);
+    const e1x = P[b] - P[a], e1y = P[b + 1] - P[a + 1], e1z = P[b + 2] - P[a + 2];
+    const e2x = P[c] - P[a], e2y = P[c + 1] - P[a + 1], e2z = P[c + 2] - P[a + 2];
+    let nx = e1y * e2z - e1z * e2y;
+    let ny = e1z * e2x - e1x * e2z;
+    let nz = e1x * e2y - e1y * e2x;
+    if (N) {
+      // Barycentric coordinates (Ericson, Real-Time Collision Detection §3.4).
+      const qx = px - P[a], qy = py - P[a + 1], qz = pz - P[a + 2];
+      const d00 = e1x * e1x + e1y * e1y + e1z * e1z;
+      const d01 = e1x * e2x + e1y * e2y + e1z * e2z;
+      const d11 = e2x * e2x + e2y * e2y + e2z * e2z;
+      const d20 = qx * e1x + qy * e1y + qz * e1z;
+      const d21 = qx * e2x + qy * e2y + qz * e2z;
+      const den = d00 * d11 - d01 * d01;
+      if (den > 0) {
+        const v = (d11 * d20 - d01 * d21) / den;
+        const w = (d00 * d21 - d01 * d20) / den;
+        const u = 1 - v - w;
+        nx = N[a] * u + N[b] * v + N[c] * w;
+        ny = N[a + 1] * u + N[b + 1] * v + N[c + 1] * w;
+        nz = N[a + 2] * u + N[b + 2] * v + N[c + 2] * w;
+      }
     }
-    _n.normalize();
-    out.normal[0] = _n.x;
-    out.normal[1] = _n.y;
-    out.normal[2] = _n.z;
+    const len = Math.sqrt(nx * nx + ny * ny + nz * nz) || 1;
+    out.normal[0] = nx / len;
+    out.normal[1] = ny / len;
+    out.normal[2] = nz / len;
   }
 
   return {
     bounds: computeBounds(mesh.positions),
-    raycast(origin, dir, near, far, out) {
-      _ray.origin.set(origin[0], origin[1], origin[2]);
-      _ray.direction.set(dir[0], dir[1], dir[2]);
+    raycast(ray, out) {
+      _ray.origin.set(ray[0], ray[1], ray[2]);
+      _ray.direction.set(ray[3], ray[4], ray[5]);
+      const near = ray[RAY_NEAR];
+      const far = ray[RAY_FAR];
       let distance: number;
       let face: number;
       if (bvh) {
@@ -105,7 +128,7 @@ export function createBvhSurface(mesh: SurfaceMesh, options: SurfaceOptions = {}
       out.point[0] = _p.x;
       out.point[1] = _p.y;
       out.point[2] = _p.z;
-      writeNormal(face, _p, out);
+      writeNormal(face, out);
       return true;
     },
     closestPoint(p, out) {
@@ -122,8 +145,7 @@ export function createBvhSurface(mesh: SurfaceMesh, options: SurfaceOptions = {}
       } else {
         let best = Infinity;
         for (let f = 0; f < triangleCount; f++) {
-          const [ia, ib, ic] = vertexIds(f);
-          _tri.set(_a.fromBufferAttribute(pos, ia), _b.fromBufferAttribute(pos, ib), _c.fromBufferAttribute(pos, ic));
+          _tri.set(_a.fromBufferAttribute(pos, vertexOf(f, 0)), _b.fromBufferAttribute(pos, vertexOf(f, 1)), _c.fromBufferAttribute(pos, vertexOf(f, 2)));
           _tri.closestPointToPoint(_p, _n);
           const d = _n.distanceTo(_p);
           if (d < best) {
@@ -138,8 +160,7 @@ export function createBvhSurface(mesh: SurfaceMesh, options: SurfaceOptions = {}
         out.point[1] = _target.point.y;
         out.point[2] = _target.point.z;
       }
-      _target.point.set(out.point[0], out.point[1], out.point[2]);
-      writeNormal(face, _target.point, out);
+      writeNormal(face, out);
       return true;
     },
   };

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
-import { createBruteForceSurface, createHit } from '@sketch-express/core';
+import { createBruteForceSurface, createHit, createRay, setRay } from '@sketch-express/core';
 import { createBvhSurface } from '../src/index.ts';
 import { readModelBytes } from '../../cli/src/model/read-model.ts';
 
@@ -47,8 +47,9 @@ describe('createBvhSurface vs brute force (oracle)', () => {
       d[0] /= l;
       d[1] /= l;
       d[2] /= l;
-      const ha = bvh.raycast(o, d, 0, 10, a);
-      const hb = brute.raycast(o, d, 0, 10, b);
+      const ray = setRay(createRay(), o, d, 0, 10);
+      const ha = bvh.raycast(ray, a);
+      const hb = brute.raycast(ray, b);
       expect(ha).toBe(hb);
       if (ha) {
         hits++;
@@ -91,12 +92,18 @@ describe('createBvhSurface vs brute force (oracle)', () => {
     const naive = createBvhSurface({ positions, index }, { bvh: false });
     const a = createHit();
     const b = createHit();
-    expect(fast.raycast([0, 0, 5], [0, 0, -1], 0, 100, a)).toBe(true);
-    expect(naive.raycast([0, 0, 5], [0, 0, -1], 0, 100, b)).toBe(true);
+    const down = setRay(createRay(), [0, 0, 5], [0, 0, -1], 0, 100);
+    expect(fast.raycast(down, a)).toBe(true);
+    expect(naive.raycast(down, b)).toBe(true);
     expect(a.distance).toBeCloseTo(4, 6);
     expect(b.distance).toBeCloseTo(4, 6);
     expect(Math.abs(a.normal[2])).toBeCloseTo(1, 6);
-    expect(fast.raycast([0, 0, 5], [0, 0, -1], 0, 3, a)).toBe(false);
+    expect(fast.raycast(setRay(createRay(), [0, 0, 5], [0, 0, -1], 0, 3), a)).toBe(false);
+    // near skips the front face: the first hit is then the back one, 6 away.
+    expect(fast.raycast(setRay(createRay(), [0, 0, 5], [0, 0, -1], 4.5, 100), a)).toBe(true);
+    expect(a.distance).toBeCloseTo(6, 6);
+    expect(naive.raycast(setRay(createRay(), [0, 0, 5], [0, 0, -1], 4.5, 100), b)).toBe(true);
+    expect(b.distance).toBeCloseTo(6, 6);
     expect(naive.closestPoint([3, 0, 0], b)).toBe(true);
     expect(b.distance).toBeCloseTo(2, 6);
   });

@@ -1,4 +1,4 @@
-import { createHit, segmentHitsBox, type Surface } from '../ray/surface.ts';
+import { createHit, createRay, RAY_FAR, RAY_NEAR, segmentHitsBox, type Surface } from '../ray/surface.ts';
 
 export interface CollisionOptions {
   /** Gap kept before the hit (the paper's collision distance), model units. */
@@ -8,8 +8,7 @@ export interface CollisionOptions {
 }
 
 const hit = createHit();
-const origin = [0, 0, 0];
-const dir = [0, 0, 0];
+const ray = createRay();
 
 /**
  * Collision detection (paper §4.2, Figures 6–7), without memory: the joint travels from `from`
@@ -41,32 +40,37 @@ export function resolveCollision(
   out[offset + 1] = to[1];
   out[offset + 2] = to[2];
   if (len < 1e-12) return false;
-  dir[0] = sx / len;
-  dir[1] = sy / len;
-  dir[2] = sz / len;
-  const far = len + options.distance;
+  ray[0] = from[0];
+  ray[1] = from[1];
+  ray[2] = from[2];
+  ray[3] = sx / len;
+  ray[4] = sy / len;
+  ray[5] = sz / len;
+  ray[RAY_NEAR] = 0;
+  ray[RAY_FAR] = len + options.distance;
   let allowed = len;
   for (let i = 0; i < colliders.length; i++) {
     if (i === skip) continue;
     const c = colliders[i];
-    if (c.bounds && !segmentHitsBox(from, dir, far, c.bounds, 0)) continue;
-    if (c.raycast(from, dir, 0, far, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
+    if (c.bounds && !segmentHitsBox(ray, c.bounds, 0)) continue;
+    if (c.raycast(ray, hit)) allowed = Math.min(allowed, hit.distance - options.distance);
   }
   if (self) {
     // Self-collision looks ahead from the target, as in the paper: p_aux = j1 + n·height, a ray
     // along s; skin closer than the collision distance pushes the joint back by the overlap. The
     // lift keeps the ray off the skin the joint slides on; a path test would hit every concave
     // fold of the face (mouth corners, nostrils) and freeze the joint.
-    origin[0] = to[0] + normal[0] * options.height;
-    origin[1] = to[1] + normal[1] * options.height;
-    origin[2] = to[2] + normal[2] * options.height;
-    if (self.raycast(origin, dir, 0, options.distance, hit)) allowed = Math.min(allowed, len - (options.distance - hit.distance));
+    ray[0] = to[0] + normal[0] * options.height;
+    ray[1] = to[1] + normal[1] * options.height;
+    ray[2] = to[2] + normal[2] * options.height;
+    ray[RAY_FAR] = options.distance;
+    if (self.raycast(ray, hit)) allowed = Math.min(allowed, len - (options.distance - hit.distance));
   }
   if (allowed >= len) return false;
   const s = Math.max(0, allowed);
-  out[offset] = from[0] + dir[0] * s;
-  out[offset + 1] = from[1] + dir[1] * s;
-  out[offset + 2] = from[2] + dir[2] * s;
+  out[offset] = from[0] + ray[3] * s;
+  out[offset + 1] = from[1] + ray[4] * s;
+  out[offset + 2] = from[2] + ray[5] * s;
   return true;
 }
 

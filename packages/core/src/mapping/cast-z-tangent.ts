@@ -1,12 +1,14 @@
-import { createHit, type Surface } from '../ray/surface.ts';
+import { createHit, createRay, RAY_FAR, RAY_NEAR, type Ray, type Surface } from '../ray/surface.ts';
 import type { JointFrame } from './joint-frame.ts';
 
 const hit = createHit();
-const origin = [0, 0, 0];
-const dir = [0, 0, 0];
-const NONE: readonly Surface[] = [];
-/** The retry ray's direction: −Z, the view axis (the character faces +Z). */
-export const DOWN: readonly number[] = [0, 0, -1];
+const ray = createRay();
+/** Meshes a joint slides over where the skin has an opening, and the gap it keeps above them. */
+export interface SlideSurfaces {
+  meshes: readonly Surface[];
+  gap: number;
+}
+const NO_SLIDE: SlideSurfaces = { meshes: [], gap: 0 };
 /** The retry ray starts 4h above the joint in Z and looks this many h down (to h below it). */
 export const RETRY_FAR = 5;
 
@@ -23,10 +25,10 @@ export const RETRY_FAR = 5;
  *
  * Over an opening of the skin (an eye, the mouth) the ray finds no skin within 2h. Then the same
  * ray is tried on the `slide` meshes (the canvas's colliders: eyeballs, teeth) before the retry,
- * and the joint slides over the first one hit, `gap` above it along that mesh's normal: a lid
- * drawn down glides over the eyeball and can close. The retry is tried on them too. Hits that land more than h away from the new X, Y
- * count as misses (driftsAway). If nothing is hit the joint stays at j1 (the new X, Y at its
- * rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
+ * and the joint slides over the first one hit, `slide.gap` above it along that mesh's normal: a
+ * lid drawn down glides over the eyeball and can close. The retry is tried on them too. Hits
+ * that land more than h away from the new X, Y count as misses (driftsAway). If nothing is hit
+ * the joint stays at j1 (the new X, Y at its rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
  * the result is always finite.
  */
 export function castZTangent(
@@ -35,23 +37,18 @@ export function castZTangent(
   skin: Surface,
   out: Float64Array,
   offset = 0,
-  slide: readonly Surface[] = NONE,
-  gap = 0,
+  slide: SlideSurfaces = NO_SLIDE,
 ): number {
   const n = frame.normal;
-  dir[0] = -n[0];
-  dir[1] = -n[1];
-  dir[2] = -n[2];
   // First with the rest height, so a neutral stroke casts the very ray that measured the offset;
   // if the skin at the new X, Y rises above p_aux (the ray then starts inside the head), again
-  // from four times higher. A short ray keeps the hit near j1: a long one along a tilted normal
-  // can land on the cheek or the nose.
+  // straight down the view axis from 4h above. A short ray keeps the hit near j1: a long one
+  // along a tilted normal can land on the cheek or the nose.
   // Hits far below the expected depth are another layer (the inside of the mouth, the back of
   // the head) seen through a hole: treat them as misses.
-  const h = frame.height;
   for (let attempt = 0; attempt < 2; attempt++) {
-    setRay(j1, n, h, attempt);
-    if (attempt === 0 ? skin.raycast(origin, dir, 0, 2 * h, hit) && !driftsAway(hit.point, j1, h) : skin.raycast(origin, DOWN, 0, RETRY_FAR * h, hit)) {
+    aimZTangentRay(ray, j1, frame, attempt);
+    if (skin.raycast(ray, hit) && (attempt === 1 || !driftsAway(hit.point, j1, frame))) {
       if (attempt === 0) {
         out[offset] = hit.point[0] + n[0] * frame.offset;
         out[offset + 1] = hit.point[1] + n[1] * frame.offset;
@@ -67,15 +64,15 @@ export function castZTangent(
       return 0;
     }
     // Over an opening: the same ray against the slide meshes (before the retry, which could reach
-    // skin through the opening); the nearest hit wins.
+    // skin through the opening); the nearest hit wins: each hit shortens the ray, so a later mesh
+    // must be nearer.
     let best = -1;
-    let bestDistance = attempt === 0 ? 2 * h : RETRY_FAR * h;
-    const rayDir = attempt === 0 ? dir : DOWN;
-    for (let k = 0; k < slide.length; k++) {
-      if (slide[k].raycast(origin, rayDir, 0, bestDistance, hit) && hit.distance <= bestDistance && !driftsAway(hit.point, j1, h)) {
+    const meshes = slide.meshes;
+    for (let k = 0; k < meshes.length; k++) {
+      if (meshes[k].raycast(ray, hit) && hit.distance <= ray[RAY_FAR] && !driftsAway(hit.point, j1, frame)) {
         best = k;
-        bestDistance = hit.distance;
-        const lift = Math.max(frame.offset, gap);
+        ray[RAY_FAR] = hit.distance;
+        const lift = Math.max(frame.offset, slide.gap);
         out[offset] = hit.point[0] + hit.normal[0] * lift;
         out[offset + 1] = hit.point[1] + hit.normal[1] * lift;
         out[offset + 2] = hit.point[2] + hit.normal[2] * lift;
@@ -91,29 +88,46 @@ export function castZTangent(
   return -1;
 }
 
-/** The ray origin for an attempt: p_aux = j1 + n·h (first), or 4h above j1 along Z (retry). */
-function setRay(j1: ArrayLike<number>, n: ArrayLike<number>, h: number, attempt: number): void {
+/**
+ * Z-tangent's ray for an attempt at joint position j: from p_aux = j + n·h along −n, as far as
+ * 2h (attempt 0); or the retry, from 4h above j along −Z as far as RETRY_FAR·h (attempt 1).
+ * computeJointFrame aims the same rays at rest, so a neutral stroke meets the same skin points.
+ */
+export function aimZTangentRay(out: Ray, j: ArrayLike<number>, frame: JointFrame, attempt: number): Ray {
+  const n = frame.normal;
+  const h = frame.height;
   if (attempt === 0) {
-    origin[0] = j1[0] + n[0] * h;
-    origin[1] = j1[1] + n[1] * h;
-    origin[2] = j1[2] + n[2] * h;
+    out[0] = j[0] + n[0] * h;
+    out[1] = j[1] + n[1] * h;
+    out[2] = j[2] + n[2] * h;
+    out[3] = -n[0];
+    out[4] = -n[1];
+    out[5] = -n[2];
+    out[RAY_FAR] = 2 * h;
   } else {
-    origin[0] = j1[0];
-    origin[1] = j1[1];
-    origin[2] = j1[2] + 4 * h;
+    out[0] = j[0];
+    out[1] = j[1];
+    out[2] = j[2] + 4 * h;
+    out[3] = 0;
+    out[4] = 0;
+    out[5] = -1;
+    out[RAY_FAR] = RETRY_FAR * h;
   }
+  out[RAY_NEAR] = 0;
+  return out;
 }
 
 /**
- * Z-tangent keeps the new X, Y: a hit further than `limit` from j1 in X, Y is not the skin under
- * the joint but another part of the face met by a ray along a tilted normal (a raised mouth
- * corner's normal points sideways; its ray from 4h lands 10 mm away on the lower lip). Such hits
- * count as misses. A rest joint's own hit is within its depth under the skin, which is < h.
+ * Z-tangent keeps the new X, Y: a hit further than the frame's height h from j1 in X, Y is not
+ * the skin under the joint but another part of the face met by a ray along a tilted normal (a
+ * raised mouth corner's normal points sideways; its ray from 4h lands 10 mm away on the lower
+ * lip). Such hits count as misses. A rest joint's own hit is within its depth under the skin,
+ * which is < h.
  */
-export function driftsAway(point: ArrayLike<number>, j1: ArrayLike<number>, limit: number): boolean {
+export function driftsAway(point: ArrayLike<number>, j1: ArrayLike<number>, frame: JointFrame): boolean {
   const dx = point[0] - j1[0];
   const dy = point[1] - j1[1];
-  return dx * dx + dy * dy > limit * limit;
+  return dx * dx + dy * dy > frame.height * frame.height;
 }
 
 /**

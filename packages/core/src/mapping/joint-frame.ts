@@ -1,5 +1,5 @@
-import { createHit, type Surface } from '../ray/surface.ts';
-import { driftsAway, DOWN, RETRY_FAR } from './cast-z-tangent.ts';
+import { createHit, createRay, type Surface } from '../ray/surface.ts';
+import { aimZTangentRay, driftsAway } from './cast-z-tangent.ts';
 
 /**
  * What Stage 2 needs to know about a joint at rest: its outward surface normal n and its rest
@@ -20,8 +20,7 @@ export interface JointFrame {
 }
 
 const hit = createHit();
-const origin = [0, 0, 0];
-const dir = [0, 0, 0];
+const ray = createRay();
 
 /**
  * The normal is the skin normal at the closest skin point. The offset is measured along that
@@ -47,21 +46,12 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   const signed = (rest[0] - hit.point[0]) * nx + (rest[1] - hit.point[1]) * ny + (rest[2] - hit.point[2]) * nz;
   const h = rayHeight + Math.max(0, -signed);
   out.height = h;
-  dir[0] = -nx;
-  dir[1] = -ny;
-  dir[2] = -nz;
   // Exactly the rays castZTangent casts, so that a neutral stroke finds the same skin point and
   // lands on the rest position: along −n from h (hits near the joint's X, Y only), and the retry
   // along −Z from 4h.
   out.offset = signed;
-  origin[0] = rest[0] + nx * h;
-  origin[1] = rest[1] + ny * h;
-  origin[2] = rest[2] + nz * h;
-  if (skin.raycast(origin, dir, 0, 2 * h, hit) && !driftsAway(hit.point, rest, h)) out.offset = hit.distance - h;
+  if (skin.raycast(aimZTangentRay(ray, rest, out, 0), hit) && !driftsAway(hit.point, rest, out)) out.offset = hit.distance - h;
   out.depthZ = signed * nz;
-  origin[0] = rest[0];
-  origin[1] = rest[1];
-  origin[2] = rest[2] + 4 * h;
-  if (skin.raycast(origin, DOWN, 0, RETRY_FAR * h, hit)) out.depthZ = rest[2] - hit.point[2];
+  if (skin.raycast(aimZTangentRay(ray, rest, out, 1), hit)) out.depthZ = rest[2] - hit.point[2];
   return out;
 }

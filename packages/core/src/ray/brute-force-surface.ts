@@ -1,4 +1,4 @@
-import { computeBounds, createHit, type Surface, type SurfaceHit } from './surface.ts';
+import { computeBounds, createHit, RAY_FAR, RAY_NEAR, type Surface, type SurfaceHit } from './surface.ts';
 
 const EPS = 1e-9;
 
@@ -17,9 +17,12 @@ export function createBruteForceSurface(
   const best = createHit();
   return {
     bounds: computeBounds(positions),
-    raycast(o, d, near, far, out) {
+    raycast(ray, out) {
+      const ox = ray[0], oy = ray[1], oz = ray[2];
+      const dx = ray[3], dy = ray[4], dz = ray[5];
+      const near = ray[RAY_NEAR];
       let found = false;
-      let bestT = far;
+      let bestT = ray[RAY_FAR];
       let bu = 0;
       let bv = 0;
       let bTri = -1;
@@ -31,16 +34,16 @@ export function createBruteForceSurface(
         const ax = positions[3 * a], ay = positions[3 * a + 1], az = positions[3 * a + 2];
         const e1x = positions[3 * b] - ax, e1y = positions[3 * b + 1] - ay, e1z = positions[3 * b + 2] - az;
         const e2x = positions[3 * c] - ax, e2y = positions[3 * c + 1] - ay, e2z = positions[3 * c + 2] - az;
-        const px = d[1] * e2z - d[2] * e2y, py = d[2] * e2x - d[0] * e2z, pz = d[0] * e2y - d[1] * e2x;
+        const px = dy * e2z - dz * e2y, py = dz * e2x - dx * e2z, pz = dx * e2y - dy * e2x;
         const det = e1x * px + e1y * py + e1z * pz;
         if (Math.abs(det) < 1e-20) continue;
         const inv = 1 / det;
-        const tx = o[0] - ax, ty = o[1] - ay, tz = o[2] - az;
+        const tx = ox - ax, ty = oy - ay, tz = oz - az;
         const u = (tx * px + ty * py + tz * pz) * inv;
         // A hair of tolerance keeps rays through shared edges and vertices from slipping between triangles.
         if (u < -EPS || u > 1 + EPS) continue;
         const qx = ty * e1z - tz * e1y, qy = tz * e1x - tx * e1z, qz = tx * e1y - ty * e1x;
-        const v = (d[0] * qx + d[1] * qy + d[2] * qz) * inv;
+        const v = (dx * qx + dy * qy + dz * qz) * inv;
         if (v < -EPS || u + v > 1 + EPS) continue;
         const s = (e2x * qx + e2y * qy + e2z * qz) * inv;
         if (s < near || s > bestT) continue;
@@ -52,9 +55,9 @@ export function createBruteForceSurface(
       }
       if (!found) return false;
       out.distance = bestT;
-      out.point[0] = o[0] + d[0] * bestT;
-      out.point[1] = o[1] + d[1] * bestT;
-      out.point[2] = o[2] + d[2] * bestT;
+      out.point[0] = ox + dx * bestT;
+      out.point[1] = oy + dy * bestT;
+      out.point[2] = oz + dz * bestT;
       writeNormal(bTri, 1 - bu - bv, bu, bv, out);
       return true;
     },

@@ -1,7 +1,7 @@
 import { SketchExpressError } from '../errors.ts';
 import { resolveCollision, type CollisionOptions } from '../collision/resolve-collision.ts';
-import { clampToCurveSide, restSide } from '../collision/stop-at-curve.ts';
-import { castZNormal, castZTangent } from '../mapping/cast-z-tangent.ts';
+import { clampJointToCurveSide, restSide } from '../collision/stop-at-curve.ts';
+import { castZNormal, castZTangent, type SlideSurfaces } from '../mapping/cast-z-tangent.ts';
 import { computeJointFrame, type JointFrame } from '../mapping/joint-frame.ts';
 import { mapFromWindow, mapToWindow } from '../mapping/map-to-window.ts';
 import type { Surface } from '../ray/surface.ts';
@@ -58,10 +58,12 @@ interface CanvasState {
   window: DeformationWindow;
   mapped: Float64Array;
   colliders: Surface[];
-  collisionDistance: number;
-  collisionHeight: number;
-  /** Both of the above, as resolveCollision takes them (built once: no allocation per event). */
+  /** Collision distance and height, as resolveCollision takes them (built once: no allocation per event). */
   collision: CollisionOptions;
+  /** The colliders and the collision distance, as castZTangent slides over them. */
+  slide: SlideSurfaces;
+  /** How errors name a stroke on this canvas (built once, not per event). */
+  strokeName: string;
   /** The canvas this one stops at (setup stopAt), its joints left to right, and each joint's rest side of it. */
   stopAt: CanvasState | null;
   sides: Int8Array;
@@ -163,6 +165,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
   const warnings: string[] = [];
   const frames: JointFrame[] = [];
   const states = new Map<string, CanvasState>();
+  /** The same states in setup order: solve() walks this (a Map iterator is an allocation per loop). */
+  const stateList: CanvasState[] = [];
   for (const c of setup.canvases) {
     const joints = Int32Array.from(c.jointNames, (n) => index.get(n)!);
     const rest = new Float64Array(3 * joints.length);
@@ -177,6 +181,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     for (let i = 0; i < joints.length; i++) {
       frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight, depthZ: 0 });
     }
+    const collisionDistance = c.collisionDistance ?? 0.01 * faceSize;
     const st: CanvasState = {
       canvas: c,
       joints,
@@ -188,14 +193,15 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       window: { min: [0, 0], max: [0, 0] },
       mapped: new Float64Array(2 * joints.length),
       colliders,
-      collisionDistance: c.collisionDistance ?? 0.01 * faceSize,
-      collisionHeight: c.collisionHeight ?? 0.015 * faceSize,
-      collision: { distance: c.collisionDistance ?? 0.01 * faceSize, height: c.collisionHeight ?? 0.015 * faceSize },
+      collision: { distance: collisionDistance, height: c.collisionHeight ?? 0.015 * faceSize },
+      slide: { meshes: colliders, gap: collisionDistance },
+      strokeName: `stroke on canvas "${c.id}"`,
       stopAt: null,
       sides: new Int8Array(joints.length),
     };
     computeDeformationWindow(rest, st.options.dx, st.options.dy, st.window);
     states.set(c.id, st);
+    stateList.push(st);
   }
 
   for (const st of states.values()) {
@@ -243,7 +249,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       stepXY[0] = restP[0] + (goal[0] - restP[0]) * f;
       stepXY[1] = restP[1] + (goal[1] - restP[1]) * f;
       stepXY[2] = restP[2];
-      const slid = castZTangent(stepXY, frame, skin, step, 0, st.colliders, st.collisionDistance) - 1;
+      const slid = castZTangent(stepXY, frame, skin, step, 0, st.slide) - 1;
       if (resolveCollision(prev, step, frame.normal, st.colliders, null, options, out, 0, slid)) return true;
       prev.set(step);
     }
@@ -274,7 +280,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       j1[1] = st.mapped[2 * i + 1];
       j1[2] = restTmp[2];
       let slid = -1;
-      if (opt.z === 'tangent') slid = castZTangent(j1, frame, skin, target, 0, st.colliders, st.collisionDistance) - 1;
+      if (opt.z === 'tangent') slid = castZTangent(j1, frame, skin, target, 0, st.slide) - 1;
       else if (opt.z === 'normal') castZNormal(restTmp, frame, j1[1] - restTmp[1], target);
       else target.set(j1);
       collided[j] = 0;
@@ -314,21 +320,16 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     const other = st.stopAt!;
     for (let i = 0; i < st.joints.length; i++) {
       const j = st.joints[i];
-      const x = positions[3 * j];
-      const y = positions[3 * j + 1];
-      const yc = clampToCurveSide(positions, other.joints, x, y, st.sides[i], st.collisionDistance);
-      if (yc === y) continue;
+      if (!clampJointToCurveSide(positions, other.joints, j, st.sides[i], st.collision)) continue;
       collided[j] = 1;
       if (st.options.z === 'tangent') {
-        j1[0] = x;
-        j1[1] = yc;
+        j1[0] = positions[3 * j];
+        j1[1] = positions[3 * j + 1];
         j1[2] = st.rest[3 * i + 2];
-        castZTangent(j1, frames[j], skin, target, 0, st.colliders, st.collisionDistance);
+        castZTangent(j1, frames[j], skin, target, 0, st.slide);
         positions[3 * j] = target[0];
         positions[3 * j + 1] = target[1];
         positions[3 * j + 2] = target[2];
-      } else {
-        positions[3 * j + 1] = yc;
       }
     }
   }
@@ -360,7 +361,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     setStroke(id, points, mode = o.resample) {
       const st = state(id);
       if (scratch.length < points.length) scratch = new Float64Array(Math.max(points.length, 2 * scratch.length));
-      repairStrokeInto(points, st.canvas.width, st.canvas.height, scratch, stats, `stroke on canvas "${id}"`);
+      repairStrokeInto(points, st.canvas.width, st.canvas.height, scratch, stats, st.strokeName);
       resampleStroke(scratch, st.joints.length, mode, st.editPoints, stats.count);
       st.active = true;
       st.dirty = true;
@@ -406,17 +407,18 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     getCanvasOptions: (id) => ({ ...state(id).options }),
     solve() {
       // A canvas that stops at another must be re-solved whenever that one moves.
-      for (const st of states.values()) if (st.stopAt?.dirty) st.dirty = true;
+      for (let i = 0; i < stateList.length; i++) if (stateList[i].stopAt?.dirty) stateList[i].dirty = true;
       let n = 0;
-      for (const st of states.values()) {
-        if (!st.dirty) continue;
-        solveCanvas(st);
+      for (let i = 0; i < stateList.length; i++) {
+        if (!stateList[i].dirty) continue;
+        solveCanvas(stateList[i]);
         n++;
       }
-      for (const st of states.values()) {
+      for (let i = 0; i < stateList.length; i++) {
+        const st = stateList[i];
         if (st.dirty && st.stopAt && st.options.collisions && st.options.z !== 'normal') applyStopAt(st);
       }
-      for (const st of states.values()) st.dirty = false;
+      for (let i = 0; i < stateList.length; i++) stateList[i].dirty = false;
       return n;
     },
     reset() {
