@@ -11,5 +11,11 @@ export default defineConfig({
     emptyOutDir: true,
     target: 'es2022',
     chunkSizeWarningLimit: 1200,
+    rollupOptions: {
+      // @gltf-transform/core's NodeIO imports these lazily, only when used in Node; the app uses
+      // WebIO. Left external, they stay unresolved dynamic imports the browser never reaches,
+      // instead of a "module externalized for browser compatibility" warning on every build.
+      external: ['node:fs', 'node:path'],
+    },
   },
 });
