@@ -450,7 +450,16 @@ export class App {
     this.scheduleSave();
   }
 
-  private historyState(): HistoryState {
+  /**
+   * The current state, to pair with `target` on the other stack: for a setup edit made on a
+   * character that is no longer the main one, that character's current setup, so redo after
+   * undo puts the edit back on it.
+   */
+  private historyState(target?: HistoryState): HistoryState {
+    const ch = target ? this.characters.get(target.character) : undefined;
+    if (ch && ch !== this.main && JSON.stringify(target!.setup) !== JSON.stringify(ch.setup)) {
+      return { doc: this.doc, character: ch.entry.name, setup: ch.setup };
+    }
     return { doc: this.doc, character: this.main.entry.name, setup: this.main.setup };
   }
 
@@ -468,22 +477,28 @@ export class App {
   }
 
   undo(): void {
-    const prev = this.history.undo(this.historyState());
+    const prev = this.history.undo((target) => this.historyState(target));
     if (prev) this.restore(prev);
   }
 
   redo(): void {
-    const next = this.history.redo(this.historyState());
+    const next = this.history.redo((target) => this.historyState(target));
     if (next) this.restore(next);
   }
 
   /**
-   * Back to a recorded state: its setup first when it differs (a wizard edit; only for the
-   * character it was made on, still the main one), then its doc, since a setup change adjusts
-   * the doc.
+   * Back to a recorded state: its setup first when it differs (a wizard edit), then its doc,
+   * since a setup change adjusts the doc. A setup edit made on a character that is no longer the
+   * main one is undone on that character, which becomes the main one again so the user sees
+   * what changed.
    */
   private restore(state: HistoryState): void {
-    if (state.character === this.main.entry.name && JSON.stringify(state.setup) !== JSON.stringify(this.main.setup)) {
+    const ch = this.characters.get(state.character);
+    if (ch && JSON.stringify(state.setup) !== JSON.stringify(ch.setup)) {
+      if (ch !== this.main) {
+        this.useCharacter(ch);
+        this.messages.info(`Back on ${ch.entry.name}, where that setup edit was made.`);
+      }
       try {
         this.replaceSetup(state.setup, false);
       } catch (e) {

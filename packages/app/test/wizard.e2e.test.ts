@@ -268,6 +268,20 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await expect.poll(async () => (await canvases()).find((c) => c.label === 'Right masseter')?.jointNames).toEqual(['Bip01 RCheek', 'Bip01 RMasseter']);
     await page.click('#redo');
     await expect.poll(async () => (await canvases()).map((c) => c.label)).not.toContain('Right masseter');
+    // Undo from another character: the setup edit is undone on the rig it was made on, which
+    // comes back as the main character; redo from elsewhere re-applies it there too.
+    const labels = async () => (await canvases()).map((c) => c.label);
+    await api('setCharacter', 'Ava');
+    expect(await labels()).not.toContain('Right masseter');
+    await api('undo');
+    expect(await api<string>('getCharacter')).toBe('Male_Adult_08');
+    expect(await labels()).toContain('Right masseter');
+    const infos = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'info');
+    expect(infos.at(-1)?.text).toMatch(/Back on Male_Adult_08/);
+    await api('setCharacter', 'Ava');
+    await api('redo');
+    expect(await api<string>('getCharacter')).toBe('Male_Adult_08');
+    expect(await labels()).not.toContain('Right masseter');
     // A centre canvas has no twin: a message, nothing changes.
     const setup = await api<string>('getSetup');
     await page.selectOption('#wiz-canvas-list', 'upperLip');

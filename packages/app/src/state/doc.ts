@@ -80,16 +80,21 @@ export class History<T> {
     if (this.past.length > this.limit) this.past.shift();
     this.future.length = 0;
   }
-  undo(current: T): T | null {
+  /**
+   * The state to go back to, or null. `current(target)` is what redo will come back to: given
+   * the target, so a state that concerns one part of the app (one character's setup) can be
+   * paired with that part's current state.
+   */
+  undo(current: (target: T) => T): T | null {
     const prev = this.past.pop();
     if (prev === undefined) return null;
-    this.future.push(this.clone(current));
+    this.future.push(this.clone(current(prev)));
     return prev;
   }
-  redo(current: T): T | null {
+  redo(current: (target: T) => T): T | null {
     const next = this.future.pop();
     if (next === undefined) return null;
-    this.past.push(this.clone(current));
+    this.past.push(this.clone(current(next)));
     return next;
   }
   get canUndo(): boolean { return this.past.length > 0; }
