@@ -22,3 +22,11 @@ export function oneOf<T extends string>(command: string, flag: string, value: st
   if (!allowed.includes(value as T)) throw new UsageError(`${command}: --${flag} must be ${allowed.join(' or ')}, got "${value}"`);
   return value as T;
 }
+
+/** A number flag in (0, max], or undefined when absent. */
+export function positiveNumber(command: string, flag: string, value: string | undefined, max: number): number | undefined {
+  if (value === undefined) return undefined;
+  const n = Number(value);
+  if (value.trim() === '' || !Number.isFinite(n) || n <= 0 || n > max) throw new UsageError(`${command}: --${flag} must be a number > 0 and ≤ ${max}, got "${value}"`);
+  return n;
+}

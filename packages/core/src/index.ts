@@ -65,3 +65,8 @@ export {
 } from './animation/sample-animation.ts';
 export { mirrorJointName, mirrorCanvas, findMissingJoints } from './setup/mirror-canvas.ts';
 export { curveHeightAt, restSide, clampToCurveSide, clampJointToCurveSide } from './collision/stop-at-curve.ts';
+export { ARKIT_SHAPES, MAX_CAPTURE_CHARS, MAX_CAPTURE_FRAMES, type FaceCapture } from './capture/face-capture.ts';
+export { parseFaceCapture, type ParseFaceCaptureOptions } from './capture/parse-face-capture.ts';
+export { anchorJoints, createCaptureRig, type CaptureRig, type JointAnchors } from './capture/capture-rig.ts';
+export { captureToAnimation, type CaptureConversion, type CaptureSolver, type CaptureToAnimationOptions } from './capture/capture-to-animation.ts';
+export { closestPointOnTriangle, createTrianglePoint, type TrianglePoint } from './ray/closest-point-on-triangle.ts';

@@ -10,7 +10,7 @@ import {
   type SolverOptions,
   type ZMode,
 } from '@sketch-express/core';
-import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
+import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { addAnimationClip } from '@sketch-express/three/gltf';
@@ -82,13 +82,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
     if (!values.model) throw new UsageError('animate: missing --model');
     if (positionals.length) throw new UsageError(`animate: --out writes one model; use --out-dir for ${models.length} models`);
   } else if (models.length === 0) throw new UsageError('animate: give at least one model (--model M.glb or A.glb B.glb ...)');
-  let fps: number | undefined;
-  if (values.fps !== undefined) {
-    fps = Number(values.fps);
-    if (values.fps.trim() === '' || !Number.isFinite(fps) || fps <= 0 || fps > MAX_ANIMATION_FPS) {
-      throw new UsageError(`animate: --fps must be a number > 0 and ≤ ${MAX_ANIMATION_FPS}, got "${values.fps}"`);
-    }
-  }
+  const fps = positiveNumber('animate', 'fps', values.fps, MAX_ANIMATION_FPS);
   const blendshapes = (oneOf('animate', 'blendshapes', values.blendshapes, ['keys', 'none'] as const) ?? 'none') === 'keys';
   const z = oneOf<ZMode>('animate', 'z', values.z, Z_MODES) ?? null;
   const collisions = oneOf('animate', 'collisions', values.collisions, ['on', 'off'] as const);

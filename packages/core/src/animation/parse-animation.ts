@@ -79,20 +79,24 @@ export function parseAnimation(input: string | unknown, fileName?: string): Anim
   };
 }
 
-/** Animation as pretty JSON (stable key order); parseAnimation reads it back unchanged. */
+/**
+ * Animation as JSON (stable key order) that parseAnimation reads back unchanged: the header
+ * indented, then one key per line — readable, line-diffable, and a fraction of the size of a
+ * fully indented file for long animations (a minute of face capture is 1800 keys).
+ */
 export function serializeAnimation(animation: Animation): string {
-  const value = {
+  const header = {
     format: ANIMATION_FORMAT,
     version: 1,
     name: animation.name,
     fps: animation.fps,
     interpolation: animation.interpolation,
-    keys: animation.keys.map((k) => ({
-      time: k.timeSec,
-      pose: { format: k.pose.format, version: 1, name: k.pose.name, canvases: k.pose.canvases },
-    })),
   };
-  return JSON.stringify(value, null, 2) + '\n';
+  const keys = animation.keys.map((k) =>
+    JSON.stringify({ time: k.timeSec, pose: { format: k.pose.format, version: 1, name: k.pose.name, canvases: k.pose.canvases } }),
+  );
+  const top = JSON.stringify(header, null, 2).slice(0, -2); // without the closing "\n}"
+  return `${top},\n  "keys": [\n    ${keys.join(',\n    ')}\n  ]\n}\n`;
 }
 
 function show(v: unknown): string {

@@ -1,4 +1,5 @@
-import { computeBounds, createHit, RAY_FAR, RAY_NEAR, type Surface, type SurfaceHit } from './surface.ts';
+import { closestPointOnTriangle, createTrianglePoint } from './closest-point-on-triangle.ts';
+import { computeBounds, RAY_FAR, RAY_NEAR, type Surface, type SurfaceHit } from './surface.ts';
 
 const EPS = 1e-9;
 
@@ -14,7 +15,7 @@ export function createBruteForceSurface(
 ): Surface {
   const triCount = index ? Math.floor(index.length / 3) : Math.floor(positions.length / 9);
   const vid = (t: number, k: number) => (index ? index[3 * t + k] : 3 * t + k);
-  const best = createHit();
+  const best = createTrianglePoint();
   return {
     bounds: computeBounds(positions),
     raycast(ray, out) {
@@ -64,14 +65,14 @@ export function createBruteForceSurface(
     closestPoint(p, out) {
       let bestD = Infinity;
       for (let t = 0; t < triCount; t++) {
-        closestOnTriangle(p, vid(t, 0), vid(t, 1), vid(t, 2), best);
+        closestPointOnTriangle(p, positions, vid(t, 0), vid(t, 1), vid(t, 2), best);
         if (best.distance < bestD) {
           bestD = best.distance;
           out.distance = best.distance;
           out.point[0] = best.point[0];
           out.point[1] = best.point[1];
           out.point[2] = best.point[2];
-          writeNormal(t, best.normal[0], best.normal[1], best.normal[2], out);
+          writeNormal(t, best.barycentric[0], best.barycentric[1], best.barycentric[2], out);
         }
       }
       return bestD < Infinity;
@@ -96,53 +97,5 @@ export function createBruteForceSurface(
     out.normal[0] = nx / len;
     out.normal[1] = ny / len;
     out.normal[2] = nz / len;
-  }
-
-  /** Closest point on triangle (Ericson, Real-Time Collision Detection §5.1.5); barycentrics in out.normal. */
-  function closestOnTriangle(p: ArrayLike<number>, a: number, b: number, c: number, out: SurfaceHit): void {
-    const ax = positions[3 * a], ay = positions[3 * a + 1], az = positions[3 * a + 2];
-    const bx = positions[3 * b], by = positions[3 * b + 1], bz = positions[3 * b + 2];
-    const cx = positions[3 * c], cy = positions[3 * c + 1], cz = positions[3 * c + 2];
-    const abx = bx - ax, aby = by - ay, abz = bz - az;
-    const acx = cx - ax, acy = cy - ay, acz = cz - az;
-    const apx = p[0] - ax, apy = p[1] - ay, apz = p[2] - az;
-    const d1 = abx * apx + aby * apy + abz * apz;
-    const d2 = acx * apx + acy * apy + acz * apz;
-    let u: number, v: number, w: number;
-    const bpx = p[0] - bx, bpy = p[1] - by, bpz = p[2] - bz;
-    const d3 = abx * bpx + aby * bpy + abz * bpz;
-    const d4 = acx * bpx + acy * bpy + acz * bpz;
-    const cpx = p[0] - cx, cpy = p[1] - cy, cpz = p[2] - cz;
-    const d5 = abx * cpx + aby * cpy + abz * cpz;
-    const d6 = acx * cpx + acy * cpy + acz * cpz;
-    const vc = d1 * d4 - d3 * d2;
-    const vb = d5 * d2 - d1 * d6;
-    const va = d3 * d6 - d5 * d4;
-    if (d1 <= 0 && d2 <= 0) [u, v, w] = [1, 0, 0];
-    else if (d3 >= 0 && d4 <= d3) [u, v, w] = [0, 1, 0];
-    else if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-      const s = d1 / (d1 - d3);
-      [u, v, w] = [1 - s, s, 0];
-    } else if (d6 >= 0 && d5 <= d6) [u, v, w] = [0, 0, 1];
-    else if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-      const s = d2 / (d2 - d6);
-      [u, v, w] = [1 - s, 0, s];
-    } else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
-      const s = (d4 - d3) / (d4 - d3 + (d5 - d6));
-      [u, v, w] = [0, 1 - s, s];
-    } else {
-      const den = 1 / (va + vb + vc);
-      v = vb * den;
-      w = vc * den;
-      u = 1 - v - w;
-    }
-    const qx = ax * u + bx * v + cx * w, qy = ay * u + by * v + cy * w, qz = az * u + bz * v + cz * w;
-    out.point[0] = qx;
-    out.point[1] = qy;
-    out.point[2] = qz;
-    out.distance = Math.hypot(p[0] - qx, p[1] - qy, p[2] - qz);
-    out.normal[0] = u;
-    out.normal[1] = v;
-    out.normal[2] = w;
   }
 }

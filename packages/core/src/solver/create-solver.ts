@@ -77,6 +77,8 @@ export interface Solver {
   readonly positions: Float64Array;
   /** Rest world positions in the same order. */
   readonly restPositions: Float64Array;
+  /** Rest outward skin normal at each joint (Z-normal moves along it), x,y,z in jointNames order. */
+  readonly restNormals: Float64Array;
   /** 1 where the last solve stopped the joint at a collision. */
   readonly collided: Uint8Array;
   /** Face size used for automatic distances: diagonal of the box around all setup joints. */
@@ -203,6 +205,9 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     states.set(c.id, st);
     stateList.push(st);
   }
+
+  const restNormals = new Float64Array(3 * J);
+  frames.forEach((f, j) => restNormals.set(f.normal, 3 * j));
 
   for (const st of states.values()) {
     const other = st.canvas.stopAt ? states.get(st.canvas.stopAt) : undefined;
@@ -339,6 +344,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     jointNames,
     positions,
     restPositions,
+    restNormals,
     collided,
     faceSize,
     warnings,

@@ -62,50 +62,59 @@ function worldPrimitive(node: Node, prim: Primitive): { positions: Float32Array;
   const nor = prim.getAttribute('NORMAL');
   const positions = new Float32Array(3 * n);
   const normals = nor ? new Float32Array(3 * n) : null;
-  const skin = node.getSkin();
-  const joints0 = prim.getAttribute('JOINTS_0');
-  const weights0 = prim.getAttribute('WEIGHTS_0');
+  const matrixAt = vertexMatrices(node, prim);
+  const skinned = !!(node.getSkin() && prim.getAttribute('JOINTS_0') && prim.getAttribute('WEIGHTS_0'));
   const v = new Vector3();
   const d = new Vector3();
   const m = new Matrix4();
   const nm = new Matrix3();
   const p = [0, 0, 0];
-  if (skin && joints0 && weights0) {
-    const ibm = skin.getInverseBindMatrices();
-    const jointMats = skin.listJoints().map((j, i) => {
-      const inv = new Matrix4();
-      if (ibm) inv.fromArray(ibm.getElement(i, new Array(16)));
-      return new Matrix4().fromArray(j.getWorldMatrix()).multiply(inv);
-    });
-    const ji = [0, 0, 0, 0];
-    const wi = [0, 0, 0, 0];
-    for (let i = 0; i < n; i++) {
-      joints0.getElement(i, ji);
-      weights0.getElement(i, wi);
-      const e = m.elements;
-      e.fill(0);
-      for (let k = 0; k < 4; k++) {
-        if (wi[k] === 0) continue;
-        const je = jointMats[ji[k]].elements;
-        for (let c = 0; c < 16; c++) e[c] += je[c] * wi[k];
-      }
-      v.fromArray(pos.getElement(i, p)).applyMatrix4(m).toArray(positions, 3 * i);
-      if (nor && normals) {
-        nm.getNormalMatrix(m);
-        d.fromArray(nor.getElement(i, p)).applyMatrix3(nm).normalize().toArray(normals, 3 * i);
-      }
-    }
-  } else {
-    m.fromArray(node.getWorldMatrix());
-    nm.getNormalMatrix(m);
-    for (let i = 0; i < n; i++) {
-      v.fromArray(pos.getElement(i, p)).applyMatrix4(m).toArray(positions, 3 * i);
-      if (nor && normals) d.fromArray(nor.getElement(i, p)).applyMatrix3(nm).normalize().toArray(normals, 3 * i);
+  if (!skinned) nm.getNormalMatrix(matrixAt(0, m));
+  for (let i = 0; i < n; i++) {
+    matrixAt(i, m);
+    v.fromArray(pos.getElement(i, p)).applyMatrix4(m).toArray(positions, 3 * i);
+    if (nor && normals) {
+      if (skinned) nm.getNormalMatrix(m);
+      d.fromArray(nor.getElement(i, p)).applyMatrix3(nm).normalize().toArray(normals, 3 * i);
     }
   }
   const idx = prim.getIndices();
   const index = idx ? Uint32Array.from(idx.getArray() as ArrayLike<number>) : Uint32Array.from({ length: n }, (_, i) => i);
   return { positions, normals, index };
+}
+
+/**
+ * The rest world matrix of each vertex of a primitive: skinned, Σ weight · joint world × inverse
+ * bind matrix; otherwise the node's world matrix. Returns `(vertex, out) => out`.
+ */
+export function vertexMatrices(node: Node, prim: Primitive): (vertex: number, out: Matrix4) => Matrix4 {
+  const skin = node.getSkin();
+  const joints0 = prim.getAttribute('JOINTS_0');
+  const weights0 = prim.getAttribute('WEIGHTS_0');
+  if (!skin || !joints0 || !weights0) {
+    const world = new Matrix4().fromArray(node.getWorldMatrix());
+    return (_vertex, out) => out.copy(world);
+  }
+  const ibm = skin.getInverseBindMatrices();
+  const jointMats = skin.listJoints().map((j, i) => {
+    const inv = new Matrix4();
+    if (ibm) inv.fromArray(ibm.getElement(i, new Array(16)));
+    return new Matrix4().fromArray(j.getWorldMatrix()).multiply(inv);
+  });
+  const ji = [0, 0, 0, 0];
+  const wi = [0, 0, 0, 0];
+  return (vertex, out) => {
+    joints0.getElement(vertex, ji);
+    weights0.getElement(vertex, wi);
+    const e = out.elements;
+    e.fill(0);
+    for (let k = 0; k < 4; k++) {
+      if (wi[k] === 0) continue;
+      const je = jointMats[ji[k]].elements;
+      for (let c = 0; c < 16; c++) e[c] += je[c] * wi[k];
+    }
+    return out;
+  };
 }
 
 function merge(parts: { positions: Float32Array; normals: Float32Array | null; index: Uint32Array }[]) {

@@ -1,0 +1,128 @@
+import { basename, extname, join } from 'node:path';
+import {
+  captureToAnimation,
+  INTERPOLATIONS,
+  MAX_ANIMATION_FPS,
+  parseFaceCapture,
+  serializeAnimation,
+  SketchExpressError,
+  type Interpolation,
+} from '@sketch-express/core';
+import { createModelSolver, readCaptureRig } from '@sketch-express/three/gltf';
+import { oneOf, parseCommandArgs, positiveNumber } from '../args.ts';
+import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { loadModel, loadSetup } from '../load.ts';
+import { findSkinMesh } from '../model/read-model.ts';
+import { REPO_ROOT } from '../repo-root.ts';
+import { readCharacterIndex } from './characters.ts';
+
+export const MOCAP_USAGE = `sketch-express mocap CAPTURE.csv --out A.json [--model M.glb --setup S.xml]
+    [--fps N] [--capture-fps N] [--interpolation linear|smooth] [--name NAME] [--json]`;
+
+export interface MocapResult {
+  capture: string;
+  out: string;
+  model: string;
+  keys: number;
+  fps: number;
+  durationSec: number;
+  captureFps: number;
+  used: string[];
+  missing: string[];
+  ignored: string[];
+  clamped: number;
+  canvases: string[];
+  widened: Record<string, [number, number]>;
+}
+
+/**
+ * Motion capture to curves (the paper's future work): a face capture (ARKit blendshape weights
+ * per frame, e.g. a Live Link Face CSV) becomes an animation in stroke space, read on a character
+ * that has those blendshapes as morph targets (default: the first bundled character). `animate`
+ * then plays it on any character, like a drawn animation.
+ */
+export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
+  const { values, positionals } = parseCommandArgs(
+    'mocap',
+    argv,
+    {
+      model: { type: 'string' },
+      setup: { type: 'string' },
+      out: { type: 'string' },
+      fps: { type: 'string' },
+      'capture-fps': { type: 'string' },
+      interpolation: { type: 'string' },
+      name: { type: 'string' },
+      json: { type: 'boolean' },
+    },
+    true,
+  );
+  if (positionals.length !== 1) throw new UsageError(`mocap: give one capture file (CSV), got ${positionals.length}`);
+  if (!values.out) throw new UsageError('mocap: missing --out (the animation JSON to write)');
+  if (!values.model !== !values.setup) throw new UsageError('mocap: give both --model and --setup, or neither (the default character)');
+  const fps = positiveNumber('mocap', 'fps', values.fps, MAX_ANIMATION_FPS) ?? 30;
+  const captureFps = positiveNumber('mocap', 'capture-fps', values['capture-fps'], MAX_ANIMATION_FPS);
+  const interpolation = oneOf<Interpolation>('mocap', 'interpolation', values.interpolation, INTERPOLATIONS) ?? 'linear';
+  const file = positionals[0];
+
+  let modelFile = values.model;
+  let setupFile = values.setup;
+  if (!modelFile || !setupFile) {
+    const [first] = await readCharacterIndex();
+    if (!first) throw new SketchExpressError('assets/characters/index.json: no characters; give --model and --setup');
+    modelFile = join(REPO_ROOT, first.model);
+    setupFile = join(REPO_ROOT, first.setup);
+  }
+  const capture = parseFaceCapture(await readText(io, file), { fileName: file, fps: captureFps });
+  const model = await loadModel(io, modelFile);
+  const setup = await loadSetup(io, setupFile, model);
+  const solver = createModelSolver(model, setup);
+  let rig;
+  try {
+    rig = readCaptureRig(model, findSkinMesh(model, setup.skinMesh), solver.restPositions);
+  } catch (e) {
+    if (!(e instanceof SketchExpressError)) throw e;
+    throw new SketchExpressError(`${e.message} (give --model and --setup of one, or leave them out for the default character)`, { file: modelFile });
+  }
+  let conversion;
+  try {
+    conversion = captureToAnimation(capture, rig, solver, { fps, interpolation, name: values.name ?? basename(file, extname(file)) });
+  } catch (e) {
+    if (!(e instanceof SketchExpressError)) throw e;
+    throw new SketchExpressError(`${file}: ${e.message}`, { file });
+  }
+  await writeAtomic(io, values.out, serializeAnimation(conversion.animation));
+  const keys = conversion.animation.keys;
+  const r: MocapResult = {
+    capture: file,
+    out: values.out,
+    model: modelFile,
+    keys: keys.length,
+    fps,
+    durationSec: keys[keys.length - 1].timeSec,
+    captureFps: capture.fps,
+    used: conversion.used,
+    missing: conversion.missing,
+    ignored: capture.ignored,
+    clamped: capture.clamped,
+    canvases: conversion.canvases,
+    widened: conversion.widened,
+  };
+  if (r.missing.length) io.stderr(`note: ${model.file} has no morph target for ${r.missing.join(', ')}; those columns have no effect\n`);
+  if (r.clamped) io.stderr(`note: ${r.clamped} weights outside [0, 1] were clamped\n`);
+  for (const [id, d] of Object.entries(r.widened)) {
+    io.stderr(`note: canvas "${id}": d widened to (${mm(d[0])}, ${mm(d[1])}) mm so the capture's motion stays on the canvas\n`);
+  }
+  io.stdout(values.json ? JSON.stringify(r) + '\n' : summary(r));
+  return 0;
+}
+
+const mm = (v: number) => (v * 1000).toFixed(1);
+
+function summary(r: MocapResult): string {
+  const ignored = r.ignored.length ? `; ${r.ignored.length} other columns ignored (${r.ignored.slice(0, 4).join(', ')}${r.ignored.length > 4 ? ', …' : ''})` : '';
+  return (
+    `${r.capture} → ${r.out}: ${r.durationSec.toFixed(3)} s captured at ${r.captureFps} fps, ${r.keys} keys at ${r.fps} fps on ${basename(r.model)}; ` +
+    `${r.used.length} blendshapes drive ${r.canvases.length} canvases (${r.canvases.join(', ')})${ignored}\n`
+  );
+}

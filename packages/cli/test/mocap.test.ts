@@ -1,0 +1,113 @@
+// Face capture → curves → any character (the paper's future work): `mocap` reads a Live Link
+// Face CSV on the default character's ARKit-named morph targets and writes an animation in stroke
+// space; `animate` then plays it on the cast and, with --transfer, on the third-party rigs.
+import { describe, expect, it } from 'vitest';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { NodeIO } from '@gltf-transform/core';
+import { parseAnimation } from '@sketch-express/core';
+import { FIXTURES, runCli, tempDir } from './run-cli.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
+
+const AVA = join(REPO_ROOT, 'assets/characters/ava.glb');
+const PIP = join(REPO_ROOT, 'assets/characters/pip.glb');
+const SETUP = join(REPO_ROOT, 'assets/setups/makehuman-face.xml');
+const ROCKETBOX = join(FIXTURES, 'Male_Adult_08.glb');
+
+/** A 2-second Live Link Face take at 60 fps: the jaw opens and closes (0–1 s), then a smile comes and goes (1–2 s). */
+function liveLinkTake(): string {
+  const rows = ['Timecode,BlendShapeCount,EyeBlinkLeft,JawOpen,MouthSmileLeft,MouthSmileRight,HeadYaw,HeadPitch'];
+  for (let f = 0; f <= 120; f++) {
+    const t = f / 60;
+    const s = 10 + Math.floor(f / 60);
+    const jaw = t < 1 ? Math.sin(Math.PI * t) ** 2 : 0; // 0 → 1 (t = 0.5) → 0 (t = 1)
+    const smile = t < 1 ? 0 : Math.sin(Math.PI * (t - 1)); // 0 → 1 (t = 1.5) → 0
+    rows.push(`14:03:${s}:${String(f % 60).padStart(2, '0')}.000,61,0,${jaw.toFixed(4)},${smile.toFixed(4)},${smile.toFixed(4)},0.05,-0.02`);
+  }
+  return rows.join('\n') + '\n';
+}
+
+describe('sketch-express mocap', () => {
+  it('a Live Link Face take becomes keys in stroke space on the default character; at the jaw-open frame the lower lip is down', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'take.csv'), liveLinkTake());
+    const r = await runCli(['mocap', 'take.csv', '--out', 'take.json', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const report = JSON.parse(r.stdout);
+    expect(report).toMatchObject({ keys: 61, fps: 30, captureFps: 60, durationSec: 2 });
+    expect(report.used).toEqual(['eyeBlinkLeft', 'jawOpen', 'mouthSmileLeft', 'mouthSmileRight']);
+    expect(report.ignored).toEqual(['BlendShapeCount', 'HeadYaw', 'HeadPitch']);
+    expect(report.canvases).toEqual(expect.arrayContaining(['upperLip', 'lowerLip', 'jaw']));
+    const animation = parseAnimation(readFileSync(join(dir, 'take.json'), 'utf8'));
+    expect(animation.name).toBe('take');
+    expect(animation.keys.map((k) => k.timeSec)).toEqual(Array.from({ length: 61 }, (_, i) => Math.round((i / 30) * 1e6) / 1e6));
+    // Solve the jaw-open key (t = 0.5 s) and the smile key (t = 1.5 s) on Ava.
+    for (const [t, what] of [[0.5, 'jaw'], [1.5, 'smile']] as const) {
+      const key = animation.keys.find((k) => Math.abs(k.timeSec - t) < 1e-6)!;
+      writeFileSync(join(dir, `${what}.pose.json`), JSON.stringify(key.pose));
+      const s = await runCli(['solve', '--model', AVA, '--setup', SETUP, '--pose', `${what}.pose.json`, '--json'], dir);
+      expect(s.code, s.stderr).toBe(0);
+      const joints = JSON.parse(s.stdout).joints as Record<string, { rest: number[]; posed: number[] }>;
+      const dy = (n: string) => joints[n].posed[1] - joints[n].rest[1];
+      if (what === 'jaw') {
+        expect(dy('lip.B')).toBeLessThan(-0.015);
+        expect(dy('jaw')).toBeLessThan(-0.01);
+        expect(Math.abs(dy('lip.T'))).toBeLessThan(Math.abs(dy('lip.B')) / 3);
+      } else {
+        // Jaw closed again, mouth corners up and out.
+        expect(dy('lips.L')).toBeGreaterThan(0.003);
+        expect(dy('lips.R')).toBeGreaterThan(0.003);
+        expect(joints['lips.L'].posed[0] - joints['lips.L'].rest[0]).toBeGreaterThan(0.002);
+        expect(joints['lips.R'].posed[0] - joints['lips.R'].rest[0]).toBeLessThan(-0.002);
+        expect(Math.abs(dy('jaw'))).toBeLessThan(0.001);
+        expect(dy('lips.L')).toBeGreaterThan(2 * dy('lip.T'));
+      }
+    }
+  });
+
+  it('the animation plays on another character of the cast and, with --transfer, on a third-party rig', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'take.csv'), liveLinkTake());
+    expect((await runCli(['mocap', 'take.csv', '--out', 'take.json', '--fps', '15'], dir)).code).toBe(0);
+    const pip = await runCli(['animate', '--model', PIP, '--setup', SETUP, '--animation', 'take.json', '--out', 'pip.glb', '--json'], dir);
+    expect(pip.code, pip.stderr).toBe(0);
+    expect(JSON.parse(pip.stdout)).toMatchObject({ clip: 'take', samples: 31, fps: 15 });
+    const doc = await new NodeIO().read(join(dir, 'pip.glb'));
+    expect(doc.getRoot().listAnimations().map((a) => a.getName())).toEqual(['take']);
+    if (!existsSync(ROCKETBOX)) {
+      console.warn('skipped the third-party half: ../shared/fixtures/rigs/Male_Adult_08.glb is absent');
+      return;
+    }
+    const setup = await runCli(['setup', 'suggest', ROCKETBOX], dir);
+    writeFileSync(join(dir, 'rb.xml'), setup.stdout);
+    const without = await runCli(['animate', '--model', ROCKETBOX, '--setup', 'rb.xml', '--animation', 'take.json', '--out', 'rb.glb'], dir);
+    expect(without.code).toBe(1);
+    expect(without.stderr).toMatch(/--transfer/);
+    const rb = await runCli(['animate', '--model', ROCKETBOX, '--setup', 'rb.xml', '--animation', 'take.json', '--out', 'rb.glb', '--transfer', '--json'], dir);
+    expect(rb.code, rb.stderr).toBe(0);
+    expect(JSON.parse(rb.stdout).channels).toBeGreaterThan(3);
+  });
+
+  it('errors: usage (2), a bad capture naming the line (1), a model without blendshapes (1); nothing is written', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'take.csv'), liveLinkTake());
+    writeFileSync(join(dir, 'bad.csv'), 'Timecode,JawOpen\n00:00:00:00,0\n00:00:00:01,zero\n');
+    const usage = await runCli(['mocap', 'take.csv'], dir);
+    expect(usage.code).toBe(2);
+    expect(usage.stderr).toMatch(/^error: mocap: missing --out/);
+    expect((await runCli(['mocap', '--out', 'x.json'], dir)).stderr).toMatch(/give one capture file/);
+    expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--model', AVA], dir)).stderr).toMatch(/both --model and --setup, or neither/);
+    expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--fps', '0'], dir)).stderr).toMatch(/--fps must be a number > 0/);
+    const bad = await runCli(['mocap', 'bad.csv', '--out', 'x.json'], dir);
+    expect(bad.code).toBe(1);
+    expect(bad.stderr).toMatch(/^error: bad\.csv: line 3: JawOpen "zero" is not a number\n$/);
+    if (existsSync(ROCKETBOX)) {
+      const setup = await runCli(['setup', 'suggest', ROCKETBOX], dir);
+      writeFileSync(join(dir, 'rb.xml'), setup.stdout);
+      const none = await runCli(['mocap', 'take.csv', '--out', 'x.json', '--model', ROCKETBOX, '--setup', 'rb.xml'], dir);
+      expect(none.code).toBe(1);
+      expect(none.stderr).toMatch(/Male_Adult_08\.glb: the skin mesh ".*" has no morph targets; a face capture maps blendshapes/);
+    }
+    expect(existsSync(join(dir, 'x.json'))).toBe(false);
+  });
+});

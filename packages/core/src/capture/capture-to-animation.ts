@@ -1,0 +1,224 @@
+import { ANIMATION_FORMAT, MAX_ANIMATION_KEYS, type Animation } from '../animation/animation.ts';
+import type { Interpolation, Keyframe } from '../animation/keyframe.ts';
+import { SketchExpressError } from '../errors.ts';
+import { mapFromWindow } from '../mapping/map-to-window.ts';
+import { POSE_FORMAT, type CanvasPose, type Pose } from '../pose/pose.ts';
+import type { Solver } from '../solver/create-solver.ts';
+import { computeDeformationWindow } from '../window/deformation-window.ts';
+import type { CaptureRig } from './capture-rig.ts';
+import type { FaceCapture } from './face-capture.ts';
+
+export type CaptureSolver = Pick<
+  Solver,
+  'setup' | 'jointNames' | 'restPositions' | 'restNormals' | 'positions' | 'collided' | 'getCanvasOptions' | 'neutralEditPoints' | 'loadPose' | 'solve' | 'reset'
+>;
+
+export interface CaptureToAnimationOptions {
+  /** Key rate of the animation (the capture is resampled to it). Default 30. */
+  fps: number;
+  name: string;
+  interpolation: Interpolation;
+  /** A canvas whose d is too small for the capture's motion gets that motion plus this fraction. Default 0.1. */
+  margin: number;
+  /**
+   * Corrections per key for Z-tangent canvases (default 2): the ray along the tilted rest normal
+   * lands a little off the stroke's X, Y, so each key is solved and its edit points moved by the
+   * remaining X, Y error (joints stopped by a collision are left alone).
+   */
+  refine: number;
+}
+
+export interface CaptureConversion {
+  animation: Animation;
+  /** Captured shapes the character has as morph targets (they drive the curves)… */
+  used: string[];
+  /** …and those it lacks (their columns have no effect). */
+  missing: string[];
+  /** Canvases the capture moves (the others stay at rest and are left out of the poses). */
+  canvases: string[];
+  /** Canvases whose d was widened so that no edit point leaves its canvas: the d used. */
+  widened: Record<string, [number, number]>;
+}
+
+/** A joint moving less than this (model units) in the whole capture leaves its canvas at rest. */
+const STILL = 1e-5;
+
+/**
+ * Maps a face capture to the curves (the paper's future work: motion capture → strokes →
+ * retargeting). For each key time the capture's blendshape weights (linearly resampled) move
+ * each joint's skin point to rest + Σ weight · delta (the character's own morph targets, read
+ * at the joints: CaptureRig); the stroke that puts the joint there is read back through the
+ * deformation window (the inverse of Stage 1). Tangent and none canvases take the target's X, Y
+ * (tangent ones then corrected by solving, see `refine`); a normal canvas takes its displacement
+ * along the joint's rest normal, as the vertical offset castZNormal reads. Z is the method's:
+ * the skin's at the new X, Y, not the blendshape's. The solver is left at rest. The result is an ordinary animation in stroke space: solving it gives the
+ * capture on this character, and it retargets to any other like a drawn one.
+ */
+export function captureToAnimation(
+  capture: FaceCapture,
+  rig: CaptureRig,
+  solver: CaptureSolver,
+  options: Partial<CaptureToAnimationOptions> = {},
+): CaptureConversion {
+  const fps = options.fps ?? 30;
+  const margin = options.margin ?? 0.1;
+  const refine = options.refine ?? 2;
+  if (!(fps > 0 && fps <= 1000)) throw new SketchExpressError(`fps must be in (0, 1000], got ${fps}`);
+  const J = solver.jointNames.length;
+  if (rig.deltas.length !== rig.shapes.length * 3 * J) {
+    throw new SketchExpressError(`the capture rig has ${rig.deltas.length} delta values; expected ${rig.shapes.length} shapes × ${J} joints × 3`);
+  }
+  const rigIndex = new Map(rig.shapes.map((s, i) => [s.toLowerCase(), i]));
+  const used: string[] = [];
+  const missing: string[] = [];
+  const pairs: [number, number][] = []; // capture column, rig shape
+  capture.shapes.forEach((s, c) => {
+    const r = rigIndex.get(s.toLowerCase());
+    if (r === undefined) missing.push(s);
+    else {
+      used.push(s);
+      pairs.push([c, r]);
+    }
+  });
+  if (!pairs.length) {
+    throw new SketchExpressError(
+      `none of the capture's ${capture.shapes.length} blendshapes is a morph target of this character` +
+        (rig.shapes.length ? ` (it has ${rig.shapes.slice(0, 5).join(', ')}${rig.shapes.length > 5 ? ', …' : ''})` : ' (it has no named morph targets)'),
+    );
+  }
+
+  const frames = capture.times.length;
+  const duration = capture.times[frames - 1];
+  const times: number[] = [];
+  for (let i = 0; i <= Math.floor(duration * fps + 1e-9); i++) times.push(i / fps);
+  if (duration - times[times.length - 1] > 1e-4) times.push(duration);
+  if (times.length > MAX_ANIMATION_KEYS) {
+    throw new SketchExpressError(`the capture lasts ${duration.toFixed(1)} s: ${times.length} keys at ${fps} fps, more than the ${MAX_ANIMATION_KEYS} an animation may have; use a lower fps`);
+  }
+
+  // Window-space X, Y of every joint at every key, and which joints move at all.
+  const S = capture.shapes.length;
+  const rest = solver.restPositions;
+  const normals = solver.restNormals;
+  const zOf = new Map(solver.setup.canvases.map((c) => [c.id, solver.getCanvasOptions(c.id)]));
+  const normalJoint = new Uint8Array(J);
+  const jointOf = new Map(solver.jointNames.map((n, i) => [n, i]));
+  for (const c of solver.setup.canvases) if (zOf.get(c.id)!.z === 'normal') for (const n of c.jointNames) normalJoint[jointOf.get(n)!] = 1;
+  const xy = new Float64Array(times.length * 2 * J);
+  const travel = new Float64Array(J);
+  const w = new Float64Array(S);
+  const target = [0, 0, 0];
+  let f = 0;
+  for (let k = 0; k < times.length; k++) {
+    const t = times[k];
+    while (f + 1 < frames - 1 && capture.times[f + 1] <= t) f++;
+    const t0 = capture.times[f];
+    const t1 = frames > 1 ? capture.times[f + 1] : t0;
+    const a = t1 > t0 ? Math.min(1, Math.max(0, (t - t0) / (t1 - t0))) : 0;
+    for (let s = 0; s < S; s++) {
+      const w0 = capture.weights[f * S + s];
+      w[s] = frames > 1 ? w0 + a * (capture.weights[(f + 1) * S + s] - w0) : w0;
+    }
+    for (let j = 0; j < J; j++) {
+      target[0] = rest[3 * j];
+      target[1] = rest[3 * j + 1];
+      target[2] = rest[3 * j + 2];
+      for (const [c, r] of pairs) {
+        const weight = w[c];
+        if (weight === 0) continue;
+        const o = (r * J + j) * 3;
+        target[0] += weight * rig.deltas[o];
+        target[1] += weight * rig.deltas[o + 1];
+        target[2] += weight * rig.deltas[o + 2];
+      }
+      const dx = target[0] - rest[3 * j], dy = target[1] - rest[3 * j + 1], dz = target[2] - rest[3 * j + 2];
+      travel[j] = Math.max(travel[j], Math.sqrt(dx * dx + dy * dy + dz * dz));
+      const o = (k * J + j) * 2;
+      if (normalJoint[j]) {
+        xy[o] = rest[3 * j];
+        xy[o + 1] = rest[3 * j + 1] + dx * normals[3 * j] + dy * normals[3 * j + 1] + dz * normals[3 * j + 2];
+      } else {
+        xy[o] = target[0];
+        xy[o + 1] = target[1];
+      }
+    }
+  }
+
+  // Per moving canvas: the d that keeps every key's edit points on the canvas.
+  interface Plan { id: string; joints: number[]; window: ReturnType<typeof computeDeformationWindow>; d: [number, number]; z: CanvasPose['z']; neutral: [number, number][] }
+  const plans: Plan[] = [];
+  const widened: Record<string, [number, number]> = {};
+  for (const c of solver.setup.canvases) {
+    const joints = c.jointNames.map((n) => jointOf.get(n)!);
+    if (!joints.some((j) => travel[j] > STILL)) continue;
+    const opts = zOf.get(c.id)!;
+    const restXY = new Float64Array(3 * joints.length);
+    joints.forEach((j, i) => restXY.set(rest.subarray(3 * j, 3 * j + 3), 3 * i));
+    const box = computeDeformationWindow(restXY, 0, 0);
+    let needX = 0, needY = 0;
+    for (let k = 0; k < times.length; k++) {
+      for (const j of joints) {
+        const o = (k * J + j) * 2;
+        needX = Math.max(needX, box.min[0] - xy[o], xy[o] - box.max[0]);
+        needY = Math.max(needY, box.min[1] - xy[o + 1], xy[o + 1] - box.max[1]);
+      }
+    }
+    const d: [number, number] = [Math.max(opts.dx, needX * (1 + margin)), Math.max(opts.dy, needY * (1 + margin))];
+    if (d[0] > opts.dx || d[1] > opts.dy) widened[c.id] = d;
+    const nPx = solver.neutralEditPoints(c.id, d);
+    const neutral: [number, number][] = joints.map((_, i) => [round(nPx[2 * i] / c.width), round(nPx[2 * i + 1] / c.height)]);
+    plans.push({ id: c.id, joints, window: computeDeformationWindow(restXY, d[0], d[1]), d, z: opts.z, neutral });
+  }
+
+  const keys: Keyframe[] = [];
+  const pair = new Float64Array(2);
+  const uv = new Float64Array(2);
+  const goal = xy.slice();
+  const poseAt = (k: number): Pose => {
+    const canvases: Record<string, CanvasPose> = {};
+    for (const p of plans) {
+      const editPoints: [number, number][] = p.joints.map((j) => {
+        const o = (k * J + j) * 2;
+        pair[0] = xy[o];
+        pair[1] = xy[o + 1];
+        mapFromWindow(pair, 1, 1, p.window, uv);
+        return [round(uv[0]), round(uv[1])];
+      });
+      canvases[p.id] = { editPoints, d: p.d, z: p.z, neutral: p.neutral };
+    }
+    return { format: POSE_FORMAT, version: 1, name: '', canvases };
+  };
+  const tangent = plans.filter((p) => p.z === 'tangent');
+  for (let k = 0; k < times.length; k++) {
+    let pose = poseAt(k);
+    for (let pass = 0; pass < refine && tangent.length; pass++) {
+      solver.loadPose(pose);
+      solver.solve();
+      for (const p of tangent) {
+        for (const j of p.joints) {
+          if (solver.collided[j]) continue;
+          const o = (k * J + j) * 2;
+          xy[o] += goal[o] - solver.positions[3 * j];
+          xy[o + 1] += goal[o + 1] - solver.positions[3 * j + 1];
+        }
+      }
+      pose = poseAt(k);
+    }
+    keys.push({ timeSec: round(times[k]), pose });
+  }
+  if (refine && tangent.length) solver.reset();
+  const animation: Animation = {
+    format: ANIMATION_FORMAT,
+    version: 1,
+    name: options.name ?? '',
+    fps,
+    interpolation: options.interpolation ?? 'linear',
+    keys,
+  };
+  return { animation, used, missing, canvases: plans.map((p) => p.id), widened };
+}
+
+/** Six decimals: a millionth of a canvas (nanometres on a face) keeps the files small. */
+function round(v: number): number {
+  return Math.round(v * 1e6) / 1e6;
+}
