@@ -1,7 +1,21 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { parsePose, serializePose, SketchExpressError, transferEditPoints, transferPose, type Canvas, type NeutralCanvas, type Pose, type Setup } from '@sketch-express/core';
+import {
+  captureToAnimation,
+  parseFaceCapture,
+  parsePose,
+  serializePose,
+  SketchExpressError,
+  transferEditPoints,
+  transferPose,
+  type Animation,
+  type Canvas,
+  type NeutralCanvas,
+  type Pose,
+  type Setup,
+} from '@sketch-express/core';
 import { applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow } from './ui/drawing-window.ts';
@@ -526,6 +540,30 @@ export class App {
 
   resetFace(): void {
     this.edit((d) => { for (const s of Object.values(d.canvases)) s.editPoints = null; });
+  }
+
+  /**
+   * A face capture as an animation: read on the main character when it has the capture's
+   * blendshapes (morph targets), else on the first character of the cast that has them (then
+   * carried to the main one's canvases like any key). The note says which, and what was left out.
+   */
+  private readCapture(text: string, fileName: string, fps: number): { animation: Animation; note: string } {
+    const capture = parseFaceCapture(text, { fileName });
+    const cast = [this.main, ...this.entries.map((e) => this.characters.get(e.name)).filter((c): c is Character => !!c && c !== this.main)];
+    const on = cast.find(hasCaptureShapes);
+    if (!on) throw new SketchExpressError(`${fileName}: no character here has blendshapes (morph targets) to read a face capture with; the bundled cast has the 52 ARKit shapes`);
+    let conversion;
+    try {
+      conversion = captureToAnimation(capture, characterCaptureRig(on), on.solver, { fps, name: fileName.replace(/\.[^.]*$/, '') });
+    } catch (e) {
+      throw new SketchExpressError(`${fileName}: ${(e as Error).message}`);
+    } finally {
+      this.sync(on); // the conversion solved keys on it and left it at rest
+    }
+    const parts = [`read on ${on.entry.name}'s blendshapes (${conversion.used.length} of the capture's ${capture.shapes.length})`];
+    const widened = Object.keys(conversion.widened);
+    if (widened.length) parts.push(`d widened on ${widened.join(', ')} so the motion stays on the canvases`);
+    return { animation: conversion.animation, note: parts.join('; ') };
   }
 
   // ---- poses --------------------------------------------------------------------------------
@@ -1152,6 +1190,7 @@ export class App {
       },
       neutral: () => this.neutralOfCharacter(this.main),
       fitPose: (pose) => transferPose(pose, this.main.solver),
+      readCapture: (text, fileName, fps) => this.readCapture(text, fileName, fps),
       exportGlb: async (animation, blendshapes) => {
         const ch = this.main;
         const s = ch.solver;

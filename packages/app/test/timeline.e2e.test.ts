@@ -356,6 +356,40 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(back.interpolation).toBe('linear');
   });
 
+  it('loads a face capture (Live Link Face CSV): keys of curves, the jaw opens on every character; a broken capture changes nothing', async () => {
+    const rows = ['Timecode,BlendShapeCount,JawOpen,MouthSmileLeft,MouthSmileRight,HeadYaw'];
+    for (let f = 0; f <= 60; f++) {
+      const jaw = Math.sin((Math.PI * f) / 60) ** 2; // open at 0.5 s
+      rows.push(`09:30:0${Math.floor(f / 60)}:${String(f % 60).padStart(2, '0')}.000,61,${jaw.toFixed(4)},0,0,0`);
+    }
+    const rest = await api<Joints>('getJointPositions');
+    await page.setInputFiles('#tl-upload', { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(rows.join('\n') + '\n') });
+    await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => /take\.csv/.test(m.text)));
+    const info = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'info').at(-1)!.text;
+    expect(info).toMatch(/31 keys at 30 fps, read on Ava's blendshapes \(3 of the capture's 3\)/);
+    const anim = await api<AnimationJson>('getAnimation');
+    expect(anim.keys.length).toBe(31);
+    await api('setTime', 0.5);
+    const open = await api<Joints>('getJointPositions');
+    expect(open['lip.B'][1] - rest['lip.B'][1]).toBeLessThan(-0.015);
+    expect(open['jaw'][1] - rest['jaw'][1]).toBeLessThan(-0.01);
+    for (const name of await api<string[]>('getCharacters')) {
+      const other = await api<Joints>('getJointPositions', name);
+      await api('setTime', 0);
+      const otherRest = await api<Joints>('getJointPositions', name);
+      await api('setTime', 0.5);
+      expect(other['lip.B'][1] - otherRest['lip.B'][1], name).toBeLessThan(-0.008);
+    }
+    await shot('10-capture-jaw-open');
+    await page.setInputFiles('#tl-upload', { name: 'bad.csv', mimeType: 'text/csv', buffer: Buffer.from('Timecode,JawOpen\n00:00:00:00,0\n00:00:00:01,oops\n') });
+    await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => m.kind === 'error' && /bad\.csv/.test(m.text)));
+    const err = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'error').at(-1)!.text;
+    expect(err).toMatch(/Could not load bad\.csv: line 3: JawOpen "oops" is not a number\. Nothing was changed\./);
+    expect((await api<AnimationJson>('getAnimation')).keys.length).toBe(31);
+    await api('undo'); // back to the two keys
+    expect((await api<AnimationJson>('getAnimation')).keys.length).toBe(2);
+  });
+
   it('reload: the animation is still there, and the playhead where it was', async () => {
     await api('setTime', 0.5);
     await page.waitForTimeout(700); // the timeline's view settings are written 0.5 s after a change

@@ -33,8 +33,17 @@ export interface Character {
   skinBox: THREE.Box3;
   /** The reference mesh the solver casts onto (rest skin, world space). */
   skin: Surface;
+  /** The mesh(es) of the skin, in the order the solver's reference surface merges them. */
+  skinMeshes: THREE.Mesh[];
   /** BVHs built so far for this model, reused when it gets another setup. */
   surfaces: SurfaceCache;
+}
+
+/** A mesh's morph targets (blendshapes), set aside: posing by joints never uses them. */
+export interface StashedMorphs {
+  position: THREE.BufferAttribute[];
+  relative: boolean;
+  dictionary: Record<string, number>;
 }
 
 const loader = new GLTFLoader();
@@ -90,7 +99,7 @@ export function gltfName(o: THREE.Object3D): string {
   return typeof o.userData.name === 'string' ? o.userData.name : o.name;
 }
 
-function mergeWorld(meshes: THREE.Mesh[]): THREE.BufferGeometry {
+export function mergeWorld(meshes: THREE.Mesh[]): THREE.BufferGeometry {
   if (meshes.length === 1) return worldGeometry(meshes[0]);
   const parts = meshes.map(worldGeometry);
   let count = 0;
@@ -147,6 +156,8 @@ export interface SurfaceCache {
   skin?: Surface;
   skinBox?: THREE.Box3;
   colliders: Record<string, Surface>;
+  /** Morph targets taken off the model's meshes at the first build (face captures read them). */
+  morphs?: Map<THREE.Mesh, StashedMorphs>;
 }
 
 /**
@@ -174,8 +185,13 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   for (const m of meshes) {
     m.frustumCulled = false; // skinned bounds do not follow the bones
     // The bundled faces carry 52 blendshapes that posing by joints never uses; left in, every
-    // vertex walks all of them each frame (seconds of software GL per stroke).
+    // vertex walks all of them each frame (seconds of software GL per stroke). They are set
+    // aside in the cache: a face capture reads them (characterCaptureRig).
     if (Object.keys(m.geometry.morphAttributes).length) {
+      const position = m.geometry.morphAttributes.position as THREE.BufferAttribute[] | undefined;
+      if (position?.length && m.morphTargetDictionary) {
+        (cache.morphs ??= new Map()).set(m, { position, relative: m.geometry.morphTargetsRelative, dictionary: { ...m.morphTargetDictionary } });
+      }
       m.geometry.morphAttributes = {};
       m.morphTargetInfluences = undefined;
       m.morphTargetDictionary = undefined;
@@ -235,7 +251,7 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   return {
     entry, root, setup, solver, bones, order,
     restLocal: bones.map((b) => b.position.clone()),
-    rest, faceBox, skinBox, skin, surfaces: cache,
+    rest, faceBox, skinBox, skin, skinMeshes, surfaces: cache,
   };
 }
 

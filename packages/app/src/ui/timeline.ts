@@ -5,6 +5,7 @@ import {
   samplePose,
   serializeAnimation,
   SketchExpressError,
+  type Animation,
   type Interpolation,
   type NeutralCanvas,
   type PoseTransferReport,
@@ -49,6 +50,12 @@ export interface TimelineHost {
   /** A pose (a key) fitted to the main setup by canvas id, made on this rig or another (transferPose). */
   fitPose(pose: Pose): PoseTransferReport & { pose: Pose };
   exportGlb(animation: TimelineAnimation, blendshapes: BlendshapeChoice): Promise<ExportGlbResult>;
+  /**
+   * A face capture (CSV of ARKit blendshape weights, e.g. Live Link Face) as an animation in
+   * stroke space, keyed at `fps`, read on a character that has those blendshapes; with a note
+   * saying which.
+   */
+  readCapture(text: string, fileName: string, fps: number): { animation: Animation; note: string };
   readonly messages: Messages;
 }
 
@@ -347,10 +354,19 @@ export class Timeline {
     saveBlob(new Blob([text], { type: 'application/json' }), `${safeName(name)}.json`);
   }
 
+  /** An animation file (JSON), or a face capture (CSV) turned into one. */
   private async upload(file: File): Promise<void> {
     try {
-      if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for an animation file`);
-      const note = this.load(await file.text(), file.name);
+      const capture = /\.(csv|tsv|txt)$/i.test(file.name) || /csv/.test(file.type);
+      if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for ${capture ? 'a face capture' : 'an animation file'}`);
+      const text = await file.text();
+      if (capture) {
+        const { animation, note: readOn } = this.host.readCapture(text, file.name, this.anim.fps);
+        const note = this.load(serializeAnimation(animation), file.name); // validated like a file
+        this.host.messages.info(`Loaded the face capture ${file.name}: ${this.anim.keys.length} keys at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`);
+        return;
+      }
+      const note = this.load(text, file.name);
       this.host.messages.info(`Loaded the animation from ${file.name}: ${this.anim.keys.length} keys${note ? `; ${note}` : ''}.`);
     } catch (e) {
       this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}. Nothing was changed.`);
@@ -459,7 +475,7 @@ export class Timeline {
 
     const upload = document.createElement('input');
     upload.type = 'file';
-    upload.accept = '.json,application/json';
+    upload.accept = '.json,application/json,.csv,text/csv';
     upload.id = 'tl-upload';
     upload.className = 'visually-hidden';
     upload.addEventListener('change', () => { const f = upload.files?.[0]; upload.value = ''; if (f) void this.upload(f); });
@@ -469,7 +485,7 @@ export class Timeline {
     uploadLabel.tabIndex = 0;
     uploadLabel.setAttribute('role', 'button');
     uploadLabel.textContent = 'Load…';
-    uploadLabel.title = 'Load an animation file (JSON)';
+    uploadLabel.title = 'Load an animation file (JSON), or a face capture (CSV of ARKit blendshapes, e.g. from Live Link Face)';
     uploadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); e.stopPropagation(); upload.click(); } });
     const blend = document.createElement('select');
     blend.id = 'tl-blendshapes';
