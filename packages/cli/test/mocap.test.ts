@@ -88,6 +88,18 @@ describe('sketch-express mocap', () => {
     expect(JSON.parse(rb.stdout).channels).toBeGreaterThan(3);
   });
 
+  it('validate checks a capture and says what it holds', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'take.csv'), liveLinkTake());
+    const r = await runCli(['validate', 'take.csv', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(JSON.parse(r.stdout)).toMatchObject({ valid: true, kind: 'face capture', frames: 121, seconds: 2, fps: 60, blendshapes: 4, ignored: ['BlendShapeCount', 'HeadYaw', 'HeadPitch'], clamped: 0 });
+    writeFileSync(join(dir, 'empty.csv'), '\n\n');
+    const bad = await runCli(['validate', 'empty.csv'], dir);
+    expect(bad.code).toBe(1);
+    expect(bad.stderr).toMatch(/^error: empty\.csv: the capture is empty/);
+  });
+
   it('errors: usage (2), a bad capture naming the line (1), a model without blendshapes (1); nothing is written', async () => {
     const dir = tempDir();
     writeFileSync(join(dir, 'take.csv'), liveLinkTake());

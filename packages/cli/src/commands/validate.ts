@@ -1,10 +1,10 @@
 import { extname } from 'node:path';
-import { parseAnimation, parsePose, parseSetup, parseStrokes, SketchExpressError } from '@sketch-express/core';
+import { parseAnimation, parseFaceCapture, parsePose, parseSetup, parseStrokes, SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs } from '../args.ts';
 import { readInput, UsageError, type CliIO } from '../io.ts';
 import { readModelBytes } from '../model/read-model.ts';
 
-export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml; pose, strokes or animation .json; model .glb)';
+export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml; pose, strokes or animation .json; face capture .csv; model .glb)';
 
 /**
  * Checks one file and says what it is. Models also go through the Khronos glTF validator.
@@ -57,8 +57,19 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
     } else {
       throw new SketchExpressError(`${file}: JSON with none of "strokes" (a strokes file), "canvases" (a pose) or "keys" (an animation)`, { file });
     }
+  } else if (ext === '.csv') {
+    const capture = parseFaceCapture(bytes.toString('utf8'), { fileName: file });
+    report = {
+      kind: 'face capture',
+      frames: capture.times.length,
+      seconds: capture.times[capture.times.length - 1],
+      fps: capture.fps,
+      blendshapes: capture.shapes.length,
+      ignored: capture.ignored,
+      clamped: capture.clamped,
+    };
   } else {
-    throw new SketchExpressError(`${file}: unknown file type "${ext || '(none)'}"; expected .xml, .json or .glb`, { file });
+    throw new SketchExpressError(`${file}: unknown file type "${ext || '(none)'}"; expected .xml, .json, .csv or .glb`, { file });
   }
   if (values.json) io.stdout(JSON.stringify({ file, valid: true, ...report }) + '\n');
   else io.stdout(`${file}: valid ${report.kind} (${Object.entries(report).filter(([k]) => k !== 'kind').map(([k, v]) => `${k}: ${Array.isArray(v) ? v.length : v}`).join(', ')})\n`);
