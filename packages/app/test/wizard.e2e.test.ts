@@ -182,6 +182,19 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       await api('setTime', 1);
       expect(moved(await api<Joints>('getJointPositions'), rest, upper.jointNames)).toBeGreaterThan(1e-4);
       await api('undo'); // the animation load
+      // A face capture too: this rig has no blendshapes, so it is read on Ava's and carried over;
+      // at the jaw-open key this rig's lower lip goes down.
+      const lower = list.find((c) => c.id === 'lowerLip')!;
+      const take = ['time,JawOpen'];
+      for (let f = 0; f <= 30; f++) take.push(`${(f / 30).toFixed(4)},${(Math.sin((Math.PI * f) / 30) ** 2).toFixed(4)}`);
+      await page.setInputFiles('#tl-upload', { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(take.join('\n')) });
+      await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => /take\.csv/.test(m.text)));
+      expect((await api<{ kind: string; text: string }[]>('messages')).at(-1)!.text).toMatch(/^Loaded the face capture take\.csv: \d+ keys at 30 fps, read on Ava's blendshapes \(1 of the capture's 1\)/);
+      await api('setTime', 0.5);
+      const jawOpen = await api<Joints>('getJointPositions');
+      const drop = lower.jointNames.reduce((m, j) => Math.min(m, jawOpen[j][1] - rest[j][1]), 0);
+      expect(drop).toBeLessThan(-2e-3);
+      await api('undo'); // the capture load
       await api('setTime', 0);
       await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
       const browUp = await api<Joints>('getJointPositions');
