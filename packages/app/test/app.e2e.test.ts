@@ -205,6 +205,41 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
   });
 
+  it('keyboard: [ ] pick an edit point, arrows move it (one undo step per press), Escape takes a held move back, { } change canvas', async () => {
+    const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    const joints = await api<Joints>('getJointPositions');
+    await page.locator('#canvas-select').selectOption(upper.id);
+    await page.focus('#ink');
+    await page.keyboard.press(']'); // edit point 2
+    expect(await page.locator('#ink-status').textContent()).toBe(`${upper.label}: edit point 2 of ${upper.jointNames.length} (${upper.jointNames[1]})`);
+    await page.keyboard.press('ArrowUp');
+    await page.keyboard.press('Shift+ArrowUp');
+    let after = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    expect(after[1][1]).toBeCloseTo(before[1][1] - 0.12, 6); // 2 % + 10 % of the canvas height
+    after.forEach((p, i) => { if (i !== 1) expect(p).toEqual(before[i]); });
+    expect((await api<Joints>('getJointPositions'))[upper.jointNames[1]][1]).toBeGreaterThan(joints[upper.jointNames[1]][1]);
+    await shot('06d-keyboard-edit-point');
+    // A held arrow (key down, no key up yet) and Escape: back to where the press started.
+    await page.keyboard.down('ArrowLeft');
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints[1][0]).toBeLessThan(after[1][0]);
+    await page.keyboard.press('Escape');
+    await page.keyboard.up('ArrowLeft');
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(after);
+    await page.keyboard.press('Control+z');
+    after = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    expect(after[1][1]).toBeCloseTo(before[1][1] - 0.02, 6);
+    await page.keyboard.press('Control+z');
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
+    // } goes to the next canvas in the setup.
+    const list = await api<CanvasInfo[]>('getCanvases');
+    await page.keyboard.press('}');
+    const next = list[(list.findIndex((c) => c.id === upper.id) + 1) % list.length];
+    expect(await page.locator('#canvas-select').inputValue()).toBe(next.id);
+    expect(await page.locator('#ink-status').textContent()).toMatch(new RegExp(`: edit point 1 of ${next.jointNames.length} `));
+    await page.keyboard.press('{');
+    expect(await page.locator('#canvas-select').inputValue()).toBe(upper.id);
+  });
+
   it('d, z mode and collisions update the face at once, and undo', async () => {
     const joints = await api<Joints>('getJointPositions');
     const [, right] = corners();

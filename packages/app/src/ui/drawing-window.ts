@@ -29,6 +29,8 @@ const CURVE_SAMPLES = 96;
 const PARTIAL_TOLERANCE_CSS = 14;
 /** How close (CSS px) a press must be to an edit point to drag it. */
 const GRAB_TOLERANCE_CSS = 8;
+/** An arrow key moves the keyboard's edit point by this fraction of its canvas (Shift: ×5). */
+const KEY_STEP = 0.02;
 
 interface Ink { x: number[]; y: number[]; p: number[] }
 
@@ -39,7 +41,10 @@ type Gesture =
 /**
  * The paper's drawing window: labelled canvases over a picture of the face. Renders the strokes
  * (perfect-freehand while drawing), each canvas's NURBS with its edit points, and the neutral
- * curve as a faint ghost. Pointer Events, coalesced, with pressure.
+ * curve as a faint ghost. Pointer Events, coalesced, with pressure. With the keyboard (the ink
+ * focused): [ and ] pick an edit point of the selected canvas, { and } the canvas, the arrow keys
+ * move the point (Shift: further) as a drag would, starting from the rest curve on an undrawn
+ * canvas, and Escape takes back the move not yet released.
  */
 export class DrawingWindow {
   private readonly ctx: CanvasRenderingContext2D;
@@ -53,6 +58,10 @@ export class DrawingWindow {
   private setupDrawn: Setup | null = null;
   /** Cached NURBS samples by canvas, keyed on the edit point values. */
   private curveCache = new Map<string, { key: string; samples: Float64Array }>();
+  /** The keyboard's edit point in the selected canvas, and an arrow-key move not yet released. */
+  private keyPoint = 0;
+  private keyEdit: { canvas: Canvas; points: Float64Array } | null = null;
+  private readonly status: HTMLElement;
 
   constructor(
     private readonly host: HTMLElement,
@@ -70,6 +79,77 @@ export class DrawingWindow {
     ink.addEventListener('pointercancel', (e) => this.cancel(e));
     ink.addEventListener('lostpointercapture', (e) => { if (this.gesture && this.gesture.pointerId === e.pointerId) this.cancel(e); });
     ink.addEventListener('contextmenu', (e) => e.preventDefault());
+    ink.tabIndex = 0;
+    ink.addEventListener('keydown', (e) => this.keyDown(e));
+    ink.addEventListener('keyup', (e) => { if (e.key.startsWith('Arrow')) this.finishKeyEdit(); });
+    ink.addEventListener('focus', () => { this.announce(); this.dirty = true; });
+    ink.addEventListener('blur', () => { this.finishKeyEdit(); this.dirty = true; });
+    this.status = document.createElement('div');
+    this.status.className = 'visually-hidden';
+    this.status.id = 'ink-status';
+    this.status.setAttribute('aria-live', 'polite');
+    ink.after(this.status);
+  }
+
+  /** The canvas the keyboard works on: the selected one. */
+  private keyCanvas(): Canvas | null {
+    const list = this.model.setup.canvases;
+    return list.find((c) => c.id === this.model.selected) ?? list[0] ?? null;
+  }
+
+  /** Says which edit point the keyboard holds (a polite live region, for screen readers). */
+  private announce(): void {
+    const c = this.keyCanvas();
+    if (!c) return;
+    this.keyPoint = Math.min(this.keyPoint, c.jointNames.length - 1);
+    this.status.textContent = `${c.label || c.id}: edit point ${this.keyPoint + 1} of ${c.jointNames.length} (${c.jointNames[this.keyPoint]})`;
+  }
+
+  private keyDown(e: KeyboardEvent): void {
+    if (this.gesture || e.ctrlKey || e.metaKey || e.altKey) return;
+    const c = this.keyCanvas();
+    if (!c) return;
+    const n = c.jointNames.length;
+    const list = this.model.setup.canvases;
+    const arrows: Record<string, [number, number]> = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] };
+    if (e.key === '[' || e.key === ']') {
+      this.finishKeyEdit();
+      this.keyPoint = (Math.min(this.keyPoint, n - 1) + (e.key === ']' ? 1 : n - 1)) % n;
+    } else if (e.key === '{' || e.key === '}') {
+      this.finishKeyEdit();
+      const next = list[(list.indexOf(c) + (e.key === '}' ? 1 : list.length - 1)) % list.length];
+      this.keyPoint = 0;
+      this.on.select(next.id);
+    } else if (arrows[e.key]) {
+      if (!this.keyEdit || this.keyEdit.canvas !== c) {
+        this.finishKeyEdit();
+        const ep = this.model.editPoints(c.id);
+        const start = ep && ep.length === 2 * n ? ep : this.model.neutral(c.id);
+        this.keyEdit = { canvas: c, points: Float64Array.from(start) };
+      }
+      const [dx, dy] = arrows[e.key];
+      const step = KEY_STEP * (e.shiftKey ? 5 : 1);
+      const i = Math.min(this.keyPoint, n - 1);
+      const p = this.keyEdit.points;
+      p[2 * i] = clamp(p[2 * i] + dx * step * c.width, 0, c.width);
+      p[2 * i + 1] = clamp(p[2 * i + 1] + dy * step * c.height, 0, c.height);
+      this.on.dragMove(c.id, p);
+    } else if (e.key === 'Escape' && this.keyEdit) {
+      this.keyEdit = null;
+      this.on.cancel(c.id);
+    } else return;
+    e.preventDefault();
+    e.stopPropagation();
+    this.announce();
+    this.dirty = true;
+  }
+
+  /** Releases an arrow-key move: one undo step, like the end of a drag. */
+  private finishKeyEdit(): void {
+    const k = this.keyEdit;
+    if (!k) return;
+    this.keyEdit = null;
+    this.on.dragEnd(k.canvas.id, k.points);
   }
 
   get drawing(): boolean { return this.gesture !== null; }
@@ -357,6 +437,16 @@ export class DrawingWindow {
       }
 
       const ep = this.model.editPoints(c.id);
+      if (selected && document.activeElement === this.ink) {
+        // The keyboard's edit point: a ring around it (on the rest curve while undrawn).
+        const at = ep && ep.length === ghost.length ? ep : ghost;
+        const i = Math.min(this.keyPoint, at.length / 2 - 1);
+        ctx.beginPath();
+        ctx.arc(c.x + at[2 * i], c.y + at[2 * i + 1], 9 * px, 0, Math.PI * 2);
+        ctx.lineWidth = 2 * px;
+        ctx.strokeStyle = '#facc15';
+        ctx.stroke();
+      }
       if (ep) {
         this.pathCurve(c, this.curveSamples(c.id, ep));
         ctx.lineWidth = 3.5 * px;
