@@ -8,7 +8,9 @@ import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../
 
 const json = process.argv.includes('--json');
 const RATE_HZ = 240;
-const SECONDS = 4;
+// Chromium coalesces CDP mouse input per frame (a few frames a second in software GL): 12 one-second
+// strokes give some 60 handler calls, enough for a p95 that is not just the slowest one.
+const SECONDS = 12;
 
 function quantile(sorted, q) {
   if (!sorted.length) return NaN;
