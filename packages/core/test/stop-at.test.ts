@@ -111,4 +111,30 @@ describe('setup stopAt: lips never cross', () => {
       { seed: 61, numRuns: 300 },
     );
   });
+
+  it('oracle (seed 62): moving only the upper lip re-applies the stop to the lower lip without re-solving it, with the same result as a fresh solve', () => {
+    const tangent = parseSetup(xml.replaceAll('z="none"', 'z="tangent"'));
+    const solver = createSolver({ setup: tangent, restJoints: rest, skin });
+    const stroke = fc.array(fc.tuple(fc.integer({ min: 0, max: 300 }), fc.integer({ min: 0, max: 100 })), { minLength: 2, maxLength: 8 });
+    const edit = fc.tuple(fc.constantFrom('upperLip', 'lowerLip'), stroke);
+    fc.assert(
+      fc.property(fc.array(edit, { minLength: 1, maxLength: 6 }), (edits) => {
+        solver.reset();
+        solver.solve(); // both canvases at rest, nothing dirty
+        const last: Record<string, number[]> = {};
+        for (const [id, pts] of edits) {
+          solver.setStroke(id, pts.flat());
+          last[id] = pts.flat();
+          const solved = solver.solve();
+          expect(solved).toBe(1); // only the canvas drawn on
+          const fresh = createSolver({ setup: tangent, restJoints: rest, skin });
+          for (const [k, v] of Object.entries(last)) fresh.setStroke(k, v);
+          fresh.solve();
+          expect(Array.from(solver.positions)).toEqual(Array.from(fresh.positions));
+          expect(Array.from(solver.collided)).toEqual(Array.from(fresh.collided));
+        }
+      }),
+      { seed: 62, numRuns: 60 },
+    );
+  });
 });

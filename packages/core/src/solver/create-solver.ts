@@ -54,6 +54,8 @@ interface CanvasState {
   editPoints: Float64Array;
   active: boolean;
   dirty: boolean;
+  /** Set during solve(): dirty, or the canvas it stops at moved. */
+  moved: boolean;
   options: CanvasOptions;
   window: DeformationWindow;
   mapped: Float64Array;
@@ -67,6 +69,13 @@ interface CanvasState {
   /** The canvas this one stops at (setup stopAt), its joints left to right, and each joint's rest side of it. */
   stopAt: CanvasState | null;
   sides: Int8Array;
+  /**
+   * Its joints as solveCanvas left them, before the stop at the other canvas (x,y,z and the
+   * collided flag per joint): when only the other canvas moved, the stop is applied again to
+   * these instead of solving this canvas again (same result, a fraction of the ray casts).
+   */
+  unstopped: Float64Array;
+  unstoppedCollided: Uint8Array;
 }
 
 export interface Solver {
@@ -191,6 +200,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       editPoints: new Float64Array(2 * joints.length),
       active: false,
       dirty: true,
+      moved: false,
       options: { dx: c.dx, dy: c.dy, z: o.z ?? c.z, collisions: o.collisions ?? c.collisions },
       window: { min: [0, 0], max: [0, 0] },
       mapped: new Float64Array(2 * joints.length),
@@ -200,6 +210,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       strokeName: `stroke on canvas "${c.id}"`,
       stopAt: null,
       sides: new Int8Array(joints.length),
+      unstopped: new Float64Array(3 * joints.length),
+      unstoppedCollided: new Uint8Array(joints.length),
     };
     computeDeformationWindow(rest, st.options.dx, st.options.dy, st.window);
     states.set(c.id, st);
@@ -316,6 +328,26 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     }
   }
 
+  function keepUnstopped(st: CanvasState): void {
+    for (let i = 0; i < st.joints.length; i++) {
+      const j = st.joints[i];
+      st.unstopped[3 * i] = positions[3 * j];
+      st.unstopped[3 * i + 1] = positions[3 * j + 1];
+      st.unstopped[3 * i + 2] = positions[3 * j + 2];
+      st.unstoppedCollided[i] = collided[j];
+    }
+  }
+
+  function restoreUnstopped(st: CanvasState): void {
+    for (let i = 0; i < st.joints.length; i++) {
+      const j = st.joints[i];
+      positions[3 * j] = st.unstopped[3 * i];
+      positions[3 * j + 1] = st.unstopped[3 * i + 1];
+      positions[3 * j + 2] = st.unstopped[3 * i + 2];
+      collided[j] = st.unstoppedCollided[i];
+    }
+  }
+
   /**
    * Keeps the canvas's joints on their rest side of the other canvas's posed curve, a collision
    * distance apart (after both are solved, in setup order). A clamped joint is re-projected onto
@@ -412,19 +444,32 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     },
     getCanvasOptions: (id) => ({ ...state(id).options }),
     solve() {
-      // A canvas that stops at another must be re-solved whenever that one moves.
-      for (let i = 0; i < stateList.length; i++) if (stateList[i].stopAt?.dirty) stateList[i].dirty = true;
+      // A canvas moves when it changed or when the canvas it stops at moves (chains included).
+      for (let i = 0; i < stateList.length; i++) stateList[i].moved = stateList[i].dirty;
+      for (let changed = true; changed; ) {
+        changed = false;
+        for (let i = 0; i < stateList.length; i++) {
+          const st = stateList[i];
+          if (!st.moved && st.stopAt?.moved) st.moved = changed = true;
+        }
+      }
       let n = 0;
       for (let i = 0; i < stateList.length; i++) {
-        if (!stateList[i].dirty) continue;
-        solveCanvas(stateList[i]);
-        n++;
+        const st = stateList[i];
+        if (st.dirty) {
+          solveCanvas(st);
+          if (st.stopAt) keepUnstopped(st);
+          n++;
+        } else if (st.moved) {
+          // Only the canvas it stops at moved: back to its own solve, then the stop again below.
+          restoreUnstopped(st);
+        }
       }
       for (let i = 0; i < stateList.length; i++) {
         const st = stateList[i];
-        if (st.dirty && st.stopAt && st.options.collisions && st.options.z !== 'normal') applyStopAt(st);
+        if (st.moved && st.stopAt && st.options.collisions && st.options.z !== 'normal') applyStopAt(st);
       }
-      for (let i = 0; i < stateList.length; i++) stateList[i].dirty = false;
+      for (let i = 0; i < stateList.length; i++) stateList[i].dirty = stateList[i].moved = false;
       return n;
     },
     reset() {
