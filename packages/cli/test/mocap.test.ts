@@ -65,6 +65,19 @@ describe('sketch-express mocap', () => {
     }
   });
 
+  it('--smooth and --tolerance: a smoothed take, with the keys a linear blend reproduces within 0.5 % of a canvas dropped', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'take.csv'), liveLinkTake());
+    const r = await runCli(['mocap', 'take.csv', '--out', 'take.json', '--smooth', '0.03', '--tolerance', '0.005', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const { keys } = JSON.parse(r.stdout);
+    expect(keys).toBeGreaterThan(4);
+    expect(keys).toBeLessThan(61);
+    const animation = parseAnimation(readFileSync(join(dir, 'take.json'), 'utf8'));
+    expect(animation.keys[0].timeSec).toBe(0);
+    expect(animation.keys.at(-1)!.timeSec).toBe(2);
+  });
+
   it('the animation plays on another character of the cast and, with --transfer, on a third-party rig', async () => {
     const dir = tempDir();
     writeFileSync(join(dir, 'take.csv'), liveLinkTake());
@@ -110,6 +123,7 @@ describe('sketch-express mocap', () => {
     expect((await runCli(['mocap', '--out', 'x.json'], dir)).stderr).toMatch(/give one capture file/);
     expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--model', AVA], dir)).stderr).toMatch(/both --model and --setup, or neither/);
     expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--fps', '0'], dir)).stderr).toMatch(/--fps must be a number > 0/);
+    expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--smooth', 'soft'], dir)).stderr).toMatch(/--smooth must be a number > 0 and ≤ 10, got "soft"/);
     const bad = await runCli(['mocap', 'bad.csv', '--out', 'x.json'], dir);
     expect(bad.code).toBe(1);
     expect(bad.stderr).toMatch(/^error: bad\.csv: line 3: JawOpen "zero" is not a number\n$/);

@@ -192,6 +192,47 @@ describe('captureToAnimation', () => {
     }
   });
 
+  it('key reduction (tolerance): a hold, a linear ramp and a hold keep just their four corners; played linearly it is the same motion', () => {
+    const ramp = parseFaceCapture('time,JawRight\n0,0\n1,0\n2,1\n3,1\n');
+    const all = captureToAnimation(ramp, rig, solver, { fps: 10 });
+    const reduced = captureToAnimation(ramp, rig, solver, { fps: 10, tolerance: 1e-4 });
+    expect(all.animation.keys.length).toBe(31);
+    expect(reduced.animation.keys.map((k) => k.timeSec)).toEqual([0, 1, 2, 3]);
+    const f = (k: { pose: { canvases: Record<string, { editPoints: [number, number][] }> } }) => k.pose.canvases.flat.editPoints[0][0];
+    const [a, , b] = reduced.animation.keys.slice(1);
+    for (const k of all.animation.keys.filter((k) => k.timeSec > 1 && k.timeSec < 2)) {
+      expect(f(k)).toBeCloseTo(f(a) + (k.timeSec - 1) * (f(b) - f(a)), 5);
+    }
+    expect(() => captureToAnimation(ramp, rig, solver, { tolerance: 1 })).toThrow(/tolerance must be in \[0, 1\)/);
+  });
+
+  it('smoothing (a Gaussian over time): a step becomes a monotone ramp centred on it', () => {
+    const step = parseFaceCapture('time,JawRight\n0,0\n0.95,0\n1,1\n2,1\n');
+    const shift = (a: ReturnType<typeof captureToAnimation>, t: number) => {
+      const k = a.animation.keys.find((k) => Math.abs(k.timeSec - t) < 1e-9)!;
+      solver.loadPose(k.pose);
+      solver.solve();
+      const d = solver.positions[3 * j('f')] - solver.restPositions[3 * j('f')];
+      solver.reset();
+      return d / 0.035;
+    };
+    const raw = captureToAnimation(step, rig, solver, { fps: 20 });
+    const smooth = captureToAnimation(step, rig, solver, { fps: 20, smooth: 0.1 });
+    expect(shift(raw, 0.9)).toBeCloseTo(0, 6);
+    expect(shift(smooth, 0.9)).toBeGreaterThan(0.1);
+    expect(shift(smooth, 1)).toBeGreaterThan(0.35);
+    expect(shift(smooth, 1)).toBeLessThan(0.8);
+    let prev = -1;
+    for (const t of [0, 0.7, 0.8, 0.9, 1, 1.1, 1.2, 1.3, 2]) {
+      const v = shift(smooth, t);
+      expect(v).toBeGreaterThanOrEqual(prev - 1e-9);
+      prev = v;
+    }
+    expect(shift(smooth, 0)).toBeCloseTo(0, 4);
+    expect(shift(smooth, 2)).toBeCloseTo(1, 4);
+    expect(() => captureToAnimation(step, rig, solver, { smooth: -1 })).toThrow(/smooth must be 0 … 10 seconds/);
+  });
+
   it('a capture of shapes the character lacks is refused with the names it has', () => {
     const other = parseFaceCapture('time,CheekPuff\n0,0\n1,1\n');
     expect(() => captureToAnimation(other, rig, solver)).toThrow(/none of the capture's 1 blendshapes is a morph target of this character \(it has mouthSmileLeft, jawRight\)/);

@@ -17,7 +17,7 @@ import { REPO_ROOT } from '../repo-root.ts';
 import { readCharacterIndex } from './characters.ts';
 
 export const MOCAP_USAGE = `sketch-express mocap CAPTURE.csv --out A.json [--model M.glb --setup S.xml]
-    [--fps N] [--capture-fps N] [--interpolation linear|smooth] [--name NAME] [--json]`;
+    [--fps N] [--capture-fps N] [--smooth SECONDS] [--tolerance T] [--interpolation linear|smooth] [--name NAME] [--json]`;
 
 export interface MocapResult {
   capture: string;
@@ -25,6 +25,8 @@ export interface MocapResult {
   model: string;
   keys: number;
   fps: number;
+  smooth: number;
+  tolerance: number;
   durationSec: number;
   captureFps: number;
   used: string[];
@@ -52,6 +54,8 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
       fps: { type: 'string' },
       'capture-fps': { type: 'string' },
       interpolation: { type: 'string' },
+      smooth: { type: 'string' },
+      tolerance: { type: 'string' },
       name: { type: 'string' },
       json: { type: 'boolean' },
     },
@@ -63,6 +67,8 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   const fps = positiveNumber('mocap', 'fps', values.fps, MAX_ANIMATION_FPS) ?? 30;
   const captureFps = positiveNumber('mocap', 'capture-fps', values['capture-fps'], MAX_ANIMATION_FPS);
   const interpolation = oneOf<Interpolation>('mocap', 'interpolation', values.interpolation, INTERPOLATIONS) ?? 'linear';
+  const smooth = values.smooth === '0' ? 0 : positiveNumber('mocap', 'smooth', values.smooth, 10) ?? 0;
+  const tolerance = values.tolerance === '0' ? 0 : positiveNumber('mocap', 'tolerance', values.tolerance, 0.5) ?? 0;
   const file = positionals[0];
 
   let modelFile = values.model;
@@ -86,7 +92,7 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   }
   let conversion;
   try {
-    conversion = captureToAnimation(capture, rig, solver, { fps, interpolation, name: values.name ?? basename(file, extname(file)) });
+    conversion = captureToAnimation(capture, rig, solver, { fps, interpolation, smooth, tolerance, name: values.name ?? basename(file, extname(file)) });
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
     throw new SketchExpressError(`${file}: ${e.message}`, { file });
@@ -99,6 +105,8 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
     model: modelFile,
     keys: keys.length,
     fps,
+    smooth,
+    tolerance,
     durationSec: keys[keys.length - 1].timeSec,
     captureFps: capture.fps,
     used: conversion.used,
@@ -122,7 +130,8 @@ const mm = (v: number) => (v * 1000).toFixed(1);
 function summary(r: MocapResult): string {
   const ignored = r.ignored.length ? `; ${r.ignored.length} other columns ignored (${r.ignored.slice(0, 4).join(', ')}${r.ignored.length > 4 ? ', …' : ''})` : '';
   return (
-    `${r.capture} → ${r.out}: ${r.durationSec.toFixed(3)} s captured at ${r.captureFps} fps, ${r.keys} keys at ${r.fps} fps on ${basename(r.model)}; ` +
+    `${r.capture} → ${r.out}: ${r.durationSec.toFixed(3)} s captured at ${r.captureFps} fps, ${r.keys} keys at ${r.fps} fps` +
+    `${r.smooth ? `, smoothed over ${r.smooth} s` : ''}${r.tolerance ? `, reduced within ${r.tolerance} of a canvas` : ''} on ${basename(r.model)}; ` +
     `${r.used.length} blendshapes drive ${r.canvases.length} canvases (${r.canvases.join(', ')})${ignored}\n`
   );
 }

@@ -26,6 +26,17 @@ export interface CaptureToAnimationOptions {
    * remaining X, Y error (joints stopped by a collision are left alone).
    */
   refine: number;
+  /**
+   * Key reduction: keys that linear interpolation of the keys kept around them reproduces within
+   * this much (any edit point, any canvas, in canvas units: 0.002 = 0.2 % of the canvas) are
+   * dropped (Ramer–Douglas–Peucker over time). 0 (default) keeps a key per frame.
+   */
+  tolerance: number;
+  /**
+   * Temporal smoothing of the capture before it is keyed: a Gaussian of this standard deviation
+   * in seconds over each blendshape's weights (face tracking jitters). 0 (default): none.
+   */
+  smooth: number;
 }
 
 export interface CaptureConversion {
@@ -87,6 +98,9 @@ export function captureToAnimation(
     );
   }
 
+  if (options.smooth !== undefined && !(options.smooth >= 0 && options.smooth <= 10)) throw new SketchExpressError(`smooth must be 0 … 10 seconds, got ${options.smooth}`);
+  if (options.tolerance !== undefined && !(options.tolerance >= 0 && options.tolerance < 1)) throw new SketchExpressError(`tolerance must be in [0, 1) of a canvas, got ${options.tolerance}`);
+  const weights = options.smooth ? smoothWeights(capture, options.smooth) : capture.weights;
   const frames = capture.times.length;
   const duration = capture.times[frames - 1];
   const times: number[] = [];
@@ -116,8 +130,8 @@ export function captureToAnimation(
     const t1 = frames > 1 ? capture.times[f + 1] : t0;
     const a = t1 > t0 ? Math.min(1, Math.max(0, (t - t0) / (t1 - t0))) : 0;
     for (let s = 0; s < S; s++) {
-      const w0 = capture.weights[f * S + s];
-      w[s] = frames > 1 ? w0 + a * (capture.weights[(f + 1) * S + s] - w0) : w0;
+      const w0 = weights[f * S + s];
+      w[s] = frames > 1 ? w0 + a * (weights[(f + 1) * S + s] - w0) : w0;
     }
     for (let j = 0; j < J; j++) {
       target[0] = rest[3 * j];
@@ -207,15 +221,73 @@ export function captureToAnimation(
     keys.push({ timeSec: round(times[k]), pose });
   }
   if (refine && tangent.length) solver.reset();
+  const kept = options.tolerance ? reduceKeys(keys, options.tolerance) : keys;
   const animation: Animation = {
     format: ANIMATION_FORMAT,
     version: 1,
     name: options.name ?? '',
     fps,
     interpolation: options.interpolation ?? 'linear',
-    keys,
+    keys: kept,
   };
   return { animation, used, missing, canvases: plans.map((p) => p.id), widened };
+}
+
+/** Each shape's weights blurred over time by a Gaussian of `sigma` seconds (cut at 3 sigma). */
+function smoothWeights(capture: FaceCapture, sigma: number): Float32Array {
+  const { times, weights } = capture;
+  const S = capture.shapes.length;
+  const n = times.length;
+  const out = new Float32Array(weights.length);
+  let lo = 0;
+  let hi = 0;
+  for (let i = 0; i < n; i++) {
+    while (times[i] - times[lo] > 3 * sigma) lo++;
+    while (hi + 1 < n && times[hi + 1] - times[i] <= 3 * sigma) hi++;
+    let sum = 0;
+    for (let j = lo; j <= hi; j++) {
+      const g = Math.exp(-((times[j] - times[i]) ** 2) / (2 * sigma * sigma));
+      sum += g;
+      for (let s = 0; s < S; s++) out[i * S + s] += g * weights[j * S + s];
+    }
+    for (let s = 0; s < S; s++) out[i * S + s] /= sum;
+  }
+  return out;
+}
+
+/**
+ * Ramer–Douglas–Peucker over time: keeps the first and last key and, between two kept keys, the
+ * key farthest from their linear blend while that distance (the largest difference of any edit
+ * point coordinate) exceeds the tolerance. Every key must have the same canvases and counts (as
+ * captureToAnimation makes them); played linearly, the result stays within the tolerance of
+ * every dropped key.
+ */
+function reduceKeys(keys: Keyframe[], tolerance: number): Keyframe[] {
+  if (keys.length <= 2) return keys;
+  const ids = Object.keys(keys[0].pose.canvases);
+  const flat = keys.map((k) => ids.flatMap((id) => k.pose.canvases[id].editPoints.flat()));
+  const keep = new Uint8Array(keys.length);
+  keep[0] = keep[keys.length - 1] = 1;
+  const stack: [number, number][] = [[0, keys.length - 1]];
+  while (stack.length) {
+    const [a, b] = stack.pop()!;
+    let worst = -1;
+    let at = -1;
+    for (let k = a + 1; k < b; k++) {
+      const f = (keys[k].timeSec - keys[a].timeSec) / (keys[b].timeSec - keys[a].timeSec);
+      let d = 0;
+      for (let i = 0; i < flat[k].length; i++) d = Math.max(d, Math.abs(flat[a][i] + f * (flat[b][i] - flat[a][i]) - flat[k][i]));
+      if (d > worst) {
+        worst = d;
+        at = k;
+      }
+    }
+    if (at > 0 && worst > tolerance) {
+      keep[at] = 1;
+      stack.push([a, at], [at, b]);
+    }
+  }
+  return keys.filter((_, k) => keep[k]);
 }
 
 /** Six decimals: a millionth of a canvas (nanometres on a face) keeps the files small. */
