@@ -81,7 +81,7 @@ export class App {
   private targets: Character[] = [];
   private doc: Doc = emptyDoc();
   /** Undo steps: the doc, and the main character's setup (the wizard's edits are undoable too). */
-  private readonly history = new History<HistoryState>((s) => structuredClone(s));
+  private readonly history = new History<HistoryState>((s) => ({ doc: cloneDoc(s.doc), character: s.character, setup: structuredClone(s.setup) }));
   /** The main setup as it was when a continuous setup edit (a canvas drag in the wizard) began. */
   private pendingSetup: Setup | null = null;
   /** Doc snapshot taken when a continuous edit (slider drag) began. */

@@ -13,7 +13,7 @@ import {
   setKey,
   snapToFrame,
 } from '../src/state/animation.ts';
-import { completeDoc, emptyDoc } from '../src/state/doc.ts';
+import { cloneDoc, completeDoc, emptyDoc, sameDoc } from '../src/state/doc.ts';
 
 const pose = (name: string, v = 0.5): Pose => ({
   format: 'sketch-express-pose', version: 1, name,
@@ -143,5 +143,41 @@ describe('checkAnimationFits / applyPoseToDoc / isNeutral', () => {
     expect(isNeutral({ ...n, d: [0.01, 0.03] }, n)).toBe(false);
     expect(isNeutral(pose('x', 0.6).canvases.mouth, n)).toBe(false);
     expect(isNeutral(n, null)).toBe(false);
+  });
+});
+
+describe('cloneDoc / sameDoc share the animation keys', () => {
+  it('a clone shares the key objects in its own array; edits (which replace keys) leave the original alone; sameDoc sees them', () => {
+    const doc = completeDoc(emptyDoc(), parseSetup(SETUP));
+    doc.animation = emptyAnimation();
+    for (let i = 0; i < 1800; i++) setKey(doc.animation, i / 30, pose(`k${i}`, (i % 7) / 7));
+    const copy = cloneDoc(doc);
+    expect(copy.animation!.keys).not.toBe(doc.animation.keys);
+    expect(copy.animation!.keys[5]).toBe(doc.animation.keys[5]);
+    expect(copy.canvases).not.toBe(doc.canvases);
+    expect(copy.canvases).toEqual(doc.canvases);
+    expect(sameDoc(copy, doc)).toBe(true);
+    setKey(copy.animation!, 1 / 30, pose('changed'));
+    expect(doc.animation.keys[1].pose.name).toBe('k1');
+    expect(sameDoc(copy, doc)).toBe(false);
+    const moved = cloneDoc(doc);
+    moveKey(moved.animation!, 3, 100);
+    expect(times(doc.animation).slice(0, 4)).toEqual([0, 1 / 30, 2 / 30, 0.1]);
+    expect(sameDoc(moved, doc)).toBe(false);
+    const deleted = cloneDoc(doc);
+    deleteKey(deleted.animation!, 0);
+    expect(doc.animation.keys.length).toBe(1800);
+    expect(sameDoc(deleted, doc)).toBe(false);
+    const renamed = cloneDoc(doc);
+    renamed.animation!.fps = 24;
+    expect(sameDoc(renamed, doc)).toBe(false);
+    const stroke = cloneDoc(doc);
+    stroke.canvases.mouth.editPoints = [0, 0, 1, 1, 2, 2];
+    expect(doc.canvases.mouth.editPoints).toBeNull();
+    expect(sameDoc(stroke, doc)).toBe(false);
+    const none = cloneDoc(emptyDoc());
+    expect(none.animation).toBeUndefined();
+    expect(sameDoc(none, emptyDoc())).toBe(true);
+    expect(sameDoc(none, { ...emptyDoc(), animation: emptyAnimation() })).toBe(false);
   });
 });

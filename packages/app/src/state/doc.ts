@@ -28,12 +28,27 @@ export function emptyDoc(): Doc {
   return { canvases: {}, dScale: { x: 1, y: 1 }, targets: {}, collisions: true };
 }
 
+/**
+ * A copy of the doc for undo, autosave and edits. The animation's keys are shared, not copied:
+ * keys are values that edits replace and never change in place (setKey, moveKey, deleteKey,
+ * loading), so every undo step of a session with a long animation (a minute of face capture is
+ * 1800 keys, megabytes) holds one array of references instead of its own deep copy.
+ */
 export function cloneDoc(doc: Doc): Doc {
-  return structuredClone(doc);
+  const { animation, ...rest } = doc;
+  const copy: Doc = structuredClone(rest);
+  if (animation) copy.animation = { ...structuredClone({ ...animation, keys: [] }), keys: animation.keys.slice() };
+  return copy;
 }
 
+/** Whether two docs hold the same state (keys compared by identity, see cloneDoc). */
 export function sameDoc(a: Doc, b: Doc): boolean {
-  return JSON.stringify(a) === JSON.stringify(b);
+  const { animation: x, ...ra } = a;
+  const { animation: y, ...rb } = b;
+  if (JSON.stringify(ra) !== JSON.stringify(rb)) return false;
+  if (!x || !y) return x === y;
+  if (JSON.stringify({ ...x, keys: [] }) !== JSON.stringify({ ...y, keys: [] })) return false;
+  return x.keys.length === y.keys.length && x.keys.every((k, i) => k === y.keys[i]);
 }
 
 /** Adds the setup's defaults for canvases the doc does not know yet. */
