@@ -581,8 +581,8 @@ export class Timeline {
     return Math.min(1, Math.max(0, f)) * this.spanSec;
   }
 
-  private xOf(timeSec: number): number {
-    const w = this.el.track.clientWidth;
+  /** Track x of a time; pass the track's width when placing many things (reading it forces a layout). */
+  private xOf(timeSec: number, w = this.el.track.clientWidth): number {
     const pad = 12;
     return pad + (timeSec / this.spanSec) * Math.max(1, w - 2 * pad);
   }
@@ -693,13 +693,13 @@ export class Timeline {
       if (pxPerFrame >= 5) {
         for (let f = 0; f <= span * a.fps + 1e-6; f++) {
           const t = div('tl-tick minor');
-          t.style.left = `${this.xOf(f / a.fps)}px`;
+          t.style.left = `${this.xOf(f / a.fps, width)}px`;
           ruler.append(t);
         }
       }
       for (let s = 0; s <= span + 1e-9; s += major) {
         const t = div('tl-tick major');
-        t.style.left = `${this.xOf(s)}px`;
+        t.style.left = `${this.xOf(s, width)}px`;
         const label = document.createElement('span');
         label.textContent = `${Number(s.toFixed(2))} s`;
         t.append(label);
@@ -719,12 +719,12 @@ export class Timeline {
       if (this.drag && this.drag.handle === b) return;
       const k = a.keys[i];
       if (!k) return;
-      b.style.left = `${this.xOf(k.timeSec)}px`;
+      b.style.left = `${this.xOf(k.timeSec, width)}px`;
       b.classList.toggle('selected', i === sel);
       b.classList.toggle('current', Math.abs(k.timeSec - this.timeSec) < 1e-6);
       b.setAttribute('aria-pressed', String(i === sel));
     });
-    this.el.head.style.left = `${this.xOf(Math.min(this.timeSec, span))}px`;
+    this.el.head.style.left = `${this.xOf(Math.min(this.timeSec, span), width)}px`;
     track.setAttribute('aria-valuemax', String(span));
     track.setAttribute('aria-valuenow', String(this.timeSec));
     track.setAttribute('aria-valuetext', `${formatTime(this.timeSec)} seconds, frame ${Math.round(this.timeSec * a.fps)}`);
