@@ -364,8 +364,10 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     }
     const rest = await api<Joints>('getJointPositions');
     await page.setInputFiles('#tl-upload', { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(rows.join('\n') + '\n') });
-    await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => /take\.csv/.test(m.text)));
-    const info = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'info').at(-1)!.text;
+    await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => /^(Loaded|Could not load) .*take\.csv/.test(m.text)));
+    const infos = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'info').map((m) => m.text);
+    expect(infos.at(-2)).toBe('Reading the face capture take.csv…');
+    const info = infos.at(-1)!;
     expect(info).toMatch(/31 keys at 30 fps, read on Ava's blendshapes \(3 of the capture's 3\)/);
     const anim = await api<AnimationJson>('getAnimation');
     expect(anim.keys.length).toBe(31);

@@ -361,6 +361,9 @@ export class Timeline {
       if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for ${capture ? 'a face capture' : 'an animation file'}`);
       const text = await file.text();
       if (capture) {
+        // Reading solves every key (a second or two for a minute of capture): say so first.
+        this.host.messages.info(`Reading the face capture ${file.name}…`);
+        await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
         const { animation, note: readOn } = this.host.readCapture(text, file.name, this.anim.fps);
         const note = this.load(serializeAnimation(animation), file.name); // validated like a file
         this.host.messages.info(`Loaded the face capture ${file.name}: ${this.anim.keys.length} keys at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`);
