@@ -218,7 +218,7 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect(after[1][1]).toBeCloseTo(before[1][1] - 0.12, 6); // 2 % + 10 % of the canvas height
     after.forEach((p, i) => { if (i !== 1) expect(p).toEqual(before[i]); });
     expect((await api<Joints>('getJointPositions'))[upper.jointNames[1]][1]).toBeGreaterThan(joints[upper.jointNames[1]][1]);
-    await shot('06d-keyboard-edit-point');
+    await shot('06c2-keyboard-edit-point');
     // A held arrow (key down, no key up yet) and Escape: back to where the press started.
     await page.keyboard.down('ArrowLeft');
     expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints[1][0]).toBeLessThan(after[1][0]);

@@ -382,7 +382,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await api('setTime', 0.5);
       expect(other['lip.B'][1] - otherRest['lip.B'][1], name).toBeLessThan(-0.008);
     }
-    await shot('10-capture-jaw-open');
+    await shot('09b-capture-jaw-open');
     await page.setInputFiles('#tl-upload', { name: 'bad.csv', mimeType: 'text/csv', buffer: Buffer.from('Timecode,JawOpen\n00:00:00:00,0\n00:00:00:01,oops\n') });
     await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => m.kind === 'error' && /bad\.csv/.test(m.text)));
     const err = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'error').at(-1)!.text;
