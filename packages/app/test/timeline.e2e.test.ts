@@ -383,6 +383,17 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(other['lip.B'][1] - otherRest['lip.B'][1], name).toBeLessThan(-0.008);
     }
     await shot('09b-capture-jaw-open');
+    // 31 keys are one Tab stop; PageDown / PageUp move between them.
+    expect(await page.locator('.tl-key[tabindex="0"]').count()).toBe(1);
+    expect(await page.locator('.tl-key[tabindex="-1"]').count()).toBe(30);
+    await page.locator('.tl-key[tabindex="0"]').focus();
+    const focused = () => page.evaluate(() => Number((document.activeElement as HTMLElement).dataset.time));
+    const from = await focused();
+    await page.keyboard.press('PageDown');
+    expect(await focused()).toBeCloseTo(from + 1 / 30, 5);
+    expect(await page.locator('.tl-key[tabindex="0"]').getAttribute('data-time')).toBe(String(await focused()));
+    await page.keyboard.press('PageUp');
+    expect(await focused()).toBeCloseTo(from, 9);
     await page.setInputFiles('#tl-upload', { name: 'bad.csv', mimeType: 'text/csv', buffer: Buffer.from('Timecode,JawOpen\n00:00:00:00,0\n00:00:00:01,oops\n') });
     await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => m.kind === 'error' && /bad\.csv/.test(m.text)));
     const err = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'error').at(-1)!.text;

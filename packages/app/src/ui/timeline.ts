@@ -80,6 +80,8 @@ export class Timeline {
   blendshapes: BlendshapeChoice = 'none';
   /** Time of the selected key (keys move, so the time, not an index); NaN = none. */
   private selectedSec = NaN;
+  /** Time of the key that last had the focus: the one Tab comes back to (one tab stop for all keys). */
+  private focusSec = NaN;
   private clipboard: Pose | null = null;
   private playStartMs = 0;
   private playStartSec = 0;
@@ -615,7 +617,7 @@ export class Timeline {
     b.type = 'button';
     b.className = 'tl-key';
     b.dataset.time = String(k.timeSec);
-    b.setAttribute('aria-label', `Key at ${formatTime(k.timeSec)} s${k.pose.name ? ` (${k.pose.name})` : ''}: Enter goes there, arrows move it, Delete removes it`);
+    b.setAttribute('aria-label', `Key at ${formatTime(k.timeSec)} s${k.pose.name ? ` (${k.pose.name})` : ''}: Enter goes there, arrows move it, Delete removes it, Page Up and Page Down go to the other keys`);
     b.title = `Key at ${formatTime(k.timeSec)} s: drag to move, tap to go there`;
     b.addEventListener('pointerdown', (e) => {
       if (e.pointerType === 'mouse' && e.button !== 0) return;
@@ -647,9 +649,17 @@ export class Timeline {
     b.addEventListener('pointerup', (e) => end(e, false));
     b.addEventListener('pointercancel', (e) => end(e, true));
     b.addEventListener('click', (e) => e.stopPropagation());
+    b.addEventListener('focus', () => { this.focusSec = k.timeSec; this.rove(); });
     b.addEventListener('keydown', (e) => {
       const frame = 1 / this.fps;
-      if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
+      if (e.key === 'PageUp' || e.key === 'PageDown') {
+        // The keys are one tab stop: PageUp/PageDown go to the previous/next key.
+        e.preventDefault();
+        e.stopPropagation();
+        const i = keyIndexAt(this.anim, k.timeSec);
+        const next = this.anim.keys[Math.max(0, Math.min(this.anim.keys.length - 1, i + (e.key === 'PageUp' ? -1 : 1)))];
+        if (next) this.focusKey(next.timeSec);
+      } else if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
         e.preventDefault();
         e.stopPropagation();
         const dt = (e.key === 'ArrowLeft' ? -1 : 1) * (e.shiftKey ? 10 : 1) * frame;
@@ -671,6 +681,21 @@ export class Timeline {
       }
     });
     return b;
+  }
+
+  /**
+   * Roving tab stop: only one key handle is in the tab order — the last focused, else the
+   * selected, else the one at the playhead, else the first — so a capture's thousand keys are
+   * one Tab, not a thousand.
+   */
+  private rove(): void {
+    const handles = this.el.keys.children;
+    const a = this.anim;
+    let at = Number.isNaN(this.focusSec) ? -1 : keyIndexAt(a, this.focusSec);
+    if (at < 0) at = this.selectedIndex();
+    if (at < 0) at = keyIndexAt(a, this.timeSec);
+    if (at < 0) at = 0;
+    for (let i = 0; i < handles.length; i++) (handles[i] as HTMLElement).tabIndex = i === at ? 0 : -1;
   }
 
   private focusKey(timeSec: number): void {
@@ -727,6 +752,7 @@ export class Timeline {
       b.classList.toggle('current', Math.abs(k.timeSec - this.timeSec) < 1e-6);
       b.setAttribute('aria-pressed', String(i === sel));
     });
+    this.rove();
     this.el.head.style.left = `${this.xOf(Math.min(this.timeSec, span), width)}px`;
     track.setAttribute('aria-valuemax', String(span));
     track.setAttribute('aria-valuenow', String(this.timeSec));
