@@ -7,12 +7,14 @@ import { SOLVE_USAGE, solveCommand } from './commands/solve.ts';
 import { VALIDATE_USAGE, validateCommand } from './commands/validate.ts';
 import { SETUP_USAGE, setupCommand } from './commands/setup.ts';
 import { MOCAP_USAGE, mocapCommand } from './commands/mocap.ts';
+import { BLENDSHAPES_USAGE, blendshapesCommand } from './commands/blendshapes.ts';
 
 const COMMANDS: Record<string, { run: (argv: string[], io: CliIO) => Promise<number>; usage: string }> = {
   solve: { run: solveCommand, usage: SOLVE_USAGE },
   retarget: { run: retargetCommand, usage: RETARGET_USAGE },
   animate: { run: animateCommand, usage: ANIMATE_USAGE },
   mocap: { run: mocapCommand, usage: MOCAP_USAGE },
+  blendshapes: { run: blendshapesCommand, usage: BLENDSHAPES_USAGE },
   validate: { run: validateCommand, usage: VALIDATE_USAGE },
   characters: { run: charactersCommand, usage: CHARACTERS_USAGE },
   setup: { run: setupCommand, usage: SETUP_USAGE },

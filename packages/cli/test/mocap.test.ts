@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { NodeIO } from '@gltf-transform/core';
-import { parseAnimation } from '@sketch-express/core';
+import { parseAnimation, parseFaceCapture } from '@sketch-express/core';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 
@@ -111,6 +111,32 @@ describe('sketch-express mocap', () => {
     const bad = await runCli(['validate', 'empty.csv'], dir);
     expect(bad.code).toBe(1);
     expect(bad.stderr).toMatch(/^error: empty\.csv: the capture is empty/);
+  });
+
+  it('blendshapes: the reverse — an animation as ARKit weights (Live Link Face CSV); a capture read in and written out comes back close', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'in.csv'), 'time,JawOpen,MouthSmileLeft,MouthSmileRight,EyeBlinkLeft\n0,0,0,0,0\n0.5,0.8,0,0,0\n1,0,0.7,0.7,0\n1.5,0,0,0,1\n');
+    expect((await runCli(['mocap', 'in.csv', '--out', 'in.json', '--fps', '10'], dir)).code).toBe(0);
+    const r = await runCli(['blendshapes', '--animation', 'in.json', '--out', 'out.csv', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(JSON.parse(r.stdout)).toMatchObject({ frames: 16, fps: 10, shapes: 52 });
+    const back = parseFaceCapture(readFileSync(join(dir, 'out.csv'), 'utf8'));
+    expect(back.fps).toBe(10);
+    const at = (t: number, shape: string) => back.weights[Math.round(t * 10) * back.shapes.length + back.shapes.indexOf(shape)];
+    expect(Math.abs(at(0.5, 'jawOpen') - 0.8)).toBeLessThan(0.1);
+    expect(Math.abs(at(1, 'mouthSmileLeft') - 0.7)).toBeLessThan(0.1);
+    expect(Math.abs(at(1, 'mouthSmileRight') - 0.7)).toBeLessThan(0.1);
+    expect(at(1.5, 'eyeBlinkLeft')).toBeGreaterThan(0.8);
+    expect(at(0, 'jawOpen')).toBeLessThan(0.02);
+    expect(at(0.5, 'eyeBlinkLeft')).toBeLessThan(0.05);
+    const usage = await runCli(['blendshapes', '--out', 'x.csv'], dir);
+    expect(usage.code).toBe(2);
+    expect(usage.stderr).toMatch(/blendshapes: missing --animation/);
+    writeFileSync(join(dir, 'bad.json'), '{"version": 1, "keys": []}');
+    const bad = await runCli(['blendshapes', '--animation', 'bad.json', '--out', 'x.csv'], dir);
+    expect(bad.code).toBe(1);
+    expect(bad.stderr).toMatch(/^error: bad\.json: keys is \[\], expected a non-empty array/);
+    expect(existsSync(join(dir, 'x.csv'))).toBe(false);
   });
 
   it('errors: usage (2), a bad capture naming the line (1), a model without blendshapes (1); nothing is written', async () => {

@@ -70,3 +70,5 @@ export { parseFaceCapture, type ParseFaceCaptureOptions } from './capture/parse-
 export { anchorJoints, createCaptureRig, type CaptureRig, type JointAnchors } from './capture/capture-rig.ts';
 export { captureToAnimation, type CaptureConversion, type CaptureSolver, type CaptureToAnimationOptions } from './capture/capture-to-animation.ts';
 export { closestPointOnTriangle, createTrianglePoint, type TrianglePoint } from './ray/closest-point-on-triangle.ts';
+export { createBlendshapeFit, type BlendshapeFit, type FitBlendshapesOptions } from './capture/fit-blendshapes.ts';
+export { animationToCapture, serializeFaceCapture, type AnimationToCaptureOptions } from './capture/animation-to-capture.ts';

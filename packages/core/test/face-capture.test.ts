@@ -5,8 +5,10 @@ import {
   ARKIT_SHAPES,
   captureToAnimation,
   createBruteForceSurface,
+  createBlendshapeFit,
   createCaptureRig,
   createSolver,
+  serializeFaceCapture,
   parseAnimation,
   parseFaceCapture,
   parseSetup,
@@ -270,5 +272,44 @@ describe('anchorJoints / createCaptureRig', () => {
       }
     }
     expect(() => anchorJoints(head.positions, [], joints)).toThrow(/no triangles/);
+  });
+});
+
+describe('createBlendshapeFit / serializeFaceCapture', () => {
+  it('recovers the weights of separable shapes (within the ridge bias), bounded to [0, 1]', () => {
+    // Three joints, three shapes moving different joints in X, Y; a fourth that only moves Z
+    // (the fit ignores Z by default, so it stays 0).
+    const deltas = new Float32Array(4 * 9);
+    deltas.set([0.01, 0, 0], 0); // shape a: joint 0 right
+    deltas.set([0, 0.01, 0], 9 + 3); // shape b: joint 1 up
+    deltas.set([0.005, 0.005, 0], 18 + 6); // shape c: joint 2 diagonal
+    deltas.set([0, 0, 0.01], 27 + 6); // shape d: joint 2 out
+    const fit = createBlendshapeFit({ shapes: ['a', 'b', 'c', 'd'], deltas }, { regularization: 1e-6, sparsity: 0 });
+    const w = fit.fit([0.006, 0, 0, 0, 0.002, 0, 0.004, 0.004, 0.003]);
+    expect(w[0]).toBeCloseTo(0.6, 4);
+    expect(w[1]).toBeCloseTo(0.2, 4);
+    expect(w[2]).toBeCloseTo(0.8, 4);
+    expect(w[3]).toBe(0);
+    const big = fit.fit([0.03, 0, 0, 0, -0.01, 0, 0, 0, 0]);
+    expect(big[0]).toBe(1); // clamped above
+    expect(big[1]).toBe(0); // and below
+    expect(() => fit.fit([0, 0])).toThrow(/2 displacement values; expected 9/);
+  });
+
+  it('writes a Live Link Face CSV that parseFaceCapture reads back (times, rate, weights to 1e-6)', () => {
+    const capture = {
+      times: Float64Array.from({ length: 75 }, (_, i) => i / 30),
+      shapes: ['jawOpen', 'eyeBlinkLeft'],
+      weights: Float32Array.from({ length: 150 }, (_, i) => (i % 17) / 16),
+      fps: 30, ignored: [], clamped: 0,
+    };
+    const text = serializeFaceCapture(capture);
+    expect(text.split('\n')[0]).toBe('Timecode,BlendShapeCount,JawOpen,EyeBlinkLeft,HeadYaw,HeadPitch,HeadRoll,LeftEyeYaw,LeftEyePitch,LeftEyeRoll,RightEyeYaw,RightEyePitch,RightEyeRoll');
+    expect(text.split('\n')[32]).toMatch(/^00:00:01:01\.000,11,/);
+    const back = parseFaceCapture(text);
+    expect(back.fps).toBe(30);
+    expect(back.shapes).toEqual(capture.shapes);
+    for (let i = 0; i < 75; i++) expect(back.times[i]).toBeCloseTo(capture.times[i], 9);
+    for (let i = 0; i < 150; i++) expect(back.weights[i]).toBeCloseTo(capture.weights[i], 6);
   });
 });

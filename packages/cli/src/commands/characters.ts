@@ -27,6 +27,13 @@ export async function readCharacterIndex(): Promise<CharacterEntry[]> {
   return list;
 }
 
+/** The default character's model and setup (absolute paths): the first of the bundled cast. */
+export async function defaultCharacter(): Promise<{ model: string; setup: string }> {
+  const [first] = await readCharacterIndex();
+  if (!first) throw new SketchExpressError('assets/characters/index.json: no characters; give --model and --setup');
+  return { model: join(REPO_ROOT, first.model), setup: join(REPO_ROOT, first.setup) };
+}
+
 /** Lists the bundled cast; the first is the default. Paths are relative to the repository root. */
 export async function charactersCommand(argv: string[], io: CliIO): Promise<number> {
   const { values } = parseCommandArgs('characters', argv, { json: { type: 'boolean' } });

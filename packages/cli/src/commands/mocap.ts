@@ -1,4 +1,4 @@
-import { basename, extname, join } from 'node:path';
+import { basename, extname } from 'node:path';
 import {
   captureToAnimation,
   INTERPOLATIONS,
@@ -13,8 +13,7 @@ import { oneOf, parseCommandArgs, positiveNumber } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { findSkinMesh } from '../model/read-model.ts';
-import { REPO_ROOT } from '../repo-root.ts';
-import { readCharacterIndex } from './characters.ts';
+import { defaultCharacter } from './characters.ts';
 
 export const MOCAP_USAGE = `sketch-express mocap CAPTURE.csv --out A.json [--model M.glb --setup S.xml]
     [--fps N] [--capture-fps N] [--smooth SECONDS] [--tolerance T] [--interpolation linear|smooth] [--name NAME] [--json]`;
@@ -71,14 +70,7 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   const tolerance = values.tolerance === '0' ? 0 : positiveNumber('mocap', 'tolerance', values.tolerance, 0.5) ?? 0;
   const file = positionals[0];
 
-  let modelFile = values.model;
-  let setupFile = values.setup;
-  if (!modelFile || !setupFile) {
-    const [first] = await readCharacterIndex();
-    if (!first) throw new SketchExpressError('assets/characters/index.json: no characters; give --model and --setup');
-    modelFile = join(REPO_ROOT, first.model);
-    setupFile = join(REPO_ROOT, first.setup);
-  }
+  const { model: modelFile, setup: setupFile } = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
   const capture = parseFaceCapture(await readText(io, file), { fileName: file, fps: captureFps });
   const model = await loadModel(io, modelFile);
   const setup = await loadSetup(io, setupFile, model);

@@ -5,15 +5,15 @@ export interface ParseFaceCaptureOptions {
   fileName?: string;
   /**
    * Frames per second of the capture, for timecodes (HH:MM:SS:FF) and frame-number columns.
-   * Default: for timecodes, the rate at which the frame number wraps to the next second, snapped
-   * to a common rate above the highest frame number (24, 25, 30, 50, 60, 120), or for a capture
-   * shorter than a second the smallest of 24, 25, 30, 60, 120 above it; for frame numbers, 60
-   * (Live Link Face's rate).
+   * Default: for timecodes, the rate at which the frame number wraps to the next second (a
+   * common rate within 5 % of it is taken: 10, 12, 15, 24, 25, 30, 48, 50, 60, 90, 120), or for a
+   * capture shorter than a second the smallest common rate above its highest frame number; for
+   * frame numbers, 60 (Live Link Face's rate).
    */
   fps?: number;
 }
 
-const RATES = [24, 25, 30, 50, 60, 120];
+const RATES = [10, 12, 15, 24, 25, 30, 48, 50, 60, 90, 120];
 const CANONICAL = new Map(ARKIT_SHAPES.map((s) => [s.toLowerCase(), s]));
 
 /**
@@ -99,10 +99,9 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
     for (let r = 1; r < rows.length; r++) {
       if (raw[r] === raw[r - 1] + 1 && frames[r] < frames[r - 1]) wrapAt = Math.max(wrapAt, Math.floor(frames[r - 1]) + 1 - Math.floor(frames[r]));
     }
-    const above = RATES.filter((f) => f > maxFrame);
-    fps = wrapAt
-      ? above.reduce((a, b) => (Math.abs(b - wrapAt) < Math.abs(a - wrapAt) ? b : a), above[0] ?? maxFrame + 1)
-      : RATES.filter((f) => f !== 50).find((f) => f > maxFrame) ?? maxFrame + 1;
+    const least = Math.max(wrapAt, maxFrame + 1);
+    const common = RATES.find((f) => f >= maxFrame + 1 && Math.abs(f - least) <= 0.05 * least);
+    fps = wrapAt ? common ?? least : RATES.filter((f) => f !== 50).find((f) => f > maxFrame) ?? maxFrame + 1;
   }
   if (timeKind === 'frame' && !fps) fps = 60;
   const times = new Float64Array(rows.length);

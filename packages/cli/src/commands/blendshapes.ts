@@ -1,0 +1,60 @@
+import { animationToCapture, MAX_ANIMATION_FPS, parseAnimation, serializeFaceCapture, SketchExpressError } from '@sketch-express/core';
+import { createModelSolver, readCaptureRig } from '@sketch-express/three/gltf';
+import { parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
+import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { loadModel, loadSetup } from '../load.ts';
+import { findSkinMesh } from '../model/read-model.ts';
+import { defaultCharacter } from './characters.ts';
+import { TRANSFER_HINT } from './solve.ts';
+
+export const BLENDSHAPES_USAGE = `sketch-express blendshapes --animation A.json --out weights.csv [--model M.glb --setup S.xml]
+    [--fps N] [--transfer] [--json]`;
+
+/**
+ * The reverse of `mocap`: an animation (drawn or captured) as ARKit blendshape weights per frame,
+ * written as a Live Link Face CSV, for characters driven by those coefficients. The frames are
+ * solved on a character that has the blendshapes (default: the first bundled character) and the
+ * weights fitted to its joints (animationToCapture).
+ */
+export async function blendshapesCommand(argv: string[], io: CliIO): Promise<number> {
+  const { values, positionals } = parseCommandArgs('blendshapes', argv, {
+    animation: { type: 'string' },
+    model: { type: 'string' },
+    setup: { type: 'string' },
+    out: { type: 'string' },
+    fps: { type: 'string' },
+    transfer: { type: 'boolean' },
+    json: { type: 'boolean' },
+  }, true);
+  if (positionals.length) throw new UsageError(`blendshapes: unexpected ${positionals.map((p) => `"${p}"`).join(' ')}; give the animation with --animation`);
+  const animationFile = requireOption('blendshapes', values.animation, 'animation');
+  const out = requireOption('blendshapes', values.out, 'out');
+  if (!values.model !== !values.setup) throw new UsageError('blendshapes: give both --model and --setup, or neither (the default character)');
+  const fps = positiveNumber('blendshapes', 'fps', values.fps, MAX_ANIMATION_FPS);
+  const animation = parseAnimation(await readText(io, animationFile), animationFile);
+  const { model: modelFile, setup: setupFile } = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
+  const model = await loadModel(io, modelFile);
+  const setup = await loadSetup(io, setupFile, model);
+  const solver = createModelSolver(model, setup);
+  const rig = readCaptureRig(model, findSkinMesh(model, setup.skinMesh), solver.restPositions);
+  let capture;
+  try {
+    capture = animationToCapture(animation, solver, rig, { fps, transfer: !!values.transfer });
+  } catch (e) {
+    if (!(e instanceof SketchExpressError)) throw e;
+    throw new SketchExpressError(`${animationFile}: ${e.message}${values.transfer ? '' : TRANSFER_HINT}`, { file: animationFile });
+  }
+  await writeAtomic(io, out, serializeFaceCapture(capture));
+  const frames = capture.times.length;
+  const S = capture.shapes.length;
+  const peak = capture.shapes.map((name, s) => {
+    let m = 0;
+    for (let f = 0; f < frames; f++) m = Math.max(m, capture.weights[f * S + s]);
+    return [name, m] as const;
+  }).filter(([, m]) => m >= 0.05).sort((a, b) => b[1] - a[1]);
+  const result = { animation: animationFile, out, model: modelFile, frames, fps: capture.fps, shapes: S, peaks: Object.fromEntries(peak.map(([n, m]) => [n, Math.round(m * 1000) / 1000])) };
+  io.stdout(values.json
+    ? JSON.stringify(result) + '\n'
+    : `${animationFile} → ${out}: ${frames} frames at ${capture.fps} fps, ${S} blendshapes fitted on ${model.file}; strongest: ${peak.slice(0, 5).map(([n, m]) => `${n} ${m.toFixed(2)}`).join(', ') || 'none (the animation stays at rest)'}\n`);
+  return 0;
+}

@@ -1,0 +1,72 @@
+import type { Animation } from '../animation/animation.ts';
+import { sampleAnimation, type AnimationSolver } from '../animation/sample-animation.ts';
+import type { CaptureRig } from './capture-rig.ts';
+import type { FaceCapture } from './face-capture.ts';
+import { createBlendshapeFit, type FitBlendshapesOptions } from './fit-blendshapes.ts';
+
+export interface AnimationToCaptureOptions extends FitBlendshapesOptions {
+  /** Frames per second of the capture. Default: the animation's. */
+  fps: number;
+  /** Keys made on another rig are fitted to this setup first (transferPose). */
+  transfer: boolean;
+}
+
+/**
+ * The reverse of captureToAnimation: an animation (drawn or captured) as blendshape weights per
+ * frame, for characters driven by ARKit coefficients (Live Link, VRM, game engines). Each frame is
+ * solved on a character that has the blendshapes (sampleAnimation), and the weights that best
+ * reproduce its joints' displacements are fitted (createBlendshapeFit). Only frames on the frame
+ * grid are kept (an importer expects whole timecode frames).
+ */
+export function animationToCapture(
+  animation: Animation,
+  solver: AnimationSolver & { restPositions: Float64Array },
+  rig: CaptureRig,
+  options: Partial<AnimationToCaptureOptions> = {},
+): FaceCapture {
+  const fps = options.fps ?? animation.fps;
+  const samples = sampleAnimation(animation, solver, { fps, transfer: options.transfer });
+  const J = samples.jointNames.length;
+  const fit = createBlendshapeFit(rig, options);
+  const S = rig.shapes.length;
+  const frames: number[] = [];
+  samples.timesSec.forEach((t, f) => { if (Math.abs(t * fps - Math.round(t * fps)) < 1e-6) frames.push(f); });
+  const times = new Float64Array(frames.length);
+  const weights = new Float32Array(frames.length * S);
+  const d = new Float64Array(3 * J);
+  const w = new Float32Array(S);
+  frames.forEach((f, r) => {
+    for (let i = 0; i < 3 * J; i++) d[i] = samples.positions[3 * J * f + i] - solver.restPositions[i];
+    fit.fit(d, w);
+    weights.set(w, r * S);
+    times[r] = samples.timesSec[f];
+  });
+  return { times, shapes: rig.shapes.slice(), weights, fps, ignored: [], clamped: 0 };
+}
+
+/** Live Link Face's head and eye rotation columns, written as 0 (the curves do not move them). */
+const ROTATIONS = ['HeadYaw', 'HeadPitch', 'HeadRoll', 'LeftEyeYaw', 'LeftEyePitch', 'LeftEyeRoll', 'RightEyeYaw', 'RightEyePitch', 'RightEyeRoll'];
+
+/**
+ * A face capture as a Live Link Face CSV: `Timecode,BlendShapeCount,<shapes in PascalCase>,…`,
+ * one row per frame, timecodes HH:MM:SS:FF.mmm from 00:00:00:00 at the capture's rate (frames
+ * rounded to the nearest), then the nine head and eye rotations as 0. parseFaceCapture reads it.
+ */
+export function serializeFaceCapture(capture: FaceCapture): string {
+  const fps = capture.fps;
+  const S = capture.shapes.length;
+  const header = ['Timecode', 'BlendShapeCount', ...capture.shapes.map((s) => s[0].toUpperCase() + s.slice(1)), ...ROTATIONS];
+  const zeros = ROTATIONS.map(() => '0').join(',');
+  const lines = [header.join(',')];
+  const pad = (n: number) => String(n).padStart(2, '0');
+  for (let r = 0; r < capture.times.length; r++) {
+    const frame = Math.round(capture.times[r] * fps);
+    const sec = Math.floor(frame / fps);
+    const ff = frame - sec * fps;
+    const tc = `${pad(Math.floor(sec / 3600))}:${pad(Math.floor(sec / 60) % 60)}:${pad(sec % 60)}:${pad(Math.floor(ff))}.${String(Math.round((ff % 1) * 1000)).padStart(3, '0')}`;
+    const row = [tc, String(S + ROTATIONS.length)];
+    for (let s = 0; s < S; s++) row.push(String(Math.round(capture.weights[r * S + s] * 1e6) / 1e6));
+    lines.push(`${row.join(',')},${zeros}`);
+  }
+  return lines.join('\n') + '\n';
+}
