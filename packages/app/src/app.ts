@@ -1,9 +1,11 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import {
+  animationToCapture,
   captureToAnimation,
   parseFaceCapture,
   parsePose,
+  serializeFaceCapture,
   serializePose,
   SketchExpressError,
   transferEditPoints,
@@ -564,6 +566,34 @@ export class App {
     const widened = Object.keys(conversion.widened);
     if (widened.length) parts.push(`d widened on ${widened.join(', ')} so the motion stays on the canvases`);
     return { animation: conversion.animation, note: parts.join('; ') };
+  }
+
+  /**
+   * The reverse of readCapture: the animation as ARKit blendshape weights (Live Link Face CSV),
+   * fitted on the main character's blendshapes, else on the first cast member's that has them
+   * (the keys carried to its canvases like any pose).
+   */
+  private writeCapture(animation: Animation): { text: string; note: string } {
+    const cast = [this.main, ...this.entries.map((e) => this.characters.get(e.name)).filter((c): c is Character => !!c && c !== this.main)];
+    const on = cast.find(hasCaptureShapes);
+    if (!on) throw new SketchExpressError('no character here has blendshapes (morph targets) to fit ARKit weights with; the bundled cast has the 52 ARKit shapes');
+    let capture;
+    try {
+      capture = animationToCapture(animation, on.solver, characterCaptureRig(on), { transfer: true });
+    } finally {
+      this.sync(on); // sampling solved every frame on it and left it at rest
+    }
+    const S = capture.shapes.length;
+    const peaks = capture.shapes.map((n, s) => {
+      let m = 0;
+      for (let f = 0; f < capture.times.length; f++) m = Math.max(m, capture.weights[f * S + s]);
+      return [n, m] as const;
+    }).filter(([, m]) => m >= 0.05).sort((a, b) => b[1] - a[1]).slice(0, 4);
+    const strongest = peaks.length ? `; strongest ${peaks.map(([n, m]) => `${n} ${m.toFixed(2)}`).join(', ')}` : '';
+    return {
+      text: serializeFaceCapture(capture),
+      note: `${capture.times.length} frames at ${capture.fps} fps, fitted on ${on.entry.name}'s blendshapes${strongest}`,
+    };
   }
 
   // ---- poses --------------------------------------------------------------------------------
@@ -1191,6 +1221,7 @@ export class App {
       neutral: () => this.neutralOfCharacter(this.main),
       fitPose: (pose) => transferPose(pose, this.main.solver),
       readCapture: (text, fileName, fps) => this.readCapture(text, fileName, fps),
+      writeCapture: (animation) => this.writeCapture(animation),
       exportGlb: async (animation, blendshapes) => {
         const ch = this.main;
         const s = ch.solver;

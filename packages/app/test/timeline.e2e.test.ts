@@ -11,7 +11,7 @@ import type { Browser, Page } from 'playwright-core';
 import type { SkinnedMesh } from 'three';
 import { clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
 import { validateBytes } from 'gltf-validator';
-import { parseAnimation, parseSetup, sampleAnimation } from '@sketch-express/core';
+import { parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
 import { main as cli } from '../../cli/src/main.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
@@ -383,6 +383,20 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(other['lip.B'][1] - otherRest['lip.B'][1], name).toBeLessThan(-0.008);
     }
     await shot('09b-capture-jaw-open');
+    // And back out as ARKit weights: Export with "ARKit CSV" downloads a Live Link Face CSV in
+    // which the jaw opens at 0.5 s and is closed at 0 s.
+    await page.selectOption('#tl-blendshapes', 'arkit');
+    expect(await page.locator('#tl-export').textContent()).toBe('Export CSV');
+    const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#tl-export')]);
+    expect(csv.suggestedFilename()).toBe('take.csv');
+    const back = parseFaceCapture(readFileSync((await csv.path())!, 'utf8'));
+    expect(back.fps).toBe(30);
+    const jawAt = (t: number) => back.weights[Math.round(t * 30) * back.shapes.length + back.shapes.indexOf('jawOpen')];
+    expect(jawAt(0.5)).toBeGreaterThan(0.75);
+    expect(jawAt(0)).toBeLessThan(0.05);
+    expect((await api<{ kind: string; text: string }[]>('messages')).at(-1)!.text).toMatch(/^Exported the animation as ARKit blendshape weights \(Live Link Face CSV\): 31 frames at 30 fps, fitted on Ava's blendshapes; strongest jawOpen/);
+    await page.selectOption('#tl-blendshapes', 'none');
+    expect(await page.locator('#tl-export').textContent()).toBe('Export GLB');
     // 31 keys are one Tab stop; PageDown / PageUp move between them.
     expect(await page.locator('.tl-key[tabindex="0"]').count()).toBe(1);
     expect(await page.locator('.tl-key[tabindex="-1"]').count()).toBe(30);

@@ -56,6 +56,8 @@ export interface TimelineHost {
    * saying which.
    */
   readCapture(text: string, fileName: string, fps: number): { animation: Animation; note: string };
+  /** The reverse: the animation as ARKit blendshape weights per frame (Live Link Face CSV), with a note. */
+  writeCapture(animation: Animation): { text: string; note: string };
   readonly messages: Messages;
 }
 
@@ -78,6 +80,8 @@ export class Timeline {
   lengthSec = DEFAULT_LENGTH_SEC;
   onion = true;
   blendshapes: BlendshapeChoice = 'none';
+  /** Export writes ARKit blendshape weights (CSV) instead of a GLB. */
+  arkit = false;
   /** Time of the selected key (keys move, so the time, not an index); NaN = none. */
   private selectedSec = NaN;
   /** Time of the key that last had the focus: the one Tab comes back to (one tab stop for all keys). */
@@ -121,16 +125,17 @@ export class Timeline {
     if (typeof p.loop === 'boolean') this.loop = p.loop;
     if (typeof p.onion === 'boolean') this.onion = p.onion;
     if (p.blendshapes === 'none' || p.blendshapes === 'current' || p.blendshapes === 'keys') this.blendshapes = p.blendshapes;
+    this.arkit = p.arkit === true;
     (document.getElementById('tl-loop') as HTMLInputElement).checked = this.loop;
     (document.getElementById('tl-onion') as HTMLInputElement).checked = this.onion;
-    (document.getElementById('tl-blendshapes') as HTMLSelectElement).value = this.blendshapes;
+    (document.getElementById('tl-blendshapes') as HTMLSelectElement).value = this.arkit ? 'arkit' : this.blendshapes;
     this.refresh();
   }
 
   private savePrefs(): void {
     clearTimeout(this.prefsTimer);
     this.prefsTimer = window.setTimeout(() => {
-      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes };
+      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes, arkit: this.arkit };
       writeValue(PREFS_KEY, prefs).catch(() => { /* view settings only: the session's autosave reports storage trouble */ });
     }, PREFS_DELAY_MS);
   }
@@ -390,7 +395,26 @@ export class Timeline {
     return { ...r, url: this.lastExportUrl };
   }
 
+  /** The animation as ARKit blendshape weights, downloaded as a Live Link Face CSV. */
+  private exportCsv(): void {
+    try {
+      const file = animationFile(this.anim);
+      if (!file) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
+      this.pause();
+      const { text, note } = this.host.writeCapture(file);
+      this.setTime(this.timeSec);
+      saveBlob(new Blob([text], { type: 'text/csv' }), `${safeName(this.anim.name || `${this.host.characterName}-animation`)}.csv`);
+      this.host.messages.info(`Exported the animation as ARKit blendshape weights (Live Link Face CSV): ${note}.`);
+    } catch (e) {
+      this.host.messages.error(`Export failed: ${(e as Error).message}`);
+    }
+  }
+
   private async exportAndDownload(): Promise<void> {
+    if (this.arkit) {
+      this.exportCsv();
+      return;
+    }
     const b = this.el.export as HTMLButtonElement;
     b.disabled = true;
     b.textContent = 'Exporting…';
@@ -494,10 +518,15 @@ export class Timeline {
     uploadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); e.stopPropagation(); upload.click(); } });
     const blend = document.createElement('select');
     blend.id = 'tl-blendshapes';
-    blend.setAttribute('aria-label', 'Blendshapes in the exported GLB');
-    blend.append(new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'));
-    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB';
-    blend.addEventListener('change', () => { this.blendshapes = blend.value as BlendshapeChoice; this.savePrefs(); });
+    blend.setAttribute('aria-label', 'What Export writes: the GLB with or without blendshapes, or ARKit weights');
+    blend.append(new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'), new Option('ARKit CSV', 'arkit'));
+    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
+    blend.addEventListener('change', () => {
+      this.arkit = blend.value === 'arkit';
+      if (!this.arkit) this.blendshapes = blend.value as BlendshapeChoice;
+      this.savePrefs();
+      this.render();
+    });
     const name = document.createElement('input');
     name.type = 'text';
     name.id = 'tl-name';
@@ -765,7 +794,10 @@ export class Timeline {
     (this.el.delete as HTMLButtonElement).disabled = sel < 0;
     (this.el.paste as HTMLButtonElement).disabled = !this.clipboard;
     (this.el.save as HTMLButtonElement).disabled = a.keys.length === 0;
-    if (this.el.export.textContent === 'Export GLB') (this.el.export as HTMLButtonElement).disabled = a.keys.length === 0;
+    if (this.el.export.textContent !== 'Exporting…') {
+      this.el.export.textContent = this.arkit ? 'Export CSV' : 'Export GLB';
+      (this.el.export as HTMLButtonElement).disabled = a.keys.length === 0;
+    }
     this.root.classList.toggle('empty', a.keys.length === 0);
     this.savePrefs();
     if (this.onionSkin) {

@@ -30,7 +30,8 @@ export function animationToCapture(
   const fit = createBlendshapeFit(rig, options);
   const S = rig.shapes.length;
   const frames: number[] = [];
-  samples.timesSec.forEach((t, f) => { if (Math.abs(t * fps - Math.round(t * fps)) < 1e-6) frames.push(f); });
+  // Frames are k / fps; a key's own time (stored to the µs) stands in for the frame it is on.
+  samples.timesSec.forEach((t, f) => { if (Math.abs(t * fps - Math.round(t * fps)) <= 2e-6 * fps) frames.push(f); });
   const times = new Float64Array(frames.length);
   const weights = new Float32Array(frames.length * S);
   const d = new Float64Array(3 * J);
@@ -39,7 +40,7 @@ export function animationToCapture(
     for (let i = 0; i < 3 * J; i++) d[i] = samples.positions[3 * J * f + i] - solver.restPositions[i];
     fit.fit(d, w);
     weights.set(w, r * S);
-    times[r] = samples.timesSec[f];
+    times[r] = Math.round(samples.timesSec[f] * fps) / fps;
   });
   return { times, shapes: rig.shapes.slice(), weights, fps, ignored: [], clamped: 0 };
 }
