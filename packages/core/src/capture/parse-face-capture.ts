@@ -79,7 +79,8 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
   let maxFrame = 0;
   for (let r = 0; r < rows.length; r++) {
     const { line, cells } = rows[r];
-    const cell = (cells[timeCol] ?? '').trim().replace(/^"(.*)"$/, '$1');
+    if (cells[timeCol] === undefined) fail(`${names[timeCol]} is missing: the row has ${cells.length} of the header's ${names.length} columns`, line);
+    const cell = cells[timeCol].trim().replace(/^"(.*)"$/, '$1');
     if (timeKind === 'timecode') {
       const m = /^(\d+):(\d{1,2}):(\d{1,2})[:;.](\d+(?:\.\d+)?)$/.exec(cell);
       if (!m) fail(`Timecode "${cell}" is not HH:MM:SS:FF`, line);
@@ -132,7 +133,8 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
   for (let r = 0; r < rows.length; r++) {
     const { line, cells } = rows[r];
     for (let k = 0; k < shapeCols.length; k++) {
-      const cell = (cells[shapeCols[k]] ?? '').trim();
+      if (cells[shapeCols[k]] === undefined) fail(`${names[shapeCols[k]]} is missing: the row has ${cells.length} of the header's ${names.length} columns`, line);
+      const cell = cells[shapeCols[k]].trim();
       const v = cell === '' ? NaN : Number(cell);
       if (!Number.isFinite(v)) fail(`${names[shapeCols[k]]} "${cell}" is not a number`, line);
       const w = Math.min(1, Math.max(0, v));
