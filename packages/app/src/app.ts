@@ -7,6 +7,7 @@ import {
   parsePose,
   serializeFaceCapture,
   serializePose,
+  shapePeaks,
   SketchExpressError,
   transferEditPoints,
   transferPose,
@@ -544,6 +545,14 @@ export class App {
     this.edit((d) => { for (const s of Object.values(d.canvases)) s.editPoints = null; });
   }
 
+  /** The main character when it has blendshapes, else the first of the cast that has them. */
+  private captureCharacter(none: string): Character {
+    const cast = [this.main, ...this.entries.map((e) => this.characters.get(e.name)).filter((c): c is Character => !!c && c !== this.main)];
+    const on = cast.find(hasCaptureShapes);
+    if (!on) throw new SketchExpressError(`${none}; the bundled cast has the 52 ARKit shapes`);
+    return on;
+  }
+
   /**
    * A face capture as an animation: read on the main character when it has the capture's
    * blendshapes (morph targets), else on the first character of the cast that has them (then
@@ -551,9 +560,7 @@ export class App {
    */
   private readCapture(text: string, fileName: string, fps: number): { animation: Animation; note: string } {
     const capture = parseFaceCapture(text, { fileName });
-    const cast = [this.main, ...this.entries.map((e) => this.characters.get(e.name)).filter((c): c is Character => !!c && c !== this.main)];
-    const on = cast.find(hasCaptureShapes);
-    if (!on) throw new SketchExpressError(`${fileName}: no character here has blendshapes (morph targets) to read a face capture with; the bundled cast has the 52 ARKit shapes`);
+    const on = this.captureCharacter(`${fileName}: no character here has blendshapes (morph targets) to read a face capture with`);
     let conversion;
     try {
       conversion = captureToAnimation(capture, characterCaptureRig(on), on.solver, { fps, name: fileName.replace(/\.[^.]*$/, '') });
@@ -574,21 +581,14 @@ export class App {
    * (the keys carried to its canvases like any pose).
    */
   private writeCapture(animation: Animation): { text: string; note: string } {
-    const cast = [this.main, ...this.entries.map((e) => this.characters.get(e.name)).filter((c): c is Character => !!c && c !== this.main)];
-    const on = cast.find(hasCaptureShapes);
-    if (!on) throw new SketchExpressError('no character here has blendshapes (morph targets) to fit ARKit weights with; the bundled cast has the 52 ARKit shapes');
+    const on = this.captureCharacter('no character here has blendshapes (morph targets) to fit ARKit weights with');
     let capture;
     try {
       capture = animationToCapture(animation, on.solver, characterCaptureRig(on), { transfer: true });
     } finally {
       this.sync(on); // sampling solved every frame on it and left it at rest
     }
-    const S = capture.shapes.length;
-    const peaks = capture.shapes.map((n, s) => {
-      let m = 0;
-      for (let f = 0; f < capture.times.length; f++) m = Math.max(m, capture.weights[f * S + s]);
-      return [n, m] as const;
-    }).filter(([, m]) => m >= 0.05).sort((a, b) => b[1] - a[1]).slice(0, 4);
+    const peaks = shapePeaks(capture).slice(0, 4);
     const strongest = peaks.length ? `; strongest ${peaks.map(([n, m]) => `${n} ${m.toFixed(2)}`).join(', ')}` : '';
     return {
       text: serializeFaceCapture(capture),

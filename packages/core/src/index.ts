@@ -72,3 +72,4 @@ export { captureToAnimation, type CaptureConversion, type CaptureSolver, type Ca
 export { closestPointOnTriangle, createTrianglePoint, type TrianglePoint } from './ray/closest-point-on-triangle.ts';
 export { createBlendshapeFit, type BlendshapeFit, type FitBlendshapesOptions } from './capture/fit-blendshapes.ts';
 export { animationToCapture, serializeFaceCapture, type AnimationToCaptureOptions } from './capture/animation-to-capture.ts';
+export { shapePeaks } from './capture/shape-peaks.ts';

@@ -9,6 +9,7 @@ import {
   createCaptureRig,
   createSolver,
   serializeFaceCapture,
+  shapePeaks,
   parseAnimation,
   parseFaceCapture,
   parseSetup,
@@ -295,6 +296,12 @@ describe('createBlendshapeFit / serializeFaceCapture', () => {
     expect(big[0]).toBe(1); // clamped above
     expect(big[1]).toBe(0); // and below
     expect(() => fit.fit([0, 0])).toThrow(/2 displacement values; expected 9/);
+  });
+
+  it('shapePeaks: the highest weight of each shape, above the threshold, strongest first', () => {
+    const cap = parseFaceCapture('time,JawOpen,EyeBlinkLeft,MouthPucker\n0,0.2,0,0.01\n1,0.9,0.5,0.04\n2,0.1,0.7,0\n');
+    expect(shapePeaks(cap).map(([n, m]) => [n, Number(m.toFixed(3))])).toEqual([['jawOpen', 0.9], ['eyeBlinkLeft', 0.7]]);
+    expect(shapePeaks(cap, 0).length).toBe(3);
   });
 
   it('writes a Live Link Face CSV that parseFaceCapture reads back (times, rate, weights to 1e-6)', () => {

@@ -1,4 +1,4 @@
-import { animationToCapture, MAX_ANIMATION_FPS, parseAnimation, serializeFaceCapture, SketchExpressError } from '@sketch-express/core';
+import { animationToCapture, MAX_ANIMATION_FPS, parseAnimation, serializeFaceCapture, shapePeaks, SketchExpressError } from '@sketch-express/core';
 import { createModelSolver, readCaptureRig } from '@sketch-express/three/gltf';
 import { parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
@@ -47,11 +47,7 @@ export async function blendshapesCommand(argv: string[], io: CliIO): Promise<num
   await writeAtomic(io, out, serializeFaceCapture(capture));
   const frames = capture.times.length;
   const S = capture.shapes.length;
-  const peak = capture.shapes.map((name, s) => {
-    let m = 0;
-    for (let f = 0; f < frames; f++) m = Math.max(m, capture.weights[f * S + s]);
-    return [name, m] as const;
-  }).filter(([, m]) => m >= 0.05).sort((a, b) => b[1] - a[1]);
+  const peak = shapePeaks(capture);
   const result = { animation: animationFile, out, model: modelFile, frames, fps: capture.fps, shapes: S, peaks: Object.fromEntries(peak.map(([n, m]) => [n, Math.round(m * 1000) / 1000])) };
   io.stdout(values.json
     ? JSON.stringify(result) + '\n'

@@ -62,8 +62,9 @@ const STILL = 1e-5;
  * deformation window (the inverse of Stage 1). Tangent and none canvases take the target's X, Y
  * (tangent ones then corrected by solving, see `refine`); a normal canvas takes its displacement
  * along the joint's rest normal, as the vertical offset castZNormal reads. Z is the method's:
- * the skin's at the new X, Y, not the blendshape's. The solver is left at rest. The result is an ordinary animation in stroke space: solving it gives the
- * capture on this character, and it retargets to any other like a drawn one.
+ * the skin's at the new X, Y, not the blendshape's. The result is an ordinary animation in
+ * stroke space: solving it gives the capture on this character, and it retargets to any other
+ * like a drawn one. The solver is left at rest.
  */
 export function captureToAnimation(
   capture: FaceCapture,
