@@ -123,8 +123,8 @@ const plural = (n: number, one: string, many = `${one}s`) => `${n} ${n === 1 ? o
 function summary(r: MocapResult): string {
   const ignored = r.ignored.length ? `; ${r.ignored.length} other columns ignored (${r.ignored.slice(0, 4).join(', ')}${r.ignored.length > 4 ? ', …' : ''})` : '';
   return (
-    `${r.capture} → ${r.out}: ${r.durationSec.toFixed(3)} s captured at ${r.captureFps} fps, ${r.keys} keys at ${r.fps} fps` +
+    `${r.capture} → ${r.out}: ${r.durationSec.toFixed(3)} s captured at ${r.captureFps} fps, ${plural(r.keys, 'key')} at ${r.fps} fps` +
     `${r.smooth ? `, smoothed over ${r.smooth} s` : ''}${r.tolerance ? `, reduced within ${r.tolerance} of a canvas` : ''} on ${basename(r.model)}; ` +
-    `${plural(r.used.length, 'blendshape')} ${r.canvases.length ? `drive ${plural(r.canvases.length, 'canvas', 'canvases')} (${r.canvases.join(', ')})` : 'move no joint: every key is the rest pose'}${ignored}\n`
+    `${plural(r.used.length, 'blendshape')} ${r.canvases.length ? `${r.used.length === 1 ? 'drives' : 'drive'} ${plural(r.canvases.length, 'canvas', 'canvases')} (${r.canvases.join(', ')})` : `${r.used.length === 1 ? 'moves' : 'move'} no joint: every key is the rest pose`}${ignored}\n`
   );
 }
