@@ -2,7 +2,6 @@ import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import {
   animationSampleTimes,
-  createBruteForceSurface,
   createSolver,
   MAX_ANIMATION_FRAMES,
   neutralCanvasOf,
@@ -18,12 +17,10 @@ import {
   type Keyframe,
   type Pose,
 } from '../src/index.ts';
-import { sphereMesh } from './sphere-mesh.ts';
+import { sphereHead } from './sphere-mesh.ts';
 
 const R = 0.1;
-const head = sphereMesh(R);
-const skin = createBruteForceSurface(head.positions, head.index, head.normals);
-const onSphere = (x: number, y: number): [number, number, number] => [x, y, Math.sqrt(R * R - x * x - y * y)];
+const { skin, onSphere } = sphereHead(R);
 
 const SETUP = parseSetup(`<sketchExpressSetup version="1">
   <canvas id="mouth" width="400" height="200" dx="0.01" dy="0.01" z="tangent"><joint name="a"/><joint name="b"/><joint name="c"/></canvas>

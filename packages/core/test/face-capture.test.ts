@@ -4,7 +4,6 @@ import {
   anchorJoints,
   ARKIT_SHAPES,
   captureToAnimation,
-  createBruteForceSurface,
   createBlendshapeFit,
   createCaptureRig,
   createSolver,
@@ -17,7 +16,7 @@ import {
   SketchExpressError,
   type CaptureRig,
 } from '../src/index.ts';
-import { sphereMesh } from './sphere-mesh.ts';
+import { sphereHead, sphereMesh } from './sphere-mesh.ts';
 
 const LLF_HEADER = 'Timecode,BlendShapeCount,EyeBlinkLeft,JawOpen,MouthSmileLeft,HeadYaw';
 
@@ -117,9 +116,7 @@ describe('parseFaceCapture', () => {
 
 // A sphere head with three canvases: tangent (mouth), none (flat) and normal (nose).
 const R = 0.1;
-const head = sphereMesh(R);
-const skin = createBruteForceSurface(head.positions, head.index, head.normals);
-const onSphere = (x: number, y: number): [number, number, number] => [x, y, Math.sqrt(R * R - x * x - y * y)];
+const { skin, onSphere } = sphereHead(R);
 const SETUP = parseSetup(`<sketchExpressSetup version="1">
   <canvas id="mouth" width="400" height="200" dx="0.01" dy="0.01" z="tangent"><joint name="a"/><joint name="b"/><joint name="c"/></canvas>
   <canvas id="flat" width="100" height="100" dx="0.01" dy="0.01" z="none"><joint name="f"/><joint name="g"/></canvas>

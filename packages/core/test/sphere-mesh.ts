@@ -1,3 +1,5 @@
+import { createBruteForceSurface } from '../src/index.ts';
+
 /** UV sphere as flat positions + index + outward normals: a stand-in head for exact tests. */
 export function sphereMesh(radius: number, center: [number, number, number] = [0, 0, 0], rings = 48, segments = 96) {
   const positions: number[] = [];
@@ -20,4 +22,15 @@ export function sphereMesh(radius: number, center: [number, number, number] = [0
     }
   }
   return { positions: new Float64Array(positions), normals: new Float64Array(normals), index: new Uint32Array(index) };
+}
+
+/**
+ * A sphere of radius R at the origin as a brute-force skin, and the point of its front (+Z)
+ * half above (x, y): the stand-in head several tests solve on.
+ */
+export function sphereHead(R: number) {
+  const head = sphereMesh(R);
+  const skin = createBruteForceSurface(head.positions, head.index, head.normals);
+  const onSphere = (x: number, y: number): [number, number, number] => [x, y, Math.sqrt(R * R - x * x - y * y)];
+  return { head, skin, onSphere };
 }
