@@ -1,10 +1,7 @@
 import { animationToCapture, MAX_ANIMATION_FPS, parseAnimation, serializeFaceCapture, shapePeaks, SketchExpressError } from '@sketch-express/core';
-import { createModelSolver, readCaptureRig } from '@sketch-express/three/gltf';
 import { parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
-import { loadModel, loadSetup } from '../load.ts';
-import { findSkinMesh } from '../model/read-model.ts';
-import { defaultCharacter } from './characters.ts';
+import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 import { TRANSFER_HINT } from './solve.ts';
 
 export const BLENDSHAPES_USAGE = `sketch-express blendshapes --animation A.json --out weights.csv [--model M.glb --setup S.xml]
@@ -29,14 +26,10 @@ export async function blendshapesCommand(argv: string[], io: CliIO): Promise<num
   if (positionals.length) throw new UsageError(`blendshapes: unexpected ${positionals.map((p) => `"${p}"`).join(' ')}; give the animation with --animation`);
   const animationFile = requireOption('blendshapes', values.animation, 'animation');
   const out = requireOption('blendshapes', values.out, 'out');
-  if (!values.model !== !values.setup) throw new UsageError('blendshapes: give both --model and --setup, or neither (the default character)');
+  checkCaptureCharacterFlags('blendshapes', values);
   const fps = positiveNumber('blendshapes', 'fps', values.fps, MAX_ANIMATION_FPS);
   const animation = parseAnimation(await readText(io, animationFile), animationFile);
-  const { model: modelFile, setup: setupFile } = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
-  const model = await loadModel(io, modelFile);
-  const setup = await loadSetup(io, setupFile, model);
-  const solver = createModelSolver(model, setup);
-  const rig = readCaptureRig(model, findSkinMesh(model, setup.skinMesh), solver.restPositions);
+  const { modelFile, model, solver, rig } = await loadCaptureCharacter(io, values);
   let capture;
   try {
     capture = animationToCapture(animation, solver, rig, { fps, transfer: !!values.transfer });

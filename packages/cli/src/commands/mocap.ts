@@ -8,12 +8,9 @@ import {
   SketchExpressError,
   type Interpolation,
 } from '@sketch-express/core';
-import { createModelSolver, readCaptureRig } from '@sketch-express/three/gltf';
 import { oneOf, parseCommandArgs, positiveNumber } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
-import { loadModel, loadSetup } from '../load.ts';
-import { findSkinMesh } from '../model/read-model.ts';
-import { defaultCharacter } from './characters.ts';
+import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 
 export const MOCAP_USAGE = `sketch-express mocap CAPTURE.csv --out A.json [--model M.glb --setup S.xml]
     [--fps N] [--capture-fps N] [--smooth SECONDS] [--tolerance T] [--interpolation linear|smooth] [--name NAME] [--json]`;
@@ -62,7 +59,7 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   );
   if (positionals.length !== 1) throw new UsageError(`mocap: give one capture file (CSV), got ${positionals.length}`);
   if (!values.out) throw new UsageError('mocap: missing --out (the animation JSON to write)');
-  if (!values.model !== !values.setup) throw new UsageError('mocap: give both --model and --setup, or neither (the default character)');
+  checkCaptureCharacterFlags('mocap', values);
   const fps = positiveNumber('mocap', 'fps', values.fps, MAX_ANIMATION_FPS) ?? 30;
   const captureFps = positiveNumber('mocap', 'capture-fps', values['capture-fps'], MAX_ANIMATION_FPS);
   const interpolation = oneOf<Interpolation>('mocap', 'interpolation', values.interpolation, INTERPOLATIONS) ?? 'linear';
@@ -70,18 +67,8 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   const tolerance = values.tolerance === '0' ? 0 : positiveNumber('mocap', 'tolerance', values.tolerance, 0.5) ?? 0;
   const file = positionals[0];
 
-  const { model: modelFile, setup: setupFile } = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
   const capture = parseFaceCapture(await readText(io, file), { fileName: file, fps: captureFps });
-  const model = await loadModel(io, modelFile);
-  const setup = await loadSetup(io, setupFile, model);
-  const solver = createModelSolver(model, setup);
-  let rig;
-  try {
-    rig = readCaptureRig(model, findSkinMesh(model, setup.skinMesh), solver.restPositions);
-  } catch (e) {
-    if (!(e instanceof SketchExpressError)) throw e;
-    throw new SketchExpressError(`${e.message} (give --model and --setup of one, or leave them out for the default character)`, { file: modelFile });
-  }
+  const { modelFile, model, solver, rig } = await loadCaptureCharacter(io, values);
   let conversion;
   try {
     conversion = captureToAnimation(capture, rig, solver, { fps, interpolation, smooth, tolerance, name: values.name ?? basename(file, extname(file)) });
