@@ -363,8 +363,9 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       rows.push(`09:30:0${Math.floor(f / 60)}:${String(f % 60).padStart(2, '0')}.000,61,${jaw.toFixed(4)},0,0,0`);
     }
     const rest = await api<Joints>('getJointPositions');
+    const logBefore = (await api<unknown[]>('messages')).length;
     await page.setInputFiles('#tl-upload', { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(rows.join('\n') + '\n') });
-    await page.waitForFunction(() => (window as any).sketchExpress.messages().some((m: any) => /^(Loaded|Could not load) .*take\.csv/.test(m.text)));
+    await page.waitForFunction((from) => (window as any).sketchExpress.messages().slice(from).some((m: any) => /^(Loaded|Could not load) .*take\.csv/.test(m.text)), logBefore);
     const infos = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'info').map((m) => m.text);
     expect(infos.at(-2)).toBe('Reading the face capture take.csv…');
     const info = infos.at(-1)!;
