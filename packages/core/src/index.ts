@@ -73,3 +73,13 @@ export { closestPointOnTriangle, createTrianglePoint, type TrianglePoint } from 
 export { createBlendshapeFit, type BlendshapeFit, type FitBlendshapesOptions } from './capture/fit-blendshapes.ts';
 export { animationToCapture, serializeFaceCapture, type AnimationToCaptureOptions } from './capture/animation-to-capture.ts';
 export { shapePeaks } from './capture/shape-peaks.ts';
+export { faceBox, shapeKey, vertexMotion, type BlendshapeHead } from './blendshape/blendshape-head.ts';
+export {
+  suggestBlendshapeSetup,
+  MIN_SHARED_SHAPES,
+  type BlendshapeTemplate,
+  type BlendshapeSetupSuggestion,
+  type PlacedSkinPoint,
+  type SuggestBlendshapeSetupInput,
+} from './blendshape/suggest-blendshape-setup.ts';
+export { createBlendshapeDriver, type BlendshapeDriver } from './blendshape/create-blendshape-driver.ts';

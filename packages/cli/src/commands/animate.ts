@@ -6,6 +6,7 @@ import {
   Z_MODES,
   MAX_ANIMATION_FPS,
   type Animation,
+  type AnimationSamples,
   type Setup,
   type SolverOptions,
   type ZMode,
@@ -13,10 +14,10 @@ import {
 import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
-import { addAnimationClip } from '@sketch-express/three/gltf';
+import { addAnimationClip, addBlendshapeClip, createModelBlendshapeDriver } from '@sketch-express/three/gltf';
 import { addKeyMorphTargets } from '@sketch-express/three/gltf';
 import { createModelSolver } from '@sketch-express/three/gltf';
-import { createIO, findSkinMesh } from '../model/read-model.ts';
+import { createIO, findSkinMesh, type Model } from '../model/read-model.ts';
 import { posedPositions, TRANSFER_HINT } from './solve.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
@@ -45,6 +46,8 @@ export interface AnimateResult {
   samples: number;
   durationSec: number;
   channels: number;
+  /** What the channels animate: joint translations (bone rigs) or morph weights (heads posed by blendshapes). */
+  channelKind: 'translation' | 'weights';
   morphTargets: string[];
   bytes: number;
 }
@@ -143,7 +146,10 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
   }
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
   const clipName = o.animation.name || basename(o.animationFile, extname(o.animationFile));
-  const clip = addAnimationClip(model, samples, clipName, tolerance);
+  if (setup.skinPoints && o.blendshapes) {
+    throw new SketchExpressError(`${file}: --blendshapes keys adds key poses as morph targets of a bone rig; this head is posed by its own blendshapes, whose weights the clip animates`, { file });
+  }
+  const clip = setup.skinPoints ? blendshapeClip(model, setup, solver.jointNames, solver.restPositions, samples, clipName) : addAnimationClip(model, samples, clipName, tolerance);
 
   let morphTargets: string[] = [];
   if (o.blendshapes) {
@@ -172,14 +178,27 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     fps: samples.fps,
     samples: clip.samples,
     durationSec: clip.durationSec,
-    channels: clip.channels.length,
+    channels: 'nodes' in clip ? clip.nodes.length : clip.channels.length,
+    channelKind: 'nodes' in clip ? 'weights' : 'translation',
     morphTargets,
     bytes: bytes.byteLength,
   };
 }
 
+/** A head posed by blendshapes: every sample's solved skin points fitted to weights, as one weights channel per mesh. */
+function blendshapeClip(model: Model, setup: Setup, jointNames: readonly string[], rest: Float64Array, samples: AnimationSamples, name: string) {
+  const driver = createModelBlendshapeDriver(model, setup, jointNames);
+  const F = samples.timesSec.length;
+  const S = driver.shapes.length;
+  const J = jointNames.length;
+  const weights = new Float32Array(F * S);
+  for (let f = 0; f < F; f++) weights.set(driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), rest), f * S);
+  return addBlendshapeClip(model, samples.timesSec, driver.shapes, weights, name);
+}
+
 function summary(r: AnimateResult): string {
-  let s = `${r.model} → ${r.out}: clip "${r.clip}", ${r.durationSec.toFixed(3)} s, ${r.samples} samples at ${r.fps} fps, ${r.channels} joint translation channels`;
+  let s = `${r.model} → ${r.out}: clip "${r.clip}", ${r.durationSec.toFixed(3)} s, ${r.samples} samples at ${r.fps} fps, ` +
+    (r.channelKind === 'weights' ? `${r.channels} morph weight channel${r.channels === 1 ? '' : 's'}` : `${r.channels} joint translation channels`);
   if (r.morphTargets.length) s += `, ${r.morphTargets.length} morph targets (${r.morphTargets.map((n) => `"${n}"`).join(', ')})`;
   return s + '\n';
 }

@@ -4,9 +4,8 @@ import { parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createModelSolver } from '@sketch-express/three/gltf';
-import { poseModel } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
-import { posedPositions, TRANSFER_HINT, transferNotes } from './solve.ts';
+import { applyPose, fitBlendshapes, TRANSFER_HINT, transferNotes } from './solve.ts';
 
 export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--transfer] [--json] A.glb B.glb ...`;
 
@@ -37,7 +36,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
         throw new SketchExpressError(`${file}: ${(e as Error).message}${values.transfer ? '' : TRANSFER_HINT}`, { file });
       }
       solver.solve();
-      poseModel(model, posedPositions(solver));
+      applyPose(model, solver, fitBlendshapes(model, solver));
       const out = join(outDir, basename(file, extname(file)) + '.glb');
       await writeAtomic(io, out, await createIO().writeBinary(model.document));
       results.push({ model: file, out });

@@ -3,8 +3,7 @@ import { SketchExpressError, serializePose, Z_MODES, type Pose, type PoseTransfe
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
-import { createModelSolver } from '@sketch-express/three/gltf';
-import { poseModel } from '@sketch-express/three/gltf';
+import { applyBlendshapeWeights, createModelBlendshapeDriver, createModelSolver, poseModel, type Model } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 
 export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json [--transfer])
@@ -61,16 +60,45 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   }
   solver.solve();
   const pose = solver.getPose(poseName);
+  const blendshapes = fitBlendshapes(model, solver);
 
   if (values.out) {
-    poseModel(model, posedPositions(solver));
+    applyPose(model, solver, blendshapes);
     await writeAtomic(io, values.out, await createIO().writeBinary(model.document));
   }
   if (values['pose-out']) await writeAtomic(io, values['pose-out'], serializePose(pose));
 
-  if (values.json) io.stdout(JSON.stringify(solveReport(solver)) + '\n');
-  else io.stdout(summary(solver, values.out, values['pose-out']));
+  if (values.json) io.stdout(JSON.stringify({ ...solveReport(solver), ...(blendshapes ? { blendshapes: blendshapeReport(blendshapes) } : {}) }) + '\n');
+  else io.stdout(summary(solver, values.out, values['pose-out'], blendshapes));
   return 0;
+}
+
+/** Fitted weights of a head posed by blendshapes (a skin-point setup), or null for a bone rig. */
+export interface FittedBlendshapes {
+  shapes: readonly string[];
+  fitted: readonly string[];
+  weights: Float32Array;
+}
+
+/** For a skin-point setup, the blendshape weights that follow the solved joints; null for bones. */
+export function fitBlendshapes(model: Model, solver: Solver): FittedBlendshapes | null {
+  if (!solver.setup.skinPoints) return null;
+  const driver = createModelBlendshapeDriver(model, solver.setup, solver.jointNames);
+  driver.update(solver.positions, solver.restPositions);
+  return { shapes: driver.shapes, fitted: driver.fitted, weights: driver.weights };
+}
+
+/** Writes a solved pose into the model: joint translations for bones, mesh weights for blendshapes. */
+export function applyPose(model: Model, solver: Solver, blendshapes: FittedBlendshapes | null): void {
+  if (blendshapes) applyBlendshapeWeights(model, blendshapes.shapes, blendshapes.weights);
+  else poseModel(model, posedPositions(solver));
+}
+
+/** The fitted shapes' weights by name, rounded to 1e-4. */
+export function blendshapeReport(b: FittedBlendshapes): Record<string, number> {
+  const out: Record<string, number> = {};
+  for (const name of b.fitted) out[name] = Math.round(b.weights[b.shapes.indexOf(name)] * 1e4) / 1e4;
+  return out;
 }
 
 /** Appended to a pose that does not fit: the way to use it anyway. */
@@ -106,7 +134,7 @@ export function solveReport(solver: Solver) {
   return { joints, canvases };
 }
 
-function summary(solver: Solver, out?: string, poseOut?: string): string {
+function summary(solver: Solver, out?: string, poseOut?: string, blendshapes?: FittedBlendshapes | null): string {
   let moved = 0;
   let max = 0;
   let maxName = '';
@@ -124,6 +152,10 @@ function summary(solver: Solver, out?: string, poseOut?: string): string {
   // glTF units are metres.
   if (moved) s += `, largest move ${(max * 1000).toFixed(2)} mm (${maxName})`;
   if (collided) s += `, ${collided} stopped by collisions`;
+  if (blendshapes) {
+    const top = Object.entries(blendshapeReport(blendshapes)).filter(([, w]) => w >= 0.01).sort((a, b) => b[1] - a[1]);
+    s += `; blendshapes: ${top.length ? top.slice(0, 6).map(([n, w]) => `${n} ${w.toFixed(2)}`).join(', ') + (top.length > 6 ? `, … (${top.length} in all)` : '') : 'none (rest)'}`;
+  }
   s += '\n';
   if (out) s += `wrote ${out}\n`;
   if (poseOut) s += `wrote ${poseOut}\n`;

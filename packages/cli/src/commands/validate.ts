@@ -3,6 +3,7 @@ import { parseAnimation, parseFaceCapture, parsePose, parseSetup, parseStrokes, 
 import { parseCommandArgs } from '../args.ts';
 import { readInput, UsageError, type CliIO } from '../io.ts';
 import { readModelBytes } from '../model/read-model.ts';
+import { findBlendshapeMesh, targetNames } from '@sketch-express/three/gltf';
 
 export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml; pose, strokes or animation .json; face capture .csv; model .glb)';
 
@@ -30,10 +31,15 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
       );
     }
     const model = await readModelBytes(new Uint8Array(bytes), file);
-    if (model.joints.size === 0) throw new SketchExpressError(`${file}: valid glTF but it has no skin (no joints to pose)`, { file });
+    // No skin: still a model to pose when a mesh has ARKit blendshapes (setup suggest --by blendshapes).
+    const head = findBlendshapeMesh(model);
+    if (model.joints.size === 0 && !head) {
+      throw new SketchExpressError(`${file}: valid glTF but it has no skin (no joints to pose) and no named ARKit blendshapes (morph targets) to pose instead`, { file });
+    }
     report = {
-      kind: 'model',
+      kind: model.joints.size ? 'model' : 'blendshape head',
       joints: model.joints.size,
+      ...(head ? { blendshapeMesh: head.name, blendshapes: targetNames(model, head, '').length } : {}),
       meshes: model.meshes.map((m) => ({ name: m.name, vertices: m.positions.length / 3, triangles: m.index.length / 3, skinned: m.skinned })),
       warnings: result.issues.numWarnings,
     };

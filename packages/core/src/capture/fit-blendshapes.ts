@@ -27,8 +27,13 @@ export interface FitBlendshapesOptions {
  */
 export interface BlendshapeFit {
   readonly shapes: readonly string[];
-  /** Weights for joint displacements (x,y,z per joint, the rig's joint order); `out` is reused when given. */
-  fit(displacements: ArrayLike<number>, out?: Float32Array): Float32Array;
+  /**
+   * Weights for joint displacements (x,y,z per joint, the rig's joint order); `out` is reused when
+   * given. `warm`: start from the weights already in `out` (a previous fit) — the same optimum
+   * (the problem is strictly convex), reached in a few sweeps when the displacements changed
+   * little, as between two pointer events.
+   */
+  fit(displacements: ArrayLike<number>, out?: Float32Array, warm?: boolean): Float32Array;
 }
 
 export function createBlendshapeFit(rig: CaptureRig, options: Partial<FitBlendshapesOptions> = {}): BlendshapeFit {
@@ -52,13 +57,13 @@ export function createBlendshapeFit(rig: CaptureRig, options: Partial<FitBlendsh
   const rhs = new Float64Array(S);
   return {
     shapes: rig.shapes,
-    fit(d, out = new Float32Array(S)) {
+    fit(d, out = new Float32Array(S), warm = false) {
       if (d.length !== N) throw new SketchExpressError(`fitBlendshapes: ${d.length} displacement values; expected ${N} (x, y, z per joint)`);
       for (let a = 0; a < S; a++) {
         let r = 0;
         for (let i = 0; i < N; i++) r += axis(i) * rig.deltas[a * N + i] * d[i];
         rhs[a] = r - mu / 2;
-        out[a] = 0;
+        if (!warm || !(out[a] >= 0 && out[a] <= 1)) out[a] = 0;
       }
       for (let sweep = 0; sweep < sweeps; sweep++) {
         let change = 0;

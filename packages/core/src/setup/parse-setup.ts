@@ -76,6 +76,11 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
         if (prev) fail(`joint "${name}" is already in canvas "${prev.canvas}" (line ${prev.line}); a joint belongs to one canvas`, line);
         jointLines.set(name, { line, canvas: canvas.id });
         canvas.jointNames.push(name);
+        if (a.vertex !== undefined) {
+          const v = Number(a.vertex);
+          if (a.vertex.trim() === '' || !Number.isInteger(v) || v < 0) fail(`joint "${name}": vertex="${a.vertex}" must be a skin vertex index (a whole number ≥ 0)`, line);
+          (setup!.skinPoints ??= {})[name] = v;
+        }
       } else if (tag.name === 'collider') {
         canvas.colliders.push(required(a, 'mesh', line));
       } else {
@@ -171,7 +176,11 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
       height: Math.max(...s.canvases.map((c) => c.y + c.height)),
     };
   }
-  if (options.jointNames) {
+  if (s.skinPoints && Object.keys(s.skinPoints).length !== jointLines.size) {
+    const bone = [...jointLines].find(([name]) => !(name in s.skinPoints!))!;
+    fail(`joint "${bone[0]}" has no vertex, but other joints are skin points; a setup poses either bones or skin points (blendshapes), so give every joint a vertex or none`, bone[1].line);
+  }
+  if (options.jointNames && !s.skinPoints) {
     const known = new Set(options.jointNames);
     for (const [name, where] of jointLines) {
       if (!known.has(name)) fail(`canvas "${where.canvas}" lists unknown joint "${name}"`, where.line);

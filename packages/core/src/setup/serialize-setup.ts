@@ -8,7 +8,10 @@ export function serializeSetup(setup: Setup): string {
   if (setup.skinMesh) lines.push(`  <skin mesh="${esc(setup.skinMesh)}"/>`);
   for (const c of setup.canvases) {
     lines.push(`  <canvas ${canvasAttributes(c)}>`);
-    for (const j of c.jointNames) lines.push(`    <joint name="${esc(j)}"/>`);
+    for (const j of c.jointNames) {
+      const v = setup.skinPoints?.[j];
+      lines.push(`    <joint name="${esc(j)}"${v === undefined ? '' : ` vertex="${v}"`}/>`);
+    }
     for (const m of c.colliders) lines.push(`    <collider mesh="${esc(m)}"/>`);
     lines.push('  </canvas>');
   }

@@ -52,6 +52,13 @@ export interface Setup {
   /** Name of the skin mesh used as the Z-tangent reference mesh; null = the largest skinned mesh. */
   skinMesh: string | null;
   canvases: Canvas[];
+  /**
+   * Skin points (beyond the paper: heads posed by blendshapes, not bones): joint name → index of
+   * the skin vertex that *is* that joint. Such a joint is no node of the model; its rest position
+   * is the vertex's, and the character follows the solved joints through its morph targets
+   * (createBlendshapeDriver). Absent or empty for bone rigs.
+   */
+  skinPoints?: Record<string, number>;
 }
 
 export const CANVAS_DEFAULTS = {

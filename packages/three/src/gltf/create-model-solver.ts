@@ -1,6 +1,7 @@
 import { createSolver, type Setup, type Solver, type SolverOptions, type Surface } from '@sketch-express/core';
 import { createBvhSurface } from '../create-bvh-surface.ts';
 import { findSkinMesh, type Model } from './describe-document.ts';
+import { skinPointRest } from './create-model-blendshape-driver.ts';
 
 export interface ModelSurfaceOptions {
   /** false = three's brute-force raycast (the benchmark baseline). Default true. */
@@ -11,7 +12,8 @@ export interface ModelSurfaceOptions {
 
 /**
  * Wires a model to the engine: its skin as the reference mesh, the setup's collider meshes,
- * its rest joints.
+ * its rest joints — or, for a setup of skin points (a head posed by blendshapes), the skin
+ * vertices it names.
  */
 export function createModelSolver(model: Model, setup: Setup, options: Partial<SolverOptions> = {}, surfaces: ModelSurfaceOptions = {}): Solver {
   const { bvh = true, wrap = (s: Surface) => s } = surfaces;
@@ -25,5 +27,6 @@ export function createModelSolver(model: Model, setup: Setup, options: Partial<S
       if (m) colliders[name] = wrap(createBvhSurface(m, { bvh }), name);
     }
   }
-  return createSolver({ setup, restJoints: model.joints, skin, colliders }, options);
+  const restJoints = setup.skinPoints ? skinPointRest(model, setup) : model.joints;
+  return createSolver({ setup, restJoints, skin, colliders }, options);
 }

@@ -7,6 +7,8 @@ export interface ModelMesh extends SurfaceMesh {
   /** Mesh name, or the node's name when the mesh has none. */
   name: string;
   nodeName: string;
+  /** The glTF node that holds the mesh (names may repeat or be empty; this does not). */
+  node: Node;
   skinned: boolean;
   positions: Float32Array;
   index: Uint32Array;
@@ -50,7 +52,7 @@ export function describeDocument(document: Document, file: string): Model {
       parts.push(worldPrimitive(node, prim));
     }
     if (!parts.length) continue;
-    meshes.push({ name: mesh.getName() || node.getName(), nodeName: node.getName(), skinned: !!node.getSkin(), ...merge(parts) });
+    meshes.push({ name: mesh.getName() || node.getName(), nodeName: node.getName(), node, skinned: !!node.getSkin(), ...merge(parts) });
   }
   return { file, document, joints, jointParents, meshes };
 }

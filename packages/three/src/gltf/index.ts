@@ -6,3 +6,7 @@ export { createModelSolver, type ModelSurfaceOptions } from './create-model-solv
 export { addAnimationClip, type AnimationClipReport } from './add-animation-clip.ts';
 export { addKeyMorphTargets, type MorphTargetReport } from './add-key-morph-targets.ts';
 export { readCaptureRig } from './read-capture-rig.ts';
+export { findBlendshapeMesh, readBlendshapeHead, targetNames } from './read-blendshape-head.ts';
+export { skinPointRest, createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
+export { applyBlendshapeWeights, meshesWithShapes } from './apply-blendshape-weights.ts';
+export { addBlendshapeClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';

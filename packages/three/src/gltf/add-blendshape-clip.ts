@@ -1,0 +1,55 @@
+import type { Node } from '@gltf-transform/core';
+import type { Model } from './describe-document.ts';
+import { meshesWithShapes } from './apply-blendshape-weights.ts';
+
+export interface BlendshapeClipReport {
+  name: string;
+  samples: number;
+  durationSec: number;
+  /** Nodes that got a `weights` channel (the skin, and teeth or tongue with same-named targets). */
+  nodes: string[];
+}
+
+/**
+ * Adds a glTF animation clip of morph-target weights: per node whose mesh has targets named like
+ * `shapes`, one `weights` channel (LINEAR, shared time input) with every target's weight at every
+ * sample — the glTF way to animate blendshapes, which three.js, Blender and game engines play.
+ * `weights` is samples × shapes, row-major. A clip of the same name is replaced.
+ */
+export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, shapes: readonly string[], weights: ArrayLike<number>, name: string): BlendshapeClipReport {
+  const doc = model.document;
+  const root = doc.getRoot();
+  const S = shapes.length;
+  const keep: number[] = [];
+  for (let f = 0; f < timesSec.length; f++) {
+    if (keep.length === 0 || Math.fround(timesSec[f]) > Math.fround(timesSec[keep[keep.length - 1]])) keep.push(f);
+  }
+  for (const old of root.listAnimations()) {
+    if (old.getName() !== name) continue;
+    for (const s of old.listSamplers()) s.dispose();
+    old.dispose();
+  }
+  const buffer = root.listBuffers()[0] ?? doc.createBuffer();
+  const times = Float32Array.from(keep, (f) => timesSec[f]);
+  const input = doc.createAccessor(`${name}.time`).setType('SCALAR').setArray(times).setBuffer(buffer);
+  const clip = doc.createAnimation(name);
+  const nodes: string[] = [];
+  const meshes = meshesWithShapes(model, shapes);
+  for (const node of root.listNodes()) {
+    const entry = meshes.find((m) => m.mesh === node.getMesh());
+    if (!entry) continue;
+    const T = entry.map.length;
+    const out = new Float32Array(keep.length * T);
+    keep.forEach((f, s) => {
+      for (let t = 0; t < T; t++) {
+        const i = entry.map[t];
+        out[s * T + t] = i >= 0 ? weights[f * S + i] : 0;
+      }
+    });
+    const output = doc.createAccessor(`${name}.${node.getName()}.weights`).setType('SCALAR').setArray(out).setBuffer(buffer);
+    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
+    clip.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(node as Node).setTargetPath('weights').setSampler(sampler));
+    nodes.push(node.getName());
+  }
+  return { name, samples: keep.length, durationSec: keep.length ? times[keep.length - 1] : 0, nodes };
+}
