@@ -2,6 +2,8 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { validateBytes } from 'gltf-validator';
+import { meshopt } from '@gltf-transform/functions';
+import { MeshoptEncoder } from 'meshoptimizer';
 import { parseSetup, suggestBlendshapeSetup, type Setup } from '@sketch-express/core';
 import { createBvhSurface } from '@sketch-express/three';
 import { findSkinMesh, readBlendshapeHead } from '@sketch-express/three/gltf';
@@ -19,7 +21,7 @@ async function blendshapeHead(id: string, dir: string): Promise<string> {
   const m = await load(character(id));
   stripToBlendshapeHead(m.document);
   const file = join(dir, `${id}-blendshapes.glb`);
-  writeFileSync(file, await createIO().writeBinary(m.document));
+  writeFileSync(file, await (await createIO()).writeBinary(m.document));
   return file;
 }
 
@@ -158,6 +160,39 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     const r = await runCli(['solve', '--model', pip, '--setup', 'far.xml', '--strokes', 'none.json'], dir);
     expect(r.code).toBe(1);
     expect(r.stderr).toMatch(/pip-blendshapes\.glb: skin point "jaw" is vertex 999999, but the skin mesh "skin" has \d+ vertices; the setup was made for another mesh/);
+  });
+
+  it('a meshopt-compressed, quantized head (gltfpack-style) reads, sets up and smiles like the plain one', async () => {
+    const m = await load(pip);
+    await MeshoptEncoder.ready;
+    await m.document.transform(meshopt({ encoder: MeshoptEncoder, level: 'medium' }));
+    const file = join(dir, 'pip-meshopt.glb');
+    const bytes = await (await createIO()).writeBinary(m.document);
+    writeFileSync(file, bytes);
+    expect(m.document.getRoot().listExtensionsUsed().map((e) => e.extensionName)).toContain('EXT_meshopt_compression');
+    expect((await validateBytes(bytes)).issues.numErrors).toBe(0);
+    const packed = await load(file);
+    // meshopt reorders vertices: compare each axis's sorted coordinates
+    const axis = (p: Float32Array, k: number) => Float64Array.from({ length: p.length / 3 }, (_, i) => p[3 * i + k]).sort();
+    const a = findSkinMesh(pipModel, 'skin').positions;
+    const b = findSkinMesh(packed, 'skin').positions;
+    expect(b.length).toBe(a.length);
+    let worst = 0;
+    for (let k = 0; k < 3; k++) {
+      const sa = axis(a, k);
+      const sb = axis(b, k);
+      for (let i = 0; i < sa.length; i++) worst = Math.max(worst, Math.abs(sa[i] - sb[i]));
+    }
+    expect(worst).toBeLessThan(5e-4); // 14-bit quantization of a head: under half a millimetre
+    const sug = await runCli(['setup', 'suggest', file, '--out', 'packed.xml'], dir);
+    expect(sug.code).toBe(0);
+    const setup = parseSetup(readFileSync(join(dir, 'packed.xml'), 'utf8'));
+    writeFileSync(join(dir, 'smile-packed.json'), JSON.stringify(smileStrokes(setup)));
+    const r = await runCli(['solve', '--model', file, '--setup', 'packed.xml', '--strokes', 'smile-packed.json', '--json', '--out', 'packed-smile.glb'], dir);
+    expect(r.code).toBe(0);
+    expect(JSON.parse(r.stdout).blendshapes.mouthSmileLeft).toBeGreaterThan(0.3);
+    const out = new Uint8Array(readFileSync(join(dir, 'packed-smile.glb')));
+    expect((await validateBytes(out)).issues.numErrors).toBe(0);
   });
 
   it('--by blendshapes on a model without named ARKit morph targets fails clearly', async () => {

@@ -169,7 +169,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     morphTargets = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), poses, tolerance).names;
   }
   // gltf-transform's size hint about the character's own sparse blendshapes is not for CLI users.
-  const bytes = await createIO().writeBinary(model.document);
+  const bytes = await (await createIO()).writeBinary(model.document);
   await writeAtomic(io, out, bytes);
   return {
     model: file,

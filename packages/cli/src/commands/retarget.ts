@@ -38,7 +38,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
       solver.solve();
       applyPose(model, solver, fitBlendshapes(model, solver));
       const out = join(outDir, basename(file, extname(file)) + '.glb');
-      await writeAtomic(io, out, await createIO().writeBinary(model.document));
+      await writeAtomic(io, out, await (await createIO()).writeBinary(model.document));
       results.push({ model: file, out });
       if (!values.json) io.stdout(`${file} → ${out}\n`);
     } catch (e) {

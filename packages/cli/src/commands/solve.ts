@@ -64,7 +64,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
 
   if (values.out) {
     applyPose(model, solver, blendshapes);
-    await writeAtomic(io, values.out, await createIO().writeBinary(model.document));
+    await writeAtomic(io, values.out, await (await createIO()).writeBinary(model.document));
   }
   if (values['pose-out']) await writeAtomic(io, values['pose-out'], serializePose(pose));
 
