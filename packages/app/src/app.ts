@@ -12,6 +12,7 @@ import {
   transferEditPoints,
   transferPose,
   type Animation,
+  type BlendshapeTemplate,
   type Canvas,
   type NeutralCanvas,
   type Pose,
@@ -19,6 +20,7 @@ import {
 } from '@sketch-express/core';
 import { applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
+import { characterTemplate } from './three/mesh-blendshape-head.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow } from './ui/drawing-window.ts';
@@ -251,6 +253,25 @@ export class App {
   }
 
   // ---- characters ---------------------------------------------------------------------------
+
+  private template: { from: Character; value: BlendshapeTemplate } | null = null;
+
+  /**
+   * What a head posed by blendshapes is set up from (an import without facial bones): the first
+   * loaded character of the cast with a bone setup and ARKit blendshapes, read once.
+   */
+  blendshapeTemplate(): BlendshapeTemplate | null {
+    if (this.template && this.characters.get(this.template.from.entry.name) === this.template.from) return this.template.value;
+    for (const e of this.entries) {
+      const ch = this.characters.get(e.name);
+      const value = ch && characterTemplate(ch);
+      if (value) {
+        this.template = { from: ch, value };
+        return value;
+      }
+    }
+    return null;
+  }
 
   private useCharacter(ch: Character): void {
     this.live.clear();
@@ -1257,13 +1278,27 @@ export class App {
     return this.main.setup.canvases.map((c) => ({ id: c.id, label: c.label, rect: this.drawing.pageRect(c), jointNames: [...c.jointNames] }));
   }
 
+  private shown(name?: string): Character {
+    if (name === undefined || name === this.main.entry.name) return this.main;
+    const t = this.targets.find((c) => c.entry.name === name);
+    if (!t) throw new SketchExpressError(`unknown character "${name}"; shown are ${[this.main, ...this.targets].map((c) => `"${c.entry.name}"`).join(', ')}`);
+    return t;
+  }
+
+  /** Morph weights a head posed by blendshapes has now, by shape name (only the fitted shapes); {} for a bone rig. */
+  blendshapeWeights(name?: string): Record<string, number> {
+    const ch = this.shown(name);
+    this.flushTargets();
+    const out: Record<string, number> = {};
+    const d = ch.blendshapes?.driver;
+    if (!d) return out;
+    applyPositions(ch, ch.solver.positions); // the weights of the latest solve, even before the next frame
+    for (const n of d.fitted) out[n] = d.weights[d.shapes.indexOf(n)];
+    return out;
+  }
+
   jointPositions(name?: string): Record<string, [number, number, number]> {
-    let ch = this.main;
-    if (name !== undefined && name !== this.main.entry.name) {
-      const t = this.targets.find((c) => c.entry.name === name);
-      if (!t) throw new SketchExpressError(`unknown character "${name}"; shown are ${[this.main, ...this.targets].map((c) => `"${c.entry.name}"`).join(', ')}`);
-      ch = t;
-    }
+    const ch = this.shown(name);
     this.flushTargets();
     const out: Record<string, [number, number, number]> = {};
     const p = ch.solver.positions;

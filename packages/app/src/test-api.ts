@@ -10,6 +10,8 @@ export interface SketchExpressApi {
   castReady: Promise<void>;
   getCanvases(): { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }[];
   getJointPositions(characterName?: string): Record<string, [number, number, number]>;
+  /** A head posed by blendshapes: its fitted morph weights by name ({} for a bone rig). */
+  getBlendshapeWeights(characterName?: string): Record<string, number>;
   getPose(): Pose;
   loadPose(json: unknown): Promise<void>;
   getCharacters(): string[];
@@ -52,6 +54,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     castReady: app.castReady,
     getCanvases: () => app.canvasesInfo(),
     getJointPositions: (name) => app.jointPositions(name),
+    getBlendshapeWeights: (name) => app.blendshapeWeights(name),
     getPose: () => app.getPose(),
     loadPose: async (json) => { app.loadPose(typeof json === 'string' ? json : structuredClone(json)); },
     getCharacters: () => app.characterNames(),

@@ -39,7 +39,7 @@ describe('readGltfJson', () => {
     ['glTF 1.0', text('{"asset":{"version":"1.0"}}'), /glTF 1\.0 is not supported/],
     ['no asset', text('{}'), /no asset\.version/],
     ['Draco', text(JSON.stringify({ ...asset, extensionsUsed: ['KHR_draco_mesh_compression'] })), /Draco mesh compression, which this app cannot decode/],
-    ['meshopt required', glb({ ...asset, extensionsRequired: ['EXT_meshopt_compression'] }), /meshopt compression/],
+    ['KTX2 textures required', glb({ ...asset, extensionsRequired: ['KHR_texture_basisu'] }), /Basis Universal \(KTX2\) textures, which this app cannot decode/],
     ['external buffer', text(JSON.stringify({ ...asset, buffers: [{ uri: 'scene.bin', byteLength: 4 }] })), /buffers are in separate files \(scene\.bin\); export a single \.glb/],
   ];
   for (const [name, bytes, re] of cases) {
@@ -47,6 +47,9 @@ describe('readGltfJson', () => {
       expect(() => readGltfJson(bytes, 'x.glb')).toThrow(re);
     });
   }
+  it('accepts meshopt compression (gltfpack output): the loader has three\'s decoder', () => {
+    expect(readGltfJson(glb({ ...asset, extensionsRequired: ['EXT_meshopt_compression', 'KHR_mesh_quantization'] }), 'x.glb').binary).toBe(true);
+  });
   it('names the file in every message', () => {
     for (const [, bytes] of cases) expect(() => readGltfJson(bytes, 'my face.glb')).toThrow(/^my face\.glb: /);
   });

@@ -110,6 +110,31 @@ describe('createBlendshapeDriver', () => {
     );
   });
 
+  it('never keeps both of two opposite shapes: jawLeft + jawRight is not a second jaw drop', () => {
+    const head: BlendshapeHead = {
+      positions: new Float32Array([0, 0, 0, 1, 0, 0]),
+      index: new Uint32Array([0, 1, 0]),
+      shapes: [
+        { name: 'jawLeft', deltas: Float32Array.from([1, -1, 0, 1, -1, 0]) },
+        { name: 'jawRight', deltas: Float32Array.from([-1, -1, 0, -1, -1, 0]) },
+        { name: 'browInnerUp', deltas: Float32Array.from([0, 0, 0, 0, 0, 0]) },
+        { name: 'mouthClose', deltas: Float32Array.from([0, 1, 0, 0, 1, 0]) },
+        { name: 'eyeBlinkLeft', deltas: Float32Array.from([0, 0, 0, 0, 0, 0]) },
+        { name: 'eyeBlinkRight', deltas: Float32Array.from([0, 0, 0, 0, 0, 0]) },
+      ],
+    };
+    const driver = createBlendshapeDriver(head, ['a', 'b'], { a: 0, b: 1 });
+    expect(driver.fitted).toEqual(['jawLeft', 'jawRight']); // mouthClose never; still shapes dropped
+    // straight down: the free optimum is 0.5 + 0.5; one of the pair is held at 0 instead
+    const w = driver.update([0, -1, 0, 1, -1, 0], [0, 0, 0, 1, 0, 0]);
+    expect(Math.min(w[0], w[1])).toBe(0);
+    expect(Math.max(w[0], w[1])).toBeGreaterThan(0.4);
+    // a sideways jaw keeps its one shape
+    const side = driver.update([0.8, -0.8, 0, 1.8, -0.8, 0], [0, 0, 0, 1, 0, 0]);
+    expect(side[0]).toBeGreaterThan(0.7);
+    expect(side[1]).toBe(0);
+  });
+
   it('says which joint is wrong', () => {
     const head = lineHead();
     expect(() => createBlendshapeDriver(head, ['p0', 'x'], points)).toThrow(/joint "x" is not a skin point/);
@@ -140,5 +165,72 @@ describe('createBlendshapeFit warm start', () => {
     const fit = createBlendshapeFit(rig, { sparsity: 0, regularization: 0 });
     const out = new Float32Array([0.9]);
     expect(fit.fit([0, 0.25, 0], out)[0]).toBeCloseTo(0.25, 6);
+  });
+});
+
+describe('createBoxQp (exact bounded least squares)', () => {
+  /** Brute force: every pattern of variables at 0, at 1 or free; the best feasible stationary point. */
+  function bruteForce(H: number[], b: number[], S: number): { w: number[]; f: number } {
+    let best = { w: [] as number[], f: Infinity };
+    const f = (w: number[]) => {
+      let v = 0;
+      for (let i = 0; i < S; i++) {
+        v -= b[i] * w[i];
+        for (let j = 0; j < S; j++) v += 0.5 * w[i] * H[i * S + j] * w[j];
+      }
+      return v;
+    };
+    for (let code = 0; code < 3 ** S; code++) {
+      const kind = Array.from({ length: S }, (_, i) => Math.floor(code / 3 ** i) % 3); // 0: at 0, 1: at 1, 2: free
+      const w: number[] = kind.map((k) => (k === 1 ? 1 : 0));
+      const F = kind.map((k, i) => (k === 2 ? i : -1)).filter((i) => i >= 0);
+      // Gauss–Jordan on the free block
+      const A = F.map((i) => [...F.map((j) => H[i * S + j]), b[i] - w.reduce((s: number, wj, j) => s + (kind[j] !== 2 ? H[i * S + j] * wj : 0), 0)]);
+      for (let c = 0; c < F.length; c++) {
+        const p = A[c][c];
+        for (let k = c; k <= F.length; k++) A[c][k] /= p;
+        for (let r = 0; r < F.length; r++) if (r !== c) { const m = A[r][c]; for (let k = c; k <= F.length; k++) A[r][k] -= m * A[c][k]; }
+      }
+      F.forEach((i, c) => (w[i] = A[c][F.length]));
+      if (w.some((v) => v < -1e-12 || v > 1 + 1e-12)) continue;
+      const v = f(w);
+      if (v < best.f) best = { w, f: v };
+    }
+    return best;
+  }
+
+  it('matches brute force on random convex problems, cold and warm (seeded property)', async () => {
+    const { createBoxQp } = await import('../src/capture/solve-box-qp.ts');
+    const S = 4;
+    const qp = createBoxQp(S);
+    fc.assert(
+      fc.property(
+        fc.array(fc.double({ min: -1, max: 1, noNaN: true }), { minLength: S * S, maxLength: S * S }),
+        fc.array(fc.double({ min: -3, max: 3, noNaN: true }), { minLength: S, maxLength: S }),
+        fc.array(fc.double({ min: -0.5, max: 1.5, noNaN: true }), { minLength: S, maxLength: S }),
+        (m, b, start) => {
+          // H = MᵀM + 0.05 I: positive definite, often ill-conditioned
+          const H = Array.from({ length: S * S }, (_, k) => {
+            const i = Math.floor(k / S), j = k % S;
+            let s = i === j ? 0.05 : 0;
+            for (let r = 0; r < S; r++) s += m[r * S + i] * m[r * S + j];
+            return s;
+          });
+          const want = bruteForce(H, b, S);
+          for (const w0 of [new Float64Array(S), Float64Array.from(start)]) {
+            qp.solve(H, b, w0);
+            for (let i = 0; i < S; i++) expect(Math.abs(w0[i] - want.w[i])).toBeLessThan(1e-6);
+          }
+        },
+      ),
+      { seed: 1214, numRuns: 300 },
+    );
+  });
+
+  it('keeps locked variables at 0', async () => {
+    const { createBoxQp } = await import('../src/capture/solve-box-qp.ts');
+    const w = new Float64Array(2);
+    createBoxQp(2).solve([1, 0, 0, 1], [0.5, 0.5], w, [0, 1]);
+    expect(Array.from(w)).toEqual([0.5, 0]);
   });
 });

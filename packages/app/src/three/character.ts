@@ -1,7 +1,8 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createBvhSurface, type SurfaceMesh } from '@sketch-express/three';
-import { createSolver, parseSetup, SketchExpressError, type Setup, type Solver, type Surface } from '@sketch-express/core';
+import { createBlendshapeDriver, createSolver, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type Setup, type Solver, type Surface } from '@sketch-express/core';
+import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
 /** One entry of assets/characters/index.json. */
 export interface CharacterEntry {
@@ -37,6 +38,14 @@ export interface Character {
   skinMeshes: THREE.Mesh[];
   /** BVHs built so far for this model, reused when it gets another setup. */
   surfaces: SurfaceCache;
+  /** A head posed by blendshapes (a skin-point setup): no bones; the fit drives these meshes' morph weights. */
+  blendshapes?: CharacterBlendshapes;
+}
+
+export interface CharacterBlendshapes {
+  driver: BlendshapeDriver;
+  /** Every mesh with targets named like the driver's shapes (skin, teeth, tongue): target t ← driver weight map[t], -1 = none. */
+  targets: { mesh: THREE.Mesh; map: Int32Array }[];
 }
 
 /** A mesh's morph targets (blendshapes), set aside: posing by joints never uses them. */
@@ -172,6 +181,12 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   if (setup.skinMesh && skinMeshes.length === 0) {
     throw new SketchExpressError(`${fileName(entry.model)}: setup "${setup.name}" names skin mesh "${setup.skinMesh}", which the model does not have`);
   }
+  if (skinMeshes.length === 0 && setup.skinPoints) {
+    // A head posed by blendshapes: the mesh with most ARKit-named targets.
+    const score = (m: THREE.Mesh) => arkitShapeCount(morphsOf(m, cache.morphs?.get(m)));
+    const best = meshes.reduce<THREE.Mesh | null>((a, m) => (score(m) > (a ? score(a) : 0) ? m : a), null);
+    if (best) skinMeshes = [best];
+  }
   if (skinMeshes.length === 0) {
     // No skin named: take the skinned mesh with the most vertices.
     const skinned = meshes.filter((m) => (m as THREE.SkinnedMesh).isSkinnedMesh);
@@ -182,8 +197,24 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   }
   if (skinMeshes.length === 0) throw new SketchExpressError(`${fileName(entry.model)}: the model has no mesh to pose`);
   const reuseSkin = cache.skin && cache.skinBox && (cache.skinMesh ?? null) === setup.skinMesh;
+  // A blendshape head keeps the targets the fit drives (its skin's, and same-named ones on teeth or tongue).
+  const drivenKeys = setup.skinPoints
+    ? new Set(skinMeshes.flatMap((m) => Object.keys(morphsOf(m, cache.morphs?.get(m))?.dictionary ?? {}).map(shapeKey)))
+    : new Set<string>();
+  const kept: THREE.Mesh[] = [];
   for (const m of meshes) {
     m.frustumCulled = false; // skinned bounds do not follow the bones
+    const stashed = cache.morphs?.get(m);
+    if (drivenKeys.size && Object.keys(morphsOf(m, stashed)?.dictionary ?? {}).some((n) => drivenKeys.has(shapeKey(n)))) {
+      if (stashed) {
+        m.geometry.morphAttributes = { position: stashed.position };
+        m.geometry.morphTargetsRelative = stashed.relative;
+        m.morphTargetDictionary = { ...stashed.dictionary };
+      }
+      m.morphTargetInfluences = new Array((m.geometry.morphAttributes.position ?? []).length).fill(0);
+      kept.push(m);
+      continue;
+    }
     // The bundled faces carry 52 blendshapes that posing by joints never uses; left in, every
     // vertex walks all of them each frame (seconds of software GL per stroke). They are set
     // aside in the cache: a face capture reads them (characterCaptureRig).
@@ -215,8 +246,17 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   const restJoints: Record<string, [number, number, number]> = {};
   const missing: string[] = [];
   const v = new THREE.Vector3();
+  const head = setup.skinPoints ? meshBlendshapeHead(skinMeshes, skinMeshes.map((m) => (kept.includes(m) ? undefined : cache.morphs?.get(m)))) : null;
   for (const c of setup.canvases) {
     for (const j of c.jointNames) {
+      if (head) {
+        const k = setup.skinPoints![j];
+        if (3 * k + 2 >= head.positions.length) {
+          throw new SketchExpressError(`${fileName(entry.model)}: skin point "${j}" is vertex ${k}, but the skin has ${head.positions.length / 3} vertices; the setup was made for another mesh`);
+        }
+        restJoints[j] = [head.positions[3 * k], head.positions[3 * k + 1], head.positions[3 * k + 2]];
+        continue;
+      }
       const bone = byName.get(j);
       if (!bone) { missing.push(j); continue; }
       bone.getWorldPosition(v);
@@ -240,7 +280,20 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   }
   const solver = createSolver({ setup, restJoints, skin, colliders });
 
-  const bones = solver.jointNames.map((n) => byName.get(n)!);
+  let blendshapes: CharacterBlendshapes | undefined;
+  if (head) {
+    const driver = createBlendshapeDriver(head, solver.jointNames, setup.skinPoints!);
+    const byKey = new Map(driver.shapes.map((n, i) => [shapeKey(n), i]));
+    blendshapes = {
+      driver,
+      targets: kept.map((mesh) => {
+        const map = new Int32Array(mesh.morphTargetInfluences!.length).fill(-1);
+        for (const [n, t] of Object.entries(mesh.morphTargetDictionary ?? {})) map[t] = byKey.get(shapeKey(n)) ?? -1;
+        return { mesh, map };
+      }),
+    };
+  }
+  const bones = head ? [] : solver.jointNames.map((n) => byName.get(n)!);
   const order = bones.map((_, i) => i).sort((a, b) => depth(bones[a]) - depth(bones[b]));
   const rest = new Float64Array(solver.jointNames.length * 3);
   const faceBox = new THREE.Box3();
@@ -251,7 +304,7 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   return {
     entry, root, setup, solver, bones, order,
     restLocal: bones.map((b) => b.position.clone()),
-    rest, faceBox, skinBox, skin, skinMeshes, surfaces: cache,
+    rest, faceBox, skinBox, skin, skinMeshes, surfaces: cache, blendshapes,
   };
 }
 
@@ -263,6 +316,14 @@ const scratchInverse = new THREE.Matrix4();
  * positions[3i..3i+2]. Parents go first, so a joint whose parent is also driven lands right too.
  */
 export function applyPositions(ch: Character, positions: ArrayLike<number>): void {
+  if (ch.blendshapes) {
+    const w = ch.blendshapes.driver.update(positions, ch.rest);
+    for (const { mesh, map } of ch.blendshapes.targets) {
+      const inf = mesh.morphTargetInfluences!;
+      for (let t = 0; t < map.length; t++) inf[t] = map[t] >= 0 ? w[map[t]] : 0;
+    }
+    return;
+  }
   for (const i of ch.order) {
     const bone = ch.bones[i];
     const parent = bone.parent;
@@ -278,5 +339,6 @@ export function applyPositions(ch: Character, positions: ArrayLike<number>): voi
 
 export function applyRest(ch: Character): void {
   ch.bones.forEach((b, i) => b.position.copy(ch.restLocal[i]));
+  for (const { mesh } of ch.blendshapes?.targets ?? []) mesh.morphTargetInfluences!.fill(0);
   ch.root.updateMatrixWorld(true);
 }

@@ -1,7 +1,10 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { inspectImportedRig, MAX_IMPORT_BYTES, type RigDescription } from '@sketch-express/three';
-import { SketchExpressError, type SetupSuggestion } from '@sketch-express/core';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+import { createBvhSurface, describeRig, inspectImportedRig, MAX_IMPORT_BYTES, type RigDescription } from '@sketch-express/three';
+import { SketchExpressError, suggestBlendshapeSetup, type BlendshapeTemplate, type Setup } from '@sketch-express/core';
+import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
+import { gltfName } from './character.ts';
 
 /** A user's model, read and checked, not yet part of the session. */
 export interface ImportedModel {
@@ -9,7 +12,8 @@ export interface ImportedModel {
   byteLength: number;
   root: THREE.Object3D;
   rig: RigDescription;
-  suggestion: SetupSuggestion;
+  /** The auto-setup: by facial joints, or (no facial bones, ARKit blendshapes) by skin points carried over from a bundled character. */
+  suggestion: { setup: Setup; skipped: { joint: string; reason: string }[]; kind: 'joints' | 'blendshapes'; weak: string[] };
 }
 
 const GLB_MAGIC = 0x46546c67; // "glTF"
@@ -17,7 +21,7 @@ const CHUNK_JSON = 0x4e4f534a;
 /** Extensions that need a decoder the app does not ship; without one GLTFLoader cannot read the meshes. */
 const NEEDS_DECODER: Record<string, string> = {
   KHR_draco_mesh_compression: 'Draco mesh compression',
-  EXT_meshopt_compression: 'meshopt compression',
+  EXT_meshopt_compression: '', // three's meshopt decoder is set on the loader
   KHR_texture_basisu: 'Basis Universal (KTX2) textures',
   KHR_mesh_quantization: '', // supported by GLTFLoader
 };
@@ -86,7 +90,7 @@ function asArray(v: unknown): string[] {
  * (skin, facial joints) with a setup proposal. Throws SketchExpressError naming the file; never
  * touches the session.
  */
-export async function importModel(data: ArrayBuffer | Uint8Array, fileName: string): Promise<ImportedModel> {
+export async function importModel(data: ArrayBuffer | Uint8Array, fileName: string, template: BlendshapeTemplate | null = null): Promise<ImportedModel> {
   const bytes = data instanceof Uint8Array ? data : new Uint8Array(data);
   if (bytes.byteLength > MAX_IMPORT_BYTES) {
     fail(fileName, `${(bytes.byteLength / 2 ** 20).toFixed(1)} MiB is over the ${MAX_IMPORT_BYTES / 2 ** 20} MiB limit for imported models`);
@@ -95,7 +99,7 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
   const manager = new THREE.LoadingManager();
   // External images of a .gltf cannot be fetched from a dropped file; posing needs none.
   manager.setURLModifier((url) => (url.startsWith('data:') || url.startsWith('blob:') ? url : BLANK_PNG));
-  const loader = new GLTFLoader(manager);
+  const loader = new GLTFLoader(manager).setMeshoptDecoder(MeshoptDecoder);
   const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;
   let gltf: Awaited<ReturnType<GLTFLoader['parseAsync']>>;
   try {
@@ -104,8 +108,45 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
     fail(fileName, `could not be read as glTF (${e instanceof Error ? e.message : String(e)})`);
   }
   const root = gltf.scene;
-  const { rig, suggestion } = inspectImportedRig(root, bytes.byteLength, fileName);
-  return { fileName, byteLength: bytes.byteLength, root, rig, suggestion };
+  let joints: Error | null = null;
+  try {
+    const { rig, suggestion } = inspectImportedRig(root, bytes.byteLength, fileName);
+    return { fileName, byteLength: bytes.byteLength, root, rig, suggestion: { ...suggestion, kind: 'joints', weak: [] } };
+  } catch (e) {
+    if (!(e instanceof SketchExpressError)) throw e;
+    joints = e;
+  }
+  // No usable facial bones: a head posed by its ARKit blendshapes, when it has them.
+  const meshes: THREE.Mesh[] = [];
+  root.traverse((o) => { if ((o as THREE.Mesh).isMesh) meshes.push(o as THREE.Mesh); });
+  const skin = meshes.reduce<THREE.Mesh | null>((a, m) => (arkitShapeCount(morphsOf(m)) > (a ? arkitShapeCount(morphsOf(a)) : 0) ? m : a), null);
+  if (!skin) {
+    throw new SketchExpressError(`${joints.message}; nor does any mesh have ARKit-named blendshapes (jawOpen, mouthSmileLeft, …) to pose instead`, { file: fileName });
+  }
+  root.updateMatrixWorld(true);
+  return { fileName, byteLength: bytes.byteLength, root, rig: describeRig(root), suggestion: suggestFromBlendshapes([skin], template, fileName) };
+}
+
+/**
+ * The auto-setup of a head posed by blendshapes: the template's setup carried over to points of
+ * its skin (suggestBlendshapeSetup). The skin must be at rest (morph influences 0).
+ */
+export function suggestFromBlendshapes(skin: THREE.Mesh[], template: BlendshapeTemplate | null, fileName: string): ImportedModel['suggestion'] {
+  if (!template) fail(fileName, 'has ARKit blendshapes but no facial joints, and no bundled character with blendshapes is loaded to carry a setup over from');
+  const head = meshBlendshapeHead(skin);
+  let suggestion;
+  try {
+    suggestion = suggestBlendshapeSetup({
+      template,
+      head,
+      surface: createBvhSurface({ positions: head.positions, index: head.index }),
+      skinMesh: gltfName(skin[0]) || null,
+      name: `Auto-setup for ${fileName} (blendshapes)`,
+    });
+  } catch (e) {
+    fail(fileName, (e as Error).message);
+  }
+  return { setup: suggestion.setup, skipped: [], kind: 'blendshapes', weak: suggestion.placed.filter((p) => p.match < 0.8).map((p) => p.joint) };
 }
 
 /** Accepts what automation may pass: bytes, an array of numbers, or base64 text. */

@@ -6,7 +6,7 @@ import {
 import { describeRig, gltfName, MAX_IMPORT_BYTES } from '@sketch-express/three';
 import type { App } from '../app.ts';
 import { applyPositions, applyRest, buildCharacter, type Character } from '../three/character.ts';
-import { importModel } from '../three/import-model.ts';
+import { importModel, suggestFromBlendshapes } from '../three/import-model.ts';
 import { facialJointNames, JointMarkers } from '../three/joint-markers.ts';
 import { CanvasFrames } from './canvas-frames.ts';
 import { forgetImported, keepImported, listImported, readImportedBytes, type ImportedRecord } from '../state/imported-models.ts';
@@ -281,6 +281,22 @@ export class SetupWizard {
   proposeAgain(): void {
     if (!this.owner) return;
     try {
+      if (this.owner.blendshapes) {
+        // A head posed by blendshapes: carry the bundled setup over again (read at rest).
+        const ch = this.owner;
+        applyRest(ch);
+        let b;
+        try {
+          b = suggestFromBlendshapes(ch.skinMeshes, this.app.blendshapeTemplate(), ch.entry.model);
+        } finally {
+          applyPositions(ch, ch.solver.positions);
+        }
+        this.draft = b.setup;
+        this.selected = this.draft.canvases[0]?.id ?? '';
+        this.summary = `${b.setup.canvases.length} canvases on ${Object.keys(b.setup.skinPoints ?? {}).length} skin points (posed through the blendshapes).`;
+        this.apply();
+        return;
+      }
       const s = suggestSetup({ ...this.rigOf(this.owner), name: this.draft.name || `Auto-setup for ${this.owner.entry.name}` });
       this.draft = s.setup;
       this.selected = this.draft.canvases[0]?.id ?? '';
@@ -308,7 +324,7 @@ export class SetupWizard {
     this.app.messages.info(`Reading ${fileName}…`);
     try {
       await this.app.ready; // a file dropped while the cast loads waits for it
-      const model = await importModel(bytes, fileName);
+      const model = await importModel(bytes, fileName, this.app.blendshapeTemplate());
       const taken = new Set([this.app.mainName, ...this.app.characterNames()]);
       const base = fileName.replace(/\.(glb|gltf)$/i, '') || 'Imported';
       let name = base;
@@ -320,7 +336,10 @@ export class SetupWizard {
       (this.app as { modelBytes?: Map<string, Uint8Array> }).modelBytes?.set(name, bytes);
       this.app.addCharacter(ch);
       this.keep({ name, fileName, setup: serializeSetup(ch.setup), savedAt: Date.now() }, bytes);
-      const summary = summarise(model.suggestion.setup, model.suggestion.skipped.length);
+      const summary = model.suggestion.kind === 'blendshapes'
+        ? `${model.suggestion.setup.canvases.length} canvases of the bundled setup, on ${Object.keys(model.suggestion.setup.skinPoints ?? {}).length} skin points: no facial bones, so the face follows your strokes through its ARKit blendshapes.` +
+          (model.suggestion.weak.length ? ` Weakest matches: ${model.suggestion.weak.slice(0, 4).join(', ')}${model.suggestion.weak.length > 4 ? ', …' : ''}.` : '')
+        : summarise(model.suggestion.setup, model.suggestion.skipped.length);
       this.show(summary);
       this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.`);
       return name;
@@ -358,7 +377,7 @@ export class SetupWizard {
       try {
         const bytes = await readImportedBytes(r.name);
         if (!bytes) throw new SketchExpressError('its bytes are gone');
-        const model = await importModel(bytes, r.fileName);
+        const model = await importModel(bytes, r.fileName, this.app.blendshapeTemplate());
         const setup = parseSetup(r.setup, { fileName: `${r.name} setup` });
         const ch = buildCharacter({ name: r.name, model: r.fileName, setup: '(wizard)', description: `Imported from ${r.fileName}` }, model.root, setup);
         model.root.name = r.name;
@@ -398,7 +417,8 @@ export class SetupWizard {
   loadSetupXml(text: string, fileName = 'setup.xml'): void {
     const ch = this.app.mainCharacter;
     const setup = parseSetup(text, { fileName });
-    const missing = findMissingJoints(setup, nodeNames(ch.root));
+    // Skin points are vertices, not nodes: buildCharacter checks them against the skin.
+    const missing = setup.skinPoints ? [] : findMissingJoints(setup, nodeNames(ch.root));
     if (missing.length) {
       const n = missing.reduce((k, m) => k + m.joints.length, 0);
       const list = missing.map((m) => `${m.canvas}: ${m.joints.map((j) => `"${j}"`).join(', ')}`);

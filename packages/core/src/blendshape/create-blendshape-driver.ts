@@ -14,6 +14,24 @@ const NOT_DRAWN = /^eyelook|^tongue|^mouthclose$/;
 const ARKIT_KEYS = new Set(ARKIT_SHAPES.map(shapeKey));
 
 /**
+ * ARKit shapes that undo each other. Fitted freely, a pair can cancel in one axis and add up in
+ * another (jawLeft + jawRight as a second jaw drop), which no animator would key and which moves
+ * teeth and skin apart; the weaker of each pair is held at 0 and the rest refitted.
+ */
+const OPPOSITES: [string, string][] = [
+  ['jawLeft', 'jawRight'],
+  ['mouthLeft', 'mouthRight'],
+  ['mouthSmileLeft', 'mouthFrownLeft'],
+  ['mouthSmileRight', 'mouthFrownRight'],
+  ['eyeBlinkLeft', 'eyeWideLeft'],
+  ['eyeBlinkRight', 'eyeWideRight'],
+  ['browDownLeft', 'browOuterUpLeft'],
+  ['browDownRight', 'browOuterUpRight'],
+  ['mouthPucker', 'mouthStretchLeft'],
+  ['mouthPucker', 'mouthStretchRight'],
+].map(([a, b]) => [shapeKey(a), shapeKey(b)]);
+
+/**
  * What poses a head by blendshapes: the solved joints (skin points) in, the morph-target weights
  * that move the skin there out.
  */
@@ -71,6 +89,9 @@ export function createBlendshapeDriver(
   const fit = createBlendshapeFit(rig, options);
   const displacement = new Float64Array(3 * J);
   const fitted = new Float32Array(use.length);
+  const usedKey = use.map((i) => keys[i]);
+  const pairs = OPPOSITES.map(([a, b]) => [usedKey.indexOf(a), usedKey.indexOf(b)]).filter(([a, b]) => a >= 0 && b >= 0);
+  const locked = new Uint8Array(use.length);
   const weights = new Float32Array(head.shapes.length);
   return {
     shapes: head.shapes.map((s) => s.name),
@@ -79,6 +100,17 @@ export function createBlendshapeDriver(
     update(posed, rest) {
       for (let i = 0; i < 3 * J; i++) displacement[i] = posed[i] - rest[i];
       fit.fit(displacement, fitted, true);
+      let any = false;
+      locked.fill(0);
+      for (const [a, b] of pairs) {
+        if (fitted[a] > 0 && fitted[b] > 0) {
+          const weak = fitted[a] < fitted[b] ? a : b;
+          fitted[weak] = 0;
+          locked[weak] = 1;
+          any = true;
+        }
+      }
+      if (any) fit.fit(displacement, fitted, true, locked);
       for (let k = 0; k < use.length; k++) weights[use[k]] = fitted[k];
       return weights;
     },

@@ -1,5 +1,6 @@
 import { SketchExpressError } from '../errors.ts';
 import type { CaptureRig } from './capture-rig.ts';
+import { createBoxQp } from './solve-box-qp.ts';
 
 export interface FitBlendshapesOptions {
   /** Ridge term relative to the largest diagonal of DᵀD: keeps shapes the joints cannot tell apart small. Default 1e-3. */
@@ -14,14 +15,12 @@ export interface FitBlendshapesOptions {
    * the blendshape's, so by default (0) only X, Y are matched.
    */
   zWeight: number;
-  /** Coordinate-descent sweeps. Default 200. */
-  sweeps: number;
 }
 
 /**
  * A blendshape fit for a CaptureRig: the weights w ∈ [0, 1] (one per rig shape) whose joint
  * displacements Σ w_k · delta_k best match given ones, min ‖W(D w − d)‖² + λ‖w‖² + μ Σ w (W
- * weighs Z, μ favours few shapes), solved by projected coordinate descent on the normal equations
+ * weighs Z, μ favours few shapes), solved exactly by a box-constrained active-set method (solveBoxQp) on the normal equations
  * (DᵀW²D is shapes × shapes, built once). The inverse of
  * what captureToAnimation reads: a pose, solved on the character, as ARKit coefficients.
  */
@@ -30,16 +29,16 @@ export interface BlendshapeFit {
   /**
    * Weights for joint displacements (x,y,z per joint, the rig's joint order); `out` is reused when
    * given. `warm`: start from the weights already in `out` (a previous fit) — the same optimum
-   * (the problem is strictly convex), reached in a few sweeps when the displacements changed
-   * little, as between two pointer events.
+   * (the problem is strictly convex and solved exactly), reached in fewer active-set steps when
+   * the displacements changed little, as between two pointer events. `locked[a]` ≠ 0 holds
+   * weight a at 0.
    */
-  fit(displacements: ArrayLike<number>, out?: Float32Array, warm?: boolean): Float32Array;
+  fit(displacements: ArrayLike<number>, out?: Float32Array, warm?: boolean, locked?: ArrayLike<number>): Float32Array;
 }
 
 export function createBlendshapeFit(rig: CaptureRig, options: Partial<FitBlendshapesOptions> = {}): BlendshapeFit {
   const S = rig.shapes.length;
   const N = S ? rig.deltas.length / S : 0; // 3 × joints
-  const sweeps = options.sweeps ?? 200;
   const zw = options.zWeight ?? 0;
   const axis = (i: number) => (i % 3 === 2 ? zw * zw : 1);
   const G = new Float64Array(S * S);
@@ -55,29 +54,21 @@ export function createBlendshapeFit(rig: CaptureRig, options: Partial<FitBlendsh
   const lambda = (options.regularization ?? 1e-3) * maxDiag;
   const mu = (options.sparsity ?? 2e-3) * maxDiag;
   const rhs = new Float64Array(S);
+  const H = G.slice();
+  // a hair of ridge even when none is asked for: a shape that moves no joint must not make H singular
+  for (let a = 0; a < S; a++) H[a * S + a] += Math.max(lambda, 1e-12 * maxDiag) || 1e-30;
+  const qp = createBoxQp(S);
   return {
     shapes: rig.shapes,
-    fit(d, out = new Float32Array(S), warm = false) {
+    fit(d, out = new Float32Array(S), warm = false, locked) {
       if (d.length !== N) throw new SketchExpressError(`fitBlendshapes: ${d.length} displacement values; expected ${N} (x, y, z per joint)`);
       for (let a = 0; a < S; a++) {
         let r = 0;
         for (let i = 0; i < N; i++) r += axis(i) * rig.deltas[a * N + i] * d[i];
         rhs[a] = r - mu / 2;
-        if (!warm || !(out[a] >= 0 && out[a] <= 1)) out[a] = 0;
+        if (!warm) out[a] = 0;
       }
-      for (let sweep = 0; sweep < sweeps; sweep++) {
-        let change = 0;
-        for (let a = 0; a < S; a++) {
-          const diag = G[a * S + a] + lambda;
-          if (!(diag > 0)) continue;
-          let r = rhs[a];
-          for (let b = 0; b < S; b++) if (b !== a) r -= G[a * S + b] * out[b];
-          const w = Math.min(1, Math.max(0, r / diag));
-          change = Math.max(change, Math.abs(w - out[a]));
-          out[a] = w;
-        }
-        if (change < 1e-6) break;
-      }
+      qp.solve(H, rhs, out, locked);
       return out;
     },
   };

@@ -1,0 +1,139 @@
+// End-to-end: a head with ARKit blendshapes and no bones (like a face-capture or avatar head) is
+// imported, set up by carrying the bundled setup over, and follows the strokes through its morph
+// weights; poses from the bundled cast apply to it, and it comes back after a reload.
+// Screenshots: packages/app/test/output/blendshape-*.png.
+import { mkdirSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Browser, Page } from 'playwright-core';
+import { meshopt } from '@gltf-transform/functions';
+import { MeshoptEncoder } from 'meshoptimizer';
+import { createIO, readModelBytes } from '../../cli/src/model/read-model.ts';
+import { REPO_ROOT } from '../../cli/src/repo-root.ts';
+import { stripToBlendshapeHead } from '../../cli/test/blendshape-head.ts';
+// @ts-expect-error -- plain JS helper shared with the benchmark
+import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
+
+type Joints = Record<string, [number, number, number]>;
+interface CanvasInfo { id: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }
+
+const source = characterSource() as { query: string; dev: boolean } | null;
+const skip = !chromiumAvailable() ? 'no /usr/bin/chromium (apt-get install -y chromium)'
+  : !source || source.dev ? 'needs the bundled cast (assets/characters/index.json; npm run build:characters)' : '';
+if (skip) console.warn(`blendshape head e2e tests skipped: ${skip}`);
+
+const out = join(import.meta.dirname, 'output');
+mkdirSync(out, { recursive: true });
+
+describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
+  let server: { url: string; close(): Promise<void> };
+  let chrome: { browser: Browser; close(): Promise<void> };
+  let page: Page;
+  let glb: Uint8Array;
+  const errors: string[] = [];
+  const api = <T>(fn: string, ...args: unknown[]): Promise<T> =>
+    page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+  const shot = (name: string) => page.screenshot({ path: join(out, `blendshape-${name}.png`) });
+  /** The drawing window re-lays out one frame after the side column changes (ResizeObserver). */
+  const settle = () => page.evaluate(() => new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(r, 50)))));
+  const drawStroke = async (c: CanvasInfo, f: (u: number) => [number, number]) => {
+    const { x, y, width: w, height: h } = c.rect;
+    const at = (u: number) => { const [a, b] = f(u); return [x + w * a, y + h * b] as const; };
+    await page.mouse.move(...at(0));
+    await page.mouse.down();
+    for (let i = 1; i <= 24; i++) await page.mouse.move(...at(i / 24));
+    await page.mouse.up();
+  };
+
+  beforeAll(async () => {
+    const file = join(REPO_ROOT, 'assets/characters/milo.glb');
+    const m = await readModelBytes(new Uint8Array(readFileSync(file)), file);
+    glb = await (await createIO()).writeBinary(stripToBlendshapeHead(m.document));
+    server = await startApp({ dev: false });
+    chrome = await launchBrowser();
+    page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 } });
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(server.url);
+    await page.waitForFunction(() => (window as any).sketchExpress);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+  });
+
+  afterAll(async () => {
+    await chrome?.close();
+    await server?.close();
+  });
+
+  it('imports the head, carries the bundled setup over, and smiles through its blendshapes; Ava smiles along', async () => {
+    const name = await api<string>('importModel', Buffer.from(glb).toString('base64'), 'milo-arkit.glb');
+    expect(name).toBe('milo-arkit');
+    expect((await api<{ kind: string; text: string }[]>('messages')).at(-1)!.text)
+      .toMatch(/^Imported milo-arkit\.glb as "milo-arkit"\. 12 canvases of the bundled setup, on 40 skin points: no facial bones, so the face follows your strokes through its ARKit blendshapes\./);
+    await page.click('#wiz-done');
+    await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(false);
+    await settle();
+    expect(await api<string>('getSetup')).toMatch(/<joint name="lips\.L" vertex="\d+"\/>/);
+    await shot('1-imported');
+
+    const upper = (await api<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+    expect(upper.jointNames).toEqual(['lips.R', 'lip.T.R.001', 'lip.T.R', 'lip.T', 'lip.T.L', 'lip.T.L.001', 'lips.L']);
+    const rest = await api<Joints>('getJointPositions');
+    expect(Object.values(await api<Record<string, number>>('getBlendshapeWeights')).every((w) => w === 0)).toBe(true);
+    const avaRest = await api<Joints>('getJointPositions', 'Ava');
+    await drawStroke(upper, (u) => [0.02 + 0.96 * u, 0.1 + 0.55 * Math.sin(Math.PI * u)]);
+    const smile = await api<Joints>('getJointPositions');
+    for (const corner of ['lips.L', 'lips.R']) expect(smile[corner][1]).toBeGreaterThan(rest[corner][1]);
+    await expect.poll(async () => (await api<Record<string, number>>('getBlendshapeWeights')).mouthSmileLeft).toBeGreaterThan(0.2);
+    const w = await api<Record<string, number>>('getBlendshapeWeights');
+    expect(w.mouthSmileRight).toBeGreaterThan(0.2);
+    expect(w.eyeLookUpLeft).toBeUndefined();
+    // The bone rig in the retargeting view takes the same stroke: same canvases, same joint names.
+    await expect.poll(async () => {
+      const ava = await api<Joints>('getJointPositions', 'Ava');
+      return Math.min(...['lips.L', 'lips.R'].map((j) => ava[j][1] - avaRest[j][1]));
+    }).toBeGreaterThan(5e-4);
+    await shot('2-smile');
+    expect(errors).toEqual([]);
+  });
+
+  it('a meshopt-compressed head (gltfpack output) imports too', async () => {
+    const m = await readModelBytes(glb, 'milo-arkit.glb');
+    await MeshoptEncoder.ready;
+    await m.document.transform(meshopt({ encoder: MeshoptEncoder, level: 'medium' }));
+    const packed = await (await createIO()).writeBinary(m.document);
+    const name = await api<string>('importModel', Buffer.from(packed).toString('base64'), 'milo-packed.glb');
+    expect(name).toBe('milo-packed');
+    await page.click('#wiz-done');
+    await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(false);
+    await settle();
+    const upper = (await api<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+    // The smile drawn before is still on the upper lip: a stroke starting on its first edit point
+    // would drag that point, so clear the canvas first.
+    await page.locator('#canvas-select').selectOption('upperLip');
+    await page.click('#clear-canvas');
+    await drawStroke(upper, (u) => [0.02 + 0.96 * u, 0.1 + 0.55 * Math.sin(Math.PI * u)]);
+    await shot('packed');
+    await expect.poll(async () => (await api<Record<string, number>>('getBlendshapeWeights')).mouthSmileLeft).toBeGreaterThan(0.2);
+    await api('setCharacter', 'milo-arkit');
+    expect(errors).toEqual([]);
+  });
+
+  it('a pose made on a bone character applies, and the head comes back after a reload', async () => {
+    await api('setCharacter', 'Ava');
+    const lid = (await api<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLidL')!;
+    await drawStroke(lid, (u) => [0.02 + 0.96 * u, 0.95]); // close the left eye
+    const pose = await api<unknown>('getPose');
+    await api('setCharacter', 'milo-arkit');
+    await api('loadPose', pose);
+    await expect.poll(async () => (await api<Record<string, number>>('getBlendshapeWeights')).eyeBlinkLeft).toBeGreaterThan(0.5);
+    await shot('3-blink-from-ava');
+    await api('save');
+    await page.reload();
+    await page.waitForFunction(() => (window as any).sketchExpress);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+    await expect.poll(() => api<string>('getCharacter'), { timeout: 30_000 }).toBe('milo-arkit');
+    await expect.poll(async () => (await api<Record<string, number>>('getBlendshapeWeights')).eyeBlinkLeft ?? 0).toBeGreaterThan(0.5);
+    await shot('4-after-reload');
+    expect(errors).toEqual([]);
+  });
+});
