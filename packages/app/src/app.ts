@@ -1249,7 +1249,7 @@ export class App {
         const doc = this.doc;
         // Sampled on the main solver with the doc's collision switches, so the clip shows what the app shows.
         const solver = {
-          setup: s.setup, jointNames: s.jointNames, positions: s.positions, faceSize: s.faceSize,
+          setup: s.setup, jointNames: s.jointNames, positions: s.positions, restPositions: s.restPositions, faceSize: s.faceSize,
           loadPose: s.loadPose, solve: s.solve, neutralEditPoints: s.neutralEditPoints, getCanvasOptions: s.getCanvasOptions,
           reset: () => {
             s.reset();

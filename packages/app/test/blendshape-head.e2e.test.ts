@@ -136,4 +136,20 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     await shot('4-after-reload');
     expect(errors).toEqual([]);
   });
+
+  it('keys export as a GLB whose clip animates the morph weights', async () => {
+    await api('setCharacter', 'milo-arkit');
+    await api('addKey', 0); // the wink
+    await page.click('#reset-face');
+    await api('setTime', 1);
+    await api('addKey', 1);
+    const r = await api<{ channels: string[]; samples: number; durationSec: number; morphTargets: string[] }>('exportGlb');
+    expect(r.channels).toContain('skin'); // a weights channel on the skin (and teeth, tongue with same-named targets)
+    expect(r.samples).toBe(31);
+    expect(r.durationSec).toBeCloseTo(1, 6);
+    expect(r.morphTargets).toEqual([]);
+    const refused = await page.evaluate(() => (window as any).sketchExpress.exportGlb({ blendshapes: 'keys' }).then(() => '', (e: Error) => e.message));
+    expect(refused).toMatch(/is posed by its own blendshapes: the clip animates their weights/);
+    expect(errors).toEqual([]);
+  });
 });

@@ -17,7 +17,7 @@ export interface ExportGlbResult {
   fps: number;
   samples: number;
   durationSec: number;
-  /** Joints with a translation channel. */
+  /** Joints with a translation channel (bone rigs), or nodes with a morph-weights channel (heads posed by blendshapes). */
   channels: string[];
   morphTargets: string[];
 }
@@ -33,23 +33,33 @@ const MOVE_TOLERANCE = 1e-6;
 export async function exportAnimatedGlb(
   model: { url: string; bytes?: Uint8Array | null },
   setup: Setup,
-  solver: AnimationSolver & { faceSize: number },
+  solver: AnimationSolver & { faceSize: number; restPositions: Float64Array },
   animation: Animation,
   currentPose: Pose,
   options: ExportGlbOptions,
 ): Promise<ExportGlbResult> {
   const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
-  const [{ WebIO, Logger }, { addAnimationClip, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
+  const [{ WebIO, Logger }, { ALL_EXTENSIONS }, { MeshoptDecoder, MeshoptEncoder }, { addAnimationClip, addFittedBlendshapeClip, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
     import('@gltf-transform/core'),
+    import('@gltf-transform/extensions'),
+    import('meshoptimizer'),
     import('@sketch-express/three/gltf'),
   ]);
+  if (setup.skinPoints && options.blendshapes !== 'none') {
+    throw new SketchExpressError(`${file} is posed by its own blendshapes: the clip animates their weights, so there are no key poses to add as morph targets (choose "No shapes")`);
+  }
+  await Promise.all([MeshoptDecoder.ready, MeshoptEncoder.ready]);
   let bytes = model.bytes ?? null;
   if (!bytes) {
     const res = await fetch(model.url).catch(() => null);
     if (!res?.ok) throw new SketchExpressError(`${file}: the model could not be read again for export (${res ? `HTTP ${res.status}` : 'network error'}); a character imported from a file must be imported again in this session`);
     bytes = new Uint8Array(await res.arrayBuffer());
   }
-  const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR));
+  // Every extension glTF-Transform knows is kept, meshopt-compressed imports included.
+  const io = new WebIO()
+    .setLogger(new Logger(Logger.Verbosity.ERROR))
+    .registerExtensions(ALL_EXTENSIONS)
+    .registerDependencies({ 'meshopt.decoder': MeshoptDecoder, 'meshopt.encoder': MeshoptEncoder });
   let document: Document;
   try {
     // GLB, or a .gltf with its buffers embedded as data: URIs (what the importer accepts).
@@ -61,7 +71,10 @@ export async function exportAnimatedGlb(
   const gltf = describeDocument(document, file);
   const samples = sampleAnimation(animation, solver);
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
-  const clip = addAnimationClip(gltf, samples, animation.name || 'animation', tolerance);
+  const name = animation.name || 'animation';
+  const clip = setup.skinPoints
+    ? (({ name: n, samples: k, durationSec, nodes }) => ({ name: n, samples: k, durationSec, channels: nodes }))(addFittedBlendshapeClip(gltf, setup, solver.restPositions, samples, name))
+    : addAnimationClip(gltf, samples, name, tolerance);
 
   let morphTargets: string[] = [];
   if (options.blendshapes !== 'none') {

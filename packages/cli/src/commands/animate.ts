@@ -6,7 +6,6 @@ import {
   Z_MODES,
   MAX_ANIMATION_FPS,
   type Animation,
-  type AnimationSamples,
   type Setup,
   type SolverOptions,
   type ZMode,
@@ -14,10 +13,10 @@ import {
 import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
-import { addAnimationClip, addBlendshapeClip, createModelBlendshapeDriver } from '@sketch-express/three/gltf';
+import { addAnimationClip, addFittedBlendshapeClip } from '@sketch-express/three/gltf';
 import { addKeyMorphTargets } from '@sketch-express/three/gltf';
 import { createModelSolver } from '@sketch-express/three/gltf';
-import { createIO, findSkinMesh, type Model } from '../model/read-model.ts';
+import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { posedPositions, TRANSFER_HINT } from './solve.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
@@ -149,7 +148,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
   if (setup.skinPoints && o.blendshapes) {
     throw new SketchExpressError(`${file}: --blendshapes keys adds key poses as morph targets of a bone rig; this head is posed by its own blendshapes, whose weights the clip animates`, { file });
   }
-  const clip = setup.skinPoints ? blendshapeClip(model, setup, solver.jointNames, solver.restPositions, samples, clipName) : addAnimationClip(model, samples, clipName, tolerance);
+  const clip = setup.skinPoints ? addFittedBlendshapeClip(model, setup, solver.restPositions, samples, clipName) : addAnimationClip(model, samples, clipName, tolerance);
 
   let morphTargets: string[] = [];
   if (o.blendshapes) {
@@ -183,17 +182,6 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     morphTargets,
     bytes: bytes.byteLength,
   };
-}
-
-/** A head posed by blendshapes: every sample's solved skin points fitted to weights, as one weights channel per mesh. */
-function blendshapeClip(model: Model, setup: Setup, jointNames: readonly string[], rest: Float64Array, samples: AnimationSamples, name: string) {
-  const driver = createModelBlendshapeDriver(model, setup, jointNames);
-  const F = samples.timesSec.length;
-  const S = driver.shapes.length;
-  const J = jointNames.length;
-  const weights = new Float32Array(F * S);
-  for (let f = 0; f < F; f++) weights.set(driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), rest), f * S);
-  return addBlendshapeClip(model, samples.timesSec, driver.shapes, weights, name);
 }
 
 function summary(r: AnimateResult): string {

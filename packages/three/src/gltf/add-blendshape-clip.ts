@@ -1,6 +1,8 @@
 import type { Node } from '@gltf-transform/core';
+import type { AnimationSamples, Setup } from '@sketch-express/core';
 import type { Model } from './describe-document.ts';
 import { meshesWithShapes } from './apply-blendshape-weights.ts';
+import { createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
 
 export interface BlendshapeClipReport {
   name: string;
@@ -52,4 +54,19 @@ export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, sha
     nodes.push(node.getName());
   }
   return { name, samples: keep.length, durationSec: keep.length ? times[keep.length - 1] : 0, nodes };
+}
+
+/**
+ * A sampled animation of a head posed by blendshapes (a skin-point setup) as a weights clip:
+ * every sample's solved skin points fitted to morph weights (createBlendshapeDriver), then
+ * addBlendshapeClip. `rest` is the solver's rest positions (flat, samples.jointNames order).
+ */
+export function addFittedBlendshapeClip(model: Model, setup: Setup, rest: ArrayLike<number>, samples: AnimationSamples, name: string): BlendshapeClipReport {
+  const driver = createModelBlendshapeDriver(model, setup, samples.jointNames);
+  const F = samples.timesSec.length;
+  const S = driver.shapes.length;
+  const J = samples.jointNames.length;
+  const weights = new Float32Array(F * S);
+  for (let f = 0; f < F; f++) weights.set(driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), rest), f * S);
+  return addBlendshapeClip(model, samples.timesSec, driver.shapes, weights, name);
 }

@@ -9,4 +9,4 @@ export { readCaptureRig } from './read-capture-rig.ts';
 export { findBlendshapeMesh, readBlendshapeHead, targetNames } from './read-blendshape-head.ts';
 export { skinPointRest, createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
 export { applyBlendshapeWeights, meshesWithShapes } from './apply-blendshape-weights.ts';
-export { addBlendshapeClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';
+export { addBlendshapeClip, addFittedBlendshapeClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';
