@@ -8,6 +8,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { meshopt } from '@gltf-transform/functions';
+import { validateBytes } from 'gltf-validator';
 import { MeshoptEncoder } from 'meshoptimizer';
 import { createIO, readModelBytes } from '../../cli/src/model/read-model.ts';
 import { REPO_ROOT } from '../../cli/src/repo-root.ts';
@@ -148,6 +149,14 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     expect(r.samples).toBe(31);
     expect(r.durationSec).toBeCloseTo(1, 6);
     expect(r.morphTargets).toEqual([]);
+    // The meshopt-packed import exports too (decoded, written uncompressed) and passes the validator.
+    await api('setCharacter', 'milo-packed');
+    const packed = await api<{ url: string; channels: string[] }>('exportGlb');
+    expect(packed.channels).toContain('skin');
+    const bytes = new Uint8Array(await page.evaluate(async (url) => Array.from(new Uint8Array(await (await fetch(url)).arrayBuffer())), packed.url));
+    const report = await validateBytes(bytes, { maxIssues: 20 });
+    expect(report.issues.numErrors, JSON.stringify(report.issues.messages.slice(0, 3))).toBe(0);
+    await api('setCharacter', 'milo-arkit');
     const refused = await page.evaluate(() => (window as any).sketchExpress.exportGlb({ blendshapes: 'keys' }).then(() => '', (e: Error) => e.message));
     expect(refused).toMatch(/is posed by its own blendshapes: the clip animates their weights/);
     expect(errors).toEqual([]);

@@ -1,5 +1,6 @@
 import { sampleAnimation, SketchExpressError, type Animation, type AnimationSolver, type Pose, type Setup, type Vec3 } from '@sketch-express/core';
 import type { Document } from '@gltf-transform/core';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 // The clip and blendshape layout is the CLI's (`sketch-express animate`): both use the same
 // glTF-Transform helpers from @sketch-express/three/gltf, so the app's export and the CLI's are the
 // same file for the same animation. That entry is imported lazily, on the first export.
@@ -39,27 +40,27 @@ export async function exportAnimatedGlb(
   options: ExportGlbOptions,
 ): Promise<ExportGlbResult> {
   const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
-  const [{ WebIO, Logger }, { ALL_EXTENSIONS }, { MeshoptDecoder, MeshoptEncoder }, { addAnimationClip, addFittedBlendshapeClip, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
+  const [{ WebIO, Logger }, { ALL_EXTENSIONS }, { addAnimationClip, addFittedBlendshapeClip, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
     import('@gltf-transform/core'),
     import('@gltf-transform/extensions'),
-    import('meshoptimizer'),
     import('@sketch-express/three/gltf'),
   ]);
   if (setup.skinPoints && options.blendshapes !== 'none') {
     throw new SketchExpressError(`${file} is posed by its own blendshapes: the clip animates their weights, so there are no key poses to add as morph targets (choose "No shapes")`);
   }
-  await Promise.all([MeshoptDecoder.ready, MeshoptEncoder.ready]);
+  await MeshoptDecoder.ready;
   let bytes = model.bytes ?? null;
   if (!bytes) {
     const res = await fetch(model.url).catch(() => null);
     if (!res?.ok) throw new SketchExpressError(`${file}: the model could not be read again for export (${res ? `HTTP ${res.status}` : 'network error'}); a character imported from a file must be imported again in this session`);
     bytes = new Uint8Array(await res.arrayBuffer());
   }
-  // Every extension glTF-Transform knows is kept, meshopt-compressed imports included.
+  // Every extension glTF-Transform knows is kept. A meshopt-compressed import is read with three's
+  // decoder (already loaded for the import) and written uncompressed: no encoder ships with the app.
   const io = new WebIO()
     .setLogger(new Logger(Logger.Verbosity.ERROR))
     .registerExtensions(ALL_EXTENSIONS)
-    .registerDependencies({ 'meshopt.decoder': MeshoptDecoder, 'meshopt.encoder': MeshoptEncoder });
+    .registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
   let document: Document;
   try {
     // GLB, or a .gltf with its buffers embedded as data: URIs (what the importer accepts).
@@ -100,6 +101,7 @@ export async function exportAnimatedGlb(
     solver.reset();
     morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), poses, tolerance).names;
   }
+  for (const e of document.getRoot().listExtensionsUsed()) if (e.extensionName === 'EXT_meshopt_compression') e.dispose();
   const out = await io.writeBinary(document);
   return { bytes: out, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };
 }
