@@ -13,6 +13,7 @@ import { MeshoptEncoder } from 'meshoptimizer';
 import { createIO, readModelBytes } from '../../cli/src/model/read-model.ts';
 import { REPO_ROOT } from '../../cli/src/repo-root.ts';
 import { stripToBlendshapeHead } from '../../cli/test/blendshape-head.ts';
+import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -36,16 +37,8 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
   const api = <T>(fn: string, ...args: unknown[]): Promise<T> =>
     page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
   const shot = (name: string) => page.screenshot({ path: join(out, `blendshape-${name}.png`) });
-  /** The drawing window re-lays out one frame after the side column changes (ResizeObserver). */
-  const settle = () => page.evaluate(() => new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(r, 50)))));
-  const drawStroke = async (c: CanvasInfo, f: (u: number) => [number, number]) => {
-    const { x, y, width: w, height: h } = c.rect;
-    const at = (u: number) => { const [a, b] = f(u); return [x + w * a, y + h * b] as const; };
-    await page.mouse.move(...at(0));
-    await page.mouse.down();
-    for (let i = 1; i <= 24; i++) await page.mouse.move(...at(i / 24));
-    await page.mouse.up();
-  };
+  const settle = () => settleFrames(page);
+  const drawStroke = (c: CanvasInfo, f: (u: number) => [number, number]) => drawOnCanvas(page, c, f);
 
   beforeAll(async () => {
     const file = join(REPO_ROOT, 'assets/characters/milo.glb');

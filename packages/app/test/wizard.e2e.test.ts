@@ -9,6 +9,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { FIXTURES } from '../../cli/test/fixtures.ts';
+import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -76,17 +77,9 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
   const shot = (name: string) => page.screenshot({ path: join(out, `wizard-${name}.png`) });
   const lastError = async () => (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'error').at(-1)?.text ?? '';
   const canvases = () => api<CanvasInfo[]>('getCanvases');
-  /** The drawing window re-lays out one frame after the side column changes (ResizeObserver). */
-  const settle = () => page.evaluate(() => new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(r, 50)))));
+  const settle = () => settleFrames(page);
 
-  const drawStroke = async (c: CanvasInfo, f: (u: number) => [number, number]) => {
-    const { x, y, width: w, height: h } = c.rect;
-    const at = (u: number) => { const [a, b] = f(u); return [x + w * a, y + h * b] as const; };
-    await page.mouse.move(...at(0));
-    await page.mouse.down();
-    for (let i = 1; i <= 24; i++) await page.mouse.move(...at(i / 24));
-    await page.mouse.up();
-  };
+  const drawStroke = (c: CanvasInfo, f: (u: number) => [number, number]) => drawOnCanvas(page, c, f);
   const moved = (a: Joints, b: Joints, names: string[]) => Math.max(...names.map((n) => Math.hypot(a[n][0] - b[n][0], a[n][1] - b[n][1], a[n][2] - b[n][2])));
 
   /** The session a user would lose: the pose and the pose library. */

@@ -5,6 +5,8 @@
  *     three's built-in brute-force raycast, in the same run, as the baseline.
  * (d) heap bytes allocated per incremental event, with the real surfaces and with their answers
  *     replayed from a tape (what the engine itself allocates).
+ * (e) a head posed by blendshapes: the same character stripped of its bones and set up on skin
+ *     points; its incremental event also fits the morph weights (createBlendshapeDriver).
  * Model: the default bundled character when present, else the MakeHuman rig from ../shared.
  */
 import { existsSync, readFileSync } from 'node:fs';
@@ -12,8 +14,10 @@ import { join } from 'node:path';
 import { PerformanceObserver } from 'node:perf_hooks';
 import { setFlagsFromString } from 'node:v8';
 import { runInNewContext } from 'node:vm';
-import { parseSetup, type Solver } from '@sketch-express/core';
-import { createModelSolver } from '@sketch-express/three/gltf';
+import { parseSetup, suggestBlendshapeSetup, type Solver } from '@sketch-express/core';
+import { createBvhSurface } from '@sketch-express/three';
+import { createModelBlendshapeDriver, createModelSolver, findSkinMesh, readBlendshapeHead } from '@sketch-express/three/gltf';
+import { stripToBlendshapeHead } from '../test/blendshape-head.ts';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 import { createSurfaceTape } from './replay-surface.ts';
@@ -125,12 +129,36 @@ for (const name of recorded.jointNames) {
   for (let k = 0; k < 3; k++) if (a[3 * j + k] !== b[3 * j + k]) throw new Error(`bench: the replayed solve differs from the recorded one at joint ${name}`);
 }
 
+// (e) The same head without bones, posed through its blendshapes (when it has ARKit ones).
+let blend: { solveOnly: number[]; withFit: number[]; shapes: number; allocFit: number } | null = null;
+try {
+  const skin = findSkinMesh(model, setup.skinMesh);
+  const template = { setup, rest: model.joints, head: readBlendshapeHead(model, skin) };
+  const headModel = await readModelBytes(new Uint8Array(readFileSync(modelFile)), modelFile);
+  stripToBlendshapeHead(headModel.document);
+  const headSkin = findSkinMesh(headModel, setup.skinMesh);
+  const suggestion = suggestBlendshapeSetup({ template, head: readBlendshapeHead(headModel, headSkin), surface: createBvhSurface(headSkin), skinMesh: headSkin.name });
+  const bsSolver = createModelSolver(headModel, suggestion.setup);
+  const driver = createModelBlendshapeDriver(headModel, suggestion.setup, bsSolver.jointNames);
+  const solveOnly = time((i) => penEvent(bsSolver, i), 5000);
+  const withFit = time((i) => { penEvent(bsSolver, i); driver.update(bsSolver.positions, bsSolver.restPositions); }, 5000);
+  const h0 = process.memoryUsage().heapUsed;
+  for (let i = 0; i < 200; i++) driver.update(bsSolver.positions, bsSolver.restPositions);
+  blend = { solveOnly, withFit, shapes: driver.fitted.length, allocFit: (process.memoryUsage().heapUsed - h0) / 200 };
+} catch (e) {
+  console.log(`(e) skipped: ${(e as Error).message}`);
+}
+
 const joints = setup.canvases.reduce((s, c) => s + c.jointNames.length, 0);
 const skinTris = Math.max(...model.meshes.map((m) => m.index.length / 3));
 const rows = [
   ['incremental (1 canvas, ' + busiest.jointNames.length + ' joints)', incremental],
   [`full (${setup.canvases.length} canvases, ${joints} joints)`, full],
   ['full, three brute-force raycast', naiveFull],
+  ...(blend ? [
+    ['blendshape head: incremental, solve only', blend.solveOnly],
+    [`blendshape head: incremental + fit (${blend.shapes} shapes)`, blend.withFit],
+  ] as const : []),
 ] as const;
 console.log(`model ${modelFile.replace(REPO_ROOT + '/', '')} (${skinTris} skin triangles), setup ${setupFile.replace(REPO_ROOT + '/', '')}`);
 console.log('case'.padEnd(44) + 'p50 µs'.padStart(12) + 'p99 µs'.padStart(12) + 'runs'.padStart(8));
@@ -141,6 +169,7 @@ const speedup = percentile(naiveFull, 50) / percentile(full, 50);
 console.log(`speedup (brute-force full p50 / BVH full p50): ${speedup.toFixed(0)}×`);
 console.log(`heap allocated per incremental event: ${allocEngine.toFixed(0)} B in the engine (surface answers replayed), ` +
   `${allocReal.toFixed(0)} B with three-mesh-bvh's raycastFirst (~${queriesPerEvent.toFixed(1)} surface queries per event)`);
+if (blend) console.log(`heap allocated per blendshape fit: ${blend.allocFit.toFixed(0)} B (no collection in the window assumed; a rough figure)`);
 if (json) {
   console.log(
     JSON.stringify({
@@ -149,6 +178,7 @@ if (json) {
       naiveFullUs: { p50: percentile(naiveFull, 50) },
       speedup,
       allocBytesPerEvent: { engine: allocEngine, withBvh: allocReal },
+      ...(blend ? { blendshapeHeadUs: { solveP50: percentile(blend.solveOnly, 50), withFitP50: percentile(blend.withFit, 50), withFitP99: percentile(blend.withFit, 99) } } : {}),
     }),
   );
 }
