@@ -14,7 +14,7 @@ export interface BlendshapeClipReport {
 
 /**
  * Adds a glTF animation clip of morph-target weights: per node whose mesh has targets named like
- * `shapes`, one `weights` channel (LINEAR, shared time input) with every target's weight at every
+ * `shapes` and whose weights move, one `weights` channel (LINEAR, shared time input) with every target's weight at every
  * sample — the glTF way to animate blendshapes, which three.js, Blender and game engines play.
  * `weights` is samples × shapes, row-major. A clip of the same name is replaced.
  */
@@ -37,17 +37,26 @@ export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, sha
   const clip = doc.createAnimation(name);
   const nodes: string[] = [];
   const meshes = meshesWithShapes(model, shapes);
+  const tracks: { node: Node; out: Float32Array; moves: boolean }[] = [];
   for (const node of root.listNodes()) {
     const entry = meshes.find((m) => m.mesh === node.getMesh());
     if (!entry) continue;
     const T = entry.map.length;
     const out = new Float32Array(keep.length * T);
+    let moves = false;
     keep.forEach((f, s) => {
       for (let t = 0; t < T; t++) {
         const i = entry.map[t];
         out[s * T + t] = i >= 0 ? weights[f * S + i] : 0;
+        if (out[s * T + t] !== 0) moves = true;
       }
     });
+    tracks.push({ node, out, moves });
+  }
+  // Meshes whose weights stay 0 (eyes with only gaze targets) get no channel; glTF needs one, so a
+  // still clip keeps the first.
+  const kept = tracks.some((t) => t.moves) ? tracks.filter((t) => t.moves) : tracks.slice(0, 1);
+  for (const { node, out } of kept) {
     const output = doc.createAccessor(`${name}.${node.getName()}.weights`).setType('SCALAR').setArray(out).setBuffer(buffer);
     const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
     clip.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(node as Node).setTargetPath('weights').setSampler(sampler));
