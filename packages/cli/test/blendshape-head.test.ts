@@ -154,6 +154,30 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     expect(keys.stderr).toMatch(/--blendshapes keys adds key poses as morph targets of a bone rig; this head is posed by its own blendshapes/);
   });
 
+  it('a face capture goes round through the head\'s own blendshapes almost unchanged (mocap, then the fit)', async () => {
+    if (!existsSync(join(dir, 'bs.xml'))) await runCli(['setup', 'suggest', pip, '--out', 'bs.xml'], dir);
+    const rows = ['time,JawOpen,MouthSmileLeft,MouthSmileRight,EyeBlinkLeft'];
+    for (let f = 0; f <= 30; f++) {
+      const s = Math.sin((Math.PI * f) / 30) ** 2;
+      rows.push(`${(f / 30).toFixed(4)},${(0.6 * s).toFixed(4)},${(0.7 * s).toFixed(4)},${(0.7 * s).toFixed(4)},${s.toFixed(4)}`);
+    }
+    writeFileSync(join(dir, 'take.csv'), rows.join('\n'));
+    const m = await runCli(['mocap', 'take.csv', '--model', pip, '--setup', 'bs.xml', '--out', 'take.json'], dir);
+    expect(m.code).toBe(0);
+    const anim = JSON.parse(readFileSync(join(dir, 'take.json'), 'utf8')) as { keys: { time: number; pose: unknown }[] };
+    const mid = anim.keys.find((k) => Math.abs(k.time - 0.5) < 1e-6)!;
+    writeFileSync(join(dir, 'mid.json'), JSON.stringify(mid.pose));
+    const r = await runCli(['solve', '--model', pip, '--setup', 'bs.xml', '--pose', 'mid.json', '--json'], dir);
+    expect(r.code).toBe(0);
+    const w = JSON.parse(r.stdout).blendshapes as Record<string, number>;
+    // measured 0.58, 0.65, 0.65
+    expect(Math.abs(w.jawOpen - 0.6)).toBeLessThan(0.08);
+    expect(Math.abs(w.mouthSmileLeft - 0.7)).toBeLessThan(0.08);
+    expect(Math.abs(w.mouthSmileRight - 0.7)).toBeLessThan(0.08);
+    expect(w.eyeBlinkLeft).toBeGreaterThan(0.9);
+    expect(w.eyeBlinkRight).toBeLessThan(0.1);
+  });
+
   it('a setup of skin points on a mesh with fewer vertices is refused, naming the joint and the vertex', async () => {
     const all = readFileSync(SETUP, 'utf8').replace(/<joint name="([^"]+)"\/>/g, '<joint name="$1" vertex="1"/>');
     writeFileSync(join(dir, 'far.xml'), all.replace('<joint name="jaw" vertex="1"/>', '<joint name="jaw" vertex="999999"/>'));
