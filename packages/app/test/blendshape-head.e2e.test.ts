@@ -63,6 +63,19 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     expect(name).toBe('milo-arkit');
     expect((await api<{ kind: string; text: string }[]>('messages')).at(-1)!.text)
       .toMatch(/^Imported milo-arkit\.glb as "milo-arkit"\. 12 canvases of the bundled setup, on 40 skin points: no facial bones, so the face follows your strokes through its ARKit blendshapes\./);
+    // The wizard shows the skin points as markers; a click on the skin adds a point to the
+    // selected canvas (the nearest vertex), a click on its marker takes it away again.
+    expect((await api<string[]>('setupPickableJoints')).length).toBe(40);
+    await page.locator('#canvas-select').selectOption('nose');
+    const view = (await page.locator('#face-view').boundingBox())!;
+    const at = { x: view.x + view.width / 2, y: view.y + view.height * 0.52 };
+    await page.mouse.click(at.x, at.y);
+    const added = /<canvas id="nose"[\s\S]*?<\/canvas>/.exec(await api<string>('getSetup'))![0];
+    expect(added).toMatch(/<joint name="skin\.\d+" vertex="\d+"\/>\s*<\/canvas>/);
+    expect(await api<string[]>('setupPickableJoints')).toHaveLength(41);
+    await shot('1b-skin-point');
+    await page.mouse.click(at.x, at.y);
+    expect(/<canvas id="nose"[\s\S]*?<\/canvas>/.exec(await api<string>('getSetup'))![0]).not.toMatch(/skin\./);
     await page.click('#wiz-done');
     await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(false);
     await settle();

@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createBvhSurface, type SurfaceMesh } from '@sketch-express/three';
-import { createBlendshapeDriver, createSolver, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type Setup, type Solver, type Surface } from '@sketch-express/core';
+import { createBlendshapeDriver, createSolver, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
 /** One entry of assets/characters/index.json. */
@@ -44,6 +44,8 @@ export interface Character {
 
 export interface CharacterBlendshapes {
   driver: BlendshapeDriver;
+  /** The skin at rest and its shapes (world space); vertex i of the skin-point setup is positions[3i..]. */
+  head: BlendshapeHead;
   /** Every mesh with targets named like the driver's shapes (skin, teeth, tongue): target t ← driver weight map[t], -1 = none. */
   targets: { mesh: THREE.Mesh; map: Int32Array }[];
 }
@@ -286,6 +288,7 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     const byKey = new Map(driver.shapes.map((n, i) => [shapeKey(n), i]));
     blendshapes = {
       driver,
+      head,
       targets: kept.map((mesh) => {
         const map = new Int32Array(mesh.morphTargetInfluences!.length).fill(-1);
         for (const [n, t] of Object.entries(mesh.morphTargetDictionary ?? {})) map[t] = byKey.get(shapeKey(n)) ?? -1;

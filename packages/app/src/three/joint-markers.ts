@@ -20,9 +20,18 @@ export class JointMarkers {
   readonly names: string[];
   private readonly bones: THREE.Object3D[];
 
-  /** `names`: which joints to show (those under the head for a full-body rig). */
-  constructor(root: THREE.Object3D, names: string[]) {
+  /**
+   * `names`: which joints to show (those under the head for a full-body rig). `points`: markers
+   * at fixed world positions instead of nodes (the skin points of a head posed by blendshapes).
+   */
+  constructor(root: THREE.Object3D, names: string[], points?: Map<string, THREE.Vector3>) {
     const byName = new Map<string, THREE.Object3D>();
+    for (const [n, p] of points ?? []) {
+      const o = new THREE.Object3D();
+      o.position.copy(p);
+      o.updateMatrixWorld(true);
+      byName.set(n, o);
+    }
     root.traverse((o) => { const n = gltfName(o); if (n && !byName.has(n)) byName.set(n, o); });
     this.names = names.filter((n) => byName.has(n));
     this.bones = this.names.map((n) => byName.get(n)!);

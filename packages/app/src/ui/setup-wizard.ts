@@ -1,4 +1,4 @@
-import type * as THREE from 'three';
+import * as THREE from 'three';
 import {
   CANVAS_DEFAULTS, findMissingJoints, mirrorCanvas, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
   type Canvas, type RigJoint, type Setup, type ZMode,
@@ -100,7 +100,48 @@ export class SetupWizard {
     this.problems = [];
     if (!this.draft.canvases.some((c) => c.id === this.selected)) this.selected = this.app.selectedCanvas || this.draft.canvases[0]?.id || '';
     this.markers?.dispose();
-    this.markers = new JointMarkers(ch.root, facialJointNames(this.rigOf(ch).joints));
+    this.markers = ch.blendshapes ? this.skinPointMarkers(ch) : new JointMarkers(ch.root, facialJointNames(this.rigOf(ch).joints));
+  }
+
+  // ---- skin points (a head posed by blendshapes has no joints to pick: points of its skin) -----
+
+  /** Markers at the draft's skin points, at rest. */
+  private skinPointMarkers(ch: Character): JointMarkers {
+    const points = new Map<string, THREE.Vector3>();
+    const P = ch.blendshapes!.head.positions;
+    for (const [name, v] of Object.entries(this.draft.skinPoints ?? {})) {
+      if (3 * v + 2 < P.length) points.set(name, new THREE.Vector3(P[3 * v], P[3 * v + 1], P[3 * v + 2]));
+    }
+    return new JointMarkers(ch.root, [...points.keys()], points);
+  }
+
+  /**
+   * A click on the skin of a head posed by blendshapes: the nearest vertex of the hit triangle
+   * becomes a skin point (`skin.<vertex>`) of the selected canvas, or leaves it if it is one.
+   */
+  private pickSkinPoint(clientX: number, clientY: number, rect: DOMRect): boolean {
+    const ch = this.owner;
+    if (!ch?.blendshapes) return false;
+    const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    const ray = new THREE.Raycaster();
+    ray.setFromCamera(ndc, this.app.faceViewCamera);
+    const hit = ray.intersectObjects(ch.skinMeshes, false)[0];
+    if (!hit?.face) return false;
+    const mesh = hit.object as THREE.Mesh;
+    let offset = 0;
+    for (const m of ch.skinMeshes) {
+      if (m === mesh) break;
+      offset += m.geometry.getAttribute('position').count;
+    }
+    const P = ch.blendshapes.head.positions;
+    const d = (i: number) => Math.hypot(P[3 * (offset + i)] - hit.point.x, P[3 * (offset + i) + 1] - hit.point.y, P[3 * (offset + i) + 2] - hit.point.z);
+    const local = [hit.face.a, hit.face.b, hit.face.c].reduce((a, b) => (d(b) < d(a) ? b : a));
+    const vertex = offset + local;
+    const points = (this.draft.skinPoints ??= {});
+    const name = Object.keys(points).find((n) => points[n] === vertex) ?? `skin.${vertex}`;
+    points[name] = vertex;
+    this.toggleJoint(name);
+    return true;
   }
 
   private appChanged(): void {
@@ -147,6 +188,11 @@ export class SetupWizard {
   apply(): boolean {
     const setup = structuredClone(this.draft);
     setup.canvases = setup.canvases.filter((c) => c.jointNames.length > 0);
+    if (setup.skinPoints) {
+      // Only the skin points some canvas uses go into the setup (a removed one stays pickable in the draft).
+      const used = new Set(setup.canvases.flatMap((c) => c.jointNames));
+      setup.skinPoints = Object.fromEntries(Object.entries(setup.skinPoints).filter(([n]) => used.has(n)));
+    }
     const ids = new Set(setup.canvases.map((c) => c.id));
     for (const c of setup.canvases) if (c.mirror && !ids.has(c.mirror)) c.mirror = null;
     if (setup.canvases.length === 0) {
@@ -160,6 +206,11 @@ export class SetupWizard {
       this.keepSetup(this.owner);
       this.problems = [];
       if (ids.has(this.selected)) this.app.selectCanvas(this.selected);
+      if (this.owner.blendshapes) {
+        // skin points come and go with the draft: their markers too
+        this.markers?.dispose();
+        this.markers = this.skinPointMarkers(this.owner);
+      }
       return true;
     } catch (e) {
       this.problems = [describe(e)];
@@ -208,7 +259,7 @@ export class SetupWizard {
     if (!c || !this.owner) return;
     let twin: Canvas;
     try {
-      twin = mirrorCanvas(c, this.draft, nodeNames(this.owner.root));
+      twin = mirrorCanvas(c, this.draft, this.owner.blendshapes ? Object.keys(this.draft.skinPoints ?? {}) : nodeNames(this.owner.root));
     } catch (e) {
       this.app.messages.error(describe(e));
       return;
@@ -260,7 +311,10 @@ export class SetupWizard {
   private sortJoints(): void {
     const c = this.canvas();
     if (!c || !this.owner) return;
-    const x = new Map(this.rigOf(this.owner).joints.map((j) => [j.name, j.position[0]]));
+    const P = this.owner.blendshapes?.head.positions;
+    const x = P
+      ? new Map(Object.entries(this.draft.skinPoints ?? {}).map(([n, v]) => [n, P[3 * v]]))
+      : new Map(this.rigOf(this.owner).joints.map((j) => [j.name, j.position[0]]));
     c.jointNames.sort((a, b) => (x.get(a) ?? 0) - (x.get(b) ?? 0));
     this.apply();
   }
@@ -494,6 +548,7 @@ export class SetupWizard {
       if (Math.hypot(e.clientX - d.x, e.clientY - d.y) > CLICK_SLOP_CSS) return;
       const name = this.markers.pick(e.clientX, e.clientY, this.app.faceViewCamera, view.getBoundingClientRect());
       if (name) this.toggleJoint(name);
+      else this.pickSkinPoint(e.clientX, e.clientY, view.getBoundingClientRect());
     });
     view.addEventListener('pointermove', (e) => {
       if (!this.open || !this.markers || e.buttons) { tip.hidden = true; return; }
