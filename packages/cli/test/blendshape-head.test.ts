@@ -2,9 +2,9 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { validateBytes } from 'gltf-validator';
-import { meshopt } from '@gltf-transform/functions';
-import { MeshoptEncoder } from 'meshoptimizer';
-import { parseSetup, suggestBlendshapeSetup, type Setup } from '@sketch-express/core';
+import { meshopt, simplify, weld } from '@gltf-transform/functions';
+import { MeshoptEncoder, MeshoptSimplifier } from 'meshoptimizer';
+import { parseSetup, serializeSetup, suggestBlendshapeSetup, type Setup } from '@sketch-express/core';
 import { createBvhSurface } from '@sketch-express/three';
 import { findSkinMesh, readBlendshapeHead } from '@sketch-express/three/gltf';
 import { createIO, readModelBytes, type Model } from '../src/model/read-model.ts';
@@ -68,11 +68,37 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
       return Math.hypot(j[0] - p.position[0], j[1] - p.position[1], j[2] - p.position[2]) * 1000;
     });
     expect(s.placed.length).toBe(setup.canvases.reduce((n, c) => n + c.jointNames.length, 0));
-    expect(mm.reduce((a, b) => a + b, 0) / mm.length).toBeLessThan(5);
+    expect(mm.reduce((a, b) => a + b, 0) / mm.length).toBeLessThan(4); // measured 2.6
     const lips = s.placed.filter((p) => p.canvas === 'upperLip' || p.canvas === 'lowerLip');
     for (const p of lips) expect(p.match).toBeGreaterThan(0.9);
     expect(new Set(s.placed.map((p) => p.vertex)).size).toBe(s.placed.length);
     expect(s.setup.canvases.map((c) => c.id)).toEqual(setup.canvases.map((c) => c.id));
+  });
+
+  it('another topology: the head decimated to 40% of its vertices still gets its skin points and smiles', async () => {
+    const m = await load(pip);
+    await MeshoptSimplifier.ready;
+    await m.document.transform(weld(), simplify({ simplifier: MeshoptSimplifier, ratio: 0.4, error: 0.002 }));
+    const file = join(dir, 'pip-decimated.glb');
+    writeFileSync(file, await (await createIO()).writeBinary(m.document));
+    const low = await load(file);
+    expect(findSkinMesh(low, 'skin').positions.length / 3).toBeLessThan(0.5 * (findSkinMesh(pipModel, 'skin').positions.length / 3));
+    const sug = await runCli(['setup', 'suggest', file, '--json'], dir);
+    expect(sug.code).toBe(0);
+    const placed = JSON.parse(sug.stdout).placed as { joint: string; position: number[] }[];
+    const rigged = await load(character('pip'));
+    const mm = placed.map((p) => {
+      const j = rigged.joints.get(p.joint)!;
+      return Math.hypot(j[0] - p.position[0], j[1] - p.position[1], j[2] - p.position[2]) * 1000;
+    });
+    expect(mm.reduce((a, b) => a + b, 0) / mm.length).toBeLessThan(7); // measured 5.6
+    const setup = JSON.parse(sug.stdout).setup as Setup;
+    writeFileSync(join(dir, 'low.xml'), serializeSetup(setup));
+    writeFileSync(join(dir, 'smile-low.json'), JSON.stringify(smileStrokes(setup)));
+    const r = await runCli(['solve', '--model', file, '--setup', 'low.xml', '--strokes', 'smile-low.json', '--json'], dir);
+    expect(r.code).toBe(0);
+    const w = JSON.parse(r.stdout).blendshapes as Record<string, number>;
+    expect(Math.min(w.mouthSmileLeft, w.mouthSmileRight)).toBeGreaterThan(0.2);
   });
 
   it('setup suggest → solve a smile: weights for both smiles, the lip corners rise, the GLB carries them', async () => {

@@ -53,9 +53,9 @@ export const MIN_SHARED_SHAPES = 6;
  *
  * Each template joint becomes a skin point of the head, found in three steps:
  * 1. per canvas, a map of the template's X, Y to the head's, fitted on landmarks the shapes
- *    give on both heads: the centroid of what each of the canvas's most relevant shapes moves
- *    (per side for one-sided canvases), ridge-regressed towards the two faces' overall scale so a
- *    canvas with landmarks in a line still gets a sane map;
+ *    give on both heads: the centroid and the 10–90% extent of what each of the canvas's most
+ *    relevant shapes moves (per side for one-sided canvases), ridge-regressed towards the two
+ *    faces' overall scale so a canvas with landmarks in a line still gets a sane map;
  * 2. the mapped point cast onto the head's skin from the front;
  * 3. among the vertices near the hit, the one whose motion under the shared shapes is most like
  *    the template joint's (cosine of the two displacement signatures), nearer ones preferred —
@@ -130,8 +130,10 @@ export function suggestBlendshapeSetup(input: SuggestBlendshapeSetupInput): Blen
       .filter((s) => tCentroids[s][side] && hCentroids[s][side]);
     const from = top.map((s) => tCentroids[s][side]!);
     const to = top.map((s) => hCentroids[s][side]!);
-    const mapX = fitAxis(from.map((p) => p[0]), to.map((p) => p[0]), gx, tc[0], hc[0], tBox.max[0] - tBox.min[0]);
-    const mapY = fitAxis(from.map((p) => p[1]), to.map((p) => p[1]), gy, tc[1], hc[1], tBox.max[1] - tBox.min[1]);
+    // centroid and extent of each shape's region, per axis: three landmark pairs per shape
+    const axis = (l: number[][], k: number) => l.flatMap((p) => [p[k], p[2 + k], p[4 + k]]);
+    const mapX = fitAxis(axis(from, 0), axis(to, 0), gx, tc[0], hc[0], tBox.max[0] - tBox.min[0]);
+    const mapY = fitAxis(axis(from, 1), axis(to, 1), gy, tc[1], hc[1], tBox.max[1] - tBox.min[1]);
 
     c.jointNames.forEach((name, i) => {
       const x = mapX(rest[i][0]);
@@ -210,13 +212,18 @@ function norm(a: Float64Array): number {
 }
 
 /**
- * Per shape, the displacement-weighted centroid (x, y) of the vertices it moves by at least 30%
- * of its largest displacement there: [both sides, x < centre, x > centre], null where it moves nothing.
+ * Per shape and side ([both sides, x < centre, x > centre]; null where it moves nothing), the
+ * landmarks of what it moves by at least 30% of its largest displacement there: the
+ * displacement-weighted centroid, and the 10% and 90% quantiles of x and of y (the region's
+ * extent, robust to a stray vertex) — flat [cx, cy, x10, y10, x90, y90].
  */
-function centroids(positions: ArrayLike<number>, shapes: ArrayLike<number>[], cx: number): ([number, number] | null)[][] {
+function centroids(positions: ArrayLike<number>, shapes: ArrayLike<number>[], cx: number): (number[] | null)[][] {
   const n = Math.floor(positions.length / 3);
+  const xs: number[] = [];
+  const ys: number[] = [];
+  const q = (a: number[], f: number) => a[Math.min(a.length - 1, Math.floor(f * a.length))];
   return shapes.map((d) => {
-    const out: ([number, number] | null)[] = [];
+    const out: (number[] | null)[] = [];
     for (let side = 0; side < 3; side++) {
       const inSide = (v: number) => side === 0 || (side === 1 ? positions[3 * v] < cx : positions[3 * v] > cx);
       let peak = 0;
@@ -226,6 +233,8 @@ function centroids(positions: ArrayLike<number>, shapes: ArrayLike<number>[], cx
         continue;
       }
       let w = 0, x = 0, y = 0;
+      xs.length = 0;
+      ys.length = 0;
       for (let v = 0; v < n; v++) {
         if (!inSide(v)) continue;
         const m = Math.hypot(d[3 * v], d[3 * v + 1], d[3 * v + 2]);
@@ -233,8 +242,12 @@ function centroids(positions: ArrayLike<number>, shapes: ArrayLike<number>[], cx
         w += m;
         x += m * positions[3 * v];
         y += m * positions[3 * v + 1];
+        xs.push(positions[3 * v]);
+        ys.push(positions[3 * v + 1]);
       }
-      out.push([x / w, y / w]);
+      xs.sort((a, b) => a - b);
+      ys.sort((a, b) => a - b);
+      out.push([x / w, y / w, q(xs, 0.1), q(ys, 0.1), q(xs, 0.9), q(ys, 0.9)]);
     }
     return out;
   });
