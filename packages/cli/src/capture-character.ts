@@ -3,7 +3,7 @@ import { createModelSolver, readCaptureRig, type Model } from '@sketch-express/t
 import { defaultCharacter } from './commands/characters.ts';
 import { UsageError, type CliIO } from './io.ts';
 import { loadModel, loadSetup } from './load.ts';
-import { findSkinMesh } from './model/read-model.ts';
+import { findSetupSkin } from '@sketch-express/three/gltf';
 
 /** --model and --setup go together; neither means the default character. Checked before any file is read. */
 export function checkCaptureCharacterFlags(command: string, values: { model?: string; setup?: string }): void {
@@ -20,7 +20,7 @@ export async function loadCaptureCharacter(io: CliIO, values: { model?: string; 
   const setup = await loadSetup(io, files.setup, model);
   const solver = createModelSolver(model, setup);
   try {
-    return { modelFile: files.model, model, solver, rig: readCaptureRig(model, findSkinMesh(model, setup.skinMesh), solver.restPositions) };
+    return { modelFile: files.model, model, solver, rig: readCaptureRig(model, findSetupSkin(model, setup), solver.restPositions) };
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
     throw new SketchExpressError(`${e.message} (give --model and --setup of one, or leave them out for the default character)`, { file: files.model });

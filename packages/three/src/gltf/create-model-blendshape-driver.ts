@@ -1,6 +1,18 @@
 import { createBlendshapeDriver, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Vec3 } from '@sketch-express/core';
-import { findSkinMesh, type Model } from './describe-document.ts';
-import { readBlendshapeHead } from './read-blendshape-head.ts';
+import { findSkinMesh, type Model, type ModelMesh } from './describe-document.ts';
+import { findBlendshapeMesh, readBlendshapeHead } from './read-blendshape-head.ts';
+
+/**
+ * The setup's skin mesh: the one it names; else, for skin points, the mesh with most ARKit
+ * blendshapes (an unnamed head on an unnamed body); else the largest skinned mesh.
+ */
+export function findSetupSkin(model: Model, setup: Setup): ModelMesh {
+  if (!setup.skinMesh && setup.skinPoints) {
+    const head = findBlendshapeMesh(model);
+    if (head) return head;
+  }
+  return findSkinMesh(model, setup.skinMesh);
+}
 
 /**
  * Rest positions of a setup's skin points (`setup.skinPoints`): each joint is a vertex of the
@@ -8,7 +20,7 @@ import { readBlendshapeHead } from './read-blendshape-head.ts';
  * out of range (a setup made for another mesh).
  */
 export function skinPointRest(model: Model, setup: Setup): Map<string, Vec3> {
-  const skin = findSkinMesh(model, setup.skinMesh);
+  const skin = findSetupSkin(model, setup);
   const n = skin.positions.length / 3;
   const out = new Map<string, Vec3>();
   for (const [name, v] of Object.entries(setup.skinPoints ?? {})) {
@@ -26,7 +38,7 @@ export function skinPointRest(model: Model, setup: Setup): Map<string, Vec3> {
 /** The driver that poses a model through its skin's blendshapes, for a skin-point setup and its solver's joint order. */
 export function createModelBlendshapeDriver(model: Model, setup: Setup, jointNames: readonly string[], head?: BlendshapeHead): BlendshapeDriver {
   if (!setup.skinPoints) throw new SketchExpressError(`${model.file}: the setup poses bones, not skin points; there is nothing to drive by blendshapes`, { file: model.file });
-  const skin = findSkinMesh(model, setup.skinMesh);
+  const skin = findSetupSkin(model, setup);
   try {
     return createBlendshapeDriver(head ?? readBlendshapeHead(model, skin), jointNames, setup.skinPoints);
   } catch (e) {

@@ -1,7 +1,7 @@
 import { createSolver, type Setup, type Solver, type SolverOptions, type Surface } from '@sketch-express/core';
 import { createBvhSurface } from '../create-bvh-surface.ts';
-import { findSkinMesh, type Model } from './describe-document.ts';
-import { skinPointRest } from './create-model-blendshape-driver.ts';
+import type { Model } from './describe-document.ts';
+import { findSetupSkin, skinPointRest } from './create-model-blendshape-driver.ts';
 
 export interface ModelSurfaceOptions {
   /** false = three's brute-force raycast (the benchmark baseline). Default true. */
@@ -17,7 +17,7 @@ export interface ModelSurfaceOptions {
  */
 export function createModelSolver(model: Model, setup: Setup, options: Partial<SolverOptions> = {}, surfaces: ModelSurfaceOptions = {}): Solver {
   const { bvh = true, wrap = (s: Surface) => s } = surfaces;
-  const skinMesh = findSkinMesh(model, setup.skinMesh);
+  const skinMesh = findSetupSkin(model, setup);
   const skin = wrap(createBvhSurface(skinMesh, { bvh }), skinMesh.name);
   const colliders: Record<string, Surface> = {};
   for (const c of setup.canvases) {

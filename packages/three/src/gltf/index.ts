@@ -7,6 +7,6 @@ export { addAnimationClip, type AnimationClipReport } from './add-animation-clip
 export { addKeyMorphTargets, type MorphTargetReport } from './add-key-morph-targets.ts';
 export { readCaptureRig } from './read-capture-rig.ts';
 export { findBlendshapeMesh, readBlendshapeHead, targetNames } from './read-blendshape-head.ts';
-export { skinPointRest, createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
+export { findSetupSkin, skinPointRest, createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
 export { applyBlendshapeWeights, meshesWithShapes } from './apply-blendshape-weights.ts';
 export { addBlendshapeClip, addFittedBlendshapeClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';
