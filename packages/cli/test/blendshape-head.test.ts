@@ -174,6 +174,17 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     expect(values[0 * T + smile]).toBe(0);
     expect(values[10 * T + smile]).toBeCloseTo(solved.mouthSmileLeft, 3);
     expect(values[20 * T + smile]).toBe(0);
+    // The ARKit CSV of the same animation on this head carries the same weights (its own driver's).
+    const csv = await runCli(['blendshapes', '--animation', 'anim.json', '--model', pip, '--setup', 'bs.xml', '--out', 'anim.csv', '--fps', '10'], dir);
+    expect(csv.code).toBe(0);
+    const lines = readFileSync(join(dir, 'anim.csv'), 'utf8').trim().split('\n');
+    const header = lines[0].split(',');
+    const row = lines[11].split(',');
+    expect(row[0]).toBe('00:00:01:00.000');
+    expect(Number(row[header.indexOf('MouthSmileLeft')])).toBeCloseTo(solved.mouthSmileLeft, 4);
+    // all 52 ARKit columns, as Live Link Face writes them; gaze is never fitted, so 0
+    expect(header.filter((h) => /^EyeLook/.test(h))).toHaveLength(8);
+    for (const l of lines.slice(1)) for (const [i, h] of header.entries()) if (/^EyeLook/.test(h)) expect(Number(l.split(',')[i])).toBe(0);
     // --blendshapes keys means key poses as new morph targets, for bone rigs only
     const keys = await runCli(['animate', '--model', pip, '--setup', 'bs.xml', '--animation', 'anim.json', '--out', 'k.glb', '--blendshapes', 'keys'], dir);
     expect(keys.code).toBe(1);

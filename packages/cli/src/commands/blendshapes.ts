@@ -3,6 +3,7 @@ import { parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 import { TRANSFER_HINT } from './solve.ts';
+import { createModelBlendshapeDriver } from '@sketch-express/three/gltf';
 
 export const BLENDSHAPES_USAGE = `sketch-express blendshapes --animation A.json --out weights.csv [--model M.glb --setup S.xml]
     [--fps N] [--transfer] [--json]`;
@@ -32,7 +33,9 @@ export async function blendshapesCommand(argv: string[], io: CliIO): Promise<num
   const { modelFile, model, solver, rig } = await loadCaptureCharacter(io, values);
   let capture;
   try {
-    capture = animationToCapture(animation, solver, rig, { fps, transfer: !!values.transfer });
+    // A head posed by blendshapes writes the weights its own driver gives (what its GLB animates).
+    const driver = solver.setup.skinPoints ? createModelBlendshapeDriver(model, solver.setup, solver.jointNames) : undefined;
+    capture = animationToCapture(animation, solver, rig, { fps, transfer: !!values.transfer }, driver);
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
     throw new SketchExpressError(`${animationFile}: ${e.message}${values.transfer ? '' : TRANSFER_HINT}`, { file: animationFile });

@@ -3,6 +3,9 @@ import { sampleAnimation, type AnimationSolver } from '../animation/sample-anima
 import type { CaptureRig } from './capture-rig.ts';
 import type { FaceCapture } from './face-capture.ts';
 import { createBlendshapeFit, type FitBlendshapesOptions } from './fit-blendshapes.ts';
+import { ARKIT_SHAPES } from './face-capture.ts';
+import { shapeKey } from '../blendshape/blendshape-head.ts';
+import type { BlendshapeDriver } from '../blendshape/create-blendshape-driver.ts';
 
 export interface AnimationToCaptureOptions extends FitBlendshapesOptions {
   /** Frames per second of the capture. Default: the animation's. */
@@ -17,18 +20,27 @@ export interface AnimationToCaptureOptions extends FitBlendshapesOptions {
  * solved on a character that has the blendshapes (sampleAnimation), and the weights that best
  * reproduce its joints' displacements are fitted (createBlendshapeFit). Only frames on the frame
  * grid are kept (an importer expects whole timecode frames).
+ *
+ * With a `driver` (a head posed by blendshapes, whose setup is skin points), the weights are the
+ * driver's — exactly what the head shows and its GLB animates — for its ARKit-named shapes,
+ * written with the ARKit spelling (mouthSmile_L → mouthSmileLeft).
  */
 export function animationToCapture(
   animation: Animation,
   solver: AnimationSolver & { restPositions: Float64Array },
   rig: CaptureRig,
   options: Partial<AnimationToCaptureOptions> = {},
+  driver?: Pick<BlendshapeDriver, 'shapes' | 'update'>,
 ): FaceCapture {
   const fps = options.fps ?? animation.fps;
   const samples = sampleAnimation(animation, solver, { fps, transfer: options.transfer });
   const J = samples.jointNames.length;
-  const fit = createBlendshapeFit(rig, options);
-  const S = rig.shapes.length;
+  const fit = driver ? null : createBlendshapeFit(rig, options);
+  const canonical = new Map(ARKIT_SHAPES.map((n) => [shapeKey(n), n]));
+  // driver shapes → ARKit names (others, such as visemes, are not written)
+  const columns = driver ? driver.shapes.map((n, i) => [i, canonical.get(shapeKey(n))] as const).filter((c): c is readonly [number, string] => !!c[1]) : [];
+  const shapes = driver ? columns.map((c) => c[1]) : rig.shapes.slice();
+  const S = shapes.length;
   const frames: number[] = [];
   // Frames are k / fps; a key's own time (stored to the µs) stands in for the frame it is on.
   samples.timesSec.forEach((t, f) => { if (Math.abs(t * fps - Math.round(t * fps)) <= 2e-6 * fps) frames.push(f); });
@@ -37,12 +49,17 @@ export function animationToCapture(
   const d = new Float64Array(3 * J);
   const w = new Float32Array(S);
   frames.forEach((f, r) => {
-    for (let i = 0; i < 3 * J; i++) d[i] = samples.positions[3 * J * f + i] - solver.restPositions[i];
-    fit.fit(d, w);
-    weights.set(w, r * S);
+    if (driver) {
+      const dw = driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), solver.restPositions);
+      columns.forEach(([i], c) => (weights[r * S + c] = dw[i]));
+    } else {
+      for (let i = 0; i < 3 * J; i++) d[i] = samples.positions[3 * J * f + i] - solver.restPositions[i];
+      fit!.fit(d, w);
+      weights.set(w, r * S);
+    }
     times[r] = Math.round(samples.timesSec[f] * fps) / fps;
   });
-  return { times, shapes: rig.shapes.slice(), weights, fps, ignored: [], clamped: 0 };
+  return { times, shapes, weights, fps, ignored: [], clamped: 0 };
 }
 
 /** Live Link Face's head and eye rotation columns, written as 0 (the curves do not move them). */
