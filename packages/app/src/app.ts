@@ -605,7 +605,8 @@ export class App {
     const on = this.captureCharacter('no character here has blendshapes (morph targets) to fit ARKit weights with');
     let capture;
     try {
-      capture = animationToCapture(animation, on.solver, characterCaptureRig(on), { transfer: true });
+      // a head posed by blendshapes writes its own driver's weights: what it shows and exports
+      capture = animationToCapture(animation, on.solver, characterCaptureRig(on), { transfer: true }, on.blendshapes?.driver);
     } finally {
       this.sync(on); // sampling solved every frame on it and left it at rest
     }

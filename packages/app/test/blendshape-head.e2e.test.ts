@@ -163,6 +163,19 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     const report = await validateBytes(bytes, { maxIssues: 20 });
     expect(report.issues.numErrors, JSON.stringify(report.issues.messages.slice(0, 3))).toBe(0);
     await api('setCharacter', 'milo-arkit');
+    // A face capture reads through the head's own blendshapes (not another character's).
+    const take = ['time,JawOpen,EyeBlinkLeft'];
+    for (let f = 0; f <= 30; f++) take.push(`${(f / 30).toFixed(4)},${(0.6 * Math.sin((Math.PI * f) / 30) ** 2).toFixed(4)},${(Math.sin((Math.PI * f) / 30) ** 2).toFixed(4)}`);
+    const logBefore = (await api<unknown[]>('messages')).length;
+    await page.setInputFiles('#tl-upload', { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(take.join('\n')) });
+    await page.waitForFunction((from) => (window as any).sketchExpress.messages().slice(from).some((m: any) => /^(Loaded|Could not load) .*take\.csv/.test(m.text)), logBefore);
+    expect((await api<{ kind: string; text: string }[]>('messages')).at(-1)!.text).toMatch(/^Loaded the face capture take\.csv: \d+ keys at 30 fps, read on milo-arkit's blendshapes \(2 of the capture's 2\)/);
+    await api('setTime', 0.5);
+    await expect.poll(async () => (await api<Record<string, number>>('getBlendshapeWeights')).eyeBlinkLeft).toBeGreaterThan(0.9);
+    const jaw = (await api<Record<string, number>>('getBlendshapeWeights')).jawOpen;
+    expect(Math.abs(jaw - 0.6)).toBeLessThan(0.1);
+    await shot('5-capture');
+    await api('undo'); // the capture load
     const refused = await page.evaluate(() => (window as any).sketchExpress.exportGlb({ blendshapes: 'keys' }).then(() => '', (e: Error) => e.message));
     expect(refused).toMatch(/is posed by its own blendshapes: the clip animates their weights/);
     expect(errors).toEqual([]);

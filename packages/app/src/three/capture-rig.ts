@@ -6,7 +6,25 @@ const rigs = new WeakMap<Character, CaptureRig>();
 
 /** Whether a face capture can be read on this character: its skin has named morph targets. */
 export function hasCaptureShapes(ch: Character): boolean {
-  return ch.skinMeshes.every((m) => ch.surfaces.morphs?.has(m));
+  return !!ch.blendshapes || ch.skinMeshes.every((m) => ch.surfaces.morphs?.has(m));
+}
+
+/** A head posed by blendshapes: its shapes' displacements at its skin points, read from the head it was built with. */
+function skinPointCaptureRig(ch: Character): CaptureRig {
+  const { head } = ch.blendshapes!;
+  const names = ch.solver.jointNames;
+  const J = names.length;
+  const anchors = { vertices: new Uint32Array(3 * J), weights: new Float64Array(3 * J), distance: new Float64Array(J) };
+  names.forEach((n, j) => {
+    anchors.vertices.fill(ch.setup.skinPoints![n], 3 * j, 3 * j + 3);
+    anchors.weights[3 * j] = 1;
+  });
+  return createCaptureRig(anchors, head.shapes.map((s) => s.name), (shape, vertex, out) => {
+    const d = head.shapes[shape].deltas;
+    out[0] = d[3 * vertex];
+    out[1] = d[3 * vertex + 1];
+    out[2] = d[3 * vertex + 2];
+  });
 }
 
 /**
@@ -21,6 +39,11 @@ export function characterCaptureRig(ch: Character): CaptureRig {
   if (cached) return cached;
   if (!hasCaptureShapes(ch)) {
     throw new SketchExpressError(`${ch.entry.name} has no blendshapes (morph targets) to read a face capture with`);
+  }
+  if (ch.blendshapes) {
+    const rig = skinPointCaptureRig(ch);
+    rigs.set(ch, rig);
+    return rig;
   }
   const meshes = ch.skinMeshes;
   const stash = meshes.map((m) => ch.surfaces.morphs!.get(m)!);
