@@ -81,9 +81,14 @@ describe('parseSetup', () => {
 
   it('fuzz (seed 99): truncations and byte flips of a valid setup never crash with anything but SketchExpressError', () => {
     const full = serializeSetup(parseSetup(MINIMAL));
+    // and of one posing skin points
+    const skin = full.replace(/<joint name="([^"]+)"\/>/g, (_, n: string) => `<joint name="${n}" vertex="${n.length * 37}"/>`);
+    expect(parseSetup(skin).skinPoints).toBeTruthy();
     fc.assert(
       fc.property(fc.integer({ min: 0, max: full.length }), fc.integer({ min: 0, max: full.length - 1 }), fc.integer({ min: 32, max: 126 }), (cut, at, ch) => {
         const variants = [full.slice(0, cut), full.slice(0, at) + String.fromCharCode(ch) + full.slice(at + 1)];
+        const k = Math.min(at, skin.length - 1);
+        variants.push(skin.slice(0, Math.min(cut, skin.length)), skin.slice(0, k) + String.fromCharCode(ch) + skin.slice(k + 1));
         for (const v of variants) {
           try {
             parseSetup(v);
@@ -131,7 +136,14 @@ const setupArb: fc.Arbitrary<Setup> = fc
     drawingWindow: { width: 1000, height: 1000 },
     skinMesh: 'skin',
     canvases,
-  }));
+  }))
+  // half of them pose skin points (a head posed by blendshapes): every joint a vertex
+  .chain((s) => fc.tuple(fc.constant(s), fc.boolean(), fc.array(fc.nat(1_000_000), { minLength: 30, maxLength: 30 })))
+  .map(([s, skin, vertices]) => {
+    if (!skin) return s;
+    const names = s.canvases.flatMap((c) => c.jointNames);
+    return { ...s, skinPoints: Object.fromEntries(names.map((n, i) => [n, vertices[i]])) };
+  });
 
 describe('serializeSetup', () => {
   it('round trip (seed 4242): parse(serialize(s)) equals s', () => {
