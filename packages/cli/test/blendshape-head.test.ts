@@ -107,6 +107,7 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     expect(sug.stderr).toMatch(/^note: 12 canvases, 40 skin points on "skin", carried over from makehuman-face\.xml by 52 shared blendshapes/);
     const setup = parseSetup(readFileSync(join(dir, 'bs.xml'), 'utf8'));
     expect(Object.keys(setup.skinPoints!).length).toBe(40);
+    expect((await runCli(['validate', 'bs.xml'], dir)).stdout).toBe('bs.xml: valid setup of skin points (a head posed by blendshapes) (canvases: 12, skinPoints: 40)\n');
     writeFileSync(join(dir, 'smile.json'), JSON.stringify(smileStrokes(setup)));
     const r = await runCli(['solve', '--model', pip, '--setup', 'bs.xml', '--strokes', 'smile.json', '--json', '--out', 'smile.glb'], dir);
     expect(r.stderr).toBe('');

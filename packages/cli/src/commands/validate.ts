@@ -45,7 +45,10 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
     };
   } else if (ext === '.xml') {
     const setup = parseSetup(bytes.toString('utf8'), { fileName: file });
-    report = { kind: 'setup', canvases: setup.canvases.length, joints: setup.canvases.reduce((s, c) => s + c.jointNames.length, 0) };
+    const joints = setup.canvases.reduce((s, c) => s + c.jointNames.length, 0);
+    report = setup.skinPoints
+      ? { kind: 'setup of skin points (a head posed by blendshapes)', canvases: setup.canvases.length, skinPoints: joints }
+      : { kind: 'setup', canvases: setup.canvases.length, joints };
   } else if (ext === '.json') {
     let data: unknown;
     try {
