@@ -257,6 +257,27 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     expect((await validateBytes(out)).issues.numErrors).toBe(0);
   });
 
+  it('--by blendshapes on a skinned character (bones and ARKit shapes) poses it through the shapes, bones at rest', async () => {
+    const ava = character('ava');
+    const sug = await runCli(['setup', 'suggest', ava, '--by', 'blendshapes', '--out', 'ava-bs.xml'], dir);
+    expect(sug.code).toBe(0);
+    const setup = parseSetup(readFileSync(join(dir, 'ava-bs.xml'), 'utf8'));
+    // the template is Ava herself: every skin point is on (or next to) her own rig joint
+    const model = await load(ava);
+    const P = findSkinMesh(model, 'skin').positions;
+    const mm = Object.entries(setup.skinPoints!).map(([n, v]) => {
+      const j = model.joints.get(n)!;
+      return Math.hypot(j[0] - P[3 * v], j[1] - P[3 * v + 1], j[2] - P[3 * v + 2]) * 1000;
+    });
+    expect(mm.reduce((a, b) => a + b, 0) / mm.length).toBeLessThan(2);
+    writeFileSync(join(dir, 'smile-ava.json'), JSON.stringify(smileStrokes(setup)));
+    const r = await runCli(['solve', '--model', ava, '--setup', 'ava-bs.xml', '--strokes', 'smile-ava.json', '--json', '--out', 'ava-bs.glb'], dir);
+    expect(r.code).toBe(0);
+    expect(JSON.parse(r.stdout).blendshapes.mouthSmileLeft).toBeGreaterThan(0.3);
+    const posed = await load(join(dir, 'ava-bs.glb'));
+    for (const [name, p] of model.joints) expect(posed.joints.get(name)).toEqual(p); // no bone moved
+  });
+
   it('--by blendshapes on a model without named ARKit morph targets fails clearly', async () => {
     const rig = join(FIXTURES, 'Male_Adult_08.glb');
     if (!existsSync(rig)) return void console.warn('skipped: ../shared/fixtures/rigs is absent');
