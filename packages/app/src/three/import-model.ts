@@ -4,7 +4,7 @@ import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.j
 import { createBvhSurface, describeRig, inspectImportedRig, MAX_IMPORT_BYTES, type RigDescription } from '@sketch-express/three';
 import { SketchExpressError, suggestBlendshapeSetup, type BlendshapeTemplate, type Setup } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
-import { gltfName } from './character.ts';
+import { gltfName, type StashedMorphs } from './character.ts';
 
 /** A user's model, read and checked, not yet part of the session. */
 export interface ImportedModel {
@@ -131,9 +131,14 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
  * The auto-setup of a head posed by blendshapes: the template's setup carried over to points of
  * its skin (suggestBlendshapeSetup). The skin must be at rest (morph influences 0).
  */
-export function suggestFromBlendshapes(skin: THREE.Mesh[], template: BlendshapeTemplate | null, fileName: string): ImportedModel['suggestion'] {
+export function suggestFromBlendshapes(
+  skin: THREE.Mesh[],
+  template: BlendshapeTemplate | null,
+  fileName: string,
+  stashes: (StashedMorphs | undefined)[] = [],
+): ImportedModel['suggestion'] {
   if (!template) fail(fileName, 'has ARKit blendshapes but no facial joints, and no bundled character with blendshapes is loaded to carry a setup over from');
-  const head = meshBlendshapeHead(skin);
+  const head = meshBlendshapeHead(skin, stashes);
   let suggestion;
   try {
     suggestion = suggestBlendshapeSetup({

@@ -1,12 +1,13 @@
 import * as THREE from 'three';
 import {
-  CANVAS_DEFAULTS, findMissingJoints, mirrorCanvas, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
+  CANVAS_DEFAULTS, findMissingJoints, MIN_SHARED_SHAPES, mirrorCanvas, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
   type Canvas, type RigJoint, type Setup, type ZMode,
 } from '@sketch-express/core';
 import { describeRig, gltfName, MAX_IMPORT_BYTES } from '@sketch-express/three';
 import type { App } from '../app.ts';
 import { applyPositions, applyRest, buildCharacter, type Character } from '../three/character.ts';
 import { importModel, suggestFromBlendshapes } from '../three/import-model.ts';
+import { arkitShapeCount, morphsOf } from '../three/mesh-blendshape-head.ts';
 import { facialJointNames, JointMarkers } from '../three/joint-markers.ts';
 import { CanvasFrames } from './canvas-frames.ts';
 import { forgetImported, keepImported, listImported, readImportedBytes, type ImportedRecord } from '../state/imported-models.ts';
@@ -332,33 +333,47 @@ export class SetupWizard {
     if (!live) this.apply();
   }
 
+  /** Auto-setup again: from the facial joints when the model has them, else from its blendshapes. */
   proposeAgain(): void {
     if (!this.owner) return;
     try {
-      if (this.owner.blendshapes) {
-        // A head posed by blendshapes: carry the bundled setup over again (read at rest).
-        const ch = this.owner;
-        applyRest(ch);
-        let b;
-        try {
-          b = suggestFromBlendshapes(ch.skinMeshes, this.app.blendshapeTemplate(), ch.entry.model);
-        } finally {
-          applyPositions(ch, ch.solver.positions);
-        }
-        this.draft = b.setup;
-        this.selected = this.draft.canvases[0]?.id ?? '';
-        this.summary = `${b.setup.canvases.length} canvases on ${Object.keys(b.setup.skinPoints ?? {}).length} skin points (posed through the blendshapes).`;
-        this.apply();
-        return;
-      }
       const s = suggestSetup({ ...this.rigOf(this.owner), name: this.draft.name || `Auto-setup for ${this.owner.entry.name}` });
       this.draft = s.setup;
       this.selected = this.draft.canvases[0]?.id ?? '';
       this.summary = summarise(s.setup, s.skipped.length);
       this.apply();
     } catch (e) {
+      if (this.owner.blendshapes) return this.proposeByBlendshapes();
       this.app.messages.error(`Auto-setup: ${describe(e)}`);
     }
+  }
+
+  /** Whether the character's skin has ARKit blendshapes to pose it with (a setup of skin points). */
+  private canPoseByBlendshapes(ch: Character | null): boolean {
+    return !!ch && (!!ch.blendshapes || ch.skinMeshes.every((m) => arkitShapeCount(morphsOf(m, ch.surfaces.morphs?.get(m))) >= MIN_SHARED_SHAPES));
+  }
+
+  /**
+   * The bundled setup carried over to points of the character's skin (replacing the canvases): the
+   * face then follows the strokes through its ARKit blendshapes — for a head without facial
+   * bones, or by choice on one that has both (the cast: its eyes then close all the way).
+   */
+  proposeByBlendshapes(): void {
+    const ch = this.owner;
+    if (!ch) return;
+    applyRest(ch);
+    try {
+      const b = suggestFromBlendshapes(ch.skinMeshes, this.app.blendshapeTemplate(), ch.entry.model, ch.skinMeshes.map((m) => (ch.blendshapes ? undefined : ch.surfaces.morphs?.get(m))));
+      this.draft = b.setup;
+      this.selected = this.draft.canvases[0]?.id ?? '';
+      this.summary = `${b.setup.canvases.length} canvases on ${Object.keys(b.setup.skinPoints ?? {}).length} skin points: the face follows the strokes through its blendshapes.`;
+    } catch (e) {
+      this.app.messages.error(`Auto-setup by blendshapes: ${describe(e)}`);
+      return;
+    } finally {
+      applyPositions(ch, ch.solver.positions);
+    }
+    this.apply();
   }
 
   // ---- import, save, load ----------------------------------------------------------------------
@@ -693,6 +708,7 @@ export class SetupWizard {
     loadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); load.click(); } });
     file.append(
       btn('wiz-auto', 'Auto-setup', 'Propose a complete setup from the joint names and positions (replaces the canvases)', () => this.proposeAgain()),
+      btn('wiz-auto-bs', 'By blendshapes', 'Carry the bundled setup over to points of the skin: the face follows the strokes through its ARKit blendshapes (replaces the canvases)', () => this.proposeByBlendshapes()),
       btn('wiz-save', 'Save XML', 'Download the setup as an XML file', () => this.saveXml()),
       loadLabel, load,
     );
@@ -702,6 +718,7 @@ export class SetupWizard {
   private render(): void {
     if (!this.open || !this.draft) return;
     ($('wiz-title')).textContent = `Setup · ${this.owner?.entry.name ?? ''}`;
+    ($('wiz-auto-bs')).hidden = !this.canPoseByBlendshapes(this.owner);
     const overlapping = overlaps(this.draft);
     this.el.summary.textContent = (this.summary || summarise(this.draft, 0)) +
       (overlapping.length ? ` Overlapping boxes: ${overlapping.join(', ')}; a press where boxes overlap draws on the one whose centre is nearer.` : '');
