@@ -15,7 +15,8 @@ import { REPO_ROOT } from '../../cli/src/repo-root.ts';
 import { stripToBlendshapeHead } from '../../cli/test/blendshape-head.ts';
 import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
-import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
+import { characterSource, chromiumAvailable } from '../scripts/harness.js';
+import { openApp } from './open-app.ts';
 
 type Joints = Record<string, [number, number, number]>;
 interface CanvasInfo { id: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }
@@ -33,7 +34,7 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
   let chrome: { browser: Browser; close(): Promise<void> };
   let page: Page;
   let glb: Uint8Array;
-  const errors: string[] = [];
+  let errors: string[] = [];
   const api = <T>(fn: string, ...args: unknown[]): Promise<T> =>
     page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
   const shot = (name: string) => page.screenshot({ path: join(out, `blendshape-${name}.png`) });
@@ -44,13 +45,7 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     const file = join(REPO_ROOT, 'assets/characters/milo.glb');
     const m = await readModelBytes(new Uint8Array(readFileSync(file)), file);
     glb = await (await createIO()).writeBinary(stripToBlendshapeHead(m.document));
-    server = await startApp({ dev: false });
-    chrome = await launchBrowser();
-    page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 } });
-    page.on('pageerror', (e) => errors.push(e.message));
-    await page.goto(server.url);
-    await page.waitForFunction(() => (window as any).sketchExpress);
-    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+    ({ server, chrome, page, errors } = await openApp());
   });
 
   afterAll(async () => {

@@ -11,7 +11,8 @@ import type { Browser, Page } from 'playwright-core';
 import { FIXTURES } from '../../cli/test/fixtures.ts';
 import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
-import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
+import { characterSource, chromiumAvailable } from '../scripts/harness.js';
+import { openApp } from './open-app.ts';
 
 type Vec3 = [number, number, number];
 type Joints = Record<string, Vec3>;
@@ -64,7 +65,7 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
   let chrome: { browser: Browser; close(): Promise<void> };
   let page: Page;
   let tmp: string;
-  const errors: string[] = [];
+  let errors: string[] = [];
   const xml: Record<string, string> = {};
   /** The smile drawn on the bundled character before any import (with its neutral curves). */
   let avaPose: PoseJson;
@@ -91,13 +92,7 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
 
   beforeAll(async () => {
     tmp = mkdtempSync(join(tmpdir(), 'sketch-express-wizard-'));
-    server = await startApp({ dev: false });
-    chrome = await launchBrowser();
-    page = await chrome.browser.newPage({ viewport: { width: 1280, height: 720 } });
-    page.on('pageerror', (e) => errors.push(e.message));
-    await page.goto(server.url);
-    await page.waitForFunction(() => (window as any).sketchExpress);
-    await page.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+    ({ server, chrome, page, errors } = await openApp());
     // A session worth keeping: a smile on the bundled character, saved to the library.
     const upper = (await canvases()).find((c) => c.id === 'upperLip')!;
     await drawStroke(upper, (u) => [0.05 + 0.9 * u, 0.15 + 0.6 * Math.sin(Math.PI * u)]);
