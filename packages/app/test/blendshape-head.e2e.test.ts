@@ -71,6 +71,26 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     await shot('1b-skin-point');
     await page.mouse.click(at.x, at.y);
     expect(/<canvas id="nose"[\s\S]*?<\/canvas>/.exec(await api<string>('getSetup'))![0]).not.toMatch(/skin\./);
+    // Mirror on skin points: a new canvas with one point on the left cheek gets a twin whose
+    // point is the vertex at the mirror image across the face's centre line.
+    await page.click('#wiz-new');
+    await page.mouse.click(view.x + view.width * 0.62, view.y + view.height * 0.55);
+    const one = /<canvas id="canvas\d+"[\s\S]*?<\/canvas>/.exec(await api<string>('getSetup'))![0];
+    const v = Number(/vertex="(\d+)"/.exec(one)![1]);
+    await page.click('#wiz-mirror');
+    const xml = await api<string>('getSetup');
+    const twin = /<canvas id="canvas\d+Mirror"[\s\S]*?<\/canvas>/.exec(xml)![0];
+    const tw = Number(/vertex="(\d+)"/.exec(twin)![1]);
+    expect(tw).not.toBe(v);
+    const pos = await api<Joints>('getJointPositions');
+    const jointAt = (vertex: number) => new RegExp(`<joint name="([^"]+)" vertex="${vertex}"/>`).exec(xml)![1];
+    const [a, b] = [pos[jointAt(v)], pos[jointAt(tw)]];
+    expect(a[0] * b[0]).toBeLessThan(0); // opposite sides
+    expect(Math.abs(a[1] - b[1])).toBeLessThan(0.004);
+    await page.click('#wiz-delete'); // the twin (selected)
+    await page.locator('#wiz-canvas-list').selectOption(/<canvas id="([^"]+)"/.exec(one)![1]);
+    await page.click('#wiz-delete');
+    expect(await api<string>('getSetup')).not.toMatch(/canvas\d+/);
     await page.click('#wiz-done');
     await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(false);
     await settle();

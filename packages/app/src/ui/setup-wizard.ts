@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import {
-  CANVAS_DEFAULTS, findMissingJoints, MIN_SHARED_SHAPES, mirrorCanvas, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
+  CANVAS_DEFAULTS, faceBox, findMissingJoints, MIN_SHARED_SHAPES, mirrorCanvas, mirrorJointName, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
   type Canvas, type RigJoint, type Setup, type ZMode,
 } from '@sketch-express/core';
 import { describeRig, gltfName, MAX_IMPORT_BYTES } from '@sketch-express/three';
@@ -114,6 +114,33 @@ export class SetupWizard {
       if (3 * v + 2 < P.length) points.set(name, new THREE.Vector3(P[3 * v], P[3 * v + 1], P[3 * v + 2]));
     }
     return new JointMarkers(ch.root, [...points.keys()], points);
+  }
+
+  /**
+   * The twin of a skin point: by its name's side marker when it has one and the twin exists
+   * (lips.L → lips.R), else the vertex nearest its mirror image across the face's centre line,
+   * as an existing skin point or a new `skin.<vertex>` (null: on the centre line itself).
+   */
+  private mirrorSkinPoint(name: string): string | null {
+    const points = (this.draft.skinPoints ??= {});
+    const byName = mirrorJointName(name);
+    if (byName && byName in points) return byName;
+    const head = this.owner!.blendshapes!.head;
+    const P = head.positions;
+    const box = faceBox(head);
+    const cx = (box.min[0] + box.max[0]) / 2;
+    const v = points[name];
+    const x = 2 * cx - P[3 * v], y = P[3 * v + 1], z = P[3 * v + 2];
+    let best = v;
+    let bestD = Infinity;
+    for (let i = 0; i < P.length / 3; i++) {
+      const d = (P[3 * i] - x) ** 2 + (P[3 * i + 1] - y) ** 2 + (P[3 * i + 2] - z) ** 2;
+      if (d < bestD) [bestD, best] = [d, i];
+    }
+    if (best === v) return null;
+    const twin = Object.keys(points).find((n) => points[n] === best) ?? `skin.${best}`;
+    points[twin] = best;
+    return twin;
   }
 
   /**
@@ -260,7 +287,12 @@ export class SetupWizard {
     if (!c || !this.owner) return;
     let twin: Canvas;
     try {
-      twin = mirrorCanvas(c, this.draft, this.owner.blendshapes ? Object.keys(this.draft.skinPoints ?? {}) : nodeNames(this.owner.root));
+      if (this.owner.blendshapes) {
+        const twins = new Map(c.jointNames.map((j) => [j, this.mirrorSkinPoint(j)])); // adds the new skin points
+        twin = mirrorCanvas(c, this.draft, Object.keys(this.draft.skinPoints ?? {}), (j) => twins.get(j) ?? null);
+      } else {
+        twin = mirrorCanvas(c, this.draft, nodeNames(this.owner.root));
+      }
     } catch (e) {
       this.app.messages.error(describe(e));
       return;

@@ -30,13 +30,19 @@ export function mirrorJointName(name: string): string | null {
  * The twin of a canvas on the other side of the face: joints mirrored by name and listed in
  * reverse (so the twin still runs left to right), placement mirrored across the drawing window,
  * label and id side-swapped. Joints without a side marker (centre line) are kept. Throws naming
- * the joints whose mirror the rig lacks.
+ * the joints whose mirror the rig lacks. `mirrorName` maps a joint to its twin (default: by its
+ * name's side marker; skin points may be mirrored by position instead).
  */
-export function mirrorCanvas(canvas: Canvas, setup: Setup, rigJoints: Iterable<string>): Canvas {
+export function mirrorCanvas(
+  canvas: Canvas,
+  setup: Setup,
+  rigJoints: Iterable<string>,
+  mirrorName: (joint: string) => string | null = mirrorJointName,
+): Canvas {
   const known = new Set(rigJoints);
   const missing: string[] = [];
   const joints = canvas.jointNames.map((j) => {
-    const m = mirrorJointName(j) ?? j;
+    const m = mirrorName(j) ?? j;
     if (!known.has(m)) missing.push(`"${j}" → "${m}"`);
     return m;
   });
