@@ -187,6 +187,8 @@ export class App {
     for (const id of ['face-view', 'retarget', 'drawing-host']) observer.observe($(id));
     window.addEventListener('resize', () => this.resize());
     window.addEventListener('scroll', () => { this.layoutDirty = true; }, { passive: true });
+    // many characters in the retargeting view: its tiles scroll (never shorter than one tile)
+    $('tiles').addEventListener('scroll', () => { this.layoutDirty = true; }, { passive: true });
     this.resize();
     this.loop();
     await new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => r())));
@@ -358,9 +360,10 @@ export class App {
       const s = this.doc.canvases[c.id];
       if (!s) continue;
       const cp = sampled?.canvases[c.id];
+      const [ax, ay] = isMain ? [1, 1] : this.dRatio(ch, c);
       ch.solver.setCanvasOptions(c.id, {
-        dx: (cp ? cp.d[0] : s.dx * this.doc.dScale.x) * t.x,
-        dy: (cp ? cp.d[1] : s.dy * this.doc.dScale.y) * t.y,
+        dx: (cp ? cp.d[0] : s.dx * this.doc.dScale.x) * t.x * ax,
+        dy: (cp ? cp.d[1] : s.dy * this.doc.dScale.y) * t.y * ay,
         z: cp ? cp.z : s.z,
         collisions: s.collisions && this.doc.collisions,
       });
@@ -373,6 +376,17 @@ export class App {
     }
     ch.solver.solve();
     applyPositions(ch, ch.solver.positions);
+  }
+
+  /**
+   * The doc's d is the main character's (model units). Another character gets it in proportion to
+   * its own setup's d for the canvas: the same for the cast (one setup), and the right size for a
+   * head of another scale or rig (an imported head in decimetres, an auto-setup with other d).
+   */
+  private dRatio(ch: Character, c: Canvas): [number, number] {
+    const m = this.canvas(this.main, c.id);
+    if (!m) return [1, 1];
+    return [m.dx > 0 ? c.dx / m.dx : 1, m.dy > 0 ? c.dy / m.dy : 1];
   }
 
   /**

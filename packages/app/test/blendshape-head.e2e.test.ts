@@ -184,6 +184,46 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     expect(errors).toEqual([]);
   });
 
+  it('a head of another scale (10×, decimetres) drives the cast in the retargeting view at their own scale', async () => {
+    const clearLip = async () => {
+      await page.locator('#canvas-select').selectOption('upperLip');
+      if (await page.locator('#clear-canvas').isEnabled()) await page.click('#clear-canvas');
+    };
+    const smileOn = async (character: string) => {
+      if (await api<string>('getCharacter') !== character) await api('setCharacter', character);
+      await settle();
+      await clearLip();
+      const rest = await api<Joints>('getJointPositions', 'Ava');
+      const upper = (await api<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+      await drawStroke(upper, (u) => [0.02 + 0.96 * u, 0.1 + 0.55 * Math.sin(Math.PI * u)]);
+      await settle();
+      const ava = await api<Joints>('getJointPositions', 'Ava');
+      return Math.hypot(...[0, 1, 2].map((k) => ava['lips.L'][k] - rest['lips.L'][k]));
+    };
+    const normal = await smileOn('milo-arkit');
+    // A canvas without a stroke takes the imported setup's d (the giant's, 10× larger).
+    await clearLip();
+    const m = await readModelBytes(glb, 'milo-arkit.glb');
+    const root = m.document.getRoot();
+    const scale = m.document.createNode('scale10').setScale([10, 10, 10]);
+    for (const n of root.listScenes()[0].listChildren()) { root.listScenes()[0].removeChild(n); scale.addChild(n); }
+    root.listScenes()[0].addChild(scale);
+    const giant = await (await createIO()).writeBinary(m.document);
+    expect(await api<string>('importModel', Buffer.from(giant).toString('base64'), 'milo-giant.glb')).toBe('milo-giant');
+    await page.click('#wiz-done');
+    const big = await smileOn('milo-giant');
+    expect(normal).toBeGreaterThan(5e-4);
+    expect(big / normal).toBeGreaterThan(0.5);
+    expect(big / normal).toBeLessThan(2); // the doc's d is the giant's; Ava takes it in proportion to her own
+    await shot('7-giant-main');
+    await page.locator('#tiles').evaluate((e) => { e.scrollTop = e.scrollHeight; });
+    await settle();
+    await shot('7b-tiles-scrolled');
+    await clearLip();
+    await api('setCharacter', 'milo-arkit');
+    expect(errors).toEqual([]);
+  });
+
   it('keys export as a GLB whose clip animates the morph weights', async () => {
     await api('setCharacter', 'milo-arkit');
     await api('addKey', 0); // the wink

@@ -1,6 +1,6 @@
 // readGltfJson: the checks a dropped file gets before three.js parses it (named fixtures).
 import { describe, expect, it } from 'vitest';
-import { readGltfJson } from '../src/three/import-model.ts';
+import { readGltfJson, withoutKtx2Textures } from '../src/three/import-model.ts';
 
 function glb(json: object, { declared, version = 2 }: { declared?: number; version?: number } = {}): Uint8Array {
   let text = JSON.stringify(json);
@@ -39,7 +39,6 @@ describe('readGltfJson', () => {
     ['glTF 1.0', text('{"asset":{"version":"1.0"}}'), /glTF 1\.0 is not supported/],
     ['no asset', text('{}'), /no asset\.version/],
     ['Draco', text(JSON.stringify({ ...asset, extensionsUsed: ['KHR_draco_mesh_compression'] })), /Draco mesh compression, which this app cannot decode/],
-    ['KTX2 textures required', glb({ ...asset, extensionsRequired: ['KHR_texture_basisu'] }), /Basis Universal \(KTX2\) textures, which this app cannot decode/],
     ['external buffer', text(JSON.stringify({ ...asset, buffers: [{ uri: 'scene.bin', byteLength: 4 }] })), /buffers are in separate files \(scene\.bin\); export a single \.glb/],
   ];
   for (const [name, bytes, re] of cases) {
@@ -49,6 +48,38 @@ describe('readGltfJson', () => {
   }
   it('accepts meshopt compression (gltfpack output): the loader has three\'s decoder', () => {
     expect(readGltfJson(glb({ ...asset, extensionsRequired: ['EXT_meshopt_compression', 'KHR_mesh_quantization'] }), 'x.glb').binary).toBe(true);
+  });
+  it('leaves KTX2 (Basis) textures out instead of refusing the file: references gone, other textures and the binary chunk kept', () => {
+    const json = {
+      ...asset,
+      extensionsUsed: ['KHR_texture_basisu', 'KHR_materials_clearcoat'],
+      extensionsRequired: ['KHR_texture_basisu'],
+      images: [{ mimeType: 'image/ktx2', bufferView: 0 }, { mimeType: 'image/png', bufferView: 1 }],
+      textures: [{ extensions: { KHR_texture_basisu: { source: 0 } } }, { source: 1 }],
+      materials: [{
+        pbrMetallicRoughness: { baseColorTexture: { index: 0 }, metallicRoughnessTexture: { index: 1 } },
+        normalTexture: { index: 0, scale: 1 },
+        extensions: { KHR_materials_clearcoat: { clearcoatTexture: { index: 0 } } },
+      }],
+    };
+    const bin = new Uint8Array([8, 0, 0, 0, 0x42, 0x49, 0x4e, 0x00, 1, 2, 3, 4, 5, 6, 7, 8]); // a BIN chunk header + 8 bytes
+    const plain = glb(json);
+    const withBin = new Uint8Array(plain.length + bin.length);
+    withBin.set(plain);
+    withBin.set(bin, plain.length);
+    new DataView(withBin.buffer).setUint32(8, withBin.length, true);
+    const read = readGltfJson(withBin, 'packed.glb');
+    const out = withoutKtx2Textures(withBin, read);
+    expect(out.dropped).toBe(1);
+    const again = readGltfJson(out.bytes, 'packed.glb').json as any;
+    expect(again.extensionsRequired).toEqual([]);
+    expect(again.extensionsUsed).toEqual(['KHR_materials_clearcoat']);
+    expect(again.materials[0]).toEqual({ pbrMetallicRoughness: { metallicRoughnessTexture: { index: 1 } }, extensions: { KHR_materials_clearcoat: {} } });
+    expect(Array.from(out.bytes.subarray(out.bytes.length - bin.length))).toEqual(Array.from(bin));
+    expect(new DataView(out.bytes.buffer).getUint32(8, true)).toBe(out.bytes.length);
+    // nothing to do: the same bytes
+    const none = glb(asset);
+    expect(withoutKtx2Textures(none, readGltfJson(none, 'a.glb')).bytes).toBe(none);
   });
   it('names the file in every message', () => {
     for (const [, bytes] of cases) expect(() => readGltfJson(bytes, 'my face.glb')).toThrow(/^my face\.glb: /);

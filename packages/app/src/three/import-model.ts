@@ -12,6 +12,8 @@ export interface ImportedModel {
   byteLength: number;
   root: THREE.Object3D;
   rig: RigDescription;
+  /** What was changed on the way in (textures the app cannot decode left out). */
+  notes: string[];
   /** The auto-setup: by facial joints, or (no facial bones, ARKit blendshapes) by skin points carried over from a bundled character. */
   suggestion: { setup: Setup; skipped: { joint: string; reason: string }[]; kind: 'joints' | 'blendshapes'; weak: string[] };
 }
@@ -22,7 +24,7 @@ const CHUNK_JSON = 0x4e4f534a;
 const NEEDS_DECODER: Record<string, string> = {
   KHR_draco_mesh_compression: 'Draco mesh compression',
   EXT_meshopt_compression: '', // three's meshopt decoder is set on the loader
-  KHR_texture_basisu: 'Basis Universal (KTX2) textures',
+  KHR_texture_basisu: '', // its textures are left out (withoutKtx2Textures): posing needs none
   KHR_mesh_quantization: '', // supported by GLTFLoader
 };
 /** A 1×1 transparent PNG: stands in for external images (posing needs no textures). */
@@ -81,6 +83,49 @@ export function readGltfJson(bytes: Uint8Array, fileName: string): { json: Recor
   return { json, binary };
 }
 
+/**
+ * A glTF whose textures are KTX2 (`KHR_texture_basisu`, e.g. gltfpack -tc) without them: every
+ * material reference to such a texture is removed and the extension dropped, so GLTFLoader reads
+ * the rest (posing needs no texture). The GLB's binary chunk is kept as it is. `dropped` = 0: the
+ * input unchanged.
+ */
+export function withoutKtx2Textures(bytes: Uint8Array, read: { json: Record<string, unknown>; binary: boolean }): { bytes: Uint8Array; dropped: number } {
+  const json = read.json;
+  const textures = (Array.isArray(json.textures) ? json.textures : []) as { extensions?: Record<string, unknown> }[];
+  const ktx2 = new Set<number>();
+  textures.forEach((t, i) => { if (t?.extensions && 'KHR_texture_basisu' in t.extensions) ktx2.add(i); });
+  if (ktx2.size === 0) return { bytes, dropped: 0 };
+  const out = structuredClone(json) as Record<string, unknown>;
+  const drop = (o: unknown): void => {
+    if (!o || typeof o !== 'object') return;
+    for (const [k, v] of Object.entries(o as Record<string, unknown>)) {
+      if (k.endsWith('Texture') && v && typeof v === 'object' && ktx2.has((v as { index?: number }).index ?? -1)) delete (o as Record<string, unknown>)[k];
+      else drop(v);
+    }
+  };
+  drop(out.materials);
+  for (const key of ['extensionsUsed', 'extensionsRequired']) {
+    if (Array.isArray(out[key])) out[key] = (out[key] as unknown[]).filter((e) => e !== 'KHR_texture_basisu');
+  }
+  for (const i of ktx2) delete (out.textures as { extensions?: Record<string, unknown> }[])[i].extensions!.KHR_texture_basisu;
+  let text = JSON.stringify(out);
+  if (!read.binary) return { bytes: new TextEncoder().encode(text), dropped: ktx2.size };
+  while (text.length % 4) text += ' ';
+  const body = new TextEncoder().encode(text);
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const rest = bytes.subarray(20 + view.getUint32(12, true), view.getUint32(8, true));
+  const glb = new Uint8Array(20 + body.length + rest.length);
+  const v = new DataView(glb.buffer);
+  v.setUint32(0, 0x46546c67, true);
+  v.setUint32(4, 2, true);
+  v.setUint32(8, glb.length, true);
+  v.setUint32(12, body.length, true);
+  v.setUint32(16, 0x4e4f534a, true);
+  glb.set(body, 20);
+  glb.set(rest, 20 + body.length);
+  return { bytes: glb, dropped: ktx2.size };
+}
+
 function asArray(v: unknown): string[] {
   return Array.isArray(v) ? v.filter((x): x is string => typeof x === 'string') : [];
 }
@@ -91,11 +136,18 @@ function asArray(v: unknown): string[] {
  * touches the session.
  */
 export async function importModel(data: ArrayBuffer | Uint8Array, fileName: string, template: BlendshapeTemplate | null = null): Promise<ImportedModel> {
-  const bytes = data instanceof Uint8Array ? data : new Uint8Array(data);
+  let bytes = data instanceof Uint8Array ? data : new Uint8Array(data);
   if (bytes.byteLength > MAX_IMPORT_BYTES) {
     fail(fileName, `${(bytes.byteLength / 2 ** 20).toFixed(1)} MiB is over the ${MAX_IMPORT_BYTES / 2 ** 20} MiB limit for imported models`);
   }
-  const { binary } = readGltfJson(bytes, fileName);
+  const read = readGltfJson(bytes, fileName);
+  const { binary } = read;
+  const notes: string[] = [];
+  const stripped = withoutKtx2Textures(bytes, read);
+  if (stripped.dropped) {
+    bytes = stripped.bytes;
+    notes.push(`its ${stripped.dropped} KTX2 (Basis Universal) texture${stripped.dropped > 1 ? 's were' : ' was'} left out: this app cannot decode them, so the face shows untextured (an export keeps them)`);
+  }
   const manager = new THREE.LoadingManager();
   // External images of a .gltf cannot be fetched from a dropped file; posing needs none.
   manager.setURLModifier((url) => (url.startsWith('data:') || url.startsWith('blob:') ? url : BLANK_PNG));
@@ -111,7 +163,7 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
   let joints: Error | null = null;
   try {
     const { rig, suggestion } = inspectImportedRig(root, bytes.byteLength, fileName);
-    return { fileName, byteLength: bytes.byteLength, root, rig, suggestion: { ...suggestion, kind: 'joints', weak: [] } };
+    return { fileName, byteLength: bytes.byteLength, root, rig, notes, suggestion: { ...suggestion, kind: 'joints', weak: [] } };
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
     joints = e;
@@ -124,7 +176,7 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
     throw new SketchExpressError(`${joints.message}; nor does any mesh have ARKit-named blendshapes (jawOpen, mouthSmileLeft, …) to pose instead`, { file: fileName });
   }
   root.updateMatrixWorld(true);
-  return { fileName, byteLength: bytes.byteLength, root, rig: describeRig(root), suggestion: suggestFromBlendshapes([skin], template, fileName) };
+  return { fileName, byteLength: bytes.byteLength, root, rig: describeRig(root), notes, suggestion: suggestFromBlendshapes([skin], template, fileName) };
 }
 
 /**

@@ -442,7 +442,8 @@ export class SetupWizard {
           (model.suggestion.weak.length ? ` Weakest matches: ${model.suggestion.weak.slice(0, 4).join(', ')}${model.suggestion.weak.length > 4 ? ', …' : ''}.` : '')
         : summarise(model.suggestion.setup, model.suggestion.skipped.length);
       this.show(summary);
-      this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.`);
+      const notes = model.notes.length ? ` Note: ${model.notes.join('; ')}.` : '';
+      this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.${notes}`);
       return name;
     } catch (e) {
       this.importFailed(fileName, e);
