@@ -3,6 +3,8 @@ import fc from 'fast-check';
 import {
   createBlendshapeDriver,
   createBlendshapeFit,
+  createBruteForceSurface,
+  suggestBlendshapeSetup,
   faceBox,
   parseSetup,
   serializeSetup,
@@ -148,6 +150,34 @@ describe('createBlendshapeDriver', () => {
     const driver = createBlendshapeDriver(lineHead(), names, points);
     const a = driver.update(rest, rest);
     expect(driver.update([0, -1, 0, 2, 0, 0, 3, 0, 0], rest)).toBe(a);
+  });
+});
+
+describe('suggestBlendshapeSetup refuses what it cannot place', () => {
+  const setup = parseSetup('<sketchExpressSetup version="1"><canvas id="c" width="100" height="50" dx="0.01" dy="0.01"><joint name="a"/></canvas></sketchExpressSetup>');
+  const shapes = ['jawOpen', 'mouthSmileLeft', 'mouthSmileRight', 'eyeBlinkLeft', 'eyeBlinkRight', 'browInnerUp'];
+  const head = (names: string[], moves = true): BlendshapeHead => ({
+    positions: new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]),
+    index: new Uint32Array([0, 1, 2]),
+    shapes: names.map((name, i) => ({ name, deltas: Float32Array.from({ length: 9 }, (_, k) => (moves && k === i % 9 ? 0.01 : 0)) })),
+  });
+  const template = { setup, rest: new Map([['a', [0, 0, 0] as [number, number, number]]]), head: head(shapes) };
+  const surface = createBruteForceSurface(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]), [0, 1, 2]);
+  it('too few shared ARKit names: says how many and which', () => {
+    expect(() => suggestBlendshapeSetup({ template, head: head(['jawOpen', 'viseme_aa', 'Smile_L2']), surface, skinMesh: null }))
+      .toThrow(/the head's 3 blendshapes share only 1 names \(jawOpen\) with the template's ARKit shapes; an auto-setup by blendshapes needs at least 6/);
+  });
+  it('shapes that move nothing', () => {
+    expect(() => suggestBlendshapeSetup({ template, head: head(shapes, false), surface, skinMesh: null })).toThrow(/the head's blendshapes move no vertex/);
+  });
+  it('a template joint without a rest position', () => {
+    expect(() => suggestBlendshapeSetup({ template: { ...template, rest: new Map() }, head: head(shapes), surface, skinMesh: null })).toThrow(/template: no rest position for joint "a" of canvas "c"/);
+  });
+  it('places every template joint on the head (a worked triangle)', () => {
+    const s = suggestBlendshapeSetup({ template, head: head(shapes.map((n) => n.replace(/Left$/, '_L'))), surface, skinMesh: 'head' });
+    expect(s.setup.skinPoints).toEqual({ a: expect.any(Number) });
+    expect(s.setup.skinMesh).toBe('head');
+    expect(s.sharedShapes).toHaveLength(6);
   });
 });
 

@@ -74,7 +74,7 @@ export function suggestBlendshapeSetup(input: SuggestBlendshapeSetupInput): Blen
   }
   if (pairs.length < MIN_SHARED_SHAPES) {
     throw new SketchExpressError(
-      `the head's ${head.shapes.length} blendshapes share ${pairs.length ? `only ${pairs.length} names (${pairs.map((p) => p.name).join(', ')})` : 'no names'} ` +
+      `the head's ${head.shapes.length} blendshape${head.shapes.length === 1 ? '' : 's'} share${head.shapes.length === 1 ? 's' : ''} ${pairs.length ? `only ${pairs.length} name${pairs.length === 1 ? '' : 's'} (${pairs.map((p) => p.name).join(', ')})` : 'no names'} ` +
         `with the template's ARKit shapes; an auto-setup by blendshapes needs at least ${MIN_SHARED_SHAPES} (jawOpen, mouthSmileLeft, eyeBlinkLeft, browInnerUp, …)`,
     );
   }
