@@ -165,7 +165,7 @@ describe('suggestBlendshapeSetup refuses what it cannot place', () => {
   const surface = createBruteForceSurface(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]), [0, 1, 2]);
   it('too few shared ARKit names: says how many and which', () => {
     expect(() => suggestBlendshapeSetup({ template, head: head(['jawOpen', 'viseme_aa', 'Smile_L2']), surface, skinMesh: null }))
-      .toThrow(/the head's 3 blendshapes share only 1 names \(jawOpen\) with the template's ARKit shapes; an auto-setup by blendshapes needs at least 6/);
+      .toThrow(/the head's 3 blendshapes share only 1 name \(jawOpen\) with the template's ARKit shapes; an auto-setup by blendshapes needs at least 6/);
   });
   it('shapes that move nothing', () => {
     expect(() => suggestBlendshapeSetup({ template, head: head(shapes, false), surface, skinMesh: null })).toThrow(/the head's blendshapes move no vertex/);
