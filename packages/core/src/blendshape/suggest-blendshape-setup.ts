@@ -61,8 +61,8 @@ export const MIN_SHARED_SHAPES = 6;
  *    the template joint's (cosine of the two displacement signatures), nearer ones preferred —
  *    which keeps the upper lip's points on the upper lip where both lips meet.
  *
- * d scales with the faces' size; colliders are dropped (blendshapes keep to their sculpted
- * shapes) and stopAt is kept.
+ * d and the collision gaps scale with the faces' size; colliders and self-collision are dropped
+ * (blendshapes keep to their sculpted shapes) and stopAt is kept.
  */
 export function suggestBlendshapeSetup(input: SuggestBlendshapeSetupInput): BlendshapeSetupSuggestion {
   const { template, head } = input;
@@ -179,11 +179,13 @@ export function suggestBlendshapeSetup(input: SuggestBlendshapeSetupInput): Blen
       jointNames: [...c.jointNames],
       dx: round(c.dx * gx),
       dy: round(c.dy * gy),
-      collisions: false,
+      // on, for stopAt alone: no colliders, no self-collision (blendshapes keep to their sculpts)
+      collisions: c.collisions,
       selfCollision: false,
       colliders: [],
-      collisionDistance: null,
-      collisionHeight: null,
+      // the gap stopAt keeps, at the head's scale
+      collisionDistance: c.collisionDistance === null ? null : round(c.collisionDistance * Math.max(gx, gy)),
+      collisionHeight: c.collisionHeight === null ? null : round(c.collisionHeight * Math.max(gx, gy)),
       rayHeight: c.rayHeight === null ? null : round(c.rayHeight * Math.max(gx, gy)),
     };
   });
