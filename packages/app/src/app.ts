@@ -360,10 +360,10 @@ export class App {
       const s = this.doc.canvases[c.id];
       if (!s) continue;
       const cp = sampled?.canvases[c.id];
-      const [ax, ay] = isMain ? [1, 1] : this.dRatio(ch, c);
+      const m = isMain ? c : this.canvas(this.main, c.id) ?? c;
       ch.solver.setCanvasOptions(c.id, {
-        dx: (cp ? cp.d[0] : s.dx * this.doc.dScale.x) * t.x * ax,
-        dy: (cp ? cp.d[1] : s.dy * this.doc.dScale.y) * t.y * ay,
+        dx: (cp ? cp.d[0] : s.dx * this.doc.dScale.x) * t.x * dRatio(c.dx, m.dx),
+        dy: (cp ? cp.d[1] : s.dy * this.doc.dScale.y) * t.y * dRatio(c.dy, m.dy),
         z: cp ? cp.z : s.z,
         collisions: s.collisions && this.doc.collisions,
       });
@@ -376,17 +376,6 @@ export class App {
     }
     ch.solver.solve();
     applyPositions(ch, ch.solver.positions);
-  }
-
-  /**
-   * The doc's d is the main character's (model units). Another character gets it in proportion to
-   * its own setup's d for the canvas: the same for the cast (one setup), and the right size for a
-   * head of another scale or rig (an imported head in decimetres, an auto-setup with other d).
-   */
-  private dRatio(ch: Character, c: Canvas): [number, number] {
-    const m = this.canvas(this.main, c.id);
-    if (!m) return [1, 1];
-    return [m.dx > 0 ? c.dx / m.dx : 1, m.dy > 0 ? c.dy / m.dy : 1];
   }
 
   /**
@@ -1346,7 +1335,16 @@ function checkSession(raw: unknown): Session {
   return s;
 }
 
-export function normalise(px: ArrayLike<number>, c: Canvas): number[] {
+export /**
+ * The doc's d is the main character's (model units). Another character gets it in proportion to
+ * its own setup's d for the canvas (`own` / `main`): the same for the cast (one setup), and the
+ * right size for a head of another scale or rig (an imported head in decimetres, another d).
+ */
+function dRatio(own: number, main: number): number {
+  return main > 0 ? own / main : 1;
+}
+
+function normalise(px: ArrayLike<number>, c: Canvas): number[] {
   const out = new Array<number>(px.length);
   for (let i = 0; i < px.length; i += 2) { out[i] = px[i] / c.width; out[i + 1] = px[i + 1] / c.height; }
   return out;
