@@ -14,6 +14,7 @@ import {
   type Animation,
   type BlendshapeTemplate,
   type Canvas,
+  poseD,
   type NeutralCanvas,
   type Pose,
   type Setup,
@@ -24,7 +25,7 @@ import { characterTemplate } from './three/mesh-blendshape-head.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow } from './ui/drawing-window.ts';
-import { checkDoc, cloneDoc, completeDoc, emptyDoc, History, sameDoc, type Doc } from './state/doc.ts';
+import { checkDoc, cloneDoc, completeDoc, emptyDoc, History, rebaseDoc, sameDoc, type Doc } from './state/doc.ts';
 
 /** One undo step: the doc and the main character's setup at that time. */
 interface HistoryState {
@@ -277,6 +278,8 @@ export class App {
 
   private useCharacter(ch: Character): void {
     this.live.clear();
+    // the doc's d follow the main character's setup (a head of another scale keeps the same look)
+    if (this.main && this.main.entry.name !== ch.entry.name) rebaseDoc(this.doc, this.main.setup, ch.setup);
     this.main = ch;
     this.targets = this.entries.map((e) => this.characters.get(e.name)!).filter((c) => c !== ch);
     completeDoc(this.doc, ch.setup);
@@ -362,8 +365,8 @@ export class App {
       const cp = sampled?.canvases[c.id];
       const m = isMain ? c : this.canvas(this.main, c.id) ?? c;
       ch.solver.setCanvasOptions(c.id, {
-        dx: (cp ? cp.d[0] : s.dx * this.doc.dScale.x) * t.x * dRatio(c.dx, m.dx),
-        dy: (cp ? cp.d[1] : s.dy * this.doc.dScale.y) * t.y * dRatio(c.dy, m.dy),
+        dx: (cp ? poseD(cp, m)[0] : s.dx * this.doc.dScale.x) * t.x * dRatio(c.dx, m.dx),
+        dy: (cp ? poseD(cp, m)[1] : s.dy * this.doc.dScale.y) * t.y * dRatio(c.dy, m.dy),
         z: cp ? cp.z : s.z,
         collisions: s.collisions && this.doc.collisions,
       });
@@ -547,6 +550,8 @@ export class App {
       }
     }
     this.doc = state.doc;
+    // a step recorded on another main character: its d in this one's terms
+    if (state.character !== this.main.entry.name) rebaseDoc(this.doc, state.setup, this.main.setup);
     this.afterHistory();
   }
 
@@ -636,7 +641,7 @@ export class App {
       const nn = normalise(this.main.solver.neutralEditPoints(c.id, d), c);
       const neutral: [number, number][] = [];
       for (let i = 0; i < nn.length; i += 2) neutral.push([nn[i], nn[i + 1]]);
-      canvases[c.id] = { editPoints, d, z: s.z, neutral };
+      canvases[c.id] = { editPoints, d, setupD: [c.dx, c.dy], z: s.z, neutral };
     }
     return { format: 'sketch-express-pose', version: 1, name, canvases };
   }
@@ -1114,11 +1119,11 @@ export class App {
   /** Adds an imported character, by default as the main one; the strokes stay (they are normalised). */
   addCharacter(ch: Character, makeMain = true): void {
     if (makeMain) {
-      // Canvas settings are kept per canvas id; a canvas with no stroke yet takes the imported
-      // setup's own d, z and collisions instead of those of the character it replaces.
+      // Canvas settings are kept per canvas id (d in proportion to the setups', see useCharacter);
+      // a canvas with no stroke yet takes the imported setup's own z and collisions.
       for (const c of ch.setup.canvases) {
         const s = this.doc.canvases[c.id];
-        if (s && !s.editPoints) Object.assign(s, { dx: c.dx, dy: c.dy, z: c.z, collisions: c.collisions });
+        if (s && !s.editPoints) Object.assign(s, { z: c.z, collisions: c.collisions });
       }
     }
     this.entries.push(ch.entry);
@@ -1197,7 +1202,7 @@ export class App {
         const ep = ch.solver.neutralEditPoints(c.id, [c.dx, c.dy]);
         const editPoints: [number, number][] = [];
         for (let i = 0; i < ep.length; i += 2) editPoints.push([ep[i] / c.width, ep[i + 1] / c.height]);
-        table.set(c.id, { editPoints, d: [c.dx, c.dy], z: c.z, neutral: editPoints.map(([u, v]) => [u, v] as [number, number]) });
+        table.set(c.id, { editPoints, d: [c.dx, c.dy], setupD: [c.dx, c.dy], z: c.z, neutral: editPoints.map(([u, v]) => [u, v] as [number, number]) });
       }
       this.neutralTables.set(ch, table);
     }

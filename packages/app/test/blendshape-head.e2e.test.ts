@@ -204,6 +204,11 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     const normal = await smileOn('milo-arkit');
     // A canvas without a stroke takes the imported setup's d (the giant's, 10× larger).
     await clearLip();
+    const avaRest = await api<Joints>('getJointPositions', 'Ava');
+    const avaSmile = async () => {
+      const a = await api<Joints>('getJointPositions', 'Ava');
+      return Math.hypot(...[0, 1, 2].map((k) => a['lips.L'][k] - avaRest['lips.L'][k]));
+    };
     const m = await readModelBytes(glb, 'milo-arkit.glb');
     const root = m.document.getRoot();
     const scale = m.document.createNode('scale10').setScale([10, 10, 10]);
@@ -220,8 +225,24 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     await page.locator('#tiles').evaluate((e) => { e.scrollTop = e.scrollHeight; });
     await settle();
     await shot('7b-tiles-scrolled');
-    await clearLip();
+    // The giant's stroke stays when milo-arkit becomes the main character: the doc's d follow
+    // milo-arkit's setup (10× smaller), so Ava keeps the same smile.
+    type LipPose = { canvases: Record<string, { d: number[]; setupD?: number[] }> };
+    const giantPose = await api<LipPose>('getPose');
+    const giantLip = giantPose.canvases.upperLip;
+    expect(giantLip.setupD![0]).toBeGreaterThan(0);
     await api('setCharacter', 'milo-arkit');
+    await settle();
+    expect(Math.abs((await avaSmile()) - big) / big).toBeLessThan(0.02);
+    // The giant's pose loaded on milo-arkit: d in proportion to milo-arkit's setup (setupD), the same smile.
+    await clearLip();
+    await api('loadPose', giantPose);
+    await settle();
+    expect(Math.abs((await avaSmile()) - big) / big).toBeLessThan(0.02);
+    const lip = (await api<LipPose>('getPose')).canvases.upperLip;
+    expect(lip.d[0] / giantLip.d[0]).toBeCloseTo(lip.setupD![0] / giantLip.setupD![0], 6);
+    expect(lip.setupD![0] / giantLip.setupD![0]).toBeCloseTo(0.1, 2);
+    await clearLip();
     expect(errors).toEqual([]);
   });
 

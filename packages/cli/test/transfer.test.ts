@@ -61,7 +61,10 @@ describe.skipIf(!HAVE)('solve --pose --transfer: a pose made on the cast, on oth
       const corners = [lipJoints[0], lipJoints.at(-1)!];
       for (const c of corners) expect(dy(c), c).toBeGreaterThan(0.002);
       expect(lipJoints.length % 2, 'an upper lip with a middle joint').toBe(1);
-      expect(Math.abs(dy(lipJoints[lipJoints.length >> 1]))).toBeLessThan(0.5 * Math.min(...corners.map(dy)));
+      // The pose is solved at the rig's own setup d (setupD): on Rocketbox's auto-setup (upper lip
+      // dy 4.9 mm against Ava's 8) the corners rise 8.2 mm and the middle, which Z-tangent tilts
+      // toward the lip slit, sinks 4.3 mm; with Ava's absolute d it was 11.3 and 1.7.
+      expect(Math.abs(dy(lipJoints[lipJoints.length >> 1]))).toBeLessThan(0.6 * Math.min(...corners.map(dy)));
       const notes = await runCli(['solve', '--model', rig, '--setup', 'auto.xml', '--pose', 'smile.pose.json', '--transfer'], dir);
       expect(notes.stderr).toMatch(/^note: transferred "upperLip", "lowerLip" to this setup's joint counts\n/);
     });

@@ -132,6 +132,19 @@ describe('samplePose', () => {
     expect(samplePose(keys, 1, 'linear', () => neutral).canvases.flat).toEqual(neutral);
   });
 
+  it("d blends in the earlier key's setup terms: a key drawn against another setup's d is converted first", () => {
+    // Key b was drawn on a head whose setup d is twice key a's: its d 0.04 is 2× its setup, i.e. 0.02 in a's terms.
+    const a = { ...cp([[0.2, 0.1], [0.8, 0.1]], 'none', [0.01, 0.01]), setupD: [0.01, 0.01] as [number, number] };
+    const b = { ...cp([[0.4, 0.3], [0.6, 0.3]], 'none', [0.04, 0.04]), setupD: [0.02, 0.02] as [number, number] };
+    const keys: Keyframe[] = [{ timeSec: 0, pose: pose('a', { flat: a }) }, { timeSec: 1, pose: pose('b', { flat: b }) }];
+    for (const interpolation of ['linear', 'smooth'] as const) {
+      const p = samplePose(keys, 0.5, interpolation, NO_NEUTRAL).canvases.flat;
+      expectClose([p.d], [[0.015, 0.015]]);
+      expect(p.setupD).toEqual([0.01, 0.01]);
+    }
+    expect(samplePose(keys, 1, 'linear', NO_NEUTRAL).canvases.flat).toEqual(b); // on a key: that key as it is
+  });
+
   it('regression: without a neutral, a key that has the canvas still shows it at its own time', () => {
     // Before the fix the canvas was dropped whenever the next key lacked it, even at s = 0.
     const keys: Keyframe[] = [

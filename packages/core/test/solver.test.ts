@@ -8,6 +8,7 @@ import {
   mapToWindow,
   parsePose,
   parseSetup,
+  poseD,
   resolveCollision,
   serializePose,
   solvePose,
@@ -140,6 +141,42 @@ describe('createSolver on a sphere head', () => {
     const posed = solvePose({ setup: SETUP, restJoints: bigRest, skin: bigSkin }, pose);
     const a = small.getJointPosition('a');
     posed.a.forEach((v, k) => expect(v).toBeCloseTo(2 * a[k], 3));
+  });
+
+  it("retargeting to a head of another scale with its own setup: d keeps its proportion to the setup's d (setupD)", () => {
+    const big = sphereMesh(2 * R);
+    const bigSkin = createBruteForceSurface(big.positions, big.index, big.normals);
+    const bigRest = Object.fromEntries(Object.entries(REST).map(([k, v]) => [k, v.map((x) => 2 * x)]));
+    // The big head's setup: every d doubled, as the wizard or a hand-made setup would size it.
+    const bigSetup = { ...SETUP, canvases: SETUP.canvases.map((c) => ({ ...c, dx: 2 * c.dx, dy: 2 * c.dy })) };
+    const small = createSolver({ setup: SETUP, restJoints: REST, skin });
+    small.setStroke('mouth', [0, 0, 200, 150, 400, 0]);
+    small.setCanvasOptions('mouth', { dx: 0.015 }); // the user widened x on the small head
+    small.solve();
+    const pose = parsePose(serializePose(small.getPose('wide')), 'wide.json');
+    expect(pose.canvases.mouth.setupD).toEqual([0.01, 0.01]);
+    const [dx, dy] = poseD(pose.canvases.mouth, bigSetup.canvases[0]);
+    expect(dx).toBeCloseTo(0.03, 15);
+    expect(dy).toBeCloseTo(0.02, 15);
+    const posed = solvePose({ setup: bigSetup, restJoints: bigRest, skin: bigSkin }, pose);
+    for (const name of ['a', 'b', 'c']) {
+      const p = small.getJointPosition(name);
+      posed[name].forEach((v, k) => expect(v).toBeCloseTo(2 * p[k], 3));
+    }
+    // A pose file of an earlier version (no setupD) keeps its d as it is: not the big head's size.
+    const old: typeof pose = JSON.parse(JSON.stringify(pose));
+    delete old.canvases.mouth.setupD;
+    expect(poseD(old.canvases.mouth, bigSetup.canvases[0])).toEqual([0.015, 0.01]);
+    const asIs = solvePose({ setup: bigSetup, restJoints: bigRest, skin: bigSkin }, old);
+    expect(Math.abs(asIs.a[0] - 2 * small.getJointPosition('a')[0])).toBeGreaterThan(1e-3);
+    // The same setup: the ratio is 1, the pose solves exactly as drawn.
+    const same = solvePose({ setup: SETUP, restJoints: REST, skin }, pose);
+    same.c.forEach((v, k) => expect(v).toBeCloseTo(small.getJointPosition('c')[k], 12));
+  });
+
+  it('a bad setupD is refused with the field named', () => {
+    const bad = { version: 1, canvases: { mouth: { editPoints: [[0, 0], [0.5, 0.5], [1, 0]], d: [0.01, 0.01], setupD: [0.01, -1], z: 'none' } } };
+    expect(() => parsePose(JSON.stringify(bad), 'bad.json')).toThrow(/bad\.json.*canvases\.mouth\.setupD is \[0\.01,-1\], expected \[dx, dy\]/);
   });
 
   it('pose with a canvas the setup lacks, or a wrong edit point count, is refused', () => {

@@ -3,6 +3,7 @@ import {
   ANIMATION_FORMAT,
   MAX_ANIMATION_SECONDS,
   parseAnimation,
+  poseD,
   SketchExpressError,
   type Animation,
   type CanvasPose,
@@ -153,8 +154,9 @@ export function applyPoseToDoc(doc: Doc, setup: Setup, pose: Pose): void {
     const cp = pose.canvases[c.id];
     if (!cp || cp.editPoints.length !== c.jointNames.length) { s.editPoints = null; continue; }
     s.editPoints = cp.editPoints.flat();
-    s.dx = doc.dScale.x > 0 ? cp.d[0] / doc.dScale.x : cp.d[0];
-    s.dy = doc.dScale.y > 0 ? cp.d[1] / doc.dScale.y : cp.d[1];
+    const [dx, dy] = poseD(cp, c);
+    s.dx = doc.dScale.x > 0 ? dx / doc.dScale.x : dx;
+    s.dy = doc.dScale.y > 0 ? dy / doc.dScale.y : dy;
     s.z = cp.z;
   }
 }

@@ -61,6 +61,22 @@ export function completeDoc(doc: Doc, setup: Setup): Doc {
   return doc;
 }
 
+/**
+ * The doc's d are the main character's, in model units. When another character becomes the main
+ * one (or an undo step made on another character comes back), each canvas's d keeps its
+ * proportion to the setup's d, as a pose's does (poseD): from the `from` setup's d to the `to`
+ * setup's. The same setup (the bundled cast) changes nothing.
+ */
+export function rebaseDoc(doc: Doc, from: Setup, to: Setup): void {
+  for (const c of to.canvases) {
+    const f = from.canvases.find((k) => k.id === c.id);
+    const s = doc.canvases[c.id];
+    if (!f || !s) continue;
+    if (f.dx > 0 && f.dx !== c.dx) s.dx *= c.dx / f.dx;
+    if (f.dy > 0 && f.dy !== c.dy) s.dy *= c.dy / f.dy;
+  }
+}
+
 /** Checks a value read back from storage or a file; throws a readable message when it is not a Doc. */
 export function checkDoc(value: unknown): Doc {
   const fail = (what: string): never => { throw new Error(`saved strokes: ${what}`); };

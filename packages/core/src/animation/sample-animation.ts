@@ -38,7 +38,7 @@ export function neutralCanvasOf(solver: AnimationSolver): NeutralCanvas {
     const o = solver.getCanvasOptions(c.id);
     const editPoints: [number, number][] = [];
     for (let i = 0; i < ep.length; i += 2) editPoints.push([ep[i] / c.width, ep[i + 1] / c.height]);
-    neutral.set(c.id, { editPoints, d: [o.dx, o.dy], z: o.z, neutral: editPoints.map(([u, v]) => [u, v] as [number, number]) });
+    neutral.set(c.id, { editPoints, d: [o.dx, o.dy], setupD: [c.dx, c.dy], z: o.z, neutral: editPoints.map(([u, v]) => [u, v] as [number, number]) });
   }
   return (id) => neutral.get(id) ?? null;
 }

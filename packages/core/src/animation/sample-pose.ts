@@ -1,6 +1,7 @@
 import { SketchExpressError } from '../errors.ts';
 import { POSE_FORMAT, type CanvasPose, type Pose } from '../pose/pose.ts';
 import type { Interpolation, Keyframe } from './keyframe.ts';
+import { poseD } from '../pose/pose-d.ts';
 
 /**
  * Neutral state of a canvas in pose terms (normalised edit points, d, mode): what a key that
@@ -15,7 +16,8 @@ export type NeutralCanvas = (canvasId: string) => CanvasPose | null;
  * Catmull–Rom tangents computed from the neighbouring keys' times (non-uniform spacing is
  * handled; the end keys get one-sided tangents), so motion passes through every key and its
  * velocity is continuous there (C1). Before the first key and after the last, the end key holds.
- * The mode (z) of the earlier key applies between two keys. At a key's time the result is that
+ * The mode (z) of the earlier key applies between two keys, and d blends in its setup's terms
+ * (a key drawn against another setup's d is converted by poseD first). At a key's time the result is that
  * key's canvases exactly.
  *
  * A key without a canvas uses `neutral(id)`. When that is null too, the canvas cannot be blended:
@@ -60,8 +62,10 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
     }
     // Neutral curves (for transfer across rigs) blend along when both keys carry one.
     const withNeutral = !!c1.neutral && !!c2.neutral && c1.neutral.length === c1.editPoints.length && c2.neutral.length === c2.editPoints.length;
-    const flat1 = flatten(c1, withNeutral);
-    const flat2 = flatten(c2, withNeutral);
+    // d blends in the earlier key's setup terms (keys drawn against another setup's d convert).
+    const ref = c1.setupD;
+    const flat1 = flatten(c1, withNeutral, ref);
+    const flat2 = flatten(c2, withNeutral, ref);
     if (flat1.length !== flat2.length) {
       throw new SketchExpressError(`samplePose: canvas "${id}" has ${c1.editPoints.length} edit points in key ${seg} and ${c2.editPoints.length} in key ${seg + 1}`);
     }
@@ -73,8 +77,8 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
       // gives a one-sided tangent; the same rule on both sides of a key keeps it C1.
       const c0 = at(seg - 1);
       const c3 = at(seg + 2);
-      const f0 = c0 && (!withNeutral || c0.neutral?.length === c0.editPoints.length) ? flatten(c0, withNeutral) : null;
-      const f3 = c3 && (!withNeutral || c3.neutral?.length === c3.editPoints.length) ? flatten(c3, withNeutral) : null;
+      const f0 = c0 && (!withNeutral || c0.neutral?.length === c0.editPoints.length) ? flatten(c0, withNeutral, ref) : null;
+      const f3 = c3 && (!withNeutral || c3.neutral?.length === c3.editPoints.length) ? flatten(c3, withNeutral, ref) : null;
       const has0 = f0 !== null && f0.length === flat1.length;
       const has3 = f3 !== null && f3.length === flat2.length;
       const t1 = k1.timeSec;
@@ -99,6 +103,7 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
     for (let i = 0; i < n; i++) editPoints.push([out[2 * i], out[2 * i + 1]]);
     // Smooth curves may overshoot; d is a distance, so it stays ≥ 0.
     canvases[id] = { editPoints, d: [Math.max(0, out[2 * n]), Math.max(0, out[2 * n + 1])], z: c1.z };
+    if (ref) canvases[id].setupD = [ref[0], ref[1]];
     if (withNeutral) {
       const neutral: [number, number][] = [];
       for (let i = 0; i < n; i++) neutral.push([out[2 * n + 2 + 2 * i], out[2 * n + 3 + 2 * i]]);
@@ -108,16 +113,22 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
   return { format: POSE_FORMAT, version: 1, name: '', canvases };
 }
 
-function flatten(c: CanvasPose, withNeutral: boolean): number[] {
+function flatten(c: CanvasPose, withNeutral: boolean, ref: readonly [number, number] | undefined): number[] {
   const f: number[] = [];
   for (const [u, v] of c.editPoints) f.push(u, v);
-  f.push(c.d[0], c.d[1]);
+  if (ref) {
+    const [dx, dy] = poseD(c, { dx: ref[0], dy: ref[1] });
+    f.push(dx, dy);
+  } else {
+    f.push(c.d[0], c.d[1]);
+  }
   if (withNeutral) for (const [u, v] of c.neutral!) f.push(u, v);
   return f;
 }
 
 function clone(c: CanvasPose): CanvasPose {
   const out: CanvasPose = { editPoints: c.editPoints.map(([u, v]) => [u, v] as [number, number]), d: [c.d[0], c.d[1]], z: c.z };
+  if (c.setupD) out.setupD = [c.setupD[0], c.setupD[1]];
   if (c.neutral) out.neutral = c.neutral.map(([u, v]) => [u, v] as [number, number]);
   return out;
 }

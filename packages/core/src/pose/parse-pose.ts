@@ -36,9 +36,19 @@ export function parsePose(input: string | unknown, fileName?: string): Pose {
     if (!Array.isArray(d) || d.length !== 2 || !d.every((v) => typeof v === 'number' && Number.isFinite(v) && v >= 0)) {
       fail(`${at}.d is ${JSON.stringify(d)}, expected [dx, dy] with non-negative numbers`);
     }
+    const setupD = c.setupD;
+    if (setupD !== undefined && (!Array.isArray(setupD) || setupD.length !== 2 || !setupD.every((v) => typeof v === 'number' && Number.isFinite(v) && v >= 0))) {
+      fail(`${at}.setupD is ${JSON.stringify(setupD)}, expected [dx, dy] with non-negative numbers (the setup's d the pose was drawn against)`);
+    }
     const z = (c.z ?? 'tangent') as ZMode;
     if (!Z_MODES.includes(z)) fail(`${at}.z is ${JSON.stringify(c.z)}, expected "tangent", "normal" or "none"`);
-    canvases[id] = { editPoints, d: [(d as number[])[0], (d as number[])[1]], z, ...(neutral ? { neutral } : {}) };
+    canvases[id] = {
+      editPoints,
+      d: [(d as number[])[0], (d as number[])[1]],
+      ...(setupD ? { setupD: [(setupD as number[])[0], (setupD as number[])[1]] as [number, number] } : {}),
+      z,
+      ...(neutral ? { neutral } : {}),
+    };
   }
   return { format: POSE_FORMAT, version: 1, name: typeof data.name === 'string' ? data.name : '', canvases };
 }

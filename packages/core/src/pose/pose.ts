@@ -9,6 +9,12 @@ import type { ZMode } from '../setup/setup.ts';
 export interface CanvasPose {
   editPoints: [number, number][];
   d: [number, number];
+  /**
+   * The setup's d for this canvas on the character the pose was made on (model units): on another
+   * setup the pose is solved at d in the same proportion to that setup's d (poseD), so it keeps
+   * its size on heads of another scale. Optional; without it d applies as it is.
+   */
+  setupD?: [number, number];
   z: ZMode;
   /**
    * The neutral curve of the character the pose was made on (normalised like the edit points, at

@@ -1,6 +1,7 @@
 import { SketchExpressError } from '../errors.ts';
 import { POSE_FORMAT, type CanvasPose, type Pose } from '../pose/pose.ts';
 import type { Setup } from '../setup/setup.ts';
+import { poseD } from '../pose/pose-d.ts';
 import { transferEditPoints } from './transfer-edit-points.ts';
 
 /** What transferPose needs of the target: its setup and its neutral curves (a Solver has both). */
@@ -20,8 +21,9 @@ export interface PoseTransferReport {
  * A pose made on one rig, fitted to another rig's setup by canvas id (transfer across rigs,
  * beyond the paper): canvases the target lacks are dropped; a canvas with the target's joint
  * count keeps its edit points (the paper's retargeting); one with another count is carried by
- * its neutral curve (transferEditPoints, which needs the pose's `neutral`). d and z carry over;
- * the result's `neutral` curves are the target's. Throws, naming the canvas, when a canvas of
+ * its neutral curve (transferEditPoints, which needs the pose's `neutral`). z carries over and
+ * d keeps its proportion to the setup's d (poseD); the result is in the target's terms (its d,
+ * setupD and `neutral` curves). Throws, naming the canvas, when a canvas of
  * another count has no neutral curve, and when no canvas of the pose is in the target's setup.
  */
 export function transferPose(pose: Pose, target: TransferTarget): PoseTransferReport & { pose: Pose } {
@@ -34,7 +36,8 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
       continue;
     }
     const k = c.jointNames.length;
-    const neutralPx = target.neutralEditPoints(id, cp.d);
+    const d = poseD(cp, c);
+    const neutralPx = target.neutralEditPoints(id, d);
     const neutral: [number, number][] = [];
     for (let i = 0; i < k; i++) neutral.push([neutralPx[2 * i] / c.width, neutralPx[2 * i + 1] / c.height]);
     let editPoints = cp.editPoints.map(([u, v]) => [u, v] as [number, number]);
@@ -46,7 +49,7 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
       editPoints = neutral.map((_, i) => [out[2 * i], out[2 * i + 1]] as [number, number]);
       report.transferred.push(id);
     }
-    canvases[id] = { editPoints, d: [cp.d[0], cp.d[1]], z: cp.z, neutral };
+    canvases[id] = { editPoints, d, setupD: [c.dx, c.dy], z: cp.z, neutral };
   }
   if (report.skipped.length > 0 && report.skipped.length === Object.keys(pose.canvases).length) {
     throw new SketchExpressError(`none of the pose's canvases (${report.skipped.map((c) => `"${c}"`).join(', ')}) is in setup "${target.setup.name}"`);

@@ -12,6 +12,7 @@ import type { ResampleMode } from '../stroke/stroke.ts';
 import { transferPose, type PoseTransferReport } from '../retarget/transfer-pose.ts';
 import { computeDeformationWindow, type DeformationWindow } from '../window/deformation-window.ts';
 import { POSE_FORMAT, type Pose } from '../pose/pose.ts';
+import { poseD } from '../pose/pose-d.ts';
 import type { Vec3 } from '../math.ts';
 
 /** Steps of the surface path when a collider stop must be confirmed (see collideAlongPath). */
@@ -491,7 +492,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         const neutral = solver.neutralEditPoints(id);
         const nrm: [number, number][] = [];
         for (let i = 0; i < st.joints.length; i++) nrm.push([neutral[2 * i] / st.canvas.width, neutral[2 * i + 1] / st.canvas.height]);
-        canvases[id] = { editPoints: eps, d: [st.options.dx, st.options.dy], z: st.options.z, neutral: nrm };
+        canvases[id] = { editPoints: eps, d: [st.options.dx, st.options.dy], setupD: [st.canvas.dx, st.canvas.dy], z: st.options.z, neutral: nrm };
       }
       return { format: POSE_FORMAT, version: 1, name, canvases };
     },
@@ -520,8 +521,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
           st.editPoints[2 * i] = u * st.canvas.width;
           st.editPoints[2 * i + 1] = v * st.canvas.height;
         });
-        st.options.dx = cp.d[0];
-        st.options.dy = cp.d[1];
+        [st.options.dx, st.options.dy] = poseD(cp, st.canvas);
         st.options.z = o.z ?? cp.z;
         computeDeformationWindow(st.rest, st.options.dx, st.options.dy, st.window);
         st.active = true;
