@@ -14,6 +14,7 @@ import {
   type Animation,
   type BlendshapeTemplate,
   type Canvas,
+  mirrorPose,
   poseD,
   type NeutralCanvas,
   type Pose,
@@ -574,6 +575,15 @@ export class App {
     this.edit((d) => { for (const s of Object.values(d.canvases)) s.editPoints = null; });
   }
 
+  /** Flips the face left ↔ right (mirrorPose on the current strokes): one undoable edit. */
+  flipFace(): void {
+    const { pose, moved, unpaired } = mirrorPose(this.getPose(), this.main.setup);
+    this.loadPose(pose, undefined, true);
+    const to = moved[this.selected];
+    if (to && to !== this.selected) this.select(to); // the selection follows its stroke
+    if (unpaired.length) this.messages.info(`Flipped; kept as they were (no mirror canvas): ${unpaired.join(', ')}`);
+  }
+
   /** The main character when it has blendshapes, else the first of the cast that has them. */
   private captureCharacter(none: string): Character {
     const cast = [this.main, ...this.entries.map((e) => this.characters.get(e.name)).filter((c): c is Character => !!c && c !== this.main)];
@@ -943,6 +953,7 @@ export class App {
     button('undo', () => this.undo());
     button('redo', () => this.redo());
     button('reset-face', () => this.resetFace());
+    button('flip-face', () => this.flipFace());
     button('clear-canvas', () => this.clearCanvas());
     const mirror = $('mirror') as HTMLInputElement;
     mirror.checked = this.mirror;
@@ -996,6 +1007,7 @@ export class App {
       else if (mod && !typing && (e.key === 'y' || e.key === 'Y')) { e.preventDefault(); this.redo(); }
       else if (!mod && !inControl && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
       else if (!mod && !typing && e.key === '?') { e.preventDefault(); help.showModal(); }
+      else if (!mod && !typing && e.shiftKey && (e.key === 'F' || e.key === 'f')) { e.preventDefault(); this.flipFace(); }
     });
     // Leaving or hiding the page saves at once: a crashed tab loses at most the last few hundred ms.
     document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') void this.saveNow(); });

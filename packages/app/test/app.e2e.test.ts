@@ -288,6 +288,38 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect(undone.canvases[twin.id]).toBeUndefined();
   });
 
+  it('Flip ⇋ turns a wink on one eye into a wink on the other (the mirror image on the face), one undo step', async () => {
+    const canvases = await api<CanvasInfo[]>('getCanvases');
+    const lid = canvases.find((c) => c.id === 'upperLidL')!;
+    const before = (await api<PoseJson>('getPose')).canvases; // what the tests before left (not on the lids)
+    expect(Object.keys(before).filter((id) => /Lid/.test(id))).toEqual([]);
+    const rest = await api<Joints>('getJointPositions');
+    const { x, y, width: w, height: h } = lid.rect;
+    await drawStroke(Array.from({ length: 9 }, (_, i) => [x + w * (0.05 + 0.9 * i / 8), y + h * (0.8 + 0.05 * Math.sin(Math.PI * i / 8))] as const));
+    const wink = await api<Joints>('getJointPositions');
+    const moved = (j: Joints, name: string) => j[name].map((v, k) => v - rest[name][k]);
+    expect(moved(wink, 'lid.T.L.002')[1]).toBeLessThan(-0.003); // the left upper lid came down
+    await page.getByRole('button', { name: /flip/i }).click();
+    const flipped = await api<Joints>('getJointPositions');
+    const pose = await api<PoseJson>('getPose');
+    expect(Object.keys(pose.canvases).filter((id) => /Lid/.test(id))).toEqual(['upperLidR']);
+    await shot('06e2-flipped');
+    for (const name of ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003']) {
+      const a = moved(wink, name);
+      const b = moved(flipped, name.replace('.L.', '.R.'));
+      // the mirror image across x = 0 (Ava is symmetric): x negated, y and z the same, within 0.05 mm
+      expect(Math.hypot(a[0] + b[0], a[1] - b[1], a[2] - b[2]), name).toBeLessThan(5e-5);
+      expect(Math.hypot(...moved(flipped, name))).toBeLessThan(1e-9); // and the left lid is back at rest
+    }
+    await page.keyboard.press('Shift+F'); // and back
+    expect(Object.keys((await api<PoseJson>('getPose')).canvases).filter((id) => /Lid/.test(id))).toEqual(['upperLidL']);
+    await page.getByRole('button', { name: /undo/i }).click();
+    await page.getByRole('button', { name: /undo/i }).click();
+    expect(await api<Joints>('getJointPositions')).toEqual(wink);
+    await page.getByRole('button', { name: /undo/i }).click();
+    expect((await api<PoseJson>('getPose')).canvases).toEqual(before);
+  });
+
   it('the character picker swaps the main character and keeps the strokes', async () => {
     const pose = await api<PoseJson>('getPose');
     const main = await api<string>('getCharacter');

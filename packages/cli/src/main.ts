@@ -8,6 +8,7 @@ import { VALIDATE_USAGE, validateCommand } from './commands/validate.ts';
 import { SETUP_USAGE, setupCommand } from './commands/setup.ts';
 import { MOCAP_USAGE, mocapCommand } from './commands/mocap.ts';
 import { BLENDSHAPES_USAGE, blendshapesCommand } from './commands/blendshapes.ts';
+import { MIRROR_USAGE, mirrorCommand } from './commands/mirror.ts';
 
 const COMMANDS: Record<string, { run: (argv: string[], io: CliIO) => Promise<number>; usage: string }> = {
   solve: { run: solveCommand, usage: SOLVE_USAGE },
@@ -15,6 +16,7 @@ const COMMANDS: Record<string, { run: (argv: string[], io: CliIO) => Promise<num
   animate: { run: animateCommand, usage: ANIMATE_USAGE },
   mocap: { run: mocapCommand, usage: MOCAP_USAGE },
   blendshapes: { run: blendshapesCommand, usage: BLENDSHAPES_USAGE },
+  mirror: { run: mirrorCommand, usage: MIRROR_USAGE },
   validate: { run: validateCommand, usage: VALIDATE_USAGE },
   characters: { run: charactersCommand, usage: CHARACTERS_USAGE },
   setup: { run: setupCommand, usage: SETUP_USAGE },

@@ -27,6 +27,7 @@ export { serializeSetup } from './setup/serialize-setup.ts';
 export { POSE_FORMAT, type Pose, type CanvasPose } from './pose/pose.ts';
 export { parsePose, serializePose, MAX_POSE_BYTES } from './pose/parse-pose.ts';
 export { poseD } from './pose/pose-d.ts';
+export { mirrorPose, type MirroredPose } from './pose/mirror-pose.ts';
 
 export {
   createSolver,

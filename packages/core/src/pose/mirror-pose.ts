@@ -1,0 +1,73 @@
+import { SketchExpressError } from '../errors.ts';
+import { mirrorJointName } from '../setup/mirror-canvas.ts';
+import type { Canvas, Setup } from '../setup/setup.ts';
+import { POSE_FORMAT, type CanvasPose, type Pose } from './pose.ts';
+
+export interface MirroredPose {
+  pose: Pose;
+  /** Where each flipped canvas's stroke went: its twin's id, or its own (a centre canvas). */
+  moved: Record<string, string>;
+  /** Canvases of the pose kept as they were: one-sided, with no twin and not symmetric themselves. */
+  unpaired: string[];
+}
+
+/**
+ * The pose flipped left ↔ right (beyond the paper: the animator's "mirror pose"), a wink on one
+ * eye becomes a wink on the other. Each canvas's stroke moves to its mirror twin (the setup's
+ * `mirror` pair, looked up both ways) flipped across the canvas: u → 1 − u with the edit points
+ * in reverse order, as mirror drawing does, with its d and mode; a centre canvas (upper lip,
+ * nose, jaw) is its own twin when its joints are symmetric by name (joint i mirrors joint
+ * k − 1 − i, a centre joint itself). A canvas with neither, or whose twin has another joint
+ * count, stays as it is and is reported. Canvases the setup lacks throw, naming them.
+ * `mirrorName` maps a joint to its twin (default: by its name's side marker).
+ */
+export function mirrorPose(
+  pose: Pose,
+  setup: Setup,
+  mirrorName: (joint: string) => string | null = mirrorJointName,
+): MirroredPose {
+  const byId = new Map(setup.canvases.map((c) => [c.id, c]));
+  const unknown = Object.keys(pose.canvases).filter((id) => !byId.has(id));
+  if (unknown.length) throw new SketchExpressError(`the pose has canvases setup "${setup.name}" lacks: ${unknown.map((u) => `"${u}"`).join(', ')}`);
+  const canvases: Record<string, CanvasPose> = {};
+  const unpaired: string[] = [];
+  const moved: Record<string, string> = {};
+  for (const [id, cp] of Object.entries(pose.canvases)) {
+    const c = byId.get(id)!;
+    const twin = twinOf(c, setup, mirrorName);
+    if (!twin || twin.jointNames.length !== cp.editPoints.length) {
+      unpaired.push(id);
+      canvases[id] ??= copy(cp);
+      continue;
+    }
+    moved[id] = twin.id;
+    canvases[twin.id] = {
+      editPoints: flip(cp.editPoints),
+      d: [cp.d[0], cp.d[1]],
+      ...(cp.setupD ? { setupD: [cp.setupD[0], cp.setupD[1]] as [number, number] } : {}),
+      z: cp.z,
+      ...(cp.neutral ? { neutral: flip(cp.neutral) } : {}),
+    };
+  }
+  return { pose: { format: POSE_FORMAT, version: 1, name: pose.name, canvases }, moved, unpaired };
+}
+
+/** The canvas on the other side: the setup's pair (either way round), or the canvas itself when symmetric. */
+function twinOf(c: Canvas, setup: Setup, mirrorName: (joint: string) => string | null): Canvas | null {
+  const paired = c.mirror ? setup.canvases.find((k) => k.id === c.mirror) : setup.canvases.find((k) => k.mirror === c.id);
+  if (paired) return paired;
+  const j = c.jointNames;
+  const k = j.length;
+  return j.every((name, i) => (mirrorName(name) ?? name) === j[k - 1 - i]) ? c : null;
+}
+
+function flip(points: readonly (readonly [number, number])[]): [number, number][] {
+  return points.map((_, i) => {
+    const [u, v] = points[points.length - 1 - i];
+    return [1 - u, v] as [number, number];
+  });
+}
+
+function copy(cp: CanvasPose): CanvasPose {
+  return JSON.parse(JSON.stringify(cp)) as CanvasPose;
+}
