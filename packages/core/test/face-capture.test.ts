@@ -2,6 +2,7 @@ import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import {
   anchorJoints,
+  animationToCapture,
   ARKIT_SHAPES,
   captureToAnimation,
   createBlendshapeFit,
@@ -239,6 +240,25 @@ describe('captureToAnimation', () => {
     expect(() => captureToAnimation(other, rig, solver)).toThrow(/none of the capture's 1 blendshapes is a morph target of this character \(it has mouthSmileLeft, jawRight\)/);
     expect(() => captureToAnimation(capture, { shapes: ['jawOpen'], deltas: new Float32Array(3) }, solver)).toThrow(/expected 1 shapes × 6 joints × 3/);
     expect(() => captureToAnimation(capture, rig, solver, { fps: 0 })).toThrow(/fps must be in/);
+  });
+
+  it('eye look columns become the keys\' gaze (not curves), played back as those shapes by animationToCapture', () => {
+    // A glance to the character's left and up, then down: the lids' share stays with the gaze.
+    const look = parseFaceCapture('time,MouthSmileLeft,EyeLookOutLeft,EyeLookInRight,EyeLookUpLeft,EyeLookUpRight,EyeLookDownLeft\n0,0,0,0,0,0,0\n1,0.5,0.8,0.6,0.4,0.2,0\n2,0,0,0,0,0,1\n');
+    const conv = captureToAnimation(look, rig, solver, { fps: 1 });
+    expect(conv.used).toEqual(['mouthSmileLeft', 'eyeLookOutLeft', 'eyeLookInRight', 'eyeLookUpLeft', 'eyeLookUpRight', 'eyeLookDownLeft']);
+    expect(conv.animation.keys.map((k) => k.pose.gaze)).toEqual([[0, 0], [0.7, 0.3], [0, -0.5]]);
+    const back = animationToCapture(conv.animation, solver, rig, { fps: 1 });
+    const col = (n: string) => back.shapes.indexOf(n);
+    const S = back.shapes.length;
+    expect(back.weights[S + col('eyeLookOutLeft')]).toBeCloseTo(0.7, 6);
+    expect(back.weights[S + col('eyeLookInRight')]).toBeCloseTo(0.7, 6);
+    expect(back.weights[S + col('eyeLookUpRight')]).toBeCloseTo(0.3, 6);
+    expect(back.weights[2 * S + col('eyeLookDownLeft')]).toBeCloseTo(0.5, 6);
+    expect(back.weights[2 * S + col('eyeLookInLeft')]).toBe(0);
+    // A capture of the eyes alone still converts: keys with a gaze and no curves.
+    const eyes = captureToAnimation(parseFaceCapture('time,EyeLookUpLeft,EyeLookUpRight\n0,0,0\n1,1,1\n'), rig, solver, { fps: 1 });
+    expect(eyes.animation.keys.map((k) => [Object.keys(k.pose.canvases).length, k.pose.gaze])).toEqual([[0, [0, 0]], [0, [0, 1]]]);
   });
 
   it('too long for an animation at that rate: the message says to lower the fps', () => {

@@ -93,7 +93,7 @@ export function serializeAnimation(animation: Animation): string {
     interpolation: animation.interpolation,
   };
   const keys = animation.keys.map((k) =>
-    JSON.stringify({ time: k.timeSec, pose: { format: k.pose.format, version: 1, name: k.pose.name, canvases: k.pose.canvases } }),
+    JSON.stringify({ time: k.timeSec, pose: { format: k.pose.format, version: 1, name: k.pose.name, canvases: k.pose.canvases, ...(k.pose.gaze ? { gaze: k.pose.gaze } : {}) } }),
   );
   const top = JSON.stringify(header, null, 2).slice(0, -2); // without the closing "\n}"
   return `${top},\n  "keys": [\n    ${keys.join(',\n    ')}\n  ]\n}\n`;

@@ -24,6 +24,8 @@ export interface AnimationSamples {
   jointNames: readonly string[];
   /** Solved world positions, frame-major: positions[3 * (f * jointNames.length + j) + axis]. */
   positions: Float64Array;
+  /** Where the eyes look at each sample, [x, y] per sample (Gaze), or null when no key has a gaze. */
+  gaze: Float64Array | null;
 }
 
 /**
@@ -116,16 +118,19 @@ export function sampleAnimation(animation: Animation, solver: AnimationSolver, o
   });
   const J = solver.jointNames.length;
   const positions = new Float64Array(3 * J * timesSec.length);
+  const gaze = animation.keys.some((k) => k.pose.gaze) ? new Float64Array(2 * timesSec.length) : null;
   let seg = 0;
   for (let f = 0; f < timesSec.length; f++) {
     const t = timesSec[f];
     while (seg < keys.length - 2 && t >= keys[seg + 1].timeSec) seg++;
     const window = keys.slice(Math.max(0, seg - 1), Math.min(keys.length, seg + 3));
-    solver.loadPose(samplePose(window, t, animation.interpolation, neutral));
+    const sample = samplePose(window, t, animation.interpolation, neutral);
+    solver.loadPose(sample);
     solver.solve();
     positions.set(solver.positions.subarray(0, 3 * J), 3 * J * f);
+    if (gaze && sample.gaze) gaze.set(sample.gaze, 2 * f);
   }
   solver.reset();
   solver.solve();
-  return { fps, timesSec, jointNames: solver.jointNames, positions };
+  return { fps, timesSec, jointNames: solver.jointNames, positions, gaze };
 }

@@ -110,7 +110,32 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
       canvases[id].neutral = neutral;
     }
   }
-  return { format: POSE_FORMAT, version: 1, name: '', canvases };
+  const pose: Pose = { format: POSE_FORMAT, version: 1, name: '', canvases };
+  // Gaze blends like the curves (a key without one looks straight ahead), when any key has one.
+  if (keys.some((k) => k.pose.gaze)) {
+    const g = (i: number): readonly [number, number] => keys[Math.max(0, Math.min(last, i))].pose.gaze ?? [0, 0];
+    if (keys.length === 1 || s === 0) pose.gaze = [...g(seg)];
+    else if (s === 1) pose.gaze = [...g(seg + 1)];
+    else {
+      const t0 = seg > 0 ? keys[seg - 1].timeSec : k1.timeSec;
+      const t3 = seg + 2 <= last ? keys[seg + 2].timeSec : k2.timeSec;
+      pose.gaze = [0, 1].map((a) => {
+        const p1 = g(seg)[a], p2 = g(seg + 1)[a];
+        if (interpolation === 'linear') return p1 + (p2 - p1) * s;
+        const m1 = seg > 0 ? (p2 - g(seg - 1)[a]) / (k2.timeSec - t0) : (p2 - p1) / span;
+        const m2 = seg + 2 <= last ? (g(seg + 2)[a] - p1) / (t3 - k1.timeSec) : (p2 - p1) / span;
+        const v = hermite(p1, p2, m1 * span, m2 * span, s);
+        return Math.min(1, Math.max(-1, v)); // smooth curves may overshoot; a gaze stays in range
+      }) as [number, number];
+    }
+  }
+  return pose;
+}
+
+function hermite(p1: number, p2: number, m1: number, m2: number, s: number): number {
+  const s2 = s * s;
+  const s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * p1 + (s3 - 2 * s2 + s) * m1 + (-2 * s3 + 3 * s2) * p2 + (s3 - s2) * m2;
 }
 
 function flatten(c: CanvasPose, withNeutral: boolean, ref: readonly [number, number] | undefined): number[] {

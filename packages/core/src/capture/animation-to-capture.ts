@@ -4,6 +4,7 @@ import type { CaptureRig } from './capture-rig.ts';
 import type { FaceCapture } from './face-capture.ts';
 import { createBlendshapeFit, type FitBlendshapesOptions } from './fit-blendshapes.ts';
 import { ARKIT_SHAPES } from './face-capture.ts';
+import { GAZE_SHAPES, gazeWeights } from '../gaze/gaze.ts';
 import { shapeKey } from '../blendshape/blendshape-head.ts';
 import type { BlendshapeDriver } from '../blendshape/create-blendshape-driver.ts';
 
@@ -40,7 +41,10 @@ export function animationToCapture(
   // driver shapes → ARKit names (others, such as visemes, are not written)
   const columns = driver ? driver.shapes.map((n, i) => [i, canonical.get(shapeKey(n))] as const).filter((c): c is readonly [number, string] => !!c[1]) : [];
   const shapes = driver ? columns.map((c) => c[1]) : rig.shapes.slice();
+  if (samples.gaze) for (const n of GAZE_SHAPES) if (!shapes.includes(n)) shapes.push(n);
   const S = shapes.length;
+  const gazeColumns = GAZE_SHAPES.map((n, i) => [shapes.indexOf(n), i] as const);
+  const g = new Float64Array(8);
   const frames: number[] = [];
   // Frames are k / fps; a key's own time (stored to the µs) stands in for the frame it is on.
   samples.timesSec.forEach((t, f) => { if (Math.abs(t * fps - Math.round(t * fps)) <= 2e-6 * fps) frames.push(f); });
@@ -56,6 +60,11 @@ export function animationToCapture(
       for (let i = 0; i < 3 * J; i++) d[i] = samples.positions[3 * J * f + i] - solver.restPositions[i];
       fit!.fit(d, w);
       weights.set(w, r * S);
+    }
+    // where the eyes look: the gaze's own shapes, over what the fit made of the lids
+    if (samples.gaze) {
+      gazeWeights([samples.gaze[2 * f], samples.gaze[2 * f + 1]], g);
+      gazeColumns.forEach(([c, i]) => (weights[r * S + c] = g[i]));
     }
     times[r] = Math.round(samples.timesSec[f] * fps) / fps;
   });

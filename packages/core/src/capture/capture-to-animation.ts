@@ -1,6 +1,7 @@
 import { ANIMATION_FORMAT, MAX_ANIMATION_KEYS, type Animation } from '../animation/animation.ts';
 import type { Interpolation, Keyframe } from '../animation/keyframe.ts';
 import { SketchExpressError } from '../errors.ts';
+import { GAZE_SHAPES, gazeFromWeights } from '../gaze/gaze.ts';
 import { mapFromWindow } from '../mapping/map-to-window.ts';
 import { POSE_FORMAT, type CanvasPose, type Pose } from '../pose/pose.ts';
 import type { Solver } from '../solver/create-solver.ts';
@@ -84,7 +85,15 @@ export function captureToAnimation(
   const used: string[] = [];
   const missing: string[] = [];
   const pairs: [number, number][] = []; // capture column, rig shape
+  // Where the eyes look goes to the keys' gaze, not to the curves (a character shows it by its
+  // own eye shapes, so the lids' share of eyeLook* is not counted twice).
+  const gazeColumn = new Map<string, number>();
   capture.shapes.forEach((s, c) => {
+    if ((GAZE_SHAPES as readonly string[]).includes(s)) {
+      gazeColumn.set(s, c);
+      used.push(s);
+      return;
+    }
     const r = rigIndex.get(s.toLowerCase());
     if (r === undefined) missing.push(s);
     else {
@@ -92,7 +101,7 @@ export function captureToAnimation(
       pairs.push([c, r]);
     }
   });
-  if (!pairs.length) {
+  if (!pairs.length && !gazeColumn.size) {
     throw new SketchExpressError(
       `none of the capture's ${capture.shapes.length} blendshapes is a morph target of this character` +
         (rig.shapes.length ? ` (it has ${rig.shapes.slice(0, 5).join(', ')}${rig.shapes.length > 5 ? ', …' : ''})` : ' (it has no named morph targets)'),
@@ -124,6 +133,7 @@ export function captureToAnimation(
   const w = new Float64Array(S);
   const target = [0, 0, 0];
   let f = 0;
+  const gazes: [number, number][] = [];
   for (let k = 0; k < times.length; k++) {
     const t = times[k];
     while (f + 1 < frames - 1 && capture.times[f + 1] <= t) f++;
@@ -133,6 +143,10 @@ export function captureToAnimation(
     for (let s = 0; s < S; s++) {
       const w0 = weights[f * S + s];
       w[s] = frames > 1 ? w0 + a * (weights[(f + 1) * S + s] - w0) : w0;
+    }
+    if (gazeColumn.size) {
+      const [gx, gy] = gazeFromWeights((shape) => { const c = gazeColumn.get(shape); return c === undefined ? 0 : w[c]; });
+      gazes.push([round(gx), round(gy)]);
     }
     for (let j = 0; j < J; j++) {
       target[0] = rest[3 * j];
@@ -219,6 +233,7 @@ export function captureToAnimation(
       }
       pose = poseAt(k);
     }
+    if (gazes.length) pose.gaze = gazes[k];
     keys.push({ timeSec: round(times[k]), pose });
   }
   if (refine && tangent.length) solver.reset();
@@ -266,7 +281,8 @@ function smoothWeights(capture: FaceCapture, sigma: number): Float32Array {
 function reduceKeys(keys: Keyframe[], tolerance: number): Keyframe[] {
   if (keys.length <= 2) return keys;
   const ids = Object.keys(keys[0].pose.canvases);
-  const flat = keys.map((k) => ids.flatMap((id) => k.pose.canvases[id].editPoints.flat()));
+  // a gaze spans [-1, 1], twice a canvas: halved, one tolerance fits both
+  const flat = keys.map((k) => [...ids.flatMap((id) => k.pose.canvases[id].editPoints.flat()), ...(k.pose.gaze ?? []).map((g) => g / 2)]);
   const keep = new Uint8Array(keys.length);
   keep[0] = keep[keys.length - 1] = 1;
   const stack: [number, number][] = [[0, keys.length - 1]];

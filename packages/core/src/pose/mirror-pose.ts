@@ -13,7 +13,7 @@ export interface MirroredPose {
 
 /**
  * The pose flipped left ↔ right (beyond the paper: the animator's "mirror pose"), a wink on one
- * eye becomes a wink on the other. Each canvas's stroke moves to its mirror twin (the setup's
+ * eye becomes a wink on the other, and a look to one side (gaze) a look to the other. Each canvas's stroke moves to its mirror twin (the setup's
  * `mirror` pair, looked up both ways) flipped across the canvas: u → 1 − u with the edit points
  * in reverse order, as mirror drawing does, with its d and mode; a centre canvas (upper lip,
  * nose, jaw) is its own twin when its joints are symmetric by name (joint i mirrors joint
@@ -49,7 +49,9 @@ export function mirrorPose(
       ...(cp.neutral ? { neutral: flip(cp.neutral) } : {}),
     };
   }
-  return { pose: { format: POSE_FORMAT, version: 1, name: pose.name, canvases }, moved, unpaired };
+  const out: Pose = { format: POSE_FORMAT, version: 1, name: pose.name, canvases };
+  if (pose.gaze) out.gaze = [pose.gaze[0] === 0 ? 0 : -pose.gaze[0], pose.gaze[1]]; // the eyes look to the other side
+  return { pose: out, moved, unpaired };
 }
 
 /** The canvas on the other side: the setup's pair (either way round), or the canvas itself when symmetric. */

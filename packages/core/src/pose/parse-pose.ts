@@ -50,12 +50,20 @@ export function parsePose(input: string | unknown, fileName?: string): Pose {
       ...(neutral ? { neutral } : {}),
     };
   }
-  return { format: POSE_FORMAT, version: 1, name: typeof data.name === 'string' ? data.name : '', canvases };
+  const pose: Pose = { format: POSE_FORMAT, version: 1, name: typeof data.name === 'string' ? data.name : '', canvases };
+  if (data.gaze !== undefined) {
+    const g = data.gaze;
+    if (!Array.isArray(g) || g.length !== 2 || !g.every((v) => typeof v === 'number' && Number.isFinite(v) && v >= -1 && v <= 1)) {
+      fail(`gaze is ${JSON.stringify(g)}, expected [x, y] with numbers in [-1, 1] (where the eyes look; [0, 0] is straight ahead)`);
+    }
+    pose.gaze = [(g as number[])[0], (g as number[])[1]];
+  }
+  return pose;
 }
 
 /** Pose as pretty JSON (stable key order), the format `solve --pose-out` writes. */
 export function serializePose(pose: Pose): string {
-  return JSON.stringify({ format: POSE_FORMAT, version: 1, name: pose.name, canvases: pose.canvases }, null, 2) + '\n';
+  return JSON.stringify({ format: POSE_FORMAT, version: 1, name: pose.name, canvases: pose.canvases, ...(pose.gaze ? { gaze: pose.gaze } : {}) }, null, 2) + '\n';
 }
 
 function isObject(v: unknown): v is Record<string, unknown> {

@@ -1,4 +1,5 @@
 import type { ZMode } from '../setup/setup.ts';
+import type { Gaze } from '../gaze/gaze.ts';
 
 /**
  * A Pose is the strokes, not the joints (paper §5, Expression Retargeting): per canvas the edit
@@ -29,6 +30,8 @@ export interface Pose {
   version: 1;
   name: string;
   canvases: Record<string, CanvasPose>;
+  /** Where the eyes look (beyond the paper, see Gaze); absent = straight ahead. */
+  gaze?: Gaze;
 }
 
 export const POSE_FORMAT = 'sketch-express-pose';

@@ -54,5 +54,5 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
   if (report.skipped.length > 0 && report.skipped.length === Object.keys(pose.canvases).length) {
     throw new SketchExpressError(`none of the pose's canvases (${report.skipped.map((c) => `"${c}"`).join(', ')}) is in setup "${target.setup.name}"`);
   }
-  return { ...report, pose: { format: POSE_FORMAT, version: 1, name: pose.name, canvases } };
+  return { ...report, pose: { format: POSE_FORMAT, version: 1, name: pose.name, canvases, ...(pose.gaze ? { gaze: [pose.gaze[0], pose.gaze[1]] as [number, number] } : {}) } };
 }
