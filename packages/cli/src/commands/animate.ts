@@ -13,7 +13,7 @@ import {
 import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
-import { addAnimationClip, addFittedBlendshapeClip } from '@sketch-express/three/gltf';
+import { addAnimationClip, addFittedBlendshapeClip, addGazeChannels } from '@sketch-express/three/gltf';
 import { addKeyMorphTargets } from '@sketch-express/three/gltf';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
@@ -47,6 +47,8 @@ export interface AnimateResult {
   channels: number;
   /** What the channels animate: joint translations (bone rigs) or morph weights (heads posed by blendshapes). */
   channelKind: 'translation' | 'weights';
+  /** Weights channels of the eye blendshapes for the keys' gaze, beside joint translations (bone rigs). */
+  gazeChannels: number;
   morphTargets: string[];
   bytes: number;
 }
@@ -149,6 +151,8 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     throw new SketchExpressError(`${file}: --blendshapes keys adds key poses as morph targets of a bone rig; this head is posed by its own blendshapes, whose weights the clip animates`, { file });
   }
   const clip = setup.skinPoints ? addFittedBlendshapeClip(model, setup, solver.restPositions, samples, clipName) : addAnimationClip(model, samples, clipName, tolerance);
+  // the keys' gaze: weights channels of the eye blendshapes in the same clip (skin points: already in)
+  const gazeNodes = setup.skinPoints ? [] : addGazeChannels(model, samples, clipName);
 
   let morphTargets: string[] = [];
   if (o.blendshapes) {
@@ -179,6 +183,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     durationSec: clip.durationSec,
     channels: 'nodes' in clip ? clip.nodes.length : clip.channels.length,
     channelKind: 'nodes' in clip ? 'weights' : 'translation',
+    gazeChannels: gazeNodes.length,
     morphTargets,
     bytes: bytes.byteLength,
   };
@@ -186,7 +191,8 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
 
 function summary(r: AnimateResult): string {
   let s = `${r.model} → ${r.out}: clip "${r.clip}", ${r.durationSec.toFixed(3)} s, ${r.samples} samples at ${r.fps} fps, ` +
-    (r.channelKind === 'weights' ? `${r.channels} morph weight channel${r.channels === 1 ? '' : 's'}` : `${r.channels} joint translation channels`);
+    (r.channelKind === 'weights' ? `${r.channels} morph weight channel${r.channels === 1 ? '' : 's'}` : `${r.channels} joint translation channels`) +
+    (r.gazeChannels ? ` and ${r.gazeChannels} gaze weight channel${r.gazeChannels === 1 ? '' : 's'}` : '');
   if (r.morphTargets.length) s += `, ${r.morphTargets.length} morph targets (${r.morphTargets.map((n) => `"${n}"`).join(', ')})`;
   return s + '\n';
 }

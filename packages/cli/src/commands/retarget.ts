@@ -6,6 +6,7 @@ import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 import { applyPose, fitBlendshapes, TRANSFER_HINT, transferNotes } from './solve.ts';
+import { applyGaze, hasGazeShapes } from '@sketch-express/three/gltf';
 
 export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--transfer] [--json] A.glb B.glb ...`;
 
@@ -37,6 +38,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
       }
       solver.solve();
       applyPose(model, solver, fitBlendshapes(model, solver));
+      if (pose.gaze && hasGazeShapes(model)) applyGaze(model, pose.gaze);
       const out = join(outDir, basename(file, extname(file)) + '.glb');
       await writeAtomic(io, out, await (await createIO()).writeBinary(model.document));
       results.push({ model: file, out });

@@ -1,14 +1,14 @@
 import { basename, extname } from 'node:path';
-import { SketchExpressError, serializePose, Z_MODES, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
+import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
-import { applyBlendshapeWeights, createModelBlendshapeDriver, createModelSolver, poseModel, type Model } from '@sketch-express/three/gltf';
+import { applyBlendshapeWeights, applyGaze, createModelBlendshapeDriver, createModelSolver, hasGazeShapes, poseModel, type Model } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 
 export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json [--transfer])
     [--resample index|arclength] [--z tangent|normal|none] [--collisions on|off]
-    [--json] [--out posed.glb] [--pose-out pose.json]`;
+    [--gaze X,Y] [--json] [--out posed.glb] [--pose-out pose.json]`;
 
 export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   const { values } = parseCommandArgs('solve', argv, {
@@ -23,8 +23,10 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
     out: { type: 'string' },
     'pose-out': { type: 'string' },
     transfer: { type: 'boolean' },
+    gaze: { type: 'string' },
   });
   const modelFile = requireOption('solve', values.model, 'model');
+  const gazeFlag = gazeOption('solve', values.gaze);
   const setupFile = requireOption('solve', values.setup, 'setup');
   if (!values.strokes === !values.pose) throw new UsageError('solve: give exactly one of --strokes or --pose');
   if (values.transfer && !values.pose) throw new UsageError('solve: --transfer applies to --pose (a pose made on another rig)');
@@ -38,6 +40,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   for (const w of solver.warnings) io.stderr(`warning: ${w}\n`);
 
   let poseName = values.strokes ? basename(values.strokes, extname(values.strokes)) : '';
+  let loadedGaze: Gaze | undefined;
   if (values.strokes) {
     const strokes = await loadStrokes(io, values.strokes);
     for (const s of strokes) {
@@ -51,6 +54,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   } else {
     const pose = await loadPose(io, values.pose!);
     poseName = pose.name;
+    loadedGaze = pose.gaze;
     try {
       const report = solver.loadPose(pose, { transfer: !!values.transfer });
       if (!values.json) transferNotes(io, report);
@@ -60,15 +64,19 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   }
   solver.solve();
   const pose = solver.getPose(poseName);
+  const gaze = gazeFlag ?? loadedGaze;
+  if (gaze) pose.gaze = gaze;
   const blendshapes = fitBlendshapes(model, solver);
 
   if (values.out) {
     applyPose(model, solver, blendshapes);
+    if (gaze && hasGazeShapes(model)) applyGaze(model, gaze);
+    else if (gaze && !values.json) io.stderr(`note: ${modelFile} has no eye blendshapes (eyeLook*); the gaze is kept in the pose only\n`);
     await writeAtomic(io, values.out, await (await createIO()).writeBinary(model.document));
   }
   if (values['pose-out']) await writeAtomic(io, values['pose-out'], serializePose(pose));
 
-  if (values.json) io.stdout(JSON.stringify({ ...solveReport(solver), ...(blendshapes ? { blendshapes: blendshapeReport(blendshapes) } : {}) }) + '\n');
+  if (values.json) io.stdout(JSON.stringify({ ...solveReport(solver), ...(blendshapes ? { blendshapes: blendshapeReport(blendshapes) } : {}), ...(gaze ? { gaze } : {}) }) + '\n');
   else io.stdout(summary(solver, values.out, values['pose-out'], blendshapes));
   return 0;
 }
@@ -99,6 +107,17 @@ export function blendshapeReport(b: FittedBlendshapes): Record<string, number> {
   const out: Record<string, number> = {};
   for (const name of b.fitted) out[name] = Math.round(b.weights[b.shapes.indexOf(name)] * 1e4) / 1e4;
   return out;
+}
+
+/** `--gaze X,Y`: where the eyes look, both in [-1, 1] (x toward the character's left, y up). */
+export function gazeOption(command: string, value: string | undefined): Gaze | undefined {
+  if (value === undefined) return undefined;
+  const parts = value.split(',').map((v) => v.trim());
+  const g = parts.map(Number);
+  if (parts.length !== 2 || parts.some((p) => p === '') || g.some((v) => !Number.isFinite(v) || v < -1 || v > 1)) {
+    throw new UsageError(`${command}: --gaze must be X,Y with both in [-1, 1] (0,0 looks straight ahead), got "${value}"`);
+  }
+  return [g[0], g[1]];
 }
 
 /** Appended to a pose that does not fit: the way to use it anyway. */

@@ -1,7 +1,7 @@
 import type { Node } from '@gltf-transform/core';
-import type { AnimationSamples, Setup } from '@sketch-express/core';
+import { GAZE_SHAPES, type AnimationSamples, type Setup } from '@sketch-express/core';
 import type { Model } from './describe-document.ts';
-import { meshesWithShapes } from './apply-blendshape-weights.ts';
+import { gazeWeightTable, hasGazeShapes, meshesWithShapes } from './apply-blendshape-weights.ts';
 import { createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
 
 export interface BlendshapeClipReport {
@@ -16,9 +16,10 @@ export interface BlendshapeClipReport {
  * Adds a glTF animation clip of morph-target weights: per node whose mesh has targets named like
  * `shapes` and whose weights move, one `weights` channel (LINEAR, shared time input) with every target's weight at every
  * sample — the glTF way to animate blendshapes, which three.js, Blender and game engines play.
- * `weights` is samples × shapes, row-major. A clip of the same name is replaced.
+ * `weights` is samples × shapes, row-major. A clip of the same name is replaced, or with `append`
+ * gets the channels added (the gaze of a clip of joint translations).
  */
-export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, shapes: readonly string[], weights: ArrayLike<number>, name: string): BlendshapeClipReport {
+export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, shapes: readonly string[], weights: ArrayLike<number>, name: string, append = false): BlendshapeClipReport {
   const doc = model.document;
   const root = doc.getRoot();
   const S = shapes.length;
@@ -26,15 +27,18 @@ export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, sha
   for (let f = 0; f < timesSec.length; f++) {
     if (keep.length === 0 || Math.fround(timesSec[f]) > Math.fround(timesSec[keep[keep.length - 1]])) keep.push(f);
   }
-  for (const old of root.listAnimations()) {
-    if (old.getName() !== name) continue;
-    for (const s of old.listSamplers()) s.dispose();
-    old.dispose();
+  const existing = append ? root.listAnimations().find((a) => a.getName() === name) : undefined;
+  if (!append) {
+    for (const old of root.listAnimations()) {
+      if (old.getName() !== name) continue;
+      for (const s of old.listSamplers()) s.dispose();
+      old.dispose();
+    }
   }
   const buffer = root.listBuffers()[0] ?? doc.createBuffer();
   const times = Float32Array.from(keep, (f) => timesSec[f]);
   const input = doc.createAccessor(`${name}.time`).setType('SCALAR').setArray(times).setBuffer(buffer);
-  const clip = doc.createAnimation(name);
+  const clip = existing ?? doc.createAnimation(name);
   const nodes: string[] = [];
   const meshes = meshesWithShapes(model, shapes);
   const tracks: { node: Node; out: Float32Array; moves: boolean }[] = [];
@@ -55,7 +59,7 @@ export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, sha
   }
   // Meshes whose weights stay 0 (eyes with only gaze targets) get no channel; glTF needs one, so a
   // still clip keeps the first.
-  const kept = tracks.some((t) => t.moves) ? tracks.filter((t) => t.moves) : tracks.slice(0, 1);
+  const kept = tracks.some((t) => t.moves) ? tracks.filter((t) => t.moves) : existing ? [] : tracks.slice(0, 1);
   for (const { node, out } of kept) {
     const output = doc.createAccessor(`${name}.${node.getName()}.weights`).setType('SCALAR').setArray(out).setBuffer(buffer);
     const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
@@ -73,9 +77,27 @@ export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, sha
 export function addFittedBlendshapeClip(model: Model, setup: Setup, rest: ArrayLike<number>, samples: AnimationSamples, name: string): BlendshapeClipReport {
   const driver = createModelBlendshapeDriver(model, setup, samples.jointNames);
   const F = samples.timesSec.length;
-  const S = driver.shapes.length;
+  const D = driver.shapes.length;
   const J = samples.jointNames.length;
+  // The gaze's eye shapes ride along in the same weights channels (one per node in glTF); the
+  // driver never fits them, and a later same-named column wins in meshesWithShapes.
+  const gaze = samples.gaze ? gazeWeightTable(samples.gaze) : null;
+  const shapes = gaze ? [...driver.shapes, ...GAZE_SHAPES] : driver.shapes;
+  const S = shapes.length;
   const weights = new Float32Array(F * S);
-  for (let f = 0; f < F; f++) weights.set(driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), rest), f * S);
-  return addBlendshapeClip(model, samples.timesSec, driver.shapes, weights, name);
+  for (let f = 0; f < F; f++) {
+    weights.set(driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), rest), f * S);
+    if (gaze) weights.set(gaze.subarray(f * GAZE_SHAPES.length, (f + 1) * GAZE_SHAPES.length), f * S + D);
+  }
+  return addBlendshapeClip(model, samples.timesSec, shapes, weights, name);
+}
+
+/**
+ * The gaze of a sampled animation as weights channels of the eye blendshapes, added to the clip
+ * `name` (a clip of joint translations; created when missing). Returns the nodes animated: none
+ * when the animation has no gaze or the model no eye shapes.
+ */
+export function addGazeChannels(model: Model, samples: AnimationSamples, name: string): string[] {
+  if (!samples.gaze || !hasGazeShapes(model)) return [];
+  return addBlendshapeClip(model, samples.timesSec, GAZE_SHAPES, gazeWeightTable(samples.gaze), name, true).nodes;
 }

@@ -8,5 +8,5 @@ export { addKeyMorphTargets, type MorphTargetReport } from './add-key-morph-targ
 export { readCaptureRig } from './read-capture-rig.ts';
 export { findBlendshapeMesh, readBlendshapeHead, targetNames } from './read-blendshape-head.ts';
 export { findSetupSkin, skinPointRest, createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
-export { applyBlendshapeWeights, meshesWithShapes } from './apply-blendshape-weights.ts';
-export { addBlendshapeClip, addFittedBlendshapeClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';
+export { applyBlendshapeWeights, applyGaze, gazeWeightTable, hasGazeShapes, meshesWithShapes } from './apply-blendshape-weights.ts';
+export { addBlendshapeClip, addFittedBlendshapeClip, addGazeChannels, type BlendshapeClipReport } from './add-blendshape-clip.ts';
