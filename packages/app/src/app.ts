@@ -16,11 +16,13 @@ import {
   type Canvas,
   mirrorPose,
   poseD,
+  type Gaze,
   type NeutralCanvas,
   type Pose,
   type Setup,
 } from '@sketch-express/core';
-import { applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { applyGaze, applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { GazePad } from './ui/gaze-pad.ts';
 import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
 import { characterTemplate } from './three/mesh-blendshape-head.ts';
 import { frameFace, Stage } from './three/stage.ts';
@@ -95,6 +97,9 @@ export class App {
   private pending: Doc | null = null;
   /** Live, uncommitted edit points (canvas-normalised) while a stroke or drag is in progress. */
   private readonly live = new Map<string, number[]>();
+  /** The gaze while the pad is dragged (undefined: none, the doc's holds). */
+  private liveGaze: Gaze | null | undefined = undefined;
+  private gazePad!: GazePad;
   private selected = '';
   private mirror = false;
   private showJoints = false;
@@ -181,6 +186,7 @@ export class App {
       dragEnd: (id, pts) => { this.dragMove(id, pts); this.commitLive('edit point'); },
       cancel: () => { this.live.clear(); this.syncAll(); },
     });
+    this.gazePad = new GazePad($('drawing-window'), { getGaze: () => this.currentGaze(), setGaze: (g, live) => this.setGaze(g, live) });
     this.bindControls();
     this.timeline = new Timeline(this.timelineHost(), $('timeline'), document.getElementById('onion') as HTMLCanvasElement | null);
     this.useCharacter(first);
@@ -291,6 +297,7 @@ export class App {
     for (const c of this.characters.values()) { c.solver.reset(); c.solver.solve(); applyPositions(c, c.solver.positions); }
     mark('  rest solves');
     this.drawing.layout();
+    this.gazePad.place(ch.setup, ch.gaze.length > 0);
     mark('  layout');
     this.renderFacePicture();
     mark('  face picture');
@@ -380,6 +387,27 @@ export class App {
     }
     ch.solver.solve();
     applyPositions(ch, ch.solver.positions);
+    applyGaze(ch, sampled ? sampled.gaze ?? null : this.currentGaze());
+  }
+
+  /** Where the eyes look now: the pad while dragged, else the doc's (null: straight ahead). */
+  private currentGaze(): Gaze | null {
+    return this.liveGaze !== undefined ? this.liveGaze : this.doc.gaze ?? null;
+  }
+
+  /** The gaze pad moved: live (the eyes follow, no undo step) or final (one undoable edit). */
+  setGaze(gaze: Gaze | null, live: boolean): void {
+    const g: Gaze | null = gaze && (gaze[0] !== 0 || gaze[1] !== 0) ? [gaze[0], gaze[1]] : null;
+    if (live) {
+      this.liveGaze = g;
+      applyGaze(this.main, g);
+      this.targetsDirty = true;
+      this.faceDirty = true;
+      this.gazePad.refresh();
+      return;
+    }
+    this.liveGaze = undefined;
+    this.edit((d) => { d.gaze = g; });
   }
 
   /**
@@ -653,7 +681,8 @@ export class App {
       for (let i = 0; i < nn.length; i += 2) neutral.push([nn[i], nn[i + 1]]);
       canvases[c.id] = { editPoints, d, setupD: [c.dx, c.dy], z: s.z, neutral };
     }
-    return { format: 'sketch-express-pose', version: 1, name, canvases };
+    const gaze = this.currentGaze();
+    return { format: 'sketch-express-pose', version: 1, name, canvases, ...(gaze ? { gaze: [gaze[0], gaze[1]] as Gaze } : {}) };
   }
 
   /** Applies a pose (an undoable edit). Throws, changing nothing, when it does not fit the setup. */
@@ -670,6 +699,7 @@ export class App {
     const { pose, skipped: unknown, transferred } = fitted;
     this.live.clear();
     this.edit((d) => {
+      d.gaze = pose.gaze ? [pose.gaze[0], pose.gaze[1]] : null;
       for (const c of setup.canvases) {
         const s = d.canvases[c.id];
         const cp = pose.canvases[c.id];
@@ -806,6 +836,7 @@ export class App {
         applyRest(this.main);
         this.renderFacePicture();
         applyPositions(this.main, this.main.solver.positions);
+        applyGaze(this.main, this.currentGaze());
       }, 300);
     }
     this.stage.renderer.setSize(Math.max(1, window.innerWidth), Math.max(1, window.innerHeight), false);
@@ -1021,6 +1052,7 @@ export class App {
   }
 
   private refreshControls(): void {
+    this.gazePad?.refresh();
     ($('undo') as HTMLButtonElement).disabled = !this.history.canUndo;
     ($('redo') as HTMLButtonElement).disabled = !this.history.canRedo;
     ($('canvas-select') as HTMLSelectElement).value = this.selected;
@@ -1202,7 +1234,7 @@ export class App {
   private readonly neutralTables = new WeakMap<Character, NeutralTable>();
 
   private docKey(): string {
-    return JSON.stringify([this.doc.canvases, this.doc.dScale]);
+    return JSON.stringify([this.doc.canvases, this.doc.dScale, this.doc.gaze ?? null]);
   }
 
   /** A character's neutral canvases at its setup's d: what a key without that canvas means for it. */
@@ -1315,6 +1347,18 @@ export class App {
     if (!d) return out;
     applyPositions(ch, ch.solver.positions); // the weights of the latest solve, even before the next frame
     for (const n of d.fitted) out[n] = d.weights[d.shapes.indexOf(n)];
+    return out;
+  }
+
+  /** The eye blendshape weights a character shows now, by shape (the highest over its meshes); {} when it has none. */
+  gazeWeights(name?: string): Record<string, number> {
+    const ch = this.shown(name);
+    this.flushTargets();
+    const out: Record<string, number> = {};
+    for (const { mesh, map } of ch.gaze) {
+      const dict = Object.entries(mesh.morphTargetDictionary ?? {});
+      for (const [n, t] of dict) if (map[t] >= 0) out[n] = Math.max(out[n] ?? 0, mesh.morphTargetInfluences![t]);
+    }
     return out;
   }
 

@@ -12,6 +12,10 @@ export interface SketchExpressApi {
   getJointPositions(characterName?: string): Record<string, [number, number, number]>;
   /** A head posed by blendshapes: its fitted morph weights by name ({} for a bone rig). */
   getBlendshapeWeights(characterName?: string): Record<string, number>;
+  /** The eye blendshape weights (eyeLook*) a character shows for the gaze ({} without eye shapes). */
+  getGazeWeights(characterName?: string): Record<string, number>;
+  /** Sets the gaze pad ([x, y] in [-1, 1], null: straight ahead) as one undoable edit. */
+  setGaze(gaze: [number, number] | null): void;
   getPose(): Pose;
   loadPose(json: unknown): Promise<void>;
   getCharacters(): string[];
@@ -55,6 +59,8 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     getCanvases: () => app.canvasesInfo(),
     getJointPositions: (name) => app.jointPositions(name),
     getBlendshapeWeights: (name) => app.blendshapeWeights(name),
+    getGazeWeights: (name) => app.gazeWeights(name),
+    setGaze: (g) => app.setGaze(g, false),
     getPose: () => app.getPose(),
     loadPose: async (json) => { app.loadPose(typeof json === 'string' ? json : structuredClone(json)); },
     getCharacters: () => app.characterNames(),

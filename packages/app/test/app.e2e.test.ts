@@ -320,6 +320,43 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect((await api<PoseJson>('getPose')).canvases).toEqual(before);
   });
 
+  it('gaze pad: drag and the eyes follow the pen live, on the cast too; release is one undo step; keys and Flip move the gaze', async () => {
+    const pad = page.locator('#gaze-pad');
+    await expect.poll(() => pad.isVisible()).toBe(true);
+    const box = (await pad.boundingBox())!;
+    expect(box.width).toBeGreaterThan(40);
+    const before = (await api<PoseJson & { gaze?: number[] }>('getPose')).gaze;
+    expect(before).toBeUndefined();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width * 0.95, box.y + box.height * 0.3, { steps: 4 }); // the viewer's right, up
+    const live = await api<Record<string, number>>('getGazeWeights');
+    expect(live.eyeLookOutLeft).toBeGreaterThan(0.8); // the left eye turns out, toward the character's left
+    expect(live.eyeLookInRight).toBeGreaterThan(0.8);
+    expect(live.eyeLookUpLeft).toBeGreaterThan(0.3);
+    expect(live.eyeLookInLeft).toBe(0);
+    expect((await api<Record<string, number>>('getGazeWeights', 'Walter')).eyeLookOutLeft).toBeGreaterThan(0.8); // the cast looks along
+    await shot('06e3-gaze');
+    await page.mouse.up();
+    const g = (await api<{ gaze?: [number, number] }>('getPose')).gaze!;
+    expect(g[0]).toBeCloseTo(0.9, 1);
+    expect(g[1]).toBeCloseTo(0.4, 1);
+    await page.getByRole('button', { name: /flip/i }).click();
+    expect((await api<{ gaze?: [number, number] }>('getPose')).gaze![0]).toBeCloseTo(-g[0], 9);
+    await page.getByRole('button', { name: /undo/i }).click();
+    await page.getByRole('button', { name: /undo/i }).click();
+    expect((await api<{ gaze?: number[] }>('getPose')).gaze).toBeUndefined();
+    expect(Object.values(await api<Record<string, number>>('getGazeWeights')).every((w) => w === 0)).toBe(true);
+    await pad.focus();
+    await page.keyboard.press('ArrowLeft');
+    await page.keyboard.press('ArrowDown');
+    expect((await api<{ gaze?: number[] }>('getPose')).gaze).toEqual([-0.1, -0.1]);
+    await page.keyboard.press('Home');
+    expect((await api<{ gaze?: number[] }>('getPose')).gaze).toBeUndefined();
+    for (let i = 0; i < 3; i++) await page.getByRole('button', { name: /undo/i }).click();
+    expect((await api<{ gaze?: number[] }>('getPose')).gaze).toBeUndefined();
+  });
+
   it('the character picker swaps the main character and keeps the strokes', async () => {
     const pose = await api<PoseJson>('getPose');
     const main = await api<string>('getCharacter');

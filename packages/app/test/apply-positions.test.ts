@@ -27,6 +27,7 @@ function rig() {
   const ch = {
     root, bones, order: [1, 0],
     restLocal: bones.map((x) => x.position.clone()),
+    gaze: [],
   } as unknown as Character;
   return { root, a, b, c, ch };
 }

@@ -9,7 +9,7 @@ import { join, resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import type { SkinnedMesh } from 'three';
-import { clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
+import { clipMorphWeights, clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
 import { validateBytes } from 'gltf-validator';
 import { parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
@@ -128,6 +128,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await draw((u) => 0.88 - 0.62 * Math.sin(Math.PI * u)); // ∩: corners down
     Object.assign(keyB, await allJoints());
     expect(keyB.main[corner()][1]).toBeLessThan(rest[corner()][1]);
+    await api('setGaze', [0.6, 0]); // and the eyes look to the character's left at 1 s
     await page.keyboard.press('k'); // the keyboard way: K adds a key at the playhead
     expect(await keyTimes()).toEqual([0, 1]);
     expect(await page.locator('.tl-key').count()).toBe(2);
@@ -289,6 +290,11 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     console.log(`three.js AnimationMixer vs the app's key poses: max |error| ${e0.toExponential(2)} m at 0 s, ${e1.toExponential(2)} m at 1 s`);
     expect(e0).toBeLessThan(1e-5);
     expect(e1).toBeLessThan(1e-5);
+    // The gaze of the 1 s key plays on the eyes' blendshapes: straight ahead at 0 s, 0.6 at 1 s.
+    expect(r.channels).toEqual(expect.arrayContaining(['eye.L.weights', 'eye.R.weights']));
+    expect(clipMorphWeights(gltf, clip, 0, 'eye.L').eyeLookOutLeft).toBeCloseTo(0, 6);
+    expect(clipMorphWeights(gltf, clip, 1, 'eye.L').eyeLookOutLeft).toBeCloseTo(0.6, 6);
+    expect(clipMorphWeights(gltf, clip, 0.5, 'eye.R').eyeLookInRight).toBeCloseTo(0.3, 3);
     let skin: SkinnedMesh | null = null;
     gltf.scene.traverse((o) => { if ((o as SkinnedMesh).morphTargetDictionary && Object.keys((o as SkinnedMesh).morphTargetDictionary!).length) skin ??= o as SkinnedMesh; });
     expect(skin, 'a mesh with morph targets').toBeTruthy();

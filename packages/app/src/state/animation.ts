@@ -148,6 +148,7 @@ export const INTERPOLATION_LABELS: Record<Interpolation, string> = { linear: 'Li
  * lacks are at rest. What loadPose does inside its undoable edit.
  */
 export function applyPoseToDoc(doc: Doc, setup: Setup, pose: Pose): void {
+  doc.gaze = pose.gaze ? [pose.gaze[0], pose.gaze[1]] : null;
   for (const c of setup.canvases) {
     const s = doc.canvases[c.id];
     if (!s) continue;

@@ -20,6 +20,8 @@ export interface Doc {
   /** Multipliers of d per retargeting target (character name). */
   targets: Record<string, { x: number; y: number }>;
   collisions: boolean;
+  /** Where the eyes look, [x, y] in [-1, 1] (the gaze pad); absent or null = straight ahead. */
+  gaze?: [number, number] | null;
   /** The timeline's keys, fps and interpolation (ui/timeline.ts); undoable like the strokes. */
   animation?: TimelineAnimation;
 }
@@ -93,6 +95,7 @@ export function checkDoc(value: unknown): Doc {
   if (!d.dScale || !Number.isFinite(d.dScale.x) || !Number.isFinite(d.dScale.y)) fail('bad d scale');
   if (!d.targets || typeof d.targets !== 'object') fail('bad targets');
   if (typeof d.collisions !== 'boolean') d.collisions = true;
+  if (d.gaze != null && !(Array.isArray(d.gaze) && d.gaze.length === 2 && d.gaze.every((v) => Number.isFinite(v) && Math.abs(v) <= 1))) fail('bad gaze');
   return d;
 }
 

@@ -63,6 +63,8 @@ export function characterCaptureRig(ch: Character): CaptureRig {
   }
   const a = new THREE.Vector3();
   const b = new THREE.Vector3();
+  // what the skin shows between captures (the gaze's eye shapes, or nothing), put back after
+  const shown = meshes.map((m) => ({ morphs: m.geometry.morphAttributes, relative: m.geometry.morphTargetsRelative, dictionary: m.morphTargetDictionary, influences: m.morphTargetInfluences }));
   try {
     meshes.forEach((m, i) => {
       m.geometry.morphAttributes = { position: stash[i].position };
@@ -88,10 +90,12 @@ export function characterCaptureRig(ch: Character): CaptureRig {
     rigs.set(ch, rig);
     return rig;
   } finally {
-    for (const m of meshes) {
-      m.geometry.morphAttributes = {};
-      m.morphTargetInfluences = undefined;
-    }
+    meshes.forEach((m, i) => {
+      m.geometry.morphAttributes = shown[i].morphs;
+      m.geometry.morphTargetsRelative = shown[i].relative;
+      m.morphTargetDictionary = shown[i].dictionary;
+      m.morphTargetInfluences = shown[i].influences;
+    });
     applyPositions(ch, posed);
   }
 }

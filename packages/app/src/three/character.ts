@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createBvhSurface, type SurfaceMesh } from '@sketch-express/three';
-import { createBlendshapeDriver, createSolver, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
+import { createBlendshapeDriver, createSolver, GAZE_SHAPES, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
 /** One entry of assets/characters/index.json. */
@@ -40,6 +40,11 @@ export interface Character {
   surfaces: SurfaceCache;
   /** A head posed by blendshapes (a skin-point setup): no bones; the fit drives these meshes' morph weights. */
   blendshapes?: CharacterBlendshapes;
+  /**
+   * Meshes with eye blendshapes (eyeLook*, on the eyeballs and the lids) that show the gaze:
+   * target t ← gazeWeights()[map[t]], -1 = another shape. Empty: the character cannot look around.
+   */
+  gaze: { mesh: THREE.Mesh; map: Int32Array }[];
 }
 
 export interface CharacterBlendshapes {
@@ -222,13 +227,35 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     // aside in the cache: a face capture reads them (characterCaptureRig).
     if (Object.keys(m.geometry.morphAttributes).length) {
       const position = m.geometry.morphAttributes.position as THREE.BufferAttribute[] | undefined;
-      if (position?.length && m.morphTargetDictionary) {
+      // (once: a rebuild finds just the gaze shapes left here, and the stash keeps them all)
+      if (position?.length && m.morphTargetDictionary && !cache.morphs?.has(m)) {
         (cache.morphs ??= new Map()).set(m, { position, relative: m.geometry.morphTargetsRelative, dictionary: { ...m.morphTargetDictionary } });
       }
       m.geometry.morphAttributes = {};
       m.morphTargetInfluences = undefined;
       m.morphTargetDictionary = undefined;
     }
+  }
+
+  // The eye shapes stay on every mesh that has them (a bone rig keeps just those eight, cheap to
+  // draw), so the character can show where it looks (gaze).
+  const gazeIndex = new Map(GAZE_SHAPES.map((n, i) => [shapeKey(n), i]));
+  const gaze: Character['gaze'] = [];
+  for (const m of meshes) {
+    if (kept.includes(m)) {
+      const map = new Int32Array(m.morphTargetInfluences!.length).fill(-1);
+      for (const [n, t] of Object.entries(m.morphTargetDictionary ?? {})) map[t] = gazeIndex.get(shapeKey(n)) ?? -1;
+      if (map.some((i) => i >= 0)) gaze.push({ mesh: m, map });
+      continue;
+    }
+    const stashed = cache.morphs?.get(m);
+    const pick = stashed ? Object.entries(stashed.dictionary).filter(([n]) => gazeIndex.has(shapeKey(n))) : [];
+    if (!stashed || !pick.length) continue;
+    m.geometry.morphAttributes = { position: pick.map(([, t]) => stashed.position[t]) };
+    m.geometry.morphTargetsRelative = stashed.relative;
+    m.morphTargetDictionary = Object.fromEntries(pick.map(([n], k) => [n, k]));
+    m.morphTargetInfluences = new Array(pick.length).fill(0);
+    gaze.push({ mesh: m, map: Int32Array.from(pick, ([n]) => gazeIndex.get(shapeKey(n))!) });
   }
 
   const colliderNames = new Set<string>();
@@ -307,7 +334,7 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   return {
     entry, root, setup, solver, bones, order,
     restLocal: bones.map((b) => b.position.clone()),
-    rest, faceBox, skinBox, skin, skinMeshes, surfaces: cache, blendshapes,
+    rest, faceBox, skinBox, skin, skinMeshes, surfaces: cache, blendshapes, gaze,
   };
 }
 
@@ -323,7 +350,8 @@ export function applyPositions(ch: Character, positions: ArrayLike<number>): voi
     const w = ch.blendshapes.driver.update(positions, ch.rest);
     for (const { mesh, map } of ch.blendshapes.targets) {
       const inf = mesh.morphTargetInfluences!;
-      for (let t = 0; t < map.length; t++) inf[t] = map[t] >= 0 ? w[map[t]] : 0;
+      // targets the fit never drives keep theirs (0, or the gaze's: applyGaze)
+      for (let t = 0; t < map.length; t++) if (map[t] >= 0) inf[t] = w[map[t]];
     }
     return;
   }
@@ -340,8 +368,21 @@ export function applyPositions(ch: Character, positions: ArrayLike<number>): voi
   // The renderer refreshes world matrices once per frame; nothing more to do per pointer event.
 }
 
+const scratchGaze = new Float64Array(GAZE_SHAPES.length);
+
+/** Shows where the character looks (null: straight ahead) on its eye blendshapes; call after applyPositions. */
+export function applyGaze(ch: Character, gaze: readonly [number, number] | null): void {
+  if (!ch.gaze.length) return;
+  const w = gaze ? gazeWeights(gaze, scratchGaze) : scratchGaze.fill(0);
+  for (const { mesh, map } of ch.gaze) {
+    const inf = mesh.morphTargetInfluences!;
+    for (let t = 0; t < map.length; t++) if (map[t] >= 0) inf[t] = w[map[t]];
+  }
+}
+
 export function applyRest(ch: Character): void {
   ch.bones.forEach((b, i) => b.position.copy(ch.restLocal[i]));
   for (const { mesh } of ch.blendshapes?.targets ?? []) mesh.morphTargetInfluences!.fill(0);
+  for (const { mesh } of ch.gaze) mesh.morphTargetInfluences!.fill(0);
   ch.root.updateMatrixWorld(true);
 }

@@ -151,8 +151,6 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     throw new SketchExpressError(`${file}: --blendshapes keys adds key poses as morph targets of a bone rig; this head is posed by its own blendshapes, whose weights the clip animates`, { file });
   }
   const clip = setup.skinPoints ? addFittedBlendshapeClip(model, setup, solver.restPositions, samples, clipName) : addAnimationClip(model, samples, clipName, tolerance);
-  // the keys' gaze: weights channels of the eye blendshapes in the same clip (skin points: already in)
-  const gazeNodes = setup.skinPoints ? [] : addGazeChannels(model, samples, clipName);
 
   let morphTargets: string[] = [];
   if (o.blendshapes) {
@@ -171,6 +169,9 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     solver.reset();
     morphTargets = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), poses, tolerance).names;
   }
+  // the keys' gaze: weights channels of the eye shapes in the same clip, once the skin has all its
+  // targets (skin points: already in the fitted channels)
+  const gazeNodes = setup.skinPoints ? [] : addGazeChannels(model, samples, clipName);
   // gltf-transform's size hint about the character's own sparse blendshapes is not for CLI users.
   const bytes = await (await createIO()).writeBinary(model.document);
   await writeAtomic(io, out, bytes);

@@ -1,6 +1,6 @@
 // Test support shared by the CLI's animate tests and the app's timeline e2e test: read a GLB with
 // three.js's GLTFLoader and play one of its clips with an AnimationMixer, as a three.js game would.
-import { AnimationMixer, LoopOnce, PropertyBinding, Vector3, type AnimationClip, type Object3D } from 'three';
+import { AnimationMixer, LoopOnce, PropertyBinding, Vector3, type AnimationClip, type Mesh, type Object3D } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 
 export interface LoadedGltf {
@@ -19,6 +19,29 @@ export function loadGltfInThree(bytes: Uint8Array): Promise<LoadedGltf> {
  * cannot find.
  */
 export function clipWorldPositions(gltf: LoadedGltf, clip: AnimationClip, t: number, joints: readonly string[]): Record<string, number[]> {
+  return atClipTime(gltf, clip, t, () => {
+    const out: Record<string, number[]> = {};
+    for (const j of joints) {
+      const o = gltf.scene.getObjectByName(PropertyBinding.sanitizeNodeName(j));
+      if (!o) throw new Error(`clipWorldPositions: three.js has no node for joint "${j}"`);
+      out[j] = o.getWorldPosition(new Vector3()).toArray();
+    }
+    return out;
+  });
+}
+
+/** A mesh's morph influences by target name with `clip` played at time t (as clipWorldPositions). */
+export function clipMorphWeights(gltf: LoadedGltf, clip: AnimationClip, t: number, meshName: string): Record<string, number> {
+  return atClipTime(gltf, clip, t, () => {
+    let mesh: Mesh | undefined;
+    const name = PropertyBinding.sanitizeNodeName(meshName); // as GLTFLoader names nodes
+    gltf.scene.traverse((o) => { if (!mesh && (o as Mesh).isMesh && (o.name === name || o.parent?.name === name)) mesh = o as Mesh; });
+    if (!mesh?.morphTargetDictionary) throw new Error(`clipMorphWeights: three.js has no mesh "${meshName}" with morph targets`);
+    return Object.fromEntries(Object.entries(mesh.morphTargetDictionary).map(([n, i]) => [n, mesh!.morphTargetInfluences![i]]));
+  });
+}
+
+function atClipTime<T>(gltf: LoadedGltf, clip: AnimationClip, t: number, read: () => T): T {
   const mixer = new AnimationMixer(gltf.scene);
   const action = mixer.clipAction(clip);
   action.setLoop(LoopOnce, 1);
@@ -26,12 +49,7 @@ export function clipWorldPositions(gltf: LoadedGltf, clip: AnimationClip, t: num
   action.play();
   mixer.setTime(t);
   gltf.scene.updateMatrixWorld(true);
-  const out: Record<string, number[]> = {};
-  for (const j of joints) {
-    const o = gltf.scene.getObjectByName(PropertyBinding.sanitizeNodeName(j));
-    if (!o) throw new Error(`clipWorldPositions: three.js has no node for joint "${j}"`);
-    out[j] = o.getWorldPosition(new Vector3()).toArray();
-  }
+  const out = read();
   mixer.stopAllAction();
   mixer.uncacheRoot(gltf.scene);
   return out;
