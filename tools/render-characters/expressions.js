@@ -12,7 +12,7 @@ const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const args = process.argv.slice(2);
 const out = resolve(args.includes('--out') ? args[args.indexOf('--out') + 1] : join(root, 'docs/expressions.png'));
 const index = JSON.parse(readFileSync(join(root, 'assets/characters/index.json'), 'utf8'));
-const EXPRESSIONS = ['smile', 'blink', 'surprise'];
+const EXPRESSIONS = ['smile', 'blink', 'glance', 'surprise'];
 const pngDir = join(root, '.cache/renders-expressions');
 const node = (script, a) => execFileSync('node', [join(root, 'tools/render-characters', script), ...a], { stdio: ['ignore', 'inherit', 'inherit'] });
 

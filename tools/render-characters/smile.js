@@ -2,7 +2,7 @@
 // Sketches one smile (strokes on upperLip, lowerLip, both cheeks and lower lids) in canvas
 // pixels from the default character's rest joints, solves it on every character with the CLI
 // (`sketch-express solve --out`), so the posed GLBs can be rendered. Sketch once, use many.
-//   node tools/render-characters/smile.js [--out DIR] [--expr smile|blink|surprise]
+//   node tools/render-characters/smile.js [--out DIR] [--expr smile|blink|glance|surprise]
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
@@ -35,6 +35,12 @@ const EXPRESSIONS = {
   blink: {
     upperLidL: () => [0, -0.03], upperLidR: () => [0, -0.03], // past the lower lid: stopAt closes the eye
     lowerLidL: () => [0, 0.002], lowerLidR: () => [0, 0.002],
+  },
+  // a sly glance: the eyes to the character's left and down (solve --gaze), a lopsided smile
+  glance: {
+    gaze: [0.75, -0.25],
+    upperLip: (u) => [0.002 * Math.max(0, u), 0.005 * Math.max(0, u) ** 2],
+    upperLidL: () => [0, -0.0015], upperLidR: () => [0, -0.0015],
   },
   surprise: {
     browL: (u) => [0, 0.009 - 0.002 * u], browR: (u) => [0, 0.009 + 0.002 * u],
@@ -82,7 +88,7 @@ for (const c of index) {
   const id = c.model.split('/').pop().replace('.glb', '');
   const out = join(outDir, `${id}-${exprName}.glb`);
   const report = execFileSync('node', [join(root, 'packages/cli/bin/sketch-express.js'), 'solve', '--model', join(root, c.model), '--setup', setupPath,
-    '--strokes', strokesFile, '--out', out, '--json'], { encoding: 'utf8' });
+    '--strokes', strokesFile, ...(SMILE.gaze ? ['--gaze', SMILE.gaze.join(',')] : []), '--out', out, '--json'], { encoding: 'utf8' });
   writeFileSync(join(outDir, `${id}-${exprName}.json`), report);
   console.log(out);
 }
