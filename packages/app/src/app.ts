@@ -14,6 +14,7 @@ import {
   type Animation,
   type BlendshapeTemplate,
   type Canvas,
+  GAZE_SHAPES,
   mirrorPose,
   poseD,
   type Gaze,
@@ -1355,7 +1356,8 @@ export class App {
     const ch = this.shown(name);
     this.flushTargets();
     const out: Record<string, number> = {};
-    for (const { mesh, map } of ch.gaze) {
+    for (const { mesh, map, attach } of ch.gaze) {
+      if (attach) { for (const i of map) out[GAZE_SHAPES[i]] ??= 0; continue; } // never looked away yet
       const dict = Object.entries(mesh.morphTargetDictionary ?? {});
       for (const [n, t] of dict) if (map[t] >= 0) out[n] = Math.max(out[n] ?? 0, mesh.morphTargetInfluences![t]);
     }

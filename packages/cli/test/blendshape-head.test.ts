@@ -192,6 +192,33 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     expect(keys.stderr).toMatch(/--blendshapes keys adds key poses as morph targets of a bone rig; this head is posed by its own blendshapes/);
   });
 
+  it('a key with a gaze: the eye shapes ride in the fitted weights channel, and the ARKit CSV carries them', async () => {
+    if (!existsSync(join(dir, 'bs.xml'))) await runCli(['setup', 'suggest', pip, '--out', 'bs.xml'], dir);
+    const still = { version: 1, canvases: {} };
+    const anim = { version: 1, fps: 10, interpolation: 'linear', keys: [{ time: 0, pose: still }, { time: 1, pose: { ...still, gaze: [0.5, -0.4] } }] };
+    writeFileSync(join(dir, 'look.json'), JSON.stringify(anim));
+    const r = await runCli(['animate', '--model', pip, '--setup', 'bs.xml', '--animation', 'look.json', '--out', 'look.glb', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const bytes = new Uint8Array(readFileSync(join(dir, 'look.glb')));
+    expect((await validateBytes(bytes, { maxIssues: 20 })).issues.numErrors).toBe(0);
+    const m = await readModelBytes(bytes, 'look.glb');
+    const skinNode = findSkinMesh(m, 'skin').node;
+    const channels = m.document.getRoot().listAnimations()[0].listChannels();
+    expect(channels.filter((c) => c.getTargetNode() === skinNode)).toHaveLength(1); // one weights channel per node
+    const values = channels.find((c) => c.getTargetNode() === skinNode)!.getSampler()!.getOutput()!.getArray()!;
+    const names = (skinNode.getMesh()!.getExtras() as { targetNames: string[] }).targetNames;
+    const T = names.length;
+    expect(values[10 * T + names.indexOf('eyeLookOutLeft')]).toBeCloseTo(0.5, 6);
+    expect(values[10 * T + names.indexOf('eyeLookDownRight')]).toBeCloseTo(0.4, 6);
+    expect(values[5 * T + names.indexOf('eyeLookInRight')]).toBeCloseTo(0.25, 6);
+    const csv = await runCli(['blendshapes', '--animation', 'look.json', '--model', pip, '--setup', 'bs.xml', '--out', 'look.csv', '--fps', '10'], dir);
+    expect(csv.code, csv.stderr).toBe(0);
+    const lines = readFileSync(join(dir, 'look.csv'), 'utf8').trim().split('\n');
+    const header = lines[0].split(',');
+    expect(Number(lines[11].split(',')[header.indexOf('EyeLookOutLeft')])).toBeCloseTo(0.5, 4);
+    expect(Number(lines[1].split(',')[header.indexOf('EyeLookOutLeft')])).toBe(0);
+  });
+
   it('a face capture goes round through the head\'s own blendshapes almost unchanged (mocap, then the fit)', async () => {
     if (!existsSync(join(dir, 'bs.xml'))) await runCli(['setup', 'suggest', pip, '--out', 'bs.xml'], dir);
     const rows = ['time,JawOpen,MouthSmileLeft,MouthSmileRight,EyeBlinkLeft'];

@@ -44,7 +44,14 @@ export interface Character {
    * Meshes with eye blendshapes (eyeLook*, on the eyeballs and the lids) that show the gaze:
    * target t ← gazeWeights()[map[t]], -1 = another shape. Empty: the character cannot look around.
    */
-  gaze: { mesh: THREE.Mesh; map: Int32Array }[];
+  gaze: GazeTarget[];
+}
+
+export interface GazeTarget {
+  mesh: THREE.Mesh;
+  map: Int32Array;
+  /** Puts the eye shapes on the mesh (once, at the first look away: morph shaders cost start-up time); null when on. */
+  attach: (() => void) | null;
 }
 
 export interface CharacterBlendshapes {
@@ -237,25 +244,29 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     }
   }
 
-  // The eye shapes stay on every mesh that has them (a bone rig keeps just those eight, cheap to
-  // draw), so the character can show where it looks (gaze).
+  // The eye shapes go back on every mesh that has them (a bone rig takes just those eight, cheap
+  // to draw) at its first look away, so the character can show where it looks (gaze).
   const gazeIndex = new Map(GAZE_SHAPES.map((n, i) => [shapeKey(n), i]));
   const gaze: Character['gaze'] = [];
   for (const m of meshes) {
     if (kept.includes(m)) {
       const map = new Int32Array(m.morphTargetInfluences!.length).fill(-1);
       for (const [n, t] of Object.entries(m.morphTargetDictionary ?? {})) map[t] = gazeIndex.get(shapeKey(n)) ?? -1;
-      if (map.some((i) => i >= 0)) gaze.push({ mesh: m, map });
+      if (map.some((i) => i >= 0)) gaze.push({ mesh: m, map, attach: null });
       continue;
     }
     const stashed = cache.morphs?.get(m);
     const pick = stashed ? Object.entries(stashed.dictionary).filter(([n]) => gazeIndex.has(shapeKey(n))) : [];
     if (!stashed || !pick.length) continue;
-    m.geometry.morphAttributes = { position: pick.map(([, t]) => stashed.position[t]) };
-    m.geometry.morphTargetsRelative = stashed.relative;
-    m.morphTargetDictionary = Object.fromEntries(pick.map(([n], k) => [n, k]));
-    m.morphTargetInfluences = new Array(pick.length).fill(0);
-    gaze.push({ mesh: m, map: Int32Array.from(pick, ([n]) => gazeIndex.get(shapeKey(n))!) });
+    const attach = () => {
+      m.geometry.morphAttributes = { position: pick.map(([, t]) => stashed.position[t]) };
+      m.geometry.morphTargetsRelative = stashed.relative;
+      m.morphTargetDictionary = Object.fromEntries(pick.map(([n], k) => [n, k]));
+      m.morphTargetInfluences = new Array(pick.length).fill(0);
+      target.attach = null;
+    };
+    const target: GazeTarget = { mesh: m, map: Int32Array.from(pick, ([n]) => gazeIndex.get(shapeKey(n))!), attach };
+    gaze.push(target);
   }
 
   const colliderNames = new Set<string>();
@@ -374,15 +385,20 @@ const scratchGaze = new Float64Array(GAZE_SHAPES.length);
 export function applyGaze(ch: Character, gaze: readonly [number, number] | null): void {
   if (!ch.gaze.length) return;
   const w = gaze ? gazeWeights(gaze, scratchGaze) : scratchGaze.fill(0);
-  for (const { mesh, map } of ch.gaze) {
-    const inf = mesh.morphTargetInfluences!;
-    for (let t = 0; t < map.length; t++) if (map[t] >= 0) inf[t] = w[map[t]];
+  const looking = w.some((v) => v !== 0);
+  for (const target of ch.gaze) {
+    if (target.attach) {
+      if (!looking) continue; // straight ahead without the shapes on
+      target.attach();
+    }
+    const inf = target.mesh.morphTargetInfluences!;
+    for (let t = 0; t < target.map.length; t++) if (target.map[t] >= 0) inf[t] = w[target.map[t]];
   }
 }
 
 export function applyRest(ch: Character): void {
   ch.bones.forEach((b, i) => b.position.copy(ch.restLocal[i]));
   for (const { mesh } of ch.blendshapes?.targets ?? []) mesh.morphTargetInfluences!.fill(0);
-  for (const { mesh } of ch.gaze) mesh.morphTargetInfluences!.fill(0);
+  for (const { mesh, attach } of ch.gaze) if (!attach) mesh.morphTargetInfluences!.fill(0);
   ch.root.updateMatrixWorld(true);
 }
