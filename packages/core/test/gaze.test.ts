@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { GAZE_SHAPES, gazeFromWeights, gazeWeights, mirrorPose, parseAnimation, parsePose, parseSetup, samplePose, serializeAnimation, serializePose, type Keyframe, type Pose } from '../src/index.ts';
+import { GAZE_SHAPES, gazeEyeRotation, gazeFromWeights, gazeWeights, mirrorPose, parseAnimation, parsePose, parseSetup, samplePose, serializeAnimation, serializePose, serializeSetup, type Keyframe, type Pose } from '../src/index.ts';
 
 const named = (w: Float64Array) => Object.fromEntries(GAZE_SHAPES.map((s, i) => [s, w[i]]));
 const pose = (gaze?: [number, number]): Pose => ({ format: 'sketch-express-pose', version: 1, name: '', canvases: {}, ...(gaze ? { gaze } : {}) });
@@ -65,5 +65,37 @@ describe('gaze in poses and animations', () => {
     const setup = parseSetup('<sketchExpressSetup version="1"><canvas id="c" width="1" height="1" dx="0" dy="0"><joint name="j"/></canvas></sketchExpressSetup>');
     expect(mirrorPose(pose([0.7, -0.3]), setup).pose.gaze).toEqual([-0.7, -0.3]);
     expect(mirrorPose(pose(), setup).pose.gaze).toBeUndefined();
+  });
+});
+
+/** v rotated by the unit quaternion q = [x, y, z, w]. */
+function rotate([x, y, z, w]: number[], v: number[]): number[] {
+  const [vx, vy, vz] = v;
+  const tx = 2 * (y * vz - z * vy), ty = 2 * (z * vx - x * vz), tz = 2 * (x * vy - y * vx);
+  return [vx + w * tx + y * tz - z * ty, vy + w * ty + z * tx - x * tz, vz + w * tz + x * ty - y * tx];
+}
+
+describe('eye joints (characters without eye shapes)', () => {
+  const deg = (d: number) => (d * Math.PI) / 180;
+  it('gazeEyeRotation turns the eye front (+Z) 30° toward +X at x = 1 and 25° up at y = 1, both at once at the corner', () => {
+    const close = (a: number[], b: number[]) => a.forEach((v, i) => expect(v).toBeCloseTo(b[i], 12));
+    close(rotate(gazeEyeRotation([0, 0]), [0, 0, 1]), [0, 0, 1]);
+    close(rotate(gazeEyeRotation([1, 0]), [0, 0, 1]), [Math.sin(deg(30)), 0, Math.cos(deg(30))]);
+    close(rotate(gazeEyeRotation([0, 1]), [0, 0, 1]), [0, Math.sin(deg(25)), Math.cos(deg(25))]);
+    close(rotate(gazeEyeRotation([-0.5, -1]), [0, 0, 1]), [-Math.sin(deg(15)) * Math.cos(deg(25)), -Math.sin(deg(25)), Math.cos(deg(15)) * Math.cos(deg(25))]);
+    const q = gazeEyeRotation([0.7, -0.3]);
+    expect(Math.hypot(...q)).toBeCloseTo(1, 14);
+  });
+
+  it('<eyes left right/> reads, writes back, and is checked against the model\'s joints', () => {
+    const xml = `<sketchExpressSetup version="1"><eyes left="Bip01 LEye" right="Bip01 REye"/>
+      <canvas id="c" width="1" height="1" dx="0" dy="0"><joint name="jaw"/></canvas></sketchExpressSetup>`;
+    const setup = parseSetup(xml, { fileName: 's.xml' });
+    expect(setup.eyes).toEqual({ left: 'Bip01 LEye', right: 'Bip01 REye' });
+    expect(parseSetup(serializeSetup(setup)).eyes).toEqual(setup.eyes);
+    expect(() => parseSetup(xml, { fileName: 's.xml', jointNames: ['jaw', 'Bip01 LEye'] })).toThrow(/s\.xml.*line 1.*<eyes> names unknown right eye joint "Bip01 REye"/);
+    expect(() => parseSetup(xml.replace('Bip01 REye', 'Bip01 LEye'), { fileName: 's.xml' })).toThrow(/names "Bip01 LEye" for both eyes/);
+    expect(() => parseSetup(xml.replace('<eyes', '<eyes right="a" left="b"/><eyes'), { fileName: 's.xml' })).toThrow(/a second <eyes>/);
+    expect(() => parseSetup(xml.replace(' right="Bip01 REye"', ''), { fileName: 's.xml' })).toThrow(/right/);
   });
 });

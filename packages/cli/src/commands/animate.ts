@@ -13,7 +13,7 @@ import {
 import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
-import { addAnimationClip, addFittedBlendshapeClip, addGazeChannels } from '@sketch-express/three/gltf';
+import { addAnimationClip, addEyeRotationChannels, addFittedBlendshapeClip, addGazeChannels } from '@sketch-express/three/gltf';
 import { addKeyMorphTargets } from '@sketch-express/three/gltf';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
@@ -47,7 +47,7 @@ export interface AnimateResult {
   channels: number;
   /** What the channels animate: joint translations (bone rigs) or morph weights (heads posed by blendshapes). */
   channelKind: 'translation' | 'weights';
-  /** Weights channels of the eye blendshapes for the keys' gaze, beside joint translations (bone rigs). */
+  /** Channels for the keys' gaze beside joint translations (bone rigs): eye blendshape weights, else eye joint rotations. */
   gazeChannels: number;
   morphTargets: string[];
   bytes: number;
@@ -171,7 +171,9 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
   }
   // the keys' gaze: weights channels of the eye shapes in the same clip, once the skin has all its
   // targets (skin points: already in the fitted channels)
-  const gazeNodes = setup.skinPoints ? [] : addGazeChannels(model, samples, clipName);
+  // (no eye shapes: the setup's eye joints turn, rotation channels)
+  const gazeShapes = setup.skinPoints ? [] : addGazeChannels(model, samples, clipName);
+  const gazeNodes = gazeShapes.length || setup.skinPoints || !setup.eyes ? gazeShapes : addEyeRotationChannels(model, setup.eyes, samples, clipName);
   // gltf-transform's size hint about the character's own sparse blendshapes is not for CLI users.
   const bytes = await (await createIO()).writeBinary(model.document);
   await writeAtomic(io, out, bytes);
@@ -193,7 +195,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
 function summary(r: AnimateResult): string {
   let s = `${r.model} → ${r.out}: clip "${r.clip}", ${r.durationSec.toFixed(3)} s, ${r.samples} samples at ${r.fps} fps, ` +
     (r.channelKind === 'weights' ? `${r.channels} morph weight channel${r.channels === 1 ? '' : 's'}` : `${r.channels} joint translation channels`) +
-    (r.gazeChannels ? ` and ${r.gazeChannels} gaze weight channel${r.gazeChannels === 1 ? '' : 's'}` : '');
+    (r.gazeChannels ? ` and ${r.gazeChannels} gaze channel${r.gazeChannels === 1 ? '' : 's'}` : '');
   if (r.morphTargets.length) s += `, ${r.morphTargets.length} morph targets (${r.morphTargets.map((n) => `"${n}"`).join(', ')})`;
   return s + '\n';
 }

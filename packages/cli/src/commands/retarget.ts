@@ -5,8 +5,7 @@ import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
-import { applyPose, fitBlendshapes, TRANSFER_HINT, transferNotes } from './solve.ts';
-import { applyGaze, hasGazeShapes } from '@sketch-express/three/gltf';
+import { applyPose, fitBlendshapes, showGaze, TRANSFER_HINT, transferNotes } from './solve.ts';
 
 export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--transfer] [--json] A.glb B.glb ...`;
 
@@ -38,7 +37,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
       }
       solver.solve();
       applyPose(model, solver, fitBlendshapes(model, solver));
-      if (pose.gaze && hasGazeShapes(model)) applyGaze(model, pose.gaze);
+      if (pose.gaze) showGaze(model, setup, pose.gaze);
       const out = join(outDir, basename(file, extname(file)) + '.glb');
       await writeAtomic(io, out, await (await createIO()).writeBinary(model.document));
       results.push({ model: file, out });

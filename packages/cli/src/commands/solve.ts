@@ -1,9 +1,9 @@
 import { basename, extname } from 'node:path';
-import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
+import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type Setup, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
-import { applyBlendshapeWeights, applyGaze, createModelBlendshapeDriver, createModelSolver, hasGazeShapes, poseModel, type Model } from '@sketch-express/three/gltf';
+import { applyBlendshapeWeights, applyGaze, createModelBlendshapeDriver, createModelSolver, hasGazeShapes, poseModel, turnEyes, type Model } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 
 export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json [--transfer])
@@ -70,8 +70,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
 
   if (values.out) {
     applyPose(model, solver, blendshapes);
-    if (gaze && hasGazeShapes(model)) applyGaze(model, gaze);
-    else if (gaze && !values.json) io.stderr(`note: ${modelFile} has no eye blendshapes (eyeLook*); the gaze is kept in the pose only\n`);
+    if (gaze && !showGaze(model, setup, gaze) && !values.json) io.stderr(`note: ${modelFile} has no eye blendshapes (eyeLook*) and ${setupFile} names no <eyes> joints; the gaze is kept in the pose only\n`);
     await writeAtomic(io, values.out, await (await createIO()).writeBinary(model.document));
   }
   if (values['pose-out']) await writeAtomic(io, values['pose-out'], serializePose(pose));
@@ -107,6 +106,22 @@ export function blendshapeReport(b: FittedBlendshapes): Record<string, number> {
   const out: Record<string, number> = {};
   for (const name of b.fitted) out[name] = Math.round(b.weights[b.shapes.indexOf(name)] * 1e4) / 1e4;
   return out;
+}
+
+/**
+ * Shows a gaze on the model: its eye blendshapes when it has them, else the setup's eye joints
+ * turned; what it used, or null when it has neither.
+ */
+export function showGaze(model: Model, setup: Setup, gaze: Gaze): 'shapes' | 'eyes' | null {
+  if (hasGazeShapes(model)) {
+    applyGaze(model, gaze);
+    return 'shapes';
+  }
+  if (setup.eyes) {
+    turnEyes(model, setup.eyes, gaze);
+    return 'eyes';
+  }
+  return null;
 }
 
 /** `--gaze X,Y`: where the eyes look, both in [-1, 1] (x toward the character's left, y up). */

@@ -52,3 +52,26 @@ export function gazeFromWeights(weight: (shape: GazeShape) => number): Gaze {
 function clampUnit(v: number): number {
   return Number.isFinite(v) ? Math.min(1, Math.max(-1, v)) : 0;
 }
+
+/** How far a gaze of ±1 turns an eye joint (characters without eye shapes): sideways, and up or down. */
+export const GAZE_YAW_DEG = 30;
+export const GAZE_PITCH_DEG = 25;
+
+/**
+ * The world-space turn of an eye joint for a gaze, as a quaternion [x, y, z, w]: a yaw of
+ * x · GAZE_YAW_DEG about +Y (toward +X, the character's left), then a pitch of y · GAZE_PITCH_DEG
+ * up (the eye's +Z front toward +Y). A rig's eye joint gets this on top of its rest orientation,
+ * in world space, so it does not matter how the rig's bones are oriented.
+ */
+export function gazeEyeRotation(gaze: readonly [number, number], out: [number, number, number, number] = [0, 0, 0, 1]): [number, number, number, number] {
+  const yaw = (clampUnit(gaze[0]) * GAZE_YAW_DEG * Math.PI) / 180;
+  const pitch = (-clampUnit(gaze[1]) * GAZE_PITCH_DEG * Math.PI) / 180; // +Z toward +Y is a negative turn about +X
+  const sy = Math.sin(yaw / 2), cy = Math.cos(yaw / 2);
+  const sp = Math.sin(pitch / 2), cp = Math.cos(pitch / 2);
+  // q = q_yaw(Y) · q_pitch(X)
+  out[0] = cy * sp;
+  out[1] = sy * cp;
+  out[2] = -sy * sp;
+  out[3] = cy * cp;
+  return out;
+}

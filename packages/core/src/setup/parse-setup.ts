@@ -29,6 +29,7 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
   let setup = null as Setup | null;
   let canvas: Canvas | null = null;
   let canvasLine = 0;
+  let eyesLine = 0;
   const canvasLines = new Map<string, number>();
   const jointLines = new Map<string, { line: number; canvas: string }>();
   const stack: string[] = [];
@@ -59,13 +60,18 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
         s.drawingWindow = { width: positive(a, 'width', line), height: positive(a, 'height', line) };
       } else if (tag.name === 'skin') {
         s.skinMesh = required(a, 'mesh', line);
+      } else if (tag.name === 'eyes') {
+        if (s.eyes) fail(`a second <eyes> (the first names "${s.eyes.left}" and "${s.eyes.right}")`, line);
+        s.eyes = { left: required(a, 'left', line), right: required(a, 'right', line) };
+        if (s.eyes.left === s.eyes.right) fail(`<eyes> names "${s.eyes.left}" for both eyes`, line);
+        eyesLine = line;
       } else if (tag.name === 'canvas') {
         canvasLine = line;
         canvas = readCanvas(a, line);
         if (canvasLines.has(canvas.id)) fail(`duplicate canvas id "${canvas.id}" (first at line ${canvasLines.get(canvas.id)})`, line);
         canvasLines.set(canvas.id, line);
       } else {
-        fail(`unknown element <${tag.name}> in <sketchExpressSetup>; expected <drawingWindow>, <skin> or <canvas>`, line);
+        fail(`unknown element <${tag.name}> in <sketchExpressSetup>; expected <drawingWindow>, <skin>, <eyes> or <canvas>`, line);
       }
       return;
     }
@@ -180,10 +186,15 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
     const bone = [...jointLines].find(([name]) => !(name in s.skinPoints!))!;
     fail(`joint "${bone[0]}" has no vertex, but other joints are skin points; a setup poses either bones or skin points (blendshapes), so give every joint a vertex or none`, bone[1].line);
   }
-  if (options.jointNames && !s.skinPoints) {
+  if (options.jointNames) {
     const known = new Set(options.jointNames);
-    for (const [name, where] of jointLines) {
-      if (!known.has(name)) fail(`canvas "${where.canvas}" lists unknown joint "${name}"`, where.line);
+    if (!s.skinPoints) {
+      for (const [name, where] of jointLines) {
+        if (!known.has(name)) fail(`canvas "${where.canvas}" lists unknown joint "${name}"`, where.line);
+      }
+    }
+    for (const side of ['left', 'right'] as const) {
+      if (s.eyes && !known.has(s.eyes[side])) fail(`<eyes> names unknown ${side} eye joint "${s.eyes[side]}"`, eyesLine);
     }
   }
   return s;

@@ -6,6 +6,7 @@ export function serializeSetup(setup: Setup): string {
   lines.push(`<sketchExpressSetup version="1"${setup.name ? ` name="${esc(setup.name)}"` : ''}>`);
   lines.push(`  <drawingWindow width="${setup.drawingWindow.width}" height="${setup.drawingWindow.height}"/>`);
   if (setup.skinMesh) lines.push(`  <skin mesh="${esc(setup.skinMesh)}"/>`);
+  if (setup.eyes) lines.push(`  <eyes left="${esc(setup.eyes.left)}" right="${esc(setup.eyes.right)}"/>`);
   for (const c of setup.canvases) {
     lines.push(`  <canvas ${canvasAttributes(c)}>`);
     for (const j of c.jointNames) {

@@ -59,6 +59,11 @@ export interface Setup {
    * (createBlendshapeDriver). Absent or empty for bone rigs.
    */
   skinPoints?: Record<string, number>;
+  /**
+   * The rig's eye joints (beyond the paper): turned to show a pose's gaze on characters without
+   * eye blendshapes (`<eyes left="…" right="…"/>`). Absent: the gaze shows through eyeLook* shapes only.
+   */
+  eyes?: { left: string; right: string };
 }
 
 export const CANVAS_DEFAULTS = {

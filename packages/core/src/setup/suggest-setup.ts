@@ -250,12 +250,17 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   if (jointCount < 2) {
     throw new SketchExpressError(`no usable facial joints: only ${jointCount} joint could be placed on a canvas (${assigned.map((a) => `"${a.joint}"`).join(', ') || 'none'})`);
   }
-  return {
-    setup: { version: 1, name: input.name ?? 'Auto-setup', drawingWindow: { width: 600, height: 760 }, skinMesh: null, canvases },
-    assigned,
-    skipped,
-  };
+  const setup: Setup = { version: 1, name: input.name ?? 'Auto-setup', drawingWindow: { width: 600, height: 760 }, skinMesh: null, canvases };
+  // Eye joints (eye.L, LeftEye, "Bip01 LEye"): one each side of the centre line, turned by the gaze.
+  const eyes = input.joints.filter((j) => EYE.test(clean(j.name)));
+  const left = eyes.filter((j) => sideOf(j.position) === 'L');
+  const right = eyes.filter((j) => sideOf(j.position) === 'R');
+  if (left.length === 1 && right.length === 1) setup.eyes = { left: left[0].name, right: right[0].name };
+  return { setup, assigned, skipped };
 }
+
+/** An eye joint's name (after `clean`): eye or eyeball with a side marker before or after. */
+const EYE = /^((l|r|left|right)[._ -]?)?eye(ball)?([._ -]?(l|r|left|right))?$/;
 
 function clean(name: string): string {
   return name.toLowerCase().replace(/^(bip0?1|mixamorig\d*|def|org|mch)[ :_-]*/, '').replace(/^bip01 /, '');

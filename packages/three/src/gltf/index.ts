@@ -10,3 +10,4 @@ export { findBlendshapeMesh, readBlendshapeHead, targetNames } from './read-blen
 export { findSetupSkin, skinPointRest, createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
 export { applyBlendshapeWeights, applyGaze, gazeWeightTable, hasGazeShapes, meshesWithShapes } from './apply-blendshape-weights.ts';
 export { addBlendshapeClip, addFittedBlendshapeClip, addGazeChannels, type BlendshapeClipReport } from './add-blendshape-clip.ts';
+export { addEyeRotationChannels, turnEyes } from './turn-eyes.ts';

@@ -41,7 +41,8 @@ export function clipMorphWeights(gltf: LoadedGltf, clip: AnimationClip, t: numbe
   });
 }
 
-function atClipTime<T>(gltf: LoadedGltf, clip: AnimationClip, t: number, read: () => T): T {
+/** Reads the scene (`read`) with `clip` played at time t, then puts it back at rest. */
+export function atClipTime<T>(gltf: LoadedGltf, clip: AnimationClip, t: number, read: () => T): T {
   const mixer = new AnimationMixer(gltf.scene);
   const action = mixer.clipAction(clip);
   action.setLoop(LoopOnce, 1);
