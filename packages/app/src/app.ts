@@ -22,7 +22,7 @@ import {
   type Pose,
   type Setup,
 } from '@sketch-express/core';
-import { applyGaze, applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { applyGaze, applyPositions, applyRest, buildCharacter, gltfName, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { GazePad } from './ui/gaze-pad.ts';
 import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
 import { characterTemplate } from './three/mesh-blendshape-head.ts';
@@ -298,7 +298,7 @@ export class App {
     for (const c of this.characters.values()) { c.solver.reset(); c.solver.solve(); applyPositions(c, c.solver.positions); }
     mark('  rest solves');
     this.drawing.layout();
-    this.gazePad.place(ch.setup, ch.gaze.length > 0);
+    this.gazePad.place(ch.setup, ch.gaze.length > 0 || ch.eyeBones.length > 0);
     mark('  layout');
     this.renderFacePicture();
     mark('  face picture');
@@ -1348,6 +1348,15 @@ export class App {
     if (!d) return out;
     applyPositions(ch, ch.solver.positions); // the weights of the latest solve, even before the next frame
     for (const n of d.fitted) out[n] = d.weights[d.shapes.indexOf(n)];
+    return out;
+  }
+
+  /** How far each eye joint of a character without eye shapes is turned from rest now, in degrees ({} without). */
+  eyeTurns(name?: string): Record<string, number> {
+    const ch = this.shown(name);
+    this.flushTargets();
+    const out: Record<string, number> = {};
+    for (const { bone, rest } of ch.eyeBones) out[gltfName(bone)] = (bone.quaternion.angleTo(rest) * 180) / Math.PI;
     return out;
   }
 

@@ -14,6 +14,8 @@ export interface SketchExpressApi {
   getBlendshapeWeights(characterName?: string): Record<string, number>;
   /** The eye blendshape weights (eyeLook*) a character shows for the gaze ({} without eye shapes). */
   getGazeWeights(characterName?: string): Record<string, number>;
+  /** A rig without eye shapes: how far its eye joints (`<eyes>`) are turned from rest, degrees ({} without). */
+  getEyeTurns(characterName?: string): Record<string, number>;
   /** Sets the gaze pad ([x, y] in [-1, 1], null: straight ahead) as one undoable edit. */
   setGaze(gaze: [number, number] | null): void;
   getPose(): Pose;
@@ -61,6 +63,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     getBlendshapeWeights: (name) => app.blendshapeWeights(name),
     getGazeWeights: (name) => app.gazeWeights(name),
     setGaze: (g) => app.setGaze(g, false),
+    getEyeTurns: (name) => app.eyeTurns(name),
     getPose: () => app.getPose(),
     loadPose: async (json) => { app.loadPose(typeof json === 'string' ? json : structuredClone(json)); },
     getCharacters: () => app.characterNames(),

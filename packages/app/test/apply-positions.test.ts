@@ -28,6 +28,7 @@ function rig() {
     root, bones, order: [1, 0],
     restLocal: bones.map((x) => x.position.clone()),
     gaze: [],
+    eyeBones: [],
   } as unknown as Character;
   return { root, a, b, c, ch };
 }

@@ -188,10 +188,21 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
       const browUp = await api<Joints>('getJointPositions');
       expect(moved(browUp, smile, browC.jointNames)).toBeGreaterThan(1e-4);
+      // Gaze: this rig has no eye shapes, so the auto-setup's <eyes> joints turn (30° at the pad's edge)
+      // while Ava in the retargeting view looks through her eye blendshapes.
+      expect(await page.locator('#gaze-pad').isVisible()).toBe(true);
+      await api('setGaze', [1, 0]);
+      const turns = await api<Record<string, number>>('getEyeTurns');
+      expect(Object.keys(turns)).toHaveLength(2);
+      for (const [eye, deg] of Object.entries(turns)) expect(deg, eye).toBeCloseTo(30, 3);
+      expect((await api<Record<string, number>>('getGazeWeights', 'Ava')).eyeLookOutLeft).toBe(1);
       await page.waitForTimeout(300);
       await shot(`${character}-2-drawn`);
+      await api('undo');
+      expect(Object.values(await api<Record<string, number>>('getEyeTurns')).every((d) => d < 1e-6)).toBe(true);
       xml[character] = await api<string>('getSetup');
       expect(xml[character]).toContain('<canvas id="upperLip"');
+      expect(xml[character]).toMatch(/<eyes left="[^"]+" right="[^"]+"\/>/);
       expect(errors).toEqual([]);
     });
   }

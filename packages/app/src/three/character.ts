@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createBvhSurface, type SurfaceMesh } from '@sketch-express/three';
-import { createBlendshapeDriver, createSolver, GAZE_SHAPES, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
+import { createBlendshapeDriver, createSolver, GAZE_SHAPES, gazeEyeRotation, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
 /** One entry of assets/characters/index.json. */
@@ -45,6 +45,8 @@ export interface Character {
    * target t ← gazeWeights()[map[t]], -1 = another shape. Empty: the character cannot look around.
    */
   gaze: GazeTarget[];
+  /** Without eye shapes: the setup's eye joints (`<eyes>`), turned in world space by the gaze, with their rest rotations. */
+  eyeBones: { bone: THREE.Object3D; rest: THREE.Quaternion }[];
 }
 
 export interface GazeTarget {
@@ -283,6 +285,10 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     const name = gltfName(o);
     if (name && !byName.has(name)) byName.set(name, o);
   });
+  const eyeBones = gaze.length || !setup.eyes || setup.skinPoints ? [] : [setup.eyes.left, setup.eyes.right]
+    .map((n) => byName.get(n))
+    .filter((b): b is THREE.Object3D => !!b)
+    .map((bone) => ({ bone, rest: bone.quaternion.clone() }));
   const restJoints: Record<string, [number, number, number]> = {};
   const missing: string[] = [];
   const v = new THREE.Vector3();
@@ -345,7 +351,7 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   return {
     entry, root, setup, solver, bones, order,
     restLocal: bones.map((b) => b.position.clone()),
-    rest, faceBox, skinBox, skin, skinMeshes, surfaces: cache, blendshapes, gaze,
+    rest, faceBox, skinBox, skin, skinMeshes, surfaces: cache, blendshapes, gaze, eyeBones,
   };
 }
 
@@ -383,6 +389,7 @@ const scratchGaze = new Float64Array(GAZE_SHAPES.length);
 
 /** Shows where the character looks (null: straight ahead) on its eye blendshapes; call after applyPositions. */
 export function applyGaze(ch: Character, gaze: readonly [number, number] | null): void {
+  if (ch.eyeBones.length) turnEyeBones(ch, gaze);
   if (!ch.gaze.length) return;
   const w = gaze ? gazeWeights(gaze, scratchGaze) : scratchGaze.fill(0);
   const looking = w.some((v) => v !== 0);
@@ -396,7 +403,25 @@ export function applyGaze(ch: Character, gaze: readonly [number, number] | null)
   }
 }
 
+const scratchTurn = new THREE.Quaternion();
+const scratchParent = new THREE.Quaternion();
+const scratchQ: [number, number, number, number] = [0, 0, 0, 1];
+
+/** Eye joints turned by the gaze in world space on top of their rest rotations: parent⁻¹ · turn · parent · rest. */
+function turnEyeBones(ch: Character, gaze: readonly [number, number] | null): void {
+  const [x, y, z, w] = gazeEyeRotation(gaze ?? [0, 0], scratchQ);
+  scratchTurn.set(x, y, z, w);
+  for (const { bone, rest } of ch.eyeBones) {
+    if (bone.parent) {
+      bone.parent.updateWorldMatrix(true, false);
+      bone.parent.getWorldQuaternion(scratchParent);
+    } else scratchParent.identity();
+    bone.quaternion.copy(scratchParent).invert().multiply(scratchTurn).multiply(scratchParent).multiply(rest);
+  }
+}
+
 export function applyRest(ch: Character): void {
+  for (const { bone, rest } of ch.eyeBones) bone.quaternion.copy(rest);
   ch.bones.forEach((b, i) => b.position.copy(ch.restLocal[i]));
   for (const { mesh } of ch.blendshapes?.targets ?? []) mesh.morphTargetInfluences!.fill(0);
   for (const { mesh, attach } of ch.gaze) if (!attach) mesh.morphTargetInfluences!.fill(0);
