@@ -5,7 +5,9 @@ world position of every listed joint equals the expected one.
 usage: python check_animation.py anim.glb expected.json
 expected.json: {"fps": 24, "samples": [{"time": 1.0, "joints": {"lips.L": [x, y, z], ...}}, ...]}
                (glTF coordinates: +Y up; Blender's importer converts to +Z up)
-Prints one JSON line with the worst error in metres; exit 1 if it exceeds 1e-4 m.
+Optional "shapes": {"eye.L": {"eyeLookOutLeft": 0.6}} per sample: shape key values (the gaze).
+Prints one JSON line with the worst errors; exit 1 if a joint is off by more than 1e-4 m or a
+shape key by more than 1e-3.
 """
 import json
 import os
@@ -30,8 +32,10 @@ actions = [a.name for a in bpy.data.actions]
 action = arm.animation_data.action.name if arm.animation_data and arm.animation_data.action else None
 # Blender names imported bones after the glTF node names.
 worst = 0.0
+shape_worst = 0.0
 missing = []
 checked = 0
+shapes_checked = 0
 for sample in expected["samples"]:
     frame = sample["time"] * expected["fps"]
     scene.frame_set(int(round(frame)), subframe=frame - int(round(frame)))
@@ -46,9 +50,20 @@ for sample in expected["samples"]:
         err = max(abs(got[0] - x), abs(got[1] - y), abs(got[2] - z))
         worst = max(worst, err)
         checked += 1
+    # the gaze: shape keys of the eye meshes (Blender imports glTF weights channels as shape key actions)
+    for mesh_name, keys in sample.get("shapes", {}).items():
+        obj = next((o for o in scene.objects if o.type == "MESH" and (o.name == mesh_name or o.data.name == mesh_name)), None)
+        blocks = obj.data.shape_keys.key_blocks if obj and obj.data.shape_keys else None
+        for key, value in keys.items():
+            if blocks is None or key not in blocks:
+                missing.append(f"{mesh_name}:{key}")
+                continue
+            shape_worst = max(shape_worst, abs(blocks[key].value - value))
+            shapes_checked += 1
 
-ok = bool(action) and not missing and checked > 0 and worst < 1e-4
-print(json.dumps({"ok": ok, "blender": bpy.app.version_string, "action": action, "actions": actions, "checked": checked, "missing": sorted(set(missing)), "worstErrorM": worst}))
+ok = bool(action) and not missing and checked > 0 and worst < 1e-4 and shape_worst < 1e-3
+print(json.dumps({"ok": ok, "blender": bpy.app.version_string, "action": action, "actions": actions, "checked": checked, "missing": sorted(set(missing)), "worstErrorM": worst,
+                  "shapesChecked": shapes_checked, "worstShapeError": shape_worst}))
 sys.stdout.flush()
 # bpy can crash while tearing down at interpreter exit; leave before that.
 os._exit(0 if ok else 1)
