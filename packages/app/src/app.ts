@@ -1285,6 +1285,7 @@ export class App {
       animation: () => (this.doc.animation ??= emptyAnimation()),
       editAnimation: (fn) => this.edit((d) => fn(d.animation ??= emptyAnimation())),
       currentPose: (name) => this.getPose(name),
+      showOnionGaze: (prev, next) => this.gazePad.showGhosts(prev, next),
       showPose: (pose, sampleFor) => {
         if (this.live.size || this.drawing.drawing || this.pending) return false;
         applyPoseToDoc(this.doc, this.main.setup, pose);

@@ -145,6 +145,12 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(maxError(at0[name], keyA[name], joints), `${name} at 0 s = key 0`).toBeLessThan(1e-9);
       expect(maxError(at1[name], keyB[name], joints), `${name} at 1 s = key 1`).toBeLessThan(1e-9);
     }
+    // Onion skin of the gaze: between the keys, the next key's gaze (0.6 to the character's left) is a ghost on the pad.
+    await api('setTime', 0.5);
+    await expect.poll(() => page.locator('.gaze-ghost.next').isVisible()).toBe(true);
+    expect(await page.locator('.gaze-ghost.next').evaluate((e) => (e as HTMLElement).style.left)).toBe('80%');
+    expect(await page.locator('.gaze-ghost.prev').isVisible()).toBe(false); // key 0 looks straight ahead
+    expect((await api<{ gaze?: number[] }>('getPose')).gaze![0]).toBeCloseTo(0.3, 6); // and the eyes are half way
     // Scrub with the mouse on the track to about half way.
     const track = (await page.locator('#tl-track').boundingBox())!;
     const key0 = (await page.locator('.tl-key[data-time="0"]').boundingBox())!;

@@ -20,6 +20,8 @@ const STEP = 0.1;
 export class GazePad {
   readonly el: HTMLDivElement;
   private readonly dot: HTMLSpanElement;
+  /** Onion skin: where the previous (warm) and next (cool) keys look. */
+  private readonly ghosts: [HTMLSpanElement, HTMLSpanElement];
   private dragging: number | null = null;
 
   constructor(parent: HTMLElement, private readonly host: GazePadHost) {
@@ -35,7 +37,13 @@ export class GazePad {
     label.textContent = 'Gaze';
     this.dot = document.createElement('span');
     this.dot.className = 'gaze-dot';
-    this.el.append(label, this.dot);
+    this.ghosts = [0, 1].map((i) => {
+      const g = document.createElement('span');
+      g.className = `gaze-ghost ${i ? 'next' : 'prev'}`;
+      g.hidden = true;
+      return g;
+    }) as [HTMLSpanElement, HTMLSpanElement];
+    this.el.append(label, ...this.ghosts, this.dot);
     parent.append(this.el);
     this.el.addEventListener('pointerdown', (e) => {
       e.preventDefault();
@@ -93,6 +101,15 @@ export class GazePad {
     this.dot.style.left = `${50 + 50 * g[0]}%`;
     this.dot.style.top = `${50 - 50 * g[1]}%`;
     this.el.setAttribute('aria-valuetext', g[0] || g[1] ? `looking ${describe(g)}` : 'straight ahead');
+  }
+
+  /** Shows where the previous and next keys look (null hides a ghost). */
+  showGhosts(prev: Gaze | null, next: Gaze | null): void {
+    [prev, next].forEach((g, i) => {
+      const el = this.ghosts[i];
+      el.hidden = !g;
+      if (g) Object.assign(el.style, { left: `${50 + 50 * g[0]}%`, top: `${50 - 50 * g[1]}%` });
+    });
   }
 
   private gazeAt(e: PointerEvent): Gaze {

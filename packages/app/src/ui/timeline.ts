@@ -6,6 +6,7 @@ import {
   serializeAnimation,
   SketchExpressError,
   type Animation,
+  type Gaze,
   type Interpolation,
   type NeutralCanvas,
   type PoseTransferReport,
@@ -58,6 +59,8 @@ export interface TimelineHost {
   readCapture(text: string, fileName: string, fps: number): { animation: Animation; note: string };
   /** The reverse: the animation as ARKit blendshape weights per frame (Live Link Face CSV), with a note. */
   writeCapture(animation: Animation): { text: string; note: string };
+  /** Onion skin of the gaze: where the previous and next keys look (null: no key, or straight ahead). */
+  showOnionGaze?(prev: Gaze | null, next: Gaze | null): void;
   readonly messages: Messages;
 }
 
@@ -803,6 +806,7 @@ export class Timeline {
     if (this.onionSkin) {
       const { prev, next } = this.onion ? neighbourKeys(a, this.timeSec) : { prev: null, next: null };
       this.onionSkin.draw(this.host.setup, prev?.pose ?? null, next?.pose ?? null);
+      this.host.showOnionGaze?.(prev?.pose.gaze ?? null, next?.pose.gaze ?? null);
     }
   }
 }
