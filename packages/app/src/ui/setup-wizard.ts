@@ -890,7 +890,8 @@ export function overlaps(setup: Setup): string[] {
 
 function summarise(setup: Setup, skipped: number): string {
   const joints = setup.canvases.reduce((n, c) => n + c.jointNames.length, 0);
-  return `${setup.canvases.length} canvases, ${joints} joints${skipped ? ` (${skipped} facial joints left out: eyes, tongue, helpers)` : ''}.`;
+  const eyes = setup.eyes ? `; the eyes ${setup.eyes.left} and ${setup.eyes.right} turn with the gaze pad` : '';
+  return `${setup.canvases.length} canvases, ${joints} joints${skipped ? ` (${skipped} facial joints left out: eyes, tongue, helpers)` : ''}${eyes}.`;
 }
 
 /** Every node name of a model (glTF names): what a setup may refer to. */
