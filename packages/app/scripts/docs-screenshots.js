@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // Writes the README pictures of the app: docs/app-main.png (1280×720, a smile with raised
-// brows, drawn with the mouse) and docs/app-tablet.png (1024×768). Needs /usr/bin/chromium.
+// brows and a glance, drawn with the mouse) and docs/app-tablet.png (1024×768). Needs /usr/bin/chromium.
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { characterSource, launchBrowser, startApp } from './harness.js';
@@ -30,6 +30,14 @@ try {
   await draw('lowerLip', (u) => 0.2 + 0.55 * Math.sin(Math.PI * u));
   await draw('browL', (u) => 0.55 - 0.45 * Math.sin(Math.PI * (0.3 + 0.7 * u)));
   await page.uncheck('#mirror');
+  // and a glance up to the viewer's right, on the gaze pad
+  const pad = await page.locator('#gaze-pad').boundingBox();
+  if (pad) {
+    await page.mouse.move(pad.x + pad.width / 2, pad.y + pad.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(pad.x + pad.width * 0.72, pad.y + pad.height * 0.4, { steps: 5 });
+    await page.mouse.up();
+  }
   await page.fill('#pose-name', 'Happy');
   await page.click('#save-pose');
   for (const b of await page.locator('.message button[aria-label="Dismiss message"]').all()) await b.click();
