@@ -369,10 +369,10 @@ describe.skipIf(!!skip)('timeline end to end', () => {
   });
 
   it('loads a face capture (Live Link Face CSV): keys of curves, the jaw opens on every character; a broken capture changes nothing', async () => {
-    const rows = ['Timecode,BlendShapeCount,JawOpen,MouthSmileLeft,MouthSmileRight,HeadYaw'];
+    const rows = ['Timecode,BlendShapeCount,JawOpen,MouthSmileLeft,MouthSmileRight,EyeLookOutLeft,EyeLookInRight,HeadYaw'];
     for (let f = 0; f <= 60; f++) {
-      const jaw = Math.sin((Math.PI * f) / 60) ** 2; // open at 0.5 s
-      rows.push(`09:30:0${Math.floor(f / 60)}:${String(f % 60).padStart(2, '0')}.000,61,${jaw.toFixed(4)},0,0,0`);
+      const jaw = Math.sin((Math.PI * f) / 60) ** 2; // open at 0.5 s, and a glance to the character's left
+      rows.push(`09:30:0${Math.floor(f / 60)}:${String(f % 60).padStart(2, '0')}.000,61,${jaw.toFixed(4)},0,0,${(0.8 * jaw).toFixed(4)},${(0.8 * jaw).toFixed(4)},0`);
     }
     const rest = await api<Joints>('getJointPositions');
     const logBefore = (await api<unknown[]>('messages')).length;
@@ -381,11 +381,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     const infos = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'info').map((m) => m.text);
     expect(infos.at(-2)).toBe('Reading the face capture take.csv…');
     const info = infos.at(-1)!;
-    expect(info).toMatch(/31 keys at 30 fps, read on Ava's blendshapes \(3 of the capture's 3\)/);
+    expect(info).toMatch(/31 keys at 30 fps, read on Ava's blendshapes \(5 of the capture's 5\)/);
     const anim = await api<AnimationJson>('getAnimation');
     expect(anim.keys.length).toBe(31);
     await api('setTime', 0.5);
     const open = await api<Joints>('getJointPositions');
+    // the eye columns became the keys' gaze: the eyes look to the character's left at 0.5 s
+    expect((await api<Record<string, number>>('getGazeWeights')).eyeLookOutLeft).toBeCloseTo(0.8, 3);
+    expect((await api<Record<string, number>>('getGazeWeights', 'Pip')).eyeLookInRight).toBeCloseTo(0.8, 3);
     expect(open['lip.B'][1] - rest['lip.B'][1]).toBeLessThan(-0.015);
     expect(open['jaw'][1] - rest['jaw'][1]).toBeLessThan(-0.01);
     for (const name of await api<string[]>('getCharacters')) {

@@ -62,7 +62,8 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
       const animation = parseAnimation(data, file);
       report = { kind: 'animation', keys: animation.keys.length, fps: animation.fps, interpolation: animation.interpolation };
     } else if (data && typeof data === 'object' && 'canvases' in data) {
-      report = { kind: 'pose', canvases: Object.keys(parsePose(data, file).canvases).length };
+      const pose = parsePose(data, file);
+      report = { kind: 'pose', canvases: Object.keys(pose.canvases).length, ...(pose.gaze ? { gaze: pose.gaze } : {}) };
     } else {
       throw new SketchExpressError(`${file}: JSON with none of "strokes" (a strokes file), "canvases" (a pose) or "keys" (an animation)`, { file });
     }
