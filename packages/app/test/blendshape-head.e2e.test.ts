@@ -115,6 +115,16 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
       return Math.min(...['lips.L', 'lips.R'].map((j) => ava[j][1] - avaRest[j][1]));
     }).toBeGreaterThan(5e-4);
     await shot('2-smile');
+    // The gaze shows through the head's own eye shapes, and a stroke (the driver's fit) leaves it.
+    await api('setGaze', [-0.5, 0.4]);
+    const look = await api<Record<string, number>>('getGazeWeights');
+    expect(look.eyeLookInLeft).toBeCloseTo(0.5, 6);
+    expect(look.eyeLookUpRight).toBeCloseTo(0.4, 6);
+    await drawStroke(upper, (u) => [0.02 + 0.96 * u, 0.15 + 0.5 * Math.sin(Math.PI * u)]);
+    expect((await api<Record<string, number>>('getGazeWeights')).eyeLookInLeft).toBeCloseTo(0.5, 6);
+    await api('undo');
+    await api('undo');
+    expect(Object.values(await api<Record<string, number>>('getGazeWeights')).every((v) => v === 0)).toBe(true);
     expect(errors).toEqual([]);
   });
 
