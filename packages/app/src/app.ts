@@ -601,7 +601,10 @@ export class App {
   }
 
   resetFace(): void {
-    this.edit((d) => { for (const s of Object.values(d.canvases)) s.editPoints = null; });
+    this.edit((d) => {
+      for (const s of Object.values(d.canvases)) s.editPoints = null;
+      d.gaze = null; // the eyes look ahead again too
+    });
   }
 
   /** Flips the face left ↔ right (mirrorPose on the current strokes): one undoable edit. */

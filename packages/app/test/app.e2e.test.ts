@@ -353,7 +353,12 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect((await api<{ gaze?: number[] }>('getPose')).gaze).toEqual([-0.1, -0.1]);
     await page.keyboard.press('Home');
     expect((await api<{ gaze?: number[] }>('getPose')).gaze).toBeUndefined();
-    for (let i = 0; i < 3; i++) await page.getByRole('button', { name: /undo/i }).click();
+    await page.getByRole('button', { name: /undo/i }).click(); // back to [-0.1, -0.1]
+    await page.getByRole('button', { name: 'Reset face' }).click(); // the neutral face looks ahead too
+    expect((await api<{ gaze?: number[] }>('getPose')).gaze).toBeUndefined();
+    await page.getByRole('button', { name: /undo/i }).click();
+    expect((await api<{ gaze?: number[] }>('getPose')).gaze).toEqual([-0.1, -0.1]);
+    for (let i = 0; i < 2; i++) await page.getByRole('button', { name: /undo/i }).click();
     expect((await api<{ gaze?: number[] }>('getPose')).gaze).toBeUndefined();
   });
 

@@ -15,7 +15,8 @@ const STEP = 0.1;
  * The gaze pad (beyond the paper): a small square on the drawing window where the eyes look —
  * press or drag in it and the character's eyes follow the pen (its centre is straight ahead, the
  * left edge the viewer's left), double-click or Home to look ahead again. Keyboard: arrows move
- * the gaze by 0.1 (Shift: 0.25). Placed in a corner of the drawing window no canvas covers.
+ * the gaze by 0.1 (Shift: 0.25). Placed in a corner of the drawing window no canvas covers
+ * (smaller if need be; over the bottom-left corner when every corner is taken).
  */
 export class GazePad {
   readonly el: HTMLDivElement;
@@ -86,11 +87,16 @@ export class GazePad {
     this.el.hidden = !visible;
     if (!visible) return;
     const { width: W, height: H } = setup.drawingWindow;
-    const s = SIZE * Math.min(W, H);
     const m = 0.015 * Math.min(W, H);
-    const corners: [number, number][] = [[m, H - s - m], [W - s - m, H - s - m], [m, m], [W - s - m, m]];
-    const free = ([x, y]: [number, number]) => setup.canvases.every((c) => x + s <= c.x || c.x + c.width <= x || y + s <= c.y || c.y + c.height <= y);
-    const [x, y] = corners.find(free) ?? corners[0];
+    // the first free corner (bottom left, bottom right, top left, top right), smaller if need be
+    let spot: [number, number, number] | null = null;
+    for (const k of [1, 0.8, 0.6]) {
+      const s = k * SIZE * Math.min(W, H);
+      const corners: [number, number][] = [[m, H - s - m], [W - s - m, H - s - m], [m, m], [W - s - m, m]];
+      const free = corners.find(([x, y]) => setup.canvases.every((c) => x + s <= c.x || c.x + c.width <= x || y + s <= c.y || c.y + c.height <= y));
+      if (free) { spot = [free[0], free[1], s]; break; }
+    }
+    const [x, y, s] = spot ?? [m, H - SIZE * Math.min(W, H) - m, SIZE * Math.min(W, H)];
     Object.assign(this.el.style, { left: `${(100 * x) / W}%`, top: `${(100 * y) / H}%`, width: `${(100 * s) / W}%`, height: `${(100 * s) / H}%` });
     this.refresh();
   }
