@@ -40,7 +40,7 @@ interface HistoryState {
 import { deleteValue, readValue, writeValue } from './state/storage.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button } from './ui/dom.ts';
-import { Timeline, type TimelineHost } from './ui/timeline.ts';
+import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.ts';
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
 import { exportAnimatedGlb } from './three/export-glb.ts';
@@ -629,12 +629,12 @@ export class App {
    * blendshapes (morph targets), else on the first character of the cast that has them (then
    * carried to the main one's canvases like any key). The note says which, and what was left out.
    */
-  private readCapture(text: string, fileName: string, fps: number): { animation: Animation; note: string } {
+  private readCapture(text: string, fileName: string, fps: number, options: CaptureChoice = { smooth: 0, tolerance: 0 }): { animation: Animation; note: string } {
     const capture = parseFaceCapture(text, { fileName });
     const on = this.captureCharacter(`${fileName}: no character here has blendshapes (morph targets) to read a face capture with`);
     let conversion;
     try {
-      conversion = captureToAnimation(capture, characterCaptureRig(on), on.solver, { fps, name: fileName.replace(/\.[^.]*$/, '') });
+      conversion = captureToAnimation(capture, characterCaptureRig(on), on.solver, { fps, smooth: options.smooth, tolerance: options.tolerance, name: fileName.replace(/\.[^.]*$/, '') });
     } catch (e) {
       throw new SketchExpressError(`${fileName}: ${(e as Error).message}`);
     } finally {
@@ -1299,7 +1299,7 @@ export class App {
       },
       neutral: () => this.neutralOfCharacter(this.main),
       fitPose: (pose) => transferPose(pose, this.main.solver),
-      readCapture: (text, fileName, fps) => this.readCapture(text, fileName, fps),
+      readCapture: (text, fileName, fps, options) => this.readCapture(text, fileName, fps, options),
       writeCapture: (animation) => this.writeCapture(animation),
       exportGlb: async (animation, blendshapes) => {
         const ch = this.main;

@@ -375,8 +375,31 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       rows.push(`09:30:0${Math.floor(f / 60)}:${String(f % 60).padStart(2, '0')}.000,61,${jaw.toFixed(4)},0,0,${(0.8 * jaw).toFixed(4)},${(0.8 * jaw).toFixed(4)},0`);
     }
     const rest = await api<Joints>('getJointPositions');
-    const logBefore = (await api<unknown[]>('messages')).length;
-    await page.setInputFiles('#tl-upload', { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(rows.join('\n') + '\n') });
+    let logBefore = (await api<unknown[]>('messages')).length;
+    const takeFile = { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(rows.join('\n') + '\n') };
+    // The capture dialog says what the file holds; Cancel changes nothing.
+    const keysBefore = (await api<AnimationJson>('getAnimation')).keys.length;
+    await page.setInputFiles('#tl-upload', takeFile);
+    await expect.poll(() => page.locator('#capture-dialog').isVisible()).toBe(true);
+    expect(await page.locator('#capture-about').textContent()).toBe('take.csv: 61 frames over 1.00 s at 60 fps, 5 blendshapes; keyed at 30 fps.');
+    await shot('09a-capture-dialog');
+    await page.click('#capture-cancel');
+    expect((await api<AnimationJson>('getAnimation')).keys.length).toBe(keysBefore);
+    // Fewer keys: only where the motion needs them (a hold, a ramp and a hold keep their corners).
+    const hold = ['time,JawOpen', ...Array.from({ length: 61 }, (_, f) => `${(f / 60).toFixed(5)},${Math.min(1, Math.max(0, (f - 20) / 20)).toFixed(4)}`)];
+    await page.setInputFiles('#tl-upload', { name: 'hold.csv', mimeType: 'text/csv', buffer: Buffer.from(hold.join('\n')) });
+    await page.selectOption('#capture-keys', '0.002');
+    await page.click('#capture-load');
+    await expect.poll(async () => (await api<AnimationJson>('getAnimation')).keys.length).toBeGreaterThan(2);
+    const fewer = (await api<AnimationJson>('getAnimation')).keys.length;
+    expect(fewer).toBeLessThan(16); // 13 here: a linear weight ramp bends a little on the canvases (the Z-tangent correction)
+    console.log(`a hold, a ramp and a hold (61 frames) keyed at 30 fps with "Fewer" (0.2 % of a canvas): ${fewer} keys instead of 31`);
+    await api('undo');
+    logBefore = (await api<unknown[]>('messages')).length;
+    await page.setInputFiles('#tl-upload', takeFile);
+    expect(await page.locator('#capture-keys').inputValue()).toBe('0.002'); // the dialog remembers the last choice
+    await page.selectOption('#capture-keys', '0');
+    await page.click('#capture-load');
     await page.waitForFunction((from) => (window as any).sketchExpress.messages().slice(from).some((m: any) => /^(Loaded|Could not load) .*take\.csv/.test(m.text)), logBefore);
     const infos = (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'info').map((m) => m.text);
     expect(infos.at(-2)).toBe('Reading the face capture take.csv…');

@@ -177,6 +177,7 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       for (let f = 0; f <= 30; f++) take.push(`${(f / 30).toFixed(4)},${(Math.sin((Math.PI * f) / 30) ** 2).toFixed(4)}`);
       const logBefore = (await api<unknown[]>('messages')).length;
       await page.setInputFiles('#tl-upload', { name: 'take.csv', mimeType: 'text/csv', buffer: Buffer.from(take.join('\n')) });
+      await page.click('#capture-load');
       await page.waitForFunction((from) => (window as any).sketchExpress.messages().slice(from).some((m: any) => /^(Loaded|Could not load) .*take\.csv/.test(m.text)), logBefore);
       expect((await api<{ kind: string; text: string }[]>('messages')).at(-1)!.text).toMatch(/^Loaded the face capture take\.csv: \d+ keys at 30 fps, read on Ava's blendshapes \(1 of the capture's 1\)/);
       await api('setTime', 0.5);

@@ -2,10 +2,12 @@ import {
   MAX_ANIMATION_FPS,
   MAX_ANIMATION_SECONDS,
   parseAnimation,
+  parseFaceCapture,
   samplePose,
   serializeAnimation,
   SketchExpressError,
   type Animation,
+  type FaceCapture,
   type Gaze,
   type Interpolation,
   type NeutralCanvas,
@@ -31,6 +33,12 @@ import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
 
 /** What the timeline needs from the app. */
+/** How a face capture becomes keys (the capture dialog): Gaussian smoothing in seconds, key reduction tolerance in canvas units. */
+export interface CaptureChoice {
+  smooth: number;
+  tolerance: number;
+}
+
 export interface TimelineHost {
   readonly setup: Setup;
   readonly characterName: string;
@@ -56,7 +64,7 @@ export interface TimelineHost {
    * stroke space, keyed at `fps`, read on a character that has those blendshapes; with a note
    * saying which.
    */
-  readCapture(text: string, fileName: string, fps: number): { animation: Animation; note: string };
+  readCapture(text: string, fileName: string, fps: number, options: CaptureChoice): { animation: Animation; note: string };
   /** The reverse: the animation as ARKit blendshape weights per frame (Live Link Face CSV), with a note. */
   writeCapture(animation: Animation): { text: string; note: string };
   /** Onion skin of the gaze: where the previous and next keys look (null: no key, or straight ahead). */
@@ -82,6 +90,8 @@ export class Timeline {
   loop = true;
   lengthSec = DEFAULT_LENGTH_SEC;
   onion = true;
+  /** The capture dialog's last choice. */
+  private capture: CaptureChoice = { smooth: 0, tolerance: 0 };
   blendshapes: BlendshapeChoice = 'none';
   /** Export writes ARKit blendshape weights (CSV) instead of a GLB. */
   arkit = false;
@@ -129,6 +139,8 @@ export class Timeline {
     if (typeof p.onion === 'boolean') this.onion = p.onion;
     if (p.blendshapes === 'none' || p.blendshapes === 'current' || p.blendshapes === 'keys') this.blendshapes = p.blendshapes;
     this.arkit = p.arkit === true;
+    const c = p.capture as Partial<CaptureChoice> | undefined;
+    if (c && typeof c === 'object') this.capture = { smooth: num(c.smooth, 0, 10) ?? 0, tolerance: num(c.tolerance, 0, 0.5) ?? 0 };
     (document.getElementById('tl-loop') as HTMLInputElement).checked = this.loop;
     (document.getElementById('tl-onion') as HTMLInputElement).checked = this.onion;
     (document.getElementById('tl-blendshapes') as HTMLSelectElement).value = this.arkit ? 'arkit' : this.blendshapes;
@@ -138,7 +150,7 @@ export class Timeline {
   private savePrefs(): void {
     clearTimeout(this.prefsTimer);
     this.prefsTimer = window.setTimeout(() => {
-      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes, arkit: this.arkit };
+      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes, arkit: this.arkit, capture: this.capture };
       writeValue(PREFS_KEY, prefs).catch(() => { /* view settings only: the session's autosave reports storage trouble */ });
     }, PREFS_DELAY_MS);
   }
@@ -371,10 +383,14 @@ export class Timeline {
       if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for ${capture ? 'a face capture' : 'an animation file'}`);
       const text = await file.text();
       if (capture) {
+        // Read first (a broken file says so at once), then ask how to key it.
+        const take = parseFaceCapture(text, { fileName: file.name });
+        const choice = await this.askCapture(file.name, take);
+        if (!choice) return;
         // Reading solves every key (a second or two for a minute of capture): say so first.
         this.host.messages.info(`Reading the face capture ${file.name}…`);
         await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
-        const { animation, note: readOn } = this.host.readCapture(text, file.name, this.anim.fps);
+        const { animation, note: readOn } = this.host.readCapture(text, file.name, this.anim.fps, choice);
         const note = this.load(serializeAnimation(animation), file.name); // validated like a file
         this.host.messages.info(`Loaded the face capture ${file.name}: ${this.anim.keys.length} keys at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`);
         return;
@@ -384,6 +400,30 @@ export class Timeline {
     } catch (e) {
       this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}. Nothing was changed.`);
     }
+  }
+
+  /** The capture dialog: smoothing and key reduction (remembered), or null when cancelled. */
+  private askCapture(fileName: string, take: FaceCapture): Promise<CaptureChoice | null> {
+    const dialog = document.getElementById('capture-dialog') as HTMLDialogElement | null;
+    if (!dialog) return Promise.resolve({ ...this.capture });
+    const smooth = document.getElementById('capture-smooth') as HTMLSelectElement;
+    const keys = document.getElementById('capture-keys') as HTMLSelectElement;
+    smooth.value = String(this.capture.smooth);
+    keys.value = String(this.capture.tolerance);
+    const seconds = take.times[take.times.length - 1];
+    document.getElementById('capture-about')!.textContent =
+      `${fileName}: ${take.times.length} frames over ${seconds.toFixed(2)} s at ${take.fps} fps, ${take.shapes.length} blendshape${take.shapes.length === 1 ? '' : 's'}; keyed at ${this.anim.fps} fps.`;
+    return new Promise((resolve) => {
+      dialog.addEventListener('close', () => {
+        if (dialog.returnValue !== 'load') return resolve(null);
+        this.capture = { smooth: Number(smooth.value) || 0, tolerance: Number(keys.value) || 0 };
+        this.savePrefs();
+        resolve({ ...this.capture });
+      }, { once: true });
+      dialog.returnValue = '';
+      dialog.showModal();
+      (document.getElementById('capture-load') as HTMLButtonElement).focus();
+    });
   }
 
   /** Exports the main character with the animation as a GLB; returns it and a Blob URL for it. */
