@@ -373,9 +373,10 @@ export class App {
       if (!s) continue;
       const cp = sampled?.canvases[c.id];
       const m = isMain ? c : this.canvas(this.main, c.id) ?? c;
+      const pd = cp ? poseD(cp, m) : null; // a sampled key's d, in the main setup's terms
       ch.solver.setCanvasOptions(c.id, {
-        dx: (cp ? poseD(cp, m)[0] : s.dx * this.doc.dScale.x) * t.x * dRatio(c.dx, m.dx),
-        dy: (cp ? poseD(cp, m)[1] : s.dy * this.doc.dScale.y) * t.y * dRatio(c.dy, m.dy),
+        dx: (pd ? pd[0] : s.dx * this.doc.dScale.x) * t.x * dRatio(c.dx, m.dx),
+        dy: (pd ? pd[1] : s.dy * this.doc.dScale.y) * t.y * dRatio(c.dy, m.dy),
         z: cp ? cp.z : s.z,
         collisions: s.collisions && this.doc.collisions,
       });
