@@ -119,6 +119,13 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       await shot(`${character}-1-imported`);
       const pickable = await api<string[]>('setupPickableJoints');
       expect(pickable.length).toBeGreaterThan(10);
+      // The auto-setup found the eye joints the gaze turns; the wizard shows them, and can unset them.
+      const eyes = character === 'Male_Adult_08' ? ['Bip01 LEye', 'Bip01 REye'] : ['eye.L', 'eye.R'];
+      expect([await page.locator('#wiz-eye-left').inputValue(), await page.locator('#wiz-eye-right').inputValue()]).toEqual(eyes);
+      await page.selectOption('#wiz-eye-left', '');
+      expect(await api<string>('getSetup')).not.toMatch(/<eyes /);
+      await page.selectOption('#wiz-eye-left', eyes[0]);
+      expect(await api<string>('getSetup')).toContain(`<eyes left="${eyes[0]}" right="${eyes[1]}"/>`);
       // Markers are on the face view.
       const p = await api<{ x: number; y: number } | null>('setupJointScreenPoint', pickable[0]);
       const view = await page.locator('#face-view').boundingBox();

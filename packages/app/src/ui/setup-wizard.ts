@@ -729,6 +729,19 @@ export class SetupWizard {
       num('wiz-h', 'height', '1', (c, v) => { c.height = Math.max(20, Math.round(v)); }),
     );
 
+    // Eyes: the joints the gaze turns on a model without eye blendshapes (the auto-setup finds them by name)
+    const eyes = h('fieldset', { class: 'wiz-section wiz-grid', id: 'wiz-eyes' });
+    eyes.append(h('legend', {}, 'Eye joints (the gaze turns them when the model has no eye blendshapes)'));
+    for (const side of ['left', 'right'] as const) {
+      const l = h('label', { class: 'field' }, `${side === 'left' ? 'Left' : 'Right'} eye `);
+      const sel = h('select', { id: `wiz-eye-${side}`, 'aria-label': `${side === 'left' ? 'Left' : 'Right'} eye joint (the character's ${side})` }) as HTMLSelectElement;
+      sel.addEventListener('change', () => this.setEyes());
+      l.append(sel);
+      this.el[`wiz-eye-${side}`] = sel;
+      eyes.append(l);
+    }
+    this.el.eyes = eyes;
+
     // File
     const file = h('div', { class: 'row wiz-files' });
     const load = h('input', { type: 'file', id: 'wiz-load-input', accept: '.xml,application/xml,text/xml', class: 'visually-hidden' }) as HTMLInputElement;
@@ -745,7 +758,7 @@ export class SetupWizard {
       btn('wiz-save', 'Save XML', 'Download the setup as an XML file', () => this.saveXml()),
       loadLabel, load,
     );
-    p.append(head, this.el.summary, this.el.problems, canvases, joints, settings, file);
+    p.append(head, this.el.summary, this.el.problems, canvases, joints, settings, eyes, file);
   }
 
   private render(): void {
@@ -762,6 +775,7 @@ export class SetupWizard {
     this.renderJoints();
     this.renderJointList();
     this.renderFields();
+    this.renderEyes();
     this.frames.render();
   }
 
@@ -799,6 +813,28 @@ export class SetupWizard {
         mk('remove', '✕', 'Remove', () => this.toggleJoint(j)));
       ol.append(li);
     });
+  }
+
+  /** The eye joint choices: the rig's joints, none for a head posed by blendshapes (it has no bones). */
+  private renderEyes(): void {
+    const names = this.draft.skinPoints ? [] : [...(this.markers?.names ?? [])].sort((a, b) => a.localeCompare(b));
+    this.el.eyes.hidden = names.length === 0;
+    for (const side of ['left', 'right'] as const) {
+      const sel = this.el[`wiz-eye-${side}`] as HTMLSelectElement;
+      if (document.activeElement === sel) continue;
+      const chosen = sel.value; // one eye chosen while the other is not yet: kept
+      sel.replaceChildren(new Option('— none —', ''), ...names.map((n) => new Option(n, n)));
+      sel.value = this.draft.eyes?.[side] ?? (names.includes(chosen) ? chosen : '');
+    }
+  }
+
+  /** Both eyes chosen (and different): the setup's <eyes>; otherwise none. */
+  private setEyes(): void {
+    const left = (this.el['wiz-eye-left'] as HTMLSelectElement).value;
+    const right = (this.el['wiz-eye-right'] as HTMLSelectElement).value;
+    if (left && right && left !== right) this.draft.eyes = { left, right };
+    else delete this.draft.eyes;
+    this.apply();
   }
 
   private renderJointList(): void {
