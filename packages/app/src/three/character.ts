@@ -392,7 +392,8 @@ export function applyGaze(ch: Character, gaze: readonly [number, number] | null)
   if (ch.eyeBones.length) turnEyeBones(ch, gaze);
   if (!ch.gaze.length) return;
   const w = gaze ? gazeWeights(gaze, scratchGaze) : scratchGaze.fill(0);
-  const looking = w.some((v) => v !== 0);
+  let looking = false;
+  for (let i = 0; i < w.length; i++) if (w[i] !== 0) looking = true;
   for (const target of ch.gaze) {
     if (target.attach) {
       if (!looking) continue; // straight ahead without the shapes on
@@ -406,10 +407,11 @@ export function applyGaze(ch: Character, gaze: readonly [number, number] | null)
 const scratchTurn = new THREE.Quaternion();
 const scratchParent = new THREE.Quaternion();
 const scratchQ: [number, number, number, number] = [0, 0, 0, 1];
+const AHEAD = [0, 0] as const;
 
 /** Eye joints turned by the gaze in world space on top of their rest rotations: parent⁻¹ · turn · parent · rest. */
 function turnEyeBones(ch: Character, gaze: readonly [number, number] | null): void {
-  const [x, y, z, w] = gazeEyeRotation(gaze ?? [0, 0], scratchQ);
+  const [x, y, z, w] = gazeEyeRotation(gaze ?? AHEAD, scratchQ);
   scratchTurn.set(x, y, z, w);
   for (const { bone, rest } of ch.eyeBones) {
     if (bone.parent) {

@@ -40,7 +40,7 @@ export async function exportAnimatedGlb(
   options: ExportGlbOptions,
 ): Promise<ExportGlbResult> {
   const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
-  const [{ WebIO, Logger }, { ALL_EXTENSIONS }, { addAnimationClip, addEyeRotationChannels, addFittedBlendshapeClip, addGazeChannels, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
+  const [{ WebIO, Logger }, { ALL_EXTENSIONS }, { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
     import('@gltf-transform/core'),
     import('@gltf-transform/extensions'),
     import('@sketch-express/three/gltf'),
@@ -103,12 +103,7 @@ export async function exportAnimatedGlb(
   }
   // the keys' gaze: weights channels of the eye shapes in the same clip, once the skin has all its
   // targets (skin points: already in the fitted channels)
-  if (!setup.skinPoints) {
-    const shapes = addGazeChannels(gltf, samples, name).map((n) => `${n}.weights`);
-    // no eye shapes: the setup's eye joints turn
-    const eyes = !shapes.length && setup.eyes ? addEyeRotationChannels(gltf, setup.eyes, samples, name).map((n) => `${n}.rotation`) : [];
-    clip.channels.push(...shapes, ...eyes);
-  }
+  clip.channels.push(...addGazeToClip(gltf, setup, samples, name));
   for (const e of document.getRoot().listExtensionsUsed()) if (e.extensionName === 'EXT_meshopt_compression') e.dispose();
   const out = await io.writeBinary(document);
   return { bytes: out, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };

@@ -13,7 +13,7 @@ import {
 import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
-import { addAnimationClip, addEyeRotationChannels, addFittedBlendshapeClip, addGazeChannels } from '@sketch-express/three/gltf';
+import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip } from '@sketch-express/three/gltf';
 import { addKeyMorphTargets } from '@sketch-express/three/gltf';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
@@ -171,9 +171,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
   }
   // the keys' gaze: weights channels of the eye shapes in the same clip, once the skin has all its
   // targets (skin points: already in the fitted channels)
-  // (no eye shapes: the setup's eye joints turn, rotation channels)
-  const gazeShapes = setup.skinPoints ? [] : addGazeChannels(model, samples, clipName);
-  const gazeNodes = gazeShapes.length || setup.skinPoints || !setup.eyes ? gazeShapes : addEyeRotationChannels(model, setup.eyes, samples, clipName);
+  const gazeNodes = addGazeToClip(model, setup, samples, clipName);
   // gltf-transform's size hint about the character's own sparse blendshapes is not for CLI users.
   const bytes = await (await createIO()).writeBinary(model.document);
   await writeAtomic(io, out, bytes);

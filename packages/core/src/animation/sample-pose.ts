@@ -85,17 +85,11 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
       const t2 = k2.timeSec;
       const t0 = has0 ? keys[seg - 1].timeSec : t1;
       const t3 = has3 ? keys[seg + 2].timeSec : t2;
-      const s2 = s * s;
-      const s3 = s2 * s;
-      const h00 = 2 * s3 - 3 * s2 + 1;
-      const h10 = s3 - 2 * s2 + s;
-      const h01 = -2 * s3 + 3 * s2;
-      const h11 = s3 - s2;
       for (let i = 0; i < out.length; i++) {
         // Tangents in value per second (finite differences over the neighbours), scaled to the segment.
         const m1 = has0 ? (flat2[i] - f0[i]) / (t2 - t0) : (flat2[i] - flat1[i]) / (t2 - t1);
         const m2 = has3 ? (f3[i] - flat1[i]) / (t3 - t1) : (flat2[i] - flat1[i]) / (t2 - t1);
-        out[i] = h00 * flat1[i] + h10 * span * m1 + h01 * flat2[i] + h11 * span * m2;
+        out[i] = hermite(flat1[i], flat2[i], span * m1, span * m2, s);
       }
     }
     const n = c1.editPoints.length;
@@ -132,6 +126,7 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
   return pose;
 }
 
+/** Cubic Hermite from p1 to p2 with end tangents m1, m2 (already scaled to the segment), at s ∈ [0, 1]. */
 function hermite(p1: number, p2: number, m1: number, m2: number, s: number): number {
   const s2 = s * s;
   const s3 = s2 * s;

@@ -1,6 +1,7 @@
 import type { Node } from '@gltf-transform/core';
 import type { AnimationSamples } from '@sketch-express/core';
 import { jointNodes, poseModel } from './pose-model.ts';
+import { distinctFloat32Frames } from './distinct-float32-frames.ts';
 import type { Model } from './describe-document.ts';
 
 export interface AnimationClipReport {
@@ -29,11 +30,7 @@ export function addAnimationClip(model: Model, samples: AnimationSamples, name: 
   const rest = new Map<string, [number, number, number]>();
   for (const n of names) rest.set(n, nodes.get(n)!.getTranslation().slice() as [number, number, number]);
 
-  // float32 times must strictly increase (a glTF rule); keep the first of any equal pair.
-  const keep: number[] = [];
-  for (let f = 0; f < samples.timesSec.length; f++) {
-    if (keep.length === 0 || Math.fround(samples.timesSec[f]) > Math.fround(samples.timesSec[keep[keep.length - 1]])) keep.push(f);
-  }
+  const keep = distinctFloat32Frames(samples.timesSec);
   const J = samples.jointNames.length;
   const local = new Map<string, Float32Array>();
   for (const n of names) local.set(n, new Float32Array(3 * keep.length));

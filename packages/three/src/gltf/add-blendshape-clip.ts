@@ -3,6 +3,8 @@ import { GAZE_SHAPES, type AnimationSamples, type Setup } from '@sketch-express/
 import type { Model } from './describe-document.ts';
 import { gazeWeightTable, hasGazeShapes, meshesWithShapes } from './apply-blendshape-weights.ts';
 import { createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
+import { distinctFloat32Frames } from './distinct-float32-frames.ts';
+import { addEyeRotationChannels } from './turn-eyes.ts';
 
 export interface BlendshapeClipReport {
   name: string;
@@ -23,10 +25,7 @@ export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, sha
   const doc = model.document;
   const root = doc.getRoot();
   const S = shapes.length;
-  const keep: number[] = [];
-  for (let f = 0; f < timesSec.length; f++) {
-    if (keep.length === 0 || Math.fround(timesSec[f]) > Math.fround(timesSec[keep[keep.length - 1]])) keep.push(f);
-  }
+  const keep = distinctFloat32Frames(timesSec);
   const existing = append ? root.listAnimations().find((a) => a.getName() === name) : undefined;
   if (!append) {
     for (const old of root.listAnimations()) {
@@ -100,4 +99,18 @@ export function addFittedBlendshapeClip(model: Model, setup: Setup, rest: ArrayL
 export function addGazeChannels(model: Model, samples: AnimationSamples, name: string): string[] {
   if (!samples.gaze || !hasGazeShapes(model)) return [];
   return addBlendshapeClip(model, samples.timesSec, GAZE_SHAPES, gazeWeightTable(samples.gaze), name, true).nodes;
+}
+
+/**
+ * The gaze of a sampled animation in the clip `name` of a bone rig, as the character shows it:
+ * weights channels of its eye blendshapes, else rotation channels of the setup's `<eyes>` joints.
+ * Call it once the meshes have all their targets (after addKeyMorphTargets). Returns the channels
+ * as `<node>.weights` / `<node>.rotation`; none for a head posed by blendshapes (its fitted
+ * channels carry the gaze) or without a gaze.
+ */
+export function addGazeToClip(model: Model, setup: Setup, samples: AnimationSamples, name: string): string[] {
+  if (setup.skinPoints) return [];
+  const shapes = addGazeChannels(model, samples, name);
+  if (shapes.length || !setup.eyes) return shapes.map((n) => `${n}.weights`);
+  return addEyeRotationChannels(model, setup.eyes, samples, name).map((n) => `${n}.rotation`);
 }

@@ -9,5 +9,5 @@ export { readCaptureRig } from './read-capture-rig.ts';
 export { findBlendshapeMesh, readBlendshapeHead, targetNames } from './read-blendshape-head.ts';
 export { findSetupSkin, skinPointRest, createModelBlendshapeDriver } from './create-model-blendshape-driver.ts';
 export { applyBlendshapeWeights, applyGaze, gazeWeightTable, hasGazeShapes, meshesWithShapes } from './apply-blendshape-weights.ts';
-export { addBlendshapeClip, addFittedBlendshapeClip, addGazeChannels, type BlendshapeClipReport } from './add-blendshape-clip.ts';
+export { addBlendshapeClip, addFittedBlendshapeClip, addGazeChannels, addGazeToClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';
 export { addEyeRotationChannels, turnEyes } from './turn-eyes.ts';

@@ -3,6 +3,7 @@ import type { Node } from '@gltf-transform/core';
 import { gazeEyeRotation, SketchExpressError, type AnimationSamples, type Setup } from '@sketch-express/core';
 import type { Model } from './describe-document.ts';
 import { jointNodes } from './pose-model.ts';
+import { distinctFloat32Frames } from './distinct-float32-frames.ts';
 
 type Eyes = NonNullable<Setup['eyes']>;
 
@@ -17,29 +18,32 @@ function eyeNodes(model: Model, eyes: Eyes): Node[] {
   });
 }
 
-const parentQ = new Quaternion();
 const turn = new Quaternion();
-const scratch = { m: new Matrix4(), p: new Vector3(), s: new Vector3() };
+
+/** An eye node's parent world rotation and its own rest rotation: what every turned frame starts from. */
+function eyeFrame(node: Node): { parent: Quaternion; rest: Quaternion } {
+  const parent = new Quaternion();
+  const p = node.getParentNode();
+  if (p) new Matrix4().fromArray(Array.from(p.getWorldMatrix())).decompose(new Vector3(), parent, new Vector3());
+  const [x, y, z, w] = node.getRotation();
+  return { parent, rest: new Quaternion(x, y, z, w) };
+}
 
 /**
  * The local rotation of an eye node turned by `gaze` in world space (gazeEyeRotation) on top of
- * its rest rotation `rest`: parent⁻¹ · turn · parent · rest, with `parentWorld` the parent's world
- * matrix (column-major, as glTF-Transform gives it).
+ * its rest rotation: parent⁻¹ · turn · parent · rest.
  */
-function turnedLocal(parentWorld: ArrayLike<number> | null, rest: readonly number[], gaze: readonly [number, number], out: Quaternion): Quaternion {
+function turnedLocal(frame: { parent: Quaternion; rest: Quaternion }, gaze: readonly [number, number], out: Quaternion): Quaternion {
   const [x, y, z, w] = gazeEyeRotation(gaze);
   turn.set(x, y, z, w);
-  if (parentWorld) scratch.m.fromArray(Array.from(parentWorld)).decompose(scratch.p, parentQ, scratch.s);
-  else parentQ.identity();
-  return out.copy(parentQ).invert().multiply(turn).multiply(parentQ).multiply(new Quaternion(rest[0], rest[1], rest[2], rest[3]));
+  return out.copy(frame.parent).invert().multiply(turn).multiply(frame.parent).multiply(frame.rest);
 }
 
 /** Turns the model's eye joints to look where `gaze` says (their local rotation; translation and scale kept). */
 export function turnEyes(model: Model, eyes: Eyes, gaze: readonly [number, number]): void {
   const q = new Quaternion();
   for (const node of eyeNodes(model, eyes)) {
-    const parent = node.getParentNode();
-    turnedLocal(parent ? parent.getWorldMatrix() : null, node.getRotation(), gaze, q);
+    turnedLocal(eyeFrame(node), gaze, q);
     node.setRotation([q.x, q.y, q.z, q.w]);
   }
 }
@@ -54,21 +58,16 @@ export function addEyeRotationChannels(model: Model, eyes: Eyes, samples: Animat
   const doc = model.document;
   const root = doc.getRoot();
   const nodes = eyeNodes(model, eyes);
-  const keep: number[] = [];
-  for (let f = 0; f < samples.timesSec.length; f++) {
-    if (keep.length === 0 || Math.fround(samples.timesSec[f]) > Math.fround(samples.timesSec[keep[keep.length - 1]])) keep.push(f);
-  }
+  const keep = distinctFloat32Frames(samples.timesSec);
   const buffer = root.listBuffers()[0] ?? doc.createBuffer();
   const clip = root.listAnimations().find((a) => a.getName() === name) ?? doc.createAnimation(name);
   const input = doc.createAccessor(`${name}.eyes.time`).setType('SCALAR').setArray(Float32Array.from(keep, (f) => samples.timesSec[f])).setBuffer(buffer);
   const q = new Quaternion();
   for (const node of nodes) {
-    const parent = node.getParentNode();
-    const parentWorld = parent ? parent.getWorldMatrix() : null;
-    const rest = node.getRotation();
+    const frame = eyeFrame(node);
     const out = new Float32Array(4 * keep.length);
     keep.forEach((f, k) => {
-      turnedLocal(parentWorld, rest, [gaze[2 * f], gaze[2 * f + 1]], q);
+      turnedLocal(frame, [gaze[2 * f], gaze[2 * f + 1]], q);
       out.set([q.x, q.y, q.z, q.w], 4 * k);
     });
     const output = doc.createAccessor(`${name}.${node.getName()}.rotation`).setType('VEC4').setArray(out).setBuffer(buffer);
