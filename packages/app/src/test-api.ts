@@ -48,6 +48,12 @@ export interface SketchExpressApi {
   pause(): void;
   isPlaying(): boolean;
   exportGlb(options?: { blendshapes?: 'none' | 'current' | 'keys' }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[] }>;
+  // The sound under the timeline (ui/audio-track.ts).
+  /** The sound now (null: none); `heardSec` is where the playing sound is, `lastScrubSec` where the last scrub snippet started. */
+  getAudio(): { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
+  /** Loads a sound file's bytes (rejects, keeping the sound there was, when they are not a sound). */
+  loadAudio(bytes: ArrayBuffer | Uint8Array | number[] | string, fileName: string): Promise<void>;
+  removeAudio(): Promise<void>;
 }
 
 declare global {
@@ -90,6 +96,19 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     play: () => app.timeline.play(),
     pause: () => app.timeline.pause(),
     isPlaying: () => app.timeline.playing,
+    getAudio: () => {
+      const a = app.timeline.audio;
+      if (!a.loaded) return null;
+      return {
+        name: a.name, durationSec: a.durationSec, playing: a.playing, muted: a.muted, heardSec: a.clockSec(),
+        lastScrubSec: Number.isNaN(a.lastSnippetSec) ? null : a.lastSnippetSec,
+      };
+    },
+    loadAudio: async (bytes, fileName) => {
+      const b = toBytes(bytes);
+      await app.timeline.loadAudio(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, fileName);
+    },
+    removeAudio: () => app.timeline.removeAudio(),
     exportGlb: async (o) => {
       const { bytes, ...r } = await app.timeline.exportGlb(o?.blendshapes);
       return { ...r, byteLength: bytes.byteLength };

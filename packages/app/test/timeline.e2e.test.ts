@@ -14,6 +14,7 @@ import { validateBytes } from 'gltf-validator';
 import { parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
 import { main as cli } from '../../cli/src/main.ts';
+import { toneBurst } from './make-wav.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -538,6 +539,133 @@ describe.skipIf(!!skip)('timeline end to end', () => {
         const w = worstJoint(got, expected, lip.jointNames);
         expect(w.error, `${name} at 0.5 s, worst ${w.joint}`).toBeLessThan(1e-6);
       }
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('a sound to animate to: its waveform under the keys, played as the clock, heard while scrubbing, kept over a reload', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const p = await context.newPage();
+    const perrors: string[] = [];
+    p.on('pageerror', (e) => perrors.push(e.message));
+    try {
+      await open(p);
+      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+      type Audio = { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
+      const messages = () => papi<{ kind: string; text: string }[]>('messages');
+      // A "line": silence, a tone from 0.8 s to 1.8 s, silence, 3 s in all (longer than the 2 s timeline).
+      await p.setInputFiles('#tl-upload', { name: 'line01.wav', mimeType: 'audio/wav', buffer: toneBurst(3, 0.8, 1.8) });
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio());
+      const audio = (await papi<Audio>('getAudio'))!;
+      expect(audio.name).toBe('line01.wav');
+      expect(audio.durationSec).toBeCloseTo(3, 3);
+      expect((await messages()).some((m) => m.kind === 'info' && /Loaded the sound line01\.wav \(3\.00 s\)/.test(m.text))).toBe(true);
+      expect(Number(await p.getAttribute('#tl-track', 'aria-valuemax')), 'the timeline spans the whole sound').toBeGreaterThanOrEqual(3);
+      const tl = (await p.locator('#timeline').boundingBox())!;
+      expect(tl.y + tl.height, 'the taller track still fits').toBeLessThanOrEqual(720);
+      // The waveform: tall where the tone is, a hairline in the silence.
+      const inkHeight = (t: number, span = 3) => p.evaluate(([t, span]) => {
+        const c = document.getElementById('tl-wave') as HTMLCanvasElement;
+        const w = c.clientWidth, k = c.width / w;
+        const x = Math.round((12 + (t / span) * (w - 24)) * k); // the timeline's xOf
+        const data = c.getContext('2d')!.getImageData(x, 0, 1, c.height).data;
+        let ink = 0;
+        for (let i = 3; i < data.length; i += 4) if (data[i] > 0) ink++;
+        return ink / k;
+      }, [t, span]);
+      const strip = (await p.locator('#tl-wave').boundingBox())!;
+      expect(await inkHeight(1.3), 'the tone fills the strip').toBeGreaterThan(0.7 * strip.height);
+      expect(await inkHeight(0.4), 'silence is a hairline').toBeLessThanOrEqual(2);
+      expect(await inkHeight(2.5)).toBeLessThanOrEqual(2);
+      await p.screenshot({ path: join(out, 'timeline-13-sound.png') });
+
+      // Play with no keys yet: the line is heard, and the playhead follows the sound's clock.
+      expect(await p.locator('#tl-play').isEnabled()).toBe(true);
+      await p.click('#tl-play');
+      await p.waitForFunction(() => ((window as any).sketchExpress.getAudio().heardSec ?? 0) > 0.4, null, { timeout: 5000 });
+      const playing = await p.evaluate(() => ({ audio: (window as any).sketchExpress.getAudio(), time: (window as any).sketchExpress.getTime() }));
+      expect(playing.audio.playing).toBe(true);
+      expect(Math.abs(playing.time - playing.audio.heardSec), 'the playhead is on the sound, within two frames').toBeLessThan(2 / 30 + 0.02);
+      await p.click('#tl-play');
+      expect((await papi<Audio>('getAudio'))!.playing).toBe(false);
+
+      // Scrubbing plays the frame under the playhead; so do the arrow keys.
+      const track = (await p.locator('#tl-track').boundingBox())!;
+      const xAt = (t: number) => track.x + 1 + 12 + (t / 3) * (track.width - 2 - 24);
+      await p.mouse.move(xAt(1.2), track.y + 20);
+      await p.mouse.down();
+      await p.mouse.move(xAt(1.5), track.y + 20);
+      await p.mouse.up();
+      const scrubbed = (await papi<Audio>('getAudio'))!;
+      expect(scrubbed.lastScrubSec).toBe(await papi<number>('getTime'));
+      expect(Math.abs(scrubbed.lastScrubSec! - 1.5)).toBeLessThanOrEqual(1 / 30 + 0.01);
+      await p.keyboard.press('ArrowRight');
+      expect((await papi<Audio>('getAudio'))!.lastScrubSec).toBeCloseTo(scrubbed.lastScrubSec! + 1 / 30, 5);
+      await p.click('#tl-audio-mute');
+      expect(await p.getAttribute('#tl-audio-mute', 'aria-pressed')).toBe('true');
+      await p.click('#tl-audio-mute');
+
+      // Files that are not sounds: a clear message, the sound stays.
+      await p.setInputFiles('#tl-upload', { name: 'noise.wav', mimeType: 'audio/wav', buffer: Buffer.from('RIFF this is not really a wave file at all') });
+      await p.setInputFiles('#tl-upload', { name: 'empty.mp3', mimeType: 'audio/mpeg', buffer: Buffer.alloc(0) });
+      await p.waitForFunction(() => (window as any).sketchExpress.messages().filter((m: { kind: string }) => m.kind === 'error').length >= 2);
+      const errs = (await messages()).filter((m) => m.kind === 'error').map((m) => m.text);
+      expect(errs.some((t) => /Could not load noise\.wav: not a sound this browser can decode.*The sound line01\.wav stays/.test(t)), JSON.stringify(errs)).toBe(true);
+      expect(errs.some((t) => /Could not load empty\.mp3: the file is empty/.test(t)), JSON.stringify(errs)).toBe(true);
+      expect((await papi<Audio>('getAudio'))!.name).toBe('line01.wav');
+
+      // A sound dropped on the window replaces it.
+      await p.evaluate((b64) => {
+        const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+        const dt = new DataTransfer();
+        dt.items.add(new File([bytes], 'line02.wav', { type: 'audio/wav' }));
+        window.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }, toneBurst(2.5, 0.2, 0.6).toString('base64'));
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'line02.wav');
+      expect((await papi<Audio>('getAudio'))!.durationSec).toBeCloseTo(2.5, 3);
+
+      // Reload: the sound comes back from IndexedDB.
+      await p.reload();
+      await open(p);
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'line02.wav', null, { timeout: 5000 });
+      expect(await inkHeight(0.4, 2.5), 'the waveform is drawn again (a 2.5 s span now)').toBeGreaterThan(0.7 * strip.height);
+      expect(await inkHeight(1.5, 2.5)).toBeLessThanOrEqual(2);
+      await p.screenshot({ path: join(out, 'timeline-14-sound-reloaded.png') });
+
+      // A stored sound that no longer decodes: reported, set aside, the app starts without it.
+      await p.evaluate(() => new Promise<void>((ok, fail) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => {
+          const store = req.result.transaction('kv', 'readwrite').objectStore('kv');
+          const get = store.get('audio');
+          get.onsuccess = () => {
+            const put = store.put({ ...get.result, bytes: new Uint8Array(64).fill(7).buffer }, 'audio');
+            put.onsuccess = () => { req.result.close(); ok(); };
+            put.onerror = () => fail(put.error);
+          };
+        };
+        req.onerror = () => fail(req.error);
+      }));
+      await p.reload();
+      await open(p);
+      await p.waitForFunction(() => (window as any).sketchExpress.messages().some((m: { text: string }) => /saved sound could not be read/.test(m.text)), null, { timeout: 5000 });
+      const set = (await messages()).find((m) => /saved sound could not be read/.test(m.text))!;
+      expect(set.kind).toBe('error');
+      expect(set.text).toMatch(/line02\.wav: not a sound this browser can decode.*set aside in IndexedDB as "corrupt-audio-/);
+      expect(await papi<Audio>('getAudio')).toBeNull();
+      expect((await papi<CanvasInfo[]>('getCanvases')).length).toBeGreaterThan(10);
+
+      // Remove: gone, and still gone after a reload.
+      await papi('loadAudio', toneBurst(1, 0.1, 0.5).toString('base64'), 'short.wav');
+      await p.click('#tl-audio-remove');
+      expect(await papi<Audio>('getAudio')).toBeNull();
+      expect(await p.locator('#tl-track').evaluate((el) => el.classList.contains('has-audio'))).toBe(false);
+      await p.reload();
+      await open(p);
+      await p.waitForTimeout(300);
+      expect(await papi<Audio>('getAudio')).toBeNull();
+      expect(perrors).toEqual([]);
     } finally {
       await context.close();
     }

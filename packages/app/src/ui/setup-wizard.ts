@@ -10,6 +10,7 @@ import { importModel, suggestFromBlendshapes } from '../three/import-model.ts';
 import { arkitShapeCount, morphsOf } from '../three/mesh-blendshape-head.ts';
 import { facialJointNames, JointMarkers } from '../three/joint-markers.ts';
 import { CanvasFrames } from './canvas-frames.ts';
+import { isAudioFile } from './audio-track.ts';
 import { forgetImported, keepImported, listImported, readImportedBytes, type ImportedRecord } from '../state/imported-models.ts';
 import { readValue } from '../state/storage.ts';
 import { $ } from './dom.ts';
@@ -574,7 +575,8 @@ export class SetupWizard {
       e.preventDefault();
       const file = e.dataTransfer!.files[0];
       if (!file) return;
-      if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXml(t, file.name)).catch((err) => this.app.messages.error(`Could not load ${file.name}: ${describe(err)}`));
+      if (isAudioFile(file)) void this.app.timeline.loadAudioFile(file); // a sound to animate to
+      else if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXml(t, file.name)).catch((err) => this.app.messages.error(`Could not load ${file.name}: ${describe(err)}`));
       else void this.importFile(file).catch(() => { /* reported */ });
     });
   }

@@ -31,6 +31,7 @@ import type { BlendshapeChoice, ExportGlbResult } from '../three/export-glb.ts';
 import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
+import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
 
 /** What the timeline needs from the app. */
 /** How a face capture becomes keys (the capture dialog): Gaussian smoothing in seconds, key reduction tolerance in canvas units. */
@@ -111,15 +112,22 @@ export class Timeline {
 
   private readonly el: Record<string, HTMLElement> = {};
   private readonly onionSkin: OnionSkin | null;
+  /** The sound under the keys, for lip sync (ui/audio-track.ts). */
+  readonly audio: AudioTrack;
 
   constructor(private readonly host: TimelineHost, private readonly root: HTMLElement, onionLayer: HTMLCanvasElement | null) {
     this.onionSkin = onionLayer ? new OnionSkin(onionLayer) : null;
     // Drawing while it plays would be overwritten by the next frame: a pen down pauses playback.
     onionLayer?.parentElement?.addEventListener('pointerdown', () => this.pause(), { capture: true });
     this.build();
+    this.audio = new AudioTrack(this.el.wave as HTMLCanvasElement);
     this.bindKeys();
     this.refresh();
     void this.readPrefs();
+    void this.audio.restore().then(({ restored, error }) => {
+      if (error) this.host.messages.error(error);
+      if (restored) this.refresh();
+    });
   }
 
   /**
@@ -162,17 +170,17 @@ export class Timeline {
   get animation(): TimelineAnimation { return this.anim; }
   private get fps(): number { return this.anim.fps; }
 
-  /** Visible span: the set length, extended to show the last key. */
+  /** Visible span: the set length, extended to show the last key and the whole sound. */
   get spanSec(): number {
     const keys = this.anim.keys;
     const last = keys.length ? keys[keys.length - 1].timeSec : 0;
-    return Math.max(this.lengthSec, last + (last > 0 ? 0.25 : 0), 0.5);
+    return Math.max(this.lengthSec, last + (last > 0 ? 0.25 : 0), this.audio?.durationSec ?? 0, 0.5);
   }
 
-  /** End of playback: the last key, or the set length when it is longer. */
+  /** End of playback: the last key, the set length or the end of the sound, whichever is last. */
   private get endSec(): number {
     const keys = this.anim.keys;
-    return Math.max(this.lengthSec, keys.length ? keys[keys.length - 1].timeSec : 0);
+    return Math.max(this.lengthSec, keys.length ? keys[keys.length - 1].timeSec : 0, this.audio.durationSec);
   }
 
   /** The animation's pose at timeSec, sampled in stroke space; canvases that are neutral stay at rest. */
@@ -269,11 +277,13 @@ export class Timeline {
 
   play(): void {
     if (this.playing) return;
-    if (!this.anim.keys.length) { this.host.messages.info('Add a key first: draw a pose, then press "+ Key".'); return; }
+    // With a sound and no keys yet, Play lets the animator hear the line first.
+    if (!this.anim.keys.length && !this.audio.loaded) { this.host.messages.info('Add a key first: draw a pose, then press "+ Key".'); return; }
     if (this.timeSec >= this.endSec - 1e-9) this.timeSec = 0;
     this.playing = true;
     this.playStartMs = performance.now();
     this.playStartSec = this.timeSec;
+    this.audio.start(this.timeSec);
     this.raf = requestAnimationFrame(this.tick);
     this.render();
   }
@@ -281,6 +291,7 @@ export class Timeline {
   pause(): void {
     if (!this.playing) return;
     this.playing = false;
+    this.audio.stop();
     cancelAnimationFrame(this.raf);
     this.render();
   }
@@ -290,14 +301,17 @@ export class Timeline {
   private tick = (now: number): void => {
     if (!this.playing) return;
     const end = this.endSec;
-    let t = this.playStartSec + (now - this.playStartMs) / 1000;
+    // The sound, when there is one, is the clock: the mouth stays on the words it hears.
+    let t = this.audio.clockSec() ?? this.playStartSec + (now - this.playStartMs) / 1000;
     if (t >= end) {
       if (this.loop && end > 0) {
         t %= end;
         this.playStartSec = t;
         this.playStartMs = now;
+        this.audio.start(t);
       } else {
         this.playing = false;
+        this.audio.stop();
         this.setTime(end);
         return;
       }
@@ -376,8 +390,44 @@ export class Timeline {
     saveBlob(new Blob([text], { type: 'application/json' }), `${safeName(name)}.json`);
   }
 
-  /** An animation file (JSON), or a face capture (CSV) turned into one. */
+  /**
+   * Makes a sound file (WAV, MP3, Ogg, … as the browser decodes) the timeline's sound; reports
+   * success or a clear error, and the sound already there stays when the new one cannot be read.
+   */
+  async loadAudioFile(file: File): Promise<void> {
+    try {
+      if (file.size > MAX_AUDIO_BYTES) throw new SketchExpressError(`${Math.round(file.size / 1048576)} MB is too large for a sound (at most ${MAX_AUDIO_BYTES / 1048576} MB)`);
+      await this.loadAudio(await file.arrayBuffer(), file.name, file.type);
+    } catch (e) {
+      this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}.${this.audio.loaded ? ` The sound ${this.audio.name} stays.` : ''}`);
+    }
+  }
+
+  /** The bytes of a sound file as the timeline's sound; throws (changing nothing) when they are not one. */
+  async loadAudio(bytes: ArrayBuffer, name: string, type = ''): Promise<void> {
+    this.pause();
+    await this.audio.load(bytes, name, type);
+    this.refresh();
+    this.host.messages.info(`Loaded the sound ${name} (${formatTime(this.audio.durationSec)} s) under the keys: Play plays it, scrubbing lets you hear each frame.`);
+    try {
+      await this.audio.save();
+    } catch (e) {
+      this.host.messages.error(`The sound ${name} plays, but the browser would not store it (${(e as Error).message || 'storage refused'}): after a reload, load it again.`);
+    }
+  }
+
+  async removeAudio(): Promise<void> {
+    if (!this.audio.loaded) return;
+    const name = this.audio.name;
+    this.pause();
+    try { await this.audio.remove(); } catch { /* the record stays; the next visit shows it again */ }
+    this.refresh();
+    this.host.messages.info(`Removed the sound ${name} (the keys are unchanged).`);
+  }
+
+  /** An animation file (JSON), a face capture (CSV) turned into one, or a sound (lip sync). */
   private async upload(file: File): Promise<void> {
+    if (isAudioFile(file)) return this.loadAudioFile(file);
     try {
       const capture = /\.(csv|tsv|txt)$/i.test(file.name) || /csv/.test(file.type);
       if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for ${capture ? 'a face capture' : 'an animation file'}`);
@@ -547,7 +597,7 @@ export class Timeline {
 
     const upload = document.createElement('input');
     upload.type = 'file';
-    upload.accept = '.json,application/json,.csv,text/csv';
+    upload.accept = '.json,application/json,.csv,text/csv,audio/*,.wav,.mp3,.ogg,.m4a,.flac,.opus';
     upload.id = 'tl-upload';
     upload.className = 'visually-hidden';
     upload.addEventListener('change', () => { const f = upload.files?.[0]; upload.value = ''; if (f) void this.upload(f); });
@@ -557,7 +607,7 @@ export class Timeline {
     uploadLabel.tabIndex = 0;
     uploadLabel.setAttribute('role', 'button');
     uploadLabel.textContent = 'Load…';
-    uploadLabel.title = 'Load an animation file (JSON), or a face capture (CSV of ARKit blendshapes, e.g. from Live Link Face)';
+    uploadLabel.title = 'Load an animation file (JSON), a face capture (CSV of ARKit blendshapes, e.g. from Live Link Face), or a sound to animate to (WAV, MP3, Ogg)';
     uploadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); e.stopPropagation(); upload.click(); } });
     const blend = document.createElement('select');
     blend.id = 'tl-blendshapes';
@@ -603,7 +653,32 @@ export class Timeline {
     const keys = div('tl-keys');
     const head = div('tl-playhead');
     head.setAttribute('aria-hidden', 'true');
-    track.append(ruler, keys, head);
+    const wave = document.createElement('canvas');
+    wave.className = 'tl-wave';
+    wave.id = 'tl-wave';
+    wave.setAttribute('aria-hidden', 'true');
+    const audioBar = div('tl-audio');
+    audioBar.id = 'tl-audio';
+    audioBar.hidden = true;
+    const audioName = document.createElement('span');
+    audioName.className = 'tl-audio-name';
+    const mute = document.createElement('button');
+    mute.type = 'button';
+    mute.id = 'tl-audio-mute';
+    mute.addEventListener('click', () => { this.audio.setMuted(!this.audio.muted); this.render(); });
+    const removeSound = document.createElement('button');
+    removeSound.type = 'button';
+    removeSound.id = 'tl-audio-remove';
+    removeSound.textContent = '✕';
+    removeSound.addEventListener('click', () => { void this.removeAudio(); });
+    for (const b of [mute, removeSound]) b.addEventListener('pointerdown', (e) => e.stopPropagation()); // not a scrub
+    audioBar.append(audioName, mute, removeSound);
+    this.el.audioName = audioName;
+    this.el.mute = mute;
+    this.el.removeSound = removeSound;
+    this.el.audioBar = audioBar;
+    this.el.wave = wave;
+    track.append(ruler, wave, keys, head, audioBar);
     this.el.track = track;
     this.el.ruler = ruler;
     this.el.keys = keys;
@@ -649,6 +724,7 @@ export class Timeline {
     e.preventDefault();
     this.pause();
     this.setTime(t);
+    this.audio.scrub(this.timeSec, 1 / this.fps);
   }
 
   private timeAt(clientX: number): number {
@@ -671,12 +747,16 @@ export class Timeline {
     this.scrubbing = e.pointerId;
     try { this.el.track.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
     this.setTime(this.timeAt(e.clientX));
+    this.audio.scrub(this.timeSec, 1 / this.fps);
     e.preventDefault();
+    this.el.track.focus({ preventScroll: true }); // the arrow keys go on from here
   }
 
   private scrubMove(e: PointerEvent): void {
     if (this.scrubbing !== e.pointerId) return;
+    const before = this.timeSec;
     this.setTime(this.timeAt(e.clientX));
+    if (this.timeSec !== before) this.audio.scrub(this.timeSec, 1 / this.fps);
   }
 
   private scrubUp(e: PointerEvent): void {
@@ -775,6 +855,27 @@ export class Timeline {
     el?.focus();
   }
 
+  /** The sound's strip: its waveform, name, mute and remove buttons (only while there is a sound). */
+  private renderAudio(span: number): void {
+    const a = this.audio;
+    if (!a) return;
+    const bar = this.el.audioBar;
+    this.el.track.classList.toggle('has-audio', a.loaded);
+    bar.hidden = !a.loaded;
+    if (a.loaded) {
+      this.el.audioName.textContent = `♪ ${a.name} · ${formatTime(a.durationSec)} s`;
+      this.el.audioName.title = `The sound under the keys: ${a.name}, ${formatTime(a.durationSec)} s (not part of the animation file or the export)`;
+      const mute = this.el.mute;
+      mute.textContent = 'Mute';
+      mute.setAttribute('aria-label', `Mute the sound ${a.name}`);
+      mute.setAttribute('aria-pressed', String(a.muted));
+      mute.title = a.muted ? 'Muted: the animation plays silent (click to hear the sound)' : 'Play the animation without the sound';
+      this.el.removeSound.setAttribute('aria-label', `Remove the sound ${a.name}`);
+      this.el.removeSound.title = 'Remove the sound (the keys stay)';
+    }
+    a.draw(span, (t, w) => this.xOf(t, w));
+  }
+
   /** Redraws the track, the keys, the playhead and the buttons' states; cheap enough per frame. */
   render(): void {
     const a = this.anim;
@@ -826,13 +927,14 @@ export class Timeline {
     });
     this.rove();
     this.el.head.style.left = `${this.xOf(Math.min(this.timeSec, span), width)}px`;
+    this.renderAudio(span);
     track.setAttribute('aria-valuemax', String(span));
     track.setAttribute('aria-valuenow', String(this.timeSec));
     track.setAttribute('aria-valuetext', `${formatTime(this.timeSec)} seconds, frame ${Math.round(this.timeSec * a.fps)}`);
     if (!this.drag) this.el.time.textContent = `${formatTime(this.timeSec)} s · f ${Math.round(this.timeSec * a.fps)}`;
     this.el.play.textContent = this.playing ? '❚❚ Pause' : '▶ Play';
     this.el.play.setAttribute('aria-pressed', String(this.playing));
-    (this.el.play as HTMLButtonElement).disabled = a.keys.length === 0;
+    (this.el.play as HTMLButtonElement).disabled = a.keys.length === 0 && !this.audio?.loaded;
     (this.el.copy as HTMLButtonElement).disabled = sel < 0;
     (this.el.delete as HTMLButtonElement).disabled = sel < 0;
     (this.el.paste as HTMLButtonElement).disabled = !this.clipboard;
