@@ -41,6 +41,7 @@ import { deleteValue, readValue, writeValue } from './state/storage.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button } from './ui/dom.ts';
 import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.ts';
+import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starter-poses.ts';
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
 import { exportAnimatedGlb } from './three/export-glb.ts';
@@ -215,7 +216,15 @@ export class App {
       document.querySelector('.tiles-loading')?.remove();
       this.resolveCast();
     });
+    this.starterReady = readStarterPoses(new URL('assets/poses/index.json', rootUrl).href)
+      .then((poses) => { this.starterPoses.show(poses); })
+      .catch((e) => { this.messages.error(`The starter poses could not be loaded (${describe(e)}); your own poses are not affected.`); });
   }
+
+  /** The pose library's starter set (assets/poses), shown once read after `ready`. */
+  readonly starterPoses = new StarterPoseList($('starter-host'), (p) => this.applyStarter(p));
+  /** Resolves once the starter poses are shown (or reported as missing). */
+  starterReady: Promise<void> = Promise.resolve();
 
   private resolveCast!: () => void;
   /** Resolves once every bundled character has joined the retargeting view (or failed to load: a message says so). */
@@ -691,7 +700,11 @@ export class App {
   }
 
   /** Applies a pose (an undoable edit). Throws, changing nothing, when it does not fit the setup. */
-  loadPose(input: unknown, fileName?: string, quiet = false): string[] {
+  /**
+   * Applies a pose (one undo step), fitted to this rig by canvas id. `layer`: only the pose's
+   * canvases change (and the gaze if it has one): a mouth shape over the brows and eyes drawn.
+   */
+  loadPose(input: unknown, fileName?: string, quiet = false, layer = false): string[] {
     const parsed = parsePose(input, fileName);
     const setup = this.main.setup;
     // A pose made on another rig fits by canvas id; other joint counts go by the neutral curves.
@@ -704,11 +717,11 @@ export class App {
     const { pose, skipped: unknown, transferred } = fitted;
     this.live.clear();
     this.edit((d) => {
-      d.gaze = pose.gaze ? [pose.gaze[0], pose.gaze[1]] : null;
+      if (pose.gaze || !layer) d.gaze = pose.gaze ? [pose.gaze[0], pose.gaze[1]] : null;
       for (const c of setup.canvases) {
         const s = d.canvases[c.id];
         const cp = pose.canvases[c.id];
-        if (!cp) { s.editPoints = null; continue; }
+        if (!cp) { if (!layer) s.editPoints = null; continue; }
         s.editPoints = cp.editPoints.flat();
         s.dx = d.dScale.x > 0 ? cp.d[0] / d.dScale.x : cp.d[0];
         s.dy = d.dScale.y > 0 ? cp.d[1] / d.dScale.y : cp.d[1];
@@ -737,6 +750,16 @@ export class App {
     this.scheduleSave();
     this.messages.info(`Saved pose "${clean}".`);
     return entry;
+  }
+
+  /** A starter pose (ui/starter-poses.ts): the whole face, or a mouth shape over it. */
+  applyStarter(p: StarterPose): void {
+    try {
+      const notes = this.loadPose(p.pose, undefined, true, p.layer);
+      this.messages.info(`Applied the starter pose "${p.name}"${p.layer ? ' to the lips and jaw' : ''}${notes.length ? `; ${notes.join('; ')}` : ''} (K keys it).`);
+    } catch (e) {
+      this.messages.error(describe(e));
+    }
   }
 
   private applyEntry(entry: LibraryEntry): void {

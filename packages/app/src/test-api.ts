@@ -48,6 +48,11 @@ export interface SketchExpressApi {
   pause(): void;
   isPlaying(): boolean;
   exportGlb(options?: { blendshapes?: 'none' | 'current' | 'keys' }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[] }>;
+  // Starter poses of the pose library (ui/starter-poses.ts, assets/poses).
+  /** Resolves to the starter poses once shown: id, name, group, and whether it applies as a layer (lips and jaw only). */
+  getStarterPoses(): Promise<{ id: string; name: string; group: string; layer: boolean }[]>;
+  /** Applies a starter pose by id, as a click on it does (one undo step). */
+  applyStarterPose(id: string): Promise<void>;
   // The sound under the timeline (ui/audio-track.ts).
   /** The sound now (null: none); `heardSec` is where the playing sound is, `lastScrubSec` where the last scrub snippet started. */
   getAudio(): { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
@@ -96,6 +101,16 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     play: () => app.timeline.play(),
     pause: () => app.timeline.pause(),
     isPlaying: () => app.timeline.playing,
+    getStarterPoses: async () => {
+      await app.starterReady;
+      return app.starterPoses.poses.map(({ id, name, group, layer }) => ({ id, name, group, layer }));
+    },
+    applyStarterPose: async (id) => {
+      await app.starterReady;
+      const p = app.starterPoses.poses.find((s) => s.id === id);
+      if (!p) throw new Error(`no starter pose "${id}"; known: ${app.starterPoses.poses.map((s) => s.id).join(', ')}`);
+      app.applyStarter(p);
+    },
     getAudio: () => {
       const a = app.timeline.audio;
       if (!a.loaded) return null;

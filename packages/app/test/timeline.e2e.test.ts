@@ -544,6 +544,68 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     }
   });
 
+  it('starter poses: a click poses every character as the engine solves the pose file; a mouth shape goes over the face drawn; keyed with K', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const p = await context.newPage();
+    try {
+      await open(p);
+      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+      const starters = await papi<{ id: string; name: string; group: string; layer: boolean }[]>('getStarterPoses');
+      const index = JSON.parse(readFileSync(join(repo, 'assets/poses/index.json'), 'utf8')) as { poses: { id: string; name: string; group: string; layer?: boolean; pose: string }[] };
+      expect(starters).toEqual(index.poses.map((e) => ({ id: e.id, name: e.name, group: e.group, layer: e.layer === true })));
+      expect(await p.locator('#starter-poses button[data-starter]').count()).toBe(index.poses.length);
+      await p.locator('#starter-poses button[data-starter="smile"]').scrollIntoViewIfNeeded();
+      await p.click('#starter-poses button[data-starter="smile"]');
+      const tiles = await papi<string[]>('getCharacters');
+      const main = await papi<string>('getCharacter');
+      const smiled: Record<string, Joints> = {};
+      for (const n of [main, ...tiles]) smiled[n] = await papi<Joints>('getJointPositions', n === main ? undefined : n);
+      // The oracle: the pose file solved by the engine on each character (what `solve --pose` gives).
+      const cast = JSON.parse(readFileSync(join(repo, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
+      if (!source!.dev) {
+        const { createModelSolver } = await import('@sketch-express/three/gltf');
+        const { readModelBytes } = await import('../../cli/src/model/read-model.ts');
+        const { parsePose } = await import('@sketch-express/core');
+        const pose = parsePose(readFileSync(join(repo, 'assets/poses/smile.json'), 'utf8'));
+        for (const n of [main, ...tiles]) {
+          const entry = cast.find((e) => e.name === n)!;
+          const model = await readModelBytes(new Uint8Array(readFileSync(join(repo, entry.model))), entry.model);
+          const solver = createModelSolver(model, parseSetup(readFileSync(join(repo, entry.setup), 'utf8')));
+          solver.loadPose(pose, { transfer: true });
+          solver.solve();
+          const expected: Joints = {};
+          solver.jointNames.forEach((j, k) => { expected[j] = [0, 1, 2].map((a) => solver.positions[3 * k + a]) as Vec3; });
+          const w = worstJoint(smiled[n], expected, solver.jointNames as string[]);
+          expect(w.error, `${n}: the starter smile as the engine solves it, worst ${w.joint}`).toBeLessThan(1e-6);
+        }
+      }
+      const corner = upper.jointNames[upper.jointNames.length - 1];
+      expect(smiled[main][corner][1] - rest[corner][1], 'the corner rises').toBeGreaterThan(0.004);
+
+      // A mouth shape: only the lips and the jaw change; the smile's cheeks and lids stay.
+      const smilePose = await papi<{ canvases: Record<string, unknown> }>('getPose');
+      await p.locator('#starter-poses button[data-starter="mouthA"]').scrollIntoViewIfNeeded();
+      await p.click('#starter-poses button[data-starter="mouthA"]');
+      const ah = await papi<{ canvases: Record<string, unknown> }>('getPose');
+      for (const id of Object.keys(smilePose.canvases)) if (!['upperLip', 'lowerLip', 'jaw'].includes(id)) expect(ah.canvases[id], id).toEqual(smilePose.canvases[id]);
+      expect(Object.keys(ah.canvases)).toContain('jaw');
+      const ahJoints = await papi<Joints>('getJointPositions');
+      expect(ahJoints['jaw'][1] - rest['jaw'][1], 'the jaw opens').toBeLessThan(-0.012);
+      expect(ahJoints['cheek.T.L'], 'the cheek keeps the smile').toEqual(smiled[main]['cheek.T.L']);
+      await p.screenshot({ path: join(out, 'timeline-15-starter-poses.png') });
+      // K keys it; one undo step takes the mouth shape back off.
+      await p.keyboard.press('k');
+      expect((await papi<AnimationJson>('getAnimation')).keys.map((k) => Object.keys(k.pose.canvases).length)).toEqual([Object.keys(ah.canvases).length]);
+      await papi('undo'); // the key
+      await papi('undo'); // the mouth shape
+      expect(await papi('getPose')).toMatchObject({ canvases: smilePose.canvases });
+      const messages = await papi<{ kind: string; text: string }[]>('messages');
+      expect(messages.some((m) => m.text === 'Applied the starter pose "A · I (ah)" to the lips and jaw (K keys it).'), JSON.stringify(messages)).toBe(true);
+    } finally {
+      await context.close();
+    }
+  });
+
   it('a sound to animate to: its waveform under the keys, played as the clock, heard while scrubbing, kept over a reload', async () => {
     const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
     const p = await context.newPage();
