@@ -191,6 +191,24 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await shot('04-scrub-midpoint-onion');
   });
 
+  it('Stepped (blocking): key 0 holds on every character until key 1, then key 1; one undo step back to Linear', async () => {
+    const joints = Object.keys(keyA.main);
+    await page.selectOption('#tl-interpolation', 'step');
+    expect((await api<AnimationJson>('getAnimation')).interpolation).toBe('step');
+    for (const t of [0.25, 0.5, 29 / 30]) {
+      await api('setTime', t);
+      const at = await allJoints();
+      for (const name of ['main', ...characters]) expect(maxError(at[name], keyA[name], joints), `${name} at ${t} s holds key 0`).toBeLessThan(1e-9);
+      expect((await api<{ gaze?: number[] }>('getPose')).gaze ?? [0, 0], 'the gaze holds too').toEqual([0, 0]);
+    }
+    await api('setTime', 1);
+    const at1 = await allJoints();
+    for (const name of ['main', ...characters]) expect(maxError(at1[name], keyB[name], joints), `${name} at 1 s = key 1`).toBeLessThan(1e-9);
+    await api('undo');
+    expect((await api<AnimationJson>('getAnimation')).interpolation).toBe('linear');
+    expect(await page.locator('#tl-interpolation').inputValue()).toBe('linear');
+  });
+
   it('plays and pauses with Space, looping; the face and the retargeting view move', async () => {
     await api('setTime', 0);
     await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur()); // Space must work with no control focused

@@ -71,6 +71,7 @@ beforeAll(async () => {
   writeFileSync(join(dir, 'talk.json'), JSON.stringify(animation()));
   writeFileSync(join(dir, 'talk-linear.json'), JSON.stringify(animation({ interpolation: 'linear', name: 'talk-linear' })));
   writeFileSync(join(dir, 'mid.json'), JSON.stringify(MID));
+  writeFileSync(join(dir, 'talk-step.json'), JSON.stringify(animation({ interpolation: 'step', name: 'talk-step' })));
   writeFileSync(join(dir, 'unsorted.json'), JSON.stringify(animation({ keys: [KEYS[0], KEYS[2], KEYS[1]] })));
   writeFileSync(join(dir, 'nose.json'), JSON.stringify(animation({ keys: [KEYS[0], { time: 1, pose: pose('nose', { nose: lower([0.5, 0.5, 0.5]) }) }] })));
   writeFileSync(join(dir, 'broken.json'), '{"version": 1, "keys": [');
@@ -242,6 +243,30 @@ describe.skipIf(!HAVE_MH)('animate on the MakeHuman rig', () => {
     console.log(`vertical speed of oris02 either side of the key at 0.5 s (m/s): smooth ${smooth.left.toFixed(4)} | ${smooth.right.toFixed(4)}, linear ${linear.left.toFixed(4)} | ${linear.right.toFixed(4)}`);
     expect(linear.jump).toBeGreaterThan(0.02);
     expect(smooth.jump).toBeLessThan(0.05 * linear.jump);
+  });
+
+  it('step: STEP samplers, and three.js holds each key pose until the next key (blocking)', async () => {
+    const r = await runCli(['animate', '--model', MH, '--setup', 'setup.xml', '--animation', 'talk-step.json', '--out', 'talk-step.glb'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const bytes = new Uint8Array(readFileSync(join(dir, 'talk-step.glb')));
+    const doc = await new NodeIO().readBinary(bytes);
+    const samplers = doc.getRoot().listAnimations().find((a) => a.getName() === 'talk-step')!.listSamplers();
+    expect(samplers.length).toBeGreaterThan(0);
+    expect(new Set(samplers.map((s) => s.getInterpolation()))).toEqual(new Set(['STEP']));
+    expect((await validateBytes(bytes)).issues.numErrors).toBe(0);
+    const gltf = await loadGltfInThree(bytes);
+    let worst = 0;
+    for (let k = 0; k < KEYS.length; k++) {
+      const held = solvedKeys[KEYS[k].pose.name];
+      const next = KEYS[k + 1]?.time ?? KEYS[k].time + 0.2;
+      // at the key, a little after it, and just before the next one (three.js's discrete interpolant)
+      for (const t of [KEYS[k].time, KEYS[k].time + 0.01, KEYS[k].time + 0.5 * (next - KEYS[k].time), next - 0.002]) {
+        worst = Math.max(worst, maxError(threeWorld(gltf, 'talk-step', t, JOINTS), held));
+      }
+    }
+    console.log(`stepped clip in three.js, max |error| to the held key: ${worst.toExponential(2)} m`);
+    expect(worst).toBeLessThan(2e-6);
+    expect(maxError(solvedKeys.smile, solvedKeys.open)).toBeGreaterThan(1e-3); // the keys differ, so holding is visible
   });
 
   it('--blendshapes keys: each key pose is a morph target that reproduces solve --out\'s posed skin (three.js, skeleton at rest)', async () => {

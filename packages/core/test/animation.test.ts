@@ -61,7 +61,7 @@ const expectClose = (got: number[][], want: number[][], tol = 1e-15) => {
 const flatOf = (p: Pose, id: string): number[] => [...p.canvases[id].editPoints.flat(), ...p.canvases[id].d];
 
 describe('samplePose', () => {
-  for (const interpolation of ['linear', 'smooth'] as const) {
+  for (const interpolation of ['linear', 'smooth', 'step'] as const) {
     it(`${interpolation}: at every key time the pose is that key's, exactly`, () => {
       for (const k of KEYS) expect(samplePose(KEYS, k.timeSec, interpolation, NO_NEUTRAL).canvases).toEqual(k.pose.canvases);
     });
@@ -81,6 +81,31 @@ describe('samplePose', () => {
     expect(p.canvases.mouth.d[0]).toBeCloseTo(0.015, 15);
     expect(p.canvases.mouth.d[1]).toBeCloseTo(0.015, 15);
     expect(p.canvases.mouth.z).toBe('tangent'); // the earlier key's mode between keys
+  });
+
+  it('step: each key holds, exactly, until the next key\'s time; then the next one', () => {
+    for (let k = 0; k + 1 < KEYS.length; k++) {
+      const { timeSec: t0, pose: p0 } = KEYS[k];
+      const t1 = KEYS[k + 1].timeSec;
+      for (const f of [1e-9, 0.25, 0.5, 0.999]) expect(samplePose(KEYS, t0 + f * (t1 - t0), 'step', NO_NEUTRAL).canvases, `${t0}+${f}`).toEqual(p0.canvases);
+      expect(samplePose(KEYS, t1, 'step', NO_NEUTRAL).canvases).toEqual(KEYS[k + 1].pose.canvases);
+    }
+  });
+
+  it('step: keys may differ in edit point count, a missing canvas goes to the neutral at its key, and the gaze holds', () => {
+    const neutral = (id: string) => (id === 'mouth' ? cp([[0, 0.5], [1, 0.5]], 'none') : null);
+    const keys: Keyframe[] = [
+      { timeSec: 0, pose: { ...pose('a', { mouth: cp([[0, 0], [0.5, 0.5], [1, 0]]) }), gaze: [0.5, -0.25] } },
+      { timeSec: 1, pose: pose('b', { mouth: cp([[0, 1], [1, 1]]) }) },
+      { timeSec: 2, pose: pose('c', {}) },
+    ];
+    const mid = samplePose(keys, 0.6, 'step', neutral);
+    expect(mid.canvases.mouth.editPoints).toEqual([[0, 0], [0.5, 0.5], [1, 0]]);
+    expect(mid.gaze).toEqual([0.5, -0.25]);
+    expect(samplePose(keys, 1.5, 'step', neutral).canvases.mouth.editPoints).toEqual([[0, 1], [1, 1]]);
+    expect(samplePose(keys, 1.5, 'step', neutral).gaze).toEqual([0, 0]); // a key without a gaze looks ahead
+    expect(samplePose(keys, 2, 'step', neutral).canvases.mouth.editPoints).toEqual([[0, 0.5], [1, 0.5]]);
+    expect(() => samplePose(keys, 0.6, 'linear', neutral)).toThrow(/3 edit points in key 0 and 2 in key 1/);
   });
 
   it('smooth with two keys is the straight line (Hermite with equal one-sided tangents)', () => {
@@ -208,7 +233,7 @@ describe('parseAnimation / serializeAnimation', () => {
     ['fps 0', { ...good, fps: 0 }, 'a.json: fps is 0, expected a number > 0 and ≤ 1000'],
     ['fps as text', { ...good, fps: '30' }, 'a.json: fps is "30", expected a number > 0 and ≤ 1000'],
     ['fps 5000', { ...good, fps: 5000 }, 'a.json: fps is 5000, expected a number > 0 and ≤ 1000'],
-    ['bad interpolation', { ...good, interpolation: 'cubic' }, 'a.json: interpolation is "cubic", expected "linear" or "smooth"'],
+    ['bad interpolation', { ...good, interpolation: 'cubic' }, 'a.json: interpolation is "cubic", expected "linear", "smooth" or "step"'],
     ['no keys', withKeys([]), 'a.json: keys is [], expected a non-empty array of {time, pose}'],
     ['keys missing', { version: 1 }, 'a.json: keys is missing, expected a non-empty array of {time, pose}'],
     ['a key that is a number', withKeys([3]), 'a.json: keys[0] is 3, expected an object {time, pose}'],
@@ -287,7 +312,7 @@ describe('sampleAnimation on a sphere head', () => {
     const J = s.jointNames.length;
     return Array.from(s.positions.subarray(3 * (f * J + j), 3 * (f * J + j) + 3));
   };
-  for (const interpolation of ['linear', 'smooth'] as const) {
+  for (const interpolation of ['linear', 'smooth', 'step'] as const) {
     it(`${interpolation}: at key times the joints are exactly the key poses solved alone`, () => {
       const solver = createSolver(solverInput);
       const s = sampleAnimation(anim({ interpolation }), solver);
@@ -304,6 +329,20 @@ describe('sampleAnimation on a sphere head', () => {
       expect(worst).toBe(0);
     });
   }
+
+  it('step: every sample between two keys is the earlier key solved alone, and the samples say so (step)', () => {
+    const solver = createSolver(solverInput);
+    const s = sampleAnimation(anim({ interpolation: 'step' }), solver);
+    expect(s.step).toBe(true);
+    expect(sampleAnimation(anim(), solver).step).toBe(false);
+    for (let f = 0; f < s.timesSec.length; f++) {
+      const t = s.timesSec[f];
+      let k = 0;
+      while (k + 1 < KEYS.length && KEYS[k + 1].timeSec <= t) k++;
+      const solved = solvePose(solverInput, KEYS[k].pose);
+      for (const name of s.jointNames) expect(jointAt(s, f, name), `${t} s ${name}`).toEqual(solved[name]);
+    }
+  });
 
   it('linear with z = "none": halfway between two keys the joints are the midpoint of their positions', () => {
     const solver = createSolver(solverInput);

@@ -140,7 +140,7 @@ export function isNeutral(c: CanvasPose, n: CanvasPose | null): boolean {
   return c.editPoints.every(([u, v], i) => Math.abs(u - n.editPoints[i][0]) <= eps && Math.abs(v - n.editPoints[i][1]) <= eps);
 }
 
-export const INTERPOLATION_LABELS: Record<Interpolation, string> = { linear: 'Linear', smooth: 'Smooth' };
+export const INTERPOLATION_LABELS: Record<Interpolation, string> = { linear: 'Linear', smooth: 'Smooth', step: 'Stepped' };
 
 /**
  * Writes a pose into the doc's canvases for `setup` (no undo step): its edit points, d (as the

@@ -573,7 +573,8 @@ export class Timeline {
     const interp = document.createElement('select');
     interp.id = 'tl-interpolation';
     interp.setAttribute('aria-label', 'Interpolation between keys');
-    interp.append(new Option('Linear', 'linear'), new Option('Smooth', 'smooth'));
+    interp.append(new Option('Linear', 'linear'), new Option('Smooth', 'smooth'), new Option('Stepped', 'step'));
+    interp.title = 'Between keys: Linear blends, Smooth eases through every key (Catmull–Rom), Stepped holds each key until the next (blocking)';
     interp.addEventListener('change', () => this.setInterpolation(interp.value as Interpolation));
     this.el.interpolation = interp;
     const length = document.createElement('input');

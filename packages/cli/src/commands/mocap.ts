@@ -13,7 +13,7 @@ import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 
 export const MOCAP_USAGE = `sketch-express mocap CAPTURE.csv --out A.json [--model M.glb --setup S.xml]
-    [--fps N] [--capture-fps N] [--smooth SECONDS] [--tolerance T] [--interpolation linear|smooth] [--name NAME] [--json]`;
+    [--fps N] [--capture-fps N] [--smooth SECONDS] [--tolerance T] [--interpolation linear|smooth|step] [--name NAME] [--json]`;
 
 export interface MocapResult {
   capture: string;
@@ -65,6 +65,7 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   const interpolation = oneOf<Interpolation>('mocap', 'interpolation', values.interpolation, INTERPOLATIONS) ?? 'linear';
   const smooth = values.smooth === '0' ? 0 : positiveNumber('mocap', 'smooth', values.smooth, 10) ?? 0;
   const tolerance = values.tolerance === '0' ? 0 : positiveNumber('mocap', 'tolerance', values.tolerance, 0.5) ?? 0;
+  if (interpolation === 'step' && tolerance) throw new UsageError('mocap: --tolerance (fewer keys) needs --interpolation linear or smooth; a stepped capture keeps a key per frame');
   const file = positionals[0];
 
   const capture = parseFaceCapture(await readText(io, file), { fileName: file, fps: captureFps });

@@ -17,7 +17,7 @@ export interface Animation {
 }
 
 export const ANIMATION_FORMAT = 'sketch-express-animation';
-export const INTERPOLATIONS: readonly Interpolation[] = ['linear', 'smooth'];
+export const INTERPOLATIONS: readonly Interpolation[] = ['linear', 'smooth', 'step'];
 export const ANIMATION_DEFAULTS = { fps: 30, interpolation: 'linear' as Interpolation };
 /** Limits that keep a hostile or mistaken file from exhausting memory when sampled. */
 export const MAX_ANIMATION_BYTES = 64 * 1024 * 1024;

@@ -6,4 +6,8 @@ export interface Keyframe {
   pose: Pose;
 }
 
-export type Interpolation = 'linear' | 'smooth';
+/**
+ * How poses blend between keys: `linear`, `smooth` (Catmull–Rom) or `step` (each key holds until
+ * the next: the animator's blocking pass; exported as glTF STEP samplers).
+ */
+export type Interpolation = 'linear' | 'smooth' | 'step';

@@ -31,7 +31,7 @@ export function parseAnimation(input: string | unknown, fileName?: string): Anim
     fail(`fps is ${show(data.fps)}, expected a number > 0 and ≤ ${MAX_ANIMATION_FPS}`);
   }
   const interpolation = (data.interpolation ?? ANIMATION_DEFAULTS.interpolation) as Interpolation;
-  if (!INTERPOLATIONS.includes(interpolation)) fail(`interpolation is ${show(data.interpolation)}, expected "linear" or "smooth"`);
+  if (!INTERPOLATIONS.includes(interpolation)) fail(`interpolation is ${show(data.interpolation)}, expected "linear", "smooth" or "step"`);
   if (!Array.isArray(data.keys) || data.keys.length === 0) fail(`keys is ${show(data.keys)}, expected a non-empty array of {time, pose}`);
   const rawKeys = data.keys as unknown[];
   if (rawKeys.length > MAX_ANIMATION_KEYS) fail(`keys has ${rawKeys.length} entries; the limit is ${MAX_ANIMATION_KEYS}`);

@@ -26,6 +26,11 @@ export interface AnimationSamples {
   positions: Float64Array;
   /** Where the eyes look at each sample, [x, y] per sample (Gaze), or null when no key has a gaze. */
   gaze: Float64Array | null;
+  /**
+   * The animation is stepped: each sample holds until the next (a player must not blend between
+   * them; glTF writes STEP samplers). Every key's time is a sample, so the steps fall on the keys.
+   */
+  step: boolean;
 }
 
 /**
@@ -132,5 +137,5 @@ export function sampleAnimation(animation: Animation, solver: AnimationSolver, o
   }
   solver.reset();
   solver.solve();
-  return { fps, timesSec, jointNames: solver.jointNames, positions, gaze };
+  return { fps, timesSec, jointNames: solver.jointNames, positions, gaze, step: animation.interpolation === 'step' };
 }

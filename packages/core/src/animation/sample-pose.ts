@@ -15,7 +15,8 @@ export type NeutralCanvas = (canvasId: string) => CanvasPose | null;
  * `linear` blends the two surrounding keys; `smooth` is a cubic Hermite curve with
  * Catmull–Rom tangents computed from the neighbouring keys' times (non-uniform spacing is
  * handled; the end keys get one-sided tangents), so motion passes through every key and its
- * velocity is continuous there (C1). Before the first key and after the last, the end key holds.
+ * velocity is continuous there (C1); `step` holds each key until the next key's time (any edit
+ * point counts). Before the first key and after the last, the end key holds.
  * The mode (z) of the earlier key applies between two keys, and d blends in its setup's terms
  * (a key drawn against another setup's d is converted by poseD first). At a key's time the result is that
  * key's canvases exactly.
@@ -56,7 +57,7 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
       continue;
     }
     if (!c1) continue;
-    if (!c2) {
+    if (!c2 || interpolation === 'step') {
       canvases[id] = clone(c1);
       continue;
     }
@@ -108,7 +109,7 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
   // Gaze blends like the curves (a key without one looks straight ahead), when any key has one.
   if (keys.some((k) => k.pose.gaze)) {
     const g = (i: number): readonly [number, number] => keys[Math.max(0, Math.min(last, i))].pose.gaze ?? [0, 0];
-    if (keys.length === 1 || s === 0) pose.gaze = [...g(seg)];
+    if (keys.length === 1 || s === 0 || (interpolation === 'step' && s < 1)) pose.gaze = [...g(seg)];
     else if (s === 1) pose.gaze = [...g(seg + 1)];
     else {
       const t0 = seg > 0 ? keys[seg - 1].timeSec : k1.timeSec;

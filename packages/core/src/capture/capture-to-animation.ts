@@ -77,6 +77,8 @@ export function captureToAnimation(
   const margin = options.margin ?? 0.1;
   const refine = options.refine ?? 2;
   if (!(fps > 0 && fps <= 1000)) throw new SketchExpressError(`fps must be in (0, 1000], got ${fps}`);
+  // Key reduction keeps what linear blending reproduces; held (stepped) keys would lose the rest.
+  if (options.interpolation === 'step' && options.tolerance) throw new SketchExpressError('fewer keys (a tolerance) needs linear or smooth interpolation; a stepped capture keeps a key per frame');
   const J = solver.jointNames.length;
   if (rig.deltas.length !== rig.shapes.length * 3 * J) {
     throw new SketchExpressError(`the capture rig has ${rig.deltas.length} delta values; expected ${rig.shapes.length} shapes × ${J} joints × 3`);

@@ -15,7 +15,7 @@ export interface AnimationClipReport {
 
 /**
  * Adds the sampled animation to the model's document as one glTF animation clip: per moved joint
- * a `translation` channel (LINEAR sampler, shared time input) holding the joint node's local
+ * a `translation` channel (LINEAR sampler, STEP for a stepped animation; shared time input) holding the joint node's local
  * translation at each sample, computed parents-first exactly like poseModel, so a player that
  * composes the hierarchy puts every joint at its solved world position. A joint gets a channel
  * when its local translation leaves the rest one by more than `tolerance` model units at some
@@ -64,7 +64,7 @@ export function addAnimationClip(model: Model, samples: AnimationSamples, name: 
   for (const n of channels) {
     const node: Node = nodes.get(n)!;
     const output = doc.createAccessor(`${name}.${n}.translation`).setType('VEC3').setArray(local.get(n)!).setBuffer(buffer);
-    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
+    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation(samples.step ? 'STEP' : 'LINEAR');
     clip.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(node).setTargetPath('translation').setSampler(sampler));
   }
   if (channels.length === 0) {
@@ -72,7 +72,7 @@ export function addAnimationClip(model: Model, samples: AnimationSamples, name: 
     const n = names[0];
     if (n) {
       const output = doc.createAccessor(`${name}.${n}.translation`).setType('VEC3').setArray(local.get(n)!).setBuffer(buffer);
-      const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
+      const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation(samples.step ? 'STEP' : 'LINEAR');
       clip.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(nodes.get(n)!).setTargetPath('translation').setSampler(sampler));
     }
   }

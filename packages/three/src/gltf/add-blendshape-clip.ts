@@ -16,12 +16,16 @@ export interface BlendshapeClipReport {
 
 /**
  * Adds a glTF animation clip of morph-target weights: per node whose mesh has targets named like
- * `shapes` and whose weights move, one `weights` channel (LINEAR, shared time input) with every target's weight at every
+ * `shapes` and whose weights move, one `weights` channel (LINEAR, or STEP with `step`: a stepped
+ * animation; shared time input) with every target's weight at every
  * sample — the glTF way to animate blendshapes, which three.js, Blender and game engines play.
  * `weights` is samples × shapes, row-major. A clip of the same name is replaced, or with `append`
  * gets the channels added (the gaze of a clip of joint translations).
  */
-export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, shapes: readonly string[], weights: ArrayLike<number>, name: string, append = false): BlendshapeClipReport {
+export function addBlendshapeClip(
+  model: Model, timesSec: ArrayLike<number>, shapes: readonly string[], weights: ArrayLike<number>, name: string,
+  { append = false, step = false }: { append?: boolean; step?: boolean } = {},
+): BlendshapeClipReport {
   const doc = model.document;
   const root = doc.getRoot();
   const S = shapes.length;
@@ -61,7 +65,7 @@ export function addBlendshapeClip(model: Model, timesSec: ArrayLike<number>, sha
   const kept = tracks.some((t) => t.moves) ? tracks.filter((t) => t.moves) : existing ? [] : tracks.slice(0, 1);
   for (const { node, out } of kept) {
     const output = doc.createAccessor(`${name}.${node.getName()}.weights`).setType('SCALAR').setArray(out).setBuffer(buffer);
-    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
+    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation(step ? 'STEP' : 'LINEAR');
     clip.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(node as Node).setTargetPath('weights').setSampler(sampler));
     nodes.push(node.getName());
   }
@@ -88,7 +92,7 @@ export function addFittedBlendshapeClip(model: Model, setup: Setup, rest: ArrayL
     weights.set(driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), rest), f * S);
     if (gaze) weights.set(gaze.subarray(f * GAZE_SHAPES.length, (f + 1) * GAZE_SHAPES.length), f * S + D);
   }
-  return addBlendshapeClip(model, samples.timesSec, shapes, weights, name);
+  return addBlendshapeClip(model, samples.timesSec, shapes, weights, name, { step: samples.step });
 }
 
 /**
@@ -98,7 +102,7 @@ export function addFittedBlendshapeClip(model: Model, setup: Setup, rest: ArrayL
  */
 export function addGazeChannels(model: Model, samples: AnimationSamples, name: string): string[] {
   if (!samples.gaze || !hasGazeShapes(model)) return [];
-  return addBlendshapeClip(model, samples.timesSec, GAZE_SHAPES, gazeWeightTable(samples.gaze), name, true).nodes;
+  return addBlendshapeClip(model, samples.timesSec, GAZE_SHAPES, gazeWeightTable(samples.gaze), name, { append: true, step: samples.step }).nodes;
 }
 
 /**

@@ -49,7 +49,7 @@ export function turnEyes(model: Model, eyes: Eyes, gaze: readonly [number, numbe
 }
 
 /**
- * The gaze of a sampled animation as `rotation` channels (LINEAR) of the eye joints, added to the
+ * The gaze of a sampled animation as `rotation` channels (LINEAR; STEP when stepped) of the eye joints, added to the
  * clip `name` (created when missing). Returns the nodes animated: none without a gaze.
  */
 export function addEyeRotationChannels(model: Model, eyes: Eyes, samples: AnimationSamples, name: string): string[] {
@@ -71,7 +71,7 @@ export function addEyeRotationChannels(model: Model, eyes: Eyes, samples: Animat
       out.set([q.x, q.y, q.z, q.w], 4 * k);
     });
     const output = doc.createAccessor(`${name}.${node.getName()}.rotation`).setType('VEC4').setArray(out).setBuffer(buffer);
-    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation('LINEAR');
+    const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation(samples.step ? 'STEP' : 'LINEAR');
     clip.addSampler(sampler).addChannel(doc.createAnimationChannel().setTargetNode(node).setTargetPath('rotation').setSampler(sampler));
   }
   return nodes.map((n) => n.getName());
