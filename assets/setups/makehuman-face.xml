@@ -22,7 +22,7 @@
   <canvas id="upperLidR" label="Right upper lid" x="128" y="175" width="124" height="95"
           dx="0.004" dy="0.03" z="tangent"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
-          mirror="upperLidL" stopAt="lowerLidR">
+          mirror="upperLidL" stopAt="lowerLidR" slideGap="0.0025">
     <joint name="lid.T.R.003"/>
     <joint name="lid.T.R.002"/>
     <joint name="lid.T.R.001"/>
@@ -31,7 +31,7 @@
   <canvas id="upperLidL" label="Left upper lid" x="348" y="175" width="124" height="95"
           dx="0.004" dy="0.03" z="tangent"
           collisions="on" collisionDistance="0.0008" collisionHeight="0.0015" selfCollision="on"
-          mirror="upperLidR" stopAt="lowerLidL">
+          mirror="upperLidR" stopAt="lowerLidL" slideGap="0.0025">
     <joint name="lid.T.L.001"/>
     <joint name="lid.T.L.002"/>
     <joint name="lid.T.L.003"/>

@@ -5,12 +5,15 @@
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { parsePose, parseSetup } from '@sketch-express/core';
+import { createBruteForceSurface, createHit, createRay, parsePose, parseSetup, setRay } from '@sketch-express/core';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 // @ts-expect-error -- plain JS module of the tools
 import { POSES, readDefault, strokesFor } from '../../../tools/starter-poses/poses.js';
+// @ts-expect-error -- plain JS module of the tools
+import { skinTranslate } from '../../../tools/build-characters/lib/geometry.js';
+import { loadCharacter } from '../../../tools/build-characters/test/load-character.ts';
 
 const dir = join(REPO_ROOT, 'assets/poses');
 const index = JSON.parse(readFileSync(join(dir, 'index.json'), 'utf8')) as { setup: string; poses: { id: string; name: string; group: string; layer?: boolean; pose: string; thumbnail: string }[] };
@@ -66,6 +69,61 @@ describe('starter poses', () => {
         });
       }
     }
+  });
+
+  it('blink and wink close the eyes on every character: rays from the viewer at the iris meet the lid, not the eyeball', async () => {
+    const ray = createRay();
+    const onSkin = createHit();
+    const onEye = createHit();
+    const report: string[] = [];
+    for (const entry of cast) {
+      const solver = await solverOf(entry);
+      const ch = await loadCharacter({ ...entry, description: '' });
+      const skin = ch.meshes.get('skin')!;
+      const atRest: Record<string, number> = {};
+      for (const [id, closed] of [[null, []], ['blink', ['eye.L', 'eye.R']], ['wink', ['eye.L']]] as const) {
+        solver.reset();
+        if (id) solver.loadPose(parsePose(readFileSync(join(dir, `${id}.json`), 'utf8')));
+        solver.solve();
+        // The bundled rig is flat (every facial joint a child of "head", no rotations): skinning is
+        // the weighted sum of the joints' translations.
+        const offsets = new Map<number, number[]>();
+        ch.jointNames.forEach((n, i) => {
+          const k = solver.jointNames.indexOf(n);
+          if (k >= 0) offsets.set(i, [0, 1, 2].map((a) => solver.positions[3 * k + a] - solver.restPositions[3 * k + a]));
+        });
+        const posedSkin = createBruteForceSurface(skinTranslate(skin.positions, skin.joints, skin.weights, offsets), skin.indices);
+        for (const eyeName of ['eye.L', 'eye.R']) {
+          const eye = ch.meshes.get(eyeName)!;
+          const surface = createBruteForceSurface(eye.positions, eye.indices);
+          const lo = [Infinity, Infinity, Infinity];
+          const hi = [-Infinity, -Infinity, -Infinity];
+          for (let v = 0; v < eye.positions.length; v++) { lo[v % 3] = Math.min(lo[v % 3], eye.positions[v]); hi[v % 3] = Math.max(hi[v % 3], eye.positions[v]); }
+          const r = (hi[0] - lo[0]) / 2;
+          let seen = 0;
+          let rays = 0;
+          // A grid over the iris (the middle of the eyeball's front), looking down −Z.
+          for (let gx = -2; gx <= 2; gx++) {
+            for (let gy = -1; gy <= 1; gy++) {
+              const o = [(lo[0] + hi[0]) / 2 + 0.15 * r * gx, (lo[1] + hi[1]) / 2 + 0.15 * r * gy, hi[2] + 0.05];
+              rays++;
+              setRay(ray, o, [0, 0, -1], 0, 0.1);
+              if (!surface.raycast(ray, onEye)) continue;
+              setRay(ray, o, [0, 0, -1], 0, 0.1);
+              if (!posedSkin.raycast(ray, onSkin) || onSkin.distance > onEye.distance) seen++;
+            }
+          }
+          const shut = (closed as readonly string[]).includes(eyeName);
+          report.push(`${entry.name} ${id ?? 'rest'} ${eyeName}: ${seen}/${rays}`);
+          if (!id) {
+            atRest[eyeName] = seen;
+            expect(seen, `${entry.name}: the iris of ${eyeName} shows at rest`).toBeGreaterThanOrEqual(5);
+          } else if (shut) expect(seen, `${entry.name} ${id}: the iris of ${eyeName} shows through`).toBe(0);
+          else expect(seen, `${entry.name} ${id}: ${eyeName} stays as open as at rest`).toBe(atRest[eyeName]);
+        }
+      }
+    }
+    console.log(`iris rays that reach the eyeball: ${report.join(', ')}`);
   });
 
   it('every pose solves on every character: finite, at most 25 mm per joint, and the direction the pose names', async () => {

@@ -7,7 +7,7 @@ describe('castZTangent keeps the new X, Y', () => {
   // ray from 4h along −n would meet the wall at (0.012, 0, 0.016), 12 mm from the joint's X, Y —
   // another part of the face.
   const wall = createBruteForceSurface([0.012, -1, -1, 0.012, 1, -1, 0.012, 1, 1, 0.012, -1, 1], [0, 1, 2, 0, 2, 3]);
-  const frame = { normal: [0.6, 0, 0.8] as [number, number, number], offset: 0, height: 0.01, depthZ: -0.001 };
+  const frame = { normal: [0.6, 0, 0.8] as [number, number, number], offset: 0, height: 0.01, depthZ: -0.001, rest: [0, 0, 0] as [number, number, number] };
 
   it('nothing under the new X, Y: the joint stays at j1 (−1), the tilted ray finds nothing to drift to', () => {
     const out = new Float64Array(3);
@@ -28,5 +28,41 @@ describe('castZTangent keeps the new X, Y', () => {
     const h5 = { ...frame, height: 0.005 };
     expect(driftsAway([0.003, 0.004, 9], [0, 0, 0], h5)).toBe(false);
     expect(driftsAway([0.003, 0.0041, 0], [0, 0, 0], h5)).toBe(true);
+  });
+});
+
+describe('castZTangent with a rising slide gap (Canvas.slideGap): a closed lid stands off the eyeball', () => {
+  // Skin: the plane z = 0 with normal +Z; an "eyeball" plane z = -0.0005 just under it, facing +Z.
+  const skin = createBruteForceSurface([-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0], [0, 1, 2, 0, 2, 3]);
+  const eye = createBruteForceSurface([-1, -1, -0.0005, 1, -1, -0.0005, 1, 1, -0.0005, -1, 1, -0.0005], [0, 1, 2, 0, 2, 3]);
+  const frame = { normal: [0, 0, 1] as [number, number, number], offset: 0, height: 0.01, depthZ: 0, rest: [0, 0, 0] as [number, number, number] };
+  const slide = { meshes: [eye], gap: 0.0008, maxGap: 0.0025 };
+
+  it('at rest nothing changes (the rise is 0): the joint is on the skin', () => {
+    const out = new Float64Array(3);
+    expect(castZTangent([0, 0, 0], frame, skin, out, 0, slide)).toBe(0);
+    expect([...out]).toEqual([0, 0, 0]);
+  });
+
+  it('moved 4 mm: a quarter of it (1 mm) above the eyeball, 0.5 mm out of the skin; moved 20 mm: capped at 2.5 mm', () => {
+    const out = new Float64Array(3);
+    expect(castZTangent([0, -0.004, 0], frame, skin, out, 0, slide)).toBe(1);
+    expect(out[0]).toBe(0);
+    expect(out[1]).toBeCloseTo(-0.004, 15);
+    expect(out[2]).toBeCloseTo(-0.0005 + 0.001, 12);
+    expect(castZTangent([0, -0.02, 0], frame, skin, out, 0, slide)).toBe(1);
+    expect(out[2]).toBeCloseTo(-0.0005 + 0.0025, 12);
+  });
+
+  it('moved 1 mm: 0.25 mm above the eyeball is still under the skin, so the skin wins', () => {
+    const out = new Float64Array(3);
+    expect(castZTangent([0.001, 0, 0], frame, skin, out, 0, slide)).toBe(0);
+    expect(out[2]).toBeCloseTo(0, 15);
+  });
+
+  it('without slideGap (maxGap = gap) the skin point is kept however far the joint moved', () => {
+    const out = new Float64Array(3);
+    expect(castZTangent([0, -0.02, 0], frame, skin, out, 0, { meshes: [eye], gap: 0.0008, maxGap: 0.0008 })).toBe(0);
+    expect(out[2]).toBeCloseTo(0, 15);
   });
 });

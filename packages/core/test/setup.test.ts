@@ -50,6 +50,7 @@ describe('parseSetup', () => {
     ['no joints', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="0" dy="0"></canvas></sketchExpressSetup>`, /line 2: canvas "a" has no joints/],
     ['non-positive size', `<sketchExpressSetup version="1">\n<canvas id="a" width="0" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: width="0" must be positive/],
     ['negative d', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="-1" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: dx="-1" must not be negative/],
+    ['negative slideGap', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="0" dy="0" slideGap="-0.002"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: slideGap="-0.002" must not be negative/],
     ['unknown mode', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="0" dy="0" z="sideways"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: canvas "a": unknown mode z="sideways"/],
     ['not a number', `<sketchExpressSetup version="1">\n<canvas id="a" width="wide" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /width="wide" is not a number/],
     ['wrong root', `<setup/>`, /root element is <setup>/],
@@ -126,7 +127,8 @@ const setupArb: fc.Arbitrary<Setup> = fc
           colliders: fc.array(idArb, { maxLength: 3 }),
           mirror: fc.constant(null),
           rayHeight: fc.option(fc.double({ min: 0, max: 1, noNaN: true }), { nil: null }),
-        }),
+          slideGap: fc.option(fc.double({ min: 0, max: 1, noNaN: true }), { nil: undefined }),
+        }, { requiredKeys: ['id', 'label', 'x', 'y', 'width', 'height', 'dx', 'dy', 'z', 'jointNames', 'collisions', 'collisionDistance', 'collisionHeight', 'selfCollision', 'colliders', 'mirror', 'rayHeight'] }),
       ),
     ),
   )

@@ -12,8 +12,8 @@ const ROWS = {
 export const CANVASES = [
   { id: 'browR', label: 'Right brow', row: 'brow', joints: ['brow.T.R.001', 'brow.T.R.002', 'brow.T.R.003'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browL' },
   { id: 'browL', label: 'Left brow', row: 'brow', joints: ['brow.T.L.003', 'brow.T.L.002', 'brow.T.L.001'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browR' },
-  { id: 'upperLidR', label: 'Right upper lid', row: 'upperLid', joints: ['lid.T.R.003', 'lid.T.R.002', 'lid.T.R.001'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'upperLidL', stopAt: 'lowerLidR' },
-  { id: 'upperLidL', label: 'Left upper lid', row: 'upperLid', joints: ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'upperLidR', stopAt: 'lowerLidL' },
+  { id: 'upperLidR', label: 'Right upper lid', row: 'upperLid', joints: ['lid.T.R.003', 'lid.T.R.002', 'lid.T.R.001'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, slide: 0.0025, mirror: 'upperLidL', stopAt: 'lowerLidR' },
+  { id: 'upperLidL', label: 'Left upper lid', row: 'upperLid', joints: ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, slide: 0.0025, mirror: 'upperLidR', stopAt: 'lowerLidL' },
   { id: 'lowerLidR', label: 'Right lower lid', row: 'lowerLid', joints: ['lid.B.R.001', 'lid.B.R.002', 'lid.B.R.003'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidL' },
   { id: 'lowerLidL', label: 'Left lower lid', row: 'lowerLid', joints: ['lid.B.L.003', 'lid.B.L.002', 'lid.B.L.001'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidR' },
   { id: 'cheekR', label: 'Right cheek', row: 'mid', joints: ['cheek.B.R', 'cheek.T.R'], dx: 0.008, dy: 0.008, z: 'tangent', mirror: 'cheekL' },
@@ -83,7 +83,9 @@ export function setupXml(joints) {
     // rayHeight is left to the engine (3% of the face size) unless a canvas needs its own.
     lines.push(`          dx="${fmt(c.dx)}" dy="${fmt(c.dy)}" z="${c.z}"${c.ray ? ` rayHeight="${fmt(c.ray)}"` : ''}`);
     lines.push(`          collisions="${coll}" collisionDistance="${fmt(c.distance ?? 0)}" collisionHeight="${fmt(c.height ?? 0)}" selfCollision="${coll}"`);
-    lines.push(`          mirror="${c.mirror ?? ''}"${c.stopAt ? ` stopAt="${c.stopAt}"` : ''}>`);
+    // slideGap: a closing upper lid rides higher over the eyeball the further it goes, so the lid
+    // skin the weights blend between it and the brow stays outside the eye (iris never shows through).
+    lines.push(`          mirror="${c.mirror ?? ''}"${c.stopAt ? ` stopAt="${c.stopAt}"` : ''}${c.slide ? ` slideGap="${fmt(c.slide)}"` : ''}>`);
     for (const j of c.joints) lines.push(`    <joint name="${j}"/>`);
     for (const m of c.collide ?? []) lines.push(`    <collider mesh="${m}"/>`);
     lines.push('  </canvas>');

@@ -3,12 +3,18 @@ import type { JointFrame } from './joint-frame.ts';
 
 const hit = createHit();
 const ray = createRay();
-/** Meshes a joint slides over where the skin has an opening, and the gap it keeps above them. */
+/**
+ * Meshes a joint slides over where the skin has an opening, and the gap it keeps above them:
+ * `gap`, rising by SLIDE_RISE of the distance the joint has moved from rest, up to `maxGap`.
+ */
 export interface SlideSurfaces {
   meshes: readonly Surface[];
   gap: number;
+  maxGap: number;
 }
-const NO_SLIDE: SlideSurfaces = { meshes: [], gap: 0 };
+const NO_SLIDE: SlideSurfaces = { meshes: [], gap: 0, maxGap: 0 };
+/** How fast the slide gap rises with the distance a joint has moved from rest (Canvas.slideGap). */
+export const SLIDE_RISE = 0.25;
 /** The retry ray starts 4h above the joint in Z and looks this many h down (to h below it). */
 export const RETRY_FAR = 5;
 
@@ -25,8 +31,9 @@ export const RETRY_FAR = 5;
  *
  * Over an opening of the skin (an eye, the mouth) the ray finds no skin within 2h. Then the same
  * ray is tried on the `slide` meshes (the canvas's colliders: eyeballs, teeth) before the retry,
- * and the joint slides over the first one hit, `slide.gap` above it along that mesh's normal: a
- * lid drawn down glides over the eyeball and can close. The retry is tried on them too. Hits
+ * and the joint slides over the first one hit, `slide.gap` above it along that mesh's normal (plus
+ * SLIDE_RISE of its distance from rest, up to `slide.maxGap`): a lid drawn down glides over the
+ * eyeball and can close, the skin it pulls along staying outside the eyeball. The retry is tried on them too. Hits
  * that land more than h away from the new X, Y count as misses (driftsAway). If nothing is hit
  * the joint stays at j1 (the new X, Y at its rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
  * the result is always finite.
@@ -53,6 +60,7 @@ export function castZTangent(
         out[offset] = hit.point[0] + n[0] * frame.offset;
         out[offset + 1] = hit.point[1] + n[1] * frame.offset;
         out[offset + 2] = hit.point[2] + n[2] * frame.offset;
+        if (slide.maxGap > slide.gap) return liftOffSlide(j1, frame, out, offset, slide);
       } else {
         // The retry looks straight down the view axis from 4h above: it keeps the new X, Y
         // exactly, where a long ray along a tilted normal (a raised mouth corner's) would land on
@@ -68,11 +76,13 @@ export function castZTangent(
     // must be nearer.
     let best = -1;
     const meshes = slide.meshes;
+    const moved = Math.hypot(j1[0] - frame.rest[0], j1[1] - frame.rest[1]);
+    const gap = Math.max(slide.gap, Math.min(slide.maxGap, slide.gap + SLIDE_RISE * moved));
     for (let k = 0; k < meshes.length; k++) {
       if (meshes[k].raycast(ray, hit) && hit.distance <= ray[RAY_FAR] && !driftsAway(hit.point, j1, frame)) {
         best = k;
         ray[RAY_FAR] = hit.distance;
-        const lift = Math.max(frame.offset, slide.gap);
+        const lift = Math.max(frame.offset, gap);
         out[offset] = hit.point[0] + hit.normal[0] * lift;
         out[offset + 1] = hit.point[1] + hit.normal[1] * lift;
         out[offset + 2] = hit.point[2] + hit.normal[2] * lift;
@@ -86,6 +96,37 @@ export function castZTangent(
   out[offset + 1] = j1[1];
   out[offset + 2] = j1[2];
   return -1;
+}
+
+const lifted = new Float64Array(3);
+/**
+ * A canvas with a rising slide gap (Canvas.slideGap): a joint on the skin that has moved from rest
+ * keeps at least SLIDE_RISE of that distance (up to slide.maxGap) above the slide meshes under it,
+ * along their normal, when that is further out than the skin point: a closed upper lid lying on
+ * the lower lid stands off the eyeball, so the lid skin the weights blend toward the brow does not
+ * cut into the eye. At rest the rise is 0, so the neutral face is unchanged. Returns 0 (skin) or
+ * k + 1 when slide mesh k lifted the joint.
+ */
+function liftOffSlide(j1: ArrayLike<number>, frame: JointFrame, out: Float64Array, offset: number, slide: SlideSurfaces): number {
+  const moved = Math.hypot(j1[0] - frame.rest[0], j1[1] - frame.rest[1]);
+  const lift = Math.min(slide.maxGap, SLIDE_RISE * moved);
+  if (lift <= 0) return 0;
+  const n = frame.normal;
+  let best = -1;
+  for (let k = 0; k < slide.meshes.length; k++) {
+    aimZTangentRay(ray, j1, frame, 0);
+    if (!slide.meshes[k].raycast(ray, hit) || driftsAway(hit.point, j1, frame)) continue;
+    lifted[0] = hit.point[0] + hit.normal[0] * lift;
+    lifted[1] = hit.point[1] + hit.normal[1] * lift;
+    lifted[2] = hit.point[2] + hit.normal[2] * lift;
+    const outward = (lifted[0] - out[offset]) * n[0] + (lifted[1] - out[offset + 1]) * n[1] + (lifted[2] - out[offset + 2]) * n[2];
+    if (outward <= 0) continue;
+    out[offset] = lifted[0];
+    out[offset + 1] = lifted[1];
+    out[offset + 2] = lifted[2];
+    best = k;
+  }
+  return best + 1;
 }
 
 /**

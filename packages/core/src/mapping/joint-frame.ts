@@ -17,6 +17,8 @@ export interface JointFrame {
    * rest Z minus the Z of the skin that ray meets at rest (0 on the skin, negative inside).
    */
   depthZ: number;
+  /** The joint's rest position (how far it has moved decides how high it slides over a collider). */
+  rest: [number, number, number];
 }
 
 const hit = createHit();
@@ -30,6 +32,9 @@ const ray = createRay();
  * retry ray (along −Z).
  */
 export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHeight: number, out: JointFrame): JointFrame {
+  out.rest[0] = rest[0];
+  out.rest[1] = rest[1];
+  out.rest[2] = rest[2];
   if (!skin.closestPoint(rest, hit)) {
     out.normal[0] = 0;
     out.normal[1] = 0;

@@ -161,6 +161,7 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
       mirror: a.mirror?.trim() ? a.mirror.trim() : null,
       rayHeight: nonNegative(a, 'rayHeight', line, null),
       ...(a.stopAt?.trim() ? { stopAt: a.stopAt.trim() } : {}),
+      ...(a.slideGap !== undefined ? { slideGap: nonNegative(a, 'slideGap', line, null) } : {}),
     };
   }
 

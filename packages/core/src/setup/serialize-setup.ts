@@ -39,6 +39,7 @@ function canvasAttributes(c: Canvas): string {
   if (c.rayHeight !== null) a.push(['rayHeight', c.rayHeight]);
   if (c.mirror) a.push(['mirror', c.mirror]);
   if (c.stopAt) a.push(['stopAt', c.stopAt]);
+  if (c.slideGap != null) a.push(['slideGap', c.slideGap]);
   return a.map(([k, v]) => `${k}="${esc(String(v))}"`).join(' ');
 }
 

@@ -40,6 +40,14 @@ export interface Canvas {
    * against the other canvas's *posed* joints, so it holds however both are drawn.
    */
   stopAt?: string | null;
+  /**
+   * The most a joint rises above a collider it slides over (an eyeball under a closing lid),
+   * model units; null/absent = the collision distance, no rise. From the collision distance it
+   * rises by SLIDE_RISE (a quarter) of the distance the joint has moved from rest, up to this: the
+   * skin that the weights blend between the moved joint and the still ones (lid to brow) spans a
+   * chord, which sinks into the eyeball unless the joint is lifted with the distance it went.
+   */
+  slideGap?: number | null;
   /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (3% of the face size). */
   rayHeight: number | null;
 }

@@ -191,7 +191,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     }
     const rayHeight = c.rayHeight ?? 0.03 * faceSize;
     for (let i = 0; i < joints.length; i++) {
-      frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight, depthZ: 0 });
+      frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight, depthZ: 0, rest: [0, 0, 0] });
     }
     const collisionDistance = c.collisionDistance ?? 0.01 * faceSize;
     const st: CanvasState = {
@@ -207,7 +207,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       mapped: new Float64Array(2 * joints.length),
       colliders,
       collision: { distance: collisionDistance, height: c.collisionHeight ?? 0.015 * faceSize },
-      slide: { meshes: colliders, gap: collisionDistance },
+      slide: { meshes: colliders, gap: collisionDistance, maxGap: Math.max(collisionDistance, c.slideGap ?? 0) },
       strokeName: `stroke on canvas "${c.id}"`,
       stopAt: null,
       sides: new Int8Array(joints.length),
