@@ -752,6 +752,23 @@ export class App {
     return entry;
   }
 
+  /** The starter mouth shapes M·B·P (closed) and A (open), fitted to this setup: lip sync's two ends. */
+  private mouthShapes(): { closed: Pose; opened: Pose } | { error: string } {
+    const find = (id: string) => this.starterPoses.poses.find((p) => p.id === id)?.pose;
+    const closed = find('mouthMBP');
+    const opened = find('mouthA');
+    if (!closed || !opened) return { error: 'the starter poses are not loaded (see the messages)' };
+    try {
+      const a = transferPose(closed, this.main.solver);
+      const b = transferPose(opened, this.main.solver);
+      const missing = ['upperLip', 'lowerLip', 'jaw'].filter((id) => !a.pose.canvases[id]);
+      if (missing.length === 3) return { error: `this setup has none of the canvases ${['upperLip', 'lowerLip', 'jaw'].join(', ')}` };
+      return { closed: a.pose, opened: b.pose };
+    } catch (e) {
+      return { error: describe(e) };
+    }
+  }
+
   /** A starter pose (ui/starter-poses.ts): the whole face, or a mouth shape over it. */
   applyStarter(p: StarterPose): void {
     try {
@@ -1313,6 +1330,7 @@ export class App {
       editAnimation: (fn) => this.edit((d) => fn(d.animation ??= emptyAnimation())),
       currentPose: (name) => this.getPose(name),
       showOnionGaze: (prev, next) => this.gazePad.showGhosts(prev, next),
+      mouthShapes: () => this.mouthShapes(),
       showPose: (pose, sampleFor) => {
         if (this.live.size || this.drawing.drawing || this.pending) return false;
         applyPoseToDoc(this.doc, this.main.setup, pose);

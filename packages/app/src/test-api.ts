@@ -59,6 +59,8 @@ export interface SketchExpressApi {
   /** Loads a sound file's bytes (rejects, keeping the sound there was, when they are not a sound). */
   loadAudio(bytes: ArrayBuffer | Uint8Array | number[] | string, fileName: string): Promise<void>;
   removeAudio(): Promise<void>;
+  /** The sound strip's Lip sync: keys the jaw and lips from the sound's loudness; resolves to the number of keys (0: a message says why). */
+  lipSync(): Promise<number>;
 }
 
 declare global {
@@ -124,6 +126,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
       await app.timeline.loadAudio(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, fileName);
     },
     removeAudio: () => app.timeline.removeAudio(),
+    lipSync: async () => { await app.starterReady; return app.timeline.lipSync(); },
     exportGlb: async (o) => {
       const { bytes, ...r } = await app.timeline.exportGlb(o?.blendshapes);
       return { ...r, byteLength: bytes.byteLength };

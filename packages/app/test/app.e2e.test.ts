@@ -307,8 +307,10 @@ describe.skipIf(!!skip)('web app end to end', () => {
     for (const name of ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003']) {
       const a = moved(wink, name);
       const b = moved(flipped, name.replace('.L.', '.R.'));
-      // the mirror image across x = 0 (Ava is symmetric): x negated, y and z the same, within 0.05 mm
-      expect(Math.hypot(a[0] + b[0], a[1] - b[1], a[2] - b[2]), name).toBeLessThan(5e-5);
+      // the mirror image across x = 0 (Ava's skin is symmetric): x negated, y and z the same, within
+      // 0.1 mm — a lid drawn this low rides over the eyeball (slideGap), and the two eyeballs'
+      // triangles are not exact mirror images (measured 0.09 mm; 0.003 mm on the skin alone)
+      expect(Math.hypot(a[0] + b[0], a[1] - b[1], a[2] - b[2]), name).toBeLessThan(1e-4);
       expect(Math.hypot(...moved(flipped, name))).toBeLessThan(1e-9); // and the left lid is back at rest
     }
     await page.keyboard.press('Shift+F'); // and back

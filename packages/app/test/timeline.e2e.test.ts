@@ -14,7 +14,7 @@ import { validateBytes } from 'gltf-validator';
 import { parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
 import { main as cli } from '../../cli/src/main.ts';
-import { toneBurst } from './make-wav.ts';
+import { makeWav, toneBurst } from './make-wav.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -746,6 +746,58 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.waitForTimeout(300);
       expect(await papi<Audio>('getAudio')).toBeNull();
       expect(perrors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('lip sync from the sound: the jaw opens on the syllables and closes between them on every character; the brows keep their key; one undo', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const p = await context.newPage();
+    try {
+      await open(p);
+      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+      const tiles = await papi<string[]>('getCharacters');
+      const jaws = async () => {
+        const out: Record<string, number> = {};
+        for (const n of ['main', ...tiles]) out[n] = (await papi<Joints>('getJointPositions', ...(n === 'main' ? [] : [n]))).jaw[1];
+        return out;
+      };
+      const restJaw = await jaws();
+      await papi('applyStarterPose', 'angry');
+      await papi('addKey', 0);
+      const angry = (await papi<AnimationJson>('getAnimation')).keys[0].pose.canvases;
+      // Three "syllables" of a 220 Hz tone in 2 s of silence.
+      const syllables: [number, number][] = [[0.3, 0.5], [0.8, 1.0], [1.4, 1.7]];
+      const wav = makeWav(2, (t) => (syllables.some(([a, b]) => t >= a && t < b) ? 0.7 * Math.sin(2 * Math.PI * 220 * t) : 0));
+      await p.setInputFiles('#tl-upload', { name: 'syllables.wav', mimeType: 'audio/wav', buffer: wav });
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio());
+      await p.click('#tl-audio-lipsync');
+      const anim = await papi<AnimationJson>('getAnimation');
+      const messages = await papi<{ kind: string; text: string }[]>('messages');
+      const note = messages.find((m) => m.text.startsWith('Lip sync from syllables.wav'));
+      expect(note?.text, JSON.stringify(messages)).toBe(`Lip sync from syllables.wav: ${anim.keys.length} keys of the jaw and lips over 2.00 s (replacing 1 key there; the brows and eyes keep their motion). Undo takes them back.`);
+      expect(anim.keys.length).toBeGreaterThanOrEqual(6);
+      expect(anim.keys.length, 'reduced: far fewer keys than the 61 frames').toBeLessThan(40);
+      for (const k of anim.keys) expect(k.pose.canvases.browL, `the brow at ${k.time} s`).toEqual(angry.browL);
+      const report: string[] = [];
+      for (const [a, b] of syllables) {
+        await papi('setTime', (a + b) / 2);
+        const open = await jaws();
+        for (const n of Object.keys(open)) expect(open[n] - restJaw[n], `${n}: the jaw opens at ${(a + b) / 2} s`).toBeLessThan(-0.008);
+        report.push(`${(a + b) / 2} s: ${((open.main - restJaw.main) * 1000).toFixed(1)} mm`);
+      }
+      for (const t of [0.1, 0.65, 1.2, 1.9]) {
+        await papi('setTime', t);
+        const shut = await jaws();
+        for (const n of Object.keys(shut)) expect(Math.abs(shut[n] - restJaw[n]), `${n}: the jaw is closed at ${t} s`).toBeLessThan(0.0025);
+        report.push(`${t} s: ${((shut.main - restJaw.main) * 1000).toFixed(1)} mm`);
+      }
+      console.log(`lip sync, ${anim.keys.length} keys; the main jaw from rest: ${report.join(', ')}`);
+      await papi('setTime', 0.9);
+      await p.screenshot({ path: join(out, 'timeline-16-lip-sync.png') });
+      await papi('undo');
+      expect((await papi<AnimationJson>('getAnimation')).keys.map((k) => k.time)).toEqual([0]);
     } finally {
       await context.close();
     }

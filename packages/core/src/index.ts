@@ -45,6 +45,7 @@ export { transferPose, type PoseTransferReport, type TransferTarget } from './re
 
 export type { Keyframe, Interpolation } from './animation/keyframe.ts';
 export { samplePose, type NeutralCanvas } from './animation/sample-pose.ts';
+export { reduceKeys } from './animation/reduce-keys.ts';
 export { suggestSetup, type SuggestSetupInput, type SetupSuggestion, type RigJoint, type FaceRegion } from './setup/suggest-setup.ts';
 export {
   ANIMATION_FORMAT,

@@ -81,6 +81,12 @@ export class AudioTrack {
   constructor(private readonly strip: HTMLCanvasElement) {}
 
   get loaded(): boolean { return this.buffer !== null; }
+  /** The decoded samples, one array per channel (empty without a sound), and their rate. */
+  channelData(): Float32Array[] {
+    const b = this.buffer;
+    return b ? Array.from({ length: b.numberOfChannels }, (_, c) => b.getChannelData(c)) : [];
+  }
+  get sampleRate(): number { return this.buffer?.sampleRate ?? 48000; }
   get playing(): boolean { return this.source !== null; }
 
   /**

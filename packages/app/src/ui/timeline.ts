@@ -1,6 +1,7 @@
 import {
   MAX_ANIMATION_FPS,
   MAX_ANIMATION_SECONDS,
+  MAX_ANIMATION_KEYS,
   parseAnimation,
   parseFaceCapture,
   samplePose,
@@ -32,6 +33,7 @@ import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
 import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
+import { lipSyncKeys, mouthOpenness } from './lip-sync.ts';
 
 /** What the timeline needs from the app. */
 /** How a face capture becomes keys (the capture dialog): Gaussian smoothing in seconds, key reduction tolerance in canvas units. */
@@ -70,6 +72,8 @@ export interface TimelineHost {
   writeCapture(animation: Animation): { text: string; note: string };
   /** Onion skin of the gaze: where the previous and next keys look (null: no key, or straight ahead). */
   showOnionGaze?(prev: Gaze | null, next: Gaze | null): void;
+  /** The closed (M·B·P) and open (A) mouth shapes fitted to this setup, for lip sync; null when unavailable, with the reason. */
+  mouthShapes(): { closed: Pose; opened: Pose } | { error: string };
   readonly messages: Messages;
 }
 
@@ -416,6 +420,49 @@ export class Timeline {
     }
   }
 
+  /**
+   * Rough lip sync from the sound: keys of the jaw and lips that open with its loudness (M·B·P
+   * closed to A open, blended in stroke space), reduced to the keys a linear blend needs, laid
+   * over the face the animation has at each time (brows and eyes keep their motion). Keys within
+   * the sound's span are replaced; one undo step. Returns the number of keys, or 0 with a message.
+   */
+  lipSync(): number {
+    const a = this.audio;
+    if (!a.loaded) { this.host.messages.info('Load a sound first (Load… takes WAV, MP3 or Ogg).'); return 0; }
+    const shapes = this.host.mouthShapes();
+    if ('error' in shapes) { this.host.messages.error(`Lip sync needs the mouth shapes: ${shapes.error}.`); return 0; }
+    this.pause();
+    const fps = this.fps;
+    const open = mouthOpenness(a.channelData(), a.sampleRate, fps);
+    const neutral = this.host.neutral();
+    const drawn = this.host.currentPose();
+    const animated = this.anim.keys.length > 0;
+    let keys;
+    try {
+      keys = lipSyncKeys(open, fps, shapes.closed, shapes.opened, (t) => (animated ? this.sample(t, neutral) : null) ?? drawn, neutral);
+    } catch (e) {
+      this.host.messages.error(`Lip sync failed: ${(e as Error).message}`);
+      return 0;
+    }
+    const end = a.durationSec + 1e-6;
+    const kept = this.anim.keys.filter((k) => k.timeSec > end).length;
+    if (keys.length + kept > MAX_ANIMATION_KEYS) {
+      this.host.messages.error(`Lip sync would make ${keys.length + kept} keys; an animation holds at most ${MAX_ANIMATION_KEYS}. Use a shorter sound.`);
+      return 0;
+    }
+    const replaced = this.anim.keys.length - kept;
+    this.host.editAnimation((an) => {
+      an.keys = an.keys.filter((k) => k.timeSec > end);
+      for (const k of keys) setKey(an, k.timeSec, k.pose);
+    });
+    this.selectedSec = NaN;
+    if (keys[keys.length - 1].timeSec > this.lengthSec) this.lengthSec = keys[keys.length - 1].timeSec;
+    this.refresh();
+    this.setTime(this.timeSec);
+    this.host.messages.info(`Lip sync from ${a.name}: ${keys.length} keys of the jaw and lips over ${formatTime(a.durationSec)} s${replaced ? ` (replacing ${replaced} key${replaced === 1 ? '' : 's'} there; the brows and eyes keep their motion)` : ''}. Undo takes them back.`);
+    return keys.length;
+  }
+
   async removeAudio(): Promise<void> {
     if (!this.audio.loaded) return;
     const name = this.audio.name;
@@ -663,6 +710,12 @@ export class Timeline {
     audioBar.hidden = true;
     const audioName = document.createElement('span');
     audioName.className = 'tl-audio-name';
+    const lipSync = document.createElement('button');
+    lipSync.type = 'button';
+    lipSync.id = 'tl-audio-lipsync';
+    lipSync.textContent = 'Lip sync';
+    lipSync.title = 'Key the jaw and lips from the sound: the mouth opens with its loudness and closes in silence (a rough first pass to refine; the brows and eyes keep their motion; Undo takes it back)';
+    lipSync.addEventListener('click', () => { this.lipSync(); });
     const mute = document.createElement('button');
     mute.type = 'button';
     mute.id = 'tl-audio-mute';
@@ -672,8 +725,8 @@ export class Timeline {
     removeSound.id = 'tl-audio-remove';
     removeSound.textContent = '✕';
     removeSound.addEventListener('click', () => { void this.removeAudio(); });
-    for (const b of [mute, removeSound]) b.addEventListener('pointerdown', (e) => e.stopPropagation()); // not a scrub
-    audioBar.append(audioName, mute, removeSound);
+    for (const b of [lipSync, mute, removeSound]) b.addEventListener('pointerdown', (e) => e.stopPropagation()); // not a scrub
+    audioBar.append(audioName, lipSync, mute, removeSound);
     this.el.audioName = audioName;
     this.el.mute = mute;
     this.el.removeSound = removeSound;
