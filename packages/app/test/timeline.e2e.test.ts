@@ -63,6 +63,16 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await p.waitForFunction(() => (window as any).sketchExpress);
     await p.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
   };
+  /** A fresh browser context (its own, empty IndexedDB) with the app open; `papi` calls its test API, `errors` collects its page errors. */
+  const fresh = async (options: Parameters<Browser['newContext']>[0] = { viewport: { width: 1280, height: 720 } }) => {
+    const context = await chrome.browser.newContext(options);
+    const p = await context.newPage();
+    const errors: string[] = [];
+    p.on('pageerror', (e) => errors.push(e.message));
+    await open(p);
+    const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+    return { context, p, papi, errors };
+  };
   const corner = () => upper.jointNames[upper.jointNames.length - 1];
   const keyTimes = async () => (await api<AnimationJson>('getAnimation')).keys.map((k) => k.time);
   const allJoints = async () => {
@@ -526,11 +536,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
 
   it('between a stroke key and a neutral key every retargeting character fades to its own rest (= animate on that model)', async () => {
     // A fresh session: key 0 smiles on the upper lip, key 1 has no stroke there (neutral).
-    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const p = await context.newPage();
+    const { context, p, papi } = await fresh();
     try {
-      await open(p);
-      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
       const index = JSON.parse(readFileSync(join(repo, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
       if (source!.dev || !index.length) return; // the oracle below needs the bundled cast
       const setupXml = readFileSync(join(repo, index[0].setup), 'utf8');
@@ -563,11 +570,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
   });
 
   it('starter poses: a click poses every character as the engine solves the pose file; a mouth shape goes over the face drawn; keyed with K', async () => {
-    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const p = await context.newPage();
+    const { context, p, papi } = await fresh();
     try {
-      await open(p);
-      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
       const starters = await papi<{ id: string; name: string; group: string; layer: boolean }[]>('getStarterPoses');
       const index = JSON.parse(readFileSync(join(repo, 'assets/poses/index.json'), 'utf8')) as { poses: { id: string; name: string; group: string; layer?: boolean; pose: string }[] };
       expect(starters).toEqual(index.poses.map((e) => ({ id: e.id, name: e.name, group: e.group, layer: e.layer === true })));
@@ -625,13 +629,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
   });
 
   it('a sound to animate to: its waveform under the keys, played as the clock, heard while scrubbing, kept over a reload', async () => {
-    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const p = await context.newPage();
-    const perrors: string[] = [];
-    p.on('pageerror', (e) => perrors.push(e.message));
+    const { context, p, papi, errors: perrors } = await fresh();
     try {
-      await open(p);
-      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
       type Audio = { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
       const messages = () => papi<{ kind: string; text: string }[]>('messages');
       // A "line": silence, a tone from 0.8 s to 1.8 s, silence, 3 s in all (longer than the 2 s timeline).
@@ -752,11 +751,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
   });
 
   it('lip sync from the sound: the jaw opens on the syllables and closes between them on every character; the brows keep their key; one undo', async () => {
-    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const p = await context.newPage();
+    const { context, p, papi } = await fresh();
     try {
-      await open(p);
-      const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
       const tiles = await papi<string[]>('getCharacters');
       const jaws = async () => {
         const out: Record<string, number> = {};
@@ -804,11 +800,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
   });
 
   it('works on a tablet: touch-sized key handles, tap a key, scrub with a finger', async () => {
-    const context = await chrome.browser.newContext({ viewport: { width: 1024, height: 768 }, hasTouch: true });
-    const tablet = await context.newPage();
+    const { context, p: tablet, papi: tapi } = await fresh({ viewport: { width: 1024, height: 768 }, hasTouch: true });
     try {
-      await open(tablet);
-      const tapi = <T>(fn: string, ...args: unknown[]) => tablet.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
       await tapi('loadAnimation', { version: 1, fps: 24, keys: [{ time: 0, pose: { version: 1, canvases: {} } }, { time: 1, pose: { version: 1, canvases: {} } }] });
       await tablet.locator('#timeline').scrollIntoViewIfNeeded();
       const key = (await tablet.locator('.tl-key[data-time="1"]').boundingBox())!;
