@@ -1,11 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { parseSetup, type Pose } from '@sketch-express/core';
+import { isNeutralCanvas, parseSetup, type Pose } from '@sketch-express/core';
 import {
   applyPoseToDoc,
   checkAnimationFits,
   deleteKey,
   emptyAnimation,
-  isNeutral,
   keyIndexAt,
   moveKey,
   neighbourKeys,
@@ -111,7 +110,7 @@ describe('readStoredAnimation', () => {
   });
 });
 
-describe('checkAnimationFits / applyPoseToDoc / isNeutral', () => {
+describe('checkAnimationFits / applyPoseToDoc / isNeutralCanvas', () => {
   const setup = parseSetup(SETUP);
 
   it('names the key that does not fit the setup', () => {
@@ -139,10 +138,10 @@ describe('checkAnimationFits / applyPoseToDoc / isNeutral', () => {
 
   it('tells a neutral canvas from a stroke', () => {
     const n = pose('n').canvases.mouth;
-    expect(isNeutral(structuredClone(n), n)).toBe(true);
-    expect(isNeutral({ ...n, d: [0.01, 0.03] }, n)).toBe(false);
-    expect(isNeutral(pose('x', 0.6).canvases.mouth, n)).toBe(false);
-    expect(isNeutral(n, null)).toBe(false);
+    expect(isNeutralCanvas(structuredClone(n), n)).toBe(true);
+    expect(isNeutralCanvas({ ...n, d: [0.01, 0.03] }, n)).toBe(false);
+    expect(isNeutralCanvas(pose('x', 0.6).canvases.mouth, n)).toBe(false);
+    expect(isNeutralCanvas(n, null)).toBe(false);
   });
 });
 

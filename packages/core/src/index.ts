@@ -46,6 +46,8 @@ export { transferPose, type PoseTransferReport, type TransferTarget } from './re
 export type { Keyframe, Interpolation } from './animation/keyframe.ts';
 export { samplePose, type NeutralCanvas } from './animation/sample-pose.ts';
 export { reduceKeys } from './animation/reduce-keys.ts';
+export { isNeutralCanvas } from './pose/is-neutral-canvas.ts';
+export { LIP_SYNC, lipSyncKeys, mouthOpenness } from './animation/lip-sync.ts';
 export { suggestSetup, type SuggestSetupInput, type SetupSuggestion, type RigJoint, type FaceRegion } from './setup/suggest-setup.ts';
 export {
   ANIMATION_FORMAT,

@@ -132,13 +132,6 @@ export function neutralOf(table: NeutralTable): NeutralCanvas {
   return (id) => table.get(id) ?? null;
 }
 
-/** True when a sampled canvas is (to rounding) the neutral one: the app then shows it at rest. */
-export function isNeutral(c: CanvasPose, n: CanvasPose | null): boolean {
-  if (!n || c.editPoints.length !== n.editPoints.length) return false;
-  const eps = 1e-9;
-  if (Math.abs(c.d[0] - n.d[0]) > eps || Math.abs(c.d[1] - n.d[1]) > eps) return false;
-  return c.editPoints.every(([u, v], i) => Math.abs(u - n.editPoints[i][0]) <= eps && Math.abs(v - n.editPoints[i][1]) <= eps);
-}
 
 export const INTERPOLATION_LABELS: Record<Interpolation, string> = { linear: 'Linear', smooth: 'Smooth', step: 'Stepped' };
 

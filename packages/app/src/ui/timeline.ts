@@ -2,6 +2,9 @@ import {
   MAX_ANIMATION_FPS,
   MAX_ANIMATION_SECONDS,
   MAX_ANIMATION_KEYS,
+  isNeutralCanvas,
+  lipSyncKeys,
+  mouthOpenness,
   parseAnimation,
   parseFaceCapture,
   samplePose,
@@ -20,7 +23,6 @@ import {
   animationFile,
   checkAnimationFits,
   deleteKey,
-  isNeutral,
   keyIndexAt,
   moveKey,
   neighbourKeys,
@@ -33,7 +35,6 @@ import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
 import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
-import { lipSyncKeys, mouthOpenness } from './lip-sync.ts';
 
 /** What the timeline needs from the app. */
 /** How a face capture becomes keys (the capture dialog): Gaussian smoothing in seconds, key reduction tolerance in canvas units. */
@@ -192,7 +193,7 @@ export class Timeline {
     const a = this.anim;
     if (!a.keys.length) return null;
     const pose = samplePose(a.keys, timeSec, a.interpolation, neutral);
-    for (const [id, c] of Object.entries(pose.canvases)) if (isNeutral(c, neutral(id))) delete pose.canvases[id];
+    for (const [id, c] of Object.entries(pose.canvases)) if (isNeutralCanvas(c, neutral(id))) delete pose.canvases[id];
     return pose;
   }
 
@@ -439,7 +440,9 @@ export class Timeline {
     const animated = this.anim.keys.length > 0;
     let keys;
     try {
-      keys = lipSyncKeys(open, fps, shapes.closed, shapes.opened, (t) => (animated ? this.sample(t, neutral) : null) ?? drawn, neutral);
+      // A stepped animation holds each key: then every frame keeps its own (the reduction assumes a blend).
+      keys = lipSyncKeys(open, fps, shapes.closed, shapes.opened, (t) => (animated ? this.sample(t, neutral) : null) ?? drawn, neutral,
+        this.anim.interpolation === 'step' ? { tolerance: 0 } : {});
     } catch (e) {
       this.host.messages.error(`Lip sync failed: ${(e as Error).message}`);
       return 0;

@@ -1,9 +1,12 @@
-import { reduceKeys, samplePose, type Keyframe, type NeutralCanvas, type Pose } from '@sketch-express/core';
+import type { Pose } from '../pose/pose.ts';
+import type { Keyframe } from './keyframe.ts';
+import { reduceKeys } from './reduce-keys.ts';
+import { samplePose, type NeutralCanvas } from './sample-pose.ts';
 
 /**
  * Rough lip sync from a sound (the automatic first pass of game-dialogue tools): the mouth opens
- * with the loudness of each frame and closes in silence. Pure functions: the timeline feeds them
- * the decoded sound and the mouth shapes.
+ * with the loudness of each frame and closes in silence. Pure functions: the app's timeline and
+ * `sketch-express lipsync` feed them the decoded sound (samples per channel) and the mouth shapes.
  */
 export const LIP_SYNC = {
   /** Frames this far below the loudest one (dB) keep the mouth closed; 0 dB opens it fully. */
@@ -53,8 +56,8 @@ export function mouthOpenness(channels: readonly Float32Array[], sampleRate: num
  * Keys for a sound's openness: at each frame the mouth is `closed` blended toward `opened` by the
  * openness (in stroke space, like any key blend), laid over `base(t)` (the face the animation has
  * there: its brows and eyes stay), then keys a linear blend reproduces within `tolerance` are
- * dropped (reduceKeys over the mouth canvases). `startSec` shifts the keys (where the sound
- * starts on the timeline).
+ * dropped (reduceKeys over the mouth canvases; tolerance 0 keeps a key per frame, as a stepped
+ * animation needs). `startSec` shifts the keys (where the sound starts on the timeline).
  */
 export function lipSyncKeys(
   open: ArrayLike<number>,
@@ -73,7 +76,7 @@ export function lipSyncKeys(
     for (const id of LIP_SYNC.canvases) if (blend.canvases[id]) canvases[id] = blend.canvases[id];
     mouth.push({ timeSec: Math.round((startSec + f / fps) * 1e6) / 1e6, pose: { ...blend, canvases } });
   }
-  return reduceKeys(mouth, tolerance).map((k) => {
+  return (tolerance > 0 ? reduceKeys(mouth, tolerance) : mouth).map((k) => {
     const b = base(k.timeSec);
     return { timeSec: k.timeSec, pose: { ...b, name: b.name || 'lip sync', canvases: { ...b.canvases, ...k.pose.canvases } } };
   });

@@ -1,7 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { samplePose, type CanvasPose, type Pose } from '@sketch-express/core';
-import { lipSyncKeys, mouthOpenness } from '../src/ui/lip-sync.ts';
+import { lipSyncKeys, mouthOpenness, samplePose, type CanvasPose, type Pose } from '../src/index.ts';
 
 describe('mouthOpenness', () => {
   it('worked example: half a second of silence, then a square wave of RMS 0.5, at 4 fps', () => {
@@ -63,6 +62,8 @@ describe('lipSyncKeys', () => {
     const open = Array.from({ length: 31 }, (_, i) => i / 30);
     const keys = lipSyncKeys(open, 30, closed, opened, () => pose({}), noNeutral);
     expect(keys.map((k) => k.timeSec)).toEqual([0, 1]);
+    // tolerance 0 (a stepped animation): a key per frame
+    expect(lipSyncKeys(open, 30, closed, opened, () => pose({}), noNeutral, { tolerance: 0 }).length).toBe(31);
   });
 
   it('property (seed 31): played linearly, the kept keys stay within the tolerance of every frame\'s mouth', () => {

@@ -1,0 +1,154 @@
+import { basename, extname, join } from 'node:path';
+import decode from 'audio-decode';
+import {
+  ANIMATION_FORMAT,
+  isNeutralCanvas,
+  lipSyncKeys,
+  LIP_SYNC,
+  MAX_ANIMATION_FPS,
+  MAX_ANIMATION_KEYS,
+  MAX_ANIMATION_SECONDS,
+  mouthOpenness,
+  neutralCanvasOf,
+  parseAnimation,
+  parsePose,
+  POSE_FORMAT,
+  samplePose,
+  serializeAnimation,
+  SketchExpressError,
+  transferPose,
+  type Animation,
+  type Keyframe,
+  type Pose,
+} from '@sketch-express/core';
+import { parseCommandArgs, positiveNumber } from '../args.ts';
+import { readInput, readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { checkCaptureCharacterFlags } from '../capture-character.ts';
+import { defaultCharacter } from './characters.ts';
+import { loadModel, loadSetup } from '../load.ts';
+import { createModelSolver } from '@sketch-express/three/gltf';
+import { REPO_ROOT } from '../repo-root.ts';
+
+export const LIPSYNC_USAGE = `sketch-express lipsync SOUND --out A.json [--animation BASE.json] [--model M.glb --setup S.xml]
+    [--fps N] [--closed POSE.json] [--open POSE.json] [--floor-db DB] [--tolerance T] [--name NAME] [--json]`;
+
+/** The sound's size limit: a dialogue line is a few MB; an hour of WAV is 600. */
+const MAX_SOUND_BYTES = 1024 * 1024 * 1024;
+
+export interface LipSyncResult {
+  sound: string;
+  out: string;
+  model: string;
+  keys: number;
+  replaced: number;
+  fps: number;
+  durationSec: number;
+  sampleRate: number;
+  channels: number;
+}
+
+/**
+ * Rough lip sync for batch dialogue (the app's sound strip *Lip sync*, on files): a sound becomes
+ * keys of the jaw and lips that open with its loudness — the closed (M·B·P) and open (A) mouth
+ * shapes blended in stroke space (assets/poses, or --closed/--open), reduced to the keys a linear
+ * blend needs — laid over a base animation's face (its keys in the sound's span are replaced).
+ * The result is an animation file: `animate` bakes it onto any character.
+ */
+export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number> {
+  const { values, positionals } = parseCommandArgs(
+    'lipsync',
+    argv,
+    {
+      out: { type: 'string' },
+      animation: { type: 'string' },
+      model: { type: 'string' },
+      setup: { type: 'string' },
+      fps: { type: 'string' },
+      closed: { type: 'string' },
+      open: { type: 'string' },
+      'floor-db': { type: 'string' },
+      tolerance: { type: 'string' },
+      name: { type: 'string' },
+      json: { type: 'boolean' },
+    },
+    true,
+  );
+  if (positionals.length !== 1) throw new UsageError(`lipsync: give one sound file (WAV, MP3, Ogg, FLAC, …), got ${positionals.length}`);
+  if (!values.out) throw new UsageError('lipsync: missing --out (the animation JSON to write)');
+  checkCaptureCharacterFlags('lipsync', values);
+  const fpsFlag = positiveNumber('lipsync', 'fps', values.fps, MAX_ANIMATION_FPS);
+  const tolerance = values.tolerance === '0' ? 0 : positiveNumber('lipsync', 'tolerance', values.tolerance, 0.5) ?? LIP_SYNC.tolerance;
+  const floorDb = values['floor-db'] === undefined ? LIP_SYNC.floorDb : Number(values['floor-db']);
+  if (!(Number.isFinite(floorDb) && floorDb < 0 && floorDb >= -120)) throw new UsageError(`lipsync: --floor-db must be a number of decibels in [-120, 0), got "${values['floor-db']}"`);
+  const file = positionals[0];
+
+  const base = values.animation ? parseAnimation(await readText(io, values.animation), values.animation) : null;
+  const readShape = async (flag: string | undefined, id: string): Promise<Pose> => {
+    const f = flag ?? join(REPO_ROOT, 'assets/poses', `${id}.json`);
+    return parsePose(await readText(io, f), flag ?? `assets/poses/${id}.json`);
+  };
+  const closedIn = await readShape(values.closed, 'mouthMBP');
+  const openedIn = await readShape(values.open, 'mouthA');
+
+  const bytes = await readInput(io, file, MAX_SOUND_BYTES);
+  let sound: { channelData: Float32Array[]; sampleRate: number };
+  try {
+    sound = await decode(new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength));
+  } catch (e) {
+    throw new SketchExpressError(`${file}: not a sound this tool decodes (WAV, MP3, Ogg, Opus, FLAC, AAC, AIFF…): ${(e as Error).message}`, { file });
+  }
+  const samples = sound.channelData[0]?.length ?? 0;
+  const durationSec = samples / sound.sampleRate;
+  if (!(durationSec > 0)) throw new SketchExpressError(`${file}: the sound is empty (0 s)`, { file });
+  if (durationSec > MAX_ANIMATION_SECONDS) throw new SketchExpressError(`${file}: ${Math.round(durationSec)} s is longer than an animation can be (${MAX_ANIMATION_SECONDS} s)`, { file });
+
+  // The character gives the neutral canvases (what a key without a canvas means) and the setup the shapes are fitted to.
+  const files = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
+  const model = await loadModel(io, files.model);
+  const solver = createModelSolver(model, await loadSetup(io, files.setup, model));
+  const fit = (p: Pose, what: string) => {
+    try { return transferPose(p, solver).pose; } catch (e) { throw new SketchExpressError(`${what}: ${(e as Error).message}`, { file: what }); }
+  };
+  const closed = fit(closedIn, values.closed ?? 'assets/poses/mouthMBP.json');
+  const opened = fit(openedIn, values.open ?? 'assets/poses/mouthA.json');
+  if (!LIP_SYNC.canvases.some((id) => closed.canvases[id] && opened.canvases[id])) {
+    throw new SketchExpressError(`${files.setup}: none of the lip-sync canvases (${LIP_SYNC.canvases.join(', ')}) is in both mouth shapes for this setup`, { file: files.setup });
+  }
+  const baseKeys: Keyframe[] = base ? base.keys.map((k, i) => ({ ...k, pose: fit(k.pose, `${values.animation}: keys[${i}].pose`) })) : [];
+  const neutral = neutralCanvasOf(solver);
+  const empty: Pose = { format: POSE_FORMAT, version: 1, name: '', canvases: {} };
+  const fps = fpsFlag ?? base?.fps ?? 30;
+  const open = mouthOpenness(sound.channelData, sound.sampleRate, fps, floorDb);
+  // The base face at a time: its sample, without the canvases at rest (each character keeps its own rest there).
+  const baseAt = (t: number): Pose => {
+    if (!baseKeys.length) return empty;
+    const p = samplePose(baseKeys, t, base!.interpolation, neutral);
+    for (const [id, c] of Object.entries(p.canvases)) if (isNeutralCanvas(c, neutral(id))) delete p.canvases[id];
+    return p;
+  };
+  // A stepped animation holds each key: every frame keeps its own (the reduction assumes a blend).
+  const keys = lipSyncKeys(open, fps, closed, opened, baseAt, neutral, { tolerance: base?.interpolation === 'step' ? 0 : tolerance });
+
+  const end = durationSec + 1e-6;
+  const after = baseKeys.filter((k) => k.timeSec > end);
+  if (keys.length + after.length > MAX_ANIMATION_KEYS) {
+    throw new SketchExpressError(`${file}: lip sync makes ${keys.length + after.length} keys; an animation holds at most ${MAX_ANIMATION_KEYS} (raise --tolerance or use a shorter sound)`, { file });
+  }
+  const animation: Animation = {
+    format: ANIMATION_FORMAT,
+    version: 1,
+    name: values.name ?? base?.name ?? basename(file, extname(file)),
+    fps,
+    interpolation: base?.interpolation ?? 'linear',
+    keys: [...keys, ...after],
+  };
+  await writeAtomic(io, values.out, serializeAnimation(animation));
+  const r: LipSyncResult = {
+    sound: file, out: values.out, model: files.model, keys: keys.length, replaced: baseKeys.length - after.length, fps,
+    durationSec, sampleRate: sound.sampleRate, channels: sound.channelData.length,
+  };
+  io.stdout(values.json ? JSON.stringify(r) + '\n'
+    : `${r.sound} → ${r.out}: ${r.durationSec.toFixed(3)} s of sound (${r.channels} channel${r.channels === 1 ? '' : 's'}, ${r.sampleRate} Hz), ${r.keys} keys of the jaw and lips at ${r.fps} fps` +
+      `${base ? ` over ${values.animation} (${r.replaced} of its keys replaced, ${after.length} after the sound kept)` : ''}\n`);
+  return 0;
+}

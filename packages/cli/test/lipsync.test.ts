@@ -1,0 +1,94 @@
+// Batch lip sync: `lipsync` turns a dialogue line (a sound file) into keys of the jaw and lips
+// that open with its loudness, over an optional base animation; `animate` bakes it onto any
+// character. Sounds are built sample by sample (test/make-wav.ts); nothing is shipped.
+import { describe, expect, it } from 'vitest';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { parseAnimation, parsePose } from '@sketch-express/core';
+import { clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
+import { makeWav } from '../../app/test/make-wav.ts';
+import { runCli, tempDir } from './run-cli.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
+
+const AVA = join(REPO_ROOT, 'assets/characters/ava.glb');
+const PIP = join(REPO_ROOT, 'assets/characters/pip.glb');
+const SETUP = join(REPO_ROOT, 'assets/setups/makehuman-face.xml');
+/** Three "syllables" of a 220 Hz tone in 2 s of silence. */
+const SYLLABLES: [number, number][] = [[0.3, 0.5], [0.8, 1.0], [1.4, 1.7]];
+const line = () => makeWav(2, (t) => (SYLLABLES.some(([a, b]) => t >= a && t < b) ? 0.7 * Math.sin(2 * Math.PI * 220 * t) : 0));
+const angry = () => parsePose(readFileSync(join(REPO_ROOT, 'assets/poses/angry.json'), 'utf8'));
+const smile = () => parsePose(readFileSync(join(REPO_ROOT, 'assets/poses/smile.json'), 'utf8'));
+
+describe('sketch-express lipsync', () => {
+  it('a line becomes keys of the jaw and lips; animated on two characters, the jaw opens on each syllable and closes between', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'line01.wav'), line());
+    const r = await runCli(['lipsync', 'line01.wav', '--out', 'line01.json', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const report = JSON.parse(r.stdout);
+    expect(report).toMatchObject({ sound: 'line01.wav', out: 'line01.json', fps: 30, replaced: 0, sampleRate: 22050, channels: 1 });
+    expect(report.durationSec).toBeCloseTo(2, 6);
+    const anim = parseAnimation(readFileSync(join(dir, 'line01.json'), 'utf8'), 'line01.json');
+    expect(anim.name).toBe('line01');
+    expect(anim.keys.length).toBe(report.keys);
+    expect(report.keys).toBeGreaterThanOrEqual(6);
+    expect(report.keys, 'reduced: far fewer than the 61 frames').toBeLessThan(40);
+    for (const k of anim.keys) expect(Object.keys(k.pose.canvases).sort()).toEqual(['jaw', 'lowerLip', 'upperLip']);
+    for (const model of [AVA, PIP]) {
+      const out = join(dir, `line01-${model === AVA ? 'ava' : 'pip'}.glb`);
+      const a = await runCli(['animate', '--model', model, '--setup', SETUP, '--animation', 'line01.json', '--out', out], dir);
+      expect(a.code, a.stderr).toBe(0);
+      const gltf = await loadGltfInThree(new Uint8Array(readFileSync(out)));
+      const clip = gltf.animations.find((c) => c.name === 'line01')!;
+      const jawY = (t: number) => clipWorldPositions(gltf, clip, t, ['jaw']).jaw[1];
+      const rest = (await runCli(['solve', '--model', model, '--setup', SETUP, '--pose', join(REPO_ROOT, 'assets/poses/mouthMBP.json'), '--json'], dir));
+      const closedJaw = JSON.parse(rest.stdout).joints.jaw.posed[1];
+      for (const [s, e] of SYLLABLES) expect(jawY((s + e) / 2) - closedJaw, `${model} open at ${(s + e) / 2} s`).toBeLessThan(-0.01);
+      for (const t of [0.1, 0.65, 1.2, 1.9]) expect(Math.abs(jawY(t) - closedJaw), `${model} closed at ${t} s`).toBeLessThan(1e-4);
+    }
+  });
+
+  it('over a base animation: its face stays (brows), its keys in the sound\'s span are replaced, the later ones kept', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'line.wav'), line());
+    // stepped, so the brow between the keys is exactly the held key's
+    const base = { version: 1, name: 'scene', fps: 24, interpolation: 'step', keys: [{ time: 0, pose: angry() }, { time: 1, pose: angry() }, { time: 3, pose: smile() }] };
+    writeFileSync(join(dir, 'base.json'), JSON.stringify(base));
+    const r = await runCli(['lipsync', 'line.wav', '--animation', 'base.json', '--out', 'scene.json', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(JSON.parse(r.stdout)).toMatchObject({ fps: 24, replaced: 2, keys: 48 }); // stepped: a key per frame of the 2 s at 24 fps
+    const anim = parseAnimation(readFileSync(join(dir, 'scene.json'), 'utf8'), 'scene.json');
+    expect(anim).toMatchObject({ name: 'scene', fps: 24, interpolation: 'step' });
+    const last = anim.keys[anim.keys.length - 1];
+    expect(last.timeSec).toBe(3);
+    expect(last.pose.canvases).toEqual(smile().canvases);
+    const within = anim.keys.filter((k) => k.timeSec <= 1);
+    expect(within.length).toBeGreaterThan(2);
+    for (const k of within) expect(k.pose.canvases.browL?.editPoints, `brow at ${k.timeSec} s`).toEqual(angry().canvases.browL.editPoints);
+  });
+
+  it('errors: usage (2) and bad input (1), one line each, nothing written', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'line.wav'), line());
+    writeFileSync(join(dir, 'noise.wav'), 'RIFF this is not a wave file');
+    writeFileSync(join(dir, 'silence.wav'), makeWav(0, () => 0));
+    const cases: [string[], number, RegExp][] = [
+      [['lipsync', '--out', 'x.json'], 2, /^error: lipsync: give one sound file/],
+      [['lipsync', 'line.wav'], 2, /^error: lipsync: missing --out/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--floor-db', '6'], 2, /--floor-db must be a number of decibels in \[-120, 0\), got "6"/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--model', AVA], 2, /both --model and --setup, or neither/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--fps', '0'], 2, /--fps must be a number > 0/],
+      [['lipsync', 'noise.wav', '--out', 'x.json'], 1, /^error: noise\.wav: not a sound this tool decodes/],
+      [['lipsync', 'silence.wav', '--out', 'x.json'], 1, /^error: silence\.wav: /],
+      [['lipsync', 'missing.wav', '--out', 'x.json'], 1, /^error: missing\.wav: cannot read \(no such file\)/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--closed', 'line.wav'], 1, /^error: line\.wav: /],
+    ];
+    for (const [argv, code, re] of cases) {
+      const r = await runCli(argv, dir);
+      expect(r.code, `${argv.join(' ')}: ${r.stderr}`).toBe(code);
+      expect(r.stderr, argv.join(' ')).toMatch(re);
+      if (code === 1) expect(r.stderr.trim().split('\n').length, `${argv.join(' ')}: one line, no stack`).toBe(1);
+    }
+    expect(existsSync(join(dir, 'x.json'))).toBe(false);
+  });
+});
