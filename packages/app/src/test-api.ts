@@ -96,7 +96,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     setupJointScreenPoint: (name) => wizard.jointScreenPoint(name),
     setupPickableJoints: () => wizard.pickableJoints(),
     addKey: async (t) => { app.timeline.addKey(t); },
-    getAnimation: () => JSON.parse(serializeAnimation({ ...app.timeline.animation })),
+    getAnimation: () => JSON.parse(serializeAnimation(app.timeline.fileAnimation())),
     loadAnimation: async (json) => app.timeline.load(typeof json === 'string' ? json : structuredClone(json)),
     setTime: async (t) => { app.timeline.pause(); app.timeline.setTime(t, false); },
     getTime: () => app.timeline.timeSec,

@@ -684,6 +684,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.click('#tl-audio-mute');
       expect(await p.getAttribute('#tl-audio-mute', 'aria-pressed')).toBe('true');
       await p.click('#tl-audio-mute');
+      // The animation file names the sound it was made to; one made to another sound says so.
+      await papi('addKey', 0);
+      expect((await papi<{ sound?: string }>('getAnimation')).sound).toBe('line01.wav');
+      const note = await papi<string>('loadAnimation', { version: 1, sound: 'take 2.wav', keys: [{ time: 0, pose: { version: 1, canvases: {} } }] });
+      expect(note).toBe('it was made to the sound take 2.wav: Load… that file to hear it under the keys');
+      await papi('undo');
+      await papi('undo');
+      expect((await papi<{ keys: unknown[] }>('getAnimation')).keys).toEqual([]);
 
       // Files that are not sounds: a clear message, the sound stays.
       await p.setInputFiles('#tl-upload', { name: 'noise.wav', mimeType: 'audio/wav', buffer: Buffer.from('RIFF this is not really a wave file at all') });

@@ -30,6 +30,7 @@ describe('sketch-express lipsync', () => {
     expect(report.durationSec).toBeCloseTo(2, 6);
     const anim = parseAnimation(readFileSync(join(dir, 'line01.json'), 'utf8'), 'line01.json');
     expect(anim.name).toBe('line01');
+    expect(anim.sound, 'the file names its sound').toBe('line01.wav');
     expect(anim.keys.length).toBe(report.keys);
     expect(report.keys).toBeGreaterThanOrEqual(6);
     expect(report.keys, 'reduced: far fewer than the 61 frames').toBeLessThan(40);
@@ -40,6 +41,7 @@ describe('sketch-express lipsync', () => {
       expect(a.code, a.stderr).toBe(0);
       const gltf = await loadGltfInThree(new Uint8Array(readFileSync(out)));
       const clip = gltf.animations.find((c) => c.name === 'line01')!;
+      expect(clip.userData.sound, 'the clip\'s extras name the sound (three.js: userData)').toBe('line01.wav');
       const jawY = (t: number) => clipWorldPositions(gltf, clip, t, ['jaw']).jaw[1];
       const rest = (await runCli(['solve', '--model', model, '--setup', SETUP, '--pose', join(REPO_ROOT, 'assets/poses/mouthMBP.json'), '--json'], dir));
       const closedJaw = JSON.parse(rest.stdout).joints.jaw.posed[1];

@@ -217,6 +217,14 @@ describe('parseAnimation / serializeAnimation', () => {
     expect(back).toEqual(anim({ interpolation: 'smooth', fps: 24 }));
     expect(serializeAnimation(back)).toBe(text);
   });
+  it('keeps the sound it was made to (a file name) through a round trip; none is written when absent', () => {
+    const a = parseAnimation(serializeAnimation(anim({ sound: 'lines/hello 01.wav' })));
+    expect(a.sound).toBe('lines/hello 01.wav');
+    expect(serializeAnimation(a)).toContain('"sound": "lines/hello 01.wav"');
+    expect(serializeAnimation(anim())).not.toContain('sound');
+    expect('sound' in parseAnimation(serializeAnimation(anim()))).toBe(false);
+  });
+
   it('fills defaults: name "", fps 30, linear, pose format', () => {
     const a = parseAnimation({ version: 1, keys: [{ time: 0, pose: { version: 1, canvases: {} } }] });
     expect(a).toEqual({ format: 'sketch-express-animation', version: 1, name: '', fps: 30, interpolation: 'linear', keys: [{ timeSec: 0, pose: { format: 'sketch-express-pose', version: 1, name: '', canvases: {} } }] });
@@ -230,6 +238,8 @@ describe('parseAnimation / serializeAnimation', () => {
     ['an array', '[]', 'a.json: an animation must be a JSON object'],
     ['another format', { ...good, format: 'sketch-express-pose' }, 'a.json: format is "sketch-express-pose", expected "sketch-express-animation"'],
     ['version 2', { ...good, version: 2 }, 'a.json: unsupported animation version 2, expected 1'],
+    ['a sound that is not a name', { ...good, sound: 7 }, 'a.json: sound is 7, expected the sound\'s file name (1 to 1024 characters, no control characters)'],
+    ['an empty sound', { ...good, sound: '' }, 'a.json: sound is "", expected the sound\'s file name (1 to 1024 characters, no control characters)'],
     ['fps 0', { ...good, fps: 0 }, 'a.json: fps is 0, expected a number > 0 and ≤ 1000'],
     ['fps as text', { ...good, fps: '30' }, 'a.json: fps is "30", expected a number > 0 and ≤ 1000'],
     ['fps 5000', { ...good, fps: 5000 }, 'a.json: fps is 5000, expected a number > 0 and ≤ 1000'],

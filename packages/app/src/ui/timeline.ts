@@ -344,14 +344,20 @@ export class Timeline {
 
   // ---- files -----------------------------------------------------------------------------------
 
-  /** The animation file's JSON text; throws when there are no keys. */
+  /** The animation file's JSON text (naming the sound under the keys, if any); throws when there are no keys. */
   fileText(): string {
     const file = animationFile(this.anim);
     if (!file) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
-    return serializeAnimation(file);
+    return serializeAnimation(this.withSound(file));
   }
 
-  /** Replaces the animation (one undo step). Throws, changing nothing, when it is invalid or does not fit the setup. */
+  /** The animation as its file is written: naming the sound loaded under the keys (else the one its file named). */
+  fileAnimation(): TimelineAnimation { return this.withSound(this.anim); }
+
+  private withSound<T extends TimelineAnimation>(a: T): T {
+    return this.audio.loaded ? { ...a, sound: this.audio.name } : a;
+  }
+
   /**
    * Loads an animation file as one undoable edit. Keys made on another rig are fitted to this
    * setup by canvas id (transferPose); returns what was carried over or skipped, as a note ('' when
@@ -377,7 +383,10 @@ export class Timeline {
     } catch (e) {
       throw new SketchExpressError(`${fileName ? `${fileName}: ` : ''}${(e as Error).message}`);
     }
-    this.host.editAnimation((cur) => { Object.assign(cur, a, { keys: a.keys }); });
+    this.host.editAnimation((cur) => {
+      Object.assign(cur, a, { keys: a.keys });
+      if (!a.sound) delete cur.sound;
+    });
     this.selectedSec = NaN;
     this.lengthSec = Math.max(DEFAULT_LENGTH_SEC, a.keys[a.keys.length - 1].timeSec);
     this.refresh();
@@ -385,6 +394,7 @@ export class Timeline {
     return [
       transferred.size ? `carried to this rig's joints by the neutral curves: ${[...transferred].join(', ')}` : '',
       skipped.size ? `canvases this setup lacks were skipped: ${[...skipped].join(', ')}` : '',
+      a.sound && a.sound !== this.audio.name ? `it was made to the sound ${a.sound}: Load… that file to hear it under the keys` : '',
     ].filter(Boolean).join('; ');
   }
 
@@ -531,7 +541,7 @@ export class Timeline {
     const a = this.anim;
     if (!a.keys.length) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
     this.pause();
-    const r = await this.host.exportGlb(a, blendshapes);
+    const r = await this.host.exportGlb(this.withSound(a), blendshapes);
     if (this.lastExportUrl) URL.revokeObjectURL(this.lastExportUrl);
     this.lastExportUrl = URL.createObjectURL(new Blob([r.bytes as BlobPart], { type: 'model/gltf-binary' }));
     this.setTime(this.timeSec); // sampling used the main solver: show the playhead's pose again

@@ -140,6 +140,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
     name: values.name ?? base?.name ?? basename(file, extname(file)),
     fps,
     interpolation: base?.interpolation ?? 'linear',
+    sound: basename(file),
     keys: [...keys, ...after],
   };
   await writeAtomic(io, values.out, serializeAnimation(animation));

@@ -12,6 +12,12 @@ export interface Animation {
   /** Frames per second used to sample the animation for export. */
   fps: number;
   interpolation: Interpolation;
+  /**
+   * The sound the animation was made to (its file name, as `lipsync` or the app's timeline had
+   * it): for the user, and for engines pairing the clip with its audio (the GLB's clip extras).
+   * The file does not contain the sound.
+   */
+  sound?: string;
   /** At least one key, strictly increasing times, all ≥ 0. */
   keys: Keyframe[];
 }

@@ -26,6 +26,9 @@ export function parseAnimation(input: string | unknown, fileName?: string): Anim
   if (data.format !== undefined && data.format !== ANIMATION_FORMAT) fail(`format is ${show(data.format)}, expected "${ANIMATION_FORMAT}"`);
   if (data.version !== 1) fail(`unsupported animation version ${show(data.version)}, expected 1`);
   if (data.name !== undefined && typeof data.name !== 'string') fail(`name is ${show(data.name)}, expected a string`);
+  if (data.sound !== undefined && (typeof data.sound !== 'string' || !data.sound || data.sound.length > 1024 || /[\u0000-\u001f]/.test(data.sound))) {
+    fail(`sound is ${show(data.sound)}, expected the sound's file name (1 to 1024 characters, no control characters)`);
+  }
   const fps = data.fps ?? ANIMATION_DEFAULTS.fps;
   if (typeof fps !== 'number' || !Number.isFinite(fps) || fps <= 0 || fps > MAX_ANIMATION_FPS) {
     fail(`fps is ${show(data.fps)}, expected a number > 0 and ≤ ${MAX_ANIMATION_FPS}`);
@@ -75,6 +78,7 @@ export function parseAnimation(input: string | unknown, fileName?: string): Anim
     name: typeof data.name === 'string' ? data.name : '',
     fps: fps as number,
     interpolation,
+    ...(typeof data.sound === 'string' ? { sound: data.sound } : {}),
     keys,
   };
 }
@@ -91,6 +95,7 @@ export function serializeAnimation(animation: Animation): string {
     name: animation.name,
     fps: animation.fps,
     interpolation: animation.interpolation,
+    ...(animation.sound ? { sound: animation.sound } : {}),
   };
   const keys = animation.keys.map((k) =>
     JSON.stringify({ time: k.timeSec, pose: { format: k.pose.format, version: 1, name: k.pose.name, canvases: k.pose.canvases, ...(k.pose.gaze ? { gaze: k.pose.gaze } : {}) } }),

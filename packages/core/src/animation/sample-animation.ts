@@ -31,6 +31,8 @@ export interface AnimationSamples {
    * them; glTF writes STEP samplers). Every key's time is a sample, so the steps fall on the keys.
    */
   step: boolean;
+  /** The sound the animation was made to (Animation.sound): the clip writers put it in the clip's extras. */
+  sound?: string;
 }
 
 /**
@@ -137,5 +139,5 @@ export function sampleAnimation(animation: Animation, solver: AnimationSolver, o
   }
   solver.reset();
   solver.solve();
-  return { fps, timesSec, jointNames: solver.jointNames, positions, gaze, step: animation.interpolation === 'step' };
+  return { fps, timesSec, jointNames: solver.jointNames, positions, gaze, step: animation.interpolation === 'step', ...(animation.sound ? { sound: animation.sound } : {}) };
 }
