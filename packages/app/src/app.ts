@@ -1075,6 +1075,9 @@ export class App {
 
     const help = $('help') as HTMLDialogElement;
     button('help-button', () => help.showModal());
+    // Digits pick options in a select and type into number fields: there they keep their meaning.
+    const choosing = (t: EventTarget | null) => t instanceof HTMLSelectElement || t instanceof HTMLTextAreaElement ||
+      (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'submit', 'file'].includes(t.type)) || (t instanceof HTMLElement && t.isContentEditable);
     window.addEventListener('keydown', (e) => {
       const typing = e.target instanceof HTMLInputElement && e.target.type === 'text';
       const inControl = e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement;
@@ -1084,6 +1087,10 @@ export class App {
       else if (!mod && !inControl && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
       else if (!mod && !typing && e.key === '?') { e.preventDefault(); help.showModal(); }
       else if (!mod && !typing && e.shiftKey && (e.key === 'F' || e.key === 'f')) { e.preventDefault(); this.flipFace(); }
+      else if (!mod && !e.altKey && /^[1-9]$/.test(e.key) && !choosing(e.target) && !document.querySelector('dialog[open]')) {
+        const p = this.starterPoses.byDigit(Number(e.key));
+        if (p) { e.preventDefault(); this.applyStarter(p); }
+      }
     });
     // Leaving or hiding the page saves at once: a crashed tab loses at most the last few hundred ms.
     document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') void this.saveNow(); });

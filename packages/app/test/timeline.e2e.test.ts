@@ -615,6 +615,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(ahJoints['jaw'][1] - rest['jaw'][1], 'the jaw opens').toBeLessThan(-0.012);
       expect(ahJoints['cheek.T.L'], 'the cheek keeps the smile').toEqual(smiled[main]['cheek.T.L']);
       await p.screenshot({ path: join(out, 'timeline-15-starter-poses.png') });
+      // Key 3 is the third mouth shape (O), the same layer; Undo goes back to A.
+      await p.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+      await p.keyboard.press('3');
+      expect(Object.keys((await papi<{ canvases: Record<string, unknown> }>('getPose')).canvases).sort()).toEqual(Object.keys(ah.canvases).sort());
+      expect((await papi<{ canvases: Record<string, unknown> }>('getPose')).canvases.upperLip).not.toEqual(ah.canvases.upperLip);
+      expect(await p.getAttribute('#starter-poses button[data-starter="mouthO"]', 'aria-keyshortcuts')).toBe('3');
+      await papi('undo');
+      expect(await papi('getPose')).toMatchObject({ canvases: ah.canvases });
       // K keys it; one undo step takes the mouth shape back off.
       await p.keyboard.press('k');
       expect((await papi<AnimationJson>('getAnimation')).keys.map((k) => Object.keys(k.pose.canvases).length)).toEqual([Object.keys(ah.canvases).length]);
@@ -745,6 +753,11 @@ describe.skipIf(!!skip)('timeline end to end', () => {
 
       // Remove: gone, and still gone after a reload.
       await papi('loadAudio', toneBurst(1, 0.1, 0.5).toString('base64'), 'short.wav');
+      await p.click('#tl-audio-remove');
+      expect(await papi<Audio>('getAudio')).toBeNull();
+      // The message's Undo brings it back; remove it again for good.
+      await p.locator('.message', { hasText: 'Removed the sound short.wav' }).getByRole('button', { name: 'Undo' }).click();
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'short.wav');
       await p.click('#tl-audio-remove');
       expect(await papi<Audio>('getAudio')).toBeNull();
       expect(await p.locator('#tl-track').evaluate((el) => el.classList.contains('has-audio'))).toBe(false);

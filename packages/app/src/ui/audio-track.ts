@@ -140,8 +140,9 @@ export class AudioTrack {
     }
   }
 
-  /** Removes the sound (and its autosave). */
-  async remove(): Promise<void> {
+  /** Removes the sound (and its autosave); returns the file it was, so it can be loaded back. */
+  async remove(): Promise<{ bytes: ArrayBuffer; name: string; type: string } | null> {
+    const was = this.stored;
     this.stop();
     this.buffer = null;
     this.stored = null;
@@ -150,6 +151,7 @@ export class AudioTrack {
     this.durationSec = 0;
     this.drawnKey = '';
     await deleteValue(STORE_KEY);
+    return was;
   }
 
   setMuted(muted: boolean): void {

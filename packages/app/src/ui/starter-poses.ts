@@ -48,6 +48,11 @@ export async function readStarterPoses(indexUrl: string, fetcher: typeof fetch =
 export class StarterPoseList {
   poses: StarterPose[] = [];
 
+  /** Keys 1 … 9 apply the mouth shapes (the layer poses, in order): lip sync by hand is key, shape, K. */
+  byDigit(digit: number): StarterPose | null {
+    return this.poses.filter((p) => p.layer)[digit - 1] ?? null;
+  }
+
   constructor(private readonly host: HTMLElement, private readonly apply: (p: StarterPose) => void) {}
 
   show(poses: StarterPose[]): void {
@@ -72,7 +77,9 @@ export class StarterPoseList {
         const b = document.createElement('button');
         b.type = 'button';
         b.dataset.starter = p.id;
-        b.title = `${p.name}: ${p.layer ? 'the lips and jaw only, over the rest of the face' : 'the whole face'} (then K keys it at the playhead)`;
+        const digit = p.layer ? this.poses.filter((q) => q.layer).indexOf(p) + 1 : 0;
+        if (digit > 0 && digit <= 9) b.setAttribute('aria-keyshortcuts', String(digit));
+        b.title = `${p.name}: ${p.layer ? 'the lips and jaw only, over the rest of the face' : 'the whole face'}${digit > 0 && digit <= 9 ? ` — key ${digit}` : ''} (then K keys it at the playhead)`;
         b.setAttribute('aria-label', `Apply the starter pose ${p.name}${p.layer ? ' (lips and jaw)' : ''}`);
         const img = document.createElement('img');
         img.src = p.thumbnailUrl;
@@ -83,6 +90,12 @@ export class StarterPoseList {
         const label = document.createElement('span');
         label.textContent = p.name;
         b.append(img, label);
+        if (digit > 0 && digit <= 9) {
+          const kbd = document.createElement('kbd');
+          kbd.textContent = String(digit);
+          kbd.setAttribute('aria-hidden', 'true');
+          b.append(kbd);
+        }
         b.addEventListener('click', () => this.apply(p));
         grid.append(b);
       }

@@ -480,9 +480,14 @@ export class Timeline {
     if (!this.audio.loaded) return;
     const name = this.audio.name;
     this.pause();
-    try { await this.audio.remove(); } catch { /* the record stays; the next visit shows it again */ }
+    const removing = this.audio.remove(); // gone at once; the stored copy is deleted after
     this.refresh();
-    this.host.messages.info(`Removed the sound ${name} (the keys are unchanged).`);
+    let was: Awaited<ReturnType<AudioTrack['remove']>> = null;
+    try { was = await removing; } catch { /* the record stays; the next visit shows it again */ }
+    this.host.messages.info(`Removed the sound ${name} (the keys are unchanged).`, was ? {
+      label: 'Undo',
+      run: () => { void this.loadAudio(was!.bytes, was!.name, was!.type).catch((e) => this.host.messages.error(`Could not bring back ${name}: ${(e as Error).message}`)); },
+    } : undefined);
   }
 
   /** An animation file (JSON), a face capture (CSV) turned into one, or a sound (lip sync). */
