@@ -337,7 +337,7 @@ export class Timeline {
       s.value = String(this.anim.fps);
     }
     (this.el.interpolation as HTMLSelectElement).value = this.anim.interpolation;
-    (this.el.length as HTMLInputElement).value = String(this.lengthSec);
+    (this.el.length as HTMLInputElement).value = String(Math.round(this.lengthSec * 100) / 100);
     if (document.activeElement !== this.el.name) (this.el.name as HTMLInputElement).value = this.anim.name;
     this.render();
   }
