@@ -25,6 +25,8 @@ describe('suggestSetup', () => {
     expect(byId.nose.jointNames).toEqual(['nose']);
     expect(byId.jaw.jointNames).toEqual(['chin']);
     expect(byId.upperLidL.colliders).toEqual(['eye.L']);
+    expect(byId.upperLidL.slideGap, 'a closing lid rides over the eyeball').toBeGreaterThan(0);
+    expect(byId.lowerLidL.slideGap).toBeUndefined();
     expect(byId.upperLip.colliders).toEqual(['teeth.upper', 'teeth.lower']);
     expect(byId.upperLip.selfCollision).toBe(true);
     expect(byId.browR.mirror).toBe('browL');

@@ -245,6 +245,9 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   for (const c of canvases) {
     const twin = c.id === 'lowerLip' ? 'upperLip' : c.id.startsWith('upperLid') ? c.id.replace('upper', 'lower') : null;
     if (twin && has(twin)) c.stopAt = twin;
+    // An upper lid over an eyeball mesh rides higher the further it closes (as the bundled
+    // setup's 2.5 mm on a 11 cm face), so the lid skin does not cut into the eye.
+    if (c.id.startsWith('upperLid') && c.colliders.length) c.slideGap = round(0.022 * size);
   }
   const jointCount = canvases.reduce((s, c) => s + c.jointNames.length, 0);
   if (jointCount < 2) {
