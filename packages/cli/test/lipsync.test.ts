@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { parseAnimation, parsePose } from '@sketch-express/core';
 import { clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
 import { makeWav } from '../../app/test/make-wav.ts';
-import { runCli, tempDir } from './run-cli.ts';
+import { FIXTURES, runCli, tempDir } from './run-cli.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 
 const AVA = join(REPO_ROOT, 'assets/characters/ava.glb');
@@ -48,6 +48,28 @@ describe('sketch-express lipsync', () => {
       for (const [s, e] of SYLLABLES) expect(jawY((s + e) / 2) - closedJaw, `${model} open at ${(s + e) / 2} s`).toBeLessThan(-0.01);
       for (const t of [0.1, 0.65, 1.2, 1.9]) expect(Math.abs(jawY(t) - closedJaw), `${model} closed at ${t} s`).toBeLessThan(1e-4);
     }
+  });
+
+  it.skipIf(!existsSync(join(FIXTURES, 'Male_Adult_08.glb')))('on a third-party rig (Rocketbox, auto-setup): the mouth shapes carry over by their curves and the jaw opens on the syllables', async () => {
+    const dir = tempDir();
+    const rig = join(FIXTURES, 'Male_Adult_08.glb');
+    writeFileSync(join(dir, 'line.wav'), line());
+    const suggest = await runCli(['setup', 'suggest', rig], dir);
+    expect(suggest.code, suggest.stderr).toBe(0);
+    writeFileSync(join(dir, 'rb.xml'), suggest.stdout);
+    const r = await runCli(['lipsync', 'line.wav', '--model', rig, '--setup', 'rb.xml', '--out', 'rb.json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const a = await runCli(['animate', '--model', rig, '--setup', 'rb.xml', '--animation', 'rb.json', '--out', 'rb.glb'], dir);
+    expect(a.code, a.stderr).toBe(0);
+    const gltf = await loadGltfInThree(new Uint8Array(readFileSync(join(dir, 'rb.glb'))));
+    const at = (t: number) => clipWorldPositions(gltf, gltf.animations[0], t, ['Bip01 MJaw', 'Bip01 MBottomLip']);
+    const shut = at(0.1);
+    for (const [s, e] of SYLLABLES) {
+      const open = at((s + e) / 2);
+      expect(open['Bip01 MJaw'][1] - shut['Bip01 MJaw'][1], `jaw at ${(s + e) / 2} s`).toBeLessThan(-0.002);
+      expect(open['Bip01 MBottomLip'][1] - shut['Bip01 MBottomLip'][1], `lower lip at ${(s + e) / 2} s`).toBeLessThan(-0.003);
+    }
+    for (const t of [0.65, 1.2, 1.9]) expect(Math.abs(at(t)['Bip01 MJaw'][1] - shut['Bip01 MJaw'][1]), `closed at ${t} s`).toBeLessThan(1e-5);
   });
 
   it('over a base animation: its face stays (brows), its keys in the sound\'s span are replaced, the later ones kept', async () => {
