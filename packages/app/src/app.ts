@@ -11,6 +11,7 @@ import {
   SketchExpressError,
   transferEditPoints,
   transferPose,
+  LIP_SYNC,
   type Animation,
   type BlendshapeTemplate,
   type Canvas,
@@ -39,7 +40,7 @@ interface HistoryState {
 }
 import { deleteValue, readValue, writeValue } from './state/storage.ts';
 import { Messages } from './ui/messages.ts';
-import { $, button } from './ui/dom.ts';
+import { $, button, typesText } from './ui/dom.ts';
 import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.ts';
 import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starter-poses.ts';
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
@@ -699,10 +700,10 @@ export class App {
     return { format: 'sketch-express-pose', version: 1, name, canvases, ...(gaze ? { gaze: [gaze[0], gaze[1]] as Gaze } : {}) };
   }
 
-  /** Applies a pose (an undoable edit). Throws, changing nothing, when it does not fit the setup. */
   /**
-   * Applies a pose (one undo step), fitted to this rig by canvas id. `layer`: only the pose's
-   * canvases change (and the gaze if it has one): a mouth shape over the brows and eyes drawn.
+   * Applies a pose (one undo step), fitted to this rig by canvas id; throws, changing nothing,
+   * when it does not fit. `layer`: only the pose's canvases change (and the gaze if it has one):
+   * a mouth shape over the brows and eyes drawn.
    */
   loadPose(input: unknown, fileName?: string, quiet = false, layer = false): string[] {
     const parsed = parsePose(input, fileName);
@@ -761,8 +762,7 @@ export class App {
     try {
       const a = transferPose(closed, this.main.solver);
       const b = transferPose(opened, this.main.solver);
-      const missing = ['upperLip', 'lowerLip', 'jaw'].filter((id) => !a.pose.canvases[id]);
-      if (missing.length === 3) return { error: `this setup has none of the canvases ${['upperLip', 'lowerLip', 'jaw'].join(', ')}` };
+      if (!LIP_SYNC.canvases.some((id) => a.pose.canvases[id] && b.pose.canvases[id])) return { error: `this setup has none of the canvases ${LIP_SYNC.canvases.join(', ')}` };
       return { closed: a.pose, opened: b.pose };
     } catch (e) {
       return { error: describe(e) };
@@ -1075,9 +1075,6 @@ export class App {
 
     const help = $('help') as HTMLDialogElement;
     button('help-button', () => help.showModal());
-    // Digits pick options in a select and type into number fields: there they keep their meaning.
-    const choosing = (t: EventTarget | null) => t instanceof HTMLSelectElement || t instanceof HTMLTextAreaElement ||
-      (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'submit', 'file'].includes(t.type)) || (t instanceof HTMLElement && t.isContentEditable);
     window.addEventListener('keydown', (e) => {
       const typing = e.target instanceof HTMLInputElement && e.target.type === 'text';
       const inControl = e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement;
@@ -1087,7 +1084,7 @@ export class App {
       else if (!mod && !inControl && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
       else if (!mod && !typing && e.key === '?') { e.preventDefault(); help.showModal(); }
       else if (!mod && !typing && e.shiftKey && (e.key === 'F' || e.key === 'f')) { e.preventDefault(); this.flipFace(); }
-      else if (!mod && !e.altKey && /^[1-9]$/.test(e.key) && !choosing(e.target) && !document.querySelector('dialog[open]')) {
+      else if (!mod && !e.altKey && /^[1-9]$/.test(e.key) && !typesText(e.target) && !document.querySelector('dialog[open]')) {
         const p = this.starterPoses.byDigit(Number(e.key));
         if (p) { e.preventDefault(); this.applyStarter(p); }
       }

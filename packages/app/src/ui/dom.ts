@@ -10,3 +10,12 @@ export function button(id: string, fn: () => void): HTMLButtonElement {
   b.addEventListener('click', fn);
   return b;
 }
+
+/**
+ * Whether a key pressed on this target means text or a choice (a text or number field, a select,
+ * a text area, editable content): single-key shortcuts (Space, K, 1–9) leave such keys alone.
+ */
+export function typesText(t: EventTarget | null): boolean {
+  return t instanceof HTMLTextAreaElement || t instanceof HTMLSelectElement || (t instanceof HTMLElement && t.isContentEditable) ||
+    (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'submit', 'file'].includes(t.type));
+}

@@ -34,6 +34,7 @@ import type { BlendshapeChoice, ExportGlbResult } from '../three/export-glb.ts';
 import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
+import { typesText } from './dom.ts';
 import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
 
 /** What the timeline needs from the app. */
@@ -766,17 +767,14 @@ export class Timeline {
 
   /** Global keys: Space plays/pauses and K adds a key unless typing in a text field. */
   private bindKeys(): void {
-    const typing = (t: EventTarget | null) =>
-      t instanceof HTMLTextAreaElement || (t instanceof HTMLElement && t.isContentEditable) ||
-      (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'submit', 'file'].includes(t.type)) || t instanceof HTMLSelectElement;
     window.addEventListener('keydown', (e) => {
-      if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || typing(e.target)) return;
+      if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || typesText(e.target)) return;
       if (document.querySelector('dialog[open]')) return;
       if (e.key === ' ') { e.preventDefault(); if (!e.repeat) this.toggle(); }
       else if (e.key === 'k' || e.key === 'K') { e.preventDefault(); this.addKey(); }
     });
     // Space on a focused button would also click it on key-up: that is not what the user meant.
-    window.addEventListener('keyup', (e) => { if (e.key === ' ' && !typing(e.target) && !document.querySelector('dialog[open]')) e.preventDefault(); });
+    window.addEventListener('keyup', (e) => { if (e.key === ' ' && !typesText(e.target) && !document.querySelector('dialog[open]')) e.preventDefault(); });
   }
 
   private trackKey(e: KeyboardEvent): void {

@@ -77,7 +77,7 @@ export function castZTangent(
     let best = -1;
     const meshes = slide.meshes;
     const moved = Math.hypot(j1[0] - frame.rest[0], j1[1] - frame.rest[1]);
-    const gap = Math.max(slide.gap, Math.min(slide.maxGap, slide.gap + SLIDE_RISE * moved));
+    const gap = Math.min(Math.max(slide.maxGap, slide.gap), slide.gap + SLIDE_RISE * moved);
     for (let k = 0; k < meshes.length; k++) {
       if (meshes[k].raycast(ray, hit) && hit.distance <= ray[RAY_FAR] && !driftsAway(hit.point, j1, frame)) {
         best = k;
