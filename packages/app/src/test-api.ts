@@ -55,7 +55,7 @@ export interface SketchExpressApi {
   applyStarterPose(id: string): Promise<void>;
   // The sound under the timeline (ui/audio-track.ts).
   /** The sound now (null: none); `heardSec` is where the playing sound is, `lastScrubSec` where the last scrub snippet started. */
-  getAudio(): { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
+  getAudio(): { name: string; durationSec: number; startSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
   /** Loads a sound file's bytes (rejects, keeping the sound there was, when they are not a sound). */
   loadAudio(bytes: ArrayBuffer | Uint8Array | number[] | string, fileName: string): Promise<void>;
   removeAudio(): Promise<void>;
@@ -117,7 +117,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
       const a = app.timeline.audio;
       if (!a.loaded) return null;
       return {
-        name: a.name, durationSec: a.durationSec, playing: a.playing, muted: a.muted, heardSec: a.clockSec(),
+        name: a.name, durationSec: a.durationSec, startSec: a.startSec, playing: a.playing, muted: a.muted, heardSec: a.clockSec(),
         lastScrubSec: Number.isNaN(a.lastSnippetSec) ? null : a.lastSnippetSec,
       };
     },

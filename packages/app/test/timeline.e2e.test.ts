@@ -692,9 +692,25 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.click('#tl-audio-mute');
       expect(await p.getAttribute('#tl-audio-mute', 'aria-pressed')).toBe('true');
       await p.click('#tl-audio-mute');
-      // The animation file names the sound it was made to; one made to another sound says so.
+      // Drag the waveform half a second later: the sound starts there (the label says so); Alt+→ one frame more.
+      const wave = (await p.locator('#tl-wave').boundingBox())!;
+      await p.mouse.move(xAt(1.0), wave.y + wave.height / 2);
+      await p.mouse.down();
+      await p.mouse.move(xAt(1.25), wave.y + wave.height / 2);
+      await p.mouse.move(xAt(1.5), wave.y + wave.height / 2);
+      await p.mouse.up();
+      const moved = (await papi<Audio & { startSec: number }>('getAudio'))!;
+      expect(Math.abs(moved.startSec - 0.5), 'half a second later, to a frame').toBeLessThanOrEqual(1 / 30 + 1e-6);
+      expect(Math.abs(moved.startSec * 30 - Math.round(moved.startSec * 30)), 'on the frame grid').toBeLessThan(1e-4);
+      expect(await p.locator('#tl-audio .tl-audio-name').textContent()).toBe(`♪ line01.wav · 3.00 s from ${moved.startSec.toFixed(2)} s`);
+      expect(Number(await p.getAttribute('#tl-track', 'aria-valuemax')), 'the span covers the moved sound').toBeGreaterThanOrEqual(3.5);
+      await p.focus('#tl-track');
+      await p.keyboard.press('Alt+ArrowRight');
+      const start = (await papi<{ startSec: number }>('getAudio'))!.startSec;
+      expect(start).toBeCloseTo(moved.startSec + 1 / 30, 5);
+      // The animation file names the sound it was made to and where it starts; one made to another sound says so.
       await papi('addKey', 0);
-      expect((await papi<{ sound?: string }>('getAnimation')).sound).toBe('line01.wav');
+      expect(await papi<{ sound?: string; soundStart?: number }>('getAnimation')).toMatchObject({ sound: 'line01.wav', soundStart: start });
       const note = await papi<string>('loadAnimation', { version: 1, sound: 'take 2.wav', keys: [{ time: 0, pose: { version: 1, canvases: {} } }] });
       expect(note).toBe('it was made to the sound take 2.wav: Load… that file to hear it under the keys');
       await papi('undo');
@@ -719,13 +735,19 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       }, toneBurst(2.5, 0.2, 0.6).toString('base64'));
       await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'line02.wav');
       expect((await papi<Audio>('getAudio'))!.durationSec).toBeCloseTo(2.5, 3);
+      expect((await papi<{ startSec: number }>('getAudio'))!.startSec, 'a new sound starts at 0 s').toBe(0);
+      await p.focus('#tl-track');
+      for (let i = 0; i < 3; i++) await p.keyboard.press('Alt+ArrowRight');
 
       // Reload: the sound comes back from IndexedDB.
       await p.reload();
       await open(p);
       await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'line02.wav', null, { timeout: 5000 });
-      expect(await inkHeight(0.4, 2.5), 'the waveform is drawn again (a 2.5 s span now)').toBeGreaterThan(0.7 * strip.height);
-      expect(await inkHeight(1.5, 2.5)).toBeLessThanOrEqual(2);
+      expect((await papi<{ startSec: number }>('getAudio'))!.startSec, 'where it starts is kept too').toBeCloseTo(0.1, 5);
+      // the span is 2.6 s now (2.5 s of sound from 0.1 s); the tone is at 0.2–0.6 s of the sound
+      expect(await inkHeight(0.5, 2.6), 'the waveform is drawn again, where the sound now is').toBeGreaterThan(0.7 * strip.height);
+      expect(await inkHeight(0.15, 2.6)).toBeLessThanOrEqual(2);
+      expect(await inkHeight(1.5, 2.6)).toBeLessThanOrEqual(2);
       await p.screenshot({ path: join(out, 'timeline-14-sound-reloaded.png') });
 
       // A stored sound that no longer decodes: reported, set aside, the app starts without it.

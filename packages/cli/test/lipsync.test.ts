@@ -91,6 +91,29 @@ describe('sketch-express lipsync', () => {
     for (const k of within) expect(k.pose.canvases.browL?.editPoints, `brow at ${k.timeSec} s`).toEqual(angry().canvases.browL.editPoints);
   });
 
+  it('--at: the line starts later in the scene; the keys before and after it stay; the clip\'s extras say where the sound starts', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'line.wav'), line());
+    const base = { version: 1, name: 'scene', fps: 30, keys: [{ time: 0, pose: angry() }, { time: 5, pose: smile() }] };
+    writeFileSync(join(dir, 'base.json'), JSON.stringify(base));
+    const r = await runCli(['lipsync', 'line.wav', '--animation', 'base.json', '--at', '1.5', '--out', 'scene.json', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(JSON.parse(r.stdout)).toMatchObject({ startSec: 1.5, replaced: 0 });
+    const anim = parseAnimation(readFileSync(join(dir, 'scene.json'), 'utf8'), 'scene.json');
+    expect(anim).toMatchObject({ sound: 'line.wav', soundStart: 1.5 });
+    const times = anim.keys.map((k) => k.timeSec);
+    expect(times[0]).toBe(0);
+    expect(times[1]).toBe(1.5);
+    expect(times[times.length - 1]).toBe(5);
+    expect(times[times.length - 2]).toBeLessThanOrEqual(3.5);
+    const a = await runCli(['animate', '--model', AVA, '--setup', SETUP, '--animation', 'scene.json', '--out', 'scene.glb'], dir);
+    expect(a.code, a.stderr).toBe(0);
+    const gltf = await loadGltfInThree(new Uint8Array(readFileSync(join(dir, 'scene.glb'))));
+    expect(gltf.animations[0].userData).toEqual({ sound: 'line.wav', soundStart: 1.5 });
+    const jawY = (t: number) => clipWorldPositions(gltf, gltf.animations[0], t, ['jaw']).jaw[1];
+    expect(jawY(1.5 + 0.9) - jawY(1.5 + 0.65), 'the second syllable, 1.5 s later than in the file').toBeLessThan(-0.01);
+  });
+
   it('errors: usage (2) and bad input (1), one line each, nothing written', async () => {
     const dir = tempDir();
     writeFileSync(join(dir, 'line.wav'), line());
@@ -102,6 +125,8 @@ describe('sketch-express lipsync', () => {
       [['lipsync', 'line.wav', '--out', 'x.json', '--floor-db', '6'], 2, /--floor-db must be a number of decibels in \[-120, 0\), got "6"/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--model', AVA], 2, /both --model and --setup, or neither/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--fps', '0'], 2, /--fps must be a number > 0/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--at=-1'], 2, /--at must be a number > 0 and ≤ 3600, got "-1"/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--at', '3599'], 1, /^error: line\.wav: 2 s of sound from 3599 s ends after the longest animation \(3600 s\)/],
       [['lipsync', 'noise.wav', '--out', 'x.json'], 1, /^error: noise\.wav: not a sound this tool decodes/],
       [['lipsync', 'silence.wav', '--out', 'x.json'], 1, /^error: silence\.wav: /],
       [['lipsync', 'missing.wav', '--out', 'x.json'], 1, /^error: missing\.wav: cannot read \(no such file\)/],

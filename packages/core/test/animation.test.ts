@@ -223,6 +223,9 @@ describe('parseAnimation / serializeAnimation', () => {
     expect(serializeAnimation(a)).toContain('"sound": "lines/hello 01.wav"');
     expect(serializeAnimation(anim())).not.toContain('sound');
     expect('sound' in parseAnimation(serializeAnimation(anim()))).toBe(false);
+    const later = parseAnimation(serializeAnimation(anim({ sound: 'line.wav', soundStart: 1.25 })));
+    expect(later.soundStart).toBe(1.25);
+    expect(serializeAnimation(anim({ soundStart: 2 }))).not.toContain('soundStart'); // no sound, no start
   });
 
   it('fills defaults: name "", fps 30, linear, pose format', () => {
@@ -239,6 +242,8 @@ describe('parseAnimation / serializeAnimation', () => {
     ['another format', { ...good, format: 'sketch-express-pose' }, 'a.json: format is "sketch-express-pose", expected "sketch-express-animation"'],
     ['version 2', { ...good, version: 2 }, 'a.json: unsupported animation version 2, expected 1'],
     ['a sound that is not a name', { ...good, sound: 7 }, 'a.json: sound is 7, expected the sound\'s file name (1 to 1024 characters, no control characters)'],
+    ['a sound start without a sound', { ...good, soundStart: 1 }, 'a.json: soundStart is 1, but there is no sound: give "sound" too'],
+    ['a negative sound start', { ...good, sound: 'a.wav', soundStart: -1 }, 'a.json: soundStart is -1, expected seconds ≥ 0 and ≤ 3600'],
     ['an empty sound', { ...good, sound: '' }, 'a.json: sound is "", expected the sound\'s file name (1 to 1024 characters, no control characters)'],
     ['fps 0', { ...good, fps: 0 }, 'a.json: fps is 0, expected a number > 0 and ≤ 1000'],
     ['fps as text', { ...good, fps: '30' }, 'a.json: fps is "30", expected a number > 0 and ≤ 1000'],

@@ -19,8 +19,8 @@ export function isAudioFile(file: { name: string; type: string }): boolean {
   return file.type.startsWith('audio/') || AUDIO_EXTENSIONS.test(file.name);
 }
 
-/** The stored form of a sound: the file as it was loaded, decoded again on the next visit. */
-interface StoredAudio { name: string; type: string; bytes: ArrayBuffer }
+/** The stored form of a sound: the file as it was loaded, decoded again on the next visit, and where it starts. */
+interface StoredAudio { name: string; type: string; bytes: ArrayBuffer; startSec?: number }
 
 /**
  * The loudest sample of each 1/PEAKS_PER_SECOND s over every channel (0…1), for drawing the
@@ -62,6 +62,8 @@ export function peakBetween(peaks: Float32Array, t0: number, t1: number, perSeco
 export class AudioTrack {
   name = '';
   durationSec = 0;
+  /** Where the sound begins on the timeline, seconds ≥ 0 (a line that starts after a beat). */
+  startSec = 0;
   muted = false;
   /** Where the last scrub snippet started (seconds), for tests and automation; NaN = none yet. */
   lastSnippetSec = NaN;
@@ -112,7 +114,19 @@ export class AudioTrack {
     this.name = name;
     this.durationSec = buffer.duration;
     this.drawnKey = '';
+    this.startSec = 0;
     this.stored = { name, type, bytes };
+  }
+
+  /** Where the sound ends on the timeline. */
+  get endSec(): number { return this.loaded ? this.startSec + this.durationSec : 0; }
+
+  /** Moves the sound on the timeline (not below 0 s); the next save keeps it. */
+  setStart(startSec: number): void {
+    this.stop();
+    this.startSec = Math.min(MAX_ANIMATION_SECONDS - this.durationSec, Math.max(0, startSec));
+    if (this.stored) this.stored = { ...this.stored, startSec: this.startSec };
+    this.drawnKey = '';
   }
 
   /** Saves the sound for the next visit; rejects when the browser's storage refuses it. */
@@ -132,6 +146,7 @@ export class AudioTrack {
     try {
       if (!s || typeof s.name !== 'string' || !(s.bytes instanceof ArrayBuffer)) throw new SketchExpressError('the stored record is not a sound file');
       await this.load(s.bytes, s.name, typeof s.type === 'string' ? s.type : '');
+      if (typeof s.startSec === 'number' && Number.isFinite(s.startSec)) this.setStart(s.startSec);
       return { restored: true };
     } catch (e) {
       const aside = `corrupt-audio-${new Date().toISOString()}`;
@@ -141,7 +156,7 @@ export class AudioTrack {
   }
 
   /** Removes the sound (and its autosave); returns the file it was, so it can be loaded back. */
-  async remove(): Promise<{ bytes: ArrayBuffer; name: string; type: string } | null> {
+  async remove(): Promise<StoredAudio | null> {
     const was = this.stored;
     this.stop();
     this.buffer = null;
@@ -149,6 +164,7 @@ export class AudioTrack {
     this.peaks = new Float32Array(0);
     this.name = '';
     this.durationSec = 0;
+    this.startSec = 0;
     this.drawnKey = '';
     await deleteValue(STORE_KEY);
     return was;
@@ -175,7 +191,10 @@ export class AudioTrack {
     return this.ctx;
   }
 
-  /** Starts the sound at an animation time (beyond its end: silence until the loop comes back). */
+  /**
+   * Starts playing at an animation time: the sound from there, or from its start time when that
+   * is later (silence until then); beyond its end, silence until the loop comes back.
+   */
   start(atSec: number): void {
     this.stop();
     const buffer = this.buffer;
@@ -187,7 +206,8 @@ export class AudioTrack {
     src.connect(this.gain);
     this.playFromSec = atSec;
     this.ctxStart = ctx.currentTime;
-    if (atSec < buffer.duration) src.start(this.ctxStart, Math.max(0, atSec));
+    const local = atSec - this.startSec; // where in the sound the playhead is
+    if (local < buffer.duration) src.start(this.ctxStart + Math.max(0, -local), Math.max(0, local));
     this.source = src;
   }
 
@@ -213,8 +233,9 @@ export class AudioTrack {
   }
 
   /** Plays a short piece at a time, so scrubbing is heard (the animator's way to find a word). */
-  scrub(atSec: number, frameSec: number): void {
+  scrub(timeSec: number, frameSec: number): void {
     const buffer = this.buffer;
+    const atSec = timeSec - this.startSec; // in the sound
     if (!buffer || this.muted || this.playing || atSec < 0 || atSec >= buffer.duration) return;
     const ctx = this.context();
     if (!ctx || !this.gain) return;
@@ -232,7 +253,7 @@ export class AudioTrack {
     src.start(t0, atSec, dur);
     src.onended = () => { fade.disconnect(); if (this.snippet === src) this.snippet = null; };
     this.snippet = src;
-    this.lastSnippetSec = atSec;
+    this.lastSnippetSec = timeSec;
   }
 
   private cancelSnippet(): void {
@@ -249,7 +270,7 @@ export class AudioTrack {
     const strip = this.strip;
     const width = strip.clientWidth;
     const height = strip.clientHeight;
-    const key = `${width}x${height}|${spanSec}|${this.name}|${this.durationSec}`;
+    const key = `${width}x${height}|${spanSec}|${this.name}|${this.durationSec}|${this.startSec}`;
     if (key === this.drawnKey) return;
     this.drawnKey = key;
     const dpr = Math.min(window.devicePixelRatio || 1, 2);
@@ -260,11 +281,11 @@ export class AudioTrack {
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
     g.clearRect(0, 0, width, height);
     if (!this.buffer || width <= 0) return;
-    const x0 = xOf(0, width);
-    const secPerPx = (xOf(1, width) - x0) > 0 ? 1 / (xOf(1, width) - x0) : 0;
+    const x0 = xOf(this.startSec, width);
+    const secPerPx = (xOf(this.startSec + 1, width) - x0) > 0 ? 1 / (xOf(this.startSec + 1, width) - x0) : 0;
     const mid = height / 2;
     g.fillStyle = '#94a3b8';
-    const xEnd = Math.min(width, xOf(this.durationSec, width));
+    const xEnd = Math.min(width, xOf(this.endSec, width));
     for (let x = Math.max(0, Math.floor(x0)); x < xEnd; x++) {
       const t = (x - x0) * secPerPx;
       const a = peakBetween(this.peaks, t, t + secPerPx);

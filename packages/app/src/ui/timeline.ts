@@ -112,6 +112,8 @@ export class Timeline {
   private raf = 0;
   private drag: { pointerId: number; index: number; fromSec: number; toSec: number; handle: HTMLElement; moved: boolean } | null = null;
   private scrubbing: number | null = null;
+  /** Dragging the waveform moves the sound on the timeline. */
+  private soundDrag: { pointerId: number; x0: number; start0: number } | null = null;
   private lastExportUrl = '';
   private lastSampleError = '';
   private prefsTimer = 0;
@@ -180,13 +182,13 @@ export class Timeline {
   get spanSec(): number {
     const keys = this.anim.keys;
     const last = keys.length ? keys[keys.length - 1].timeSec : 0;
-    return Math.max(this.lengthSec, last + (last > 0 ? 0.25 : 0), this.audio?.durationSec ?? 0, 0.5);
+    return Math.max(this.lengthSec, last + (last > 0 ? 0.25 : 0), this.audio?.endSec ?? 0, 0.5);
   }
 
   /** End of playback: the last key, the set length or the end of the sound, whichever is last. */
   private get endSec(): number {
     const keys = this.anim.keys;
-    return Math.max(this.lengthSec, keys.length ? keys[keys.length - 1].timeSec : 0, this.audio.durationSec);
+    return Math.max(this.lengthSec, keys.length ? keys[keys.length - 1].timeSec : 0, this.audio.endSec);
   }
 
   /** The animation's pose at timeSec, sampled in stroke space; canvases that are neutral stay at rest. */
@@ -356,7 +358,19 @@ export class Timeline {
   fileAnimation(): TimelineAnimation { return this.withSound(this.anim); }
 
   private withSound<T extends TimelineAnimation>(a: T): T {
-    return this.audio.loaded ? { ...a, sound: this.audio.name } : a;
+    if (!this.audio.loaded) return a;
+    const out = { ...a, sound: this.audio.name };
+    if (this.audio.startSec > 0) out.soundStart = this.audio.startSec; else delete out.soundStart;
+    return out;
+  }
+
+  /** Moves the sound to start at a time (snapped to the frame grid), keeps it for the next visit. */
+  moveAudio(startSec: number, save = true): void {
+    if (!this.audio.loaded) return;
+    this.pause();
+    this.audio.setStart(snapToFrame(startSec, this.fps));
+    this.render();
+    if (save) this.audio.save().catch(() => { /* reported when the sound was loaded */ });
   }
 
   /**
@@ -387,7 +401,10 @@ export class Timeline {
     this.host.editAnimation((cur) => {
       Object.assign(cur, a, { keys: a.keys });
       if (!a.sound) delete cur.sound;
+      if (a.soundStart === undefined) delete cur.soundStart;
     });
+    // The file's own sound, loaded already: put it where the file says it starts.
+    if (a.sound && a.sound === this.audio.name && a.soundStart !== undefined) this.moveAudio(a.soundStart);
     this.selectedSec = NaN;
     this.lengthSec = Math.max(DEFAULT_LENGTH_SEC, a.keys[a.keys.length - 1].timeSec);
     this.refresh();
@@ -420,9 +437,10 @@ export class Timeline {
   }
 
   /** The bytes of a sound file as the timeline's sound; throws (changing nothing) when they are not one. */
-  async loadAudio(bytes: ArrayBuffer, name: string, type = ''): Promise<void> {
+  async loadAudio(bytes: ArrayBuffer, name: string, type = '', startSec = 0): Promise<void> {
     this.pause();
     await this.audio.load(bytes, name, type);
+    if (startSec) this.audio.setStart(startSec);
     this.refresh();
     this.host.messages.info(`Loaded the sound ${name} (${formatTime(this.audio.durationSec)} s) under the keys: Play plays it, scrubbing lets you hear each frame.`);
     try {
@@ -453,20 +471,21 @@ export class Timeline {
     try {
       // A stepped animation holds each key: then every frame keeps its own (the reduction assumes a blend).
       keys = lipSyncKeys(open, fps, shapes.closed, shapes.opened, (t) => (animated ? this.sample(t, neutral) : null) ?? drawn, neutral,
-        this.anim.interpolation === 'step' ? { tolerance: 0 } : {});
+        { startSec: snapToFrame(a.startSec, fps), ...(this.anim.interpolation === 'step' ? { tolerance: 0 } : {}) });
     } catch (e) {
       this.host.messages.error(`Lip sync failed: ${(e as Error).message}`);
       return 0;
     }
-    const end = a.durationSec + 1e-6;
-    const kept = this.anim.keys.filter((k) => k.timeSec > end).length;
+    // Keys within the sound's span are replaced; those before and after it stay.
+    const outside = (t: number) => t < keys[0].timeSec - 1e-6 || t > keys[keys.length - 1].timeSec + 1e-6;
+    const kept = this.anim.keys.filter((k) => outside(k.timeSec)).length;
     if (keys.length + kept > MAX_ANIMATION_KEYS) {
       this.host.messages.error(`Lip sync would make ${keys.length + kept} keys; an animation holds at most ${MAX_ANIMATION_KEYS}. Use a shorter sound.`);
       return 0;
     }
     const replaced = this.anim.keys.length - kept;
     this.host.editAnimation((an) => {
-      an.keys = an.keys.filter((k) => k.timeSec > end);
+      an.keys = an.keys.filter((k) => outside(k.timeSec));
       for (const k of keys) setKey(an, k.timeSec, k.pose);
     });
     this.selectedSec = NaN;
@@ -487,7 +506,10 @@ export class Timeline {
     try { was = await removing; } catch { /* the record stays; the next visit shows it again */ }
     this.host.messages.info(`Removed the sound ${name} (the keys are unchanged).`, was ? {
       label: 'Undo',
-      run: () => { void this.loadAudio(was!.bytes, was!.name, was!.type).catch((e) => this.host.messages.error(`Could not bring back ${name}: ${(e as Error).message}`)); },
+      run: () => {
+        void this.loadAudio(was!.bytes, was!.name, was!.type, was!.startSec ?? 0)
+          .catch((e) => this.host.messages.error(`Could not bring back ${name}: ${(e as Error).message}`));
+      },
     } : undefined);
   }
 
@@ -714,7 +736,7 @@ export class Timeline {
     track.id = 'tl-track';
     track.tabIndex = 0;
     track.setAttribute('role', 'slider');
-    track.setAttribute('aria-label', 'Playhead: drag to scrub; arrow keys step one frame');
+    track.setAttribute('aria-label', 'Playhead: drag to scrub; arrow keys step one frame; with a sound, drag its waveform or press Alt+arrows to move it');
     track.setAttribute('aria-valuemin', '0');
     const ruler = div('tl-ruler');
     const keys = div('tl-keys');
@@ -780,6 +802,11 @@ export class Timeline {
   private trackKey(e: KeyboardEvent): void {
     const frame = 1 / this.fps;
     const step = e.shiftKey ? 10 * frame : frame;
+    if (e.altKey && this.audio.loaded && (e.key === 'ArrowLeft' || e.key === 'ArrowRight')) {
+      e.preventDefault();
+      this.moveAudio(this.audio.startSec + (e.key === 'ArrowLeft' ? -step : step));
+      return;
+    }
     let t: number | null = null;
     if (e.key === 'ArrowLeft' || e.key === 'ArrowDown') t = this.timeSec - step;
     else if (e.key === 'ArrowRight' || e.key === 'ArrowUp') t = this.timeSec + step;
@@ -814,6 +841,13 @@ export class Timeline {
     if (e.target instanceof HTMLElement && e.target.closest('.tl-key')) return;
     if (e.pointerType === 'mouse' && e.button !== 0) return;
     this.pause();
+    if (this.audio.loaded && e.clientY >= this.el.wave.getBoundingClientRect().top) {
+      // On the waveform: drag the sound along the timeline (a line that starts after a beat).
+      this.soundDrag = { pointerId: e.pointerId, x0: e.clientX, start0: this.audio.startSec };
+      try { this.el.track.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
+      e.preventDefault();
+      return;
+    }
     this.scrubbing = e.pointerId;
     try { this.el.track.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
     this.setTime(this.timeAt(e.clientX));
@@ -823,6 +857,11 @@ export class Timeline {
   }
 
   private scrubMove(e: PointerEvent): void {
+    const d = this.soundDrag;
+    if (d && d.pointerId === e.pointerId) {
+      this.moveAudio(d.start0 + this.timeAt(e.clientX) - this.timeAt(d.x0), false);
+      return;
+    }
     if (this.scrubbing !== e.pointerId) return;
     const before = this.timeSec;
     this.setTime(this.timeAt(e.clientX));
@@ -830,6 +869,10 @@ export class Timeline {
   }
 
   private scrubUp(e: PointerEvent): void {
+    if (this.soundDrag?.pointerId === e.pointerId) {
+      this.soundDrag = null;
+      this.moveAudio(this.audio.startSec); // and keep it
+    }
     if (this.scrubbing === e.pointerId) this.scrubbing = null;
   }
 
@@ -933,8 +976,9 @@ export class Timeline {
     this.el.track.classList.toggle('has-audio', a.loaded);
     bar.hidden = !a.loaded;
     if (a.loaded) {
-      this.el.audioName.textContent = `♪ ${a.name} · ${formatTime(a.durationSec)} s`;
-      this.el.audioName.title = `The sound under the keys: ${a.name}, ${formatTime(a.durationSec)} s (not part of the animation file or the export)`;
+      const from = a.startSec > 0 ? ` from ${formatTime(a.startSec)} s` : '';
+      this.el.audioName.textContent = `♪ ${a.name} · ${formatTime(a.durationSec)} s${from}`;
+      this.el.audioName.title = `The sound under the keys: ${a.name}, ${formatTime(a.durationSec)} s${from} (drag the waveform, or Alt+←/→ on the timeline, to move it; the file only names it)`;
       const mute = this.el.mute;
       mute.textContent = 'Mute';
       mute.setAttribute('aria-label', `Mute the sound ${a.name}`);

@@ -29,7 +29,7 @@ import { loadModel, loadSetup } from '../load.ts';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { REPO_ROOT } from '../repo-root.ts';
 
-export const LIPSYNC_USAGE = `sketch-express lipsync SOUND --out A.json [--animation BASE.json] [--model M.glb --setup S.xml]
+export const LIPSYNC_USAGE = `sketch-express lipsync SOUND --out A.json [--animation BASE.json] [--at SECONDS] [--model M.glb --setup S.xml]
     [--fps N] [--closed POSE.json] [--open POSE.json] [--floor-db DB] [--tolerance T] [--name NAME] [--json]`;
 
 /** The sound's size limit: a dialogue line is a few MB; an hour of WAV is 600. */
@@ -43,6 +43,8 @@ export interface LipSyncResult {
   replaced: number;
   fps: number;
   durationSec: number;
+  /** Where the sound (and the lip sync) starts on the timeline. */
+  startSec: number;
   sampleRate: number;
   channels: number;
 }
@@ -61,6 +63,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
     {
       out: { type: 'string' },
       animation: { type: 'string' },
+      at: { type: 'string' },
       model: { type: 'string' },
       setup: { type: 'string' },
       fps: { type: 'string' },
@@ -80,6 +83,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   const tolerance = values.tolerance === '0' ? 0 : positiveNumber('lipsync', 'tolerance', values.tolerance, 0.5) ?? LIP_SYNC.tolerance;
   const floorDb = values['floor-db'] === undefined ? LIP_SYNC.floorDb : Number(values['floor-db']);
   if (!(Number.isFinite(floorDb) && floorDb < 0 && floorDb >= -120)) throw new UsageError(`lipsync: --floor-db must be a number of decibels in [-120, 0), got "${values['floor-db']}"`);
+  const at = values.at === undefined || values.at === '0' ? 0 : positiveNumber('lipsync', 'at', values.at, MAX_ANIMATION_SECONDS)!;
   const file = positionals[0];
 
   const base = values.animation ? parseAnimation(await readText(io, values.animation), values.animation) : null;
@@ -100,7 +104,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   const samples = sound.channelData[0]?.length ?? 0;
   const durationSec = samples / sound.sampleRate;
   if (!(durationSec > 0)) throw new SketchExpressError(`${file}: the sound is empty (0 s)`, { file });
-  if (durationSec > MAX_ANIMATION_SECONDS) throw new SketchExpressError(`${file}: ${Math.round(durationSec)} s is longer than an animation can be (${MAX_ANIMATION_SECONDS} s)`, { file });
+  if (at + durationSec > MAX_ANIMATION_SECONDS) throw new SketchExpressError(`${file}: ${Math.round(durationSec)} s of sound${at ? ` from ${at} s` : ''} ends after the longest animation (${MAX_ANIMATION_SECONDS} s)`, { file });
 
   // The character gives the neutral canvases (what a key without a canvas means) and the setup the shapes are fitted to.
   const files = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
@@ -127,12 +131,12 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
     return p;
   };
   // A stepped animation holds each key: every frame keeps its own (the reduction assumes a blend).
-  const keys = lipSyncKeys(open, fps, closed, opened, baseAt, neutral, { tolerance: base?.interpolation === 'step' ? 0 : tolerance });
+  const keys = lipSyncKeys(open, fps, closed, opened, baseAt, neutral, { startSec: at, tolerance: base?.interpolation === 'step' ? 0 : tolerance });
 
-  const end = durationSec + 1e-6;
-  const after = baseKeys.filter((k) => k.timeSec > end);
-  if (keys.length + after.length > MAX_ANIMATION_KEYS) {
-    throw new SketchExpressError(`${file}: lip sync makes ${keys.length + after.length} keys; an animation holds at most ${MAX_ANIMATION_KEYS} (raise --tolerance or use a shorter sound)`, { file });
+  // The base's keys within the sound's span are replaced; those before and after it stay.
+  const outside = baseKeys.filter((k) => k.timeSec < keys[0].timeSec - 1e-6 || k.timeSec > keys[keys.length - 1].timeSec + 1e-6);
+  if (keys.length + outside.length > MAX_ANIMATION_KEYS) {
+    throw new SketchExpressError(`${file}: lip sync makes ${keys.length + outside.length} keys; an animation holds at most ${MAX_ANIMATION_KEYS} (raise --tolerance or use a shorter sound)`, { file });
   }
   const animation: Animation = {
     format: ANIMATION_FORMAT,
@@ -141,15 +145,16 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
     fps,
     interpolation: base?.interpolation ?? 'linear',
     sound: basename(file),
-    keys: [...keys, ...after],
+    ...(at ? { soundStart: at } : {}),
+    keys: [...outside, ...keys].sort((a, b) => a.timeSec - b.timeSec),
   };
   await writeAtomic(io, values.out, serializeAnimation(animation));
   const r: LipSyncResult = {
-    sound: file, out: values.out, model: files.model, keys: keys.length, replaced: baseKeys.length - after.length, fps,
+    sound: file, out: values.out, model: files.model, keys: keys.length, replaced: baseKeys.length - outside.length, fps, startSec: at,
     durationSec, sampleRate: sound.sampleRate, channels: sound.channelData.length,
   };
   io.stdout(values.json ? JSON.stringify(r) + '\n'
     : `${r.sound} → ${r.out}: ${r.durationSec.toFixed(3)} s of sound (${r.channels} channel${r.channels === 1 ? '' : 's'}, ${r.sampleRate} Hz), ${r.keys} keys of the jaw and lips at ${r.fps} fps` +
-      `${base ? ` over ${values.animation} (${r.replaced} of its keys replaced, ${after.length} after the sound kept)` : ''}\n`);
+      `${at ? ` from ${at} s` : ''}${base ? ` over ${values.animation} (${r.replaced} of its keys replaced, ${outside.length} outside the sound kept)` : ''}\n`);
   return 0;
 }

@@ -18,6 +18,8 @@ export interface Animation {
    * The file does not contain the sound.
    */
   sound?: string;
+  /** When the sound begins on the timeline, seconds ≥ 0 (absent: at 0 s). Only with `sound`. */
+  soundStart?: number;
   /** At least one key, strictly increasing times, all ≥ 0. */
   keys: Keyframe[];
 }

@@ -29,6 +29,12 @@ export function parseAnimation(input: string | unknown, fileName?: string): Anim
   if (data.sound !== undefined && (typeof data.sound !== 'string' || !data.sound || data.sound.length > 1024 || /[\u0000-\u001f]/.test(data.sound))) {
     fail(`sound is ${show(data.sound)}, expected the sound's file name (1 to 1024 characters, no control characters)`);
   }
+  if (data.soundStart !== undefined) {
+    if (data.sound === undefined) fail(`soundStart is ${show(data.soundStart)}, but there is no sound: give "sound" too`);
+    if (typeof data.soundStart !== 'number' || !Number.isFinite(data.soundStart) || data.soundStart < 0 || data.soundStart > MAX_ANIMATION_SECONDS) {
+      fail(`soundStart is ${show(data.soundStart)}, expected seconds ≥ 0 and ≤ ${MAX_ANIMATION_SECONDS}`);
+    }
+  }
   const fps = data.fps ?? ANIMATION_DEFAULTS.fps;
   if (typeof fps !== 'number' || !Number.isFinite(fps) || fps <= 0 || fps > MAX_ANIMATION_FPS) {
     fail(`fps is ${show(data.fps)}, expected a number > 0 and ≤ ${MAX_ANIMATION_FPS}`);
@@ -79,6 +85,7 @@ export function parseAnimation(input: string | unknown, fileName?: string): Anim
     fps: fps as number,
     interpolation,
     ...(typeof data.sound === 'string' ? { sound: data.sound } : {}),
+    ...(typeof data.soundStart === 'number' ? { soundStart: data.soundStart } : {}),
     keys,
   };
 }
@@ -96,6 +103,7 @@ export function serializeAnimation(animation: Animation): string {
     fps: animation.fps,
     interpolation: animation.interpolation,
     ...(animation.sound ? { sound: animation.sound } : {}),
+    ...(animation.sound && animation.soundStart !== undefined ? { soundStart: animation.soundStart } : {}),
   };
   const keys = animation.keys.map((k) =>
     JSON.stringify({ time: k.timeSec, pose: { format: k.pose.format, version: 1, name: k.pose.name, canvases: k.pose.canvases, ...(k.pose.gaze ? { gaze: k.pose.gaze } : {}) } }),

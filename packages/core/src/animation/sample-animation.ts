@@ -31,8 +31,9 @@ export interface AnimationSamples {
    * them; glTF writes STEP samplers). Every key's time is a sample, so the steps fall on the keys.
    */
   step: boolean;
-  /** The sound the animation was made to (Animation.sound): the clip writers put it in the clip's extras. */
+  /** The sound the animation was made to (Animation.sound) and when it starts: the clip writers put them in the clip's extras. */
   sound?: string;
+  soundStart?: number;
 }
 
 /**
@@ -139,5 +140,5 @@ export function sampleAnimation(animation: Animation, solver: AnimationSolver, o
   }
   solver.reset();
   solver.solve();
-  return { fps, timesSec, jointNames: solver.jointNames, positions, gaze, step: animation.interpolation === 'step', ...(animation.sound ? { sound: animation.sound } : {}) };
+  return { fps, timesSec, jointNames: solver.jointNames, positions, gaze, step: animation.interpolation === 'step', ...(animation.sound ? { sound: animation.sound, soundStart: animation.soundStart ?? 0 } : {}) };
 }

@@ -60,7 +60,7 @@ export function addAnimationClip(model: Model, samples: AnimationSamples, name: 
   keep.forEach((f, s) => (times[s] = samples.timesSec[f]));
   const input = doc.createAccessor(`${name}.time`).setType('SCALAR').setArray(times).setBuffer(buffer);
   const clip = doc.createAnimation(name);
-  if (samples.sound) clip.setExtras({ sound: samples.sound }); // for engines pairing the clip with its audio
+  if (samples.sound) clip.setExtras({ sound: samples.sound, soundStart: samples.soundStart ?? 0 }); // for engines pairing the clip with its audio
   const channels = names.filter((n) => moved.has(n));
   for (const n of channels) {
     const node: Node = nodes.get(n)!;

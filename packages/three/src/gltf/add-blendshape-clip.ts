@@ -24,7 +24,7 @@ export interface BlendshapeClipReport {
  */
 export function addBlendshapeClip(
   model: Model, timesSec: ArrayLike<number>, shapes: readonly string[], weights: ArrayLike<number>, name: string,
-  { append = false, step = false, sound }: { append?: boolean; step?: boolean; sound?: string } = {},
+  { append = false, step = false, sound, soundStart = 0 }: { append?: boolean; step?: boolean; sound?: string; soundStart?: number } = {},
 ): BlendshapeClipReport {
   const doc = model.document;
   const root = doc.getRoot();
@@ -42,7 +42,7 @@ export function addBlendshapeClip(
   const times = Float32Array.from(keep, (f) => timesSec[f]);
   const input = doc.createAccessor(`${name}.time`).setType('SCALAR').setArray(times).setBuffer(buffer);
   const clip = existing ?? doc.createAnimation(name);
-  if (sound && !existing) clip.setExtras({ sound }); // for engines pairing the clip with its audio
+  if (sound && !existing) clip.setExtras({ sound, soundStart }); // for engines pairing the clip with its audio
   const nodes: string[] = [];
   const meshes = meshesWithShapes(model, shapes);
   const tracks: { node: Node; out: Float32Array; moves: boolean }[] = [];
@@ -93,7 +93,7 @@ export function addFittedBlendshapeClip(model: Model, setup: Setup, rest: ArrayL
     weights.set(driver.update(samples.positions.subarray(3 * J * f, 3 * J * (f + 1)), rest), f * S);
     if (gaze) weights.set(gaze.subarray(f * GAZE_SHAPES.length, (f + 1) * GAZE_SHAPES.length), f * S + D);
   }
-  return addBlendshapeClip(model, samples.timesSec, shapes, weights, name, { step: samples.step, sound: samples.sound });
+  return addBlendshapeClip(model, samples.timesSec, shapes, weights, name, { step: samples.step, sound: samples.sound, soundStart: samples.soundStart });
 }
 
 /**
