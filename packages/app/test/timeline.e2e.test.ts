@@ -811,29 +811,36 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       const wav = makeWav(2, (t) => (syllables.some(([a, b]) => t >= a && t < b) ? 0.7 * Math.sin(2 * Math.PI * 220 * t) : 0));
       await p.setInputFiles('#tl-upload', { name: 'syllables.wav', mimeType: 'audio/wav', buffer: wav });
       await p.waitForFunction(() => (window as any).sketchExpress.getAudio());
+      // The line starts 0.2 s into the scene (six frames later): the angry key at 0 s stays before it.
+      const lag = 0.2;
+      await p.focus('#tl-track');
+      for (let i = 0; i < 6; i++) await p.keyboard.press('Alt+ArrowRight');
+      expect((await papi<{ startSec: number }>('getAudio')).startSec).toBeCloseTo(lag, 6);
       await p.click('#tl-audio-lipsync');
       const anim = await papi<AnimationJson>('getAnimation');
       const messages = await papi<{ kind: string; text: string }[]>('messages');
       const note = messages.find((m) => m.text.startsWith('Lip sync from syllables.wav'));
-      expect(note?.text, JSON.stringify(messages)).toBe(`Lip sync from syllables.wav: ${anim.keys.length} keys of the jaw and lips over 2.00 s (replacing 1 key there; the brows and eyes keep their motion). Undo takes them back.`);
-      expect(anim.keys.length).toBeGreaterThanOrEqual(6);
-      expect(anim.keys.length, 'reduced: far fewer keys than the 61 frames').toBeLessThan(40);
+      const synced = anim.keys.length - 1;
+      expect(note?.text, JSON.stringify(messages)).toBe(`Lip sync from syllables.wav: ${synced} keys of the jaw and lips over 2.00 s. Undo takes them back.`);
+      expect(anim.keys.map((k) => k.time).slice(0, 2)).toEqual([0, lag]);
+      expect(synced).toBeGreaterThanOrEqual(6);
+      expect(synced, 'reduced: far fewer keys than the 61 frames').toBeLessThan(40);
       for (const k of anim.keys) expect(k.pose.canvases.browL, `the brow at ${k.time} s`).toEqual(angry.browL);
       const report: string[] = [];
-      for (const [a, b] of syllables) {
+      for (const [a, b] of syllables.map(([s, e]) => [s + lag, e + lag])) {
         await papi('setTime', (a + b) / 2);
         const open = await jaws();
         for (const n of Object.keys(open)) expect(open[n] - restJaw[n], `${n}: the jaw opens at ${(a + b) / 2} s`).toBeLessThan(-0.008);
         report.push(`${(a + b) / 2} s: ${((open.main - restJaw.main) * 1000).toFixed(1)} mm`);
       }
-      for (const t of [0.1, 0.65, 1.2, 1.9]) {
+      for (const t of [0.1, 0.65, 1.2, 1.9].map((x) => x + lag)) {
         await papi('setTime', t);
         const shut = await jaws();
         for (const n of Object.keys(shut)) expect(Math.abs(shut[n] - restJaw[n]), `${n}: the jaw is closed at ${t} s`).toBeLessThan(0.0025);
         report.push(`${t} s: ${((shut.main - restJaw.main) * 1000).toFixed(1)} mm`);
       }
       console.log(`lip sync, ${anim.keys.length} keys; the main jaw from rest: ${report.join(', ')}`);
-      await papi('setTime', 0.9);
+      await papi('setTime', 0.9 + lag);
       await p.screenshot({ path: join(out, 'timeline-16-lip-sync.png') });
       await papi('undo');
       expect((await papi<AnimationJson>('getAnimation')).keys.map((k) => k.time)).toEqual([0]);
