@@ -738,6 +738,12 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect((await papi<{ startSec: number }>('getAudio'))!.startSec, 'a new sound starts at 0 s').toBe(0);
       await p.focus('#tl-track');
       for (let i = 0; i < 3; i++) await p.keyboard.press('Alt+ArrowRight');
+      // stored (the write is asynchronous: a reload right away could still find the one before)
+      const storedStart = () => p.evaluate(() => new Promise<number | undefined>((ok) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get('audio'); g.onsuccess = () => { req.result.close(); ok(g.result?.startSec); }; };
+      }));
+      await expect.poll(storedStart).toBeCloseTo(0.1, 5);
 
       // Reload: the sound comes back from IndexedDB.
       await p.reload();
@@ -783,9 +789,13 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.click('#tl-audio-remove');
       expect(await papi<Audio>('getAudio')).toBeNull();
       expect(await p.locator('#tl-track').evaluate((el) => el.classList.contains('has-audio'))).toBe(false);
+      const stored = () => p.evaluate(() => new Promise<boolean>((ok) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get('audio'); g.onsuccess = () => { req.result.close(); ok(g.result !== undefined); }; };
+      }));
+      await expect.poll(stored, 'the stored copy is deleted').toBe(false);
       await p.reload();
       await open(p);
-      await p.waitForTimeout(300);
       expect(await papi<Audio>('getAudio')).toBeNull();
       expect(perrors).toEqual([]);
     } finally {
