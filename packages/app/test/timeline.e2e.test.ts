@@ -793,7 +793,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
         const req = indexedDB.open('sketch-express', 1);
         req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get('audio'); g.onsuccess = () => { req.result.close(); ok(g.result !== undefined); }; };
       }));
-      await expect.poll(stored, 'the stored copy is deleted').toBe(false);
+      await expect.poll(stored, { message: 'the stored copy is deleted' }).toBe(false);
       await p.reload();
       await open(p);
       expect(await papi<Audio>('getAudio')).toBeNull();
