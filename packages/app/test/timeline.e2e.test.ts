@@ -641,6 +641,11 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     try {
       type Audio = { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
       const messages = () => papi<{ kind: string; text: string }[]>('messages');
+      /** The sound's record in IndexedDB (its start time), or null when there is none. */
+      const storedAudio = () => p.evaluate(() => new Promise<{ startSec?: number } | null>((ok) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get('audio'); g.onsuccess = () => { req.result.close(); ok(g.result ? { startSec: g.result.startSec } : null); }; };
+      }));
       // A "line": silence, a tone from 0.8 s to 1.8 s, silence, 3 s in all (longer than the 2 s timeline).
       await p.setInputFiles('#tl-upload', { name: 'line01.wav', mimeType: 'audio/wav', buffer: toneBurst(3, 0.8, 1.8) });
       await p.waitForFunction(() => (window as any).sketchExpress.getAudio());
@@ -739,11 +744,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.focus('#tl-track');
       for (let i = 0; i < 3; i++) await p.keyboard.press('Alt+ArrowRight');
       // stored (the write is asynchronous: a reload right away could still find the one before)
-      const storedStart = () => p.evaluate(() => new Promise<number | undefined>((ok) => {
-        const req = indexedDB.open('sketch-express', 1);
-        req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get('audio'); g.onsuccess = () => { req.result.close(); ok(g.result?.startSec); }; };
-      }));
-      await expect.poll(storedStart).toBeCloseTo(0.1, 5);
+      await expect.poll(async () => (await storedAudio())?.startSec).toBeCloseTo(0.1, 5);
 
       // Reload: the sound comes back from IndexedDB.
       await p.reload();
@@ -789,11 +790,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.click('#tl-audio-remove');
       expect(await papi<Audio>('getAudio')).toBeNull();
       expect(await p.locator('#tl-track').evaluate((el) => el.classList.contains('has-audio'))).toBe(false);
-      const stored = () => p.evaluate(() => new Promise<boolean>((ok) => {
-        const req = indexedDB.open('sketch-express', 1);
-        req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get('audio'); g.onsuccess = () => { req.result.close(); ok(g.result !== undefined); }; };
-      }));
-      await expect.poll(stored, { message: 'the stored copy is deleted' }).toBe(false);
+      await expect.poll(storedAudio, { message: 'the stored copy is deleted' }).toBeNull();
       await p.reload();
       await open(p);
       expect(await papi<Audio>('getAudio')).toBeNull();
