@@ -190,6 +190,7 @@ export class App {
       cancel: () => { this.live.clear(); this.syncAll(); },
     });
     this.gazePad = new GazePad($('drawing-window'), { getGaze: () => this.currentGaze(), setGaze: (g, live) => this.setGaze(g, live) });
+    this.drawing.onView = () => this.viewChanged();
     this.bindControls();
     this.timeline = new Timeline(this.timelineHost(), $('timeline'), document.getElementById('onion') as HTMLCanvasElement | null);
     this.useCharacter(first);
@@ -336,14 +337,57 @@ export class App {
 
   private renderFacePicture(): void {
     const { width, height } = this.main.setup.drawingWindow;
-    const k = Math.min(2, this.drawing.pixelScale);
+    // Zoomed in, only the part shown is rendered, at the resolution it is shown.
+    const view = this.drawing.viewRect;
+    const k = this.pictureResolution();
     this.pictureScale = k;
-    const picture = this.stage.snapshot([this.main.root], fitFrontCamera(this.main), Math.max(64, Math.round(width * k)), Math.max(64, Math.round(height * k)), 0xe9e6e0);
+    const camera = fitFrontCamera(this.main);
+    if (view.width < width - 1e-6) {
+      camera.setViewOffset(width, height, view.x, view.y, view.width, view.height);
+      camera.updateProjectionMatrix();
+    }
+    const picture = this.stage.snapshot([this.main.root], camera, Math.max(64, Math.round(view.width * k)), Math.max(64, Math.round(view.height * k)), 0xe9e6e0);
     picture.className = 'face-image';
     picture.id = 'face-image';
     picture.setAttribute('role', 'img');
     picture.setAttribute('aria-label', `Front view of ${this.main.entry.name} at rest`);
     $('face-image').replaceWith(picture);
+    this.drawing.setPicture(picture, view);
+  }
+
+  /**
+   * Picture pixels per drawing-window px: the screen's, but at most 2 per px of the whole window
+   * (so a zoomed picture of a part has at most the pixels of the whole one).
+   */
+  private pictureResolution(): number {
+    return Math.min(2 * this.drawing.zoom, this.drawing.pixelScale);
+  }
+
+  /**
+   * A sharper or another part of the picture is wanted (the window grew, the view zoomed or
+   * panned): rendered at rest once the user pauses, never in the middle of a stroke.
+   */
+  private schedulePicture(delayMs: number): void {
+    clearTimeout(this.pictureTimer);
+    this.pictureTimer = window.setTimeout(() => {
+      if (this.drawing.drawing) { this.schedulePicture(delayMs); return; }
+      applyRest(this.main);
+      this.renderFacePicture();
+      applyPositions(this.main, this.main.solver.positions);
+      applyGaze(this.main, this.currentGaze());
+      this.faceDirty = true;
+    }, delayMs);
+  }
+
+  /** The drawing window zoomed or panned. */
+  private viewChanged(): void {
+    this.schedulePicture(120);
+    this.timeline?.redrawOnion();
+    this.gazePad.conceal(this.drawing.zoom > 1 + 1e-6);
+    const b = $('zoom-canvas');
+    const zoomed = this.drawing.zoom > 1 + 1e-6;
+    b.setAttribute('aria-pressed', String(zoomed));
+    b.textContent = zoomed ? 'Show all' : 'Zoom';
   }
 
   async setCharacter(name: string): Promise<void> {
@@ -874,16 +918,7 @@ export class App {
 
   private resize(): void {
     // The drawing window grew well past the picture's resolution: render a sharper one at rest.
-    if (this.drawing && this.pictureScale && Math.min(2, this.drawing.pixelScale) > this.pictureScale * 1.25) {
-      clearTimeout(this.pictureTimer);
-      this.pictureTimer = window.setTimeout(() => {
-        if (this.drawing.drawing) return;
-        applyRest(this.main);
-        this.renderFacePicture();
-        applyPositions(this.main, this.main.solver.positions);
-        applyGaze(this.main, this.currentGaze());
-      }, 300);
-    }
+    if (this.drawing && this.pictureScale && this.pictureResolution() > this.pictureScale * 1.25) this.schedulePicture(300);
     this.stage.renderer.setSize(Math.max(1, window.innerWidth), Math.max(1, window.innerHeight), false);
     const fv = $('face-view').getBoundingClientRect();
     this.faceCamera.aspect = Math.max(1, fv.width) / Math.max(1, fv.height);
@@ -1075,6 +1110,7 @@ export class App {
 
     const help = $('help') as HTMLDialogElement;
     button('help-button', () => help.showModal());
+    button('zoom-canvas', () => this.drawing.toggleZoom());
     window.addEventListener('keydown', (e) => {
       const typing = e.target instanceof HTMLInputElement && e.target.type === 'text';
       const inControl = e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement;
@@ -1084,6 +1120,7 @@ export class App {
       else if (!mod && !inControl && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
       else if (!mod && !typing && e.key === '?') { e.preventDefault(); help.showModal(); }
       else if (!mod && !typing && e.shiftKey && (e.key === 'F' || e.key === 'f')) { e.preventDefault(); this.flipFace(); }
+      else if (!mod && !e.altKey && !e.shiftKey && (e.key === 'z' || e.key === 'Z') && !typesText(e.target) && !document.querySelector('dialog[open]')) { e.preventDefault(); this.drawing.toggleZoom(); }
       else if (!mod && !e.altKey && /^[1-9]$/.test(e.key) && !typesText(e.target) && !document.querySelector('dialog[open]')) {
         const p = this.starterPoses.byDigit(Number(e.key));
         if (p) { e.preventDefault(); this.applyStarter(p); }
@@ -1207,6 +1244,15 @@ export class App {
   get faceViewCamera(): THREE.PerspectiveCamera { return this.faceCamera; }
   invalidateFace(): void { this.faceDirty = true; }
   invalidateDrawing(): void { this.drawing.invalidate(); }
+  drawingView(): { x: number; y: number; width: number; height: number; zoom: number; following: boolean } {
+    return { ...this.drawing.viewRect, zoom: this.drawing.zoom, following: this.drawing.focused };
+  }
+
+  /** The wizard places canvases on the whole drawing window: zoom is off while it is open. */
+  lockDrawingView(locked: boolean): void {
+    this.drawing.lockedView = locked;
+    ($('zoom-canvas') as HTMLButtonElement).disabled = locked;
+  }
   selectCanvas(id: string): void { this.select(id); }
 
   /** Adds an imported character, by default as the main one; the strokes stay (they are normalised). */
@@ -1334,6 +1380,7 @@ export class App {
       editAnimation: (fn) => this.edit((d) => fn(d.animation ??= emptyAnimation())),
       currentPose: (name) => this.getPose(name),
       showOnionGaze: (prev, next) => this.gazePad.showGhosts(prev, next),
+      drawingView: () => this.drawing.viewRect,
       mouthShapes: () => this.mouthShapes(),
       showPose: (pose, sampleFor) => {
         if (this.live.size || this.drawing.drawing || this.pending) return false;

@@ -10,6 +10,8 @@ export interface SketchExpressApi {
   castReady: Promise<void>;
   getCanvases(): { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }[];
   getJointPositions(characterName?: string): Record<string, [number, number, number]>;
+  /** The part of the drawing window shown (drawing-window px), its zoom, and whether it follows the selected canvas. */
+  getDrawingView(): { x: number; y: number; width: number; height: number; zoom: number; following: boolean };
   /** A head posed by blendshapes: its fitted morph weights by name ({} for a bone rig). */
   getBlendshapeWeights(characterName?: string): Record<string, number>;
   /** The eye blendshape weights (eyeLook*) a character shows for the gaze ({} without eye shapes). */
@@ -73,6 +75,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     castReady: app.castReady,
     getCanvases: () => app.canvasesInfo(),
     getJointPositions: (name) => app.jointPositions(name),
+    getDrawingView: () => app.drawingView(),
     getBlendshapeWeights: (name) => app.blendshapeWeights(name),
     getGazeWeights: (name) => app.gazeWeights(name),
     setGaze: (g) => app.setGaze(g, false),

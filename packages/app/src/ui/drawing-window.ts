@@ -1,6 +1,7 @@
 import { getStroke } from 'perfect-freehand';
 import { interpolateNurbs, sampleNurbs, type Canvas, type Setup } from '@sketch-express/core';
 import { mergePartialStroke } from './merge-partial-stroke.ts';
+import { focusView, fullView, panView, viewZoom, zoomViewAt, type DrawingView } from './drawing-view.ts';
 
 /** What the drawing window shows; supplied by the app, read every frame. */
 export interface DrawingModel {
@@ -36,7 +37,8 @@ interface Ink { x: number[]; y: number[]; p: number[] }
 
 type Gesture =
   | { kind: 'stroke'; pointerId: number; canvas: Canvas; ink: Ink; old: Float64Array | null; start: number; simulate: boolean }
-  | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array };
+  | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array }
+  | { kind: 'pan'; pointerId: number; clientX: number; clientY: number };
 
 /**
  * The paper's drawing window: labelled canvases over a picture of the face. Renders the strokes
@@ -45,10 +47,27 @@ type Gesture =
  * focused): [ and ] pick an edit point of the selected canvas, { and } the canvas, the arrow keys
  * move the point (Shift: further) as a drag would, starting from the rest curve on an undrawn
  * canvas, and Escape takes back the move not yet released.
+ *
+ * Zoom (ui/drawing-view.ts): `toggleZoom` shows the selected canvas as large as fits, and follows
+ * the selection while on; the wheel zooms at the cursor, a right- or middle-button drag pans. The
+ * frame keeps its size; everything drawn, the labels, the picture and the input go through the view.
  */
 export class DrawingWindow {
   private readonly ctx: CanvasRenderingContext2D;
-  private scale = 1; // CSS px per drawing-window px
+  private scale = 1; // CSS px per drawing-window px, zoom included
+  private fit = 1; // CSS px per drawing-window px of the whole window (zoom 1)
+  private view: DrawingView = { x: 0, y: 0, width: 1, height: 1 };
+  /** The drawing-window size the view is for (null: not laid out yet). */
+  private viewFor: { width: number; height: number } | null = null;
+  /** The view follows the selected canvas (zoomed to it), and which one it shows now. */
+  private focusMode = false;
+  private focusedId = '';
+  /** The setup wizard places canvases on the whole window: no zoom meanwhile. */
+  private locked = false;
+  /** The face picture and the view it was rendered for (placed under the current view). */
+  private picture: { el: HTMLElement; view: DrawingView } | null = null;
+  /** Called after the view changed (zoom or pan). */
+  onView: (() => void) | null = null;
   private dpr = 1;
   private gesture: Gesture | null = null;
   private dirty = true;
@@ -79,6 +98,7 @@ export class DrawingWindow {
     ink.addEventListener('pointercancel', (e) => this.cancel(e));
     ink.addEventListener('lostpointercapture', (e) => { if (this.gesture && this.gesture.pointerId === e.pointerId) this.cancel(e); });
     ink.addEventListener('contextmenu', (e) => e.preventDefault());
+    ink.addEventListener('wheel', (e) => this.wheel(e), { passive: false });
     ink.tabIndex = 0;
     ink.addEventListener('keydown', (e) => this.keyDown(e));
     ink.addEventListener('keyup', (e) => { if (e.key.startsWith('Arrow')) this.finishKeyEdit(); });
@@ -161,23 +181,118 @@ export class DrawingWindow {
 
   /** Fits the drawing window into its host, keeping the setup's aspect ratio. */
   layout(): void {
-    const { width, height } = this.model.setup.drawingWindow;
+    const win = this.model.setup.drawingWindow;
+    const { width, height } = win;
     const box = this.host.getBoundingClientRect();
-    this.scale = Math.max(0.1, Math.min(box.width / width, box.height / height));
+    this.fit = Math.max(0.1, Math.min(box.width / width, box.height / height));
     this.dpr = Math.min(window.devicePixelRatio || 1, 2);
-    this.frame.style.width = `${width * this.scale}px`;
-    this.frame.style.height = `${height * this.scale}px`;
-    this.ink.width = Math.round(width * this.scale * this.dpr);
-    this.ink.height = Math.round(height * this.scale * this.dpr);
+    this.frame.style.width = `${width * this.fit}px`;
+    this.frame.style.height = `${height * this.fit}px`;
+    this.ink.width = Math.round(width * this.fit * this.dpr);
+    this.ink.height = Math.round(height * this.fit * this.dpr);
+    // Another window size (another setup): back to the whole window.
+    if (!this.viewFor || this.viewFor.width !== width || this.viewFor.height !== height) {
+      this.view = fullView(win);
+      this.viewFor = { width, height };
+    }
+    if (this.focusMode) this.view = this.focusedView(this.model.selected) ?? this.view;
+    this.scale = this.fit * viewZoom(this.view, win);
     this.placeLabels();
+    this.placePicture();
     this.dirty = true;
     this.draw();
   }
 
-  /** Page CSS px rectangle of a canvas (for the test API). */
+  /** Page CSS px rectangle of a canvas (for the test API), as it is shown now (zoomed or not). */
   pageRect(c: Canvas): { x: number; y: number; width: number; height: number } {
     const r = this.ink.getBoundingClientRect();
-    return { x: r.left + window.scrollX + c.x * this.scale, y: r.top + window.scrollY + c.y * this.scale, width: c.width * this.scale, height: c.height * this.scale };
+    const v = this.view;
+    return { x: r.left + window.scrollX + (c.x - v.x) * this.scale, y: r.top + window.scrollY + (c.y - v.y) * this.scale, width: c.width * this.scale, height: c.height * this.scale };
+  }
+
+  // ---- zoom ----------------------------------------------------------------------------------
+
+  /** The part of the drawing window shown (drawing-window px). */
+  get viewRect(): DrawingView { return { ...this.view }; }
+
+  /** How many times the view magnifies the drawing window (1: all of it). */
+  get zoom(): number { return viewZoom(this.view, this.model.setup.drawingWindow); }
+
+  /** True while the view follows the selected canvas. */
+  get focused(): boolean { return this.focusMode; }
+
+  /** Zoomed (in any way): back to the whole window; else zoom to the selected canvas and follow the selection. */
+  toggleZoom(): void {
+    if (this.zoom > 1 + 1e-6 || this.focusMode) this.showAll();
+    else this.focusSelected();
+  }
+
+  /** Zooms to the selected canvas, and keeps following the selection until `showAll`. */
+  focusSelected(): void {
+    if (this.locked) return;
+    const v = this.focusedView(this.model.selected);
+    if (!v) return;
+    this.focusMode = true;
+    this.setView(v);
+  }
+
+  showAll(): void {
+    this.focusMode = false;
+    this.setView(fullView(this.model.setup.drawingWindow));
+  }
+
+  /** While locked (the setup wizard), the whole window shows and zooming is off. */
+  set lockedView(locked: boolean) {
+    this.locked = locked;
+    if (locked && (this.zoom > 1 + 1e-6 || this.focusMode)) this.showAll();
+  }
+
+  /**
+   * The face picture now under the canvases, rendered for `view` (drawing-window px): placed
+   * under the current view, stretched if the view has changed since (until a new one comes).
+   */
+  setPicture(el: HTMLElement, view: DrawingView): void {
+    this.picture = { el, view: { ...view } };
+    this.placePicture();
+  }
+
+  private focusedView(id: string): DrawingView | null {
+    const c = this.model.setup.canvases.find((k) => k.id === id);
+    this.focusedId = id;
+    return c ? focusView(c, this.model.setup.drawingWindow) : null;
+  }
+
+  private setView(v: DrawingView): void {
+    const win = this.model.setup.drawingWindow;
+    const same = Math.abs(v.x - this.view.x) < 1e-9 && Math.abs(v.y - this.view.y) < 1e-9 && Math.abs(v.width - this.view.width) < 1e-9;
+    this.view = v;
+    this.scale = this.fit * viewZoom(v, win);
+    this.placeLabels();
+    this.placePicture();
+    this.dirty = true;
+    if (!same) this.onView?.();
+  }
+
+  private placePicture(): void {
+    if (!this.picture) return;
+    const { el, view: pv } = this.picture;
+    const v = this.view;
+    Object.assign(el.style, {
+      left: `${(pv.x - v.x) * this.scale}px`, top: `${(pv.y - v.y) * this.scale}px`,
+      width: `${pv.width * this.scale}px`, height: `${pv.height * this.scale}px`,
+    });
+  }
+
+  private wheel(e: WheelEvent): void {
+    if (this.locked || this.gesture) return;
+    const step = e.deltaMode === 1 ? 0.05 : e.deltaMode === 2 ? 1 : 0.0025;
+    const factor = Math.exp(-e.deltaY * step);
+    // Zoomed all the way out, scrolling down leaves the page to scroll.
+    if (factor < 1 && this.zoom <= 1 + 1e-6) return;
+    e.preventDefault();
+    const [x, y] = this.toWindow(e);
+    this.focusMode = false;
+    this.setView(zoomViewAt(this.view, this.model.setup.drawingWindow, factor, x, y));
   }
 
   private placeLabels(): void {
@@ -203,8 +318,8 @@ export class DrawingWindow {
       // Not while a stroke is drawn: a label jumping corners under the pen distracts.
       if (!this.drawing || !this.labelCorner.has(c.id)) this.labelCorner.set(c.id, this.labelCornerFor(c, w, h));
       const corner = this.labelCorner.get(c.id)!;
-      el.style.left = `${(corner & 1 ? c.x + c.width - w : c.x) * this.scale}px`;
-      el.style.top = `${(corner & 2 ? c.y + c.height - h : c.y) * this.scale}px`;
+      el.style.left = `${(corner & 1 ? c.x + c.width - w - this.view.x : c.x - this.view.x) * this.scale}px`;
+      el.style.top = `${(corner & 2 ? c.y + c.height - h - this.view.y : c.y - this.view.y) * this.scale}px`;
       el.dataset.corner = String(corner);
       el.classList.toggle('selected', c.id === this.model.selected);
     }
@@ -250,9 +365,9 @@ export class DrawingWindow {
 
   // ---- input ---------------------------------------------------------------------------------
 
-  private toWindow(e: PointerEvent): [number, number] {
+  private toWindow(e: MouseEvent): [number, number] {
     const r = this.ink.getBoundingClientRect();
-    return [(e.clientX - r.left) / this.scale, (e.clientY - r.top) / this.scale];
+    return [this.view.x + (e.clientX - r.left) / this.scale, this.view.y + (e.clientY - r.top) / this.scale];
   }
 
   private canvasAt(x: number, y: number): Canvas | null {
@@ -286,7 +401,17 @@ export class DrawingWindow {
   }
 
   private down(e: PointerEvent): void {
-    if (this.gesture || (e.pointerType === 'mouse' && e.button !== 0)) return;
+    if (this.gesture) return;
+    if (e.pointerType === 'mouse' && e.button !== 0) {
+      // Right or middle button: pans a zoomed view.
+      if ((e.button === 1 || e.button === 2) && this.zoom > 1 + 1e-6) {
+        this.gesture = { kind: 'pan', pointerId: e.pointerId, clientX: e.clientX, clientY: e.clientY };
+        this.ink.style.cursor = 'move';
+        this.capture(e);
+        e.preventDefault();
+      }
+      return;
+    }
     const [x, y] = this.toWindow(e);
     const g = this.grab(x, y);
     if (g) {
@@ -305,13 +430,17 @@ export class DrawingWindow {
       this.on.select(c.id);
       this.addPoint(x, y, e.pressure);
     }
+    this.capture(e);
+    e.preventDefault();
+    this.dirty = true;
+  }
+
+  private capture(e: PointerEvent): void {
     try {
       this.ink.setPointerCapture(e.pointerId);
     } catch {
-      // Synthetic events (automation) have no active pointer to capture; the stroke still works.
+      // Synthetic events (automation) have no active pointer to capture; the gesture still works.
     }
-    e.preventDefault();
-    this.dirty = true;
   }
 
   private addPoint(x: number, y: number, pressure: number): void {
@@ -335,6 +464,15 @@ export class DrawingWindow {
       return;
     }
     if (g.pointerId !== e.pointerId) return;
+    if (g.kind === 'pan') {
+      const dx = (g.clientX - e.clientX) / this.scale;
+      const dy = (g.clientY - e.clientY) / this.scale;
+      g.clientX = e.clientX;
+      g.clientY = e.clientY;
+      this.focusMode = false;
+      this.setView(panView(this.view, this.model.setup.drawingWindow, dx, dy));
+      return;
+    }
     if (g.kind === 'stroke') {
       // High-rate pens deliver several samples per event: keep them all for the stroke's shape.
       const events = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
@@ -358,6 +496,10 @@ export class DrawingWindow {
     const g = this.gesture;
     if (!g || g.pointerId !== e.pointerId) return;
     this.gesture = null;
+    if (g.kind === 'pan') {
+      this.ink.style.cursor = 'crosshair';
+      return;
+    }
     if (g.kind === 'stroke') {
       if (g.ink.x.length >= 2) {
         const { polyline, partial } = this.polyline(g);
@@ -375,7 +517,7 @@ export class DrawingWindow {
     const g = this.gesture;
     if (!g || g.pointerId !== e.pointerId) return;
     this.gesture = null;
-    this.on.cancel(g.canvas.id);
+    if (g.kind !== 'pan') this.on.cancel(g.canvas.id);
     this.dirty = true;
   }
 
@@ -402,13 +544,18 @@ export class DrawingWindow {
 
   /** Redraws when something changed; call once per animation frame. */
   draw(): void {
+    // Following the selection: another canvas selected (and no gesture under way) → zoom to it.
+    if (this.focusMode && !this.gesture && this.model.selected !== this.focusedId) {
+      const v = this.focusedView(this.model.selected);
+      if (v) this.setView(v);
+    }
     if (!this.dirty) return;
     this.dirty = false;
     const ctx = this.ctx;
     const k = this.scale * this.dpr;
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.clearRect(0, 0, this.ink.width, this.ink.height);
-    ctx.setTransform(k, 0, 0, k, 0, 0);
+    ctx.setTransform(k, 0, 0, k, -this.view.x * k, -this.view.y * k);
     const px = 1 / this.scale; // one CSS pixel in drawing-window units
     this.placeLabels();
     for (const c of this.model.setup.canvases) {

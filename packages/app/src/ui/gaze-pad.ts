@@ -101,6 +101,11 @@ export class GazePad {
     this.refresh();
   }
 
+  /** Hides the pad while the drawing window is zoomed in (it would cover the enlarged canvas). */
+  conceal(on: boolean): void {
+    this.el.style.visibility = on ? 'hidden' : '';
+  }
+
   /** Moves the dot to the current gaze. */
   refresh(): void {
     const g = this.host.getGaze() ?? [0, 0];

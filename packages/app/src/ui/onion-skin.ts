@@ -1,4 +1,5 @@
 import { interpolateNurbs, sampleNurbs, type Pose, type Setup } from '@sketch-express/core';
+import type { DrawingView } from './drawing-view.ts';
 
 const SAMPLES = 64;
 /** Previous key warm, next key cool: the usual onion-skin convention. */
@@ -12,7 +13,8 @@ export class OnionSkin {
   private readonly ctx: CanvasRenderingContext2D;
   private last: { setup: Setup; prev: Pose | null; next: Pose | null } | null = null;
 
-  constructor(private readonly layer: HTMLCanvasElement) {
+  /** `view`: the part of the drawing window shown (zoom), null for all of it. */
+  constructor(private readonly layer: HTMLCanvasElement, private readonly view: () => DrawingView | null = () => null) {
     this.ctx = layer.getContext('2d')!;
     new ResizeObserver(() => this.redraw()).observe(layer);
   }
@@ -22,7 +24,7 @@ export class OnionSkin {
     this.redraw();
   }
 
-  private redraw(): void {
+  redraw(): void {
     const layer = this.layer;
     const dpr = Math.min(window.devicePixelRatio || 1, 2);
     const w = Math.max(1, Math.round(layer.clientWidth * dpr));
@@ -33,8 +35,9 @@ export class OnionSkin {
     ctx.clearRect(0, 0, w, h);
     if (!this.last) return;
     const { setup, prev, next } = this.last;
-    const k = w / setup.drawingWindow.width; // device px per drawing-window px
-    ctx.setTransform(k, 0, 0, k, 0, 0);
+    const v = this.view() ?? { x: 0, y: 0, width: setup.drawingWindow.width };
+    const k = w / v.width; // device px per drawing-window px
+    ctx.setTransform(k, 0, 0, k, -v.x * k, -v.y * k);
     const px = dpr / k;
     for (const [pose, color] of [[prev, COLORS.prev], [next, COLORS.next]] as const) {
       if (!pose) continue;

@@ -79,6 +79,7 @@ export class SetupWizard {
     $('app').classList.add('setup-mode');
     $('setup-button').setAttribute('aria-pressed', 'true');
     this.adopt(this.app.mainCharacter);
+    this.app.lockDrawingView(true);
     this.frames.show(true);
     this.render();
     this.app.invalidateFace();
@@ -91,6 +92,7 @@ export class SetupWizard {
     $('app').classList.remove('setup-mode');
     $('setup-button').setAttribute('aria-pressed', 'false');
     this.frames.show(false);
+    this.app.lockDrawingView(false);
     this.app.invalidateFace();
     window.dispatchEvent(new Event('resize'));
   }

@@ -34,6 +34,7 @@ import type { BlendshapeChoice, ExportGlbResult } from '../three/export-glb.ts';
 import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
+import type { DrawingView } from './drawing-view.ts';
 import { typesText } from './dom.ts';
 import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
 
@@ -72,6 +73,8 @@ export interface TimelineHost {
   readCapture(text: string, fileName: string, fps: number, options: CaptureChoice): { animation: Animation; note: string };
   /** The reverse: the animation as ARKit blendshape weights per frame (Live Link Face CSV), with a note. */
   writeCapture(animation: Animation): { text: string; note: string };
+  /** The part of the drawing window shown (it may be zoomed), for the onion skin. */
+  drawingView?(): DrawingView;
   /** Onion skin of the gaze: where the previous and next keys look (null: no key, or straight ahead). */
   showOnionGaze?(prev: Gaze | null, next: Gaze | null): void;
   /** The closed (M·B·P) and open (A) mouth shapes fitted to this setup, for lip sync; null when unavailable, with the reason. */
@@ -124,7 +127,7 @@ export class Timeline {
   readonly audio: AudioTrack;
 
   constructor(private readonly host: TimelineHost, private readonly root: HTMLElement, onionLayer: HTMLCanvasElement | null) {
-    this.onionSkin = onionLayer ? new OnionSkin(onionLayer) : null;
+    this.onionSkin = onionLayer ? new OnionSkin(onionLayer, () => host.drawingView?.() ?? null) : null;
     // Drawing while it plays would be overwritten by the next frame: a pen down pauses playback.
     onionLayer?.parentElement?.addEventListener('pointerdown', () => this.pause(), { capture: true });
     this.build();
@@ -1064,6 +1067,11 @@ export class Timeline {
       this.onionSkin.draw(this.host.setup, prev?.pose ?? null, next?.pose ?? null);
       this.host.showOnionGaze?.(prev?.pose.gaze ?? null, next?.pose.gaze ?? null);
     }
+  }
+
+  /** The drawing window zoomed or panned: the onion skin follows. */
+  redrawOnion(): void {
+    this.onionSkin?.redraw();
   }
 }
 

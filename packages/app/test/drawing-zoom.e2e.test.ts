@@ -1,0 +1,162 @@
+// End-to-end: zooming the drawing window (Zoom button / Z, wheel at the cursor, right-drag pan).
+// A stroke drawn on a zoomed canvas must pose the face exactly as the same stroke drawn at zoom 1.
+// Screenshots go to packages/app/test/output/ (not committed).
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Page } from 'playwright-core';
+// @ts-expect-error -- plain JS helper shared with the benchmark
+import { chromiumAvailable } from '../scripts/harness.js';
+import { openApp, type OpenApp } from './open-app.ts';
+import { drawStroke, settle } from './page-strokes.ts';
+
+type Rect = { x: number; y: number; width: number; height: number };
+interface CanvasInfo { id: string; label: string; rect: Rect; jointNames: string[] }
+interface View extends Rect { zoom: number; following: boolean }
+type Joints = Record<string, [number, number, number]>;
+
+const skip = chromiumAvailable() ? '' : 'no /usr/bin/chromium (apt-get install -y chromium)';
+if (skip) console.warn(`drawing zoom e2e tests skipped: ${skip}`);
+const out = join(import.meta.dirname, 'output');
+
+/** A lid closing half way: ends high, middle low. Canvas-relative 0..1. */
+const lidStroke = (u: number): [number, number] => [0.06 + 0.88 * u, 0.35 + 0.45 * Math.sin(Math.PI * u)];
+
+describe.skipIf(!!skip)('drawing window zoom', () => {
+  let app: OpenApp;
+  let page: Page;
+  const api = <T>(fn: string, ...args: unknown[]): Promise<T> =>
+    page.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+  const canvas = async (id: string) => (await api<CanvasInfo[]>('getCanvases')).find((c) => c.id === id)!;
+  const view = () => api<View>('getDrawingView');
+  let lidId = '';
+  let restRect: Rect;
+  let drawnAtZoom1: Joints;
+
+  beforeAll(async () => {
+    app = await openApp();
+    page = app.page;
+    const canvases = await api<CanvasInfo[]>('getCanvases');
+    lidId = canvases.find((c) => /upper.?lid.?l|lid.?upper.?l/i.test(c.id))?.id ?? '';
+    expect(lidId, `a left upper lid canvas among ${canvases.map((c) => c.id).join(', ')}`).not.toBe('');
+  });
+
+  afterAll(async () => {
+    await app?.chrome.close();
+    await app?.server.close();
+  });
+
+  it('starts showing the whole drawing window', async () => {
+    const v = await view();
+    expect(v.zoom).toBe(1);
+    expect(v.following).toBe(false);
+    expect(await page.getAttribute('#zoom-canvas', 'aria-pressed')).toBe('false');
+    restRect = (await canvas(lidId)).rect;
+    await drawStroke(page, { rect: restRect }, lidStroke);
+    drawnAtZoom1 = await api<Joints>('getJointPositions');
+    await page.click('#reset-face');
+    await settle(page);
+  });
+
+  it('Z zooms to the selected canvas and a stroke there poses the face as at zoom 1', async () => {
+    await page.selectOption('#canvas-select', lidId);
+    await page.locator('#ink').focus();
+    await page.keyboard.press('z');
+    await settle(page);
+    const v = await view();
+    expect(v.following).toBe(true);
+    expect(v.zoom).toBeGreaterThan(2.5);
+    expect(await page.getAttribute('#zoom-canvas', 'aria-pressed')).toBe('true');
+    const lid = (await canvas(lidId)).rect;
+    expect(lid.width / restRect.width).toBeCloseTo(v.zoom, 6);
+    // The canvas is shown whole, centred in the drawing window's frame.
+    const frame = (await page.locator('#drawing-window').boundingBox())!;
+    expect(lid.x).toBeGreaterThanOrEqual(frame.x - 1e-6);
+    expect(lid.x + lid.width).toBeLessThanOrEqual(frame.x + frame.width + 1e-6);
+    expect(Math.abs(lid.x + lid.width / 2 - (frame.x + frame.width / 2))).toBeLessThan(frame.width * 0.2);
+
+    await drawStroke(page, { rect: lid }, lidStroke);
+    const pose = await api<{ canvases: Record<string, { editPoints: [number, number][] }> }>('getPose');
+    const ep = pose.canvases[lidId].editPoints;
+    // First and last edit points are the stroke's ends, to the half pixel the zoomed canvas allows.
+    const tol = 1 / lid.width;
+    expect(Math.abs(ep[0][0] - lidStroke(0)[0])).toBeLessThan(tol);
+    expect(Math.abs(ep[0][1] - lidStroke(0)[1])).toBeLessThan(tol);
+    expect(Math.abs(ep[ep.length - 1][0] - lidStroke(1)[0])).toBeLessThan(tol);
+    const joints = await api<Joints>('getJointPositions');
+    let worst = 0;
+    for (const [name, p] of Object.entries(drawnAtZoom1)) worst = Math.max(worst, Math.hypot(...p.map((x, i) => x - joints[name][i])));
+    // At zoom 1 the mouse lands on whole CSS pixels of a ~60 px canvas: that rounding is all that differs.
+    expect(worst).toBeLessThan(0.5e-3);
+    await page.screenshot({ path: join(out, 'zoom-01-lid.png') });
+  });
+
+  it('renders the picture of the zoomed part at screen resolution', async () => {
+    // Until then the whole face's picture is stretched (zoom × the frame wide, blurred); then one of
+    // the part shown replaces it: as wide as the frame, with a pixel per screen pixel.
+    await expect.poll(() => page.evaluate(() => {
+      const img = document.getElementById('face-image') as HTMLCanvasElement;
+      const frame = document.getElementById('drawing-window')!;
+      return Math.abs(img.getBoundingClientRect().width / frame.clientWidth - 1);
+    }), { message: 'the picture is re-rendered for the zoomed view', timeout: 5000 }).toBeLessThan(0.01);
+    const pixels = await page.evaluate(() => (document.getElementById('face-image') as HTMLCanvasElement).width / document.getElementById('drawing-window')!.clientWidth);
+    expect(pixels).toBeGreaterThan(0.95);
+  });
+
+  it('follows the selection to another canvas', async () => {
+    const other = (await api<CanvasInfo[]>('getCanvases')).find((c) => /lower.?lip|lip.?lower/i.test(c.id))!;
+    await page.selectOption('#canvas-select', other.id);
+    await settle(page);
+    const v = await view();
+    expect(v.following).toBe(true);
+    const r = (await canvas(other.id)).rect;
+    const frame = (await page.locator('#drawing-window').boundingBox())!;
+    expect(r.x).toBeGreaterThanOrEqual(frame.x - 1e-6);
+    expect(r.x + r.width).toBeLessThanOrEqual(frame.x + frame.width + 1e-6);
+    expect(r.y + r.height).toBeLessThanOrEqual(frame.y + frame.height + 1e-6);
+  });
+
+  it('the wheel zooms at the cursor, a right-button drag pans', async () => {
+    await page.click('#zoom-canvas'); // show all
+    await settle(page);
+    expect((await view()).zoom).toBe(1);
+    expect((await canvas(lidId)).rect).toEqual(restRect);
+    // The lid's point under the cursor stays there while the wheel zooms in (mouse events land on whole pixels).
+    const c0 = { x: Math.round(restRect.x + restRect.width / 2), y: Math.round(restRect.y + restRect.height / 2) };
+    const f = { x: (c0.x - restRect.x) / restRect.width, y: (c0.y - restRect.y) / restRect.height };
+    await page.mouse.move(c0.x, c0.y);
+    await page.mouse.wheel(0, -300);
+    await settle(page);
+    const v = await view();
+    expect(v.zoom).toBeGreaterThan(1.5);
+    expect(v.following).toBe(false);
+    const r = (await canvas(lidId)).rect;
+    expect(r.x + f.x * r.width).toBeCloseTo(c0.x, 3);
+    expect(r.y + f.y * r.height).toBeCloseTo(c0.y, 3);
+    // Right-drag 30 px to the left: the picture follows the hand (unless an edge stops it).
+    await page.mouse.down({ button: 'right' });
+    await page.mouse.move(c0.x - 30, c0.y, { steps: 4 });
+    await page.mouse.up({ button: 'right' });
+    const moved = (await canvas(lidId)).rect;
+    const after = await view();
+    expect(after.zoom).toBeCloseTo(v.zoom, 9);
+    expect(moved.x - r.x).toBeCloseTo(-30, 3);
+    // The pan drew nothing: the lid still has the stroke drawn above, unchanged.
+    const ep = (await api<{ canvases: Record<string, { editPoints: [number, number][] }> }>('getPose')).canvases[lidId].editPoints;
+    expect(ep[0][0]).toBeCloseTo(lidStroke(0)[0], 1);
+    await page.screenshot({ path: join(out, 'zoom-02-wheel.png') });
+  });
+
+  it('the setup wizard shows the whole window and turns zoom off until it closes', async () => {
+    await api('openSetup');
+    await settle(page);
+    expect((await view()).zoom).toBe(1);
+    expect(await page.isDisabled('#zoom-canvas')).toBe(true);
+    await page.locator('#ink').focus();
+    await page.keyboard.press('z');
+    expect((await view()).zoom).toBe(1);
+    await api('closeSetup');
+    await settle(page);
+    expect(await page.isDisabled('#zoom-canvas')).toBe(false);
+    expect(app.errors).toEqual([]);
+  });
+});
