@@ -146,6 +146,57 @@ describe.skipIf(!!skip)('drawing window zoom', () => {
     await page.screenshot({ path: join(out, 'zoom-02-wheel.png') });
   });
 
+  it('two fingers pinch and pan; the stroke the first finger began is taken back', async () => {
+    if ((await view()).zoom > 1) await page.click('#zoom-canvas');
+    await settle(page);
+    expect((await view()).zoom).toBe(1);
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 5 });
+    const nose = (await api<CanvasInfo[]>('getCanvases')).find((c) => /nose/i.test(c.id))!;
+    const poseBefore = await api<unknown>('getPose');
+    const jointsBefore = await api<Joints>('getJointPositions');
+    const m = { x: Math.round(nose.rect.x + nose.rect.width / 2), y: Math.round(nose.rect.y + nose.rect.height / 2) };
+    const f = { x: (m.x - nose.rect.x) / nose.rect.width, y: (m.y - nose.rect.y) / nose.rect.height };
+    const touch = (type: 'touchStart' | 'touchMove' | 'touchEnd', points: [number, number][]) =>
+      cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+    // One finger starts a stroke on the nose…
+    await touch('touchStart', [[m.x - 20, m.y]]);
+    await touch('touchMove', [[m.x - 16, m.y + 6]]);
+    await touch('touchMove', [[m.x - 12, m.y + 9]]);
+    // …a second lands: that was a pinch, not a stroke. The fingers spread to twice their distance, midpoint kept.
+    await touch('touchStart', [[m.x - 12, m.y + 9], [m.x + 28, m.y + 9]]);
+    const mid = { x: m.x + 8, y: m.y + 9 };
+    for (let i = 1; i <= 5; i++) {
+      const half = 20 * (1 + i / 5);
+      await touch('touchMove', [[mid.x - half, mid.y], [mid.x + half, mid.y]]);
+    }
+    await touch('touchEnd', []);
+    await settle(page);
+    const v = await view();
+    expect(v.zoom).toBeCloseTo(2, 1);
+    expect(v.following).toBe(false);
+    const r = (await canvas(nose.id)).rect;
+    expect(r.width / nose.rect.width).toBeCloseTo(v.zoom, 6);
+    // The point first under the fingers' midpoint is under it still.
+    const fMid = { x: (mid.x - nose.rect.x) / nose.rect.width, y: (mid.y - nose.rect.y) / nose.rect.height };
+    expect(Math.abs(r.x + fMid.x * r.width - mid.x)).toBeLessThan(1.5);
+    expect(Math.abs(r.y + fMid.y * r.height - mid.y)).toBeLessThan(1.5);
+    expect(f.x).toBeGreaterThan(0);
+    // Nothing was drawn: the pose and the face are as before.
+    expect(await api<unknown>('getPose')).toEqual(poseBefore);
+    const jointsAfter = await api<Joints>('getJointPositions');
+    for (const [name, p] of Object.entries(jointsBefore)) expect(jointsAfter[name]).toEqual(p);
+    // One finger alone draws again (on the zoomed nose).
+    const r2 = (await canvas(nose.id)).rect;
+    await touch('touchStart', [[r2.x + r2.width * 0.1, r2.y + r2.height * 0.3]]);
+    for (let i = 1; i <= 8; i++) await touch('touchMove', [[r2.x + r2.width * (0.1 + 0.1 * i), r2.y + r2.height * (0.3 + 0.04 * i)]]);
+    await touch('touchEnd', []);
+    const drawn = await api<{ canvases: Record<string, unknown> }>('getPose');
+    expect(Object.keys(drawn.canvases)).toContain(nose.id);
+    await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: false });
+    await page.screenshot({ path: join(out, 'zoom-03-pinch.png') });
+  });
+
   it('the setup wizard shows the whole window and turns zoom off until it closes', async () => {
     await api('openSetup');
     await settle(page);

@@ -1,7 +1,7 @@
 import { getStroke } from 'perfect-freehand';
 import { interpolateNurbs, sampleNurbs, type Canvas, type Setup } from '@sketch-express/core';
 import { mergePartialStroke } from './merge-partial-stroke.ts';
-import { focusView, fullView, panView, viewZoom, zoomViewAt, type DrawingView } from './drawing-view.ts';
+import { MAX_ZOOM, focusView, fullView, panView, viewAt, viewZoom, zoomViewAt, type DrawingView } from './drawing-view.ts';
 
 /** What the drawing window shows; supplied by the app, read every frame. */
 export interface DrawingModel {
@@ -38,7 +38,8 @@ interface Ink { x: number[]; y: number[]; p: number[] }
 type Gesture =
   | { kind: 'stroke'; pointerId: number; canvas: Canvas; ink: Ink; old: Float64Array | null; start: number; simulate: boolean }
   | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array }
-  | { kind: 'pan'; pointerId: number; clientX: number; clientY: number };
+  | { kind: 'pan'; pointerId: number; clientX: number; clientY: number }
+  | { kind: 'pinch'; pointerId: number; other: number; dist: number; at: [number, number]; zoom: number };
 
 /**
  * The paper's drawing window: labelled canvases over a picture of the face. Renders the strokes
@@ -49,7 +50,8 @@ type Gesture =
  * canvas, and Escape takes back the move not yet released.
  *
  * Zoom (ui/drawing-view.ts): `toggleZoom` shows the selected canvas as large as fits, and follows
- * the selection while on; the wheel zooms at the cursor, a right- or middle-button drag pans. The
+ * the selection while on; the wheel zooms at the cursor, a right- or middle-button drag pans, two
+ * fingers pinch and pan (a second finger takes back the stroke the first one began). The
  * frame keeps its size; everything drawn, the labels, the picture and the input go through the view.
  */
 export class DrawingWindow {
@@ -66,6 +68,8 @@ export class DrawingWindow {
   private locked = false;
   /** The face picture and the view it was rendered for (placed under the current view). */
   private picture: { el: HTMLElement; view: DrawingView } | null = null;
+  /** Touch pointers down on the ink, client px (two make a pinch). */
+  private touches = new Map<number, [number, number]>();
   /** Called after the view changed (zoom or pan). */
   onView: (() => void) | null = null;
   private dpr = 1;
@@ -96,7 +100,11 @@ export class DrawingWindow {
     ink.addEventListener('pointermove', (e) => this.move(e));
     ink.addEventListener('pointerup', (e) => this.up(e));
     ink.addEventListener('pointercancel', (e) => this.cancel(e));
-    ink.addEventListener('lostpointercapture', (e) => { if (this.gesture && this.gesture.pointerId === e.pointerId) this.cancel(e); });
+    ink.addEventListener('lostpointercapture', (e) => {
+      const g = this.gesture;
+      if (g && (g.pointerId === e.pointerId || (g.kind === 'pinch' && g.other === e.pointerId))) this.cancel(e);
+      this.touches.delete(e.pointerId);
+    });
     ink.addEventListener('contextmenu', (e) => e.preventDefault());
     ink.addEventListener('wheel', (e) => this.wheel(e), { passive: false });
     ink.tabIndex = 0;
@@ -401,6 +409,14 @@ export class DrawingWindow {
   }
 
   private down(e: PointerEvent): void {
+    if (e.pointerType === 'touch') {
+      this.touches.set(e.pointerId, [e.clientX, e.clientY]);
+      this.capture(e); // its pointerup comes back here wherever the finger leaves
+      if (this.touches.size === 2 && !this.locked && (!this.gesture || this.touches.has(this.gesture.pointerId))) {
+        this.startPinch(e);
+        return;
+      }
+    }
     if (this.gesture) return;
     if (e.pointerType === 'mouse' && e.button !== 0) {
       // Right or middle button: pans a zoomed view.
@@ -435,6 +451,43 @@ export class DrawingWindow {
     this.dirty = true;
   }
 
+  /**
+   * A second finger: whatever the first one began (a stroke, a drag) is taken back, and the two
+   * pinch (zoom about their midpoint) and pan (the midpoint moves the face with it).
+   */
+  private startPinch(e: PointerEvent): void {
+    const g = this.gesture;
+    if (g && g.kind !== 'pan' && g.kind !== 'pinch') this.on.cancel(g.canvas.id);
+    const [a, b] = [...this.touches.keys()];
+    const [pa, pb] = [this.touches.get(a)!, this.touches.get(b)!];
+    const r = this.ink.getBoundingClientRect();
+    const mid = [(pa[0] + pb[0]) / 2, (pa[1] + pb[1]) / 2];
+    this.gesture = {
+      kind: 'pinch', pointerId: a, other: b, dist: Math.max(1, Math.hypot(pa[0] - pb[0], pa[1] - pb[1])),
+      at: [this.view.x + (mid[0] - r.left) / this.scale, this.view.y + (mid[1] - r.top) / this.scale], zoom: this.zoom,
+    };
+    this.focusMode = false;
+    this.capture(e);
+    e.preventDefault();
+    this.dirty = true;
+  }
+
+  private pinchMove(g: Extract<Gesture, { kind: 'pinch' }>): void {
+    const pa = this.touches.get(g.pointerId);
+    const pb = this.touches.get(g.other);
+    if (!pa || !pb) return;
+    const win = this.model.setup.drawingWindow;
+    const r = this.ink.getBoundingClientRect();
+    const zoom = Math.min(MAX_ZOOM, Math.max(1, (g.zoom * Math.hypot(pa[0] - pb[0], pa[1] - pb[1])) / g.dist));
+    const scale = this.fit * zoom;
+    // The drawing-window point first under the fingers' midpoint stays under it.
+    const x = g.at[0] - ((pa[0] + pb[0]) / 2 - r.left) / scale;
+    const y = g.at[1] - ((pa[1] + pb[1]) / 2 - r.top) / scale;
+    const w = win.width / zoom;
+    const h = win.height / zoom;
+    this.setView(viewAt(win, zoom, x + w / 2, y + h / 2));
+  }
+
   private capture(e: PointerEvent): void {
     try {
       this.ink.setPointerCapture(e.pointerId);
@@ -454,6 +507,7 @@ export class DrawingWindow {
   }
 
   private move(e: PointerEvent): void {
+    if (this.touches.has(e.pointerId)) this.touches.set(e.pointerId, [e.clientX, e.clientY]);
     const g = this.gesture;
     if (!g) {
       // Hovering a handle shows that it can be dragged.
@@ -461,6 +515,10 @@ export class DrawingWindow {
         const [x, y] = this.toWindow(e);
         this.ink.style.cursor = this.grab(x, y) ? 'grab' : 'crosshair';
       }
+      return;
+    }
+    if (g.kind === 'pinch') {
+      if (e.pointerId === g.pointerId || e.pointerId === g.other) this.pinchMove(g);
       return;
     }
     if (g.pointerId !== e.pointerId) return;
@@ -493,7 +551,10 @@ export class DrawingWindow {
   }
 
   private up(e: PointerEvent): void {
+    this.touches.delete(e.pointerId);
     const g = this.gesture;
+    // A pinch ends with either finger; the one left draws nothing until it is lifted too.
+    if (g?.kind === 'pinch' && (e.pointerId === g.pointerId || e.pointerId === g.other)) { this.gesture = null; this.dirty = true; return; }
     if (!g || g.pointerId !== e.pointerId) return;
     this.gesture = null;
     if (g.kind === 'pan') {
@@ -507,17 +568,19 @@ export class DrawingWindow {
       } else {
         this.on.cancel(g.canvas.id); // a tap only selects the canvas
       }
-    } else {
+    } else if (g.kind === 'drag') {
       this.on.dragEnd(g.canvas.id, g.points);
     }
     this.dirty = true;
   }
 
   private cancel(e: PointerEvent): void {
+    this.touches.delete(e.pointerId);
     const g = this.gesture;
+    if (g?.kind === 'pinch' && (e.pointerId === g.pointerId || e.pointerId === g.other)) { this.gesture = null; this.dirty = true; return; }
     if (!g || g.pointerId !== e.pointerId) return;
     this.gesture = null;
-    if (g.kind !== 'pan') this.on.cancel(g.canvas.id);
+    if (g.kind !== 'pan' && g.kind !== 'pinch') this.on.cancel(g.canvas.id);
     this.dirty = true;
   }
 
