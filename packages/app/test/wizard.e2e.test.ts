@@ -312,6 +312,45 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     expect(errors).toEqual([]);
   });
 
+  it('sets what a canvas stops at, its collision gap and slide gap (empty: automatic); undo takes them back', async () => {
+    const canvasXml = (xml: string, id: string) => xml.match(new RegExp(`<canvas id="${id}"[^>]*>`))?.[0] ?? '';
+    await page.selectOption('#wiz-canvas-list', 'lowerLip');
+    // What the Rocketbox auto-setup proposes: the lower lip stops at the upper lip, automatic gap.
+    expect(await page.inputValue('#wiz-stop-at')).toBe('upperLip');
+    expect(await page.inputValue('#wiz-gap')).toBe('');
+    await page.selectOption('#wiz-stop-at', '');
+    expect(canvasXml(await api<string>('getSetup'), 'lowerLip')).not.toContain('stopAt=');
+    await page.selectOption('#wiz-stop-at', 'upperLip');
+    await page.fill('#wiz-gap', '1.5');
+    await page.press('#wiz-gap', 'Tab');
+    await page.fill('#wiz-slide-gap', '0.8');
+    await page.press('#wiz-slide-gap', 'Tab');
+    let lower = canvasXml(await api<string>('getSetup'), 'lowerLip');
+    expect(lower).toContain('stopAt="upperLip"');
+    expect(lower).toContain('collisionDistance="0.0015"');
+    expect(lower).toContain('slideGap="0.0008"');
+    // Another canvas shows its own values; back on the lower lip, the fields show what was set.
+    await page.selectOption('#wiz-canvas-list', 'upperLip');
+    expect(await page.inputValue('#wiz-gap')).toBe('');
+    await page.selectOption('#wiz-canvas-list', 'lowerLip');
+    expect(await page.inputValue('#wiz-gap')).toBe('1.5');
+    expect(await page.inputValue('#wiz-slide-gap')).toBe('0.8');
+    // Emptied, the gap is automatic again (no attribute); undo brings the 1.5 mm back.
+    await page.fill('#wiz-gap', '');
+    await page.press('#wiz-gap', 'Tab');
+    expect(canvasXml(await api<string>('getSetup'), 'lowerLip')).not.toContain('collisionDistance=');
+    await page.click('#undo');
+    await expect.poll(async () => canvasXml(await api<string>('getSetup'), 'lowerLip')).toContain('collisionDistance="0.0015"');
+    // Undo the slide gap and the gap: as proposed again.
+    await page.click('#undo');
+    await page.click('#undo');
+    lower = canvasXml(await api<string>('getSetup'), 'lowerLip');
+    expect(lower).not.toContain('collisionDistance=');
+    expect(lower).not.toContain('slideGap=');
+    expect(lower).toContain('stopAt="upperLip"');
+    expect(errors).toEqual([]);
+  });
+
   it('shows the wizard usably on a tablet viewport', async () => {
     await page.setViewportSize({ width: 1024, height: 768 });
     await page.waitForTimeout(400);

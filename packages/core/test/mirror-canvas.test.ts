@@ -34,6 +34,18 @@ describe('mirrorCanvas', () => {
     const m = mirrorCanvas(setup.canvases[0], setup, rig);
     expect(m).toMatchObject({ id: 'browL', label: 'Left brow', x: 330, y: 90, jointNames: ['brow.T.L.001', 'brow.T.L.002', 'brow.T.L.003'], colliders: ['eye.L'], mirror: 'browR' });
   });
+  it('the twin stops at the twin of what the canvas stops at; a centre canvas stays', () => {
+    const lids = parseSetup(`<sketchExpressSetup version="1"><drawingWindow width="600" height="760"/>
+      <canvas id="upperLidL" label="Left upper lid" x="330" y="200" width="120" height="60" dx="0.01" dy="0.01" stopAt="lowerLidL"><joint name="lid.T.L"/></canvas>
+      <canvas id="lowerLidL" label="Left lower lid" x="330" y="270" width="120" height="60" dx="0.01" dy="0.01"><joint name="lid.B.L"/></canvas>
+      <canvas id="lipLowerL" label="Lower lip, left" x="300" y="600" width="120" height="60" dx="0.01" dy="0.01" stopAt="upperLip"><joint name="lip.B.L"/></canvas>
+      <canvas id="upperLip" label="Upper lip" x="200" y="540" width="200" height="60" dx="0.01" dy="0.01"><joint name="lip.T"/></canvas>
+    </sketchExpressSetup>`);
+    const joints = ['lid.T.L', 'lid.T.R', 'lid.B.L', 'lid.B.R', 'lip.B.L', 'lip.B.R', 'lip.T'];
+    expect(mirrorCanvas(lids.canvases[0], lids, joints)).toMatchObject({ id: 'upperLidR', stopAt: 'lowerLidR' });
+    expect(mirrorCanvas(lids.canvases[2], lids, joints)).toMatchObject({ id: 'lipLowerR', stopAt: 'upperLip' });
+    expect(mirrorCanvas(lids.canvases[1], lids, joints).stopAt).toBeUndefined();
+  });
   it('names the joints the rig lacks', () => {
     expect(() => mirrorCanvas(setup.canvases[0], setup, rig.slice(0, 4))).toThrow(/cannot mirror canvas "browR": the rig has no "brow\.T\.R\.002" → "brow\.T\.L\.002", "brow\.T\.R\.001" → "brow\.T\.L\.001"/);
   });

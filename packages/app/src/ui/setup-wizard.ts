@@ -225,7 +225,11 @@ export class SetupWizard {
       setup.skinPoints = Object.fromEntries(Object.entries(setup.skinPoints).filter(([n]) => used.has(n)));
     }
     const ids = new Set(setup.canvases.map((c) => c.id));
-    for (const c of setup.canvases) if (c.mirror && !ids.has(c.mirror)) c.mirror = null;
+    for (const c of setup.canvases) {
+      if (c.mirror && !ids.has(c.mirror)) c.mirror = null;
+      // (the draft keeps a reference to a canvas still without joints: it holds once that one has some)
+      if (c.stopAt && !ids.has(c.stopAt)) c.stopAt = null;
+    }
     if (setup.canvases.length === 0) {
       this.problems = ['A setup needs at least one canvas with a joint; pick some joints.'];
       this.render();
@@ -280,7 +284,10 @@ export class SetupWizard {
     if (!c) return;
     const at = this.draft.canvases.indexOf(c);
     this.draft.canvases.splice(at, 1);
-    for (const k of this.draft.canvases) if (k.mirror === c.id) k.mirror = null;
+    for (const k of this.draft.canvases) {
+      if (k.mirror === c.id) k.mirror = null;
+      if (k.stopAt === c.id) k.stopAt = null;
+    }
     this.selected = this.draft.canvases[Math.min(at, this.draft.canvases.length - 1)]?.id ?? '';
     if (this.apply()) this.app.messages.info(`Deleted canvas "${c.label || c.id}".`);
   }
@@ -720,6 +727,29 @@ export class SetupWizard {
     };
     const colliders = h('div', { class: 'wiz-colliders', id: 'wiz-colliders', role: 'group', 'aria-label': 'Colliders: meshes the joints must not enter' });
     this.el.colliders = colliders;
+    // Optional lengths: empty is the engine's automatic value.
+    const optMm = (id: string, label: string, title: string, set: (c: Canvas, v: number | null) => void) => {
+      const l = h('label', { class: 'field', title }, `${label} `);
+      const i = h('input', { type: 'number', id, step: '0.1', min: '0', placeholder: 'auto', 'aria-label': `${label} (empty: automatic)` }) as HTMLInputElement;
+      i.addEventListener('change', () => {
+        const c = this.canvas();
+        if (!c) return;
+        const t = i.value.trim();
+        const v = Number(t);
+        if (t === '') set(c, null);
+        else if (Number.isFinite(v) && v >= 0) set(c, v / 1000);
+        else return;
+        this.apply();
+      });
+      l.append(i);
+      this.el[id] = i;
+      return l;
+    };
+    const stop = h('select', { id: 'wiz-stop-at', 'aria-label': 'Stops at: the canvas whose curve this one may touch but never cross' }) as HTMLSelectElement;
+    stop.addEventListener('change', () => { const c = this.canvas(); if (c) { c.stopAt = stop.value || null; this.apply(); } });
+    this.el['wiz-stop-at'] = stop;
+    const stopLabel = h('label', { class: 'field', title: 'A lower lip stops at the upper lip, an upper lid at the lower lid: its joints may touch that canvas\'s posed curve but never cross it' }, 'Stops at ');
+    stopLabel.append(stop);
     settings.append(
       num('wiz-dx', 'd x, mm', '0.1', (c, v) => { c.dx = v / 1000; }),
       num('wiz-dy', 'd y, mm', '0.1', (c, v) => { c.dy = v / 1000; }),
@@ -727,6 +757,9 @@ export class SetupWizard {
       check('wiz-collisions', 'Collisions', (c, v) => { c.collisions = v; }),
       check('wiz-self', 'Self-collision', (c, v) => { c.selfCollision = v; }),
       colliders,
+      stopLabel,
+      optMm('wiz-gap', 'Gap, mm', 'Gap kept between a joint and what it collides with (empty: 1 % of the face size)', (c, v) => { c.collisionDistance = v; }),
+      optMm('wiz-slide-gap', 'Slide gap, mm', 'The most a joint rises above a collider it slides over, like a lid closing over the eyeball (empty: the collision gap)', (c, v) => { c.slideGap = v; }),
       num('wiz-x', 'x', '1', (c, v) => { c.x = Math.round(v); }),
       num('wiz-y', 'y', '1', (c, v) => { c.y = Math.round(v); }),
       num('wiz-w', 'width', '1', (c, v) => { c.width = Math.max(30, Math.round(v)); }),
@@ -874,7 +907,7 @@ export class SetupWizard {
   private renderFields(): void {
     const c = this.canvas();
     const set = (id: string, v: string) => { const i = this.el[id] as HTMLInputElement; if (document.activeElement !== i) i.value = v; };
-    for (const id of ['wiz-canvas-name', 'wiz-dx', 'wiz-dy', 'wiz-x', 'wiz-y', 'wiz-w', 'wiz-h', 'wiz-z', 'wiz-collisions', 'wiz-self', 'wiz-delete', 'wiz-mirror', 'wiz-sort']) {
+    for (const id of ['wiz-canvas-name', 'wiz-dx', 'wiz-dy', 'wiz-x', 'wiz-y', 'wiz-w', 'wiz-h', 'wiz-z', 'wiz-collisions', 'wiz-self', 'wiz-delete', 'wiz-mirror', 'wiz-sort', 'wiz-stop-at', 'wiz-gap', 'wiz-slide-gap']) {
       (this.el[id === 'wiz-canvas-name' ? 'name' : id === 'wiz-z' ? 'z' : id] as HTMLInputElement).disabled = !c;
     }
     if (!c) return;
@@ -888,6 +921,11 @@ export class SetupWizard {
     (this.el.z as HTMLSelectElement).value = c.z;
     (this.el['wiz-collisions'] as HTMLInputElement).checked = c.collisions;
     (this.el['wiz-self'] as HTMLInputElement).checked = c.selfCollision;
+    set('wiz-gap', c.collisionDistance === null ? '' : round3(c.collisionDistance * 1000));
+    set('wiz-slide-gap', c.slideGap == null ? '' : round3(c.slideGap * 1000));
+    const stop = this.el['wiz-stop-at'] as HTMLSelectElement;
+    stop.replaceChildren(new Option('— nothing', ''), ...this.draft.canvases.filter((k) => k !== c).map((k) => new Option(k.label || k.id, k.id)));
+    stop.value = c.stopAt && this.draft.canvases.some((k) => k.id === c.stopAt) ? c.stopAt : '';
     const box = this.el.colliders;
     box.replaceChildren();
     const meshes = this.owner ? this.rigOf(this.owner).meshes : [];
@@ -910,6 +948,10 @@ export class SetupWizard {
       box.append(l);
     }
   }
+}
+
+function round3(v: number): string {
+  return String(Math.round(v * 1000) / 1000);
 }
 
 /** Pairs of canvases whose boxes overlap (by more than 2 px), by label. */

@@ -29,7 +29,8 @@ export function mirrorJointName(name: string): string | null {
 /**
  * The twin of a canvas on the other side of the face: joints mirrored by name and listed in
  * reverse (so the twin still runs left to right), placement mirrored across the drawing window,
- * label and id side-swapped. Joints without a side marker (centre line) are kept. Throws naming
+ * label and id side-swapped, like the canvas it stops at (`stopAt`) and its colliders. Joints
+ * without a side marker (centre line) are kept. Throws naming
  * the joints whose mirror the rig lacks. `mirrorName` maps a joint to its twin (default: by its
  * name's side marker; skin points may be mirrored by position instead).
  */
@@ -56,6 +57,8 @@ export function mirrorCanvas(
     jointNames: joints.reverse(),
     colliders: canvas.colliders.map((c) => mirrorJointName(c) ?? c),
     mirror: canvas.id,
+    // A left lid that stops at the left lower lid: its twin stops at the right one.
+    ...(canvas.stopAt ? { stopAt: mirrorJointName(canvas.stopAt) ?? swapWords(canvas.stopAt) ?? canvas.stopAt } : {}),
   };
 }
 
