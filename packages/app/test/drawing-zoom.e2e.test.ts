@@ -115,7 +115,7 @@ describe.skipIf(!!skip)('drawing window zoom', () => {
     expect(r.y + r.height).toBeLessThanOrEqual(frame.y + frame.height + 1e-6);
   });
 
-  it('the wheel zooms at the cursor, a right-button drag pans', async () => {
+  it('the wheel zooms at the cursor; a right-button drag, or a drag from between the canvases, pans', async () => {
     await page.click('#zoom-canvas'); // show all
     await settle(page);
     expect((await view()).zoom).toBe(1);
@@ -141,8 +141,28 @@ describe.skipIf(!!skip)('drawing window zoom', () => {
     expect(after.zoom).toBeCloseTo(v.zoom, 9);
     expect(moved.x - r.x).toBeCloseTo(-30, 3);
     // The pan drew nothing: the lid still has the stroke drawn above, unchanged.
-    const ep = (await api<{ canvases: Record<string, { editPoints: [number, number][] }> }>('getPose')).canvases[lidId].editPoints;
-    expect(ep[0][0]).toBeCloseTo(lidStroke(0)[0], 1);
+    const poseAfterPan = await api<{ canvases: Record<string, { editPoints: [number, number][] }> }>('getPose');
+    expect(poseAfterPan.canvases[lidId].editPoints[0][0]).toBeCloseTo(lidStroke(0)[0], 1);
+    // A left drag that starts between the canvases pans too (and draws nothing).
+    const empty = await page.evaluate(() => {
+      const f = document.getElementById('drawing-window')!.getBoundingClientRect();
+      const cs = (window as any).sketchExpress.getCanvases() as { rect: { x: number; y: number; width: number; height: number } }[];
+      for (let gy = 0.15; gy < 0.9; gy += 0.05) {
+        for (let gx = 0.1; gx < 0.75; gx += 0.05) {
+          const x = Math.round(f.left + gx * f.width);
+          const y = Math.round(f.top + gy * f.height);
+          if (!cs.some(({ rect: r }) => x >= r.x - 3 && x <= r.x + r.width + 3 && y >= r.y - 3 && y <= r.y + r.height + 3)) return { x, y };
+        }
+      }
+      return null;
+    });
+    expect(empty, 'a point of the zoomed view outside every canvas').not.toBeNull();
+    await page.mouse.move(empty!.x, empty!.y);
+    await page.mouse.down();
+    await page.mouse.move(empty!.x + 25, empty!.y, { steps: 4 });
+    await page.mouse.up();
+    expect((await canvas(lidId)).rect.x - moved.x).toBeCloseTo(25, 3);
+    expect(await api<unknown>('getPose')).toEqual(poseAfterPan);
     await page.screenshot({ path: join(out, 'zoom-02-wheel.png') });
   });
 

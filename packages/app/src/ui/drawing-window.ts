@@ -50,7 +50,8 @@ type Gesture =
  * canvas, and Escape takes back the move not yet released.
  *
  * Zoom (ui/drawing-view.ts): `toggleZoom` shows the selected canvas as large as fits, and follows
- * the selection while on; the wheel zooms at the cursor, a right- or middle-button drag pans, two
+ * the selection while on; the wheel zooms at the cursor, a right- or middle-button drag (or any
+ * drag that starts between the canvases) pans, two
  * fingers pinch and pan (a second finger takes back the stroke the first one began). The
  * frame keeps its size; everything drawn, the labels, the picture and the input go through the view.
  */
@@ -436,7 +437,16 @@ export class DrawingWindow {
       this.on.select(g.canvas.id);
     } else {
       const c = this.canvasAt(x, y);
-      if (!c) return;
+      if (!c) {
+        // Between the canvases of a zoomed view, a drag (mouse, pen or one finger) pans.
+        if (this.zoom > 1 + 1e-6 && !this.locked) {
+          this.gesture = { kind: 'pan', pointerId: e.pointerId, clientX: e.clientX, clientY: e.clientY };
+          this.ink.style.cursor = 'move';
+          this.capture(e);
+          e.preventDefault();
+        }
+        return;
+      }
       const committed = this.model.editPoints(c.id);
       this.gesture = {
         kind: 'stroke', pointerId: e.pointerId, canvas: c, ink: { x: [], y: [], p: [] },
