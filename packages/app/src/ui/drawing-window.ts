@@ -50,10 +50,10 @@ type Gesture =
  * canvas, and Escape takes back the move not yet released.
  *
  * Zoom (ui/drawing-view.ts): `toggleZoom` shows the selected canvas as large as fits, and follows
- * the selection while on; the wheel zooms at the cursor, a right- or middle-button drag (or any
- * drag that starts between the canvases) pans, two
- * fingers pinch and pan (a second finger takes back the stroke the first one began). The
- * frame keeps its size; everything drawn, the labels, the picture and the input go through the view.
+ * the selection while on; the wheel zooms at the cursor; a right- or middle-button drag, or any
+ * drag that starts between the canvases, pans; two fingers pinch and pan (a second finger takes
+ * back the stroke the first one began). The frame keeps its size; everything drawn, the labels,
+ * the picture and the input go through the view.
  */
 export class DrawingWindow {
   private readonly ctx: CanvasRenderingContext2D;
