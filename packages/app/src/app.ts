@@ -23,7 +23,8 @@ import {
   type Pose,
   type Setup,
 } from '@sketch-express/core';
-import { applyGaze, applyPositions, applyRest, buildCharacter, gltfName, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
+import { gltfName } from '@sketch-express/three';
+import { applyGaze, applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { GazePad } from './ui/gaze-pad.ts';
 import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
 import { characterTemplate } from './three/mesh-blendshape-head.ts';

@@ -2,8 +2,8 @@
 // imported, set up by carrying the bundled setup over, and follows the strokes through its morph
 // weights; poses from the bundled cast apply to it, and it comes back after a reload.
 // Screenshots: packages/app/test/output/blendshape-*.png.
-import { mkdirSync } from 'node:fs';
-import { readFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
@@ -12,7 +12,8 @@ import { validateBytes } from 'gltf-validator';
 import { MeshoptEncoder } from 'meshoptimizer';
 import { createIO, readModelBytes } from '../../cli/src/model/read-model.ts';
 import { REPO_ROOT } from '../../cli/src/repo-root.ts';
-import { stripToBlendshapeHead } from '../../cli/test/blendshape-head.ts';
+import { splitSkinPrimitive, stripToBlendshapeHead } from '../../cli/test/blendshape-head.ts';
+import { cliSolve, cliSuggest, largestGap } from './cli-solve.ts';
 import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable } from '../scripts/harness.js';
@@ -147,6 +148,40 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     await shot('packed');
     await expect.poll(async () => (await api<Record<string, number>>('getBlendshapeWeights')).mouthSmileLeft).toBeGreaterThan(0.2);
     await api('setCharacter', 'milo-arkit');
+    expect(errors).toEqual([]);
+  });
+
+  it('a head whose skin is two primitives (the lower lip a material of its own) is one skin, set up and solved as the CLI does', async () => {
+    const file = join(REPO_ROOT, 'assets/characters/milo.glb');
+    const m = await readModelBytes(new Uint8Array(readFileSync(file)), file);
+    const [top, bottom] = ['lip.T', 'lip.B'].map((j) => m.joints.get(j)![1]);
+    splitSkinPrimitive(stripToBlendshapeHead(m.document), (top + bottom) / 2);
+    expect(m.document.getRoot().listMeshes().find((k) => k.getName() === 'skin')!.listPrimitives()).toHaveLength(2);
+    const split = join(mkdtempSync(join(tmpdir(), 'sketch-express-split-')), 'milo-split.glb');
+    writeFileSync(split, await (await createIO()).writeBinary(m.document));
+    expect(await api<string>('importModel', readFileSync(split).toString('base64'), 'milo-split.glb')).toBe('milo-split');
+    const note = (await api<{ text: string }[]>('messages')).at(-1)!.text;
+    expect(note).toMatch(/on 40 skin points/);
+    expect(note).not.toMatch(/Weakest matches/); // the lower lip's points found on its own primitive
+    const xml = await api<string>('getSetup');
+    // The skin by its glTF name (GLTFLoader calls the primitives skin and skin_1), its points
+    // the vertices the CLI's auto-setup picks on the same file.
+    expect(xml).toContain('<skin mesh="skin"/>');
+    const points = (text: string) => text.match(/<joint name="[^"]+" vertex="\d+"\/>/g);
+    expect(points(xml)).toEqual(points(await cliSuggest(split)));
+    await page.click('#wiz-done');
+    await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(false);
+    await settle();
+    const list = await api<CanvasInfo[]>('getCanvases');
+    for (const id of ['upperLip', 'lowerLip']) {
+      await page.locator('#canvas-select').selectOption(id);
+      if (await page.locator('#clear-canvas').isEnabled()) await page.click('#clear-canvas'); // a stroke from an earlier test
+      await drawStroke(list.find((c) => c.id === id)!, (u) => [0.02 + 0.96 * u, 0.1 + 0.55 * Math.sin(Math.PI * u)]);
+    }
+    const posed = await api<Joints>('getJointPositions');
+    expect(largestGap(posed, await cliSolve(split, xml, await api<unknown>('getPose')))).toBeLessThan(1e-6);
+    await expect.poll(async () => (await api<Record<string, number>>('getBlendshapeWeights')).mouthSmileLeft).toBeGreaterThan(0.2);
+    await shot('split-skin');
     expect(errors).toEqual([]);
   });
 

@@ -9,6 +9,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { FIXTURES } from '../../cli/test/fixtures.ts';
+import { cliSolve, largestGap } from './cli-solve.ts';
 import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable } from '../scripts/harness.js';
@@ -196,6 +197,10 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
       const browUp = await api<Joints>('getJointPositions');
       expect(moved(browUp, smile, browC.jointNames)).toBeGreaterThan(1e-4);
+      // What the app shows is what a batch writes: `sketch-express solve` of this setup and pose
+      // on the same file puts every joint where the app has it (the skin is all of the model's
+      // primitives in both, with the file's normals).
+      expect(largestGap(browUp, await cliSolve(file, await api<string>('getSetup'), await api<unknown>('getPose')))).toBeLessThan(1e-6);
       // Gaze: this rig has no eye shapes, so the auto-setup's <eyes> joints turn (30° at the pad's edge)
       // while Ava in the retargeting view looks through her eye blendshapes.
       expect(await page.locator('#gaze-pad').isVisible()).toBe(true);

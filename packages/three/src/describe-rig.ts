@@ -1,10 +1,11 @@
 import { Bone, Mesh, SkinnedMesh, Vector3, type Object3D } from 'three';
 import { SketchExpressError, suggestSetup, type RigJoint, type SetupSuggestion } from '@sketch-express/core';
+import { gltfName, meshName } from './gltf-mesh.ts';
 
 export interface RigDescription {
   /** Every bone used by a skin, with rest world position and parent bone name. */
   joints: RigJoint[];
-  /** Names of all triangle meshes (skin, eyes, teeth…). */
+  /** Names of all triangle meshes (skin, eyes, teeth…) as glTF names them: a mesh of several primitives once. */
   meshes: string[];
   skinnedMeshes: SkinnedMesh[];
 }
@@ -13,11 +14,6 @@ export interface RigDescription {
 export const MAX_IMPORT_BYTES = 100 * 1024 * 1024;
 
 const _p = new Vector3();
-
-/** The glTF name of a loaded object: GLTFLoader sanitises `name` ("lips.L" → "lipsL") and keeps the original in userData.name. */
-export function gltfName(o: Object3D): string {
-  return typeof o.userData.name === 'string' ? o.userData.name : o.name;
-}
 
 /**
  * Reads a loaded glTF scene (three's GLTFLoader) as the auto-setup sees a rig: joints at rest in
@@ -34,7 +30,7 @@ export function describeRig(root: Object3D): RigDescription {
       skinnedMeshes.push(sm);
       for (const b of sm.skeleton.bones) bones.add(b);
     }
-    if ((o as Mesh).isMesh) meshes.push(gltfName(o));
+    if ((o as Mesh).isMesh && !meshes.includes(meshName(o as Mesh))) meshes.push(meshName(o as Mesh));
   });
   const joints: RigJoint[] = [...bones].map((b) => {
     b.getWorldPosition(_p);

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { Bone, BufferGeometry, Group, Mesh, Skeleton, SkinnedMesh } from 'three';
-import { describeRig, inspectImportedRig } from '../src/index.ts';
+import { describeRig, gltfMeshGroups, gltfPrimitives, inspectImportedRig, meshName, meshNodeName, tagGltfMeshes } from '../src/index.ts';
 
 import { FIXTURES as RIGS } from '../../cli/test/fixtures.ts';
 
@@ -10,6 +10,7 @@ async function load(path: string) {
   const bytes = readFileSync(path);
   const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
   const gltf = await new GLTFLoader().parseAsync(ab, '');
+  tagGltfMeshes(gltf);
   return { scene: gltf.scene, size: bytes.byteLength };
 }
 
@@ -25,6 +26,23 @@ describe('describeRig / inspectImportedRig (three.js importer side)', () => {
       expect(ids.some((i) => i.startsWith('brow'))).toBe(true);
     });
   }
+
+  it.skipIf(!existsSync(RIGS + 'Male_Adult_08.glb'))('a glTF mesh of several primitives is one mesh by its glTF name, its primitives in order', async () => {
+    const { scene } = await load(RIGS + 'Male_Adult_08.glb');
+    const meshes: Mesh[] = [];
+    scene.traverse((o) => { if ((o as Mesh).isMesh) meshes.push(o as Mesh); });
+    // GLTFLoader names the primitives apart; the CLI and Blender see one mesh.
+    expect(meshes.map((m) => m.name)).toEqual(['m014_hipoly_81_bones_opacity_1', 'm014_hipoly_81_bones_opacity_2', 'm014_hipoly_81_bones_opacity_3']);
+    expect(describeRig(scene).meshes).toEqual(['m014_hipoly_81_bones_opacity']);
+    expect(meshes.map(meshName)).toEqual(Array(3).fill('m014_hipoly_81_bones_opacity'));
+    expect(meshNodeName(meshes[2])).toBe('m014_hipoly_81_bones_opacity');
+    expect(gltfPrimitives(meshes[2])).toEqual(meshes);
+    expect(gltfMeshGroups([meshes[1], meshes[0], meshes[2]])).toEqual([meshes]);
+    // Not loaded by GLTFLoader (no tag): a mesh is its own.
+    const plain = new Mesh(new BufferGeometry());
+    plain.name = 'statue';
+    expect([meshName(plain), gltfPrimitives(plain)]).toEqual(['statue', [plain]]);
+  });
 
   it('the bundled default character gives the same joints as the Node reader', async () => {
     const { scene } = await load(new URL('../../../assets/characters/ava.glb', import.meta.url).pathname);

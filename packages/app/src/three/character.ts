@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { createBvhSurface, type SurfaceMesh } from '@sketch-express/three';
+import { createBvhSurface, gltfMeshGroups, gltfName, meshName, meshNodeName, tagGltfMeshes, type SurfaceMesh } from '@sketch-express/three';
 import { createBlendshapeDriver, createSolver, GAZE_SHAPES, gazeEyeRotation, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
@@ -91,19 +91,73 @@ function fileName(url: string): string {
   return url.split('/').pop() ?? url;
 }
 
-/** World-space copy of a mesh's geometry at its current (rest) pose, skinning and morphs applied. */
+/**
+ * The skin a setup that names none poses, as the CLI picks it (findSetupSkin): for skin points the
+ * glTF mesh with most ARKit-named blendshapes (ties: most triangles), else the skinned glTF mesh
+ * with most triangles (any mesh when none is skinned) — all its primitives, in order.
+ */
+function defaultSkin(meshes: THREE.Mesh[], setup: Setup, arkit: (m: THREE.Mesh) => number): THREE.Mesh[] {
+  const triangles = (g: THREE.Mesh[]) => g.reduce((n, m) => n + (m.geometry.index?.count ?? m.geometry.getAttribute('position').count), 0);
+  const groups = gltfMeshGroups(meshes);
+  const best = (pool: THREE.Mesh[][], score: (g: THREE.Mesh[]) => number) =>
+    pool.reduce<THREE.Mesh[] | null>((a, g) => (!a || score(g) > score(a) ? g : a), null);
+  if (setup.skinPoints) {
+    const heads = groups.filter((g) => arkit(g[0]) > 0);
+    if (heads.length) return best(heads, (g) => arkit(g[0]) * 1e7 + triangles(g))!;
+  }
+  const skinned = groups.filter((g) => g.some((m) => (m as THREE.SkinnedMesh).isSkinnedMesh));
+  return best(skinned.length ? skinned : groups, triangles) ?? [];
+}
+
+const _bone = new THREE.Matrix4();
+
+/**
+ * The world matrix of one vertex at the current pose, as the CLI reads it (vertexMatrices):
+ * skinned, mesh world × bind⁻¹ × Σ weight · bone world × bone inverse × bind; else the mesh's
+ * world matrix. Call after updateMatrixWorld.
+ */
+export function vertexWorldMatrix(mesh: THREE.Mesh, vertex: number, out: THREE.Matrix4): THREE.Matrix4 {
+  const skinned = mesh as THREE.SkinnedMesh;
+  const skinIndex = mesh.geometry.getAttribute('skinIndex');
+  const skinWeight = mesh.geometry.getAttribute('skinWeight');
+  if (!skinned.isSkinnedMesh || !skinIndex || !skinWeight) return out.copy(mesh.matrixWorld);
+  const e = out.elements;
+  e.fill(0);
+  for (let k = 0; k < 4; k++) {
+    const w = skinWeight.getComponent(vertex, k);
+    if (w === 0) continue;
+    const b = skinIndex.getComponent(vertex, k);
+    const be = _bone.multiplyMatrices(skinned.skeleton.bones[b].matrixWorld, skinned.skeleton.boneInverses[b]).elements;
+    for (let c = 0; c < 16; c++) e[c] += be[c] * w;
+  }
+  return out.premultiply(skinned.bindMatrixInverse).multiply(skinned.bindMatrix).premultiply(mesh.matrixWorld);
+}
+
+/**
+ * World-space copy of a mesh's geometry at its current (rest) pose, skinning and morphs applied;
+ * with the file's normals in world space when it has them (the CLI's surfaces use the same).
+ */
 export function worldGeometry(mesh: THREE.Mesh): THREE.BufferGeometry {
   const src = mesh.geometry;
   const pos = src.getAttribute('position');
+  const nor = src.getAttribute('normal');
   const out = new Float32Array(pos.count * 3);
+  const normals = nor ? new Float32Array(pos.count * 3) : null;
   const v = new THREE.Vector3();
+  const m = new THREE.Matrix4();
+  const nm = new THREE.Matrix3();
   for (let i = 0; i < pos.count; i++) {
     mesh.getVertexPosition(i, v); // applies morph targets and skinning, in the mesh's space
     v.applyMatrix4(mesh.matrixWorld);
     out[3 * i] = v.x; out[3 * i + 1] = v.y; out[3 * i + 2] = v.z;
+    if (normals) {
+      v.fromBufferAttribute(nor, i).applyMatrix3(nm.getNormalMatrix(vertexWorldMatrix(mesh, i, m))).normalize();
+      normals[3 * i] = v.x; normals[3 * i + 1] = v.y; normals[3 * i + 2] = v.z;
+    }
   }
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(out, 3));
+  if (normals) g.setAttribute('normal', new THREE.BufferAttribute(normals, 3));
   if (src.index) g.setIndex(src.index.clone());
   return g;
 }
@@ -115,13 +169,9 @@ function meshesOf(root: THREE.Object3D): THREE.Mesh[] {
 }
 
 function findMesh(meshes: THREE.Mesh[], name: string): THREE.Mesh[] {
-  // glTF splits multi-primitive meshes into a Group of Meshes: accept the node, the mesh or the group name.
-  return meshes.filter((m) => gltfName(m) === name || (m.parent && gltfName(m.parent) === name) || (m.geometry.name && m.geometry.name === name));
-}
-
-/** GLTFLoader sanitises node names ("eye.L" → "eyeL"); the glTF name is kept in userData. */
-export function gltfName(o: THREE.Object3D): string {
-  return typeof o.userData.name === 'string' ? o.userData.name : o.name;
+  // As the CLI: the glTF mesh's name or its node's (every primitive of it); also one primitive by
+  // the name GLTFLoader gave it ("skin_1"), as setups written before primitives were grouped say.
+  return meshes.filter((m) => meshName(m) === name || meshNodeName(m) === name || gltfName(m) === name || (m.geometry.name && m.geometry.name === name));
 }
 
 export function mergeWorld(meshes: THREE.Mesh[]): THREE.BufferGeometry {
@@ -131,27 +181,30 @@ export function mergeWorld(meshes: THREE.Mesh[]): THREE.BufferGeometry {
   let indexCount = 0;
   for (const p of parts) { count += p.getAttribute('position').count; indexCount += p.index ? p.index.count : p.getAttribute('position').count; }
   const pos = new Float32Array(count * 3);
+  const nor = parts.every((p) => p.getAttribute('normal')) ? new Float32Array(count * 3) : null;
   const idx = new Uint32Array(indexCount);
   let vo = 0; let io = 0;
   for (const p of parts) {
     const a = p.getAttribute('position').array as Float32Array;
     pos.set(a, vo * 3);
+    nor?.set(p.getAttribute('normal').array as Float32Array, vo * 3);
     const n = a.length / 3;
     if (p.index) { for (let i = 0; i < p.index.count; i++) idx[io++] = p.index.getX(i) + vo; } else { for (let i = 0; i < n; i++) idx[io++] = i + vo; }
     vo += n;
   }
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  if (nor) g.setAttribute('normal', new THREE.BufferAttribute(nor, 3));
   g.setIndex(new THREE.BufferAttribute(idx, 1));
   return g;
 }
 
+/** A surface to ray-cast: the file's normals when every part has them, else face normals (as the CLI). */
 function surfaceMesh(g: THREE.BufferGeometry): SurfaceMesh {
-  g.computeVertexNormals();
   return {
     positions: g.getAttribute('position').array,
     index: g.index ? g.index.array : null,
-    normals: g.getAttribute('normal').array,
+    normals: g.getAttribute('normal')?.array ?? null,
   };
 }
 
@@ -171,6 +224,7 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
     fetchText(setupUrl),
   ]);
   const setup = parseSetup(setupText, { fileName: fileName(entry.setup) });
+  tagGltfMeshes(gltf);
   gltf.scene.name = entry.name;
   return buildCharacter(entry, gltf.scene, setup);
 }
@@ -197,20 +251,7 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   if (setup.skinMesh && skinMeshes.length === 0) {
     throw new SketchExpressError(`${fileName(entry.model)}: setup "${setup.name}" names skin mesh "${setup.skinMesh}", which the model does not have`);
   }
-  if (skinMeshes.length === 0 && setup.skinPoints) {
-    // A head posed by blendshapes: the mesh with most ARKit-named targets.
-    const score = (m: THREE.Mesh) => arkitShapeCount(morphsOf(m, cache.morphs?.get(m)));
-    const best = meshes.reduce<THREE.Mesh | null>((a, m) => (score(m) > (a ? score(a) : 0) ? m : a), null);
-    if (best) skinMeshes = [best];
-  }
-  if (skinMeshes.length === 0) {
-    // No skin named: take the skinned mesh with the most vertices.
-    const skinned = meshes.filter((m) => (m as THREE.SkinnedMesh).isSkinnedMesh);
-    const pool = skinned.length ? skinned : meshes;
-    const size = (m: THREE.Mesh) => m.geometry.index?.count ?? m.geometry.getAttribute('position').count;
-    pool.sort((a, b) => size(b) - size(a));
-    if (pool[0]) skinMeshes = [pool[0]];
-  }
+  if (skinMeshes.length === 0) skinMeshes = defaultSkin(meshes, setup, (m) => arkitShapeCount(morphsOf(m, cache.morphs?.get(m))));
   if (skinMeshes.length === 0) throw new SketchExpressError(`${fileName(entry.model)}: the model has no mesh to pose`);
   const reuseSkin = cache.skin && cache.skinBox && (cache.skinMesh ?? null) === setup.skinMesh;
   // A blendshape head keeps the targets the fit drives (its skin's, and same-named ones on teeth or tongue).

@@ -1,10 +1,10 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
-import { createBvhSurface, describeRig, inspectImportedRig, MAX_IMPORT_BYTES, type RigDescription } from '@sketch-express/three';
+import { createBvhSurface, describeRig, gltfPrimitives, inspectImportedRig, MAX_IMPORT_BYTES, meshName, tagGltfMeshes, type RigDescription } from '@sketch-express/three';
 import { SketchExpressError, suggestBlendshapeSetup, type BlendshapeTemplate, type Setup } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
-import { gltfName, type StashedMorphs } from './character.ts';
+import type { StashedMorphs } from './character.ts';
 
 /** A user's model, read and checked, not yet part of the session. */
 export interface ImportedModel {
@@ -159,6 +159,7 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
   } catch (e) {
     fail(fileName, `could not be read as glTF (${e instanceof Error ? e.message : String(e)})`);
   }
+  tagGltfMeshes(gltf);
   const root = gltf.scene;
   let joints: Error | null = null;
   try {
@@ -172,11 +173,12 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
   const meshes: THREE.Mesh[] = [];
   root.traverse((o) => { if ((o as THREE.Mesh).isMesh) meshes.push(o as THREE.Mesh); });
   const skin = meshes.reduce<THREE.Mesh | null>((a, m) => (arkitShapeCount(morphsOf(m)) > (a ? arkitShapeCount(morphsOf(a)) : 0) ? m : a), null);
+  // (all of its glTF mesh's primitives: a face tool may give the lips a material of their own)
   if (!skin) {
     throw new SketchExpressError(`${joints.message}; nor does any mesh have ARKit-named blendshapes (jawOpen, mouthSmileLeft, …) to pose instead`, { file: fileName });
   }
   root.updateMatrixWorld(true);
-  return { fileName, byteLength: bytes.byteLength, root, rig: describeRig(root), notes, suggestion: suggestFromBlendshapes([skin], template, fileName) };
+  return { fileName, byteLength: bytes.byteLength, root, rig: describeRig(root), notes, suggestion: suggestFromBlendshapes(gltfPrimitives(skin), template, fileName) };
 }
 
 /**
@@ -197,7 +199,7 @@ export function suggestFromBlendshapes(
       template,
       head,
       surface: createBvhSurface({ positions: head.positions, index: head.index }),
-      skinMesh: gltfName(skin[0]) || null,
+      skinMesh: meshName(skin[0]) || null,
       name: `Auto-setup for ${fileName} (blendshapes)`,
     });
   } catch (e) {

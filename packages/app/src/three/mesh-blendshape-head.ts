@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { ARKIT_SHAPES, MIN_SHARED_SHAPES, shapeKey, type BlendshapeHead, type BlendshapeTemplate, type Vec3 } from '@sketch-express/core';
-import { applyPositions, applyRest, mergeWorld, type Character, type StashedMorphs } from './character.ts';
+import { applyPositions, applyRest, mergeWorld, vertexWorldMatrix, type Character, type StashedMorphs } from './character.ts';
 
 const ARKIT_KEYS = new Set(ARKIT_SHAPES.map(shapeKey));
 
@@ -18,16 +18,15 @@ export function arkitShapeCount(morphs: StashedMorphs | null): number {
 }
 
 const _p = new THREE.Vector3();
-const _q = new THREE.Vector3();
 const _d = new THREE.Vector3();
+const _v = new THREE.Matrix4();
 const _m = new THREE.Matrix3();
-const _cols = [new THREE.Vector3(), new THREE.Vector3(), new THREE.Vector3()];
 
 /**
  * The core BlendshapeHead of a loaded skin (one mesh, or the primitives of one glTF mesh, merged
  * in order as the CLI merges them): rest world positions, and every morph target's world
- * displacement per vertex. A skinned mesh's displacement goes through the vertex's own rest
- * skinning (its linear part, measured with applyBoneTransform), then the mesh's world matrix.
+ * displacement per vertex. A skinned mesh's displacement goes through the linear part of the
+ * vertex's rest world matrix (vertexWorldMatrix: its skinning, then the mesh's world matrix).
  * The shapes are the first mesh's targets in index order; other primitives by name. The mesh must
  * be at rest with every morph influence 0.
  */
@@ -44,23 +43,10 @@ export function meshBlendshapeHead(meshes: THREE.Mesh[], stashes: (StashedMorphs
     const base = mesh.geometry.getAttribute('position');
     const count = base.count;
     mesh.updateWorldMatrix(true, false);
-    const world = new THREE.Matrix3().setFromMatrix4(mesh.matrixWorld);
-    const skinned = (mesh as THREE.SkinnedMesh).isSkinnedMesh ? (mesh as THREE.SkinnedMesh) : null;
     const targets = names.map((n) => (morphs && morphs.dictionary[n] !== undefined ? morphs.position[morphs.dictionary[n]] : null));
     for (let v = 0; v < count; v++) {
-      if (skinned) {
-        // Linear part of this vertex's rest skinning: where the three unit steps go.
-        _p.fromBufferAttribute(base, v);
-        skinned.applyBoneTransform(v, _q.copy(_p));
-        for (let a = 0; a < 3; a++) {
-          _d.copy(_p).setComponent(a, _p.getComponent(a) + 1);
-          skinned.applyBoneTransform(v, _d);
-          _cols[a].copy(_d).sub(_q);
-        }
-        _m.set(_cols[0].x, _cols[1].x, _cols[2].x, _cols[0].y, _cols[1].y, _cols[2].y, _cols[0].z, _cols[1].z, _cols[2].z).premultiply(world);
-      } else {
-        _m.copy(world);
-      }
+      // A displacement goes through the linear part of the vertex's rest matrix (as the CLI's reader).
+      _m.setFromMatrix4(vertexWorldMatrix(mesh, v, _v));
       for (let s = 0; s < shapes.length; s++) {
         const t = targets[s];
         if (!t) continue;
