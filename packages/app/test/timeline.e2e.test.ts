@@ -641,11 +641,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     try {
       type Audio = { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
       const messages = () => papi<{ kind: string; text: string }[]>('messages');
-      /** The sound's record in IndexedDB (its start time), or null when there is none. */
-      const storedAudio = () => p.evaluate(() => new Promise<{ startSec?: number } | null>((ok) => {
+      /** A record in IndexedDB: the sound's ('audio': bytes, and the start it was loaded with) or where it starts ('audio-start'). */
+      const stored = (key: string) => p.evaluate((k) => new Promise<{ name?: string; startSec?: number; byteLength?: number } | null>((ok) => {
         const req = indexedDB.open('sketch-express', 1);
-        req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get('audio'); g.onsuccess = () => { req.result.close(); ok(g.result ? { startSec: g.result.startSec } : null); }; };
-      }));
+        req.onsuccess = () => {
+          const g = req.result.transaction('kv').objectStore('kv').get(k);
+          g.onsuccess = () => { req.result.close(); const r = g.result; ok(r ? { name: r.name, startSec: r.startSec, byteLength: r.bytes?.byteLength } : null); };
+        };
+      }), key);
       // A "line": silence, a tone from 0.8 s to 1.8 s, silence, 3 s in all (longer than the 2 s timeline).
       await p.setInputFiles('#tl-upload', { name: 'line01.wav', mimeType: 'audio/wav', buffer: toneBurst(3, 0.8, 1.8) });
       await p.waitForFunction(() => (window as any).sketchExpress.getAudio());
@@ -743,8 +746,12 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect((await papi<{ startSec: number }>('getAudio'))!.startSec, 'a new sound starts at 0 s').toBe(0);
       await p.focus('#tl-track');
       for (let i = 0; i < 3; i++) await p.keyboard.press('Alt+ArrowRight');
-      // stored (the write is asynchronous: a reload right away could still find the one before)
-      await expect.poll(async () => (await storedAudio())?.startSec).toBeCloseTo(0.1, 5);
+      // stored (the write is asynchronous: a reload right away could still find the one before),
+      // in a record of its own: a nudge does not write the sound's bytes again
+      await expect.poll(async () => (await stored('audio-start'))?.startSec).toBeCloseTo(0.1, 5);
+      expect((await stored('audio-start'))!.name).toBe('line02.wav');
+      const kept = (await stored('audio'))!;
+      expect([kept.name, kept.startSec, kept.byteLength]).toEqual(['line02.wav', undefined, toneBurst(2.5, 0.2, 0.6).length]);
 
       // Reload: the sound comes back from IndexedDB.
       await p.reload();
@@ -756,6 +763,25 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(await inkHeight(0.15, 2.6)).toBeLessThanOrEqual(2);
       expect(await inkHeight(1.5, 2.6)).toBeLessThanOrEqual(2);
       await p.screenshot({ path: join(out, 'timeline-14-sound-reloaded.png') });
+      // A session saved before the start had a record of its own kept it with the bytes: still read.
+      await p.evaluate(() => new Promise<void>((ok, fail) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => {
+          const store = req.result.transaction('kv', 'readwrite').objectStore('kv');
+          const get = store.get('audio');
+          get.onsuccess = () => {
+            store.put({ ...get.result, startSec: 0.2 }, 'audio');
+            const del = store.delete('audio-start');
+            del.onsuccess = () => { req.result.close(); ok(); };
+            del.onerror = () => fail(del.error);
+          };
+        };
+        req.onerror = () => fail(req.error);
+      }));
+      await p.reload();
+      await open(p);
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'line02.wav', null, { timeout: 5000 });
+      expect((await papi<{ startSec: number }>('getAudio'))!.startSec, 'the start kept with the bytes').toBeCloseTo(0.2, 5);
 
       // A stored sound that no longer decodes: reported, set aside, the app starts without it.
       await p.evaluate(() => new Promise<void>((ok, fail) => {
@@ -790,7 +816,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.click('#tl-audio-remove');
       expect(await papi<Audio>('getAudio')).toBeNull();
       expect(await p.locator('#tl-track').evaluate((el) => el.classList.contains('has-audio'))).toBe(false);
-      await expect.poll(storedAudio, { message: 'the stored copy is deleted' }).toBeNull();
+      await expect.poll(() => stored('audio'), { message: 'the stored copy is deleted' }).toBeNull();
+      expect(await stored('audio-start')).toBeNull();
       await p.reload();
       await open(p);
       expect(await papi<Audio>('getAudio')).toBeNull();

@@ -3,6 +3,11 @@ import { deleteValue, readValue, writeValue } from '../state/storage.ts';
 
 /** IndexedDB key of the sound under the timeline (its file's bytes, name and type). */
 const STORE_KEY = 'audio';
+/**
+ * IndexedDB key of where that sound starts ({name, startSec}): apart from the bytes, so nudging
+ * the sound a frame writes a few bytes, not the whole file again.
+ */
+const START_KEY = 'audio-start';
 /** Waveform resolution: one peak per 5 ms, fine enough for a frame at 200 fps. */
 export const PEAKS_PER_SECOND = 200;
 /** Larger sound files are refused before they are read (a dialogue line is a few MB). */
@@ -130,8 +135,15 @@ export class AudioTrack {
   }
 
   /** Saves the sound for the next visit; rejects when the browser's storage refuses it. */
-  save(): Promise<unknown> {
-    return this.stored ? writeValue(STORE_KEY, this.stored) : deleteValue(STORE_KEY);
+  async save(): Promise<void> {
+    if (!this.stored) { await Promise.all([deleteValue(STORE_KEY), deleteValue(START_KEY)]); return; }
+    await writeValue(STORE_KEY, this.stored);
+    await this.saveStart();
+  }
+
+  /** Saves where the sound starts (after setStart), without writing its bytes again. */
+  saveStart(): Promise<unknown> {
+    return this.stored ? writeValue(START_KEY, { name: this.stored.name, startSec: this.startSec }) : Promise.resolve();
   }
 
   /**
@@ -140,13 +152,17 @@ export class AudioTrack {
    */
   async restore(): Promise<{ restored: boolean; error?: string }> {
     let v: unknown;
-    try { v = await readValue(STORE_KEY); } catch { return { restored: false }; }
+    let at: unknown;
+    try { [v, at] = await Promise.all([readValue(STORE_KEY), readValue(START_KEY)]); } catch { return { restored: false }; }
     if (v === undefined) return { restored: false };
     const s = v as Partial<StoredAudio>;
     try {
       if (!s || typeof s.name !== 'string' || !(s.bytes instanceof ArrayBuffer)) throw new SketchExpressError('the stored record is not a sound file');
       await this.load(s.bytes, s.name, typeof s.type === 'string' ? s.type : '');
-      if (typeof s.startSec === 'number' && Number.isFinite(s.startSec)) this.setStart(s.startSec);
+      // Where it starts: its own record when that names this sound, else the one kept with the bytes (older sessions).
+      const start = at as { name?: unknown; startSec?: unknown } | undefined;
+      const startSec = start && start.name === s.name && typeof start.startSec === 'number' ? start.startSec : s.startSec;
+      if (typeof startSec === 'number' && Number.isFinite(startSec)) this.setStart(startSec);
       return { restored: true };
     } catch (e) {
       const aside = `corrupt-audio-${new Date().toISOString()}`;
@@ -166,7 +182,7 @@ export class AudioTrack {
     this.durationSec = 0;
     this.startSec = 0;
     this.drawnKey = '';
-    await deleteValue(STORE_KEY);
+    await Promise.all([deleteValue(STORE_KEY), deleteValue(START_KEY)]);
     return was;
   }
 

@@ -373,7 +373,7 @@ export class Timeline {
     this.pause();
     this.audio.setStart(snapToFrame(startSec, this.fps));
     this.render();
-    if (save) this.audio.save().catch(() => { /* reported when the sound was loaded */ });
+    if (save) this.audio.saveStart().catch(() => { /* reported when the sound was loaded */ });
   }
 
   /**
