@@ -31,6 +31,7 @@ import { characterTemplate } from './three/mesh-blendshape-head.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow } from './ui/drawing-window.ts';
+import type { DrawingView } from './ui/drawing-view.ts';
 import { checkDoc, cloneDoc, completeDoc, emptyDoc, History, rebaseDoc, sameDoc, type Doc } from './state/doc.ts';
 
 /** One undo step: the doc and the main character's setup at that time. */
@@ -66,6 +67,8 @@ interface Session {
   showJoints: boolean;
   selected: string;
   library: LibraryEntry[];
+  /** The drawing window's zoom (absent: all of it). */
+  view?: DrawingView & { following: boolean };
 }
 
 const SESSION_KEY = 'session';
@@ -195,6 +198,7 @@ export class App {
     this.bindControls();
     this.timeline = new Timeline(this.timelineHost(), $('timeline'), document.getElementById('onion') as HTMLCanvasElement | null);
     this.useCharacter(first);
+    if (session?.view) this.drawing.restoreView(session.view, session.view.following);
     mark('useCharacter');
     const observer = new ResizeObserver(() => this.resize());
     for (const id of ['face-view', 'retarget', 'drawing-host']) observer.observe($(id));
@@ -389,6 +393,7 @@ export class App {
     const zoomed = this.drawing.zoom > 1 + 1e-6;
     b.setAttribute('aria-pressed', String(zoomed));
     b.textContent = zoomed ? 'Show all' : 'Zoom';
+    this.scheduleSave(); // the zoom comes back after a reload
   }
 
   async setCharacter(name: string): Promise<void> {
@@ -908,6 +913,7 @@ export class App {
     const session: Session = {
       version: 1, savedAt: Date.now(), character: this.main.entry.name, doc: cloneDoc(this.doc),
       mirror: this.mirror, showJoints: this.showJoints, selected: this.selected, library: this.library,
+      ...(this.drawing.zoom > 1 + 1e-6 || this.drawing.focused ? { view: { ...this.drawing.viewRect, following: this.drawing.focused } } : {}),
     };
     this.saving = this.saving.then(() => writeValue(SESSION_KEY, session)).catch((e) => {
       this.messages.error(`Autosave failed (${describe(e)}); download your poses to keep them.`);
@@ -1502,6 +1508,12 @@ function checkSession(raw: unknown): Session {
   s.mirror = !!s.mirror;
   s.showJoints = !!s.showJoints;
   s.selected = typeof s.selected === 'string' ? s.selected : '';
+  // A damaged view is dropped (the whole drawing window shows), never an error.
+  const v = s.view;
+  if (v !== undefined) {
+    const ok = !!v && typeof v === 'object' && (['x', 'y', 'width', 'height'] as const).every((k) => Number.isFinite(v[k])) && v.width > 0;
+    if (ok) v.following = !!v.following; else delete s.view;
+  }
   return s;
 }
 

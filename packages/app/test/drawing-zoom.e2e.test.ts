@@ -230,4 +230,60 @@ describe.skipIf(!!skip)('drawing window zoom', () => {
     expect(await page.isDisabled('#zoom-canvas')).toBe(false);
     expect(app.errors).toEqual([]);
   });
+
+  it('the zoom comes back after a reload: following the selection, or the same view; a damaged one shows all', async () => {
+    const reload = async () => {
+      await api('save');
+      await page.reload();
+      await page.waitForFunction(() => (window as any).sketchExpress);
+      await page.evaluate(async () => { await (window as any).sketchExpress.ready; });
+      await settle(page);
+    };
+    await page.locator('#canvas-select').selectOption(lidId);
+    await page.locator('#ink').focus();
+    await page.keyboard.press('z');
+    await settle(page);
+    const focused = await view();
+    expect(focused.following).toBe(true);
+    await reload();
+    const back = await view();
+    expect(back.following).toBe(true);
+    for (const k of ['x', 'y', 'width', 'height', 'zoom'] as const) expect(back[k], k).toBeCloseTo(focused[k], 6);
+    expect(await page.locator('#zoom-canvas').textContent()).toBe('Show all');
+    // Not following: a wheel zoom somewhere else, kept as it is.
+    await page.click('#zoom-canvas'); // show all
+    const host = (await page.locator('#drawing-window').boundingBox())!;
+    await page.mouse.move(host.x + host.width * 0.4, host.y + host.height * 0.7);
+    await page.mouse.wheel(0, -200);
+    await settle(page);
+    const wheeled = await view();
+    expect(wheeled.following).toBe(false);
+    expect(wheeled.zoom).toBeGreaterThan(1.2);
+    await reload();
+    const again = await view();
+    expect(again.following).toBe(false);
+    for (const k of ['x', 'y', 'width', 'height', 'zoom'] as const) expect(again[k], k).toBeCloseTo(wheeled[k], 6);
+    // A view that is not one (a hand-edited or damaged record): the whole window, no error.
+    // (Leave the app first: it saves on the way out.)
+    await page.goto(app.server.url + 'not-the-app');
+    await page.evaluate(() => new Promise<void>((ok, fail) => {
+      const req = indexedDB.open('sketch-express', 1);
+      req.onsuccess = () => {
+        const store = req.result.transaction('kv', 'readwrite').objectStore('kv');
+        const get = store.get('session');
+        get.onsuccess = () => {
+          const put = store.put({ ...get.result, view: { x: 'left', y: 0, width: -5, height: 1 } }, 'session');
+          put.onsuccess = () => { req.result.close(); ok(); };
+          put.onerror = () => fail(put.error);
+        };
+      };
+      req.onerror = () => fail(req.error);
+    }));
+    await page.goto(app.server.url);
+    await page.waitForFunction(() => (window as any).sketchExpress);
+    await page.evaluate(async () => { await (window as any).sketchExpress.ready; });
+    expect(await view()).toMatchObject({ zoom: 1, following: false });
+    expect((await api<{ kind: string }[]>('messages')).filter((m) => m.kind === 'error')).toEqual([]);
+    expect(app.errors).toEqual([]);
+  });
 });

@@ -250,6 +250,18 @@ export class DrawingWindow {
     this.setView(fullView(this.model.setup.drawingWindow));
   }
 
+  /**
+   * Shows a view saved earlier (a session's): following the selection again, or the same zoom
+   * and centre, clamped to this drawing window (a setup changed since, a damaged value).
+   */
+  restoreView(saved: DrawingView, following: boolean): void {
+    if (this.locked) return;
+    if (following) { this.focusSelected(); return; }
+    const win = this.model.setup.drawingWindow;
+    this.focusMode = false;
+    this.setView(viewAt(win, win.width / saved.width, saved.x + saved.width / 2, saved.y + saved.height / 2));
+  }
+
   /** While locked (the setup wizard), the whole window shows and zooming is off. */
   set lockedView(locked: boolean) {
     this.locked = locked;
