@@ -1,6 +1,6 @@
 // Builds the starter poses (tools/starter-poses/poses.js) into assets/poses/: one pose file per
 // pose, made by `sketch-express solve --pose-out` on the default character from strokes, with a
-// front-view thumbnail of it; an index for the app's pose library; and docs/starter-poses.png,
+// front-view thumbnail of it on each character of the cast (the app shows the current one's); an index for the app's pose library; and docs/starter-poses.png,
 // every pose solved on every character (sketch once, use many). Deterministic but for the PNG
 // encoder: run it again after changing the poses, the setup or the cast.
 //   npm run build:poses [-- --keep]   (node packages/cli/bin/run-ts.js tools/starter-poses/build.ts; --keep: keep the renders)
@@ -32,7 +32,9 @@ async function run(args: string[]): Promise<string> {
 
 rmSync(outDir, { recursive: true, force: true });
 mkdirSync(outDir, { recursive: true });
-const entries: { id: string; name: string; group: string; layer?: true; pose: string; thumbnail: string }[] = [];
+const entries: { id: string; name: string; group: string; layer?: true; pose: string; thumbnail: string; thumbnails: Record<string, string> }[] = [];
+/** The thumbnail of a pose on a character: `<pose>.jpg` on the default one, `<pose>-<character>.jpg` on the others. */
+const thumbnailOf = (id: string, c: { model: string }) => (c === index[0] ? `${id}.jpg` : `${id}-${idOf(c)}.jpg`);
 const renders: string[] = [];
 const report: Record<string, Record<string, number>> = {};
 for (const [id, def] of Object.entries(POSES as Record<string, { name: string; group: string; layer?: true; gaze?: [number, number] }>)) {
@@ -45,7 +47,10 @@ for (const [id, def] of Object.entries(POSES as Record<string, { name: string; g
   pose.name = def.name;
   const poseFile = join(outDir, `${id}.json`);
   writeFileSync(poseFile, serializePose(pose));
-  entries.push({ id, name: def.name, group: def.group, ...(def.layer ? { layer: true as const } : {}), pose: `${id}.json`, thumbnail: `${id}.jpg` });
+  entries.push({
+    id, name: def.name, group: def.group, ...(def.layer ? { layer: true as const } : {}), pose: `${id}.json`, thumbnail: `${id}.jpg`,
+    thumbnails: Object.fromEntries(index.map((c: { name: string; model: string }) => [c.name, thumbnailOf(id, c)])),
+  });
   report[id] = {};
   for (const c of index) {
     const glb = join(work, `${id}-${idOf(c)}.glb`);
@@ -69,7 +74,7 @@ const pngDir = join(work, 'png');
 execFileSync('node', [join(root, 'tools/render-characters/render.js'), '--out', pngDir, '--views', JSON.stringify([['front', 0, {}, { zoom: 0.8 }], ['face', 0, {}, { zoom: 0.45 }]]), ...renders], { stdio: ['ignore', 'ignore', 'inherit'] });
 const { default: sharp } = await import('sharp');
 for (const e of entries) {
-  await sharp(join(pngDir, `${e.id}-${idOf(index[0])}-face.png`)).resize(96, 96).jpeg({ quality: 82, mozjpeg: true }).toFile(join(outDir, e.thumbnail));
+  for (const c of index) await sharp(join(pngDir, `${e.id}-${idOf(c)}-face.png`)).resize(96, 96).jpeg({ quality: 82, mozjpeg: true }).toFile(join(outDir, thumbnailOf(e.id, c)));
 }
 await composeSheet(entries.map((e) => ({ label: e.name.replace(/ \(.*\)$/, ''), cells: index.map((c: { model: string }) => join(pngDir, `${e.id}-${idOf(c)}-front.png`)) })),
   join(root, 'docs/starter-poses.png'), { cell: 128, rowLabels: index.map((c: { name: string }) => c.name) });

@@ -305,6 +305,7 @@ export class App {
     // the doc's d follow the main character's setup (a head of another scale keeps the same look)
     if (this.main && this.main.entry.name !== ch.entry.name) rebaseDoc(this.doc, this.main.setup, ch.setup);
     this.main = ch;
+    this.starterPoses.useCharacter(ch.entry.name);
     this.targets = this.entries.map((e) => this.characters.get(e.name)!).filter((c) => c !== ch);
     completeDoc(this.doc, ch.setup);
     for (const t of this.targets) completeDoc(this.doc, t.setup);

@@ -21,6 +21,14 @@ describe('readStarterPoses', () => {
     const poses = await readStarterPoses(`${BASE}index.json`, fakeFetch(bundled()));
     expect(poses.length).toBe(17);
     expect(poses[0]).toMatchObject({ id: 'smile', name: 'Smile', group: 'Expressions', layer: false, thumbnailUrl: `${BASE}smile.jpg` });
+    // a thumbnail on each character of the cast, the default's the plain one
+    const cast = JSON.parse(readFileSync(join(dir, '../characters/index.json'), 'utf8')) as { name: string; model: string }[];
+    for (const p of poses) {
+      expect(Object.keys(p.thumbnailUrls)).toEqual(cast.map((c) => c.name));
+      expect(p.thumbnailUrls[cast[0].name]).toBe(p.thumbnailUrl);
+      for (const c of cast.slice(1)) expect(p.thumbnailUrls[c.name]).toBe(`${BASE}${p.id}-${c.model.split('/').pop()!.replace('.glb', '')}.jpg`);
+      for (const url of Object.values(p.thumbnailUrls)) expect(readFileSync(join(dir, url.slice(BASE.length))).subarray(0, 2)).toEqual(Buffer.from([0xff, 0xd8])); // a JPEG
+    }
     expect(poses.filter((p) => p.layer).map((p) => p.id)).toEqual(['mouthA', 'mouthE', 'mouthO', 'mouthU', 'mouthMBP', 'mouthFV']);
     expect(Object.keys(poses[0].pose.canvases).length).toBeGreaterThan(0);
   });
@@ -32,6 +40,8 @@ describe('readStarterPoses', () => {
     await expect(readStarterPoses(`${BASE}index.json`, fakeFetch({ ...files, [`${BASE}index.json`]: '{"poses": {}}' }))).rejects.toThrow(/index\.json: expected \{"poses": \[\.\.\.\]\}/);
     await expect(readStarterPoses(`${BASE}index.json`, fakeFetch({ ...files, [`${BASE}index.json`]: '{"poses": [{"id": "a", "name": "A", "group": "G", "pose": "a.json"}]}' })))
       .rejects.toThrow(/index\.json: poses\[0\]\.thumbnail should be a non-empty string/);
+    await expect(readStarterPoses(`${BASE}index.json`, fakeFetch({ ...files, [`${BASE}index.json`]: '{"poses": [{"id": "a", "name": "A", "group": "G", "pose": "a.json", "thumbnail": "a.jpg", "thumbnails": {"Ava": 7}}]}' })))
+      .rejects.toThrow(/index\.json: poses\[0\]\.thumbnails should map character names to image files/);
     await expect(readStarterPoses(`${BASE}index.json`, fakeFetch({ ...files, [`${BASE}smile.json`]: '{"version": 1, "canvases": {"upperLip": 3}}' })))
       .rejects.toThrow(/smile\.json: /);
     await expect(readStarterPoses(`${BASE}index.json`, fakeFetch({ ...files, [`${BASE}smile.json`]: 'x'.repeat(2 * 1024 * 1024) })))

@@ -576,7 +576,15 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       const index = JSON.parse(readFileSync(join(repo, 'assets/poses/index.json'), 'utf8')) as { poses: { id: string; name: string; group: string; layer?: boolean; pose: string }[] };
       expect(starters).toEqual(index.poses.map((e) => ({ id: e.id, name: e.name, group: e.group, layer: e.layer === true })));
       expect(await p.locator('#starter-poses button[data-starter]').count()).toBe(index.poses.length);
+      // The thumbnails show the current character: Ava's, then Pip's after the switch, and loaded (not a broken image).
+      const thumb = () => p.locator('#starter-poses button[data-starter="smile"] img').evaluate((img: HTMLImageElement) => ({ src: img.src.split('/').pop(), loaded: img.complete && img.naturalWidth > 0 }));
       await p.locator('#starter-poses button[data-starter="smile"]').scrollIntoViewIfNeeded();
+      await expect.poll(thumb).toEqual({ src: 'smile.jpg', loaded: true });
+      await papi('setCharacter', 'Pip');
+      await expect.poll(thumb).toEqual({ src: 'smile-pip.jpg', loaded: true });
+      await p.screenshot({ path: join(out, 'timeline-starter-pip.png') });
+      await papi('setCharacter', 'Ava');
+      expect((await thumb()).src).toBe('smile.jpg');
       await p.click('#starter-poses button[data-starter="smile"]');
       const tiles = await papi<string[]>('getCharacters');
       const main = await papi<string>('getCharacter');

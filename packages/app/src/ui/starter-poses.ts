@@ -8,7 +8,10 @@ export interface StarterPose {
   /** Applied over the pose there is (only its canvases change): the mouth shapes. */
   layer: boolean;
   pose: Pose;
+  /** The pose on the default character. */
   thumbnailUrl: string;
+  /** The pose on each bundled character, by character name (the list shows the current one's). */
+  thumbnailUrls: Record<string, string>;
 }
 
 const MAX_INDEX_BYTES = 1024 * 1024;
@@ -35,9 +38,17 @@ export async function readStarterPoses(indexUrl: string, fetcher: typeof fetch =
     for (const k of ['id', 'name', 'group', 'pose', 'thumbnail']) {
       if (typeof e?.[k] !== 'string' || !e[k]) throw new SketchExpressError(`${name}: poses[${i}].${k} should be a non-empty string`);
     }
+    const thumbs = e.thumbnails ?? {};
+    if (typeof thumbs !== 'object' || Array.isArray(thumbs) || !Object.values(thumbs).every((t) => typeof t === 'string' && t)) {
+      throw new SketchExpressError(`${name}: poses[${i}].thumbnails should map character names to image files`);
+    }
     const poseUrl = new URL(e.pose as string, indexUrl).href;
     const pose = parsePose(await get(poseUrl), e.pose as string);
-    return { id: e.id as string, name: e.name as string, group: e.group as string, layer: e.layer === true, pose, thumbnailUrl: new URL(e.thumbnail as string, indexUrl).href };
+    return {
+      id: e.id as string, name: e.name as string, group: e.group as string, layer: e.layer === true, pose,
+      thumbnailUrl: new URL(e.thumbnail as string, indexUrl).href,
+      thumbnailUrls: Object.fromEntries(Object.entries(thumbs as Record<string, string>).map(([c, t]) => [c, new URL(t, indexUrl).href])),
+    };
   }));
 }
 
@@ -47,6 +58,9 @@ export async function readStarterPoses(indexUrl: string, fetcher: typeof fetch =
  */
 export class StarterPoseList {
   poses: StarterPose[] = [];
+  /** Whose thumbnails show (a character name; one without its own gets the default character's). */
+  private character = '';
+  private readonly images = new Map<StarterPose, HTMLImageElement>();
 
   /** Keys 1 … 9 apply the mouth shapes (the layer poses, in order): lip sync by hand is key, shape, K. */
   byDigit(digit: number): StarterPose | null {
@@ -55,8 +69,15 @@ export class StarterPoseList {
 
   constructor(private readonly host: HTMLElement, private readonly apply: (p: StarterPose) => void) {}
 
+  /** Shows each pose's thumbnail on this character (the default character's when it has none). */
+  useCharacter(name: string): void {
+    this.character = name;
+    for (const [p, img] of this.images) img.src = thumbnailFor(p, name);
+  }
+
   show(poses: StarterPose[]): void {
     this.poses = poses;
+    this.images.clear();
     const details = document.createElement('details');
     details.className = 'starter';
     details.id = 'starter-poses';
@@ -82,7 +103,8 @@ export class StarterPoseList {
         b.title = `${p.name}: ${p.layer ? 'the lips and jaw only, over the rest of the face' : 'the whole face'}${digit > 0 && digit <= 9 ? ` — key ${digit}` : ''} (then K keys it at the playhead)`;
         b.setAttribute('aria-label', `Apply the starter pose ${p.name}${p.layer ? ' (lips and jaw)' : ''}`);
         const img = document.createElement('img');
-        img.src = p.thumbnailUrl;
+        img.src = thumbnailFor(p, this.character);
+        this.images.set(p, img);
         img.alt = '';
         img.loading = 'lazy';
         img.width = 44;
@@ -103,4 +125,8 @@ export class StarterPoseList {
     }
     this.host.replaceChildren(details);
   }
+}
+
+function thumbnailFor(p: StarterPose, character: string): string {
+  return p.thumbnailUrls[character] ?? p.thumbnailUrl;
 }
