@@ -37,8 +37,10 @@ export const POSES = {
       browR: (u) => [0.001 * innerR(u), 0.005 * innerR(u) ** 2 - 0.001],
       browL: (u) => [-0.001 * innerL(u), 0.005 * innerL(u) ** 2 - 0.001],
       upperLidR: () => [0, -0.0015], upperLidL: () => [0, -0.0015],
-      upperLip: (u) => [-0.001 * u, -0.0055 * u * u],
-      lowerLip: (u) => [-0.001 * u, -0.004 * u * u + 0.001 * bell(u)],
+      // Corners down; the lower lip's ends follow the upper lip's curve where they are (its end
+      // joints sit inside the corners), so the lips stay closed and no tooth shows on a wide mouth.
+      upperLip: (u) => [-0.0008 * u, -0.005 * u * u],
+      lowerLip: (u) => [-0.0007 * u, -0.0024 * u * u + 0.0012 * bell(u)],
       jaw: () => [0, 0.001],
     },
   },
