@@ -47,7 +47,7 @@ import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.t
 import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starter-poses.ts';
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
-import { exportAnimatedGlb } from './three/export-glb.ts';
+import { exportAnimatedGlb, exportPosedGlb } from './three/export-glb.ts';
 
 export interface LibraryEntry {
   id: string;
@@ -1420,8 +1420,11 @@ export class App {
         };
         const m = ch.entry.model;
         const base = /^[a-z]+:/i.test(m) ? location.href : m.startsWith('assets/') || m.startsWith('dev/') ? new URL('/', location.href).href : new URL(this.charactersUrl, location.href).href;
+        const source = { url: new URL(m, base).href, bytes: this.modelBytes.get(ch.entry.name) };
+        // No keys: the character as posed now (what `solve --out` writes for this pose).
+        if (animation.keys.length === 0) return exportPosedGlb(source, ch.setup, s, this.getPose('current'), blendshapes);
         try {
-          return await exportAnimatedGlb({ url: new URL(m, base).href, bytes: this.modelBytes.get(ch.entry.name) }, ch.setup, solver, { ...animation, keys: animation.keys }, this.getPose('current'), { blendshapes });
+          return await exportAnimatedGlb(source, ch.setup, solver, { ...animation, keys: animation.keys }, this.getPose('current'), { blendshapes });
         } finally {
           // The samples went through the main solver: put the doc's pose back on it.
           for (const c of ch.setup.canvases) s.setCanvasOptions(c.id, { dx: c.dx, dy: c.dy });

@@ -49,7 +49,7 @@ export interface SketchExpressApi {
   play(): void;
   pause(): void;
   isPlaying(): boolean;
-  exportGlb(options?: { blendshapes?: 'none' | 'current' | 'keys' }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[] }>;
+  exportGlb(options?: { blendshapes?: 'none' | 'current' | 'keys' }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[]; still?: boolean }>;
   // Starter poses of the pose library (ui/starter-poses.ts, assets/poses).
   /** Resolves to the starter poses once shown: id, name, group, and whether it applies as a layer (lips and jaw only). */
   getStarterPoses(): Promise<{ id: string; name: string; group: string; layer: boolean }[]>;

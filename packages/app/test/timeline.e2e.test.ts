@@ -14,6 +14,8 @@ import { validateBytes } from 'gltf-validator';
 import { parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
 import { main as cli } from '../../cli/src/main.ts';
+import { readModelBytes } from '../../cli/src/model/read-model.ts';
+import { drawStroke } from './page-strokes.ts';
 import { makeWav, toneBurst } from './make-wav.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
@@ -362,6 +364,57 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(download.suggestedFilename()).toMatch(/\.glb$/);
     expect(readFileSync((await download.path())!).byteLength).toBeGreaterThan(1000);
     await shot('08-exported');
+  });
+
+  it.skipIf(!!source?.dev)('with no keys, Export GLB writes the character posed as now: the file `solve --out` writes for that pose', async () => {
+    const { context, p, papi, errors: perrors } = await fresh();
+    try {
+      const lip = (await papi<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+      await drawStroke(p, lip, (u) => [0.05 + 0.9 * u, 0.15 + 0.55 * Math.sin(Math.PI * u)]);
+      await papi('setGaze', [0.5, 0.2]);
+      expect((await papi<AnimationJson>('getAnimation')).keys).toEqual([]);
+      expect(await p.isDisabled('#tl-export')).toBe(false);
+      const fetchBytes = async (url: string) => new Uint8Array(Buffer.from(await p.evaluate(async (u) => {
+        const buf = new Uint8Array(await (await fetch(u)).arrayBuffer());
+        let t = '';
+        for (let i = 0; i < buf.length; i += 0x8000) t += String.fromCharCode(...buf.subarray(i, i + 0x8000));
+        return btoa(t);
+      }, url), 'base64'));
+      const r = await papi<{ url: string; still: boolean; channels: string[]; morphTargets: string[] }>('exportGlb', { blendshapes: 'none' });
+      expect(r.still).toBe(true);
+      expect(r.channels).toEqual(expect.arrayContaining(['lips.L', 'lips.R']));
+      const bytes = await fetchBytes(r.url);
+      expect((await validateBytes(bytes, { maxIssues: 20 })).issues.numErrors).toBe(0);
+      // The oracle: the CLI solving the app's pose on the same model.
+      const dir = mkdtempSync(join(tmpdir(), 'sketch-express-still-'));
+      writeFileSync(join(dir, 'pose.json'), JSON.stringify(await papi('getPose')));
+      const code = await cli(['solve', '--model', join(repo, 'assets/characters/ava.glb'), '--setup', join(repo, 'assets/setups/makehuman-face.xml'), '--pose', 'pose.json', '--out', 'cli.glb'], { stdout: () => {}, stderr: () => {}, cwd: dir });
+      expect(code).toBe(0);
+      const [app, byCli] = await Promise.all([readModelBytes(bytes, 'app.glb'), readModelBytes(new Uint8Array(readFileSync(join(dir, 'cli.glb'))), 'cli.glb')]);
+      const shown = await papi<Joints>('getJointPositions');
+      const names = Object.keys(shown);
+      const joints = (m: typeof app) => Object.fromEntries(names.map((n) => [n, m.joints.get(n)!]));
+      expect(maxError(joints(app), shown, names), 'the file is posed as the app shows it').toBeLessThan(1e-6);
+      expect(maxError(joints(app), joints(byCli), names), 'and as the CLI writes it').toBeLessThan(1e-6);
+      const eyeWeights = (m: typeof app) => m.document.getRoot().listMeshes().filter((k) => /^eye/.test(k.getName())).map((k) => k.getWeights());
+      expect(eyeWeights(app)).toEqual(eyeWeights(byCli));
+      expect(Math.max(...eyeWeights(app).flat()), 'the gaze is on the eye shapes').toBeGreaterThan(0.4);
+      // At rest with the pose as one blendshape; "every key" asks for keys.
+      const shape = await papi<{ url: string; still: boolean; morphTargets: string[] }>('exportGlb', { blendshapes: 'current' });
+      expect(shape.morphTargets).toHaveLength(1);
+      const rest = await readModelBytes(await fetchBytes(shape.url), 'shape.glb');
+      const ava = await readModelBytes(new Uint8Array(readFileSync(join(repo, 'assets/characters/ava.glb'))), 'ava.glb');
+      expect(maxError(Object.fromEntries(names.map((n) => [n, rest.joints.get(n)!])), Object.fromEntries(names.map((n) => [n, ava.joints.get(n)!])), names)).toBe(0);
+      await expect(papi('exportGlb', { blendshapes: 'keys' })).rejects.toThrow(/no keys yet/);
+      // The button: a download and a message that says what it is.
+      const download = p.waitForEvent('download');
+      await p.click('#tl-export');
+      expect((await download).suggestedFilename()).toBe('Ava-pose.glb');
+      await p.waitForFunction(() => (window as any).sketchExpress.messages().some((m: { text: string }) => /^Exported Ava posed as now/.test(m.text)));
+      expect(perrors).toEqual([]);
+    } finally {
+      await context.close();
+    }
   });
 
   it('saves the animation file and loads it back (smooth), a broken file changes nothing', async () => {

@@ -1,5 +1,5 @@
-import { sampleAnimation, SketchExpressError, type Animation, type AnimationSolver, type Pose, type Setup, type Vec3 } from '@sketch-express/core';
-import type { Document } from '@gltf-transform/core';
+import { sampleAnimation, SketchExpressError, type Animation, type AnimationSolver, type Pose, type Setup, type Solver, type Vec3 } from '@sketch-express/core';
+import type { Document, WebIO } from '@gltf-transform/core';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 // The clip and blendshape layout is the CLI's (`sketch-express animate`): both use the same
 // glTF-Transform helpers from @sketch-express/three/gltf, so the app's export and the CLI's are the
@@ -21,7 +21,12 @@ export interface ExportGlbResult {
   /** Joints with a translation channel (bone rigs), or nodes with a morph-weights channel (heads posed by blendshapes). */
   channels: string[];
   morphTargets: string[];
+  /** No clip: the character posed as it is now (exportPosedGlb). */
+  still?: boolean;
 }
+
+/** Where the character's GLB comes from: its bytes (an import), or its URL (the bundled cast). */
+export interface ModelSource { url: string; bytes?: Uint8Array | null }
 
 /** Relative to the face size, like the CLI's MOVE_TOLERANCE. */
 const MOVE_TOLERANCE = 1e-6;
@@ -32,7 +37,7 @@ const MOVE_TOLERANCE = 1e-6;
  * targets. The animation is sampled by the core on `solver` (its state is left reset: re-sync it).
  */
 export async function exportAnimatedGlb(
-  model: { url: string; bytes?: Uint8Array | null },
+  model: ModelSource,
   setup: Setup,
   solver: AnimationSolver & { faceSize: number; restPositions: Float64Array },
   animation: Animation,
@@ -40,35 +45,11 @@ export async function exportAnimatedGlb(
   options: ExportGlbOptions,
 ): Promise<ExportGlbResult> {
   const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
-  const [{ WebIO, Logger }, { ALL_EXTENSIONS }, { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, describeDocument, findSkinMesh }] = await Promise.all([
-    import('@gltf-transform/core'),
-    import('@gltf-transform/extensions'),
-    import('@sketch-express/three/gltf'),
-  ]);
+  const { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, describeDocument, findSkinMesh } = await import('@sketch-express/three/gltf');
   if (setup.skinPoints && options.blendshapes !== 'none') {
     throw new SketchExpressError(`${file} is posed by its own blendshapes: the clip animates their weights, so there are no key poses to add as morph targets (choose "No shapes")`);
   }
-  await MeshoptDecoder.ready;
-  let bytes = model.bytes ?? null;
-  if (!bytes) {
-    const res = await fetch(model.url).catch(() => null);
-    if (!res?.ok) throw new SketchExpressError(`${file}: the model could not be read again for export (${res ? `HTTP ${res.status}` : 'network error'}); a character imported from a file must be imported again in this session`);
-    bytes = new Uint8Array(await res.arrayBuffer());
-  }
-  // Every extension glTF-Transform knows is kept. A meshopt-compressed import is read with three's
-  // decoder (already loaded for the import) and written uncompressed: no encoder ships with the app.
-  const io = new WebIO()
-    .setLogger(new Logger(Logger.Verbosity.ERROR))
-    .registerExtensions(ALL_EXTENSIONS)
-    .registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
-  let document: Document;
-  try {
-    // GLB, or a .gltf with its buffers embedded as data: URIs (what the importer accepts).
-    const glb = bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46; // "glTF"
-    document = glb ? await io.readBinary(bytes) : await io.readJSON({ json: JSON.parse(new TextDecoder().decode(bytes)), resources: {} });
-  } catch (e) {
-    throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`);
-  }
+  const { io, document } = await readModelDocument(model, file);
   const gltf = describeDocument(document, file);
   const samples = sampleAnimation(animation, solver);
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
@@ -104,9 +85,71 @@ export async function exportAnimatedGlb(
   // the keys' gaze: weights channels of the eye shapes in the same clip, once the skin has all its
   // targets (skin points: already in the fitted channels)
   clip.channels.push(...addGazeToClip(gltf, setup, samples, name));
-  for (const e of document.getRoot().listExtensionsUsed()) if (e.extensionName === 'EXT_meshopt_compression') e.dispose();
-  const out = await io.writeBinary(document);
+  const out = await writeUncompressed(io, document);
   return { bytes: out, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };
+}
+
+/**
+ * The character's GLB posed as it is now, the file `sketch-express solve --out` writes for the same
+ * pose: joint translations (bones) or fitted morph weights (a head posed by blendshapes), and the
+ * gaze on its eye shapes or eye joints. With `blendshapes: 'current'` the model stays at rest and
+ * gains the pose as a morph target instead (a blendshape to dial in elsewhere). `solver` holds the
+ * pose (its positions are what the app shows).
+ */
+export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: Solver, pose: Pose, blendshapes: BlendshapeChoice): Promise<ExportGlbResult> {
+  const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
+  if (blendshapes === 'keys') throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key" (or choose "No shapes" to export the pose as it is)');
+  if (setup.skinPoints && blendshapes !== 'none') {
+    throw new SketchExpressError(`${file} is posed by its own blendshapes: there is no pose to add as a morph target (choose "No shapes")`);
+  }
+  const { addKeyMorphTargets, applySolvedPose, describeDocument, findSkinMesh, posedPositions } = await import('@sketch-express/three/gltf');
+  const { io, document } = await readModelDocument(model, file);
+  const gltf = describeDocument(document, file);
+  let morphTargets: string[] = [];
+  const moved: string[] = [];
+  const tolerance = MOVE_TOLERANCE * solver.faceSize;
+  solver.jointNames.forEach((n, i) => {
+    if (Math.hypot(...[0, 1, 2].map((a) => solver.positions[3 * i + a] - solver.restPositions[3 * i + a])) > tolerance) moved.push(n);
+  });
+  if (blendshapes === 'current') {
+    morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), [{ name: pose.name || 'current', posed: posedPositions(solver) }], tolerance).names;
+  } else {
+    applySolvedPose(gltf, solver, pose.gaze);
+  }
+  return { bytes: await writeUncompressed(io, document), clip: '', fps: 0, samples: 0, durationSec: 0, channels: moved, morphTargets, still: true };
+}
+
+/** Reads the character's glTF with every extension glTF-Transform knows (meshopt through three's decoder). */
+async function readModelDocument(model: ModelSource, file: string): Promise<{ io: WebIO; document: Document }> {
+  const [{ WebIO, Logger }, { ALL_EXTENSIONS }] = await Promise.all([import('@gltf-transform/core'), import('@gltf-transform/extensions')]);
+  await MeshoptDecoder.ready;
+  let bytes = model.bytes ?? null;
+  if (!bytes) {
+    const res = await fetch(model.url).catch(() => null);
+    if (!res?.ok) throw new SketchExpressError(`${file}: the model could not be read again for export (${res ? `HTTP ${res.status}` : 'network error'}); a character imported from a file must be imported again in this session`);
+    bytes = new Uint8Array(await res.arrayBuffer());
+  }
+  // Every extension glTF-Transform knows is kept. A meshopt-compressed import is read with three's
+  // decoder (already loaded for the import) and written uncompressed: no encoder ships with the app.
+  const io = new WebIO()
+    .setLogger(new Logger(Logger.Verbosity.ERROR))
+    .registerExtensions(ALL_EXTENSIONS)
+    .registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
+  let document: Document;
+  try {
+    // GLB, or a .gltf with its buffers embedded as data: URIs (what the importer accepts).
+    const glb = bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46; // "glTF"
+    document = glb ? await io.readBinary(bytes) : await io.readJSON({ json: JSON.parse(new TextDecoder().decode(bytes)), resources: {} });
+  } catch (e) {
+    throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`);
+  }
+  return { io, document };
+}
+
+/** A meshopt-compressed import is written uncompressed: no encoder ships with the app. */
+function writeUncompressed(io: WebIO, document: Document): Promise<Uint8Array> {
+  for (const e of document.getRoot().listExtensionsUsed()) if (e.extensionName === 'EXT_meshopt_compression') e.dispose();
+  return io.writeBinary(document);
 }
 
 function positionsOf(solver: AnimationSolver): Record<string, Vec3> {

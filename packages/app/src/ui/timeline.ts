@@ -567,10 +567,12 @@ export class Timeline {
     });
   }
 
-  /** Exports the main character with the animation as a GLB; returns it and a Blob URL for it. */
+  /**
+   * Exports the main character with the animation as a GLB (no keys yet: posed as it is now);
+   * returns it and a Blob URL for it.
+   */
   async exportGlb(blendshapes = this.blendshapes): Promise<ExportGlbResult & { url: string }> {
     const a = this.anim;
-    if (!a.keys.length) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
     this.pause();
     const r = await this.host.exportGlb(this.withSound(a), blendshapes);
     if (this.lastExportUrl) URL.revokeObjectURL(this.lastExportUrl);
@@ -606,12 +608,19 @@ export class Timeline {
       const r = await this.exportGlb();
       const a = document.createElement('a');
       a.href = r.url;
-      a.download = `${safeName(`${this.host.characterName}-${r.clip}`)}.glb`;
+      a.download = `${safeName(`${this.host.characterName}-${r.still ? 'pose' : r.clip}`)}.glb`;
       document.body.append(a);
       a.click();
       a.remove();
       const morph = r.morphTargets.length ? `, ${r.morphTargets.length} blendshapes` : '';
-      this.host.messages.info(`Exported ${this.host.characterName}: clip "${r.clip}", ${r.durationSec.toFixed(2)} s at ${r.fps} fps, ${r.channels.length} joint channels${morph} (${(r.bytes.byteLength / 1048576).toFixed(1)} MB).`);
+      const mb = `${(r.bytes.byteLength / 1048576).toFixed(1)} MB`;
+      if (r.still) {
+        this.host.messages.info(r.morphTargets.length
+          ? `Exported ${this.host.characterName} at rest with the current pose as the blendshape "${r.morphTargets[0]}" (no keys yet; ${mb}).`
+          : `Exported ${this.host.characterName} posed as now: no keys yet, so a still pose, ${r.channels.length} joints moved (${mb}); + Key (K) makes an animation.`);
+      } else {
+        this.host.messages.info(`Exported ${this.host.characterName}: clip "${r.clip}", ${r.durationSec.toFixed(2)} s at ${r.fps} fps, ${r.channels.length} joint channels${morph} (${mb}).`);
+      }
     } catch (e) {
       this.host.messages.error(`Export failed: ${(e as Error).message}`);
     } finally {
@@ -729,7 +738,7 @@ export class Timeline {
       name,
       mkButton('save', 'Save', 'Download the animation file (JSON)', () => this.download()),
       uploadLabel, upload,
-      mkButton('export', 'Export GLB', 'Download the character as GLB with this animation as a glTF clip', () => { void this.exportAndDownload(); }),
+      mkButton('export', 'Export GLB', 'Download the character as GLB with this animation as a glTF clip (no keys yet: posed as now)', () => { void this.exportAndDownload(); }),
       blend,
     );
     g4.classList.add('tl-files');
@@ -1058,7 +1067,8 @@ export class Timeline {
     (this.el.save as HTMLButtonElement).disabled = a.keys.length === 0;
     if (this.el.export.textContent !== 'Exporting…') {
       this.el.export.textContent = this.arkit ? 'Export CSV' : 'Export GLB';
-      (this.el.export as HTMLButtonElement).disabled = a.keys.length === 0;
+      // a GLB exports the pose as it is without keys; a capture CSV needs frames
+      (this.el.export as HTMLButtonElement).disabled = this.arkit && a.keys.length === 0;
     }
     this.root.classList.toggle('empty', a.keys.length === 0);
     this.savePrefs();

@@ -13,11 +13,9 @@ import {
 import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
-import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip } from '@sketch-express/three/gltf';
-import { addKeyMorphTargets } from '@sketch-express/three/gltf';
-import { createModelSolver } from '@sketch-express/three/gltf';
+import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
-import { posedPositions, TRANSFER_HINT } from './solve.ts';
+import { TRANSFER_HINT } from './solve.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
     [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--transfer] [--json]

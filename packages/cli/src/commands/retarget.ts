@@ -3,9 +3,9 @@ import { SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
-import { createModelSolver } from '@sketch-express/three/gltf';
+import { applyPose, createModelSolver, fitBlendshapes, showGaze } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
-import { applyPose, fitBlendshapes, showGaze, TRANSFER_HINT, transferNotes } from './solve.ts';
+import { TRANSFER_HINT, transferNotes } from './solve.ts';
 
 export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--transfer] [--json] A.glb B.glb ...`;
 

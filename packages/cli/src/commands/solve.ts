@@ -1,9 +1,9 @@
 import { basename, extname } from 'node:path';
-import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type Setup, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
+import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
-import { applyBlendshapeWeights, applyGaze, createModelBlendshapeDriver, createModelSolver, hasGazeShapes, poseModel, turnEyes, type Model } from '@sketch-express/three/gltf';
+import { applyPose, createModelSolver, fitBlendshapes, showGaze, type FittedBlendshapes } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 
 export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json [--transfer])
@@ -80,48 +80,11 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   return 0;
 }
 
-/** Fitted weights of a head posed by blendshapes (a skin-point setup), or null for a bone rig. */
-export interface FittedBlendshapes {
-  shapes: readonly string[];
-  fitted: readonly string[];
-  weights: Float32Array;
-}
-
-/** For a skin-point setup, the blendshape weights that follow the solved joints; null for bones. */
-export function fitBlendshapes(model: Model, solver: Solver): FittedBlendshapes | null {
-  if (!solver.setup.skinPoints) return null;
-  const driver = createModelBlendshapeDriver(model, solver.setup, solver.jointNames);
-  driver.update(solver.positions, solver.restPositions);
-  return { shapes: driver.shapes, fitted: driver.fitted, weights: driver.weights };
-}
-
-/** Writes a solved pose into the model: joint translations for bones, mesh weights for blendshapes. */
-export function applyPose(model: Model, solver: Solver, blendshapes: FittedBlendshapes | null): void {
-  if (blendshapes) applyBlendshapeWeights(model, blendshapes.shapes, blendshapes.weights);
-  else poseModel(model, posedPositions(solver));
-}
-
 /** The fitted shapes' weights by name, rounded to 1e-4. */
 export function blendshapeReport(b: FittedBlendshapes): Record<string, number> {
   const out: Record<string, number> = {};
   for (const name of b.fitted) out[name] = Math.round(b.weights[b.shapes.indexOf(name)] * 1e4) / 1e4;
   return out;
-}
-
-/**
- * Shows a gaze on the model: its eye blendshapes when it has them, else the setup's eye joints
- * turned; what it used, or null when it has neither.
- */
-export function showGaze(model: Model, setup: Setup, gaze: Gaze): 'shapes' | 'eyes' | null {
-  if (hasGazeShapes(model)) {
-    applyGaze(model, gaze);
-    return 'shapes';
-  }
-  if (setup.eyes) {
-    turnEyes(model, setup.eyes, gaze);
-    return 'eyes';
-  }
-  return null;
 }
 
 /** `--gaze X,Y`: where the eyes look, both in [-1, 1] (x toward the character's left, y up). */
@@ -142,14 +105,6 @@ export const TRANSFER_HINT = ' (made on another rig? --transfer carries it over 
 export function transferNotes(io: CliIO, report: PoseTransferReport, prefix = ''): void {
   if (report.transferred.length) io.stderr(`note: ${prefix}transferred ${report.transferred.map((c) => `"${c}"`).join(', ')} to this setup's joint counts\n`);
   if (report.skipped.length) io.stderr(`note: ${prefix}skipped ${report.skipped.map((c) => `"${c}"`).join(', ')}: not in this setup\n`);
-}
-
-export function posedPositions(solver: Solver): Record<string, [number, number, number]> {
-  const out: Record<string, [number, number, number]> = {};
-  solver.jointNames.forEach((n, i) => {
-    out[n] = [solver.positions[3 * i], solver.positions[3 * i + 1], solver.positions[3 * i + 2]];
-  });
-  return out;
 }
 
 export function solveReport(solver: Solver) {

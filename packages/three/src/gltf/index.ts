@@ -11,3 +11,4 @@ export { findSetupSkin, skinPointRest, createModelBlendshapeDriver } from './cre
 export { applyBlendshapeWeights, applyGaze, gazeWeightTable, hasGazeShapes, meshesWithShapes } from './apply-blendshape-weights.ts';
 export { addBlendshapeClip, addFittedBlendshapeClip, addGazeChannels, addGazeToClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';
 export { addEyeRotationChannels, turnEyes } from './turn-eyes.ts';
+export { applyPose, applySolvedPose, fitBlendshapes, posedPositions, showGaze, type FittedBlendshapes } from './apply-pose.ts';
