@@ -8,6 +8,7 @@ import type { Page } from 'playwright-core';
 import { chromiumAvailable } from '../scripts/harness.js';
 import { openApp, type OpenApp } from './open-app.ts';
 import { drawStroke, settle } from './page-strokes.ts';
+import { patchStored } from './stored-record.ts';
 
 type Rect = { x: number; y: number; width: number; height: number };
 interface CanvasInfo { id: string; label: string; rect: Rect; jointNames: string[] }
@@ -266,19 +267,7 @@ describe.skipIf(!!skip)('drawing window zoom', () => {
     // A view that is not one (a hand-edited or damaged record): the whole window, no error.
     // (Leave the app first: it saves on the way out.)
     await page.goto(app.server.url + 'not-the-app');
-    await page.evaluate(() => new Promise<void>((ok, fail) => {
-      const req = indexedDB.open('sketch-express', 1);
-      req.onsuccess = () => {
-        const store = req.result.transaction('kv', 'readwrite').objectStore('kv');
-        const get = store.get('session');
-        get.onsuccess = () => {
-          const put = store.put({ ...get.result, view: { x: 'left', y: 0, width: -5, height: 1 } }, 'session');
-          put.onsuccess = () => { req.result.close(); ok(); };
-          put.onerror = () => fail(put.error);
-        };
-      };
-      req.onerror = () => fail(req.error);
-    }));
+    await patchStored(page, 'session', { view: { x: 'left', y: 0, width: -5, height: 1 } });
     await page.goto(app.server.url);
     await page.waitForFunction(() => (window as any).sketchExpress);
     await page.evaluate(async () => { await (window as any).sketchExpress.ready; });

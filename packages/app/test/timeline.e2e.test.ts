@@ -16,6 +16,7 @@ import { parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@
 import { main as cli } from '../../cli/src/main.ts';
 import { readModelBytes } from '../../cli/src/model/read-model.ts';
 import { drawStroke } from './page-strokes.ts';
+import { patchStored } from './stored-record.ts';
 import { makeWav, toneBurst } from './make-wav.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
@@ -825,20 +826,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(await inkHeight(1.5, 2.6)).toBeLessThanOrEqual(2);
       await p.screenshot({ path: join(out, 'timeline-14-sound-reloaded.png') });
       // A session saved before the start had a record of its own kept it with the bytes: still read.
-      await p.evaluate(() => new Promise<void>((ok, fail) => {
-        const req = indexedDB.open('sketch-express', 1);
-        req.onsuccess = () => {
-          const store = req.result.transaction('kv', 'readwrite').objectStore('kv');
-          const get = store.get('audio');
-          get.onsuccess = () => {
-            store.put({ ...get.result, startSec: 0.2 }, 'audio');
-            const del = store.delete('audio-start');
-            del.onsuccess = () => { req.result.close(); ok(); };
-            del.onerror = () => fail(del.error);
-          };
-        };
-        req.onerror = () => fail(req.error);
-      }));
+      await patchStored(p, 'audio', { startSec: 0.2 }, ['audio-start']);
       await p.reload();
       await open(p);
       await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'line02.wav', null, { timeout: 5000 });
