@@ -39,7 +39,7 @@ describe('readGltfJson', () => {
     ['glTF 1.0', text('{"asset":{"version":"1.0"}}'), /glTF 1\.0 is not supported/],
     ['no asset', text('{}'), /no asset\.version/],
     ['Draco', text(JSON.stringify({ ...asset, extensionsUsed: ['KHR_draco_mesh_compression'] })), /Draco mesh compression, which this app cannot decode/],
-    ['external buffer', text(JSON.stringify({ ...asset, buffers: [{ uri: 'scene.bin', byteLength: 4 }] })), /buffers are in separate files \(scene\.bin\); export a single \.glb/],
+    ['external buffer', text(JSON.stringify({ ...asset, buffers: [{ uri: 'scene.bin', byteLength: 4 }] })), /buffers are in separate files \(scene\.bin\): pick or drop the \.gltf together with them \(or export a single \.glb\)/],
   ];
   for (const [name, bytes, re] of cases) {
     it(`refuses: ${name}`, () => {

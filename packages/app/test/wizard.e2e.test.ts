@@ -8,6 +8,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
+import { NodeIO } from '@gltf-transform/core';
+import { readModelBytes } from '../../cli/src/model/read-model.ts';
+import { REPO_ROOT } from '../../cli/src/repo-root.ts';
 import { FIXTURES } from '../../cli/test/fixtures.ts';
 import { cliSolve, largestGap } from './cli-solve.ts';
 import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
@@ -455,6 +458,30 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     }, [...glbWithoutSkin()]);
     await expect.poll(async () => (await api<{ kind: string; text: string }[]>('messages')).slice(n).find((m) => m.kind === 'error')?.text ?? '').toMatch(/dropped\.glb.*no skin/);
     expect(await session()).toEqual(before);
+  });
+
+  it('a .gltf picked together with its .bin imports as one model (packed to a GLB); without the .bin, a message naming it', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'sketch-express-separate-'));
+    const io = new NodeIO();
+    await io.write(join(dir, 'walter.gltf'), await io.read(join(REPO_ROOT, 'assets/characters/walter.glb')));
+    const before = await session();
+    const n = (await api<unknown[]>('messages')).length;
+    await page.setInputFiles('#import-model', [join(dir, 'walter.gltf')]);
+    await expect.poll(async () => (await api<{ kind: string; text: string }[]>('messages')).slice(n).find((m) => m.kind === 'error')?.text ?? '')
+      .toMatch(/walter\.gltf: its buffers are in separate files \(walter\.bin\): pick or drop the \.gltf together with them/);
+    expect(await session()).toEqual(before);
+    await page.setInputFiles('#import-model', [join(dir, 'walter.gltf'), join(dir, 'walter.bin')]);
+    await expect.poll(() => api<string>('getCharacter'), { timeout: 30_000 }).toBe('walter');
+    expect((await api<{ text: string }[]>('messages')).at(-1)!.text).toMatch(/^Imported walter\.gltf as "walter"\./);
+    await page.click('#wiz-done');
+    await expect.poll(() => page.locator('#setup-panel').isVisible()).toBe(false);
+    await page.click('#reset-face'); // (the strokes drawn earlier pose it too): at rest it is Walter's rest
+    const joints = await api<Joints>('getJointPositions');
+    await api('undo');
+    const walter = await readModelBytes(new Uint8Array(readFileSync(join(REPO_ROOT, 'assets/characters/walter.glb'))), 'walter.glb');
+    expect(Math.max(...['lips.L', 'brow.T.L.002'].map((j) => Math.hypot(...joints[j].map((v, k) => v - walter.joints.get(j)![k]))))).toBeLessThan(1e-6);
+    await api('setCharacter', 'Male_Adult_08');
+    expect(errors).toEqual([]);
   });
 
   it('fuzz (seed 5): truncated, bit-flipped and garbage bytes → a message, no crash, no hang', async () => {

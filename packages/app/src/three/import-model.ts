@@ -28,7 +28,7 @@ const NEEDS_DECODER: Record<string, string> = {
   KHR_mesh_quantization: '', // supported by GLTFLoader
 };
 /** A 1×1 transparent PNG: stands in for external images (posing needs no textures). */
-const BLANK_PNG = 'data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAQAAAC1HAwCAAAAC0lEQVR42mNkYAAAAAYAAjCB0C8AAAAASUVORK5CYII=';
+export const BLANK_PNG = 'data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAQAAAC1HAwCAAAAC0lEQVR42mNkYAAAAAYAAjCB0C8AAAAASUVORK5CYII=';
 
 function fail(fileName: string, what: string): never {
   throw new SketchExpressError(`${fileName}: ${what}`, { file: fileName });
@@ -39,7 +39,7 @@ function fail(fileName: string, what: string): never {
  * precise message instead of a loader stack: truncated GLB chunks, external buffers (a lone
  * .gltf cannot bring them), compression without a decoder.
  */
-export function readGltfJson(bytes: Uint8Array, fileName: string): { json: Record<string, unknown>; binary: boolean } {
+export function readGltfJson(bytes: Uint8Array, fileName: string, { externalBuffers = false } = {}): { json: Record<string, unknown>; binary: boolean } {
   if (bytes.byteLength === 0) fail(fileName, 'the file is empty');
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   let text: string;
@@ -77,8 +77,8 @@ export function readGltfJson(bytes: Uint8Array, fileName: string): { json: Recor
     fail(fileName, `uses ${blocking.map((e) => NEEDS_DECODER[e]).join(' and ')}, which this app cannot decode; export it uncompressed (e.g. Blender: glTF export without Draco)`);
   }
   const external = (json.buffers as { uri?: unknown }[] | undefined ?? []).filter((b) => typeof b?.uri === 'string' && !(b.uri as string).startsWith('data:'));
-  if (external.length) {
-    fail(fileName, `its buffers are in separate files (${external.map((b) => String(b.uri)).join(', ')}); export a single .glb (glTF binary) instead`);
+  if (external.length && !externalBuffers) {
+    fail(fileName, `its buffers are in separate files (${external.map((b) => String(b.uri)).join(', ')}): pick or drop the .gltf together with them (or export a single .glb)`);
   }
   return { json, binary };
 }

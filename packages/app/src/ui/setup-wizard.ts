@@ -6,6 +6,7 @@ import {
 import { describeRig, gltfName, MAX_IMPORT_BYTES } from '@sketch-express/three';
 import type { App } from '../app.ts';
 import { applyPositions, applyRest, buildCharacter, type Character } from '../three/character.ts';
+import { packGltf } from '../three/pack-gltf.ts';
 import { importModel, suggestFromBlendshapes } from '../three/import-model.ts';
 import { arkitShapeCount, morphsOf } from '../three/mesh-blendshape-head.ts';
 import { facialJointNames, JointMarkers } from '../three/joint-markers.ts';
@@ -430,8 +431,32 @@ export class SetupWizard {
     return this.importBytes(new Uint8Array(await file.arrayBuffer()), file.name);
   }
 
+  /**
+   * Imports a model given as several files (a .gltf with its .bin and textures, picked or dropped
+   * together; a folder's files): packed into one GLB first (three/pack-gltf.ts), then as one file.
+   */
+  async importFiles(files: File[]): Promise<string> {
+    if (files.length === 1) return this.importFile(files[0]);
+    const label = files.find((f) => /\.(gltf|glb)$/i.test(f.name))?.name ?? files.map((f) => f.name).join(', ');
+    const total = files.reduce((n, f) => n + f.size, 0);
+    if (total > MAX_IMPORT_BYTES) {
+      const e = new SketchExpressError(`${label}: its ${files.length} files are ${(total / 2 ** 20).toFixed(1)} MiB, over the ${MAX_IMPORT_BYTES / 2 ** 20} MiB limit for imported models`);
+      this.importFailed(label, e);
+      throw e;
+    }
+    let packed;
+    try {
+      const given = await Promise.all(files.map(async (f) => ({ name: f.name, path: f.webkitRelativePath, bytes: new Uint8Array(await f.arrayBuffer()) })));
+      packed = await packGltf(given);
+    } catch (e) {
+      this.importFailed(label, e);
+      throw e;
+    }
+    return this.importBytes(packed.bytes, packed.fileName, packed.notes);
+  }
+
   /** Imports a model; on failure shows why and leaves the session exactly as it was. */
-  async importBytes(bytes: Uint8Array, fileName: string): Promise<string> {
+  async importBytes(bytes: Uint8Array, fileName: string, notesBefore: string[] = []): Promise<string> {
     this.app.messages.info(`Reading ${fileName}…`);
     try {
       await this.app.ready; // a file dropped while the cast loads waits for it
@@ -452,7 +477,8 @@ export class SetupWizard {
           (model.suggestion.weak.length ? ` Weakest matches: ${model.suggestion.weak.slice(0, 4).join(', ')}${model.suggestion.weak.length > 4 ? ', …' : ''}.` : '')
         : summarise(model.suggestion.setup, model.suggestion.skipped.length);
       this.show(summary);
-      const notes = model.notes.length ? ` Note: ${model.notes.join('; ')}.` : '';
+      const noted = [...notesBefore, ...model.notes];
+      const notes = noted.length ? ` Note: ${noted.join('; ')}.` : '';
       this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.${notes}`);
       return name;
     } catch (e) {
@@ -566,9 +592,9 @@ export class SetupWizard {
   private bindImport(): void {
     const input = $('import-model') as HTMLInputElement;
     input.addEventListener('change', () => {
-      const file = input.files?.[0];
+      const files = [...(input.files ?? [])];
       input.value = '';
-      if (file) void this.importFile(file).catch(() => { /* reported */ });
+      if (files.length) void this.importFiles(files).catch(() => { /* reported */ });
     });
     $('import-label').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); input.click(); } });
     $('setup-button').addEventListener('click', () => { if (this.open) this.hide(); else this.show(); });
@@ -582,8 +608,11 @@ export class SetupWizard {
       $('app').classList.remove('dropping');
       if (!hasFiles(e)) return;
       e.preventDefault();
-      const file = e.dataTransfer!.files[0];
+      const all = [...e.dataTransfer!.files];
+      const file = all[0];
       if (!file) return;
+      // a .gltf with its .bin and textures, dropped together
+      if (all.length > 1 && all.some((f) => /\.gltf$/i.test(f.name))) { void this.importFiles(all).catch(() => { /* reported */ }); return; }
       if (isAudioFile(file)) void this.app.timeline.loadAudioFile(file); // a sound to animate to
       else if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXml(t, file.name)).catch((err) => this.app.messages.error(`Could not load ${file.name}: ${describe(err)}`));
       else void this.importFile(file).catch(() => { /* reported */ });
