@@ -4,6 +4,8 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { NodeIO } from '@gltf-transform/core';
+import fc from 'fast-check';
+import { SketchExpressError } from '@sketch-express/core';
 import { readModelBytes } from '../../cli/src/model/read-model.ts';
 import { REPO_ROOT } from '../../cli/src/repo-root.ts';
 import { packGltf, type GivenFile } from '../src/three/pack-gltf.ts';
@@ -70,5 +72,20 @@ describe('packGltf', () => {
     await expect(packGltf([{ name: 'a.bin', bytes: new Uint8Array(4) }])).rejects.toThrow(/none of these is a glTF model/);
     await expect(packGltf([...files, { name: 'other.glb', bytes: new Uint8Array(4) }])).rejects.toThrow(/give one model at a time/);
     await expect(packGltf([{ name: 'x.gltf', bytes: new TextEncoder().encode('{"asset": ') }, files.find((f) => f.name === 'ava.bin')!])).rejects.toThrow(/^x\.gltf: the glTF JSON is damaged/);
+  });
+
+  it('fuzz (seeded): a truncated .gltf or .bin is packed or refused with a message naming the .gltf, never another error', async () => {
+    const gltf = files.find((f) => f.name === 'ava.gltf')!;
+    const bin = files.find((f) => f.name === 'ava.bin')!;
+    await fc.assert(fc.asyncProperty(fc.boolean(), fc.double({ min: 0, max: 1, noNaN: true }), async (cutGltf, at) => {
+      const cut = (f: GivenFile) => ({ ...f, bytes: f.bytes.subarray(0, Math.floor(at * f.bytes.byteLength)) });
+      try {
+        const packed = await packGltf(cutGltf ? [cut(gltf), bin] : [gltf, cut(bin)]);
+        expect(new TextDecoder().decode(packed.bytes.subarray(0, 4))).toBe('glTF');
+      } catch (e) {
+        expect(e).toBeInstanceOf(SketchExpressError);
+        expect((e as Error).message).toMatch(/^ava\.gltf: /);
+      }
+    }), { seed: 7, numRuns: 40 });
   });
 });
