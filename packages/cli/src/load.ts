@@ -1,9 +1,19 @@
+import { dirname, join } from 'node:path';
 import { parsePose, parseSetup, parseStrokes, type Pose, type Setup } from '@sketch-express/core';
 import { readInput, readText, type CliIO } from './io.ts';
-import { readModelBytes, type Model } from './model/read-model.ts';
+import { readModelBytes, readModelGltf, type Model } from './model/read-model.ts';
 
+/** A model file: a .glb, or a .gltf with the files it names next to it. */
 export async function loadModel(io: CliIO, file: string): Promise<Model> {
-  return readModelBytes(new Uint8Array(await readInput(io, file)), file);
+  const bytes = new Uint8Array(await readInput(io, file));
+  if (!/\.gltf$/i.test(file)) return readModelBytes(bytes, file);
+  // (relative to the .gltf's folder: its uris are percent-encoded)
+  const dir = dirname(file);
+  return readModelGltf(new TextDecoder().decode(bytes), file, async (uri) => {
+    let rel = uri;
+    try { rel = decodeURIComponent(uri); } catch { /* as written */ }
+    return new Uint8Array(await readInput(io, join(dir, rel)));
+  });
 }
 
 /** Reads a setup and checks its joints against the model's (when given), with line numbers. */

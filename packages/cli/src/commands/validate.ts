@@ -1,11 +1,11 @@
-import { extname } from 'node:path';
+import { dirname, extname, join } from 'node:path';
 import { parseAnimation, parseFaceCapture, parsePose, parseSetup, parseStrokes, SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs } from '../args.ts';
 import { readInput, UsageError, type CliIO } from '../io.ts';
-import { readModelBytes } from '../model/read-model.ts';
+import { loadModel } from '../load.ts';
 import { findBlendshapeMesh, targetNames } from '@sketch-express/three/gltf';
 
-export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml; pose, strokes or animation .json; face capture .csv; model .glb)';
+export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml; pose, strokes or animation .json; face capture .csv; model .glb or .gltf)';
 
 /**
  * Checks one file and says what it is. Models also go through the Khronos glTF validator.
@@ -19,9 +19,12 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
   const ext = extname(file).toLowerCase();
   let report: Record<string, unknown>;
   if (ext === '.glb' || ext === '.gltf') {
-    if (ext === '.gltf') throw new SketchExpressError(`${file}: only binary .glb is supported; export as GLB`, { file });
-    const { validateBytes } = await import('gltf-validator');
-    const result = await validateBytes(new Uint8Array(bytes), { maxIssues: 20 });
+    const { validateBytes, validateString } = await import('gltf-validator');
+    // A .gltf's buffers and textures are read next to it (uris are percent-encoded).
+    const external = async (uri: string) => new Uint8Array(await readInput(io, join(dirname(file), decodeURIComponent(uri))));
+    const result = ext === '.gltf'
+      ? await validateString(bytes.toString('utf8'), { maxIssues: 20, uri: file, externalResourceFunction: external })
+      : await validateBytes(new Uint8Array(bytes), { maxIssues: 20 });
     const errors = result.issues.numErrors;
     if (errors > 0) {
       const first = result.issues.messages.filter((m: { severity: number }) => m.severity === 0).slice(0, 3);
@@ -30,7 +33,7 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
         { file },
       );
     }
-    const model = await readModelBytes(new Uint8Array(bytes), file);
+    const model = await loadModel(io, file);
     // No skin: still a model to pose when a mesh has ARKit blendshapes (setup suggest --by blendshapes).
     const head = findBlendshapeMesh(model);
     if (model.joints.size === 0 && !head) {

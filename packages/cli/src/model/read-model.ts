@@ -35,3 +35,42 @@ export async function readModelBytes(bytes: Uint8Array, file: string): Promise<M
   }
   return describeDocument(document, file);
 }
+
+/**
+ * Reads a .gltf and the files it names (buffers, textures; relative to it, as Blender's "glTF
+ * Separate" writes them) and describes it for the engine. `read` gives a named file's bytes
+ * (the size checked first) and throws a SketchExpressError naming it; a file the .gltf names
+ * that is not there gets a message saying which.
+ */
+export async function readModelGltf(text: string, file: string, read: (uri: string) => Promise<Uint8Array>): Promise<Model> {
+  let json: { buffers?: { uri?: unknown }[]; images?: { uri?: unknown }[] };
+  try {
+    json = JSON.parse(text);
+  } catch (e) {
+    throw new SketchExpressError(`${file}: the glTF JSON is damaged (${(e as Error).message})`, { file });
+  }
+  if (!json || typeof json !== 'object') throw new SketchExpressError(`${file}: the glTF JSON is not an object`, { file });
+  const resources: Record<string, Uint8Array> = {};
+  let total = text.length;
+  for (const e of [...(Array.isArray(json.buffers) ? json.buffers : []), ...(Array.isArray(json.images) ? json.images : [])]) {
+    const uri = e?.uri;
+    if (typeof uri !== 'string' || uri.startsWith('data:') || uri in resources) continue;
+    let bytes: Uint8Array;
+    try {
+      bytes = await read(uri);
+    } catch (err) {
+      throw new SketchExpressError(`${file}: names ${uri}, which could not be read (${(err as Error).message}); keep the .gltf next to its .bin and textures, or export a single .glb`, { file });
+    }
+    total += bytes.byteLength;
+    if (total > MAX_MODEL_BYTES) throw new SketchExpressError(`${file}: with its files over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
+    resources[uri] = bytes;
+  }
+  let document: Document;
+  try {
+    document = await (await createIO()).readJSON({ json: json as never, resources: resources as Record<string, Uint8Array<ArrayBuffer>> });
+  } catch (e) {
+    throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`, { file });
+  }
+  return describeDocument(document, file);
+}
+
