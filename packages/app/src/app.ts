@@ -5,6 +5,7 @@ import {
   captureToAnimation,
   parseFaceCapture,
   parsePose,
+  parseSetup,
   serializeFaceCapture,
   serializePose,
   shapePeaks,
@@ -41,6 +42,7 @@ interface HistoryState {
   setup: Setup;
 }
 import { deleteValue, readValue, writeValue } from './state/storage.ts';
+import { listImported } from './state/imported-models.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button, typesText } from './ui/dom.ts';
 import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.ts';
@@ -177,6 +179,10 @@ export class App {
       this.selected = session.selected;
     }
     const first = this.characters.get(wanted) ?? this.characters.values().next().value!;
+    // The session was on a character that is not loaded yet (an import, restored right after
+    // ready): its d are in that character's setup's terms. Carried over to the character the app
+    // starts on, and back when the import returns (setCharacter), the pose stays what it was.
+    if (session && session.character !== first.entry.name) await this.rebaseFromKept(session.character, first.setup);
     // eslint-disable-next-line @typescript-eslint/no-this-alias -- the drawing model reads live app state
     const app = this;
     this.main = first;
@@ -899,6 +905,14 @@ export class App {
       this.messages.error(`The saved session could not be read (${describe(e)}). It was set aside in IndexedDB as "${aside}"; starting fresh.`);
       return null;
     }
+  }
+
+  /** Rebases the doc from an imported character's kept setup (state/imported-models.ts) to `to`; nothing when it is not kept. */
+  private async rebaseFromKept(name: string, to: Setup): Promise<void> {
+    try {
+      const kept = (await listImported()).find((r) => r.name === name);
+      if (kept) rebaseDoc(this.doc, parseSetup(kept.setup, { fileName: `${name} setup` }), to);
+    } catch { /* not kept, or unreadable: the wizard's restore reports it */ }
   }
 
   private scheduleSave(): void {

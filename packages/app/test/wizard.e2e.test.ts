@@ -512,6 +512,38 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await shot('9-after-fuzz');
   });
 
+  it('a reload while on an imported rig brings it back posed exactly as it was (its d are not read in Ava\'s terms)', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const p = await context.newPage();
+    const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+    const open = async () => {
+      await p.waitForFunction(() => (window as any).sketchExpress);
+      await p.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+    };
+    try {
+      await p.goto(server.url);
+      await open();
+      await p.setInputFiles('#import-model', ROCKETBOX);
+      await expect.poll(() => papi<string>('getCharacter'), { timeout: 30_000 }).toBe('Male_Adult_08');
+      await p.click('#wiz-done');
+      await expect.poll(() => p.locator('#setup-panel').isVisible()).toBe(false);
+      await settleFrames(p);
+      const upper = (await papi<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+      await drawOnCanvas(p, upper, (u) => [0.1 + 0.8 * u, 0.2 + 0.6 * Math.sin(Math.PI * u)]);
+      const posed = await papi<Joints>('getJointPositions');
+      const pose = await papi<PoseJson & { canvases: Record<string, { d: [number, number] }> }>('getPose');
+      await papi('save');
+      await p.reload();
+      await open();
+      // The app starts on Ava while the import is restored, then goes back to it.
+      await expect.poll(() => papi<string>('getCharacter'), { timeout: 30_000 }).toBe('Male_Adult_08');
+      expect((await papi<typeof pose>('getPose')).canvases.upperLip.d).toEqual(pose.canvases.upperLip.d);
+      expect(moved(await papi<Joints>('getJointPositions'), posed, Object.keys(posed))).toBeLessThan(1e-9);
+    } finally {
+      await context.close();
+    }
+  });
+
   it('after a reload the imported models are back with the setups edited in the wizard', async () => {
     await api('save');
     await page.reload();
