@@ -130,6 +130,9 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       expect(await api<string>('getSetup')).not.toMatch(/<eyes /);
       await page.selectOption('#wiz-eye-left', eyes[0]);
       expect(await api<string>('getSetup')).toContain(`<eyes left="${eyes[0]}" right="${eyes[1]}"/>`);
+      // One glTF mesh holds the whole body (its primitives): nothing else to collide with, and the
+      // skin is never offered as its own collider.
+      expect(await page.locator('#wiz-colliders').textContent()).toBe('Colliders: the model has no other mesh.');
       // Markers are on the face view.
       const p = await api<{ x: number; y: number } | null>('setupJointScreenPoint', pickable[0]);
       const view = await page.locator('#face-view').boundingBox();

@@ -3,7 +3,7 @@ import {
   CANVAS_DEFAULTS, faceBox, findMissingJoints, MIN_SHARED_SHAPES, mirrorCanvas, mirrorJointName, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
   type Canvas, type RigJoint, type Setup, type ZMode,
 } from '@sketch-express/core';
-import { describeRig, gltfName, MAX_IMPORT_BYTES } from '@sketch-express/three';
+import { describeRig, gltfName, MAX_IMPORT_BYTES, meshName } from '@sketch-express/three';
 import type { App } from '../app.ts';
 import { applyPositions, applyRest, buildCharacter, type Character } from '../three/character.ts';
 import { packGltf } from '../three/pack-gltf.ts';
@@ -958,8 +958,9 @@ export class SetupWizard {
     const box = this.el.colliders;
     box.replaceChildren();
     const meshes = this.owner ? this.rigOf(this.owner).meshes : [];
-    const skin = this.owner?.setup.skinMesh;
-    const candidates = meshes.filter((m) => m !== skin);
+    // not the skin itself: the one the setup names, or the one the character poses when it names none
+    const skins = new Set([this.owner?.setup.skinMesh, ...(this.owner?.skinMeshes ?? []).map((m) => meshName(m))]);
+    const candidates = meshes.filter((m) => !skins.has(m));
     if (candidates.length === 0) { box.textContent = 'Colliders: the model has no other mesh.'; return; }
     box.append('Colliders: ');
     for (const m of candidates) {
