@@ -1,6 +1,6 @@
 import { sampleAnimation, SketchExpressError, type Animation, type AnimationSolver, type Pose, type Setup, type Solver, type Vec3 } from '@sketch-express/core';
 import type { Document, WebIO } from '@gltf-transform/core';
-import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+import { createWebIO, writeUncompressed } from './web-io.ts';
 // The clip and blendshape layout is the CLI's (`sketch-express animate`): both use the same
 // glTF-Transform helpers from @sketch-express/three/gltf, so the app's export and the CLI's are the
 // same file for the same animation. That entry is imported lazily, on the first export.
@@ -121,20 +121,13 @@ export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: S
 
 /** Reads the character's glTF with every extension glTF-Transform knows (meshopt through three's decoder). */
 async function readModelDocument(model: ModelSource, file: string): Promise<{ io: WebIO; document: Document }> {
-  const [{ WebIO, Logger }, { ALL_EXTENSIONS }] = await Promise.all([import('@gltf-transform/core'), import('@gltf-transform/extensions')]);
-  await MeshoptDecoder.ready;
   let bytes = model.bytes ?? null;
   if (!bytes) {
     const res = await fetch(model.url).catch(() => null);
     if (!res?.ok) throw new SketchExpressError(`${file}: the model could not be read again for export (${res ? `HTTP ${res.status}` : 'network error'}); a character imported from a file must be imported again in this session`);
     bytes = new Uint8Array(await res.arrayBuffer());
   }
-  // Every extension glTF-Transform knows is kept. A meshopt-compressed import is read with three's
-  // decoder (already loaded for the import) and written uncompressed: no encoder ships with the app.
-  const io = new WebIO()
-    .setLogger(new Logger(Logger.Verbosity.ERROR))
-    .registerExtensions(ALL_EXTENSIONS)
-    .registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
+  const io = await createWebIO();
   let document: Document;
   try {
     // GLB, or a .gltf with its buffers embedded as data: URIs (what the importer accepts).
@@ -144,12 +137,6 @@ async function readModelDocument(model: ModelSource, file: string): Promise<{ io
     throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`);
   }
   return { io, document };
-}
-
-/** A meshopt-compressed import is written uncompressed: no encoder ships with the app. */
-function writeUncompressed(io: WebIO, document: Document): Promise<Uint8Array> {
-  for (const e of document.getRoot().listExtensionsUsed()) if (e.extensionName === 'EXT_meshopt_compression') e.dispose();
-  return io.writeBinary(document);
 }
 
 function positionsOf(solver: AnimationSolver): Record<string, Vec3> {

@@ -1,5 +1,5 @@
 import { SketchExpressError } from '@sketch-express/core';
-import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+import { createWebIO, writeUncompressed } from './web-io.ts';
 import { BLANK_PNG, readGltfJson } from './import-model.ts';
 
 /** A file given with others (picked or dropped together): its name, its path inside a dropped folder, its bytes. */
@@ -18,7 +18,7 @@ export interface PackedModel {
   notes: string[];
 }
 
-const BLANK = Uint8Array.from(atob(BLANK_PNG.split(',')[1]), (c) => c.charCodeAt(0));
+const BLANK: Uint8Array<ArrayBuffer> = Uint8Array.from(atob(BLANK_PNG.split(',')[1]), (c) => c.charCodeAt(0));
 
 /**
  * A .gltf with its buffers (.bin) and textures, picked or dropped together (as Blender's "glTF
@@ -50,33 +50,16 @@ export async function packGltf(files: GivenFile[]): Promise<PackedModel> {
       ?? files.find((f) => f.name.toLowerCase() === name)
       ?? null;
   };
-  const external = (list: unknown) => (Array.isArray(list) ? list : [])
-    .map((e: { uri?: unknown }) => e?.uri)
-    .filter((u): u is string => typeof u === 'string' && !u.startsWith('data:'));
-  const resources: Record<string, Uint8Array<ArrayBuffer>> = {};
-  const missingBuffers: string[] = [];
-  for (const uri of external(json.buffers)) {
-    const f = find(uri);
-    if (f) resources[uri] = f.bytes as Uint8Array<ArrayBuffer>; else missingBuffers.push(uri);
-  }
+  const { gltfResources } = await import('@sketch-express/three/gltf');
+  const { resources, missingBuffers, missingImages } = await gltfResources(json, async (uri) => find(uri)?.bytes ?? null);
   if (missingBuffers.length) {
     throw new SketchExpressError(`${model.name}: its data ${missingBuffers.join(', ')} ${missingBuffers.length > 1 ? 'were' : 'was'} not given: pick or drop the .gltf together with ${missingBuffers.length > 1 ? 'those files' : 'that file'} (or export a single .glb)`, { file: model.name });
   }
-  const missingImages: string[] = [];
-  for (const uri of external(json.images)) {
-    const f = find(uri);
-    if (f) resources[uri] = f.bytes as Uint8Array<ArrayBuffer>;
-    else { missingImages.push(uri); resources[uri] = BLANK; }
-  }
-  const [{ WebIO, Logger }, { ALL_EXTENSIONS }] = await Promise.all([import('@gltf-transform/core'), import('@gltf-transform/extensions')]);
-  await MeshoptDecoder.ready;
-  const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).registerExtensions(ALL_EXTENSIONS).registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
+  for (const uri of missingImages) resources[uri] = BLANK; // a 1×1 stand-in
+  const io = await createWebIO();
   let bytes: Uint8Array;
   try {
-    const document = await io.readJSON({ json: json as never, resources });
-    // (written uncompressed: no meshopt encoder ships with the app)
-    for (const e of document.getRoot().listExtensionsUsed()) if (e.extensionName === 'EXT_meshopt_compression') e.dispose();
-    bytes = await io.writeBinary(document);
+    bytes = await writeUncompressed(io, await io.readJSON({ json: json as never, resources }));
   } catch (e) {
     throw new SketchExpressError(`${model.name}: could not be read with its files (${(e as Error).message})`, { file: model.name });
   }

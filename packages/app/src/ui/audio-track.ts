@@ -24,7 +24,10 @@ export function isAudioFile(file: { name: string; type: string }): boolean {
   return file.type.startsWith('audio/') || AUDIO_EXTENSIONS.test(file.name);
 }
 
-/** The stored form of a sound: the file as it was loaded, decoded again on the next visit, and where it starts. */
+/**
+ * The stored form of a sound: the file as it was loaded, decoded again on the next visit.
+ * `startSec` is where it starts in sessions saved before START_KEY (and in what remove returns).
+ */
 interface StoredAudio { name: string; type: string; bytes: ArrayBuffer; startSec?: number }
 
 /**
@@ -130,7 +133,6 @@ export class AudioTrack {
   setStart(startSec: number): void {
     this.stop();
     this.startSec = Math.min(MAX_ANIMATION_SECONDS - this.durationSec, Math.max(0, startSec));
-    if (this.stored) this.stored = { ...this.stored, startSec: this.startSec };
     this.drawnKey = '';
   }
 
@@ -173,7 +175,7 @@ export class AudioTrack {
 
   /** Removes the sound (and its autosave); returns the file it was, so it can be loaded back. */
   async remove(): Promise<StoredAudio | null> {
-    const was = this.stored;
+    const was = this.stored && { ...this.stored, startSec: this.startSec };
     this.stop();
     this.buffer = null;
     this.stored = null;

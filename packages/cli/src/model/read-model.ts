@@ -2,7 +2,7 @@ import { Document, Logger, NodeIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
 import { SketchExpressError } from '@sketch-express/core';
-import { describeDocument, type Model } from '@sketch-express/three/gltf';
+import { describeDocument, gltfResources, type Model } from '@sketch-express/three/gltf';
 
 export { describeDocument, findSkinMesh, type Model, type ModelMesh } from '@sketch-express/three/gltf';
 
@@ -50,24 +50,20 @@ export async function readModelGltf(text: string, file: string, read: (uri: stri
     throw new SketchExpressError(`${file}: the glTF JSON is damaged (${(e as Error).message})`, { file });
   }
   if (!json || typeof json !== 'object') throw new SketchExpressError(`${file}: the glTF JSON is not an object`, { file });
-  const resources: Record<string, Uint8Array> = {};
-  let total = text.length;
-  for (const e of [...(Array.isArray(json.buffers) ? json.buffers : []), ...(Array.isArray(json.images) ? json.images : [])]) {
-    const uri = e?.uri;
-    if (typeof uri !== 'string' || uri.startsWith('data:') || uri in resources) continue;
-    let bytes: Uint8Array;
-    try {
-      bytes = await read(uri);
-    } catch (err) {
-      throw new SketchExpressError(`${file}: names ${uri}, which could not be read (${(err as Error).message}); keep the .gltf next to its .bin and textures, or export a single .glb`, { file });
-    }
-    total += bytes.byteLength;
-    if (total > MAX_MODEL_BYTES) throw new SketchExpressError(`${file}: with its files over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
-    resources[uri] = bytes;
+  const failed: Record<string, string> = {};
+  const { resources, missingBuffers, missingImages } = await gltfResources(json, (uri) => read(uri).catch((err: Error) => {
+    failed[uri] = err.message;
+    return null;
+  }));
+  const missing = [...missingBuffers, ...missingImages][0];
+  if (missing !== undefined) {
+    throw new SketchExpressError(`${file}: names ${missing}, which could not be read (${failed[missing]}); keep the .gltf next to its .bin and textures, or export a single .glb`, { file });
   }
+  const total = Object.values(resources).reduce((n, b) => n + b.byteLength, text.length);
+  if (total > MAX_MODEL_BYTES) throw new SketchExpressError(`${file}: with its files over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
   let document: Document;
   try {
-    document = await (await createIO()).readJSON({ json: json as never, resources: resources as Record<string, Uint8Array<ArrayBuffer>> });
+    document = await (await createIO()).readJSON({ json: json as never, resources });
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`, { file });
   }

@@ -12,3 +12,4 @@ export { applyBlendshapeWeights, applyGaze, gazeWeightTable, hasGazeShapes, mesh
 export { addBlendshapeClip, addFittedBlendshapeClip, addGazeChannels, addGazeToClip, type BlendshapeClipReport } from './add-blendshape-clip.ts';
 export { addEyeRotationChannels, turnEyes } from './turn-eyes.ts';
 export { applyPose, applySolvedPose, fitBlendshapes, posedPositions, showGaze, type FittedBlendshapes } from './apply-pose.ts';
+export { gltfResources } from './gltf-resources.ts';
