@@ -10,6 +10,7 @@
     <joint name="brow.T.R.001"/>
     <joint name="brow.T.R.002"/>
     <joint name="brow.T.R.003"/>
+    <limit x="-0.006 0.006" y="-0.013 0.016" soft="0.25" spacing="0.35"/>
   </canvas>
   <canvas id="browL" label="Left brow" x="317" y="30" width="222" height="130"
           dx="0.008" dy="0.012" z="tangent"
@@ -18,6 +19,7 @@
     <joint name="brow.T.L.003"/>
     <joint name="brow.T.L.002"/>
     <joint name="brow.T.L.001"/>
+    <limit x="-0.006 0.006" y="-0.013 0.016" soft="0.25" spacing="0.35"/>
   </canvas>
   <canvas id="upperLidR" label="Right upper lid" x="128" y="175" width="124" height="95"
           dx="0.004" dy="0.03" z="tangent"
@@ -27,6 +29,7 @@
     <joint name="lid.T.R.002"/>
     <joint name="lid.T.R.001"/>
     <collider mesh="eye.R"/>
+    <limit x="-0.004 0.004" y="-0.045 0.007" soft="0.25"/>
   </canvas>
   <canvas id="upperLidL" label="Left upper lid" x="348" y="175" width="124" height="95"
           dx="0.004" dy="0.03" z="tangent"
@@ -36,6 +39,7 @@
     <joint name="lid.T.L.002"/>
     <joint name="lid.T.L.003"/>
     <collider mesh="eye.L"/>
+    <limit x="-0.004 0.004" y="-0.045 0.007" soft="0.25"/>
   </canvas>
   <canvas id="lowerLidR" label="Right lower lid" x="112" y="280" width="155" height="75"
           dx="0.004" dy="0.005" z="tangent"
@@ -45,6 +49,7 @@
     <joint name="lid.B.R.002"/>
     <joint name="lid.B.R.003"/>
     <collider mesh="eye.R"/>
+    <limit x="-0.004 0.004" y="-0.004 0.005" soft="0.25"/>
   </canvas>
   <canvas id="lowerLidL" label="Left lower lid" x="333" y="280" width="155" height="75"
           dx="0.004" dy="0.005" z="tangent"
@@ -54,6 +59,7 @@
     <joint name="lid.B.L.002"/>
     <joint name="lid.B.L.001"/>
     <collider mesh="eye.L"/>
+    <limit x="-0.004 0.004" y="-0.004 0.005" soft="0.25"/>
   </canvas>
   <canvas id="cheekR" label="Right cheek" x="49" y="370" width="156" height="120"
           dx="0.008" dy="0.008" z="tangent"
@@ -61,6 +67,7 @@
           mirror="cheekL">
     <joint name="cheek.B.R"/>
     <joint name="cheek.T.R"/>
+    <limit x="-0.005 0.005" y="-0.006 0.01" soft="0.25" spacing="0.35"/>
   </canvas>
   <canvas id="nose" label="Nose" x="219" y="394" width="163" height="73"
           dx="0.006" dy="0.006" z="tangent"
@@ -69,6 +76,7 @@
     <joint name="nose.R.001"/>
     <joint name="nose"/>
     <joint name="nose.L.001"/>
+    <limit x="-0.005 0.005" y="-0.008 0.016" soft="0.25" spacing="0.35"/>
   </canvas>
   <canvas id="cheekL" label="Left cheek" x="395" y="370" width="156" height="120"
           dx="0.008" dy="0.008" z="tangent"
@@ -76,6 +84,7 @@
           mirror="cheekR">
     <joint name="cheek.T.L"/>
     <joint name="cheek.B.L"/>
+    <limit x="-0.005 0.005" y="-0.006 0.01" soft="0.25" spacing="0.35"/>
   </canvas>
   <canvas id="upperLip" label="Upper lip" x="161" y="505" width="278" height="90"
           dx="0.01" dy="0.008" z="tangent"
@@ -90,6 +99,7 @@
     <joint name="lips.L"/>
     <collider mesh="teeth.upper"/>
     <collider mesh="teeth.lower"/>
+    <limit x="-0.017 0.017" y="-0.008 0.02" soft="0.25" spacing="0.12"/>
   </canvas>
   <canvas id="lowerLip" label="Lower lip" x="213" y="605" width="173" height="75"
           dx="0.01" dy="0.01" z="tangent"
@@ -102,6 +112,7 @@
     <joint name="lip.B.L.001"/>
     <collider mesh="teeth.lower"/>
     <collider mesh="teeth.upper"/>
+    <limit x="-0.014 0.014" y="-0.017 0.011" soft="0.25" spacing="0.12"/>
   </canvas>
   <canvas id="jaw" label="Jaw" x="255" y="690" width="90" height="66"
           dx="0.008" dy="0.02" z="none"
@@ -110,5 +121,6 @@
     <joint name="chin.R"/>
     <joint name="jaw"/>
     <joint name="chin.L"/>
+    <limit x="-0.005 0.005" y="-0.026 0.004" soft="0.25" spacing="0.35"/>
   </canvas>
 </sketchExpressSetup>

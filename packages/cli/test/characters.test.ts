@@ -1,12 +1,14 @@
 import { describe, expect, it } from 'vitest';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import fc from 'fast-check';
-import { parseSetup } from '@sketch-express/core';
+import { parsePose, parseSetup } from '@sketch-express/core';
+// @ts-expect-error plain JS build tool
+import { flippedTriangles, skinTranslate } from '../../../tools/build-characters/lib/geometry.js';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
-import { runCli } from './run-cli.ts';
+import { runCli, tempDir } from './run-cli.ts';
 
 const cast = JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
 
@@ -81,5 +83,73 @@ describe('the engine on every bundled character', () => {
         expect(solver.positions[3 * i + 1] - solver.restPositions[3 * i + 1], `${entry.name} ${corner}`).toBeGreaterThan(0.001);
       }
     }
+  });
+});
+
+describe("the bundled setup's limits (a constraint layer on top of the rig)", () => {
+  const starters = (JSON.parse(readFileSync(join(REPO_ROOT, 'assets/poses/index.json'), 'utf8')) as { poses: { id: string }[] }).poses;
+
+  it('leave every starter pose as it is on every character (they sit past the poses\' reach)', async () => {
+    expect(starters.length).toBeGreaterThanOrEqual(10);
+    for (const entry of cast) {
+      const { model, setup } = await load(entry);
+      expect(setup.canvases.every((c) => c.limit)).toBe(true);
+      const on = createModelSolver(model, setup);
+      const off = createModelSolver(model, setup, { limits: false });
+      for (const { id } of starters) {
+        const file = join(REPO_ROOT, 'assets/poses', `${id}.json`);
+        const pose = parsePose(readFileSync(file, 'utf8'), file);
+        for (const s of [on, off]) { s.loadPose(pose); s.solve(); }
+        expect(on.limited.every((f) => f === 0), `${entry.name} ${id}`).toBe(true);
+        for (let i = 0; i < on.positions.length; i++) expect(on.positions[i], `${entry.name} ${id}`).toBe(off.positions[i]);
+      }
+    }
+  });
+
+  it('solve says how many joints the limits held, and --limits off lets the window alone bound them', async () => {
+    const dir = tempDir();
+    // every upper-lip edit point at the canvas's top-left corner: 5 cm of window to the left
+    writeFileSync(join(dir, 'far.json'), JSON.stringify({ strokes: [{ canvas: 'upperLip', points: [[0, 0], [2, 1]] }] }));
+    const args = ['solve', '--model', join(REPO_ROOT, cast[0].model), '--setup', join(REPO_ROOT, cast[0].setup), '--strokes', join(dir, 'far.json')];
+    const on = await runCli(args);
+    const off = await runCli([...args, '--limits', 'off']);
+    expect(on.code).toBe(0);
+    expect(off.code).toBe(0);
+    expect(on.stdout).toMatch(/, 7 held by the setup's limits/);
+    expect(off.stdout).not.toMatch(/held by/);
+    const largest = (t: string) => Number(/largest move ([\d.]+) mm/.exec(t)![1]);
+    expect(largest(on.stdout)).toBeLessThan(27); // the upper lip's box: hypot(17, 20) mm = 26.2, plus the skin's depth change
+    expect(largest(off.stdout)).toBeGreaterThan(40);
+  });
+
+  it(`fold far fewer skin triangles than the window alone at the extreme strokes of every canvas on ${cast[0].name}`, async () => {
+    const { model, setup } = await load(cast[0]);
+    const skin = model.meshes.find((m) => m.name === setup.skinMesh)!;
+    const prim = skin.node.getMesh()!.listPrimitives()[0];
+    const jointOf = new Map(skin.node.getSkin()!.listJoints().map((j, k) => [j.getName(), k]));
+    const joints = prim.getAttribute('JOINTS_0')!.getArray()!;
+    const weights = prim.getAttribute('WEIGHTS_0')!.getArray()!;
+    const folded = (s: ReturnType<typeof createModelSolver>) => {
+      const offsets = new Map<number, number[]>();
+      s.jointNames.forEach((n, i) => offsets.set(jointOf.get(n)!, [0, 1, 2].map((a) => s.positions[3 * i + a] - s.restPositions[3 * i + a])));
+      return flippedTriangles(skin.positions, skinTranslate(skin.positions, joints, weights, offsets), skin.index).length;
+    };
+    const on = createModelSolver(model, setup);
+    const off = createModelSolver(model, setup, { limits: false });
+    const total = { on: 0, off: 0 };
+    for (const c of setup.canvases) {
+      // every edit point in one corner or at the middle of one edge of the canvas
+      for (const [u, v] of [[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0], [0.5, 1], [0, 0.5], [1, 0.5]]) {
+        for (const [s, key] of [[on, 'on'], [off, 'off']] as const) {
+          s.reset();
+          s.setEditPoints(c.id, c.jointNames.flatMap(() => [u * c.width, v * c.height]));
+          s.solve();
+          total[key] += folded(s);
+        }
+      }
+    }
+    // measured 2026-12-15: 881 with limits, 6,197 without
+    expect(total.off).toBeGreaterThan(3000);
+    expect(total.on).toBeLessThan(0.25 * total.off);
   });
 });

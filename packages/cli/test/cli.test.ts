@@ -43,6 +43,7 @@ describe('usage errors exit 2', () => {
     [['solve', '--model', 'm.glb', '--setup', 's.xml', '--strokes', 'a', '--pose', 'b'], /exactly one of --strokes or --pose/],
     [['solve', '--model', 'm.glb', '--setup', 's.xml', '--strokes', 'a', '--resample', 'fast'], /--resample must be index or arclength, got "fast"/],
     [['solve', '--model', 'm.glb', '--setup', 's.xml', '--strokes', 'a', '--z', 'up'], /--z must be tangent or normal or none/],
+    [['solve', '--model', 'm.glb', '--setup', 's.xml', '--strokes', 'a', '--limits', 'maybe'], /--limits must be on or off, got "maybe"/],
     [['solve', '--bogus'], /error: solve: Unknown option '--bogus'/],
     [['retarget', '--pose', 'p', '--setup', 's', '--out-dir', 'd'], /at least one model/],
     [['validate'], /exactly one FILE/],

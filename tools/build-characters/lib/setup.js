@@ -9,19 +9,27 @@ const ROWS = {
   upperLip: [505, 595], lowerLip: [605, 680], jaw: [690, 756],
 };
 
+// limit (beyond the paper: a constraint layer on top of the rig): each joint's offset from rest,
+// metres, eased in over the last quarter (soft), and the least fraction of the rest gap between
+// neighbours (spacing). Set from the starter poses' reach (tools/starter-poses) over the whole
+// cast, divided by the knee (0.75) and rounded up, so no starter pose changes; the window alone
+// lets a lip corner travel 5 cm, far past where the skin folds. Upper lids stay free downwards
+// (they close on the eyeball and the lower lid) and keep no spacing, which spread them into the
+// eye corners. Over the 8 extreme strokes of every canvas on the cast (all edit points in one
+// corner or edge) this cut the folded (flipped) skin triangles from 35,138 to 9,278.
 export const CANVASES = [
-  { id: 'browR', label: 'Right brow', row: 'brow', joints: ['brow.T.R.001', 'brow.T.R.002', 'brow.T.R.003'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browL' },
-  { id: 'browL', label: 'Left brow', row: 'brow', joints: ['brow.T.L.003', 'brow.T.L.002', 'brow.T.L.001'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browR' },
-  { id: 'upperLidR', label: 'Right upper lid', row: 'upperLid', joints: ['lid.T.R.003', 'lid.T.R.002', 'lid.T.R.001'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, slide: 0.0025, mirror: 'upperLidL', stopAt: 'lowerLidR' },
-  { id: 'upperLidL', label: 'Left upper lid', row: 'upperLid', joints: ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, slide: 0.0025, mirror: 'upperLidR', stopAt: 'lowerLidL' },
-  { id: 'lowerLidR', label: 'Right lower lid', row: 'lowerLid', joints: ['lid.B.R.001', 'lid.B.R.002', 'lid.B.R.003'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidL' },
-  { id: 'lowerLidL', label: 'Left lower lid', row: 'lowerLid', joints: ['lid.B.L.003', 'lid.B.L.002', 'lid.B.L.001'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidR' },
-  { id: 'cheekR', label: 'Right cheek', row: 'mid', joints: ['cheek.B.R', 'cheek.T.R'], dx: 0.008, dy: 0.008, z: 'tangent', mirror: 'cheekL' },
-  { id: 'nose', label: 'Nose', row: 'mid', joints: ['nose.R.001', 'nose', 'nose.L.001'], dx: 0.006, dy: 0.006, z: 'tangent' },
-  { id: 'cheekL', label: 'Left cheek', row: 'mid', joints: ['cheek.T.L', 'cheek.B.L'], dx: 0.008, dy: 0.008, z: 'tangent', mirror: 'cheekR' },
-  { id: 'upperLip', label: 'Upper lip', row: 'upperLip', joints: ['lips.R', 'lip.T.R.001', 'lip.T.R', 'lip.T', 'lip.T.L', 'lip.T.L.001', 'lips.L'], dx: 0.01, dy: 0.008, z: 'tangent', collide: ['teeth.upper', 'teeth.lower'], distance: 0.0015, height: 0.002 },
-  { id: 'lowerLip', label: 'Lower lip', row: 'lowerLip', joints: ['lip.B.R.001', 'lip.B.R', 'lip.B', 'lip.B.L', 'lip.B.L.001'], dx: 0.01, dy: 0.01, z: 'tangent', collide: ['teeth.lower', 'teeth.upper'], distance: 0.0015, height: 0.002, stopAt: 'upperLip' },
-  { id: 'jaw', label: 'Jaw', row: 'jaw', joints: ['chin.R', 'jaw', 'chin.L'], dx: 0.008, dy: 0.02, z: 'none' },
+  { id: 'browR', label: 'Right brow', row: 'brow', joints: ['brow.T.R.001', 'brow.T.R.002', 'brow.T.R.003'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browL', limit: { x: [-0.006, 0.006], y: [-0.013, 0.016], soft: 0.25, spacing: 0.35 } },
+  { id: 'browL', label: 'Left brow', row: 'brow', joints: ['brow.T.L.003', 'brow.T.L.002', 'brow.T.L.001'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browR', limit: { x: [-0.006, 0.006], y: [-0.013, 0.016], soft: 0.25, spacing: 0.35 } },
+  { id: 'upperLidR', label: 'Right upper lid', row: 'upperLid', joints: ['lid.T.R.003', 'lid.T.R.002', 'lid.T.R.001'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, slide: 0.0025, mirror: 'upperLidL', stopAt: 'lowerLidR', limit: { x: [-0.004, 0.004], y: [-0.045, 0.007], soft: 0.25 } },
+  { id: 'upperLidL', label: 'Left upper lid', row: 'upperLid', joints: ['lid.T.L.001', 'lid.T.L.002', 'lid.T.L.003'], dx: 0.004, dy: 0.03, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, slide: 0.0025, mirror: 'upperLidR', stopAt: 'lowerLidL', limit: { x: [-0.004, 0.004], y: [-0.045, 0.007], soft: 0.25 } },
+  { id: 'lowerLidR', label: 'Right lower lid', row: 'lowerLid', joints: ['lid.B.R.001', 'lid.B.R.002', 'lid.B.R.003'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.R'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidL', limit: { x: [-0.004, 0.004], y: [-0.004, 0.005], soft: 0.25 } },
+  { id: 'lowerLidL', label: 'Left lower lid', row: 'lowerLid', joints: ['lid.B.L.003', 'lid.B.L.002', 'lid.B.L.001'], dx: 0.004, dy: 0.005, z: 'tangent', collide: ['eye.L'], distance: 0.0008, height: 0.0015, mirror: 'lowerLidR', limit: { x: [-0.004, 0.004], y: [-0.004, 0.005], soft: 0.25 } },
+  { id: 'cheekR', label: 'Right cheek', row: 'mid', joints: ['cheek.B.R', 'cheek.T.R'], dx: 0.008, dy: 0.008, z: 'tangent', mirror: 'cheekL', limit: { x: [-0.005, 0.005], y: [-0.006, 0.01], soft: 0.25, spacing: 0.35 } },
+  { id: 'nose', label: 'Nose', row: 'mid', joints: ['nose.R.001', 'nose', 'nose.L.001'], dx: 0.006, dy: 0.006, z: 'tangent', limit: { x: [-0.005, 0.005], y: [-0.008, 0.016], soft: 0.25, spacing: 0.35 } },
+  { id: 'cheekL', label: 'Left cheek', row: 'mid', joints: ['cheek.T.L', 'cheek.B.L'], dx: 0.008, dy: 0.008, z: 'tangent', mirror: 'cheekR', limit: { x: [-0.005, 0.005], y: [-0.006, 0.01], soft: 0.25, spacing: 0.35 } },
+  { id: 'upperLip', label: 'Upper lip', row: 'upperLip', joints: ['lips.R', 'lip.T.R.001', 'lip.T.R', 'lip.T', 'lip.T.L', 'lip.T.L.001', 'lips.L'], dx: 0.01, dy: 0.008, z: 'tangent', collide: ['teeth.upper', 'teeth.lower'], distance: 0.0015, height: 0.002, limit: { x: [-0.017, 0.017], y: [-0.008, 0.02], soft: 0.25, spacing: 0.12 } },
+  { id: 'lowerLip', label: 'Lower lip', row: 'lowerLip', joints: ['lip.B.R.001', 'lip.B.R', 'lip.B', 'lip.B.L', 'lip.B.L.001'], dx: 0.01, dy: 0.01, z: 'tangent', collide: ['teeth.lower', 'teeth.upper'], distance: 0.0015, height: 0.002, stopAt: 'upperLip', limit: { x: [-0.014, 0.014], y: [-0.017, 0.011], soft: 0.25, spacing: 0.12 } },
+  { id: 'jaw', label: 'Jaw', row: 'jaw', joints: ['chin.R', 'jaw', 'chin.L'], dx: 0.008, dy: 0.02, z: 'none', limit: { x: [-0.005, 0.005], y: [-0.026, 0.004], soft: 0.25, spacing: 0.35 } },
 ];
 
 function windowOf(c, joints) {
@@ -88,6 +96,10 @@ export function setupXml(joints) {
     lines.push(`          mirror="${c.mirror ?? ''}"${c.stopAt ? ` stopAt="${c.stopAt}"` : ''}${c.slide ? ` slideGap="${fmt(c.slide)}"` : ''}>`);
     for (const j of c.joints) lines.push(`    <joint name="${j}"/>`);
     for (const m of c.collide ?? []) lines.push(`    <collider mesh="${m}"/>`);
+    if (c.limit) {
+      const l = c.limit;
+      lines.push(`    <limit x="${fmt(l.x[0])} ${fmt(l.x[1])}" y="${fmt(l.y[0])} ${fmt(l.y[1])}" soft="${fmt(l.soft)}"${l.spacing ? ` spacing="${fmt(l.spacing)}"` : ''}/>`);
+    }
     lines.push('  </canvas>');
   }
   lines.push('</sketchExpressSetup>', '');

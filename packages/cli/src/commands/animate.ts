@@ -18,7 +18,7 @@ import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { TRANSFER_HINT } from './solve.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
-    [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--transfer] [--json]
+    [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--limits on|off] [--transfer] [--json]
     or --out-dir D [...] A.glb B.glb ...   (the same animation on many models)`;
 
 /** Relative to the face size: 1e-6 of a 0.2 m face is 0.2 µm, far below float32 precision at 1 m. */
@@ -71,6 +71,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
       blendshapes: { type: 'string' },
       z: { type: 'string' },
       collisions: { type: 'string' },
+      limits: { type: 'string' },
       json: { type: 'boolean' },
       transfer: { type: 'boolean' },
     },
@@ -88,6 +89,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
   const blendshapes = (oneOf('animate', 'blendshapes', values.blendshapes, ['keys', 'none'] as const) ?? 'none') === 'keys';
   const z = oneOf<ZMode>('animate', 'z', values.z, Z_MODES) ?? null;
   const collisions = oneOf('animate', 'collisions', values.collisions, ['on', 'off'] as const);
+  const limits = oneOf('animate', 'limits', values.limits, ['on', 'off'] as const) !== 'off';
 
   const animation = parseAnimation(await readText(io, animationFile), animationFile);
   const options: AnimateOptions = {
@@ -97,7 +99,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
     fps,
     blendshapes,
     transfer: !!values.transfer,
-    solverOptions: { z, collisions: collisions === undefined ? null : collisions === 'on' },
+    solverOptions: { z, collisions: collisions === undefined ? null : collisions === 'on', limits },
   };
 
   if (values.out !== undefined) {

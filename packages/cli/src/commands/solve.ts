@@ -7,7 +7,7 @@ import { applyPose, createModelSolver, fitBlendshapes, showGaze, type FittedBlen
 import { createIO } from '../model/read-model.ts';
 
 export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json [--transfer])
-    [--resample index|arclength] [--z tangent|normal|none] [--collisions on|off]
+    [--resample index|arclength] [--z tangent|normal|none] [--collisions on|off] [--limits on|off]
     [--gaze X,Y] [--json] [--out posed.glb] [--pose-out pose.json]`;
 
 export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
@@ -19,6 +19,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
     resample: { type: 'string' },
     z: { type: 'string' },
     collisions: { type: 'string' },
+    limits: { type: 'string' },
     json: { type: 'boolean' },
     out: { type: 'string' },
     'pose-out': { type: 'string' },
@@ -33,10 +34,11 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   const resample = oneOf<ResampleMode>('solve', 'resample', values.resample, ['index', 'arclength']) ?? 'index';
   const z = oneOf<ZMode>('solve', 'z', values.z, Z_MODES) ?? null;
   const collisions = oneOf('solve', 'collisions', values.collisions, ['on', 'off'] as const);
+  const limits = oneOf('solve', 'limits', values.limits, ['on', 'off'] as const) !== 'off';
 
   const model = await loadModel(io, modelFile);
   const setup = await loadSetup(io, setupFile, model);
-  const solver = createModelSolver(model, setup, { resample, z, collisions: collisions === undefined ? null : collisions === 'on' });
+  const solver = createModelSolver(model, setup, { resample, z, collisions: collisions === undefined ? null : collisions === 'on', limits });
   for (const w of solver.warnings) io.stderr(`warning: ${w}\n`);
 
   let poseName = values.strokes ? basename(values.strokes, extname(values.strokes)) : '';
@@ -141,6 +143,8 @@ function summary(solver: Solver, out?: string, poseOut?: string, blendshapes?: F
   // glTF units are metres.
   if (moved) s += `, largest move ${(max * 1000).toFixed(2)} mm (${maxName})`;
   if (collided) s += `, ${collided} stopped by collisions`;
+  const limited = solver.limited.reduce((a, b) => a + b, 0);
+  if (limited) s += `, ${limited} held by the setup's limits`;
   if (blendshapes) {
     const top = Object.entries(blendshapeReport(blendshapes)).filter(([, w]) => w >= 0.01).sort((a, b) => b[1] - a[1]);
     s += `; blendshapes: ${top.length ? top.slice(0, 6).map(([n, w]) => `${n} ${w.toFixed(2)}`).join(', ') + (top.length > 6 ? `, … (${top.length} in all)` : '') : 'none (rest)'}`;

@@ -1,4 +1,5 @@
 import { SketchExpressError } from '../errors.ts';
+import { scaleJointLimit } from '../limit/apply-joint-limit.ts';
 import type { Vec3 } from '../math.ts';
 import { createHit, createRay, setRay, type Surface } from '../ray/surface.ts';
 import type { Setup } from '../setup/setup.ts';
@@ -187,6 +188,7 @@ export function suggestBlendshapeSetup(input: SuggestBlendshapeSetupInput): Blen
       collisionDistance: c.collisionDistance === null ? null : round(c.collisionDistance * Math.max(gx, gy)),
       collisionHeight: c.collisionHeight === null ? null : round(c.collisionHeight * Math.max(gx, gy)),
       rayHeight: c.rayHeight === null ? null : round(c.rayHeight * Math.max(gx, gy)),
+      ...(c.limit ? { limit: scaleJointLimit(c.limit, gx, gy) } : {}),
     };
   });
   return {

@@ -57,6 +57,8 @@ export function mirrorCanvas(
     jointNames: joints.reverse(),
     colliders: canvas.colliders.map((c) => mirrorJointName(c) ?? c),
     mirror: canvas.id,
+    // The limit's X runs the other way on the other side: [min, max] → [−max, −min].
+    ...(canvas.limit ? { limit: { ...canvas.limit, x: canvas.limit.x && [-canvas.limit.x[1] || 0, -canvas.limit.x[0] || 0] } } : {}),
     // A left lid that stops at the left lower lid: its twin stops at the right one.
     ...(canvas.stopAt ? { stopAt: mirrorJointName(canvas.stopAt) ?? swapWords(canvas.stopAt) ?? canvas.stopAt } : {}),
   };

@@ -1,6 +1,6 @@
 import { SaxesParser, type SaxesTag } from 'saxes';
 import { SketchExpressError, fileLabel } from '../errors.ts';
-import { CANVAS_DEFAULTS, Z_MODES, type Canvas, type Setup, type ZMode } from './setup.ts';
+import { CANVAS_DEFAULTS, Z_MODES, type Canvas, type JointLimit, type Setup, type ZMode } from './setup.ts';
 
 export interface ParseSetupOptions {
   /** Shown in error messages. */
@@ -89,8 +89,11 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
         }
       } else if (tag.name === 'collider') {
         canvas.colliders.push(required(a, 'mesh', line));
+      } else if (tag.name === 'limit') {
+        if (canvas.limit) fail(`canvas "${canvas.id}" has a second <limit>; one limit applies to all its joints`, line);
+        canvas.limit = readLimit(a, line, canvas.id);
       } else {
-        fail(`unknown element <${tag.name}> in <canvas>; expected <joint> or <collider>`, line);
+        fail(`unknown element <${tag.name}> in <canvas>; expected <joint>, <collider> or <limit>`, line);
       }
       return;
     }
@@ -137,6 +140,33 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
     if (raw === 'on' || raw === 'true') return true;
     if (raw === 'off' || raw === 'false') return false;
     return fail(`${key}="${raw}" must be "on" or "off"`, line);
+  }
+  /** `x="-0.01 0.012"`: a [min, max] offset from rest, min ≤ 0 ≤ max; absent = free. */
+  function range(a: Record<string, string>, key: string, line: number, id: string): [number, number] | null {
+    const raw = a[key];
+    if (raw === undefined) return null;
+    const parts = raw.trim().split(/[\s,]+/);
+    const v = parts.map(Number);
+    if (parts.length !== 2 || !v.every(Number.isFinite) || !(v[0] <= 0 && v[1] >= 0)) {
+      fail(`canvas "${id}": <limit ${key}="${raw}"> must be two numbers "min max" with min ≤ 0 ≤ max (offsets from the rest position, model units)`, line);
+    }
+    return [v[0], v[1]];
+  }
+  function readLimit(a: Record<string, string>, line: number, id: string): JointLimit {
+    for (const k of Object.keys(a)) {
+      if (!['x', 'y', 'soft', 'spacing'].includes(k)) fail(`canvas "${id}": unknown attribute ${k} on <limit>; expected x, y, soft or spacing`, line);
+    }
+    const x = range(a, 'x', line, id);
+    const y = range(a, 'y', line, id);
+    const fraction = (key: 'soft' | 'spacing', what: string): number => {
+      const v = num(a, key, line, 0);
+      if (!(v >= 0 && v <= 1)) fail(`canvas "${id}": <limit ${key}="${a[key]}"> must be between 0 (${what}) and 1`, line);
+      return v;
+    };
+    const soft = fraction('soft', 'a hard stop');
+    const spacing = fraction('spacing', 'off');
+    if (!x && !y && !spacing) fail(`canvas "${id}": <limit> limits nothing; give x="min max", y="min max" or spacing`, line);
+    return { x, y, soft, spacing };
   }
   function readCanvas(a: Record<string, string>, line: number): Canvas {
     const id = required(a, 'id', line);

@@ -1,4 +1,4 @@
-import type { Canvas, Setup } from './setup.ts';
+import type { Canvas, JointLimit, Setup } from './setup.ts';
 
 /** Writes a setup as XML that parseSetup reads back to an equal Setup. Automatic values are omitted. */
 export function serializeSetup(setup: Setup): string {
@@ -14,6 +14,7 @@ export function serializeSetup(setup: Setup): string {
       lines.push(`    <joint name="${esc(j)}"${v === undefined ? '' : ` vertex="${v}"`}/>`);
     }
     for (const m of c.colliders) lines.push(`    <collider mesh="${esc(m)}"/>`);
+    if (c.limit) lines.push(`    <limit${limitAttributes(c.limit)}/>`);
     lines.push('  </canvas>');
   }
   lines.push('</sketchExpressSetup>', '');
@@ -41,6 +42,15 @@ function canvasAttributes(c: Canvas): string {
   if (c.stopAt) a.push(['stopAt', c.stopAt]);
   if (c.slideGap != null) a.push(['slideGap', c.slideGap]);
   return a.map(([k, v]) => `${k}="${esc(String(v))}"`).join(' ');
+}
+
+function limitAttributes(l: JointLimit): string {
+  let a = '';
+  if (l.x) a += ` x="${l.x[0]} ${l.x[1]}"`;
+  if (l.y) a += ` y="${l.y[0]} ${l.y[1]}"`;
+  if (l.soft) a += ` soft="${l.soft}"`;
+  if (l.spacing) a += ` spacing="${l.spacing}"`;
+  return a;
 }
 
 function esc(s: string): string {

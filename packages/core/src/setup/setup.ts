@@ -50,6 +50,30 @@ export interface Canvas {
   slideGap?: number | null;
   /** Height h of the Z-tangent ray origin above the skin, model units; null = automatic (3% of the face size). */
   rayHeight: number | null;
+  /**
+   * How far each joint may move from its rest position (beyond the paper: a constraint layer on
+   * top of the rig's). Absent/null: the deformation window is the only bound.
+   */
+  limit?: JointLimit | null;
+}
+
+/**
+ * A joint limit: the box of offsets from rest a canvas's joints may reach in the window's plane,
+ * model units, applied to the X, Y of Stage 1 before Z (so a limited joint stays on the skin). In
+ * `normal` mode, `y` bounds the push along the normal. An axis left null is free.
+ */
+export interface JointLimit {
+  /** [min, max] offset along X (the viewer's right), min ≤ 0 ≤ max. */
+  x: [number, number] | null;
+  /** [min, max] offset along Y (up), min ≤ 0 ≤ max. */
+  y: [number, number] | null;
+  /** Fraction of each side, in [0, 1], over which the joint eases into the bound; 0 = a hard stop. */
+  soft: number;
+  /**
+   * Neighbouring joints (left to right at rest) keep at least this fraction of their rest X gap,
+   * in [0, 1]; 0 = off. Keeps a stroke bunched at one end from piling joints onto each other.
+   */
+  spacing: number;
 }
 
 /** A Setup: which joints belong to which canvas, for every character sharing one rig (paper §5). */

@@ -4,6 +4,8 @@ import { clampJointToCurveSide, restSide } from '../collision/stop-at-curve.ts';
 import { castZNormal, castZTangent, type SlideSurfaces } from '../mapping/cast-z-tangent.ts';
 import { computeJointFrame, type JointFrame } from '../mapping/joint-frame.ts';
 import { mapFromWindow, mapToWindow } from '../mapping/map-to-window.ts';
+import { applyJointLimit } from '../limit/apply-joint-limit.ts';
+import { keepJointSpacing } from '../limit/keep-joint-spacing.ts';
 import type { Surface } from '../ray/surface.ts';
 import type { Canvas, Setup, ZMode } from '../setup/setup.ts';
 import { repairStrokeInto, type StrokeRepairStats } from '../stroke/repair-stroke.ts';
@@ -37,15 +39,19 @@ export interface SolverOptions {
   z: ZMode | null;
   /** Overrides every canvas's collision switch when set (CLI --collisions). */
   collisions: boolean | null;
+  /** false = ignore every canvas's `<limit>` (CLI --limits off). */
+  limits: boolean;
 }
 
-export const SOLVE_DEFAULTS: SolverOptions = { resample: 'index', z: null, collisions: null };
+export const SOLVE_DEFAULTS: SolverOptions = { resample: 'index', z: null, collisions: null, limits: true };
 
 export interface CanvasOptions {
   dx: number;
   dy: number;
   z: ZMode;
   collisions: boolean;
+  /** Whether the canvas's `<limit>` applies (it has none: no effect). */
+  limits: boolean;
 }
 
 interface CanvasState {
@@ -60,6 +66,9 @@ interface CanvasState {
   options: CanvasOptions;
   window: DeformationWindow;
   mapped: Float64Array;
+  /** Scratch of the limit stage: X before the spacing, and keepJointSpacing's 3 per joint. */
+  unlimitedX: Float64Array;
+  limitScratch: Float64Array;
   colliders: Surface[];
   /** Collision distance and height, as resolveCollision takes them (built once: no allocation per event). */
   collision: CollisionOptions;
@@ -91,6 +100,8 @@ export interface Solver {
   readonly restNormals: Float64Array;
   /** 1 where the last solve stopped the joint at a collision. */
   readonly collided: Uint8Array;
+  /** 1 where the last solve held the joint back at its canvas's limit (setup `<limit>`). */
+  readonly limited: Uint8Array;
   /** Face size used for automatic distances: diagonal of the box around all setup joints. */
   readonly faceSize: number;
   /** Problems that did not stop the solver (e.g. a collider mesh this character lacks). */
@@ -128,7 +139,7 @@ export interface Solver {
 
 /**
  * Builds the solver for one character: precomputes each canvas's deformation window and each
- * joint's surface frame, then maps edit points to joints (Stage 1 XY, Stage 2 Z, collisions).
+ * joint's surface frame, then maps edit points to joints (Stage 1 XY, limits, Stage 2 Z, collisions).
  * Per-event work (setStroke + solve of one canvas) allocates nothing.
  */
 export function createSolver(input: SolverInput, options: Partial<SolverOptions> = {}): Solver {
@@ -163,6 +174,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
   });
   const positions = restPositions.slice();
   const collided = new Uint8Array(J);
+  const limited = new Uint8Array(J);
 
   let lo = [Infinity, Infinity, Infinity];
   let hi = [-Infinity, -Infinity, -Infinity];
@@ -202,9 +214,11 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       active: false,
       dirty: true,
       moved: false,
-      options: { dx: c.dx, dy: c.dy, z: o.z ?? c.z, collisions: o.collisions ?? c.collisions },
+      options: { dx: c.dx, dy: c.dy, z: o.z ?? c.z, collisions: o.collisions ?? c.collisions, limits: o.limits },
       window: { min: [0, 0], max: [0, 0] },
       mapped: new Float64Array(2 * joints.length),
+      unlimitedX: new Float64Array(joints.length),
+      limitScratch: new Float64Array(3 * joints.length),
       colliders,
       collision: { distance: collisionDistance, height: c.collisionHeight ?? 0.015 * faceSize },
       slide: { meshes: colliders, gap: collisionDistance, maxGap: Math.max(collisionDistance, c.slideGap ?? 0) },
@@ -284,10 +298,28 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         positions[3 * j + 1] = rest[3 * i + 1];
         positions[3 * j + 2] = rest[3 * i + 2];
         collided[j] = 0;
+        limited[j] = 0;
       }
       return;
     }
     mapToWindow(st.editPoints, st.canvas.width, st.canvas.height, st.window, st.mapped);
+    // Limits (between Stage 1 and Stage 2): spacing first, then each joint's box, which keeps
+    // the order and the gaps the spacing made (limitOffset is monotonic with slope ≤ 1).
+    const limit = opt.limits ? st.canvas.limit : null;
+    for (let i = 0; i < joints.length; i++) limited[joints[i]] = 0;
+    if (limit) {
+      if (limit.spacing > 0) {
+        for (let i = 0; i < joints.length; i++) st.unlimitedX[i] = st.mapped[2 * i];
+        if (keepJointSpacing(st.mapped, rest, joints.length, limit.spacing, st.limitScratch)) {
+          for (let i = 0; i < joints.length; i++) if (st.mapped[2 * i] !== st.unlimitedX[i]) limited[joints[i]] = 1;
+        }
+      }
+      const sx = st.canvas.dx > 0 ? opt.dx / st.canvas.dx : 1;
+      const sy = st.canvas.dy > 0 ? opt.dy / st.canvas.dy : 1;
+      for (let i = 0; i < joints.length; i++) {
+        if (applyJointLimit(st.mapped, 2 * i, rest[3 * i], rest[3 * i + 1], limit, sx, sy)) limited[joints[i]] = 1;
+      }
+    }
     for (let i = 0; i < joints.length; i++) {
       const j = joints[i];
       const frame = frames[j];
@@ -379,6 +411,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     restPositions,
     restNormals,
     collided,
+    limited,
     faceSize,
     warnings,
     jointIndex(name) {
@@ -441,6 +474,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       }
       if (next.z !== undefined) opt.z = next.z;
       if (next.collisions !== undefined) opt.collisions = next.collisions;
+      if (next.limits !== undefined) opt.limits = next.limits;
       st.dirty = true;
     },
     getCanvasOptions: (id) => ({ ...state(id).options }),
@@ -477,7 +511,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       for (const st of states.values()) {
         st.active = false;
         st.dirty = true;
-        st.options = { dx: st.canvas.dx, dy: st.canvas.dy, z: o.z ?? st.canvas.z, collisions: o.collisions ?? st.canvas.collisions };
+        st.options = { dx: st.canvas.dx, dy: st.canvas.dy, z: o.z ?? st.canvas.z, collisions: o.collisions ?? st.canvas.collisions, limits: o.limits };
         computeDeformationWindow(st.rest, st.options.dx, st.options.dy, st.window);
       }
     },

@@ -1,0 +1,52 @@
+import type { JointLimit } from '../setup/setup.ts';
+
+/**
+ * One axis of a joint limit: the offset `o` from rest held within [lo, hi] (lo ≤ 0 ≤ hi). With
+ * `soft` s > 0 the last fraction s of each side eases in instead of stopping dead: up to the knee
+ * k = bound·(1 − s) the offset is unchanged, past it it approaches the bound exponentially,
+ * k + (bound − k)·(1 − e^(−(o − k)/(bound − k))), with the same slope at the knee (C¹), so a
+ * stroke pulled past the limit slows down instead of flattening into a corner. Never crosses the
+ * bound; monotonic in o.
+ */
+export function limitOffset(o: number, lo: number, hi: number, soft: number): number {
+  if (o > 0) return ease(o, hi, soft);
+  if (o < 0) return -ease(-o, -lo, soft);
+  return o;
+}
+
+function ease(o: number, bound: number, soft: number): number {
+  const knee = bound * (1 - soft);
+  if (o <= knee) return o;
+  const span = bound - knee;
+  if (!(span > 0)) return bound;
+  return knee + span * (1 - Math.exp(-(o - knee) / span));
+}
+
+/**
+ * The stage between the paper's Stage 1 and Stage 2 (beyond the paper, which leaves limits to the
+ * rig's own constraints): the joint's new X, Y, written at `xy[at]`, `xy[at + 1]`, limited to the
+ * box of offsets from its rest X, Y that the canvas's limit allows, scaled by (sx, sy): the
+ * solver passes the canvas's current d over the setup's, so a window widened for more range
+ * (the d sliders, a pose's or a capture's own d) widens its limit with it. Returns whether the
+ * limit changed it (past the knee). Allocates nothing.
+ */
+export function applyJointLimit(xy: Float64Array, at: number, restX: number, restY: number, limit: JointLimit, sx = 1, sy = 1): boolean {
+  let changed = false;
+  if (limit.x) {
+    const o = xy[at] - restX;
+    const l = limitOffset(o, sx * limit.x[0], sx * limit.x[1], limit.soft);
+    if (l !== o) { xy[at] = restX + l; changed = true; }
+  }
+  if (limit.y) {
+    const o = xy[at + 1] - restY;
+    const l = limitOffset(o, sy * limit.y[0], sy * limit.y[1], limit.soft);
+    if (l !== o) { xy[at + 1] = restY + l; changed = true; }
+  }
+  return changed;
+}
+
+/** The same limit for a head (sx, sy) times the size: bounds scaled, soft and spacing kept. */
+export function scaleJointLimit(limit: JointLimit, sx: number, sy: number): JointLimit {
+  const r = (v: number) => Number(v.toPrecision(4));
+  return { ...limit, x: limit.x && [r(limit.x[0] * sx), r(limit.x[1] * sx)], y: limit.y && [r(limit.y[0] * sy), r(limit.y[1] * sy)] };
+}
