@@ -24,34 +24,34 @@ export function keepJointSpacing(xy: Float64Array, rest: Float64Array, n: number
   return changed;
 }
 
-/** Pool-adjacent-violators on joints [from, to): blocks of (mean y, size) on a stack. */
-function projectSegment(xy: Float64Array, rest: Float64Array, from: number, to: number, spacing: number, scratch: Float64Array): boolean {
+/** Pool-adjacent-violators on joints [from, to): blocks of (mean y, size) on a stack in `s`. */
+function projectSegment(xy: Float64Array, rest: Float64Array, from: number, to: number, spacing: number, s: Float64Array): boolean {
   const n = to - from;
-  const offset = scratch; // G_i, at [0, n)
-  const mean = scratch.subarray(n, 2 * n);
-  const size = scratch.subarray(2 * n, 3 * n);
-  offset[0] = 0;
+  // s[k] = G_k (the minimum gaps summed), s[n + b] = mean y of block b, s[2n + b] = its size
+  const M = n;
+  const S = 2 * n;
+  s[0] = 0;
   let violated = false;
   for (let k = 1; k < n; k++) {
     const i = from + k;
-    offset[k] = offset[k - 1] + spacing * (rest[3 * i] - rest[3 * (i - 1)]);
-    if (xy[2 * i] - xy[2 * (i - 1)] < offset[k] - offset[k - 1]) violated = true;
+    s[k] = s[k - 1] + spacing * (rest[3 * i] - rest[3 * (i - 1)]);
+    if (xy[2 * i] - xy[2 * (i - 1)] < s[k] - s[k - 1]) violated = true;
   }
   if (!violated) return false;
   let top = -1;
   for (let k = 0; k < n; k++) {
     top++;
-    mean[top] = xy[2 * (from + k)] - offset[k];
-    size[top] = 1;
-    while (top > 0 && mean[top - 1] > mean[top]) {
-      const s = size[top - 1] + size[top];
-      mean[top - 1] = (mean[top - 1] * size[top - 1] + mean[top] * size[top]) / s;
-      size[top - 1] = s;
+    s[M + top] = xy[2 * (from + k)] - s[k];
+    s[S + top] = 1;
+    while (top > 0 && s[M + top - 1] > s[M + top]) {
+      const size = s[S + top - 1] + s[S + top];
+      s[M + top - 1] = (s[M + top - 1] * s[S + top - 1] + s[M + top] * s[S + top]) / size;
+      s[S + top - 1] = size;
       top--;
     }
   }
   for (let b = 0, k = 0; b <= top; b++) {
-    for (let m = 0; m < size[b]; m++, k++) xy[2 * (from + k)] = mean[b] + offset[k];
+    for (let m = 0; m < s[S + b]; m++, k++) xy[2 * (from + k)] = s[M + b] + s[k];
   }
   return true;
 }
