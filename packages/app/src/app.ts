@@ -18,6 +18,7 @@ import {
   type Canvas,
   GAZE_SHAPES,
   mirrorPose,
+  mapFromWindow,
   poseD,
   type Gaze,
   type NeutralCanvas,
@@ -31,7 +32,7 @@ import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
 import { characterTemplate } from './three/mesh-blendshape-head.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
-import { DrawingWindow } from './ui/drawing-window.ts';
+import { DrawingWindow, type HeldPoint } from './ui/drawing-window.ts';
 import type { DrawingView } from './ui/drawing-view.ts';
 import { checkDoc, cloneDoc, completeDoc, emptyDoc, History, rebaseDoc, sameDoc, type Doc } from './state/doc.ts';
 
@@ -191,6 +192,7 @@ export class App {
       get selected() { return app.selected; },
       editPoints: (id) => this.editPointsPx(id),
       neutral: (id) => this.main.solver.neutralEditPoints(id),
+      held: (id) => this.heldPoints(id),
     }, {
       select: (id) => this.select(id),
       strokeMove: (id, pts, partial) => this.strokeMove(id, pts, partial),
@@ -423,6 +425,28 @@ export class App {
     const c = this.canvas(this.main, id);
     const n = this.live.get(id) ?? this.doc.canvases[id]?.editPoints ?? null;
     return c && n && n.length === 2 * c.jointNames.length ? denormalise(n, c) : null; // another setup's stroke: at rest here
+  }
+
+  /**
+   * Edit points of a canvas of the main character whose joint the last solve held back (the
+   * setup's limit, a collision), with where the joint is instead, mapped back into canvas px.
+   * Z-normal canvases move along the normal, not in the canvas's plane: none.
+   */
+  private heldPoints(id: string): HeldPoint[] {
+    const s = this.main.solver;
+    const c = this.canvas(this.main, id);
+    if (!c || !this.editPointsPx(id) || s.getCanvasOptions(id).z === 'normal') return [];
+    const out: HeldPoint[] = [];
+    const w = s.window(id);
+    const at = new Float64Array(2);
+    c.jointNames.forEach((n, index) => {
+      const j = s.jointIndex(n);
+      const by = s.limited[j] ? 'limit' : s.collided[j] ? 'collision' : null;
+      if (!by) return;
+      mapFromWindow([s.positions[3 * j], s.positions[3 * j + 1]], c.width, c.height, w, at);
+      out.push({ index, x: at[0], y: at[1], by });
+    });
+    return out;
   }
 
   private canvas(ch: Character, id: string): Canvas | undefined {
@@ -1004,7 +1028,8 @@ export class App {
     for (let i = 0; i < mesh.count; i++) {
       m.makeTranslation(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
       mesh.setMatrixAt(i, m);
-      mesh.setColorAt(i, color.set(this.main.solver.collided[i] ? 0xdc2626 : 0xfacc15));
+      const { collided, limited } = this.main.solver;
+      mesh.setColorAt(i, color.set(collided[i] ? 0xdc2626 : limited[i] ? 0xd97706 : 0xfacc15));
     }
     mesh.instanceMatrix.needsUpdate = true;
     if (mesh.instanceColor) mesh.instanceColor.needsUpdate = true;
@@ -1507,9 +1532,14 @@ export class App {
   get mainName(): string { return this.main.entry.name; }
 
   /** Which joints the last solve stopped at a collision, and the solver's warnings. */
-  diagnostics(): { collided: string[]; warnings: string[] } {
+  diagnostics(): { collided: string[]; limited: string[]; held: Record<string, HeldPoint[]>; warnings: string[] } {
     const s = this.main.solver;
-    return { collided: s.jointNames.filter((_, i) => s.collided[i]), warnings: [...s.warnings] };
+    const held: Record<string, HeldPoint[]> = {};
+    for (const c of this.main.setup.canvases) {
+      const h = this.heldPoints(c.id);
+      if (h.length) held[c.id] = h;
+    }
+    return { collided: s.jointNames.filter((_, i) => s.collided[i]), limited: s.jointNames.filter((_, i) => s.limited[i]), held, warnings: [...s.warnings] };
   }
 }
 

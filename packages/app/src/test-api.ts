@@ -30,7 +30,7 @@ export interface SketchExpressApi {
   save(): Promise<void>;
   stats(): { readyMs: number; castMs: number; handlerMs: number[]; frameMs: number[] };
   messages(): { kind: string; text: string }[];
-  diagnostics(): { collided: string[]; warnings: string[] };
+  diagnostics(): { collided: string[]; limited: string[]; held: Record<string, { index: number; x: number; y: number; by: 'limit' | 'collision' }[]>; warnings: string[] };
   // Import and setup wizard (ui/setup-wizard.ts).
   importModel(bytes: ArrayBuffer | Uint8Array | number[] | string, fileName: string): Promise<string>;
   getSetup(): string;

@@ -362,6 +362,51 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     expect(errors).toEqual([]);
   });
 
+  it('sets a canvas limit in mm from rest (soft, spacing): drawn past it, the joints stop there, tethered on the curve; emptied, the window alone', async () => {
+    const block = (xml: string, id: string) => xml.match(new RegExp(`<canvas id="${id}"[\\s\\S]*?</canvas>`))?.[0] ?? '';
+    await page.selectOption('#wiz-canvas-list', 'upperLip');
+    expect(block(await api<string>('getSetup'), 'upperLip')).not.toContain('<limit');
+    expect(await page.inputValue('#wiz-limit-x1')).toBe('');
+    await page.click('#clear-canvas');
+    const rest = await api<Joints>('getJointPositions');
+    // one side typed: the other mirrors it, soft starts at 25 %
+    await page.fill('#wiz-limit-x1', '3');
+    await page.press('#wiz-limit-x1', 'Tab');
+    expect(block(await api<string>('getSetup'), 'upperLip')).toContain('<limit x="-0.003 0.003" soft="0.25"/>');
+    expect(await page.inputValue('#wiz-limit-x0')).toBe('-3');
+    await page.fill('#wiz-limit-x0', '2'); // the sign is implied: left is negative
+    await page.press('#wiz-limit-x0', 'Tab');
+    await page.fill('#wiz-limit-spacing', '20');
+    await page.press('#wiz-limit-spacing', 'Tab');
+    expect(block(await api<string>('getSetup'), 'upperLip')).toContain('<limit x="-0.002 0.003" soft="0.25" spacing="0.2"/>');
+    const upper = (await canvases()).find((c) => c.id === 'upperLip')!;
+    await drawStroke(upper, (u) => [0.6 + 0.4 * u, 0.5]); // every edit point far to the right
+    await settle();
+    const held = await api<Joints>('getJointPositions');
+    for (const j of upper.jointNames) {
+      const dx = held[j][0] - rest[j][0];
+      expect(dx, j).toBeLessThanOrEqual(0.003 + 5e-4); // (Z-tangent moves x a little with the skin's slope)
+      expect(dx, j).toBeGreaterThanOrEqual(-0.002 - 5e-4);
+    }
+    const diag = await api<{ limited: string[]; held: Record<string, unknown[]> }>('diagnostics');
+    expect(diag.limited.filter((j) => upper.jointNames.includes(j)).length).toBeGreaterThanOrEqual(3);
+    expect(diag.held.upperLip?.length).toBeGreaterThanOrEqual(3);
+    await shot('limit');
+    // Emptied: x free again, and with spacing 0 there is no limit at all; the stroke reaches further.
+    await page.fill('#wiz-limit-x0', '');
+    await page.press('#wiz-limit-x0', 'Tab');
+    expect(await page.inputValue('#wiz-limit-x1')).toBe('');
+    await page.fill('#wiz-limit-spacing', '0');
+    await page.press('#wiz-limit-spacing', 'Tab');
+    expect(block(await api<string>('getSetup'), 'upperLip')).not.toContain('<limit');
+    const free = await api<Joints>('getJointPositions');
+    expect(Math.max(...upper.jointNames.map((j) => free[j][0] - rest[j][0]))).toBeGreaterThan(0.006);
+    // undo: the spacing again (x stays free, as emptied before it)
+    await page.click('#undo');
+    await expect.poll(async () => block(await api<string>('getSetup'), 'upperLip')).toContain('<limit soft="0.25" spacing="0.2"/>');
+    expect(errors).toEqual([]);
+  });
+
   it('shows the wizard usably on a tablet viewport', async () => {
     await page.setViewportSize({ width: 1024, height: 768 });
     await page.waitForTimeout(400);

@@ -11,7 +11,20 @@ export interface DrawingModel {
   editPoints(canvasId: string): ArrayLike<number> | null;
   /** Edit points of the neutral curve (canvas px). */
   neutral(canvasId: string): ArrayLike<number>;
+  /** Edit points whose joint the solve held back, and where the joint is instead (canvas px). */
+  held?(canvasId: string): readonly HeldPoint[];
 }
+
+/** An edit point whose joint stopped short: at the setup's limit, or at a collision. */
+export interface HeldPoint {
+  index: number;
+  x: number;
+  y: number;
+  by: 'limit' | 'collision';
+}
+
+/** Held points closer than this (CSS px) to their edit point are not drawn. */
+const HELD_MIN_CSS = 3;
 
 /** High-level gestures the drawing window reports. Points are canvas px (y down), flat x,y. */
 export interface DrawingHandlers {
@@ -687,6 +700,7 @@ export class DrawingWindow {
         ctx.lineWidth = 2 * px;
         ctx.strokeStyle = selected ? '#c2410c' : '#1d4ed8';
         ctx.stroke();
+        this.drawHeld(c, ep, px); // under the edit points, which stay on top to be grabbed
         const dragging = this.gesture?.kind === 'drag' && this.gesture.canvas.id === c.id ? this.gesture.index : -1;
         for (let i = 0; i < ep.length / 2; i++) {
           ctx.beginPath();
@@ -711,6 +725,36 @@ export class DrawingWindow {
         ctx.fillStyle = 'rgba(29, 35, 48, 0.55)';
         ctx.fill();
       }
+    }
+  }
+
+  /**
+   * Where a held joint went instead of its edit point: a tether from the edit point to a ring,
+   * amber for the setup's limit, red for a collision (the joints overlay's colours).
+   */
+  private drawHeld(c: Canvas, ep: ArrayLike<number>, px: number): void {
+    const held = this.model.held?.(c.id);
+    if (!held?.length) return;
+    const ctx = this.ctx;
+    for (const h of held) {
+      const ex = c.x + ep[2 * h.index];
+      const ey = c.y + ep[2 * h.index + 1];
+      const hx = c.x + h.x;
+      const hy = c.y + h.y;
+      if (Math.hypot(hx - ex, hy - ey) < HELD_MIN_CSS * px) continue;
+      const colour = h.by === 'limit' ? '#d97706' : '#dc2626';
+      ctx.beginPath();
+      ctx.moveTo(ex, ey);
+      ctx.lineTo(hx, hy);
+      ctx.lineWidth = 2.5 * px;
+      ctx.strokeStyle = colour;
+      ctx.stroke();
+      ctx.beginPath();
+      ctx.arc(hx, hy, 4 * px, 0, Math.PI * 2);
+      ctx.fillStyle = 'rgba(255, 255, 255, 0.85)';
+      ctx.fill();
+      ctx.lineWidth = 1.8 * px;
+      ctx.stroke();
     }
   }
 

@@ -1,6 +1,11 @@
-/** Short messages at the bottom of the screen: info fades, errors stay until closed. */
+/**
+ * Short messages at the bottom of the screen: info fades, errors stay until closed. The same
+ * message again (undo after undo) is not stacked: the one showing comes to the front and its
+ * time starts over.
+ */
 export class Messages {
   readonly log: { kind: 'info' | 'error'; text: string; time: number }[] = [];
+  private readonly timers = new WeakMap<Element, ReturnType<typeof setTimeout>>();
   constructor(private readonly host: HTMLElement) {}
 
   info(text: string, action?: { label: string; run: () => void }): void { this.show('info', text, action); }
@@ -8,6 +13,12 @@ export class Messages {
 
   private show(kind: 'info' | 'error', text: string, action?: { label: string; run: () => void }): void {
     this.log.push({ kind, text, time: Date.now() });
+    const same = !action && [...this.host.children].find((m) => m.classList.contains(kind) && m.firstElementChild?.textContent === text && m.querySelectorAll('button').length === 1);
+    if (same) {
+      this.host.append(same);
+      if (kind === 'info') this.fade(same, 4000);
+      return;
+    }
     const el = document.createElement('div');
     el.className = `message ${kind}`;
     el.setAttribute('role', kind === 'error' ? 'alert' : 'status');
@@ -30,6 +41,11 @@ export class Messages {
     el.append(x);
     this.host.append(el);
     while (this.host.children.length > 4) this.host.firstElementChild?.remove();
-    if (kind === 'info') setTimeout(close, action ? 9000 : 4000);
+    if (kind === 'info') this.fade(el, action ? 9000 : 4000);
+  }
+
+  private fade(el: Element, ms: number): void {
+    clearTimeout(this.timers.get(el));
+    this.timers.set(el, setTimeout(() => el.remove(), ms));
   }
 }

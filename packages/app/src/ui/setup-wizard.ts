@@ -795,6 +795,58 @@ export class SetupWizard {
       num('wiz-h', 'height', '1', (c, v) => { c.height = Math.max(20, Math.round(v)); }),
     );
 
+    // Limit: how far the canvas's joints may move from rest (the setup's <limit>)
+    const limits = h('fieldset', { class: 'wiz-section wiz-grid', id: 'wiz-limit' });
+    limits.append(h('legend', {}, 'Limit: how far each joint may move from rest (empty: the window alone)'));
+    const limitMm = (id: string, label: string, axis: 'x' | 'y', side: 0 | 1) => {
+      const title = `${side ? 'Most' : 'Least'} ${axis} offset from rest, mm (${axis === 'x' ? 'right +' : 'up +'}); the sign is implied, and an empty other side mirrors this one`;
+      const l = h('label', { class: 'field', title }, `${label} `);
+      const i = h('input', { type: 'number', id, step: '0.5', placeholder: 'free', 'aria-label': `Limit ${label} in mm (empty: free)` }) as HTMLInputElement;
+      i.addEventListener('change', () => {
+        const c = this.canvas();
+        if (!c) return;
+        const t = i.value.trim();
+        const v = Math.abs(Number(t)) / 1000;
+        if (t !== '' && !Number.isFinite(v)) return;
+        const limit = c.limit ?? { x: null, y: null, soft: 0.25, spacing: 0 };
+        if (t === '') limit[axis] = null;
+        else {
+          const pair: [number, number] = limit[axis] ?? [-v, v];
+          pair[side] = side ? v : -v;
+          limit[axis] = pair;
+        }
+        c.limit = limit.x || limit.y || limit.spacing ? limit : null;
+        this.apply();
+      });
+      l.append(i);
+      this.el[id] = i;
+      return l;
+    };
+    const limitPct = (id: string, label: string, title: string, key: 'soft' | 'spacing') => {
+      const l = h('label', { class: 'field', title }, `${label} `);
+      const i = h('input', { type: 'number', id, step: '5', min: '0', max: '100', placeholder: '0', 'aria-label': `${label} (0 to 100)` }) as HTMLInputElement;
+      i.addEventListener('change', () => {
+        const c = this.canvas();
+        const v = i.value.trim() === '' ? 0 : Number(i.value) / 100;
+        if (!c || !(v >= 0 && v <= 1)) return;
+        const limit = c.limit ?? { x: null, y: null, soft: 0.25, spacing: 0 };
+        limit[key] = v;
+        c.limit = limit.x || limit.y || limit.spacing ? limit : null;
+        this.apply();
+      });
+      l.append(i);
+      this.el[id] = i;
+      return l;
+    };
+    limits.append(
+      limitMm('wiz-limit-x0', 'x left, mm', 'x', 0),
+      limitMm('wiz-limit-x1', 'x right, mm', 'x', 1),
+      limitMm('wiz-limit-y0', 'y down, mm', 'y', 0),
+      limitMm('wiz-limit-y1', 'y up, mm', 'y', 1),
+      limitPct('wiz-limit-soft', 'Soft, %', 'The last part of each side over which a joint eases into its limit instead of stopping dead (0: a hard stop)', 'soft'),
+      limitPct('wiz-limit-spacing', 'Spacing, %', 'Neighbouring joints keep at least this share of their rest gap, so a stroke bunched at one end cannot pile them onto each other (0: off)', 'spacing'),
+    );
+
     // Eyes: the joints the gaze turns on a model without eye blendshapes (the auto-setup finds them by name)
     const eyes = h('fieldset', { class: 'wiz-section wiz-grid', id: 'wiz-eyes' });
     eyes.append(h('legend', {}, 'Eye joints (the gaze turns them when the model has no eye blendshapes)'));
@@ -824,7 +876,7 @@ export class SetupWizard {
       btn('wiz-save', 'Save XML', 'Download the setup as an XML file', () => this.saveXml()),
       loadLabel, load,
     );
-    p.append(head, this.el.summary, this.el.problems, canvases, joints, settings, eyes, file);
+    p.append(head, this.el.summary, this.el.problems, canvases, joints, settings, limits, eyes, file);
   }
 
   private render(): void {
@@ -936,7 +988,7 @@ export class SetupWizard {
   private renderFields(): void {
     const c = this.canvas();
     const set = (id: string, v: string) => { const i = this.el[id] as HTMLInputElement; if (document.activeElement !== i) i.value = v; };
-    for (const id of ['wiz-canvas-name', 'wiz-dx', 'wiz-dy', 'wiz-x', 'wiz-y', 'wiz-w', 'wiz-h', 'wiz-z', 'wiz-collisions', 'wiz-self', 'wiz-delete', 'wiz-mirror', 'wiz-sort', 'wiz-stop-at', 'wiz-gap', 'wiz-slide-gap']) {
+    for (const id of ['wiz-canvas-name', 'wiz-dx', 'wiz-dy', 'wiz-x', 'wiz-y', 'wiz-w', 'wiz-h', 'wiz-z', 'wiz-collisions', 'wiz-self', 'wiz-delete', 'wiz-mirror', 'wiz-sort', 'wiz-stop-at', 'wiz-gap', 'wiz-slide-gap', ...LIMIT_FIELDS]) {
       (this.el[id === 'wiz-canvas-name' ? 'name' : id === 'wiz-z' ? 'z' : id] as HTMLInputElement).disabled = !c;
     }
     if (!c) return;
@@ -952,6 +1004,13 @@ export class SetupWizard {
     (this.el['wiz-self'] as HTMLInputElement).checked = c.selfCollision;
     set('wiz-gap', c.collisionDistance === null ? '' : round3(c.collisionDistance * 1000));
     set('wiz-slide-gap', c.slideGap == null ? '' : round3(c.slideGap * 1000));
+    const l = c.limit;
+    set('wiz-limit-x0', l?.x ? round3(l.x[0] * 1000) : '');
+    set('wiz-limit-x1', l?.x ? round3(l.x[1] * 1000) : '');
+    set('wiz-limit-y0', l?.y ? round3(l.y[0] * 1000) : '');
+    set('wiz-limit-y1', l?.y ? round3(l.y[1] * 1000) : '');
+    set('wiz-limit-soft', l ? round3(l.soft * 100) : '');
+    set('wiz-limit-spacing', l ? round3(l.spacing * 100) : '');
     const stop = this.el['wiz-stop-at'] as HTMLSelectElement;
     stop.replaceChildren(new Option('— nothing', ''), ...this.draft.canvases.filter((k) => k !== c).map((k) => new Option(k.label || k.id, k.id)));
     stop.value = c.stopAt && this.draft.canvases.some((k) => k.id === c.stopAt) ? c.stopAt : '';
@@ -979,6 +1038,8 @@ export class SetupWizard {
     }
   }
 }
+
+const LIMIT_FIELDS = ['wiz-limit-x0', 'wiz-limit-x1', 'wiz-limit-y0', 'wiz-limit-y1', 'wiz-limit-soft', 'wiz-limit-spacing'];
 
 function round3(v: number): string {
   return String(Math.round(v * 1000) / 1000);
