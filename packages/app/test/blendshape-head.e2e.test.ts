@@ -67,7 +67,7 @@ describe.skipIf(!!skip)('a head posed by blendshapes, end to end', () => {
     const at = { x: view.x + view.width / 2, y: view.y + view.height * 0.52 };
     await page.mouse.click(at.x, at.y);
     const added = /<canvas id="nose"[\s\S]*?<\/canvas>/.exec(await api<string>('getSetup'))![0];
-    expect(added).toMatch(/<joint name="skin\.\d+" vertex="\d+"\/>\s*<\/canvas>/);
+    expect(added).toMatch(/<joint name="skin\.\d+" vertex="\d+"\/>\s*(<limit [^>]*\/>\s*)?<\/canvas>/); // the last joint (the bundled limit, scaled to the head, follows)
     expect(await api<string[]>('setupPickableJoints')).toHaveLength(41);
     await shot('1b-skin-point');
     await page.mouse.click(at.x, at.y);
