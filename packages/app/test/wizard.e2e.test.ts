@@ -130,9 +130,16 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       expect(await api<string>('getSetup')).not.toMatch(/<eyes /);
       await page.selectOption('#wiz-eye-left', eyes[0]);
       expect(await api<string>('getSetup')).toContain(`<eyes left="${eyes[0]}" right="${eyes[1]}"/>`);
-      // One glTF mesh holds the whole body (its primitives): nothing else to collide with, and the
-      // skin is never offered as its own collider.
-      expect(await page.locator('#wiz-colliders').textContent()).toBe('Colliders: the model has no other mesh.');
+      // One glTF mesh holds the whole body (its primitives): no other mesh to collide with, and the
+      // skin is never offered as its own collider; its materials are, as parts (MakeHuman's eyes
+      // and teeth, which the auto-setup chose for the lids and lips).
+      const parts = character === 'Male_Adult_08' ? ['m014_body', 'm014_head', 'm014_opacity'] : ['skin', 'eye', 'teeth', 'tongue'];
+      expect((await page.locator('#wiz-colliders').textContent())!.replace(/\s+/g, ' ')).toBe(`Colliders: no other mesh.Parts of the skin (its materials; a part made a collider leaves the skin): ${parts.join(' ')}`);
+      if (character !== 'Male_Adult_08') {
+        await page.selectOption('#wiz-canvas-list', 'upperLidR');
+        expect(await page.getByLabel('Collider MakeHuman_base_hm08/eye', { exact: true }).isChecked()).toBe(true);
+        expect(await page.getByLabel('Collider MakeHuman_base_hm08/teeth', { exact: true }).isChecked()).toBe(false);
+      }
       // Markers are on the face view.
       const p = await api<{ x: number; y: number } | null>('setupJointScreenPoint', pickable[0]);
       const view = await page.locator('#face-view').boundingBox();

@@ -3,7 +3,7 @@ import { existsSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Document, NodeIO } from '@gltf-transform/core';
 import { parseSetup } from '@sketch-express/core';
-import { createModelSolver } from '@sketch-express/three/gltf';
+import { createModelSolver, withoutColliderParts } from '@sketch-express/three/gltf';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { readFileSync } from 'node:fs';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
@@ -13,6 +13,32 @@ const HAVE = RIGS.every(existsSync);
 if (!HAVE) console.warn('skipped setup suggest fixture tests: ../shared/fixtures/rigs is absent');
 
 describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
+  it('makehuman_default_rig.glb, one mesh of six material slots: its eye and teeth parts become colliders and leave the skin; the lid bones inside the eyes do not collide with them (a note, not a warning)', async () => {
+    const file = RIGS[1];
+    const model = await readModelBytes(new Uint8Array(readFileSync(file)), file);
+    const whole = model.meshes.find((m) => m.name === 'MakeHuman_base_hm08')!;
+    const base = 'MakeHuman_base_hm08/';
+    expect(whole.parts!.map((p) => p.name)).toEqual(['skin', 'eye', 'teeth', 'tongue'].map((m) => base + m));
+    expect(whole.parts!.every((p) => p.partOf === whole.name && model.meshes.includes(p))).toBe(true);
+    const triangles = (m: { index: Uint32Array }) => m.index.length / 3;
+    expect(whole.parts!.reduce((n, p) => n + triangles(p), 0)).toBe(triangles(whole));
+    const s = await runCli(['setup', 'suggest', file]);
+    expect(s.code).toBe(0);
+    const setup = parseSetup(s.stdout, { fileName: 'auto.xml' });
+    const colliders = (id: string) => setup.canvases.find((c) => c.id === id)!.colliders;
+    expect(colliders('upperLidR')).toEqual([base + 'eye']);
+    expect(colliders('upperLidL')).toEqual([base + 'eye']);
+    expect(colliders('upperLip')).toEqual([base + 'teeth']);
+    // the surface the joints slide over: the skin and the tongue, without the eyes and teeth
+    const skin = withoutColliderParts(whole, setup);
+    const part = (m: string) => whole.parts!.find((p) => p.name === base + m)!;
+    expect(triangles(skin)).toBe(triangles(part('skin')) + triangles(part('tongue')));
+    expect(withoutColliderParts(whole, { canvases: [] })).toBe(whole);
+    const solver = createModelSolver(model, setup);
+    expect(solver.warnings).toEqual([]);
+    expect(solver.notes).toEqual(['R', 'L'].map((side) => `canvas "upperLid${side}": joint "orbicularis03.${side}" sits inside collider mesh "${base}eye" at rest, so it does not collide with it`));
+  });
+
   for (const rig of RIGS) {
     it(`${rig.split('/').pop()}: suggest → solve a smile and a raised brow → the mouth corners and brow rise`, async () => {
       const dir = tempDir();

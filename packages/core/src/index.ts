@@ -23,6 +23,7 @@ export { resolveCollision, isStrokeAllowedAfterCollision, type CollisionOptions 
 export { CANVAS_DEFAULTS, Z_MODES, getCanvas, type Canvas, type JointLimit, type Setup, type ZMode } from './setup/setup.ts';
 export { applyJointLimit, limitOffset, scaleJointLimit } from './limit/apply-joint-limit.ts';
 export { keepJointSpacing } from './limit/keep-joint-spacing.ts';
+export { startsInside } from './collision/starts-inside.ts';
 export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/parse-setup.ts';
 export { serializeSetup } from './setup/serialize-setup.ts';
 

@@ -13,6 +13,7 @@ import {
   serializePose,
   solvePose,
   SketchExpressError,
+  startsInside,
 } from '../src/index.ts';
 import { sphereMesh } from './sphere-mesh.ts';
 
@@ -236,5 +237,22 @@ describe('collisions', () => {
     solver.solve();
     expect(solver.collided[0]).toBe(0);
     expect(solver.positions[1]).toBeLessThan(-0.01);
+  });
+
+  it('a joint inside a collider at rest (a lid bone at the eye centre) ignores it; its neighbour outside still stops', () => {
+    expect(startsInside(eyeSurface, [0, 0, 0])).toBe(true);
+    expect(startsInside(eyeSurface, [0, 0.011, 0])).toBe(true);
+    expect(startsInside(eyeSurface, [0, 0.013, 0])).toBe(false);
+    expect(startsInside(eyeSurface, [0.02, -0.03, 0.01])).toBe(false);
+    const setup = parseSetup(`<sketchExpressSetup version="1"><canvas id="lid" width="100" height="100" dx="0.001" dy="0.03" z="none" collisionDistance="0.001">
+      <joint name="pivot"/><joint name="lid"/><collider mesh="eye"/></canvas></sketchExpressSetup>`);
+    const solver = createSolver({ setup, restJoints: { pivot: [-0.002, 0.002, 0], lid: [0.002, 0.015, 0] }, skin, colliders: { eye: eyeSurface } });
+    expect(solver.warnings).toEqual([]);
+    expect(solver.notes).toEqual(['canvas "lid": joint "pivot" sits inside collider mesh "eye" at rest, so it does not collide with it']);
+    solver.setEditPoints('lid', [0, 100, 100, 100]); // both pulled down through the eye
+    solver.solve();
+    expect(Array.from(solver.collided)).toEqual([0, 1]);
+    expect(solver.getJointPosition('pivot')[1]).toBeLessThan(-0.02); // moved as drawn, not thrown to the eye's surface
+    expect(solver.getJointPosition('lid')[1]).toBeCloseTo(0.013, 3);
   });
 });

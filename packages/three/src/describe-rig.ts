@@ -1,11 +1,14 @@
 import { Bone, Mesh, SkinnedMesh, Vector3, type Object3D } from 'three';
 import { SketchExpressError, suggestSetup, type RigJoint, type SetupSuggestion } from '@sketch-express/core';
-import { gltfName, meshName } from './gltf-mesh.ts';
+import { gltfName, gltfPrimitives, meshName, meshPartName } from './gltf-mesh.ts';
 
 export interface RigDescription {
   /** Every bone used by a skin, with rest world position and parent bone name. */
   joints: RigJoint[];
-  /** Names of all triangle meshes (skin, eyes, teeth…) as glTF names them: a mesh of several primitives once. */
+  /**
+   * Names of all triangle meshes (skin, eyes, teeth…) as glTF names them: a mesh of several
+   * primitives once, followed by its parts by material (`"mesh/eye"`) when it has them.
+   */
   meshes: string[];
   skinnedMeshes: SkinnedMesh[];
 }
@@ -30,7 +33,14 @@ export function describeRig(root: Object3D): RigDescription {
       skinnedMeshes.push(sm);
       for (const b of sm.skeleton.bones) bones.add(b);
     }
-    if ((o as Mesh).isMesh && !meshes.includes(meshName(o as Mesh))) meshes.push(meshName(o as Mesh));
+    if ((o as Mesh).isMesh && !meshes.includes(meshName(o as Mesh))) {
+      // the mesh, then its parts by material (as the CLI lists them)
+      meshes.push(meshName(o as Mesh));
+      for (const p of gltfPrimitives(o as Mesh)) {
+        const part = meshPartName(p);
+        if (part && !meshes.includes(part)) meshes.push(part);
+      }
+    }
   });
   const joints: RigJoint[] = [...bones].map((b) => {
     b.getWorldPosition(_p);

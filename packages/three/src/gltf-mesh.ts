@@ -90,3 +90,29 @@ export function gltfMeshGroups(meshes: Mesh[]): Mesh[][] {
   }
   return groups;
 }
+
+/**
+ * Parts of a glTF mesh (beyond one mesh per object): a mesh whose primitives carry two or more
+ * differently named materials — one Blender object with skin, eye and teeth material slots —
+ * offers each material's primitives as `"<mesh name>/<material name>"`, so a setup can name the
+ * eyes as a collider (and they then leave the skin). The CLI names them the same way.
+ */
+export const PART_SEPARATOR = '/';
+
+/** The material names a glTF mesh's parts are named by, in primitive order (first use); [] when it has fewer than two. */
+export function partMaterials(names: readonly string[]): string[] {
+  const distinct = [...new Set(names.filter((n) => n !== ''))];
+  return distinct.length >= 2 ? distinct : [];
+}
+
+/** The part of its glTF mesh a loaded primitive belongs to (`"skin mesh/eye"`), or null when the mesh has no parts. */
+export function meshPartName(o: Mesh): string | null {
+  const material = materialName(o);
+  const names = gltfPrimitives(o).map(materialName);
+  return partMaterials(names).includes(material) ? meshName(o) + PART_SEPARATOR + material : null;
+}
+
+function materialName(o: Mesh): string {
+  const m = Array.isArray(o.material) ? o.material[0] : o.material;
+  return m?.name ?? '';
+}

@@ -1,6 +1,6 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { createBvhSurface, gltfMeshGroups, gltfName, meshName, meshNodeName, tagGltfMeshes, type SurfaceMesh } from '@sketch-express/three';
+import { createBvhSurface, gltfMeshGroups, gltfName, meshName, meshNodeName, meshPartName, tagGltfMeshes, type SurfaceMesh } from '@sketch-express/three';
 import { createBlendshapeDriver, createSolver, GAZE_SHAPES, gazeEyeRotation, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
@@ -171,7 +171,14 @@ function meshesOf(root: THREE.Object3D): THREE.Mesh[] {
 function findMesh(meshes: THREE.Mesh[], name: string): THREE.Mesh[] {
   // As the CLI: the glTF mesh's name or its node's (every primitive of it); also one primitive by
   // the name GLTFLoader gave it ("skin_1"), as setups written before primitives were grouped say.
-  return meshes.filter((m) => meshName(m) === name || meshNodeName(m) === name || gltfName(m) === name || (m.geometry.name && m.geometry.name === name));
+  // A part of a mesh by material ("head/eye", as the CLI names it): its primitives of that material.
+  return meshes.filter((m) => meshName(m) === name || meshNodeName(m) === name || gltfName(m) === name || (m.geometry.name && m.geometry.name === name)
+    || partName(m, meshName(m)) === name || partName(m, meshNodeName(m)) === name);
+}
+
+function partName(m: THREE.Mesh, of: string): string | null {
+  const part = meshPartName(m);
+  return part && of + part.slice(meshName(m).length);
 }
 
 export function mergeWorld(meshes: THREE.Mesh[]): THREE.BufferGeometry {
@@ -231,6 +238,7 @@ export async function loadCharacter(entry: CharacterEntry, baseUrl: string): Pro
 
 /** Surfaces (BVHs) of one model at rest, kept so a new setup for it is built without recomputing them. */
 export interface SurfaceCache {
+  /** Which skin `skin` was built for: the setup's skin mesh, and the primitives kept when parts of it are colliders. */
   skinMesh?: string | null;
   skin?: Surface;
   skinBox?: THREE.Box3;
@@ -253,7 +261,14 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   }
   if (skinMeshes.length === 0) skinMeshes = defaultSkin(meshes, setup, (m) => arkitShapeCount(morphsOf(m, cache.morphs?.get(m))));
   if (skinMeshes.length === 0) throw new SketchExpressError(`${fileName(entry.model)}: the model has no mesh to pose`);
-  const reuseSkin = cache.skin && cache.skinBox && (cache.skinMesh ?? null) === setup.skinMesh;
+  const colliderNames = new Set<string>();
+  for (const c of setup.canvases) for (const n of c.colliders) colliderNames.add(n);
+  // A part of the skin named as a collider (the eyes of a one-object head) leaves the reference
+  // surface, as in the CLI (withoutColliderParts); skin points keep every vertex.
+  const asCollider = (m: THREE.Mesh) => { const p = meshPartName(m); return !!p && (colliderNames.has(p) || colliderNames.has(partName(m, meshNodeName(m))!)); };
+  const surfaceMeshes = setup.skinPoints || skinMeshes.every(asCollider) ? skinMeshes : skinMeshes.filter((m) => !asCollider(m));
+  const skinKey = `${setup.skinMesh ?? ''}|${skinMeshes.length - surfaceMeshes.length ? surfaceMeshes.map((m) => m.id).join(',') : ''}`;
+  const reuseSkin = cache.skin && cache.skinBox && (cache.skinMesh ?? '|') === skinKey;
   // A blendshape head keeps the targets the fit drives (its skin's, and same-named ones on teeth or tongue).
   const drivenKeys = setup.skinPoints
     ? new Set(skinMeshes.flatMap((m) => Object.keys(morphsOf(m, cache.morphs?.get(m))?.dictionary ?? {}).map(shapeKey)))
@@ -312,8 +327,6 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     gaze.push(target);
   }
 
-  const colliderNames = new Set<string>();
-  for (const c of setup.canvases) for (const n of c.colliders) colliderNames.add(n);
   const colliders: Record<string, ReturnType<typeof createBvhSurface>> = {};
   for (const name of colliderNames) {
     if (cache.colliders[name]) { colliders[name] = cache.colliders[name]; continue; }
@@ -359,11 +372,11 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     skin = cache.skin!;
     skinBox = cache.skinBox!;
   } else {
-    const skinGeometry = mergeWorld(skinMeshes);
+    const skinGeometry = mergeWorld(surfaceMeshes);
     skinGeometry.computeBoundingBox();
     skin = createBvhSurface(surfaceMesh(skinGeometry));
     skinBox = skinGeometry.boundingBox!.clone();
-    Object.assign(cache, { skin, skinBox, skinMesh: setup.skinMesh });
+    Object.assign(cache, { skin, skinBox, skinMesh: skinKey });
   }
   const solver = createSolver({ setup, restJoints, skin, colliders });
 

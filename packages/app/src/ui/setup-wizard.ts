@@ -3,7 +3,7 @@ import {
   CANVAS_DEFAULTS, faceBox, findMissingJoints, MIN_SHARED_SHAPES, mirrorCanvas, mirrorJointName, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
   type Canvas, type RigJoint, type Setup, type ZMode,
 } from '@sketch-express/core';
-import { describeRig, gltfName, MAX_IMPORT_BYTES, meshName } from '@sketch-express/three';
+import { describeRig, gltfName, MAX_IMPORT_BYTES, meshName, PART_SEPARATOR } from '@sketch-express/three';
 import type { App } from '../app.ts';
 import { applyPositions, applyRest, buildCharacter, type Character } from '../three/character.ts';
 import { packGltf } from '../three/pack-gltf.ts';
@@ -1021,8 +1021,9 @@ export class SetupWizard {
     const skins = new Set([this.owner?.setup.skinMesh, ...(this.owner?.skinMeshes ?? []).map((m) => meshName(m))]);
     const candidates = meshes.filter((m) => !skins.has(m));
     if (candidates.length === 0) { box.textContent = 'Colliders: the model has no other mesh.'; return; }
-    box.append('Colliders: ');
-    for (const m of candidates) {
+    // A skin of several materials (one object with eye and teeth slots) offers them on a line of their own.
+    const partOf = (m: string) => [...skins].find((k) => k && m.startsWith(k + PART_SEPARATOR)) ?? null;
+    const toggle = (m: string, label: string) => {
       const l = document.createElement('label');
       l.className = 'check';
       const i = document.createElement('input');
@@ -1033,8 +1034,19 @@ export class SetupWizard {
         c.colliders = i.checked ? [...c.colliders, m] : c.colliders.filter((k) => k !== m);
         this.apply();
       });
-      l.append(i, ` ${m}`);
-      box.append(l);
+      l.append(i, ` ${label}`);
+      return l;
+    };
+    const others = candidates.filter((m) => !partOf(m));
+    const parts = candidates.filter((m) => partOf(m));
+    box.append(others.length ? 'Colliders: ' : 'Colliders: no other mesh.');
+    for (const m of others) box.append(toggle(m, m));
+    if (parts.length) {
+      const line = document.createElement('span');
+      line.className = 'wiz-parts';
+      line.append('Parts of the skin (its materials; a part made a collider leaves the skin): ');
+      for (const m of parts) line.append(toggle(m, m.slice(partOf(m)!.length + 1)));
+      box.append(line);
     }
   }
 }

@@ -11,7 +11,10 @@ export interface RigJoint {
 
 export interface SuggestSetupInput {
   joints: RigJoint[];
-  /** Mesh names in the model, to pick colliders (eyes for lids, teeth for lips). */
+  /**
+   * Mesh names in the model, to pick colliders (eyes for lids, teeth for lips); parts of a mesh
+   * by material as `"mesh/material"` (a one-object head's eye and teeth materials).
+   */
   meshes?: string[];
   name?: string;
 }
@@ -197,8 +200,16 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     regions.set(r, kept);
   }
 
-  const meshes = input.meshes ?? [];
-  const eyeMesh = (side: 'L' | 'R') => meshes.filter((m) => /eye/i.test(m) && !/lash|brow|lid/i.test(m) && new RegExp(`(^|[^a-z])${side}([^a-z]|$)|${side === 'L' ? 'left' : 'right'}`, 'i').test(m));
+  // A part of a mesh ("head/eye": the primitives of one material) is left out when the whole mesh is listed too.
+  const meshes = (input.meshes ?? []).filter((m, _, all) => !(m.includes('/') && all.includes(m.slice(0, m.lastIndexOf('/')))
+    && /eye|teeth|tooth/i.test(m.slice(0, m.lastIndexOf('/')))));
+  const meshSide = (side: 'L' | 'R') => new RegExp(`(^|[^a-z])${side}([^a-z]|$)|${side === 'L' ? 'left' : 'right'}`, 'i');
+  const eyeMeshes = meshes.filter((m) => /eye/i.test(m) && !/lash|brow|lid/i.test(m));
+  // Each lid its own eyeball; one mesh (or material) holding both eyes serves both lids.
+  const eyeMesh = (side: 'L' | 'R') => {
+    const sided = eyeMeshes.filter((m) => meshSide(side).test(m));
+    return sided.length ? sided : eyeMeshes.filter((m) => !meshSide('L').test(m) && !meshSide('R').test(m));
+  };
   const teeth = meshes.filter((m) => /teeth|tooth/i.test(m));
 
   const canvases: Canvas[] = [];

@@ -1,6 +1,7 @@
 import { SketchExpressError } from '../errors.ts';
 import { resolveCollision, type CollisionOptions } from '../collision/resolve-collision.ts';
 import { clampJointToCurveSide, restSide } from '../collision/stop-at-curve.ts';
+import { startsInside } from '../collision/starts-inside.ts';
 import { castZNormal, castZTangent, type SlideSurfaces } from '../mapping/cast-z-tangent.ts';
 import { computeJointFrame, type JointFrame } from '../mapping/joint-frame.ts';
 import { mapFromWindow, mapToWindow } from '../mapping/map-to-window.ts';
@@ -69,11 +70,12 @@ interface CanvasState {
   /** Scratch of the limit stage: X before the spacing, and keepJointSpacing's 3 per joint. */
   unlimitedX: Float64Array;
   limitScratch: Float64Array;
-  colliders: Surface[];
+  /** Per joint, the colliders it keeps out of (the canvas's, less any it sits inside at rest). */
+  colliders: Surface[][];
   /** Collision distance and height, as resolveCollision takes them (built once: no allocation per event). */
   collision: CollisionOptions;
-  /** The colliders and the collision distance, as castZTangent slides over them. */
-  slide: SlideSurfaces;
+  /** Per joint, its colliders and the collision distance, as castZTangent slides over them. */
+  slide: SlideSurfaces[];
   /** How errors name a stroke on this canvas (built once, not per event). */
   strokeName: string;
   /** The canvas this one stops at (setup stopAt), its joints left to right, and each joint's rest side of it. */
@@ -106,6 +108,8 @@ export interface Solver {
   readonly faceSize: number;
   /** Problems that did not stop the solver (e.g. a collider mesh this character lacks). */
   readonly warnings: readonly string[];
+  /** What the solver adapted that is no problem (a joint inside a collider at rest does not collide with it). */
+  readonly notes: readonly string[];
   jointIndex(name: string): number;
   window(canvasId: string): DeformationWindow;
   /**
@@ -187,6 +191,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
   const faceSize = Math.max(Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]), 1e-6);
 
   const warnings: string[] = [];
+  const notes: string[] = [];
   const frames: JointFrame[] = [];
   const states = new Map<string, CanvasState>();
   /** The same states in setup order: solve() walks this (a Map iterator is an allocation per loop). */
@@ -198,9 +203,22 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     const colliders: Surface[] = [];
     for (const m of c.colliders) {
       const s = input.colliders?.[m];
-      if (s) colliders.push(s);
-      else warnings.push(`canvas "${c.id}": collider mesh "${m}" not found; collisions with it are off`);
+      if (!s) {
+        warnings.push(`canvas "${c.id}": collider mesh "${m}" not found; collisions with it are off`);
+        continue;
+      }
+      colliders.push(s);
     }
+    // A joint inside a collider at rest (a lid bone at the centre of the eye it turns) cannot be
+    // kept out of it: that joint leaves the collider out, its canvas's other joints keep it.
+    const jointColliders = c.jointNames.map((name, i) => {
+      const p = rest.subarray(3 * i, 3 * i + 3);
+      const own = colliders.filter((s) => !startsInside(s, p));
+      if (own.length === colliders.length) return colliders;
+      c.colliders.filter((m) => input.colliders?.[m] && startsInside(input.colliders[m], p))
+        .forEach((m) => notes.push(`canvas "${c.id}": joint "${name}" sits inside collider mesh "${m}" at rest, so it does not collide with it`));
+      return own;
+    });
     const rayHeight = c.rayHeight ?? 0.03 * faceSize;
     for (let i = 0; i < joints.length; i++) {
       frames[joints[i]] = computeJointFrame(rest.subarray(3 * i, 3 * i + 3), skin, rayHeight, { normal: [0, 0, 1], offset: 0, height: rayHeight, depthZ: 0, rest: [0, 0, 0] });
@@ -219,9 +237,9 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       mapped: new Float64Array(2 * joints.length),
       unlimitedX: new Float64Array(joints.length),
       limitScratch: new Float64Array(3 * joints.length),
-      colliders,
+      colliders: jointColliders,
       collision: { distance: collisionDistance, height: c.collisionHeight ?? 0.015 * faceSize },
-      slide: { meshes: colliders, gap: collisionDistance, maxGap: Math.max(collisionDistance, c.slideGap ?? 0) },
+      slide: jointColliders.map((meshes) => ({ meshes, gap: collisionDistance, maxGap: Math.max(collisionDistance, c.slideGap ?? 0) })),
       strokeName: `stroke on canvas "${c.id}"`,
       stopAt: null,
       sides: new Int8Array(joints.length),
@@ -274,6 +292,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     options: CollisionOptions,
     out: Float64Array,
     target: Float64Array,
+    i: number,
   ): boolean {
     prev.set(restP);
     for (let k = 1; k <= PATH_STEPS; k++) {
@@ -281,8 +300,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       stepXY[0] = restP[0] + (goal[0] - restP[0]) * f;
       stepXY[1] = restP[1] + (goal[1] - restP[1]) * f;
       stepXY[2] = restP[2];
-      const slid = castZTangent(stepXY, frame, skin, step, 0, st.slide) - 1;
-      if (resolveCollision(prev, step, frame.normal, st.colliders, null, options, out, 0, slid)) return true;
+      const slid = castZTangent(stepXY, frame, skin, step, 0, st.slide[i]) - 1;
+      if (resolveCollision(prev, step, frame.normal, st.colliders[i], null, options, out, 0, slid)) return true;
       prev.set(step);
     }
     out.set(target);
@@ -330,20 +349,21 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       j1[1] = st.mapped[2 * i + 1];
       j1[2] = restTmp[2];
       let slid = -1;
-      if (opt.z === 'tangent') slid = castZTangent(j1, frame, skin, target, 0, st.slide) - 1;
+      if (opt.z === 'tangent') slid = castZTangent(j1, frame, skin, target, 0, st.slide[i]) - 1;
       else if (opt.z === 'normal') castZNormal(restTmp, frame, j1[1] - restTmp[1], target);
       else target.set(j1);
       collided[j] = 0;
-      if (opt.collisions && (st.colliders.length > 0 || st.canvas.selfCollision)) {
+      const cols = st.colliders[i];
+      if (opt.collisions && (cols.length > 0 || st.canvas.selfCollision)) {
         const options = st.collision;
         let stopped = false;
         free.set(target);
-        if (st.colliders.length > 0) {
-          stopped = resolveCollision(restTmp, target, frame.normal, st.colliders, null, options, free, 0, slid);
+        if (cols.length > 0) {
+          stopped = resolveCollision(restTmp, target, frame.normal, cols, null, options, free, 0, slid);
           // A joint sliding over the skin follows a curve, and the straight chord from rest can
           // dip into a collider the curve never touches (a lid over the eyeball). Confirm the
           // stop along the surface path: PATH_STEPS short chords between Z-tangent positions.
-          if (stopped && opt.z === 'tangent') stopped = collideAlongPath(restTmp, j1, frame, st, options, free, target);
+          if (stopped && opt.z === 'tangent') stopped = collideAlongPath(restTmp, j1, frame, st, options, free, target, i);
         }
         // Self-collision looks ahead from wherever the joint ended up.
         if (st.canvas.selfCollision) stopped = resolveCollision(restTmp, free, frame.normal, NO_SURFACES, skin, options, positions, 3 * j) || stopped;
@@ -396,7 +416,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         j1[0] = positions[3 * j];
         j1[1] = positions[3 * j + 1];
         j1[2] = st.rest[3 * i + 2];
-        castZTangent(j1, frames[j], skin, target, 0, st.slide);
+        castZTangent(j1, frames[j], skin, target, 0, st.slide[i]);
         positions[3 * j] = target[0];
         positions[3 * j + 1] = target[1];
         positions[3 * j + 2] = target[2];
@@ -414,6 +434,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     limited,
     faceSize,
     warnings,
+    notes,
     jointIndex(name) {
       const i = index.get(name);
       if (i === undefined) throw new SketchExpressError(`unknown joint "${name}"; it is in no canvas of the setup`);

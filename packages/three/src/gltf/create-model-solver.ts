@@ -1,6 +1,6 @@
 import { createSolver, type Setup, type Solver, type SolverOptions, type Surface } from '@sketch-express/core';
 import { createBvhSurface } from '../create-bvh-surface.ts';
-import type { Model } from './describe-document.ts';
+import { withoutColliderParts, type Model } from './describe-document.ts';
 import { findSetupSkin, skinPointRest } from './create-model-blendshape-driver.ts';
 
 export interface ModelSurfaceOptions {
@@ -17,7 +17,7 @@ export interface ModelSurfaceOptions {
  */
 export function createModelSolver(model: Model, setup: Setup, options: Partial<SolverOptions> = {}, surfaces: ModelSurfaceOptions = {}): Solver {
   const { bvh = true, wrap = (s: Surface) => s } = surfaces;
-  const skinMesh = findSetupSkin(model, setup);
+  const skinMesh = withoutColliderParts(findSetupSkin(model, setup), setup);
   const skin = wrap(createBvhSurface(skinMesh, { bvh }), skinMesh.name);
   const colliders: Record<string, Surface> = {};
   for (const c of setup.canvases) {

@@ -2,6 +2,7 @@ import type { Document, Node, Primitive } from '@gltf-transform/core';
 import { Matrix3, Matrix4, Vector3 } from 'three';
 import { SketchExpressError, type Vec3 } from '@sketch-express/core';
 import type { SurfaceMesh } from '../create-bvh-surface.ts';
+import { PART_SEPARATOR, partMaterials } from '../gltf-mesh.ts';
 
 export interface ModelMesh extends SurfaceMesh {
   /** Mesh name, or the node's name when the mesh has none. */
@@ -13,6 +14,13 @@ export interface ModelMesh extends SurfaceMesh {
   positions: Float32Array;
   index: Uint32Array;
   normals: Float32Array | null;
+  /**
+   * A mesh whose primitives carry two or more named materials also comes as one ModelMesh per
+   * material, named `"<mesh>/<material>"` (node name likewise), listed right after it: `parts`
+   * on the whole mesh, `partOf` (the whole mesh's name) on each part.
+   */
+  parts?: ModelMesh[];
+  partOf?: string;
 }
 
 /** What the engine needs from a rigged character, read from glTF. World space, model units, rest. */
@@ -47,12 +55,27 @@ export function describeDocument(document: Document, file: string): Model {
     const mesh = node.getMesh();
     if (!mesh) continue;
     const parts: { positions: Float32Array; normals: Float32Array | null; index: Uint32Array }[] = [];
+    const materials: string[] = [];
     for (const prim of mesh.listPrimitives()) {
       if (prim.getMode() !== 4) continue; // triangles only
       parts.push(worldPrimitive(node, prim));
+      materials.push(prim.getMaterial()?.getName() ?? '');
     }
     if (!parts.length) continue;
-    meshes.push({ name: mesh.getName() || node.getName(), nodeName: node.getName(), node, skinned: !!node.getSkin(), ...merge(parts) });
+    const whole: ModelMesh = { name: mesh.getName() || node.getName(), nodeName: node.getName(), node, skinned: !!node.getSkin(), ...merge(parts) };
+    meshes.push(whole);
+    const byMaterial = partMaterials(materials);
+    if (byMaterial.length) {
+      whole.parts = byMaterial.map((mat) => ({
+        name: whole.name + PART_SEPARATOR + mat,
+        nodeName: whole.nodeName + PART_SEPARATOR + mat,
+        node,
+        skinned: whole.skinned,
+        partOf: whole.name,
+        ...merge(parts.filter((_, k) => materials[k] === mat)),
+      }));
+      meshes.push(...whole.parts);
+    }
   }
   return { file, document, joints, jointParents, meshes };
 }
@@ -136,6 +159,19 @@ function merge(parts: { positions: Float32Array; normals: Float32Array | null; i
     io += p.index.length;
   }
   return { positions, normals, index };
+}
+
+/**
+ * The skin as the reference surface: a part of it that the setup names as a collider (the eyes of
+ * a one-object head) is a collider, not skin, and leaves it. Vertex numbers change, so skin-point
+ * setups (whose joints are skin vertices) keep the whole mesh.
+ */
+export function withoutColliderParts(skin: ModelMesh, setup: { canvases: { colliders: string[] }[]; skinPoints?: unknown }): ModelMesh {
+  if (!skin.parts || setup.skinPoints) return skin;
+  const colliders = new Set(setup.canvases.flatMap((c) => c.colliders));
+  const keep = skin.parts.filter((p) => !colliders.has(p.name) && !colliders.has(p.nodeName));
+  if (keep.length === 0 || keep.length === skin.parts.length) return skin;
+  return { ...skin, parts: undefined, ...merge(keep) };
 }
 
 /** The mesh to use as skin: the setup's named mesh, else the skinned mesh with most triangles. */
