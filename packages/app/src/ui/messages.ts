@@ -8,16 +8,17 @@ export class Messages {
   private readonly timers = new WeakMap<Element, ReturnType<typeof setTimeout>>();
   constructor(private readonly host: HTMLElement) {}
 
-  info(text: string, action?: { label: string; run: () => void }): void { this.show('info', text, action); }
-  error(text: string, action?: { label: string; run: () => void }): void { this.show('error', text, action); }
+  /** Shows a message; returns what takes it away early (a "Reading …" once the reading is done). */
+  info(text: string, action?: { label: string; run: () => void }): () => void { return this.show('info', text, action); }
+  error(text: string, action?: { label: string; run: () => void }): () => void { return this.show('error', text, action); }
 
-  private show(kind: 'info' | 'error', text: string, action?: { label: string; run: () => void }): void {
+  private show(kind: 'info' | 'error', text: string, action?: { label: string; run: () => void }): () => void {
     this.log.push({ kind, text, time: Date.now() });
     const same = !action && [...this.host.children].find((m) => m.classList.contains(kind) && m.firstElementChild?.textContent === text && m.querySelectorAll('button').length === 1);
     if (same) {
       this.host.append(same);
       if (kind === 'info') this.fade(same, 4000);
-      return;
+      return () => same.remove();
     }
     const el = document.createElement('div');
     el.className = `message ${kind}`;
@@ -42,6 +43,7 @@ export class Messages {
     this.host.append(el);
     while (this.host.children.length > 4) this.host.firstElementChild?.remove();
     if (kind === 'info') this.fade(el, action ? 9000 : 4000);
+    return close;
   }
 
   private fade(el: Element, ms: number): void {

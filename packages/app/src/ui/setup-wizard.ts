@@ -457,7 +457,7 @@ export class SetupWizard {
 
   /** Imports a model; on failure shows why and leaves the session exactly as it was. */
   async importBytes(bytes: Uint8Array, fileName: string, notesBefore: string[] = []): Promise<string> {
-    this.app.messages.info(`Reading ${fileName}…`);
+    const reading = this.app.messages.info(`Reading ${fileName}…`);
     try {
       await this.app.ready; // a file dropped while the cast loads waits for it
       const model = await importModel(bytes, fileName, this.app.blendshapeTemplate());
@@ -479,9 +479,11 @@ export class SetupWizard {
       this.show(summary);
       const noted = [...notesBefore, ...model.notes];
       const notes = noted.length ? ` Note: ${noted.join('; ')}.` : '';
+      reading();
       this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.${notes}`);
       return name;
     } catch (e) {
+      reading();
       this.importFailed(fileName, e);
       throw e;
     }

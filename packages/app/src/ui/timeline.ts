@@ -529,9 +529,11 @@ export class Timeline {
         const choice = await this.askCapture(file.name, take);
         if (!choice) return;
         // Reading solves every key (a second or two for a minute of capture): say so first.
-        this.host.messages.info(`Reading the face capture ${file.name}…`);
+        const reading = this.host.messages.info(`Reading the face capture ${file.name}…`);
         await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
-        const { animation, note: readOn } = this.host.readCapture(text, file.name, this.anim.fps, choice);
+        let read;
+        try { read = this.host.readCapture(text, file.name, this.anim.fps, choice); } finally { reading(); }
+        const { animation, note: readOn } = read;
         const note = this.load(serializeAnimation(animation), file.name); // validated like a file
         this.host.messages.info(`Loaded the face capture ${file.name}: ${this.anim.keys.length} keys at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`);
         return;
