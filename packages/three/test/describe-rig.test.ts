@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { Bone, BufferGeometry, Group, Mesh, Skeleton, SkinnedMesh } from 'three';
-import { describeRig, gltfMeshGroups, gltfPrimitives, inspectImportedRig, meshName, meshNodeName, tagGltfMeshes } from '../src/index.ts';
+import { describeRig, gltfMeshGroups, gltfPrimitives, inspectImportedRig, meshName, meshNodeName, meshPartName, tagGltfMeshes } from '../src/index.ts';
 
 import { FIXTURES as RIGS } from '../../cli/test/fixtures.ts';
 
@@ -27,13 +27,16 @@ describe('describeRig / inspectImportedRig (three.js importer side)', () => {
     });
   }
 
-  it.skipIf(!existsSync(RIGS + 'Male_Adult_08.glb'))('a glTF mesh of several primitives is one mesh by its glTF name, its primitives in order', async () => {
+  it.skipIf(!existsSync(RIGS + 'Male_Adult_08.glb'))('a glTF mesh of several primitives is one mesh by its glTF name, its primitives in order, and its materials its parts', async () => {
     const { scene } = await load(RIGS + 'Male_Adult_08.glb');
     const meshes: Mesh[] = [];
     scene.traverse((o) => { if ((o as Mesh).isMesh) meshes.push(o as Mesh); });
     // GLTFLoader names the primitives apart; the CLI and Blender see one mesh.
     expect(meshes.map((m) => m.name)).toEqual(['m014_hipoly_81_bones_opacity_1', 'm014_hipoly_81_bones_opacity_2', 'm014_hipoly_81_bones_opacity_3']);
-    expect(describeRig(scene).meshes).toEqual(['m014_hipoly_81_bones_opacity']);
+    // ... then its parts by material, as the CLI lists them (ModelMesh parts)
+    const parts = ['m014_body', 'm014_head', 'm014_opacity'].map((m) => `m014_hipoly_81_bones_opacity/${m}`);
+    expect(describeRig(scene).meshes).toEqual(['m014_hipoly_81_bones_opacity', ...parts]);
+    expect(meshes.map(meshPartName)).toEqual(parts);
     expect(meshes.map(meshName)).toEqual(Array(3).fill('m014_hipoly_81_bones_opacity'));
     expect(meshNodeName(meshes[2])).toBe('m014_hipoly_81_bones_opacity');
     expect(gltfPrimitives(meshes[2])).toEqual(meshes);
