@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import {
   CANVAS_DEFAULTS, faceBox, findMissingJoints, MIN_SHARED_SHAPES, mirrorCanvas, mirrorJointName, parseSetup, serializeSetup, SketchExpressError, suggestSetup, Z_MODES,
-  type Canvas, type RigJoint, type Setup, type ZMode,
+  type Canvas, type JointLimit, type RigJoint, type Setup, type ZMode,
 } from '@sketch-express/core';
 import { describeRig, gltfName, MAX_IMPORT_BYTES, meshName, PART_SEPARATOR } from '@sketch-express/three';
 import type { App } from '../app.ts';
@@ -800,46 +800,46 @@ export class SetupWizard {
     // Limit: how far the canvas's joints may move from rest (the setup's <limit>)
     const limits = h('fieldset', { class: 'wiz-section wiz-grid', id: 'wiz-limit' });
     limits.append(h('legend', {}, 'Limit: how far each joint may move from rest (empty: the window alone)'));
-    const limitMm = (id: string, label: string, axis: 'x' | 'y', side: 0 | 1) => {
-      const title = `${side ? 'Most' : 'Least'} ${axis} offset from rest, mm (${axis === 'x' ? 'right +' : 'up +'}); the sign is implied, and an empty other side mirrors this one`;
+    // Each field edits a copy of the canvas's limit; with nothing left to limit, the canvas has none.
+    const limitField = (id: string, label: string, title: string, attrs: Record<string, string>, write: (limit: JointLimit, text: string) => boolean) => {
       const l = h('label', { class: 'field', title }, `${label} `);
-      const i = h('input', { type: 'number', id, step: '0.5', placeholder: 'free', 'aria-label': `Limit ${label} in mm (empty: free)` }) as HTMLInputElement;
+      const i = h('input', { type: 'number', id, ...attrs }) as HTMLInputElement;
       i.addEventListener('change', () => {
         const c = this.canvas();
         if (!c) return;
-        const t = i.value.trim();
+        const limit: JointLimit = structuredClone(c.limit) ?? { x: null, y: null, soft: 0.25, spacing: 0 };
+        if (!write(limit, i.value.trim())) return;
+        c.limit = limit.x || limit.y || limit.spacing ? limit : null;
+        this.apply();
+      });
+      l.append(i);
+      this.el[id] = i;
+      return l;
+    };
+    const limitMm = (id: string, label: string, axis: 'x' | 'y', side: 0 | 1) => limitField(
+      id, label,
+      `${side ? 'Most' : 'Least'} ${axis} offset from rest, mm (${axis === 'x' ? 'right +' : 'up +'}); the sign is implied, and an empty other side mirrors this one`,
+      { step: '0.5', placeholder: 'free', 'aria-label': `Limit ${label} in mm (empty: free)` },
+      (limit, t) => {
+        if (t === '') { limit[axis] = null; return true; }
         const v = Math.abs(Number(t)) / 1000;
-        if (t !== '' && !Number.isFinite(v)) return;
-        const limit = c.limit ?? { x: null, y: null, soft: 0.25, spacing: 0 };
-        if (t === '') limit[axis] = null;
-        else {
-          const pair: [number, number] = limit[axis] ?? [-v, v];
-          pair[side] = side ? v : -v;
-          limit[axis] = pair;
-        }
-        c.limit = limit.x || limit.y || limit.spacing ? limit : null;
-        this.apply();
-      });
-      l.append(i);
-      this.el[id] = i;
-      return l;
-    };
-    const limitPct = (id: string, label: string, title: string, key: 'soft' | 'spacing') => {
-      const l = h('label', { class: 'field', title }, `${label} `);
-      const i = h('input', { type: 'number', id, step: '5', min: '0', max: '100', placeholder: '0', 'aria-label': `${label} (0 to 100)` }) as HTMLInputElement;
-      i.addEventListener('change', () => {
-        const c = this.canvas();
-        const v = i.value.trim() === '' ? 0 : Number(i.value) / 100;
-        if (!c || !(v >= 0 && v <= 1)) return;
-        const limit = c.limit ?? { x: null, y: null, soft: 0.25, spacing: 0 };
+        if (!Number.isFinite(v)) return false;
+        const pair: [number, number] = limit[axis] ?? [-v, v];
+        pair[side] = side ? v : -v;
+        limit[axis] = pair;
+        return true;
+      },
+    );
+    const limitPct = (id: string, label: string, title: string, key: 'soft' | 'spacing') => limitField(
+      id, label, title,
+      { step: '5', min: '0', max: '100', placeholder: '0', 'aria-label': `${label} (0 to 100)` },
+      (limit, t) => {
+        const v = t === '' ? 0 : Number(t) / 100;
+        if (!(v >= 0 && v <= 1)) return false;
         limit[key] = v;
-        c.limit = limit.x || limit.y || limit.spacing ? limit : null;
-        this.apply();
-      });
-      l.append(i);
-      this.el[id] = i;
-      return l;
-    };
+        return true;
+      },
+    );
     limits.append(
       limitMm('wiz-limit-x0', 'x left, mm', 'x', 0),
       limitMm('wiz-limit-x1', 'x right, mm', 'x', 1),
