@@ -151,6 +151,7 @@ export class App {
     const baseUrl = new URL(this.charactersUrl, location.href).href;
     const rootUrl = new URL('/', location.href).href; // model and setup paths are relative to the repo root
     const cast = await this.readIndex();
+    for (const e of cast) this.bundledNames.add(e.name);
     const load = (e: CharacterEntry) => loadCharacter(e, e.model.startsWith('assets/') || e.model.startsWith('dev/') ? rootUrl : baseUrl);
     const session = await sessionRead;
     mark('session');
@@ -238,6 +239,43 @@ export class App {
 
   /** The pose library's starter set (assets/poses), shown once read after `ready`. */
   readonly starterPoses = new StarterPoseList($('starter-host'), (p) => this.applyStarter(p));
+  /** The bundled cast's names: their starter thumbnails are files; an imported character's are rendered here. */
+  private readonly bundledNames = new Set<string>();
+  private starterThumbTimer = 0;
+
+  /**
+   * Renders the starter thumbnails on an imported main character (the files show the bundled
+   * cast), a while after it became the main one (the wizard rebuilds it on every edit). Pose by
+   * pose, each posed, snapshot and put back within one task, so nothing in between sees it.
+   */
+  private scheduleStarterThumbnails(ch: Character): void {
+    clearTimeout(this.starterThumbTimer);
+    if (this.bundledNames.has(ch.entry.name)) return;
+    this.starterThumbTimer = window.setTimeout(() => void this.renderStarterThumbnails(ch), 1200);
+  }
+
+  private async renderStarterThumbnails(ch: Character): Promise<void> {
+    await this.starterReady;
+    const urls = new Map<string, string>();
+    for (const p of this.starterPoses.poses) {
+      if (this.main !== ch) return; // another character (or a rebuilt one) took over
+      try {
+        ch.solver.reset();
+        ch.solver.loadPose(p.pose, { transfer: true });
+        ch.solver.solve();
+        applyPositions(ch, ch.solver.positions);
+        applyGaze(ch, p.pose.gaze ?? null);
+        urls.set(p.id, this.thumbnail());
+      } catch {
+        // a pose this rig cannot take at all keeps the default character's picture
+      } finally {
+        ch.solver.reset();
+        this.sync(ch);
+      }
+      await new Promise((r) => setTimeout(r, 0));
+    }
+    if (this.main === ch) this.starterPoses.useRendered(ch.entry.name, urls);
+  }
   /** Resolves once the starter poses are shown (or reported as missing). */
   starterReady: Promise<void> = Promise.resolve();
 
@@ -314,6 +352,7 @@ export class App {
     if (this.main && this.main.entry.name !== ch.entry.name) rebaseDoc(this.doc, this.main.setup, ch.setup);
     this.main = ch;
     this.starterPoses.useCharacter(ch.entry.name);
+    this.scheduleStarterThumbnails(ch);
     this.targets = this.entries.map((e) => this.characters.get(e.name)!).filter((c) => c !== ch);
     completeDoc(this.doc, ch.setup);
     for (const t of this.targets) completeDoc(this.doc, t.setup);

@@ -229,6 +229,13 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       xml[character] = await api<string>('getSetup');
       expect(xml[character]).toContain('<canvas id="upperLip"');
       expect(xml[character]).toMatch(/<eyes left="[^"]+" right="[^"]+"\/>/);
+      // The starter poses show this character, rendered here (the files are of the bundled cast),
+      // each its own picture; drawing meanwhile lost nothing (the pose is as it was).
+      const before = await api<PoseJson>('getPose');
+      const starterSrcs = () => page.locator('#starter-poses img').evaluateAll((imgs) => imgs.map((i) => (i as HTMLImageElement).src));
+      await expect.poll(async () => (await starterSrcs()).filter((src) => src.startsWith('data:image/jpeg')).length, { timeout: 20_000 }).toBe((await starterSrcs()).length);
+      expect(new Set(await starterSrcs()).size).toBe((await starterSrcs()).length);
+      expect(await api<PoseJson>('getPose')).toEqual(before);
       expect(errors).toEqual([]);
     });
   }

@@ -61,6 +61,8 @@ export class StarterPoseList {
   /** Whose thumbnails show (a character name; one without its own gets the default character's). */
   private character = '';
   private readonly images = new Map<StarterPose, HTMLImageElement>();
+  /** Thumbnails rendered in the app (imported characters), by character name, then pose id. */
+  private readonly rendered = new Map<string, Map<string, string>>();
 
   /** Keys 1 … 9 apply the mouth shapes (the layer poses, in order): lip sync by hand is key, shape, K. */
   byDigit(digit: number): StarterPose | null {
@@ -72,7 +74,17 @@ export class StarterPoseList {
   /** Shows each pose's thumbnail on this character (the default character's when it has none). */
   useCharacter(name: string): void {
     this.character = name;
-    for (const [p, img] of this.images) img.src = thumbnailFor(p, name);
+    for (const [p, img] of this.images) img.src = this.thumbnailFor(p);
+  }
+
+  /** Thumbnails rendered on a character that has no files of its own (an import), by pose id. */
+  useRendered(name: string, urls: Map<string, string>): void {
+    this.rendered.set(name, urls);
+    if (name === this.character) this.useCharacter(name);
+  }
+
+  private thumbnailFor(p: StarterPose): string {
+    return this.rendered.get(this.character)?.get(p.id) ?? p.thumbnailUrls[this.character] ?? p.thumbnailUrl;
   }
 
   show(poses: StarterPose[]): void {
@@ -103,7 +115,7 @@ export class StarterPoseList {
         b.title = `${p.name}: ${p.layer ? 'the lips and jaw only, over the rest of the face' : 'the whole face'}${digit > 0 && digit <= 9 ? ` — key ${digit}` : ''} (then K keys it at the playhead)`;
         b.setAttribute('aria-label', `Apply the starter pose ${p.name}${p.layer ? ' (lips and jaw)' : ''}`);
         const img = document.createElement('img');
-        img.src = thumbnailFor(p, this.character);
+        img.src = this.thumbnailFor(p);
         this.images.set(p, img);
         img.alt = '';
         img.loading = 'lazy';
@@ -125,8 +137,4 @@ export class StarterPoseList {
     }
     this.host.replaceChildren(details);
   }
-}
-
-function thumbnailFor(p: StarterPose, character: string): string {
-  return p.thumbnailUrls[character] ?? p.thumbnailUrl;
 }
