@@ -139,6 +139,8 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
         await page.selectOption('#wiz-canvas-list', 'upperLidR');
         expect(await page.getByLabel('Collider MakeHuman_base_hm08/eye', { exact: true }).isChecked()).toBe(true);
         expect(await page.getByLabel('Collider MakeHuman_base_hm08/teeth', { exact: true }).isChecked()).toBe(false);
+        // ... but its lid bones sit at the centres of the eyeballs: the wizard says they do not collide with them
+        expect(await page.locator('#wiz-summary').textContent()).toContain('Note: upperLidR: joint "orbicularis03.R" sits inside collider mesh "MakeHuman_base_hm08/eye" at rest, so it does not collide with it;');
       }
       // Markers are on the face view.
       const p = await api<{ x: number; y: number } | null>('setupJointScreenPoint', pickable[0]);

@@ -886,8 +886,11 @@ export class SetupWizard {
     ($('wiz-title')).textContent = `Setup · ${this.owner?.entry.name ?? ''}`;
     ($('wiz-auto-bs')).hidden = !this.canPoseByBlendshapes(this.owner);
     const overlapping = overlaps(this.draft);
+    // What the solver adapted (a lid bone inside the eyeball it turns does not collide with it).
+    const notes = this.owner?.solver.notes ?? [];
     this.el.summary.textContent = (this.summary || summarise(this.draft, 0)) +
-      (overlapping.length ? ` Overlapping boxes: ${overlapping.join(', ')}; a press where boxes overlap draws on the one whose centre is nearer.` : '');
+      (overlapping.length ? ` Overlapping boxes: ${overlapping.join(', ')}; a press where boxes overlap draws on the one whose centre is nearer.` : '') +
+      (notes.length ? ` Note: ${notes.map((n) => n.replace(/^canvas "([^"]+)": /, '$1: ')).join('; ')}.` : '');
     this.el.problems.replaceChildren(...this.problems.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
     const list = this.el.list as HTMLSelectElement;
     list.replaceChildren(...this.draft.canvases.map((c) => new Option(`${c.label || c.id} (${c.jointNames.length})`, c.id)));
