@@ -117,6 +117,10 @@ describe("the bundled setup's limits (a constraint layer on top of the rig)", ()
     expect(off.code).toBe(0);
     expect(on.stdout).toMatch(/, 7 held by the setup's limits/);
     expect(off.stdout).not.toMatch(/held by/);
+    const json = JSON.parse((await runCli([...args, '--json'])).stdout) as { joints: Record<string, { held?: string }> };
+    const lip = (await load(cast[0])).setup.canvases.find((c) => c.id === 'upperLip')!;
+    expect(lip.jointNames.map((j) => json.joints[j].held)).toEqual(Array(7).fill('limit'));
+    expect(json.joints['jaw'].held).toBeUndefined();
     const largest = (t: string) => Number(/largest move ([\d.]+) mm/.exec(t)![1]);
     expect(largest(on.stdout)).toBeLessThan(27); // the upper lip's box: hypot(17, 20) mm = 26.2, plus the skin's depth change
     expect(largest(off.stdout)).toBeGreaterThan(40);

@@ -110,9 +110,12 @@ export function transferNotes(io: CliIO, report: PoseTransferReport, prefix = ''
 }
 
 export function solveReport(solver: Solver) {
-  const joints: Record<string, { rest: number[]; posed: number[] }> = {};
+  const joints: Record<string, { rest: number[]; posed: number[]; held?: 'limit' | 'collision' }> = {};
   solver.jointNames.forEach((n, i) => {
     joints[n] = { rest: Array.from(solver.restPositions.subarray(3 * i, 3 * i + 3)), posed: Array.from(solver.positions.subarray(3 * i, 3 * i + 3)) };
+    // a joint the solve held back: at the setup's limit, or stopped by a collision
+    if (solver.limited[i]) joints[n].held = 'limit';
+    else if (solver.collided[i]) joints[n].held = 'collision';
   });
   const canvases: Record<string, { editPoints: number[][]; window: { min: number[]; max: number[] } }> = {};
   for (const c of solver.setup.canvases) {
