@@ -194,6 +194,7 @@ export class App {
       editPoints: (id) => this.editPointsPx(id),
       neutral: (id) => this.main.solver.neutralEditPoints(id),
       held: (id) => this.heldPoints(id),
+      limitBoxes: (id) => this.drawingLimitBoxes(id),
     }, {
       select: (id) => this.select(id),
       strokeMove: (id, pts, partial) => this.strokeMove(id, pts, partial),
@@ -486,6 +487,33 @@ export class App {
       out.push({ index, x: at[0], y: at[1], by });
     });
     return out;
+  }
+
+  /**
+   * Where each joint of a canvas may go under its `<limit>` (scaled by the canvas's d over the
+   * setup's, as the solver does; a free axis spans the window), in canvas px: shown while the
+   * wizard is open. Null when the canvas has no box limit or moves along normals.
+   */
+  drawingLimitBoxes(id: string): Float64Array | null {
+    if (!this.drawing.lockedView) return null;
+    const s = this.main.solver;
+    const c = this.canvas(this.main, id);
+    const limit = c?.limit;
+    const o = c && s.getCanvasOptions(id);
+    if (!c || !o || !limit || (!limit.x && !limit.y) || o.z === 'normal') return null;
+    const w = s.window(id);
+    const sx = c.dx > 0 ? o.dx / c.dx : 1;
+    const sy = c.dy > 0 ? o.dy / c.dy : 1;
+    const corners = new Float64Array(4 * c.jointNames.length);
+    c.jointNames.forEach((n, i) => {
+      const j = s.jointIndex(n);
+      const [rx, ry] = [s.restPositions[3 * j], s.restPositions[3 * j + 1]];
+      corners[4 * i] = limit.x ? rx + sx * limit.x[0] : w.min[0];
+      corners[4 * i + 1] = limit.y ? ry + sy * limit.y[1] : w.max[1]; // canvas y runs down: the top is the most up
+      corners[4 * i + 2] = limit.x ? rx + sx * limit.x[1] : w.max[0];
+      corners[4 * i + 3] = limit.y ? ry + sy * limit.y[0] : w.min[1];
+    });
+    return mapFromWindow(corners, c.width, c.height, w, corners);
   }
 
   private canvas(ch: Character, id: string): Canvas | undefined {

@@ -38,6 +38,8 @@ export interface SketchExpressApi {
   openSetup(): void;
   closeSetup(): void;
   setupJointScreenPoint(jointName: string): { x: number; y: number } | null;
+  /** While the wizard is open: each joint's limit box on a canvas, [x0, y0, x1, y1] in canvas px (as drawn); [] when none. */
+  setupLimitBoxes(canvasId: string): number[][];
   setupPickableJoints(): string[];
   // Timeline (ui/timeline.ts); times in seconds.
   addKey(timeSec?: number): Promise<void>;
@@ -97,6 +99,10 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     openSetup: () => wizard.show(),
     closeSetup: () => wizard.hide(),
     setupJointScreenPoint: (name) => wizard.jointScreenPoint(name),
+    setupLimitBoxes: (id) => {
+      const b = app.drawingLimitBoxes(id);
+      return b ? Array.from({ length: b.length / 4 }, (_, i) => Array.from(b.subarray(4 * i, 4 * i + 4))) : [];
+    },
     setupPickableJoints: () => wizard.pickableJoints(),
     addKey: async (t) => { app.timeline.addKey(t); },
     getAnimation: () => JSON.parse(serializeAnimation(app.timeline.fileAnimation())),

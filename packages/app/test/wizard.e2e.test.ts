@@ -14,6 +14,7 @@ import { REPO_ROOT } from '../../cli/src/repo-root.ts';
 import { FIXTURES } from '../../cli/test/fixtures.ts';
 import { cliSolve, largestGap } from './cli-solve.ts';
 import { drawStroke as drawOnCanvas, settle as settleFrames } from './page-strokes.ts';
+import { parseSetup as parseSetupXml } from '@sketch-express/core';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable } from '../scripts/harness.js';
 import { openApp } from './open-app.ts';
@@ -396,6 +397,17 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await page.press('#wiz-limit-spacing', 'Tab');
     expect(block(await api<string>('getSetup'), 'upperLip')).toContain('<limit x="-0.002 0.003" soft="0.25" spacing="0.2"/>');
     const upper = (await canvases()).find((c) => c.id === 'upperLip')!;
+    // The wizard draws where each joint may go: boxes 5 mm wide (−2 … +3) around the rest curve, y free
+    const boxes = await api<number[][]>('setupLimitBoxes', 'upperLip');
+    expect(boxes).toHaveLength(upper.jointNames.length);
+    const setupLip = parseSetupXml(await api<string>('getSetup')).canvases.find((c) => c.id === 'upperLip')!;
+    // (the canvas's d now, shown under the drawing window: the limit grows with it from the setup's)
+    const d = Number((await page.locator('#dx-out').textContent())!.replace(' mm', '')) / 1000;
+    const window = 2 * d + (rest[upper.jointNames.at(-1)!][0] - rest[upper.jointNames[0]][0]); // the canvas's width in model units
+    for (const [x0, y0, x1, y1] of boxes) {
+      expect(((x1 - x0) / setupLip.width) * window / (0.005 * d / setupLip.dx)).toBeCloseTo(1, 2);
+      expect([y0, y1]).toEqual([0, setupLip.height]);
+    }
     await drawStroke(upper, (u) => [0.6 + 0.4 * u, 0.5]); // every edit point far to the right
     await settle();
     const held = await api<Joints>('getJointPositions');

@@ -13,6 +13,8 @@ export interface DrawingModel {
   neutral(canvasId: string): ArrayLike<number>;
   /** Edit points whose joint the solve held back, and where the joint is instead (canvas px). */
   held?(canvasId: string): readonly HeldPoint[];
+  /** Where each joint of the canvas may go (its `<limit>`), x0, y0, x1, y1 per joint in canvas px; null: none shown. */
+  limitBoxes?(canvasId: string): Float64Array | null;
 }
 
 /** An edit point whose joint stopped short: at the setup's limit, or at a collision. */
@@ -279,6 +281,11 @@ export class DrawingWindow {
   set lockedView(locked: boolean) {
     this.locked = locked;
     if (locked && (this.zoom > 1 + 1e-6 || this.focusMode)) this.showAll();
+    this.invalidate(); // the wizard's extras (limit boxes) come and go with it
+  }
+
+  get lockedView(): boolean {
+    return this.locked;
   }
 
   /**
@@ -681,6 +688,14 @@ export class DrawingWindow {
         ctx.stroke();
       }
 
+      const boxes = selected ? this.model.limitBoxes?.(c.id) : null;
+      if (boxes) {
+        ctx.setLineDash([3 * px, 3 * px]);
+        ctx.lineWidth = 1.2 * px;
+        ctx.strokeStyle = 'rgba(217, 119, 6, 0.8)';
+        for (let i = 0; i < boxes.length; i += 4) ctx.strokeRect(c.x + boxes[i], c.y + boxes[i + 1], boxes[i + 2] - boxes[i], boxes[i + 3] - boxes[i + 1]);
+        ctx.setLineDash([]);
+      }
       const ep = this.model.editPoints(c.id);
       if (selected && document.activeElement === this.ink) {
         // The keyboard's edit point: a ring around it (on the rest curve while undrawn).
