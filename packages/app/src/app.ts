@@ -246,7 +246,7 @@ export class App {
 
   /**
    * Renders the starter thumbnails on an imported main character (the files show the bundled
-   * cast), a while after it became the main one (the wizard rebuilds it on every edit). Pose by
+   * cast), a while after it became the main one and the wizard is closed. Pose by
    * pose, each posed, snapshot and put back within one task, so nothing in between sees it.
    */
   private scheduleStarterThumbnails(ch: Character): void {
@@ -256,6 +256,8 @@ export class App {
   }
 
   private async renderStarterThumbnails(ch: Character): Promise<void> {
+    // not while the wizard is open: it rebuilds the character on each edit (and the list is hidden)
+    if (this.drawing.lockedView) { this.scheduleStarterThumbnails(ch); return; }
     await this.starterReady;
     const urls = new Map<string, string>();
     for (const p of this.starterPoses.poses) {
