@@ -268,3 +268,25 @@ describe('limits follow the window', () => {
     expect(scaleJointLimit({ x: [-0.004, 0.006], y: null, soft: 0.25, spacing: 0.1 }, 0.5, 2)).toEqual({ x: [-0.002, 0.003], y: null, soft: 0.25, spacing: 0.1 });
   });
 });
+
+describe('<limit> fuzz (seed 77)', () => {
+  it('any attribute values give a setup or a SketchExpressError naming the file and line, never a crash', () => {
+    const value = fc.oneof(fc.string({ maxLength: 12 }), fc.constantFrom('-0.01 0.01', '0 0', '-1e308 1e308', 'NaN 1', '-0.01,0.02', ' -0.003   0.004 ', '1 -1', '0.5', '2'));
+    fc.assert(
+      fc.property(fc.option(value), fc.option(value), fc.option(value), fc.option(value), (x, y, soft, spacing) => {
+        const attr = (k: string, v: string | null) => (v === null ? '' : ` ${k}="${v.replace(/[<&"\n\r]/g, '')}"`);
+        const xml = `<sketchExpressSetup version="1">\n<canvas id="c" width="10" height="10" dx="0" dy="0"><joint name="j"/><limit${attr('x', x)}${attr('y', y)}${attr('soft', soft)}${attr('spacing', spacing)}/></canvas></sketchExpressSetup>`;
+        try {
+          const l = parseSetup(xml, { fileName: 'f.xml' }).canvases[0].limit!;
+          expect(l.x || l.y || l.spacing).toBeTruthy();
+          for (const r of [l.x, l.y]) if (r) expect(r[0] <= 0 && r[1] >= 0 && r.every(Number.isFinite)).toBe(true);
+          expect(l.soft >= 0 && l.soft <= 1 && l.spacing >= 0 && l.spacing <= 1).toBe(true);
+        } catch (e) {
+          expect(e).toBeInstanceOf(SketchExpressError);
+          expect((e as Error).message).toMatch(/^f\.xml: line 2: /);
+        }
+      }),
+      { seed: 77, numRuns: 1000 },
+    );
+  });
+});
