@@ -19,6 +19,7 @@ import {
   GAZE_SHAPES,
   mirrorPose,
   mapFromWindow,
+  limitScale,
   poseD,
   type Gaze,
   type NeutralCanvas,
@@ -504,8 +505,8 @@ export class App {
     const o = c && s.getCanvasOptions(id);
     if (!c || !o || !limit || (!limit.x && !limit.y) || o.z === 'normal') return null;
     const w = s.window(id);
-    const sx = c.dx > 0 ? o.dx / c.dx : 1;
-    const sy = c.dy > 0 ? o.dy / c.dy : 1;
+    const sx = limitScale(c.dx, o.dx);
+    const sy = limitScale(c.dy, o.dy);
     const corners = new Float64Array(4 * c.jointNames.length);
     c.jointNames.forEach((n, i) => {
       const j = s.jointIndex(n);

@@ -21,7 +21,7 @@ export { createBruteForceSurface } from './ray/brute-force-surface.ts';
 export { resolveCollision, isStrokeAllowedAfterCollision, type CollisionOptions } from './collision/resolve-collision.ts';
 
 export { CANVAS_DEFAULTS, Z_MODES, getCanvas, type Canvas, type JointLimit, type Setup, type ZMode } from './setup/setup.ts';
-export { applyJointLimit, limitOffset, scaleJointLimit } from './limit/apply-joint-limit.ts';
+export { applyJointLimit, limitOffset, limitScale, scaleJointLimit } from './limit/apply-joint-limit.ts';
 export { keepJointSpacing } from './limit/keep-joint-spacing.ts';
 export { startsInside } from './collision/starts-inside.ts';
 export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/parse-setup.ts';

@@ -265,9 +265,10 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
   for (const c of setup.canvases) for (const n of c.colliders) colliderNames.add(n);
   // A part of the skin named as a collider (the eyes of a one-object head) leaves the reference
   // surface, as in the CLI (withoutColliderParts); skin points keep every vertex.
-  const asCollider = (m: THREE.Mesh) => { const p = meshPartName(m); return !!p && (colliderNames.has(p) || colliderNames.has(partName(m, meshNodeName(m))!)); };
-  const surfaceMeshes = setup.skinPoints || skinMeshes.every(asCollider) ? skinMeshes : skinMeshes.filter((m) => !asCollider(m));
-  const skinKey = `${setup.skinMesh ?? ''}|${skinMeshes.length - surfaceMeshes.length ? surfaceMeshes.map((m) => m.id).join(',') : ''}`;
+  const asCollider = (m: THREE.Mesh) => [partName(m, meshName(m)), partName(m, meshNodeName(m))].some((n) => n !== null && colliderNames.has(n));
+  const surface = setup.skinPoints ? skinMeshes : skinMeshes.filter((m) => !asCollider(m));
+  const surfaceMeshes = surface.length > 0 && surface.length < skinMeshes.length ? surface : skinMeshes;
+  const skinKey = `${setup.skinMesh ?? ''}|${surfaceMeshes === skinMeshes ? '' : surfaceMeshes.map((m) => m.id).join(',')}`;
   const reuseSkin = cache.skin && cache.skinBox && (cache.skinMesh ?? '|') === skinKey;
   // A blendshape head keeps the targets the fit drives (its skin's, and same-named ones on teeth or tongue).
   const drivenKeys = setup.skinPoints

@@ -45,6 +45,14 @@ export function applyJointLimit(xy: Float64Array, at: number, restX: number, res
   return changed;
 }
 
+/**
+ * How much a canvas's limit grows along one axis: its d now over the setup's d (1 when the
+ * setup's d is 0). The solver scales the bounds by it; the app draws them the same way.
+ */
+export function limitScale(setupD: number, d: number): number {
+  return setupD > 0 ? d / setupD : 1;
+}
+
 /** The same limit for a head (sx, sy) times the size: bounds scaled, soft and spacing kept. */
 export function scaleJointLimit(limit: JointLimit, sx: number, sy: number): JointLimit {
   const r = (v: number) => Number(v.toPrecision(4));

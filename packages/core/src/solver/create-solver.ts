@@ -5,7 +5,7 @@ import { startsInside } from '../collision/starts-inside.ts';
 import { castZNormal, castZTangent, type SlideSurfaces } from '../mapping/cast-z-tangent.ts';
 import { computeJointFrame, type JointFrame } from '../mapping/joint-frame.ts';
 import { mapFromWindow, mapToWindow } from '../mapping/map-to-window.ts';
-import { applyJointLimit } from '../limit/apply-joint-limit.ts';
+import { applyJointLimit, limitScale } from '../limit/apply-joint-limit.ts';
 import { keepJointSpacing } from '../limit/keep-joint-spacing.ts';
 import type { Surface } from '../ray/surface.ts';
 import type { Canvas, Setup, ZMode } from '../setup/setup.ts';
@@ -333,8 +333,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
           for (let i = 0; i < joints.length; i++) if (st.mapped[2 * i] !== st.unlimitedX[i]) limited[joints[i]] = 1;
         }
       }
-      const sx = st.canvas.dx > 0 ? opt.dx / st.canvas.dx : 1;
-      const sy = st.canvas.dy > 0 ? opt.dy / st.canvas.dy : 1;
+      const sx = limitScale(st.canvas.dx, opt.dx);
+      const sy = limitScale(st.canvas.dy, opt.dy);
       for (let i = 0; i < joints.length; i++) {
         if (applyJointLimit(st.mapped, 2 * i, rest[3 * i], rest[3 * i + 1], limit, sx, sy)) limited[joints[i]] = 1;
       }

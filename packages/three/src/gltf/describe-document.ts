@@ -21,7 +21,11 @@ export interface ModelMesh extends SurfaceMesh {
    */
   parts?: ModelMesh[];
   partOf?: string;
+  /** With parts: each primitive's triangles and material name, in order (withoutColliderParts keeps those not made colliders). */
+  primitives?: (MeshData & { material: string })[];
 }
+
+interface MeshData { positions: Float32Array; normals: Float32Array | null; index: Uint32Array }
 
 /** What the engine needs from a rigged character, read from glTF. World space, model units, rest. */
 export interface Model {
@@ -54,7 +58,7 @@ export function describeDocument(document: Document, file: string): Model {
   for (const node of root.listNodes()) {
     const mesh = node.getMesh();
     if (!mesh) continue;
-    const parts: { positions: Float32Array; normals: Float32Array | null; index: Uint32Array }[] = [];
+    const parts: MeshData[] = [];
     const materials: string[] = [];
     for (const prim of mesh.listPrimitives()) {
       if (prim.getMode() !== 4) continue; // triangles only
@@ -75,12 +79,13 @@ export function describeDocument(document: Document, file: string): Model {
         ...merge(parts.filter((_, k) => materials[k] === mat)),
       }));
       meshes.push(...whole.parts);
+      whole.primitives = parts.map((p, k) => ({ ...p, material: materials[k] }));
     }
   }
   return { file, document, joints, jointParents, meshes };
 }
 
-function worldPrimitive(node: Node, prim: Primitive): { positions: Float32Array; normals: Float32Array | null; index: Uint32Array } {
+function worldPrimitive(node: Node, prim: Primitive): MeshData {
   const pos = prim.getAttribute('POSITION');
   if (!pos) throw new SketchExpressError(`mesh of node "${node.getName()}" has a primitive without POSITION`);
   const n = pos.getCount();
@@ -142,7 +147,7 @@ export function vertexMatrices(node: Node, prim: Primitive): (vertex: number, ou
   };
 }
 
-function merge(parts: { positions: Float32Array; normals: Float32Array | null; index: Uint32Array }[]) {
+function merge(parts: MeshData[]): MeshData {
   if (parts.length === 1) return parts[0];
   const vCount = parts.reduce((s, p) => s + p.positions.length, 0);
   const iCount = parts.reduce((s, p) => s + p.index.length, 0);
@@ -167,11 +172,13 @@ function merge(parts: { positions: Float32Array; normals: Float32Array | null; i
  * setups (whose joints are skin vertices) keep the whole mesh.
  */
 export function withoutColliderParts(skin: ModelMesh, setup: { canvases: { colliders: string[] }[]; skinPoints?: unknown }): ModelMesh {
-  if (!skin.parts || setup.skinPoints) return skin;
+  if (!skin.parts || !skin.primitives || setup.skinPoints) return skin;
   const colliders = new Set(setup.canvases.flatMap((c) => c.colliders));
-  const keep = skin.parts.filter((p) => !colliders.has(p.name) && !colliders.has(p.nodeName));
-  if (keep.length === 0 || keep.length === skin.parts.length) return skin;
-  return { ...skin, parts: undefined, ...merge(keep) };
+  const out = new Set(skin.parts.filter((p) => colliders.has(p.name) || colliders.has(p.nodeName)).map((p) => p.name.slice(skin.name.length + 1)));
+  // every primitive of a material not made a collider (an unnamed material included), as the app keeps them
+  const keep = skin.primitives.filter((p) => !out.has(p.material));
+  if (keep.length === 0 || keep.length === skin.primitives.length) return skin;
+  return { ...skin, parts: undefined, primitives: undefined, ...merge(keep) };
 }
 
 /** The mesh to use as skin: the setup's named mesh, else the skinned mesh with most triangles. */
