@@ -503,7 +503,7 @@ export class App {
     const c = this.canvas(this.main, id);
     const limit = c?.limit;
     const o = c && s.getCanvasOptions(id);
-    if (!c || !o || !limit || (!limit.x && !limit.y) || o.z === 'normal') return null;
+    if (!c || !o || !o.limits || !limit || (!limit.x && !limit.y) || o.z === 'normal') return null;
     const w = s.window(id);
     const sx = limitScale(c.dx, o.dx);
     const sy = limitScale(c.dy, o.dy);
@@ -540,6 +540,7 @@ export class App {
         dy: (pd ? pd[1] : s.dy * this.doc.dScale.y) * t.y * dRatio(c.dy, m.dy),
         z: cp ? cp.z : s.z,
         collisions: s.collisions && this.doc.collisions,
+        limits: s.limits && this.doc.limits,
       });
       if (sampled) {
         ch.solver.setEditPoints(c.id, cp ? denormalise(cp.editPoints.flat(), c) : null);
@@ -1191,6 +1192,8 @@ export class App {
     joints.addEventListener('change', () => { this.showJoints = joints.checked; this.faceDirty = true; this.scheduleSave(); });
     const collisionsAll = $('collisions-all') as HTMLInputElement;
     collisionsAll.addEventListener('change', () => this.edit((d) => { d.collisions = collisionsAll.checked; }));
+    const limitsAll = $('limits-all') as HTMLInputElement;
+    limitsAll.addEventListener('change', () => this.edit((d) => { d.limits = limitsAll.checked; }));
 
     const canvasSelect = $('canvas-select') as HTMLSelectElement;
     canvasSelect.addEventListener('change', () => this.select(canvasSelect.value));
@@ -1209,6 +1212,8 @@ export class App {
     z.addEventListener('change', () => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s.z = z.value as Doc['canvases'][string]['z']; }));
     const col = $('collisions') as HTMLInputElement;
     col.addEventListener('change', () => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s.collisions = col.checked; }));
+    const lim = $('limits') as HTMLInputElement;
+    lim.addEventListener('change', () => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s.limits = lim.checked; }));
 
     $('save-pose-form').addEventListener('submit', (e) => {
       e.preventDefault();
@@ -1260,6 +1265,7 @@ export class App {
     ($('redo') as HTMLButtonElement).disabled = !this.history.canRedo;
     ($('canvas-select') as HTMLSelectElement).value = this.selected;
     ($('collisions-all') as HTMLInputElement).checked = this.doc.collisions;
+    ($('limits-all') as HTMLInputElement).checked = this.doc.limits;
     const s = this.doc.canvases[this.selected];
     const c = this.canvas(this.main, this.selected);
     if (s && c) {
@@ -1272,6 +1278,11 @@ export class App {
       }
       ($('z-mode') as HTMLSelectElement).value = s.z;
       ($('collisions') as HTMLInputElement).checked = s.collisions;
+      const lim = $('limits') as HTMLInputElement;
+      lim.checked = s.limits;
+      // A canvas whose setup has no <limit> has nothing to switch.
+      lim.disabled = !c.limit;
+      lim.parentElement!.title = c.limit ? 'Hold this canvas\'s joints within its setup\'s limit (how far each may move from rest)' : 'This canvas\'s setup has no limit (set one in Setup)';
       ($('clear-canvas') as HTMLButtonElement).disabled = !s.editPoints;
     }
     ($('dx-all') as HTMLInputElement).value = String(this.doc.dScale.x);
@@ -1515,7 +1526,7 @@ export class App {
         const ch = this.main;
         const s = ch.solver;
         const doc = this.doc;
-        // Sampled on the main solver with the doc's collision switches, so the clip shows what the app shows.
+        // Sampled on the main solver with the doc's collision and limit switches, so the clip shows what the app shows.
         const solver = {
           setup: s.setup, jointNames: s.jointNames, positions: s.positions, restPositions: s.restPositions, faceSize: s.faceSize,
           loadPose: s.loadPose, solve: s.solve, neutralEditPoints: s.neutralEditPoints, getCanvasOptions: s.getCanvasOptions,
@@ -1523,7 +1534,7 @@ export class App {
             s.reset();
             for (const c of ch.setup.canvases) {
               const st = doc.canvases[c.id];
-              if (st) s.setCanvasOptions(c.id, { collisions: st.collisions && doc.collisions });
+              if (st) s.setCanvasOptions(c.id, { collisions: st.collisions && doc.collisions, limits: st.limits && doc.limits });
             }
           },
         };

@@ -12,7 +12,7 @@ import {
   setKey,
   snapToFrame,
 } from '../src/state/animation.ts';
-import { cloneDoc, completeDoc, emptyDoc, sameDoc } from '../src/state/doc.ts';
+import { checkDoc, cloneDoc, completeDoc, emptyDoc, sameDoc } from '../src/state/doc.ts';
 
 const pose = (name: string, v = 0.5): Pose => ({
   format: 'sketch-express-pose', version: 1, name,
@@ -178,5 +178,27 @@ describe('cloneDoc / sameDoc share the animation keys', () => {
     expect(none.animation).toBeUndefined();
     expect(sameDoc(none, emptyDoc())).toBe(true);
     expect(sameDoc(none, { ...emptyDoc(), animation: emptyAnimation() })).toBe(false);
+  });
+});
+
+describe('checkDoc: the limits switches', () => {
+  it('a session saved before the switches existed reads back with limits on', () => {
+    const doc = completeDoc(emptyDoc(), parseSetup(SETUP));
+    const old = JSON.parse(JSON.stringify(doc));
+    delete old.limits;
+    for (const c of Object.values(old.canvases) as Record<string, unknown>[]) delete c.limits;
+    const read = checkDoc(old);
+    expect(read.limits).toBe(true);
+    expect(Object.values(read.canvases).map((c) => c.limits)).toEqual([true, true]);
+    expect(sameDoc(read, doc)).toBe(true);
+  });
+
+  it('a bad flag is refused, naming the canvas', () => {
+    const doc = completeDoc(emptyDoc(), parseSetup(SETUP)) as unknown as { canvases: Record<string, { limits: unknown }>; limits: unknown };
+    doc.canvases.brow.limits = 'yes';
+    expect(() => checkDoc(doc)).toThrow('saved strokes: canvas "brow" has a bad limits flag');
+    doc.canvases.brow.limits = false;
+    doc.limits = 0;
+    expect(() => checkDoc(doc)).toThrow('saved strokes: bad limits flag');
   });
 });

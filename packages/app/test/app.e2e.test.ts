@@ -265,6 +265,33 @@ describe.skipIf(!!skip)('web app end to end', () => {
     for (const [name, p] of Object.entries(joints)) expect(back[name]).toEqual(p);
   });
 
+  it('the Limits boxes free joints the setup\'s limit held (every canvas, then the selected one), and undo', async () => {
+    const before = await api<Joints>('getJointPositions');
+    const { x, y, width: w, height: h } = upper.rect;
+    // Every edit point far to the right: the left corner would travel over half the mouth.
+    await drawStroke(Array.from({ length: 13 }, (_, i) => [x + w * (0.62 + 0.36 * i / 12), y + h * 0.5] as const));
+    const held = await api<Joints>('getJointPositions');
+    const left = upper.jointNames[0];
+    const limitedUpper = async () => (await api<{ limited: string[] }>('diagnostics')).limited.filter((j) => upper.jointNames.includes(j));
+    expect((await limitedUpper()).length).toBeGreaterThanOrEqual(1);
+    expect(await limitedUpper()).toContain(left);
+    await page.locator('#limits-all').uncheck();
+    const free = await api<Joints>('getJointPositions');
+    expect(await limitedUpper()).toEqual([]);
+    expect(free[left][0] - held[left][0]).toBeGreaterThan(0.003); // it goes on right, mm further
+    await shot('06d2-limits-off');
+    await page.locator('#limits-all').check();
+    expect(await api<Joints>('getJointPositions')).toEqual(held);
+    await page.locator('#canvas-select').selectOption(upper.id);
+    await expect.poll(() => page.locator('#limits').isDisabled()).toBe(false);
+    await page.locator('#limits').uncheck();
+    expect(await api<Joints>('getJointPositions')).toEqual(free);
+    for (let i = 0; i < 3; i++) await page.getByRole('button', { name: /undo/i }).click();
+    expect(await api<Joints>('getJointPositions')).toEqual(held);
+    await page.getByRole('button', { name: /undo/i }).click(); // the stroke
+    expect(await api<Joints>('getJointPositions')).toEqual(before);
+  });
+
   it('mirror drawing copies a stroke to the twin canvas, flipped', async () => {
     const canvases = await api<CanvasInfo[]>('getCanvases');
     const brow = canvases.find((c) => /brow/i.test(c.id) && canvases.some((k) => k.id !== c.id && /brow/i.test(k.id)))!;

@@ -10,6 +10,8 @@ export interface CanvasState {
   dy: number;
   z: ZMode;
   collisions: boolean;
+  /** false = this canvas ignores its setup's `<limit>` (absent in sessions saved before: true). */
+  limits: boolean;
 }
 
 /** Everything undoable: the strokes and their settings. */
@@ -20,6 +22,8 @@ export interface Doc {
   /** Multipliers of d per retargeting target (character name). */
   targets: Record<string, { x: number; y: number }>;
   collisions: boolean;
+  /** false = every canvas ignores its setup's `<limit>` (as the CLI's --limits off). */
+  limits: boolean;
   /** Where the eyes look, [x, y] in [-1, 1] (the gaze pad); absent or null = straight ahead. */
   gaze?: [number, number] | null;
   /** The timeline's keys, fps and interpolation (ui/timeline.ts); undoable like the strokes. */
@@ -27,7 +31,7 @@ export interface Doc {
 }
 
 export function emptyDoc(): Doc {
-  return { canvases: {}, dScale: { x: 1, y: 1 }, targets: {}, collisions: true };
+  return { canvases: {}, dScale: { x: 1, y: 1 }, targets: {}, collisions: true, limits: true };
 }
 
 /**
@@ -57,7 +61,7 @@ export function sameDoc(a: Doc, b: Doc): boolean {
 export function completeDoc(doc: Doc, setup: Setup): Doc {
   for (const c of setup.canvases) {
     if (!doc.canvases[c.id]) {
-      doc.canvases[c.id] = { editPoints: null, dx: c.dx, dy: c.dy, z: c.z, collisions: c.collisions };
+      doc.canvases[c.id] = { editPoints: null, dx: c.dx, dy: c.dy, z: c.z, collisions: c.collisions, limits: true };
     }
   }
   return doc;
@@ -91,10 +95,14 @@ export function checkDoc(value: unknown): Doc {
     if (!Number.isFinite(c.dx) || !Number.isFinite(c.dy) || c.dx < 0 || c.dy < 0) fail(`canvas "${id}" has a bad d`);
     if (!['tangent', 'normal', 'none'].includes(c.z)) fail(`canvas "${id}" has an unknown z mode "${String(c.z)}"`);
     if (typeof c.collisions !== 'boolean') fail(`canvas "${id}" has a bad collisions flag`);
+    if (c.limits === undefined) c.limits = true;
+    else if (typeof c.limits !== 'boolean') fail(`canvas "${id}" has a bad limits flag`);
   }
   if (!d.dScale || !Number.isFinite(d.dScale.x) || !Number.isFinite(d.dScale.y)) fail('bad d scale');
   if (!d.targets || typeof d.targets !== 'object') fail('bad targets');
   if (typeof d.collisions !== 'boolean') d.collisions = true;
+  if (d.limits === undefined) d.limits = true;
+  else if (typeof d.limits !== 'boolean') fail('bad limits flag');
   if (d.gaze != null && !(Array.isArray(d.gaze) && d.gaze.length === 2 && d.gaze.every((v) => Number.isFinite(v) && Math.abs(v) <= 1))) fail('bad gaze');
   return d;
 }
