@@ -382,6 +382,18 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
   it('sets a canvas limit in mm from rest (soft, spacing): drawn past it, the joints stop there, tethered on the curve; emptied, the window alone', async () => {
     const block = (xml: string, id: string) => xml.match(new RegExp(`<canvas id="${id}"[\\s\\S]*?</canvas>`))?.[0] ?? '';
     await page.selectOption('#wiz-canvas-list', 'upperLip');
+    // The auto-setup proposed a limit (the bundled setup's, scaled by this face's size): in the fields, in mm.
+    const proposed = parseSetupXml(await api<string>('getSetup')).canvases.find((c) => c.id === 'upperLip')!.limit!;
+    expect(proposed.x![1]).toBeGreaterThan(0.005);
+    expect(Number(await page.inputValue('#wiz-limit-x1'))).toBeCloseTo(proposed.x![1] * 1000, 1);
+    expect(Number(await page.inputValue('#wiz-limit-y0'))).toBeCloseTo(proposed.y![0] * 1000, 1);
+    // Every bound emptied and no spacing: no limit, the window alone.
+    for (const id of ['#wiz-limit-x0', '#wiz-limit-y0']) {
+      await page.fill(id, '');
+      await page.press(id, 'Tab');
+    }
+    await page.fill('#wiz-limit-spacing', '0');
+    await page.press('#wiz-limit-spacing', 'Tab');
     expect(block(await api<string>('getSetup'), 'upperLip')).not.toContain('<limit');
     expect(await page.inputValue('#wiz-limit-x1')).toBe('');
     await page.click('#clear-canvas');

@@ -7,6 +7,12 @@ import { createModelSolver, withoutColliderParts } from '@sketch-express/three/g
 import { readModelBytes } from '../src/model/read-model.ts';
 import { readFileSync } from 'node:fs';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
+// @ts-expect-error -- plain JS geometry helpers of the character build
+import { flippedTriangles } from '../../../tools/build-characters/lib/geometry.js';
+import { suggestSetup } from '@sketch-express/core';
+import type { Model } from '@sketch-express/three/gltf';
+import { findSkinMesh } from '@sketch-express/three/gltf';
 
 const RIGS = ['Male_Adult_08.glb', 'makehuman_default_rig.glb'].map((f) => join(FIXTURES, f));
 const HAVE = RIGS.every(existsSync);
@@ -78,6 +84,78 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
       expect(worst).toBeLessThan(1e-4);
     });
   }
+
+  const proposal = (model: Model) => suggestSetup({
+    joints: [...model.joints].map(([name, position]) => ({ name, position, parent: model.jointParents.get(name) ?? null })),
+    meshes: model.meshes.map((m) => m.name),
+  });
+
+  for (const rig of RIGS) {
+    it(`${rig.split('/').pop()}: the proposal's limits fold far fewer skin triangles than the window alone at the extreme strokes of every canvas`, async () => {
+      const model = await readModelBytes(new Uint8Array(readFileSync(rig)), rig);
+      const { setup, faceSize } = proposal(model);
+      expect(setup.canvases.every((c) => c.limit && c.limit.x && c.limit.y)).toBe(true);
+      const json = JSON.parse((await runCli(['setup', 'suggest', rig, '--json'])).stdout);
+      expect(json.faceSize).toBe(faceSize);
+      expect(json.setup.canvases.map((c: { limit: unknown }) => c.limit)).toEqual(setup.canvases.map((c) => c.limit));
+      // Skinned by translation (what the app does: each driven joint at its solved world position,
+      // the rest of the rig follows its nearest driven ancestor), over every primitive of the skin.
+      const skin = findSkinMesh(model, setup.skinMesh);
+      const skinJoints = skin.node.getSkin()!.listJoints().map((j) => j.getName());
+      const influences: number[] = [];
+      for (const prim of skin.node.getMesh()!.listPrimitives()) {
+        const J = prim.getAttribute('JOINTS_0')!, W = prim.getAttribute('WEIGHTS_0')!;
+        for (let v = 0, a = [0, 0, 0, 0], b = [0, 0, 0, 0]; v < J.getCount(); v++) { J.getElement(v, a); W.getElement(v, b); influences.push(...a, ...b); }
+      }
+      const nv = skin.positions.length / 3;
+      expect(influences.length).toBe(8 * nv);
+      const folded = (s: ReturnType<typeof createModelSolver>) => {
+        const own = new Map(s.jointNames.map((n, i) => [n, [0, 1, 2].map((a) => s.positions[3 * i + a] - s.restPositions[3 * i + a])]));
+        const offset = skinJoints.map((n) => {
+          for (let p: string | null = n; p; p = model.jointParents.get(p) ?? null) if (own.has(p)) return own.get(p)!;
+          return null;
+        });
+        const posed = Float64Array.from(skin.positions);
+        for (let v = 0; v < nv; v++) {
+          for (let k = 0; k < 4; k++) {
+            const o = offset[influences[8 * v + k]];
+            const w = influences[8 * v + 4 + k];
+            if (o && w) for (let a = 0; a < 3; a++) posed[3 * v + a] += w * o[a];
+          }
+        }
+        return flippedTriangles(skin.positions, posed, skin.index).length;
+      };
+      const on = createModelSolver(model, setup);
+      const off = createModelSolver(model, setup, { limits: false });
+      const total = { on: 0, off: 0 };
+      for (const c of setup.canvases) {
+        for (const [u, v] of [[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0], [0.5, 1], [0, 0.5], [1, 0.5]]) {
+          for (const [s, key] of [[on, 'on'], [off, 'off']] as const) {
+            s.reset();
+            s.setEditPoints(c.id, c.jointNames.flatMap(() => [u * c.width, v * c.height]));
+            s.solve();
+            total[key] += folded(s);
+          }
+        }
+      }
+      // measured: Male_Adult_08 746 → 35, makehuman_default_rig 4,475 → 1,561
+      expect(total.off).toBeGreaterThan(500);
+      expect(total.on).toBeLessThan(total.off / 2.5);
+    });
+  }
+
+  it("on the bundled default character's joints, the proposal's limits are the bundled setup's (the table is that setup over this face's size)", async () => {
+    const [ava] = JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { model: string; setup: string }[];
+    const model = await readModelBytes(new Uint8Array(readFileSync(join(REPO_ROOT, ava.model))), ava.model);
+    const bundled = parseSetup(readFileSync(join(REPO_ROOT, ava.setup), 'utf8'));
+    const { setup, faceSize } = proposal(model);
+    expect(faceSize).toBeCloseTo(0.1159, 4);
+    for (const c of setup.canvases) {
+      const b = bundled.canvases.find((k) => k.id === c.id)!.limit!;
+      for (const axis of ['x', 'y'] as const) for (const i of [0, 1]) expect(c.limit![axis]![i], `${c.id} ${axis}`).toBeCloseTo(b[axis]![i], 4);
+      expect([c.limit!.soft, c.limit!.spacing]).toEqual([b.soft, b.spacing]);
+    }
+  });
 
   it('a model without facial joints exits 1 with a clear message', async () => {
     const dir = tempDir();

@@ -69,6 +69,31 @@ describe('suggestSetup', () => {
     expect(skipped.find((s) => s.joint === 'mouth_b')?.reason).toMatch(/same X as "mouth_a"/);
   });
 
+  it('proposes a limit for every canvas in proportion to the face: the same rig twice the size, twice the bounds', () => {
+    const joints = [
+      j('head', 0, 0.1, 0, null), j('brow.T.R', -0.04, 0.2), j('brow.T.L', 0.04, 0.2), j('lid.T.R', -0.04, 0.17), j('lid.B.R', -0.04, 0.16),
+      j('nose', 0, 0.13), j('lips.R', -0.025, 0.07), j('lip.T', 0, 0.075), j('lips.L', 0.025, 0.07), j('lip.B', 0, 0.065), j('chin', 0, 0.03),
+    ];
+    const small = suggestSetup({ joints });
+    const big = suggestSetup({ joints: joints.map((k) => ({ ...k, position: k.position.map((v) => 2 * v) as [number, number, number] })) });
+    expect(big.faceSize).toBeCloseTo(2 * small.faceSize, 12);
+    expect(small.faceSize).toBeCloseTo(0.17, 12); // chin 0.03 → brows 0.2
+    const lip = small.setup.canvases.find((c) => c.id === 'upperLip')!.limit!;
+    // the bundled setup's upper-lip box (±17 mm, −8 … +20 mm) on its 0.1159 m face, here on a 0.17 m one
+    expect(lip.x).toEqual([-0.0249, 0.0249]);
+    expect(lip.y).toEqual([-0.0117, 0.0293]);
+    expect([lip.soft, lip.spacing]).toEqual([0.25, 0.12]);
+    expect(small.setup.canvases.find((c) => c.id === 'upperLidR')!.limit!.spacing).toBe(0);
+    for (const c of small.setup.canvases) {
+      const b = big.setup.canvases.find((k) => k.id === c.id)!.limit!;
+      for (const axis of ['x', 'y'] as const) for (const i of [0, 1]) expect(b[axis]![i] / (2 * c.limit![axis]![i])).toBeCloseTo(1, 2); // (3 significant digits)
+      expect(c.limit!.x![0]).toBeLessThan(0);
+      expect(c.limit!.y![1]).toBeGreaterThan(0);
+    }
+    // and it survives the XML
+    expect(parseSetup(serializeSetup(small.setup)).canvases.map((c) => c.limit)).toEqual(small.setup.canvases.map((c) => c.limit));
+  });
+
   it('a body rig without facial joints is refused with a clear message', () => {
     const body = [j('Hips', 0, 1, 0, null), j('Spine', 0, 1.2, 0, 'Hips'), j('Head', 0, 1.6, 0, 'Spine'), j('HeadTop_End', 0, 1.8, 0, 'Head')];
     expect(() => suggestSetup({ joints: body })).toThrow(SketchExpressError);

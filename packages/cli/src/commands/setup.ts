@@ -39,7 +39,7 @@ export async function setupCommand(argv: string[], io: CliIO): Promise<number> {
   const xml = serializeSetup(suggestion.setup);
   if (values.out) await writeAtomic(io, values.out, xml);
   if (values.json) {
-    io.stdout(JSON.stringify({ setup: suggestion.setup, assigned: suggestion.assigned, skipped: suggestion.skipped }) + '\n');
+    io.stdout(JSON.stringify({ setup: suggestion.setup, assigned: suggestion.assigned, skipped: suggestion.skipped, faceSize: suggestion.faceSize }) + '\n');
   } else if (!values.out) {
     io.stdout(xml);
   }

@@ -1,6 +1,6 @@
 import { SketchExpressError } from '../errors.ts';
 import type { Vec3 } from '../math.ts';
-import type { Canvas, Setup, ZMode } from './setup.ts';
+import type { Canvas, JointLimit, Setup, ZMode } from './setup.ts';
 
 /** One joint of a rig as the auto-setup sees it: name, rest world position, parent name. */
 export interface RigJoint {
@@ -29,6 +29,11 @@ export interface SetupSuggestion {
   assigned: { joint: string; region: FaceRegion; by: 'name' | 'position' }[];
   /** Facial joints left out, with the reason (coincident with another, an eyeball, …). */
   skipped: { joint: string; reason: string }[];
+  /**
+   * The face's size the proposal is scaled by, model units: the larger of the facial joints'
+   * height (chin to brow) and width.
+   */
+  faceSize: number;
 }
 
 interface Slot {
@@ -57,6 +62,33 @@ const SLOTS: Record<FaceRegion, Slot> = {
   jaw: { label: 'Jaw', x: 230, y: 670, width: 140, height: 75, z: 'none' },
 };
 const ORDER = Object.keys(SLOTS) as FaceRegion[];
+
+/**
+ * Each region's proposed limit (how far a joint may move from rest), as the bundled MakeHuman
+ * setup's (assets/setups/makehuman-face.xml, tuned on the cast's starter poses and extreme
+ * strokes) in metres over the face size this auto-setup measures on its default character Ava
+ * (0.1159 m): scaled by the rig's own face size, so a proposal limits an imported face as the
+ * bundled setup limits the cast. [x min, x max], [y min, y max], soft, spacing.
+ */
+const LIMIT_FACE = 0.1159;
+const LIMITS_M: Record<'brow' | 'upperLid' | 'lowerLid' | 'nose' | 'cheek' | 'upperLip' | 'lowerLip' | 'jaw', [[number, number], [number, number], number, number]> = {
+  brow: [[-0.006, 0.006], [-0.013, 0.016], 0.25, 0.35],
+  upperLid: [[-0.004, 0.004], [-0.045, 0.007], 0.25, 0],
+  lowerLid: [[-0.004, 0.004], [-0.004, 0.005], 0.25, 0],
+  nose: [[-0.005, 0.005], [-0.008, 0.016], 0.25, 0.35],
+  cheek: [[-0.005, 0.005], [-0.006, 0.01], 0.25, 0.35],
+  upperLip: [[-0.017, 0.017], [-0.008, 0.02], 0.25, 0.12],
+  lowerLip: [[-0.014, 0.014], [-0.017, 0.011], 0.25, 0.12],
+  jaw: [[-0.005, 0.005], [-0.026, 0.004], 0.25, 0.35],
+};
+
+/** The proposed limit of a region's canvas on a face of this size (see LIMITS_M). */
+function regionLimit(r: FaceRegion, size: number): JointLimit {
+  const key = r.startsWith('brow') ? 'brow' : r.startsWith('cheek') ? 'cheek' : (r.replace(/[LR]$/, '') as keyof typeof LIMITS_M);
+  const [x, y, soft, spacing] = LIMITS_M[key];
+  const k = size / LIMIT_FACE;
+  return { x: [round(x[0] * k), round(x[1] * k)], y: [round(y[0] * k), round(y[1] * k)], soft, spacing };
+}
 
 /** Names that are never posed by strokes: eyeballs, tongue, teeth, ears, the head itself, end bones. */
 const NOT_FACIAL = /(^|[^a-z])(eye|eyeball|eye_?[lr]|[lr]_?eye)$|tongue|teeth|tooth|^(head|neck)|[._ ]end$|_end$|headtop|ear|temporalis|special|masseter/;
@@ -247,6 +279,7 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
       colliders: lid && side ? eyeMesh(side) : lip ? teeth : [],
       mirror: side ? (r.slice(0, -1) + (side === 'L' ? 'R' : 'L')) : null,
       rayHeight: null,
+      limit: regionLimit(r, size),
     });
   }
   for (const c of canvases) if (c.mirror && !canvases.some((k) => k.id === c.mirror)) c.mirror = null;
@@ -270,7 +303,7 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   const left = eyes.filter((j) => sideOf(j.position) === 'L');
   const right = eyes.filter((j) => sideOf(j.position) === 'R');
   if (left.length === 1 && right.length === 1) setup.eyes = { left: left[0].name, right: right[0].name };
-  return { setup, assigned, skipped };
+  return { setup, assigned, skipped, faceSize: size };
 }
 
 /** An eye joint's name (after `clean`): eye or eyeball with a side marker before or after. */
