@@ -138,7 +138,7 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
           }
         }
       }
-      // measured: Male_Adult_08 746 → 35, makehuman_default_rig 4,475 → 1,561
+      // measured: Male_Adult_08 971 → 126, makehuman_default_rig 5,211 → 1,682
       expect(total.off).toBeGreaterThan(500);
       expect(total.on).toBeLessThan(total.off / 2.5);
     });

@@ -69,7 +69,7 @@ describe('suggestSetup', () => {
     expect(skipped.find((s) => s.joint === 'mouth_b')?.reason).toMatch(/same X as "mouth_a"/);
   });
 
-  it('proposes a limit for every canvas in proportion to the face: the same rig twice the size, twice the bounds', () => {
+  it('proposes a limit and a least d for every canvas in proportion to the face: the same rig twice the size, twice the bounds', () => {
     const joints = [
       j('head', 0, 0.1, 0, null), j('brow.T.R', -0.04, 0.2), j('brow.T.L', 0.04, 0.2), j('lid.T.R', -0.04, 0.17), j('lid.B.R', -0.04, 0.16),
       j('nose', 0, 0.13), j('lips.R', -0.025, 0.07), j('lip.T', 0, 0.075), j('lips.L', 0.025, 0.07), j('lip.B', 0, 0.065), j('chin', 0, 0.03),
@@ -90,6 +90,18 @@ describe('suggestSetup', () => {
       expect(c.limit!.x![0]).toBeLessThan(0);
       expect(c.limit!.y![1]).toBeGreaterThan(0);
     }
+    // d: at least the bundled setup's for the region on this face — a one-joint jaw opens the
+    // mouth (20 mm on Ava's 0.1159 m face), an upper lid reaches the lower lid it stops at ...
+    const byId = Object.fromEntries(small.setup.canvases.map((c) => [c.id, c]));
+    expect(byId.jaw.dy).toBeCloseTo((0.02 * 0.17) / 0.1159, 4);
+    expect(byId.upperLidR.stopAt).toBe('lowerLidR');
+    expect(byId.upperLidR.dy).toBeCloseTo((0.03 * 0.17) / 0.1159, 4);
+    expect(byId.lowerLip.dx).toBeCloseTo((0.01 * 0.17) / 0.1159, 4); // one joint: no spread
+    expect(byId.upperLip.dx).toBeCloseTo(0.3 * 0.05, 6); // 0.3 · the 50 mm mouth, more than the floor
+    // ... but with no lower lid to stop it, an upper lid keeps a small window (5 % of the face)
+    const noLower = suggestSetup({ joints: joints.filter((k) => k.name !== 'lid.B.R') }).setup.canvases.find((c) => c.id === 'upperLidR')!;
+    expect(noLower.stopAt).toBeUndefined();
+    expect(noLower.dy).toBeCloseTo(0.05 * 0.17, 6);
     // and it survives the XML
     expect(parseSetup(serializeSetup(small.setup)).canvases.map((c) => c.limit)).toEqual(small.setup.canvases.map((c) => c.limit));
   });

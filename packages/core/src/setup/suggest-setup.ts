@@ -82,10 +82,25 @@ const LIMITS_M: Record<'brow' | 'upperLid' | 'lowerLid' | 'nose' | 'cheek' | 'up
   jaw: [[-0.005, 0.005], [-0.026, 0.004], 0.25, 0.35],
 };
 
+/**
+ * The bundled setup's d of each region, metres on the same face (LIMIT_FACE): the least d an
+ * auto-setup gives that region's canvas, scaled by the rig's face size. A window sized from its
+ * joints' spread alone is a few mm for a jaw or a lid of one joint, which cannot open the mouth or
+ * close the eye — nor reach what a pose sketched on the cast asks (its d are carried in proportion).
+ */
+const D_M: Record<RegionKey, [number, number]> = {
+  brow: [0.008, 0.012], upperLid: [0.004, 0.03], lowerLid: [0.004, 0.005], nose: [0.006, 0.006],
+  cheek: [0.008, 0.008], upperLip: [0.01, 0.008], lowerLip: [0.01, 0.01], jaw: [0.008, 0.02],
+};
+type RegionKey = keyof typeof LIMITS_M;
+
+function regionKey(r: FaceRegion): RegionKey {
+  return r.startsWith('brow') ? 'brow' : r.startsWith('cheek') ? 'cheek' : (r.replace(/[LR]$/, '') as RegionKey);
+}
+
 /** The proposed limit of a region's canvas on a face of this size (see LIMITS_M). */
 function regionLimit(r: FaceRegion, size: number): JointLimit {
-  const key = r.startsWith('brow') ? 'brow' : r.startsWith('cheek') ? 'cheek' : (r.replace(/[LR]$/, '') as keyof typeof LIMITS_M);
-  const [x, y, soft, spacing] = LIMITS_M[key];
+  const [x, y, soft, spacing] = LIMITS_M[regionKey(r)];
   const k = size / LIMIT_FACE;
   return { x: [round(x[0] * k), round(x[1] * k)], y: [round(y[0] * k), round(y[1] * k)], soft, spacing };
 }
@@ -257,7 +272,11 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
       minY = Math.min(minY, j.position[1]);
       maxY = Math.max(maxY, j.position[1]);
     }
-    const floor = 0.04 * size;
+    const [fx, fy] = D_M[regionKey(r)].map((v) => (v * size) / LIMIT_FACE);
+    // The cast's upper lids reach 30 mm down because the lower lid stops them (stopAt). With no
+    // lower lid to close onto (a rig whose lower-lid bones coincide with the upper ones) nothing
+    // would: such a lid keeps a small window (5 % of the face), as its joints' spread alone gives.
+    const unstopped = r.startsWith('upperLid') && !regions.has(r.replace('upper', 'lower') as FaceRegion);
     const side = r.endsWith('R') ? 'R' : r.endsWith('L') ? 'L' : null;
     const lid = r.includes('Lid');
     const lip = r.endsWith('Lip');
@@ -268,8 +287,8 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
       y: slot.y,
       width: slot.width,
       height: slot.height,
-      dx: round(Math.max(0.3 * (maxX - minX), floor)),
-      dy: round(Math.max(0.6 * (maxY - minY), lid ? 0.05 * size : floor)),
+      dx: round(Math.max(0.3 * (maxX - minX), fx)),
+      dy: round(Math.max(0.6 * (maxY - minY), unstopped ? 0.05 * size : fy)),
       z: slot.z,
       jointNames: list.map((j) => j.name),
       collisions: true,
