@@ -458,9 +458,28 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       expect(b!.x + b!.width, id).toBeLessThanOrEqual(1024);
       expect(b!.width, id).toBeGreaterThan(20);
     }
+    // A message while the wizard is open sits in its column, in the flow: it covers no field.
+    await page.selectOption('#wiz-canvas-list', 'upperLip');
+    await page.click('#wiz-mirror'); // a centre canvas has no mirror twin: an error that stays
+    const message = page.locator('#wiz-messages .message.error', { hasText: 'has no mirror twin' });
+    await expect.poll(() => message.count()).toBe(1);
+    await message.scrollIntoViewIfNeeded();
+    await shot('5b-tablet-message');
+    const m = (await message.boundingBox())!;
+    const fields = page.locator('#setup-panel input, #setup-panel select, #setup-panel button:not(.message button)');
+    for (let i = 0, n = await fields.count(); i < n; i++) {
+      const f = await fields.nth(i).boundingBox();
+      if (!f) continue; // hidden
+      const apart = f.x + f.width <= m.x || m.x + m.width <= f.x || f.y + f.height <= m.y || m.y + m.height <= f.y;
+      expect(apart, `message over ${await fields.nth(i).evaluate((e) => e.id || e.textContent)}`).toBe(true);
+    }
     await page.setViewportSize({ width: 1280, height: 720 });
     await page.waitForTimeout(300);
     await page.click('#wiz-done');
+    // Closed: the message goes back to the bottom of the screen with the others.
+    const back = page.locator('#status .message.error', { hasText: 'has no mirror twin' });
+    expect(await back.count()).toBe(1);
+    await back.locator('button[aria-label="Dismiss message"]').click();
   });
 
   it('saves the setup XML and loads it on a bundled character; a setup that does not fit lists the missing joints', async () => {

@@ -6,7 +6,20 @@
 export class Messages {
   readonly log: { kind: 'info' | 'error'; text: string; time: number }[] = [];
   private readonly timers = new WeakMap<Element, ReturnType<typeof setTimeout>>();
-  constructor(private readonly host: HTMLElement) {}
+  private host: HTMLElement;
+  constructor(private readonly home: HTMLElement) { this.host = home; }
+
+  /**
+   * Shows the messages in `host` from now on (null: back at the bottom of the screen), with the
+   * ones showing: the setup wizard keeps them in its own column, in the flow, where a message
+   * fixed over the page would cover the fields under it.
+   */
+  dockIn(host: HTMLElement | null): void {
+    const next = host ?? this.home;
+    if (next === this.host) return;
+    next.append(...this.host.children);
+    this.host = next;
+  }
 
   /** Shows a message; returns what takes it away early (a "Reading …" once the reading is done). */
   info(text: string, action?: { label: string; run: () => void }): () => void { return this.show('info', text, action); }

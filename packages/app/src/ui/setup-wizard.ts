@@ -77,6 +77,7 @@ export class SetupWizard {
     this.open = true;
     this.summary = summary;
     this.panel.hidden = false;
+    this.app.messages.dockIn(this.el.messages);
     $('app').classList.add('setup-mode');
     $('setup-button').setAttribute('aria-pressed', 'true');
     this.adopt(this.app.mainCharacter);
@@ -90,6 +91,7 @@ export class SetupWizard {
   hide(): void {
     this.open = false;
     this.panel.hidden = true;
+    this.app.messages.dockIn(null);
     $('app').classList.remove('setup-mode');
     $('setup-button').setAttribute('aria-pressed', 'false');
     this.frames.show(false);
@@ -692,6 +694,7 @@ export class SetupWizard {
     head.append(h('h2', { id: 'wiz-title' }, 'Setup'), btn('wiz-done', 'Done', 'Close the setup wizard (the setup stays applied)', () => this.hide()));
     this.el.summary = h('p', { class: 'wiz-note', id: 'wiz-summary', 'aria-live': 'polite' });
     this.el.problems = h('ul', { class: 'wiz-problems', id: 'wiz-problems', role: 'alert' });
+    this.el.messages = h('div', { class: 'wiz-messages', id: 'wiz-messages' });
 
     // Canvases
     const canvases = h('fieldset', { class: 'wiz-section' });
@@ -732,7 +735,7 @@ export class SetupWizard {
     joints.append(this.el.jointsLegend, ol, pickRow, search, jl);
 
     // Settings
-    const settings = h('fieldset', { class: 'wiz-section wiz-grid' });
+    const settings = h('fieldset', { class: 'wiz-section wiz-grid wiz-settings' });
     settings.append(h('legend', {}, 'Selected canvas settings'));
     const num = (id: string, label: string, step: string, set: (c: Canvas, v: number) => void) => {
       const l = h('label', { class: 'field' }, `${label} `);
@@ -878,7 +881,7 @@ export class SetupWizard {
       btn('wiz-save', 'Save XML', 'Download the setup as an XML file', () => this.saveXml()),
       loadLabel, load,
     );
-    p.append(head, this.el.summary, this.el.problems, canvases, joints, settings, limits, eyes, file);
+    p.append(head, this.el.messages, this.el.summary, this.el.problems, canvases, joints, settings, limits, eyes, file);
   }
 
   private render(): void {
