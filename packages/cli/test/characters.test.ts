@@ -3,12 +3,11 @@ import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import fc from 'fast-check';
 import { parsePose, parseSetup } from '@sketch-express/core';
-// @ts-expect-error plain JS build tool
-import { flippedTriangles, skinTranslate } from '../../../tools/build-characters/lib/geometry.js';
 import { createModelSolver } from '@sketch-express/three/gltf';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 import { runCli, tempDir } from './run-cli.ts';
+import { extremeFolds } from './extreme-folds.ts';
 
 const cast = JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
 
@@ -128,30 +127,7 @@ describe("the bundled setup's limits (a constraint layer on top of the rig)", ()
 
   it(`fold far fewer skin triangles than the window alone at the extreme strokes of every canvas on ${cast[0].name}`, async () => {
     const { model, setup } = await load(cast[0]);
-    const skin = model.meshes.find((m) => m.name === setup.skinMesh)!;
-    const prim = skin.node.getMesh()!.listPrimitives()[0];
-    const jointOf = new Map(skin.node.getSkin()!.listJoints().map((j, k) => [j.getName(), k]));
-    const joints = prim.getAttribute('JOINTS_0')!.getArray()!;
-    const weights = prim.getAttribute('WEIGHTS_0')!.getArray()!;
-    const folded = (s: ReturnType<typeof createModelSolver>) => {
-      const offsets = new Map<number, number[]>();
-      s.jointNames.forEach((n, i) => offsets.set(jointOf.get(n)!, [0, 1, 2].map((a) => s.positions[3 * i + a] - s.restPositions[3 * i + a])));
-      return flippedTriangles(skin.positions, skinTranslate(skin.positions, joints, weights, offsets), skin.index).length;
-    };
-    const on = createModelSolver(model, setup);
-    const off = createModelSolver(model, setup, { limits: false });
-    const total = { on: 0, off: 0 };
-    for (const c of setup.canvases) {
-      // every edit point in one corner or at the middle of one edge of the canvas
-      for (const [u, v] of [[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0], [0.5, 1], [0, 0.5], [1, 0.5]]) {
-        for (const [s, key] of [[on, 'on'], [off, 'off']] as const) {
-          s.reset();
-          s.setEditPoints(c.id, c.jointNames.flatMap(() => [u * c.width, v * c.height]));
-          s.solve();
-          total[key] += folded(s);
-        }
-      }
-    }
+    const total = extremeFolds(model, setup);
     // measured 2026-12-15: 881 with limits, 6,197 without
     expect(total.off).toBeGreaterThan(3000);
     expect(total.on).toBeLessThan(0.25 * total.off);

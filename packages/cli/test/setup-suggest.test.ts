@@ -8,11 +8,9 @@ import { readModelBytes } from '../src/model/read-model.ts';
 import { readFileSync } from 'node:fs';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
-// @ts-expect-error -- plain JS geometry helpers of the character build
-import { flippedTriangles } from '../../../tools/build-characters/lib/geometry.js';
 import { suggestSetup } from '@sketch-express/core';
 import type { Model } from '@sketch-express/three/gltf';
-import { findSkinMesh } from '@sketch-express/three/gltf';
+import { extremeFolds } from './extreme-folds.ts';
 
 const RIGS = ['Male_Adult_08.glb', 'makehuman_default_rig.glb'].map((f) => join(FIXTURES, f));
 const HAVE = RIGS.every(existsSync);
@@ -98,46 +96,7 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
       const json = JSON.parse((await runCli(['setup', 'suggest', rig, '--json'])).stdout);
       expect(json.faceSize).toBe(faceSize);
       expect(json.setup.canvases.map((c: { limit: unknown }) => c.limit)).toEqual(setup.canvases.map((c) => c.limit));
-      // Skinned by translation (what the app does: each driven joint at its solved world position,
-      // the rest of the rig follows its nearest driven ancestor), over every primitive of the skin.
-      const skin = findSkinMesh(model, setup.skinMesh);
-      const skinJoints = skin.node.getSkin()!.listJoints().map((j) => j.getName());
-      const influences: number[] = [];
-      for (const prim of skin.node.getMesh()!.listPrimitives()) {
-        const J = prim.getAttribute('JOINTS_0')!, W = prim.getAttribute('WEIGHTS_0')!;
-        for (let v = 0, a = [0, 0, 0, 0], b = [0, 0, 0, 0]; v < J.getCount(); v++) { J.getElement(v, a); W.getElement(v, b); influences.push(...a, ...b); }
-      }
-      const nv = skin.positions.length / 3;
-      expect(influences.length).toBe(8 * nv);
-      const folded = (s: ReturnType<typeof createModelSolver>) => {
-        const own = new Map(s.jointNames.map((n, i) => [n, [0, 1, 2].map((a) => s.positions[3 * i + a] - s.restPositions[3 * i + a])]));
-        const offset = skinJoints.map((n) => {
-          for (let p: string | null = n; p; p = model.jointParents.get(p) ?? null) if (own.has(p)) return own.get(p)!;
-          return null;
-        });
-        const posed = Float64Array.from(skin.positions);
-        for (let v = 0; v < nv; v++) {
-          for (let k = 0; k < 4; k++) {
-            const o = offset[influences[8 * v + k]];
-            const w = influences[8 * v + 4 + k];
-            if (o && w) for (let a = 0; a < 3; a++) posed[3 * v + a] += w * o[a];
-          }
-        }
-        return flippedTriangles(skin.positions, posed, skin.index).length;
-      };
-      const on = createModelSolver(model, setup);
-      const off = createModelSolver(model, setup, { limits: false });
-      const total = { on: 0, off: 0 };
-      for (const c of setup.canvases) {
-        for (const [u, v] of [[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0], [0.5, 1], [0, 0.5], [1, 0.5]]) {
-          for (const [s, key] of [[on, 'on'], [off, 'off']] as const) {
-            s.reset();
-            s.setEditPoints(c.id, c.jointNames.flatMap(() => [u * c.width, v * c.height]));
-            s.solve();
-            total[key] += folded(s);
-          }
-        }
-      }
+      const total = extremeFolds(model, setup);
       // measured: Male_Adult_08 971 → 126, makehuman_default_rig 5,211 → 1,682
       expect(total.off).toBeGreaterThan(500);
       expect(total.on).toBeLessThan(total.off / 2.5);
