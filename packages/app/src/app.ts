@@ -51,7 +51,7 @@ import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.t
 import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starter-poses.ts';
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
-import { exportAnimatedGlb, exportPosedGlb } from './three/export-glb.ts';
+import { exportAnimatedGlb, exportPosedGlb, solveShapes, type ShapePose } from './three/export-glb.ts';
 
 export interface LibraryEntry {
   id: string;
@@ -1541,10 +1541,20 @@ export class App {
         const m = ch.entry.model;
         const base = /^[a-z]+:/i.test(m) ? location.href : m.startsWith('assets/') || m.startsWith('dev/') ? new URL('/', location.href).href : new URL(this.charactersUrl, location.href).href;
         const source = { url: new URL(m, base).href, bytes: this.modelBytes.get(ch.entry.name) };
-        // No keys: the character as posed now (what `solve --out` writes for this pose).
-        if (animation.keys.length === 0) return exportPosedGlb(source, ch.setup, s, this.getPose('current'), blendshapes);
+        const current = this.getPose('current');
         try {
-          return await exportAnimatedGlb(source, ch.setup, solver, { ...animation, keys: animation.keys }, this.getPose('current'), { blendshapes });
+          // The pose library's or the starter poses as morph targets: each fitted to this rig as
+          // applying it would, and solved alone (a mouth shape: the lips and jaw only).
+          let shapes: ShapePose[] | undefined;
+          if (blendshapes === 'library' || blendshapes === 'starters') {
+            const named = blendshapes === 'library'
+              ? this.library.map((e) => ({ ...e.pose, name: e.name }))
+              : this.starterPoses.poses.map((p) => ({ ...p.pose, name: p.id }));
+            shapes = solveShapes(solver, named.map((p) => ({ ...transferPose(p, s).pose, name: p.name })));
+          }
+          // No keys: the character as posed now (what `solve --out` writes for this pose), or at rest with the shapes.
+          if (animation.keys.length === 0) return await exportPosedGlb(source, ch.setup, s, current, blendshapes, shapes);
+          return await exportAnimatedGlb(source, ch.setup, solver, { ...animation, keys: animation.keys }, current, { blendshapes, shapes });
         } finally {
           // The samples went through the main solver: put the doc's pose back on it.
           for (const c of ch.setup.canvases) s.setCanvasOptions(c.id, { dx: c.dx, dy: c.dy });

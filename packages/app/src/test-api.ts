@@ -1,5 +1,6 @@
 import { serializeAnimation, type Pose } from '@sketch-express/core';
 import type { App } from './app.ts';
+import type { BlendshapeChoice } from './three/export-glb.ts';
 import type { SetupWizard } from './ui/setup-wizard.ts';
 import { toBytes } from './three/import-model.ts';
 
@@ -51,7 +52,7 @@ export interface SketchExpressApi {
   play(): void;
   pause(): void;
   isPlaying(): boolean;
-  exportGlb(options?: { blendshapes?: 'none' | 'current' | 'keys' }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[]; still?: boolean }>;
+  exportGlb(options?: { blendshapes?: BlendshapeChoice }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[]; still?: boolean }>;
   // Starter poses of the pose library (ui/starter-poses.ts, assets/poses).
   /** Resolves to the starter poses once shown: id, name, group, and whether it applies as a layer (lips and jaw only). */
   getStarterPoses(): Promise<{ id: string; name: string; group: string; layer: boolean }[]>;

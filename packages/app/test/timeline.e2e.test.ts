@@ -8,6 +8,7 @@ import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
+import { NodeIO } from '@gltf-transform/core';
 import type { SkinnedMesh } from 'three';
 import { clipMorphWeights, clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
 import { validateBytes } from 'gltf-validator';
@@ -412,6 +413,61 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.click('#tl-export');
       expect((await download).suggestedFilename()).toBe('Ava-pose.glb');
       await p.waitForFunction(() => (window as any).sketchExpress.messages().some((m: { text: string }) => /^Exported Ava posed as now/.test(m.text)));
+      expect(perrors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it.skipIf(!!source?.dev)('+ library shapes and + starter shapes: one blendshape per pose, named after it, the same targets the CLI\'s `shapes` bakes', async () => {
+    const { context, p, papi, errors: perrors } = await fresh();
+    try {
+      const lip = (await papi<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+      await expect(papi('exportGlb', { blendshapes: 'library' })).rejects.toThrow(/the pose library is empty/);
+      const dir = mkdtempSync(join(tmpdir(), 'sketch-express-shapes-'));
+      const saved: string[] = [];
+      for (const [name, v] of [['grin', 0.15], ['pout', 0.75]] as const) {
+        await drawStroke(p, lip, (u) => [0.05 + 0.9 * u, v + (0.5 - v) * Math.sin(Math.PI * u)]);
+        await p.fill('#pose-name', name);
+        await p.click('#save-pose-form button[type="submit"]');
+        writeFileSync(join(dir, `${name}.json`), JSON.stringify(await papi('getPose')));
+        saved.unshift(name); // the library lists the newest first
+      }
+      const fetchBytes = async (url: string) => new Uint8Array(Buffer.from(await p.evaluate(async (u) => {
+        const buf = new Uint8Array(await (await fetch(u)).arrayBuffer());
+        let t = '';
+        for (let i = 0; i < buf.length; i += 0x8000) t += String.fromCharCode(...buf.subarray(i, i + 0x8000));
+        return btoa(t);
+      }, url), 'base64'));
+      const shown = await papi<Joints>('getJointPositions');
+      const lib = await papi<{ url: string; still: boolean; morphTargets: string[] }>('exportGlb', { blendshapes: 'library' });
+      expect(lib.still).toBe(true);
+      expect(lib.morphTargets).toEqual(saved);
+      expect(await papi<Joints>('getJointPositions'), 'the face is as it was after the export').toEqual(shown);
+      const bytes = await fetchBytes(lib.url);
+      expect((await validateBytes(bytes, { maxIssues: 20 })).issues.numErrors).toBe(0);
+      // The oracle: the CLI baking the same pose files on the same model.
+      const code = await cli(['shapes', '--model', join(repo, 'assets/characters/ava.glb'), '--setup', join(repo, 'assets/setups/makehuman-face.xml'), ...saved.map((n) => `${n}.json`), '--out', 'cli.glb'], { stdout: () => {}, stderr: () => {}, cwd: dir });
+      expect(code).toBe(0);
+      const targets = async (b: Uint8Array) => {
+        const skin = (await new NodeIO().readBinary(b)).getRoot().listMeshes().find((m) => m.getName() === 'skin')!;
+        const names = (skin.getExtras() as { targetNames: string[] }).targetNames;
+        return Object.fromEntries(saved.map((n) => [n, Array.from(skin.listPrimitives()[0].listTargets()[names.indexOf(n)].getAttribute('POSITION')!.getArray()!) as number[]]));
+      };
+      const [a, b] = await Promise.all([targets(bytes), targets(new Uint8Array(readFileSync(join(dir, 'cli.glb'))))]);
+      for (const n of saved) {
+        expect(Math.max(...a[n]!.map((x) => Math.abs(x))), `${n} moves the skin`).toBeGreaterThan(1e-3);
+        expect(Math.max(...a[n]!.map((x, i) => Math.abs(x - b[n]![i]))), n).toBeLessThan(1e-6);
+      }
+      // The starter set: 17 expressions and mouth shapes, by id.
+      await papi('getStarterPoses');
+      const starters = await papi<{ morphTargets: string[] }>('exportGlb', { blendshapes: 'starters' });
+      expect(starters.morphTargets).toEqual((await papi<{ id: string }[]>('getStarterPoses')).map((s) => s.id));
+      expect(starters.morphTargets).toContain('mouthMBP');
+      // The select: a message that lists them.
+      await p.selectOption('#tl-blendshapes', 'library');
+      await p.click('#tl-export');
+      await p.waitForFunction(() => (window as any).sketchExpress.messages().some((m: { text: string }) => /^Exported Ava at rest with the poses of your library as 2 blendshapes: pout, grin/.test(m.text)));
       expect(perrors).toEqual([]);
     } finally {
       await context.close();

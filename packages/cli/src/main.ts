@@ -10,11 +10,13 @@ import { MOCAP_USAGE, mocapCommand } from './commands/mocap.ts';
 import { BLENDSHAPES_USAGE, blendshapesCommand } from './commands/blendshapes.ts';
 import { MIRROR_USAGE, mirrorCommand } from './commands/mirror.ts';
 import { LIPSYNC_USAGE, lipsyncCommand } from './commands/lipsync.ts';
+import { SHAPES_USAGE, shapesCommand } from './commands/shapes.ts';
 
 const COMMANDS: Record<string, { run: (argv: string[], io: CliIO) => Promise<number>; usage: string }> = {
   solve: { run: solveCommand, usage: SOLVE_USAGE },
   retarget: { run: retargetCommand, usage: RETARGET_USAGE },
   animate: { run: animateCommand, usage: ANIMATE_USAGE },
+  shapes: { run: shapesCommand, usage: SHAPES_USAGE },
   mocap: { run: mocapCommand, usage: MOCAP_USAGE },
   lipsync: { run: lipsyncCommand, usage: LIPSYNC_USAGE },
   blendshapes: { run: blendshapesCommand, usage: BLENDSHAPES_USAGE },

@@ -5,11 +5,21 @@ import { createWebIO, writeUncompressed } from './web-io.ts';
 // glTF-Transform helpers from @sketch-express/three/gltf, so the app's export and the CLI's are the
 // same file for the same animation. That entry is imported lazily, on the first export.
 
-export type BlendshapeChoice = 'none' | 'current' | 'keys';
+/**
+ * Morph targets on the skin: none, the current pose, one per distinct key pose (as `animate
+ * --blendshapes keys`), or a set of poses solved beforehand (`shapes`): the pose library's, or the
+ * starter poses (as `sketch-express shapes`).
+ */
+export const BLENDSHAPE_CHOICES = ['none', 'current', 'keys', 'library', 'starters'] as const;
+export type BlendshapeChoice = (typeof BLENDSHAPE_CHOICES)[number];
+
+/** A pose to bake as a morph target: its name and the joints' posed world positions. */
+export interface ShapePose { name: string; posed: Record<string, Vec3> }
 
 export interface ExportGlbOptions {
-  /** Morph targets on the skin: none, the current pose, or one per distinct key pose (as `animate --blendshapes keys`). */
   blendshapes: BlendshapeChoice;
+  /** With 'library' or 'starters': the poses, solved (solveShapes). */
+  shapes?: ShapePose[];
 }
 
 export interface ExportGlbResult {
@@ -60,26 +70,21 @@ export async function exportAnimatedGlb(
 
   let morphTargets: string[] = [];
   if (options.blendshapes !== 'none') {
-    const poses: { name: string; posed: Record<string, Vec3> }[] = [];
-    const solveTo = (pose: Pose, name: string) => {
-      solver.reset();
-      solver.loadPose(pose);
-      solver.solve();
-      poses.push({ name, posed: positionsOf(solver) });
-    };
-    if (options.blendshapes === 'current') solveTo(currentPose, currentPose.name || 'current');
-    else {
+    let poses: ShapePose[];
+    if (options.blendshapes === 'current') poses = solveShapes(solver, [{ ...currentPose, name: currentPose.name || 'current' }]);
+    else if (options.blendshapes === 'keys') {
       // As the CLI: a pose used by several keys (same name, same strokes) is one target.
       const seen = new Set<string>();
+      const distinct: Pose[] = [];
       animation.keys.forEach((k, i) => {
         const name = k.pose.name || `key${i}`;
         const id = JSON.stringify([name, k.pose.canvases]);
         if (seen.has(id)) return;
         seen.add(id);
-        solveTo(k.pose, name);
+        distinct.push({ ...k.pose, name });
       });
-    }
-    solver.reset();
+      poses = solveShapes(solver, distinct);
+    } else poses = givenShapes(options);
     morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), poses, tolerance).names;
   }
   // the keys' gaze: weights channels of the eye shapes in the same clip, once the skin has all its
@@ -96,7 +101,7 @@ export async function exportAnimatedGlb(
  * gains the pose as a morph target instead (a blendshape to dial in elsewhere). `solver` holds the
  * pose (its positions are what the app shows).
  */
-export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: Solver, pose: Pose, blendshapes: BlendshapeChoice): Promise<ExportGlbResult> {
+export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: Solver, pose: Pose, blendshapes: BlendshapeChoice, shapes?: ShapePose[]): Promise<ExportGlbResult> {
   const file = decodeURIComponent(model.url.split('/').pop() ?? 'model.glb');
   if (blendshapes === 'keys') throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key" (or choose "No shapes" to export the pose as it is)');
   if (setup.skinPoints && blendshapes !== 'none') {
@@ -113,10 +118,35 @@ export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: S
   });
   if (blendshapes === 'current') {
     morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), [{ name: pose.name || 'current', posed: posedPositions(solver) }], tolerance).names;
+  } else if (blendshapes === 'library' || blendshapes === 'starters') {
+    morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), givenShapes({ blendshapes, shapes }), tolerance).names;
   } else {
     applySolvedPose(gltf, solver, pose.gaze);
   }
   return { bytes: await writeUncompressed(io, document), clip: '', fps: 0, samples: 0, durationSec: 0, channels: moved, morphTargets, still: true };
+}
+
+/**
+ * Solves each pose from the solver's reset state, as a key is sampled (its own d and z; the
+ * app's collision and limit switches through `reset`), and takes its joints' positions; leaves
+ * the solver reset. The gaze is not baked: eyes turn by their own shapes or joints.
+ */
+export function solveShapes(solver: AnimationSolver, poses: Pose[]): ShapePose[] {
+  const out = poses.map((pose, i) => {
+    solver.reset();
+    solver.loadPose(pose);
+    solver.solve();
+    return { name: pose.name || `pose${i + 1}`, posed: positionsOf(solver) };
+  });
+  solver.reset();
+  return out;
+}
+
+function givenShapes(options: ExportGlbOptions): ShapePose[] {
+  if (options.shapes?.length) return options.shapes;
+  throw new SketchExpressError(options.blendshapes === 'library'
+    ? 'the pose library is empty: save a pose first (Save pose), or choose other shapes'
+    : 'the starter poses are not loaded, so there are no starter shapes to add');
 }
 
 /** Reads the character's glTF with every extension glTF-Transform knows (meshopt through three's decoder). */

@@ -30,7 +30,7 @@ import {
   snapToFrame,
   type TimelineAnimation,
 } from '../state/animation.ts';
-import type { BlendshapeChoice, ExportGlbResult } from '../three/export-glb.ts';
+import { BLENDSHAPE_CHOICES, type BlendshapeChoice, type ExportGlbResult } from '../three/export-glb.ts';
 import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
@@ -156,7 +156,7 @@ export class Timeline {
     this.timeSec = num(p.timeSec, 0, MAX_ANIMATION_SECONDS) ?? this.timeSec;
     if (typeof p.loop === 'boolean') this.loop = p.loop;
     if (typeof p.onion === 'boolean') this.onion = p.onion;
-    if (p.blendshapes === 'none' || p.blendshapes === 'current' || p.blendshapes === 'keys') this.blendshapes = p.blendshapes;
+    if ((BLENDSHAPE_CHOICES as readonly unknown[]).includes(p.blendshapes)) this.blendshapes = p.blendshapes as BlendshapeChoice;
     this.arkit = p.arkit === true;
     const c = p.capture as Partial<CaptureChoice> | undefined;
     if (c && typeof c === 'object') this.capture = { smooth: num(c.smooth, 0, 10) ?? 0, tolerance: num(c.tolerance, 0, 0.5) ?? 0 };
@@ -617,8 +617,11 @@ export class Timeline {
       const morph = r.morphTargets.length ? `, ${r.morphTargets.length} blendshapes` : '';
       const mb = `${(r.bytes.byteLength / 1048576).toFixed(1)} MB`;
       if (r.still) {
+        const set = this.blendshapes === 'library' ? 'the poses of your library' : this.blendshapes === 'starters' ? 'the starter poses' : '';
         this.host.messages.info(r.morphTargets.length
-          ? `Exported ${this.host.characterName} at rest with the current pose as the blendshape "${r.morphTargets[0]}" (no keys yet; ${mb}).`
+          ? set
+            ? `Exported ${this.host.characterName} at rest with ${set} as ${r.morphTargets.length} blendshapes: ${r.morphTargets.join(', ')} (${mb}).`
+            : `Exported ${this.host.characterName} at rest with the current pose as the blendshape "${r.morphTargets[0]}" (no keys yet; ${mb}).`
           : `Exported ${this.host.characterName} posed as now: no keys yet, so a still pose, ${r.channels.length} joints moved (${mb}); + Key (K) makes an animation.`);
       } else {
         this.host.messages.info(`Exported ${this.host.characterName}: clip "${r.clip}", ${r.durationSec.toFixed(2)} s at ${r.fps} fps, ${r.channels.length} joint channels${morph} (${mb}).`);
@@ -715,8 +718,11 @@ export class Timeline {
     const blend = document.createElement('select');
     blend.id = 'tl-blendshapes';
     blend.setAttribute('aria-label', 'What Export writes: the GLB with or without blendshapes, or ARKit weights');
-    blend.append(new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'), new Option('ARKit CSV', 'arkit'));
-    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
+    blend.append(
+      new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'),
+      new Option('+ library shapes', 'library'), new Option('+ starter shapes', 'starters'), new Option('ARKit CSV', 'arkit'),
+    );
+    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: the current pose, one per key, one per pose of your library, or one per starter pose (17 expressions and mouth shapes) — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
     blend.addEventListener('change', () => {
       this.arkit = blend.value === 'arkit';
       if (!this.arkit) this.blendshapes = blend.value as BlendshapeChoice;
