@@ -77,6 +77,13 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     const papi = <T>(fn: string, ...args: unknown[]) => p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
     return { context, p, papi, errors };
   };
+  /** The bytes behind a URL of the page (an exported GLB's Blob URL). */
+  const pageBytes = async (p: Page, url: string) => new Uint8Array(Buffer.from(await p.evaluate(async (u) => {
+    const buf = new Uint8Array(await (await fetch(u)).arrayBuffer());
+    let t = '';
+    for (let i = 0; i < buf.length; i += 0x8000) t += String.fromCharCode(...buf.subarray(i, i + 0x8000));
+    return btoa(t);
+  }, url), 'base64'));
   const corner = () => upper.jointNames[upper.jointNames.length - 1];
   const keyTimes = async () => (await api<AnimationJson>('getAnimation')).keys.map((k) => k.time);
   const allJoints = async () => {
@@ -376,12 +383,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await papi('setGaze', [0.5, 0.2]);
       expect((await papi<AnimationJson>('getAnimation')).keys).toEqual([]);
       expect(await p.isDisabled('#tl-export')).toBe(false);
-      const fetchBytes = async (url: string) => new Uint8Array(Buffer.from(await p.evaluate(async (u) => {
-        const buf = new Uint8Array(await (await fetch(u)).arrayBuffer());
-        let t = '';
-        for (let i = 0; i < buf.length; i += 0x8000) t += String.fromCharCode(...buf.subarray(i, i + 0x8000));
-        return btoa(t);
-      }, url), 'base64'));
+      const fetchBytes = (url: string) => pageBytes(p, url);
       const r = await papi<{ url: string; still: boolean; channels: string[]; morphTargets: string[] }>('exportGlb', { blendshapes: 'none' });
       expect(r.still).toBe(true);
       expect(r.channels).toEqual(expect.arrayContaining(['lips.L', 'lips.R']));
@@ -433,12 +435,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
         writeFileSync(join(dir, `${name}.json`), JSON.stringify(await papi('getPose')));
         saved.unshift(name); // the library lists the newest first
       }
-      const fetchBytes = async (url: string) => new Uint8Array(Buffer.from(await p.evaluate(async (u) => {
-        const buf = new Uint8Array(await (await fetch(u)).arrayBuffer());
-        let t = '';
-        for (let i = 0; i < buf.length; i += 0x8000) t += String.fromCharCode(...buf.subarray(i, i + 0x8000));
-        return btoa(t);
-      }, url), 'base64'));
+      const fetchBytes = (url: string) => pageBytes(p, url);
       const shown = await papi<Joints>('getJointPositions');
       const lib = await papi<{ url: string; still: boolean; morphTargets: string[] }>('exportGlb', { blendshapes: 'library' });
       expect(lib.still).toBe(true);
