@@ -5,6 +5,7 @@ import {
   captureToAnimation,
   parseFaceCapture,
   parsePose,
+  arkitShapePoses,
   parseSetup,
   serializeFaceCapture,
   serializePose,
@@ -30,7 +31,7 @@ import { gltfName } from '@sketch-express/three';
 import { applyGaze, applyPositions, applyRest, buildCharacter, loadCharacter, type Character, type CharacterEntry } from './three/character.ts';
 import { GazePad } from './ui/gaze-pad.ts';
 import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
-import { characterTemplate } from './three/mesh-blendshape-head.ts';
+import { arkitShapeCount, characterTemplate, morphsOf } from './three/mesh-blendshape-head.ts';
 import { frameFace, Stage } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow, type HeldPoint } from './ui/drawing-window.ts';
@@ -51,7 +52,7 @@ import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.t
 import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starter-poses.ts';
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
-import { exportAnimatedGlb, exportPosedGlb, solveShapes, type ShapePose } from './three/export-glb.ts';
+import { exportAnimatedGlb, exportPosedGlb, solvePoseSet, type ShapePose } from './three/export-glb.ts';
 
 export interface LibraryEntry {
   id: string;
@@ -810,6 +811,23 @@ export class App {
   }
 
   /**
+   * The 52 ARKit shapes as poses (arkitShapePoses), read on the first character of the cast that
+   * has them, for a character that has none (`sketch-express shapes --arkit`).
+   */
+  private arkitPoses(target: Character): Pose[] {
+    const own = target.skinMeshes.map((m) => arkitShapeCount(morphsOf(m, target.surfaces.morphs?.get(m)))).reduce((a, b) => Math.max(a, b), 0);
+    if (target.blendshapes || own > 0) {
+      throw new SketchExpressError(`${target.entry.name} already has ARKit blendshapes (${own || 'posed by them'}); + ARKit shapes adds them to a rig that has none`);
+    }
+    const on = this.captureCharacter('no character here has the ARKit blendshapes to read them from');
+    try {
+      return arkitShapePoses(characterCaptureRig(on), on.solver);
+    } finally {
+      this.sync(on); // reading them solved on it and left it at rest
+    }
+  }
+
+  /**
    * The reverse of readCapture: the animation as ARKit blendshape weights (Live Link Face CSV),
    * fitted on the main character's blendshapes, else on the first cast member's that has them
    * (the keys carried to its canvases like any pose).
@@ -1546,11 +1564,11 @@ export class App {
           // The pose library's or the starter poses as morph targets: each fitted to this rig as
           // applying it would, and solved alone (a mouth shape: the lips and jaw only).
           let shapes: ShapePose[] | undefined;
-          if (blendshapes === 'library' || blendshapes === 'starters') {
+          if (blendshapes === 'library' || blendshapes === 'starters' || blendshapes === 'arkitShapes') {
             const named = blendshapes === 'library'
               ? this.library.map((e) => ({ ...e.pose, name: e.name }))
-              : this.starterPoses.poses.map((p) => ({ ...p.pose, name: p.id }));
-            shapes = solveShapes(solver, named.map((p) => ({ ...transferPose(p, s).pose, name: p.name })));
+              : blendshapes === 'starters' ? this.starterPoses.poses.map((p) => ({ ...p.pose, name: p.id })) : this.arkitPoses(ch);
+            shapes = solvePoseSet(solver, named, (p) => transferPose(p, s).pose);
           }
           // No keys: the character as posed now (what `solve --out` writes for this pose), or at rest with the shapes.
           if (animation.keys.length === 0) return await exportPosedGlb(source, ch.setup, s, current, blendshapes, shapes);

@@ -3,7 +3,7 @@
 // validator), save/load the file, reload, a corrupt saved animation, a tablet.
 // Screenshots of each step go to packages/app/test/output/timeline-*.png: look at them.
 /// <reference path="../../cli/src/gltf-validator.d.ts" />
-import { mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -12,9 +12,10 @@ import { NodeIO } from '@gltf-transform/core';
 import type { SkinnedMesh } from 'three';
 import { clipMorphWeights, clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
 import { validateBytes } from 'gltf-validator';
-import { parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@sketch-express/core';
+import { ARKIT_SHAPES, parseAnimation, parseFaceCapture, parseSetup, sampleAnimation } from '@sketch-express/core';
 // The CLI in-process, to check that the app's export is the file `sketch-express animate` writes.
 import { main as cli } from '../../cli/src/main.ts';
+import { FIXTURES } from '../../cli/test/fixtures.ts';
 import { readModelBytes } from '../../cli/src/model/read-model.ts';
 import { drawStroke } from './page-strokes.ts';
 import { patchStored } from './stored-record.ts';
@@ -45,6 +46,7 @@ function worstJoint(a: Record<string, ArrayLike<number>>, b: Record<string, Arra
 }
 
 const repo = resolve(import.meta.dirname, '..', '..', '..');
+const ROCKETBOX = join(FIXTURES, 'Male_Adult_08.glb');
 
 describe.skipIf(!!skip)('timeline end to end', () => {
   let server: { url: string; close(): Promise<void> };
@@ -465,6 +467,38 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.selectOption('#tl-blendshapes', 'library');
       await p.click('#tl-export');
       await p.waitForFunction(() => (window as any).sketchExpress.messages().some((m: { text: string }) => /^Exported Ava at rest with the poses of your library as 2 blendshapes: pout, grin/.test(m.text)));
+      expect(perrors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it.skipIf(!!source?.dev || !existsSync(ROCKETBOX))('+ ARKit shapes on an imported bone rig: the 52 face-tracking shapes, the same targets as `shapes --arkit`; refused on a character that has them', async () => {
+    const { context, p, papi, errors: perrors } = await fresh();
+    try {
+      await expect(papi('exportGlb', { blendshapes: 'arkitShapes' })).rejects.toThrow(/Ava already has ARKit blendshapes \(52\)/);
+      await p.setInputFiles('#import-model', ROCKETBOX);
+      await expect.poll(() => papi<string>('getCharacter'), { timeout: 30_000 }).toBe('Male_Adult_08');
+      await p.click('#wiz-done');
+      const r = await papi<{ url: string; still: boolean; morphTargets: string[] }>('exportGlb', { blendshapes: 'arkitShapes' });
+      expect(r.still).toBe(true);
+      expect(r.morphTargets).toEqual([...ARKIT_SHAPES]);
+      const bytes = await pageBytes(p, r.url);
+      expect((await validateBytes(bytes, { maxIssues: 20 })).issues.numErrors).toBe(0);
+      const dir = mkdtempSync(join(tmpdir(), 'sketch-express-arkit-'));
+      writeFileSync(join(dir, 'rb.xml'), await papi<string>('getSetup'));
+      const code = await cli(['shapes', '--model', ROCKETBOX, '--setup', 'rb.xml', '--arkit', '--transfer', '--out', 'cli.glb'], { stdout: () => {}, stderr: () => {}, cwd: dir });
+      expect(code).toBe(0);
+      const targets = async (b: Uint8Array) => {
+        const mesh = (await new NodeIO().readBinary(b)).getRoot().listMeshes().find((m) => Array.isArray((m.getExtras() as { targetNames?: unknown }).targetNames))!;
+        return mesh.listPrimitives().map((prim) => prim.listTargets().map((t) => Array.from(t.getAttribute('POSITION')!.getArray()!) as number[]));
+      };
+      const [a, b] = await Promise.all([targets(bytes), targets(new Uint8Array(readFileSync(join(dir, 'cli.glb'))))]);
+      let worst = 0;
+      let moved = 0;
+      a.forEach((prim, i) => prim.forEach((t, k) => t.forEach((x, j) => { worst = Math.max(worst, Math.abs(x - b[i][k][j])); moved = Math.max(moved, Math.abs(x)); })));
+      expect(moved).toBeGreaterThan(0.005);
+      expect(worst).toBeLessThan(1e-6);
       expect(perrors).toEqual([]);
     } finally {
       await context.close();

@@ -4,6 +4,7 @@ import { join } from 'node:path';
 import { validateBytes } from 'gltf-validator';
 import { Vector3, type SkinnedMesh } from 'three';
 import { loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
+import { ARKIT_SHAPES } from '@sketch-express/core';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
@@ -80,6 +81,48 @@ describe.skipIf(!HAVE)('shapes: poses as blendshapes', () => {
     const { morphTargets, movedVertices } = JSON.parse(r.stdout);
     expect(morphTargets).toEqual(STARTERS.map((p) => p.id));
     expect(movedVertices.every((n: number) => n > 10)).toBe(true);
+  });
+
+  it.skipIf(!existsSync(ROCKETBOX))('--arkit: the 52 ARKit blendshapes for a bone rig that has none, each read as curves on the default character', async () => {
+    if (!existsSync(join(dir, 'rb.xml'))) expect((await runCli(['setup', 'suggest', ROCKETBOX, '--out', 'rb.xml'], dir)).code).toBe(0);
+    const r = await runCli(['shapes', '--model', ROCKETBOX, '--setup', 'rb.xml', '--arkit', '--transfer', '--out', 'rb-arkit.glb', '--json'], dir);
+    expect(r.stderr).toBe('');
+    expect(r.code).toBe(0);
+    const { morphTargets, movedVertices } = JSON.parse(r.stdout) as { morphTargets: string[]; movedVertices: number[] };
+    expect(morphTargets).toEqual([...ARKIT_SHAPES]);
+    const moved = Object.fromEntries(morphTargets.map((n, i) => [n, movedVertices[i]]));
+    // where the eyes look is a gaze (the eyes turn), and the tongue has no canvas: nothing on the
+    // skin — not even the cheeks, whose two joints sit elsewhere in Ava's window than in this rig's
+    for (const n of morphTargets.filter((k) => /^eyeLook|tongueOut/.test(k))) expect(moved[n], n).toBe(0);
+    for (const n of ['jawOpen', 'mouthSmileLeft', 'eyeBlinkLeft', 'browInnerUp', 'cheekPuff']) expect(moved[n], n).toBeGreaterThan(20);
+    const bytes = new Uint8Array(readFileSync(join(dir, 'rb-arkit.glb')));
+    expect((await validateBytes(bytes, { maxIssues: 20 })).issues.numErrors).toBe(0);
+    // three.js: jawOpen lowers the chin, eyeBlinkLeft closes the character's left eye (x > 0) only
+    const gltf = await loadGltfInThree(bytes);
+    // (three.js makes one SkinnedMesh per primitive: body, head, …)
+    const meshes: SkinnedMesh[] = [];
+    gltf.scene.traverse((o) => { if ((o as SkinnedMesh).isSkinnedMesh && (o as SkinnedMesh).morphTargetDictionary?.jawOpen !== undefined) meshes.push(o as SkinnedMesh); });
+    expect(meshes.length).toBeGreaterThan(0);
+    gltf.scene.updateMatrixWorld(true);
+    const shift = (shape: string) => meshes.flatMap((mesh) => {
+      const n = mesh.geometry.getAttribute('position').count;
+      // in world space: this mesh's node turns its Z-up bind space to Y-up
+      const at = (w: number) => { mesh.morphTargetInfluences!.fill(0); mesh.morphTargetInfluences![mesh.morphTargetDictionary![shape]] = w; return Array.from({ length: n }, (_, i) => mesh.getVertexPosition(i, new Vector3()).applyMatrix4(mesh.matrixWorld)); };
+      const [rest, on] = [at(0), at(1)];
+      mesh.morphTargetInfluences!.fill(0);
+      return rest.map((p, i) => ({ p, d: on[i].clone().sub(p) }));
+    });
+    const jaw = shift('jawOpen');
+    expect(Math.min(...jaw.map((v) => v.d.y))).toBeLessThan(-0.005);
+    const blink = shift('eyeBlinkLeft').filter((v) => v.d.length() > 1e-4);
+    expect(blink.length).toBeGreaterThan(10);
+    expect(blink.every((v) => v.p.x > 0)).toBe(true);
+    expect(Math.min(...blink.map((v) => v.d.y))).toBeLessThan(-0.003);
+    // a model that has them already is refused: the names would clash
+    const again = await runCli(['shapes', '--model', 'rb-arkit.glb', '--setup', 'rb.xml', '--arkit', '--transfer', '--out', 'twice.glb'], dir);
+    expect(again.code).toBe(1);
+    expect(again.stderr).toMatch(/^error: rb-arkit\.glb: its skin already has ARKit blendshapes \(browDownLeft, browDownRight, browInnerUp, … 52 in all\)/);
+    expect(existsSync(join(dir, 'twice.glb'))).toBe(false);
   });
 
   it('usage and bad input: nothing to bake exits 2; a broken pose file exits 1 naming it, no output', async () => {

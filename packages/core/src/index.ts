@@ -50,6 +50,7 @@ export type { Keyframe, Interpolation } from './animation/keyframe.ts';
 export { samplePose, type NeutralCanvas } from './animation/sample-pose.ts';
 export { reduceKeys } from './animation/reduce-keys.ts';
 export { isNeutralCanvas } from './pose/is-neutral-canvas.ts';
+export { poseAtNeutral, solveShape, type ShapeSolver } from './pose/solve-shape.ts';
 export { LIP_SYNC, lipSyncKeys, mouthOpenness } from './animation/lip-sync.ts';
 export { suggestSetup, type SuggestSetupInput, type SetupSuggestion, type RigJoint, type FaceRegion } from './setup/suggest-setup.ts';
 export {
@@ -82,6 +83,7 @@ export { closestPointOnTriangle, createTrianglePoint, type TrianglePoint } from 
 export { createBlendshapeFit, type BlendshapeFit, type FitBlendshapesOptions } from './capture/fit-blendshapes.ts';
 export { animationToCapture, serializeFaceCapture, type AnimationToCaptureOptions } from './capture/animation-to-capture.ts';
 export { shapePeaks } from './capture/shape-peaks.ts';
+export { arkitShapePoses } from './capture/arkit-shape-poses.ts';
 export { faceBox, shapeKey, vertexMotion, type BlendshapeHead } from './blendshape/blendshape-head.ts';
 export {
   suggestBlendshapeSetup,

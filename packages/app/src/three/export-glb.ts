@@ -1,4 +1,4 @@
-import { sampleAnimation, SketchExpressError, type Animation, type AnimationSolver, type Pose, type Setup, type Solver, type Vec3 } from '@sketch-express/core';
+import { sampleAnimation, SketchExpressError, solveShape, type Animation, type AnimationSolver, type Pose, type Setup, type Solver, type Vec3 } from '@sketch-express/core';
 import type { Document, WebIO } from '@gltf-transform/core';
 import { createWebIO, writeUncompressed } from './web-io.ts';
 // The clip and blendshape layout is the CLI's (`sketch-express animate`): both use the same
@@ -7,10 +7,10 @@ import { createWebIO, writeUncompressed } from './web-io.ts';
 
 /**
  * Morph targets on the skin: none, the current pose, one per distinct key pose (as `animate
- * --blendshapes keys`), or a set of poses solved beforehand (`shapes`): the pose library's, or the
- * starter poses (as `sketch-express shapes`).
+ * --blendshapes keys`), or a set of poses solved beforehand (`shapes`): the pose library's, the
+ * starter poses, or the 52 ARKit shapes (as `sketch-express shapes`).
  */
-export const BLENDSHAPE_CHOICES = ['none', 'current', 'keys', 'library', 'starters'] as const;
+export const BLENDSHAPE_CHOICES = ['none', 'current', 'keys', 'library', 'starters', 'arkitShapes'] as const;
 export type BlendshapeChoice = (typeof BLENDSHAPE_CHOICES)[number];
 
 /** A pose to bake as a morph target: its name and the joints' posed world positions. */
@@ -18,7 +18,7 @@ export interface ShapePose { name: string; posed: Record<string, Vec3> }
 
 export interface ExportGlbOptions {
   blendshapes: BlendshapeChoice;
-  /** With 'library' or 'starters': the poses, solved (solveShapes). */
+  /** With 'library', 'starters' or 'arkitShapes': the poses, solved (solvePoseSet). */
   shapes?: ShapePose[];
 }
 
@@ -118,7 +118,7 @@ export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: S
   });
   if (blendshapes === 'current') {
     morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), [{ name: pose.name || 'current', posed: posedPositions(solver) }], tolerance).names;
-  } else if (blendshapes === 'library' || blendshapes === 'starters') {
+  } else if (blendshapes === 'library' || blendshapes === 'starters' || blendshapes === 'arkitShapes') {
     morphTargets = addKeyMorphTargets(gltf, findSkinMesh(gltf, setup.skinMesh), givenShapes({ blendshapes, shapes }), tolerance).names;
   } else {
     applySolvedPose(gltf, solver, pose.gaze);
@@ -131,7 +131,7 @@ export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: S
  * app's collision and limit switches through `reset`), and takes its joints' positions; leaves
  * the solver reset. The gaze is not baked: eyes turn by their own shapes or joints.
  */
-export function solveShapes(solver: AnimationSolver, poses: Pose[]): ShapePose[] {
+function solveShapes(solver: AnimationSolver, poses: Pose[]): ShapePose[] {
   const out = poses.map((pose, i) => {
     solver.reset();
     solver.loadPose(pose);
@@ -142,11 +142,25 @@ export function solveShapes(solver: AnimationSolver, poses: Pose[]): ShapePose[]
   return out;
 }
 
+/**
+ * A set of poses (the library's, the starter poses) as shapes, each fitted to this rig by `fit`
+ * (transferPose, as applying it does) and taken less what its neutral curves give here
+ * (solveShape: the CLI's `shapes`).
+ */
+export function solvePoseSet(solver: AnimationSolver & { restPositions: Float64Array }, poses: Pose[], fit: (p: Pose) => Pose): ShapePose[] {
+  return poses.map((pose, i) => {
+    const at = solveShape(solver, pose, (p) => { solver.loadPose(fit(p)); });
+    const posed: Record<string, Vec3> = {};
+    solver.jointNames.forEach((n, j) => { posed[n] = [at[3 * j], at[3 * j + 1], at[3 * j + 2]]; });
+    return { name: pose.name || `pose${i + 1}`, posed };
+  });
+}
+
 function givenShapes(options: ExportGlbOptions): ShapePose[] {
   if (options.shapes?.length) return options.shapes;
   throw new SketchExpressError(options.blendshapes === 'library'
     ? 'the pose library is empty: save a pose first (Save pose), or choose other shapes'
-    : 'the starter poses are not loaded, so there are no starter shapes to add');
+    : options.blendshapes === 'starters' ? 'the starter poses are not loaded, so there are no starter shapes to add' : 'there are no ARKit shapes to add');
 }
 
 /** Reads the character's glTF with every extension glTF-Transform knows (meshopt through three's decoder). */

@@ -617,10 +617,10 @@ export class Timeline {
       const morph = r.morphTargets.length ? `, ${r.morphTargets.length} blendshapes` : '';
       const mb = `${(r.bytes.byteLength / 1048576).toFixed(1)} MB`;
       if (r.still) {
-        const set = this.blendshapes === 'library' ? 'the poses of your library' : this.blendshapes === 'starters' ? 'the starter poses' : '';
+        const set = { library: 'the poses of your library', starters: 'the starter poses', arkitShapes: 'the ARKit shapes' }[this.blendshapes as string] ?? '';
         this.host.messages.info(r.morphTargets.length
           ? set
-            ? `Exported ${this.host.characterName} at rest with ${set} as ${r.morphTargets.length} blendshapes: ${r.morphTargets.join(', ')} (${mb}).`
+            ? `Exported ${this.host.characterName} at rest with ${set} as ${r.morphTargets.length} blendshapes: ${r.morphTargets.length > 12 ? `${r.morphTargets.slice(0, 8).join(', ')}, …` : r.morphTargets.join(', ')} (${mb}).`
             : `Exported ${this.host.characterName} at rest with the current pose as the blendshape "${r.morphTargets[0]}" (no keys yet; ${mb}).`
           : `Exported ${this.host.characterName} posed as now: no keys yet, so a still pose, ${r.channels.length} joints moved (${mb}); + Key (K) makes an animation.`);
       } else {
@@ -720,9 +720,9 @@ export class Timeline {
     blend.setAttribute('aria-label', 'What Export writes: the GLB with or without blendshapes, or ARKit weights');
     blend.append(
       new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'),
-      new Option('+ library shapes', 'library'), new Option('+ starter shapes', 'starters'), new Option('ARKit CSV', 'arkit'),
+      new Option('+ library shapes', 'library'), new Option('+ starter shapes', 'starters'), new Option('+ ARKit shapes', 'arkitShapes'), new Option('ARKit CSV', 'arkit'),
     );
-    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: the current pose, one per key, one per pose of your library, or one per starter pose (17 expressions and mouth shapes) — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
+    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: the current pose, one per key, one per pose of your library, one per starter pose (17 expressions and mouth shapes), or the 52 ARKit face-tracking shapes for a rig that has none — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
     blend.addEventListener('change', () => {
       this.arkit = blend.value === 'arkit';
       if (!this.arkit) this.blendshapes = blend.value as BlendshapeChoice;

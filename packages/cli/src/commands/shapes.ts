@@ -1,14 +1,15 @@
 import { basename, join } from 'node:path';
-import { SketchExpressError, Z_MODES, type Pose, type ZMode } from '@sketch-express/core';
-import { addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
+import { ARKIT_SHAPES, arkitShapePoses, SketchExpressError, solveShape, Z_MODES, type Pose, type ZMode } from '@sketch-express/core';
+import { addKeyMorphTargets, createModelSolver } from '@sketch-express/three/gltf';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { REPO_ROOT } from '../repo-root.ts';
 import { TRANSFER_HINT } from './solve.ts';
+import { loadCaptureCharacter } from '../capture-character.ts';
 
-export const SHAPES_USAGE = `sketch-express shapes --model M.glb --setup S.xml --out shapes.glb [--starters] [P.json ...]
+export const SHAPES_USAGE = `sketch-express shapes --model M.glb --setup S.xml --out shapes.glb [--starters] [--arkit] [P.json ...]
     [--transfer] [--z tangent|normal|none] [--collisions on|off] [--limits on|off] [--json]   (poses as blendshapes)`;
 
 /** Relative to the face size, as `animate`'s. */
@@ -26,8 +27,9 @@ export interface ShapesResult {
 
 /**
  * Poses as blendshapes (the paper's §3: poses saved "for blendshape or keyframe animation"): each
- * pose is solved on the character from rest and baked into a morph target of its skin, named
- * after the pose; the model itself stays at rest. `--starters` adds the bundled starter poses
+ * pose is solved on the character from rest (less what its neutral curves give there:
+ * solveShape) and baked into a morph target of its skin, named after the pose; the model itself
+ * stays at rest. `--starters` adds the bundled starter poses
  * (eleven expressions and six mouth shapes for lip sync, named by id) before the given ones — a
  * ready blendshape set for a game engine, from any rig the setup fits.
  */
@@ -37,6 +39,7 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
     setup: { type: 'string' },
     out: { type: 'string' },
     starters: { type: 'boolean' },
+    arkit: { type: 'boolean' },
     transfer: { type: 'boolean' },
     z: { type: 'string' },
     collisions: { type: 'string' },
@@ -46,13 +49,14 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
   const modelFile = requireOption('shapes', values.model, 'model');
   const setupFile = requireOption('shapes', values.setup, 'setup');
   const out = requireOption('shapes', values.out, 'out');
-  if (!values.starters && positionals.length === 0) throw new UsageError('shapes: give the poses to bake (P.json ...), --starters, or both');
+  if (!values.starters && !values.arkit && positionals.length === 0) throw new UsageError('shapes: give the poses to bake (P.json ...), --starters, --arkit, or several');
   const z = oneOf<ZMode>('shapes', 'z', values.z, Z_MODES) ?? null;
   const collisions = oneOf('shapes', 'collisions', values.collisions, ['on', 'off'] as const);
   const limits = oneOf('shapes', 'limits', values.limits, ['on', 'off'] as const) !== 'off';
 
   const poses: { file: string; pose: Pose }[] = [];
   if (values.starters) poses.push(...(await readStarterPoses(io)));
+  if (values.arkit) poses.push(...(await readArkitPoses(io)));
   for (const file of positionals) {
     const pose = await loadPose(io, file);
     poses.push({ file, pose: { ...pose, name: pose.name || basename(file).replace(/(\.pose)?\.json$/i, '') } });
@@ -63,18 +67,27 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
   if (setup.skinPoints) {
     throw new SketchExpressError(`${modelFile}: this head is posed by its own blendshapes (${setupFile} drives skin points); a pose of it is a mix of those, not a new shape to bake`, { file: modelFile });
   }
+  if (values.arkit) {
+    const skin = model.document.getRoot().listMeshes().find((m) => m.getName() === findSkinMesh(model, setup.skinMesh).name);
+    const names = (skin?.getExtras() as { targetNames?: unknown } | undefined)?.targetNames;
+    const has = Array.isArray(names) ? ARKIT_SHAPES.filter((n) => names.some((m) => typeof m === 'string' && m.toLowerCase() === n.toLowerCase())) : [];
+    if (has.length) {
+      throw new SketchExpressError(`${modelFile}: its skin already has ARKit blendshapes (${has.slice(0, 3).join(', ')}${has.length > 3 ? `, … ${has.length} in all` : ''}); --arkit adds them to a rig that has none`, { file: modelFile });
+    }
+  }
   const solver = createModelSolver(model, setup, { z, collisions: collisions === undefined ? null : collisions === 'on', limits });
   for (const w of solver.warnings) io.stderr(`warning: ${w}\n`);
   const solved = poses.map(({ file, pose }) => {
-    solver.reset();
+    let at: Float64Array;
     try {
-      solver.loadPose(pose, { transfer: !!values.transfer });
+      at = solveShape(solver, pose, (p) => { solver.loadPose(p, { transfer: !!values.transfer }); });
     } catch (e) {
       if (!(e instanceof SketchExpressError)) throw e;
       throw new SketchExpressError(`${file}: ${e.message}${values.transfer ? '' : TRANSFER_HINT}`, { file });
     }
-    solver.solve();
-    return { name: pose.name, posed: posedPositions(solver) };
+    const posed: Record<string, [number, number, number]> = {};
+    solver.jointNames.forEach((n, i) => { posed[n] = [at[3 * i], at[3 * i + 1], at[3 * i + 2]]; });
+    return { name: pose.name, posed };
   });
   const report = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), solved, MOVE_TOLERANCE * solver.faceSize);
   const bytes = await (await createIO()).writeBinary(model.document);
@@ -87,6 +100,17 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
       (still.length ? `; ${still.map((n) => `"${n}"`).join(', ')} move${still.length === 1 ? 's' : ''} no vertex (at rest on this character)` : '') + '\n');
   }
   return 0;
+}
+
+/** The 52 ARKit blendshapes as poses (arkitShapePoses), read on the default character. */
+async function readArkitPoses(io: CliIO): Promise<{ file: string; pose: Pose }[]> {
+  const { modelFile, solver, rig } = await loadCaptureCharacter(io, {});
+  try {
+    return arkitShapePoses(rig, solver).map((pose) => ({ file: `${modelFile} (ARKit ${pose.name})`, pose }));
+  } catch (e) {
+    if (!(e instanceof SketchExpressError)) throw e;
+    throw new SketchExpressError(`${modelFile}: ${e.message}`, { file: modelFile });
+  }
 }
 
 /** The bundled starter poses (assets/poses/index.json), each named by its id. */
