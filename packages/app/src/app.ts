@@ -817,7 +817,7 @@ export class App {
   private arkitPoses(target: Character): Pose[] {
     const own = target.skinMeshes.map((m) => arkitShapeCount(morphsOf(m, target.surfaces.morphs?.get(m)))).reduce((a, b) => Math.max(a, b), 0);
     if (target.blendshapes || own > 0) {
-      throw new SketchExpressError(`${target.entry.name} already has ARKit blendshapes (${own || 'posed by them'}); + ARKit shapes adds them to a rig that has none`);
+      throw new SketchExpressError(`${target.entry.name} already has ARKit blendshapes (${own || 'posed by them'}); + ARKit 52 adds them to a rig that has none`);
     }
     const on = this.captureCharacter('no character here has the ARKit blendshapes to read them from');
     try {

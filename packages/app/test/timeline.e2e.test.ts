@@ -136,6 +136,9 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await expect(page.getByRole('button', { name, exact: true }).count(), name).resolves.toBe(1);
     }
     expect(await page.getByRole('slider', { name: /Playhead/ }).count()).toBe(1);
+    // the bar is one row (a wrapped bar shrinks the views above it): Play and Export on one line
+    const [play, exp] = [(await box('#tl-play'))!, (await box('#tl-export'))!];
+    expect(Math.abs(play.y - exp.y), 'the timeline bar on one row').toBeLessThan(4);
     expect(errors).toEqual([]);
   });
 
@@ -423,7 +426,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     }
   });
 
-  it.skipIf(!!source?.dev)('+ library shapes and + starter shapes: one blendshape per pose, named after it, the same targets the CLI\'s `shapes` bakes', async () => {
+  it.skipIf(!!source?.dev)('+ my poses and + starters: one blendshape per pose, named after it, the same targets the CLI\'s `shapes` bakes', async () => {
     const { context, p, papi, errors: perrors } = await fresh();
     try {
       const lip = (await papi<CanvasInfo[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
@@ -473,7 +476,7 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     }
   });
 
-  it.skipIf(!!source?.dev || !existsSync(ROCKETBOX))('+ ARKit shapes on an imported bone rig: the 52 face-tracking shapes, the same targets as `shapes --arkit`; refused on a character that has them', async () => {
+  it.skipIf(!!source?.dev || !existsSync(ROCKETBOX))('+ ARKit 52 on an imported bone rig: the 52 face-tracking shapes, the same targets as `shapes --arkit`; refused on a character that has them', async () => {
     const { context, p, papi, errors: perrors } = await fresh();
     try {
       await expect(papi('exportGlb', { blendshapes: 'arkitShapes' })).rejects.toThrow(/Ava already has ARKit blendshapes \(52\)/);

@@ -720,9 +720,10 @@ export class Timeline {
     blend.setAttribute('aria-label', 'What Export writes: the GLB with or without blendshapes, or ARKit weights');
     blend.append(
       new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'),
-      new Option('+ library shapes', 'library'), new Option('+ starter shapes', 'starters'), new Option('+ ARKit shapes', 'arkitShapes'), new Option('ARKit CSV', 'arkit'),
+      // (short labels: the timeline bar stays one row at 1280 px; the title says what each is)
+      new Option('+ my poses', 'library'), new Option('+ starters', 'starters'), new Option('+ ARKit 52', 'arkitShapes'), new Option('ARKit CSV', 'arkit'),
     );
-    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: the current pose, one per key, one per pose of your library, one per starter pose (17 expressions and mouth shapes), or the 52 ARKit face-tracking shapes for a rig that has none — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
+    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: + pose shape: the current pose; + key shapes: one per key; + my poses: one per pose of your library; + starters: one per starter pose (17 expressions and mouth shapes); + ARKit 52: the 52 ARKit face-tracking shapes, for a rig that has none — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
     blend.addEventListener('change', () => {
       this.arkit = blend.value === 'arkit';
       if (!this.arkit) this.blendshapes = blend.value as BlendshapeChoice;

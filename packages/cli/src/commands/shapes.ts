@@ -29,9 +29,10 @@ export interface ShapesResult {
  * Poses as blendshapes (the paper's §3: poses saved "for blendshape or keyframe animation"): each
  * pose is solved on the character from rest (less what its neutral curves give there:
  * solveShape) and baked into a morph target of its skin, named after the pose; the model itself
- * stays at rest. `--starters` adds the bundled starter poses
- * (eleven expressions and six mouth shapes for lip sync, named by id) before the given ones — a
- * ready blendshape set for a game engine, from any rig the setup fits.
+ * stays at rest. `--starters` adds the bundled starter poses (eleven expressions and six mouth
+ * shapes for lip sync, named by id) and `--arkit` the 52 ARKit face-tracking shapes
+ * (arkitShapePoses) before the given ones — a ready blendshape set for a game engine, from any rig
+ * the setup fits.
  */
 export async function shapesCommand(argv: string[], io: CliIO): Promise<number> {
   const { values, positionals } = parseCommandArgs('shapes', argv, {

@@ -6,7 +6,7 @@ import { ARKIT_SHAPES, type FaceCapture } from './face-capture.ts';
 
 /**
  * The 52 ARKit blendshapes as poses, named after them (beyond the paper: a bone rig gets the
- * face-tracking standard's shapes — `sketch-express shapes --arkit`, the app's *+ ARKit shapes*):
+ * face-tracking standard's shapes — `sketch-express shapes --arkit`, the app's *+ ARKit 52*):
  * each read as curves on a character that has them as morph targets (`rig`), through
  * captureToAnimation of a capture holding one shape at weight 1 per second. The eyeLook shapes are
  * where the eyes look: their poses carry a gaze and leave the canvases at their neutral curves.
