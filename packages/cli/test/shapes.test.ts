@@ -125,6 +125,28 @@ describe.skipIf(!HAVE)('shapes: poses as blendshapes', () => {
     expect(existsSync(join(dir, 'twice.glb'))).toBe(false);
   });
 
+  it('--out-dir: sketch once, use many — the starter set and a pose file (--pose) on the whole cast; a bad model is reported, the others written', async () => {
+    const cast = (JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { model: string }[]).map((c) => join(REPO_ROOT, c.model));
+    writeFileSync(join(dir, 'broken.glb'), 'not a glb');
+    const r = await runCli(['shapes', '--setup', SETUP, '--starters', '--pose', 'mine.json', '--out-dir', 'cast', ...cast, 'broken.glb', '--json'], dir);
+    expect(r.code).toBe(1);
+    const { results } = JSON.parse(r.stdout) as { results: ({ model: string; out: string; morphTargets: string[] } | { model: string; error: string })[] };
+    expect(results).toHaveLength(cast.length + 1);
+    for (const [i, file] of cast.entries()) {
+      const ok = results[i] as { out: string; morphTargets: string[] };
+      expect(ok.morphTargets).toEqual([...STARTERS.map((p) => p.id), 'mine']);
+      expect(ok.out).toBe(join('cast', file.split('/').pop()!));
+      expect((await validateBytes(new Uint8Array(readFileSync(join(dir, ok.out))), { maxIssues: 5 })).issues.numErrors).toBe(0);
+    }
+    expect((results.at(-1) as { error: string }).error).toMatch(/^broken\.glb: /);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(existsSync(join(dir, 'cast', 'broken.glb'))).toBe(false);
+    // usage: models go after the flags, poses with --pose
+    const mixed = await runCli(['shapes', '--model', AVA, '--setup', SETUP, '--starters', '--out-dir', 'cast'], dir);
+    expect(mixed.code).toBe(2);
+    expect(mixed.stderr).toMatch(/^error: shapes: with --out-dir give the models as A\.glb B\.glb \.\.\. and the poses with --pose P\.json/);
+  });
+
   it('usage and bad input: nothing to bake exits 2; a broken pose file exits 1 naming it, no output', async () => {
     const none = await runCli(['shapes', '--model', AVA, '--setup', SETUP, '--out', 'x.glb'], dir);
     expect(none.code).toBe(2);

@@ -1,4 +1,4 @@
-import { basename, extname, join } from 'node:path';
+import { basename, extname } from 'node:path';
 import {
   parseAnimation,
   sampleAnimation,
@@ -16,6 +16,7 @@ import { loadModel, loadSetup } from '../load.ts';
 import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { TRANSFER_HINT } from './solve.ts';
+import { overModels } from '../over-models.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
     [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--limits on|off] [--transfer] [--json]
@@ -109,21 +110,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
   }
   // Many models: like retarget, one bad model is reported and the others are still written.
   const setup = await loadSetup(io, setupFile);
-  const results: (AnimateResult | { model: string; error: string })[] = [];
-  for (const file of models) {
-    const out = join(values['out-dir']!, basename(file, extname(file)) + '.glb');
-    try {
-      const r = await animateOne(io, file, out, setup, options);
-      results.push(r);
-      if (!values.json) io.stdout(summary(r));
-    } catch (e) {
-      if (!(e instanceof SketchExpressError)) throw e;
-      results.push({ model: file, error: e.message });
-      io.stderr(`error: ${e.message}\n`);
-    }
-  }
-  if (values.json) io.stdout(JSON.stringify({ results }) + '\n');
-  return results.some((r) => 'error' in r) ? 1 : 0;
+  return overModels(io, models, values['out-dir']!, values.json, (file, out) => animateOne(io, file, out, setup, options), summary);
 }
 
 async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Setup | null, o: AnimateOptions): Promise<AnimateResult> {

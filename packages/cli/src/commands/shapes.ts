@@ -1,5 +1,5 @@
 import { basename, join } from 'node:path';
-import { ARKIT_SHAPES, arkitShapePoses, SketchExpressError, solveShape, Z_MODES, type Pose, type ZMode } from '@sketch-express/core';
+import { ARKIT_SHAPES, arkitShapePoses, SketchExpressError, solveShape, Z_MODES, type Pose, type Setup, type SolverOptions, type ZMode } from '@sketch-express/core';
 import { addKeyMorphTargets, createModelSolver } from '@sketch-express/three/gltf';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
@@ -7,10 +7,12 @@ import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { REPO_ROOT } from '../repo-root.ts';
 import { TRANSFER_HINT } from './solve.ts';
+import { overModels } from '../over-models.ts';
 import { loadCaptureCharacter } from '../capture-character.ts';
 
 export const SHAPES_USAGE = `sketch-express shapes --model M.glb --setup S.xml --out shapes.glb [--starters] [--arkit] [P.json ...]
-    [--transfer] [--z tangent|normal|none] [--collisions on|off] [--limits on|off] [--json]   (poses as blendshapes)`;
+    [--transfer] [--z tangent|normal|none] [--collisions on|off] [--limits on|off] [--json]   (poses as blendshapes)
+    or --out-dir D [--pose P.json ...] [...] A.glb B.glb ...   (the same shapes on many models)`;
 
 /** Relative to the face size, as `animate`'s. */
 const MOVE_TOLERANCE = 1e-6;
@@ -39,6 +41,8 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
     model: { type: 'string' },
     setup: { type: 'string' },
     out: { type: 'string' },
+    'out-dir': { type: 'string' },
+    pose: { type: 'string', multiple: true },
     starters: { type: 'boolean' },
     arkit: { type: 'boolean' },
     transfer: { type: 'boolean' },
@@ -47,10 +51,15 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
     limits: { type: 'string' },
     json: { type: 'boolean' },
   }, true);
-  const modelFile = requireOption('shapes', values.model, 'model');
   const setupFile = requireOption('shapes', values.setup, 'setup');
-  const out = requireOption('shapes', values.out, 'out');
-  if (!values.starters && !values.arkit && positionals.length === 0) throw new UsageError('shapes: give the poses to bake (P.json ...), --starters, --arkit, or several');
+  if (!values.out === !values['out-dir']) throw new UsageError('shapes: give exactly one of --out (one model) or --out-dir (many models)');
+  // One model: --model, the poses as positionals. Many: the models as positionals, the poses with --pose.
+  const many = values['out-dir'] !== undefined;
+  if (!many && !values.model) throw new UsageError('shapes: missing --model');
+  if (many && values.model) throw new UsageError('shapes: with --out-dir give the models as A.glb B.glb ... and the poses with --pose P.json');
+  if (many && positionals.length === 0) throw new UsageError('shapes: give at least one model (A.glb B.glb ...)');
+  const poseFiles = many ? (values.pose ?? []) : [...(values.pose ?? []), ...positionals];
+  if (!values.starters && !values.arkit && poseFiles.length === 0) throw new UsageError('shapes: give the poses to bake (P.json ...), --starters, --arkit, or several');
   const z = oneOf<ZMode>('shapes', 'z', values.z, Z_MODES) ?? null;
   const collisions = oneOf('shapes', 'collisions', values.collisions, ['on', 'off'] as const);
   const limits = oneOf('shapes', 'limits', values.limits, ['on', 'off'] as const) !== 'off';
@@ -58,17 +67,39 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
   const poses: { file: string; pose: Pose }[] = [];
   if (values.starters) poses.push(...(await readStarterPoses(io)));
   if (values.arkit) poses.push(...(await readArkitPoses(io)));
-  for (const file of positionals) {
+  for (const file of poseFiles) {
     const pose = await loadPose(io, file);
     poses.push({ file, pose: { ...pose, name: pose.name || basename(file).replace(/(\.pose)?\.json$/i, '') } });
   }
+  const o: ShapesOptions = { setupFile, poses, arkit: !!values.arkit, transfer: !!values.transfer, solverOptions: { z, collisions: collisions === undefined ? null : collisions === 'on', limits } };
 
-  const model = await loadModel(io, modelFile);
-  const setup = await loadSetup(io, setupFile, model);
-  if (setup.skinPoints) {
-    throw new SketchExpressError(`${modelFile}: this head is posed by its own blendshapes (${setupFile} drives skin points); a pose of it is a mix of those, not a new shape to bake`, { file: modelFile });
+  if (!many) {
+    const r = await shapesOne(io, values.model!, values.out!, null, o);
+    io.stdout(values.json ? JSON.stringify(r) + '\n' : summary(r));
+    return 0;
   }
-  if (values.arkit) {
+  // Many models (sketch once, use many): one bad model is reported and the others are still written.
+  const setup = await loadSetup(io, setupFile);
+  return overModels(io, positionals, values['out-dir']!, values.json, (file, out) => shapesOne(io, file, out, setup, o), summary);
+}
+
+interface ShapesOptions {
+  setupFile: string;
+  poses: { file: string; pose: Pose }[];
+  arkit: boolean;
+  transfer: boolean;
+  solverOptions: Partial<SolverOptions>;
+}
+
+/** One model: its copy at rest with the poses as morph targets, written to `out`. */
+async function shapesOne(io: CliIO, modelFile: string, out: string, sharedSetup: Setup | null, o: ShapesOptions): Promise<ShapesResult> {
+  const model = await loadModel(io, modelFile);
+  // One model: check the setup against it for line numbers (like solve); many: name the model.
+  const setup = sharedSetup ?? (await loadSetup(io, o.setupFile, model));
+  if (setup.skinPoints) {
+    throw new SketchExpressError(`${modelFile}: this head is posed by its own blendshapes (${o.setupFile} drives skin points); a pose of it is a mix of those, not a new shape to bake`, { file: modelFile });
+  }
+  if (o.arkit) {
     const skin = model.document.getRoot().listMeshes().find((m) => m.getName() === findSkinMesh(model, setup.skinMesh).name);
     const names = (skin?.getExtras() as { targetNames?: unknown } | undefined)?.targetNames;
     const has = Array.isArray(names) ? ARKIT_SHAPES.filter((n) => names.some((m) => typeof m === 'string' && m.toLowerCase() === n.toLowerCase())) : [];
@@ -76,15 +107,21 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
       throw new SketchExpressError(`${modelFile}: its skin already has ARKit blendshapes (${has.slice(0, 3).join(', ')}${has.length > 3 ? `, … ${has.length} in all` : ''}); --arkit adds them to a rig that has none`, { file: modelFile });
     }
   }
-  const solver = createModelSolver(model, setup, { z, collisions: collisions === undefined ? null : collisions === 'on', limits });
-  for (const w of solver.warnings) io.stderr(`warning: ${w}\n`);
-  const solved = poses.map(({ file, pose }) => {
+  let solver;
+  try {
+    solver = createModelSolver(model, setup, o.solverOptions);
+  } catch (e) {
+    if (!(e instanceof SketchExpressError) || !sharedSetup) throw e;
+    throw new SketchExpressError(`${modelFile}: ${e.message}`, { file: modelFile });
+  }
+  for (const w of solver.warnings) io.stderr(`warning: ${modelFile}: ${w}\n`);
+  const solved = o.poses.map(({ file, pose }) => {
     let at: Float64Array;
     try {
-      at = solveShape(solver, pose, (p) => { solver.loadPose(p, { transfer: !!values.transfer }); });
+      at = solveShape(solver, pose, (p) => { solver.loadPose(p, { transfer: o.transfer }); });
     } catch (e) {
       if (!(e instanceof SketchExpressError)) throw e;
-      throw new SketchExpressError(`${file}: ${e.message}${values.transfer ? '' : TRANSFER_HINT}`, { file });
+      throw new SketchExpressError(`${file}: ${e.message}${o.transfer ? '' : TRANSFER_HINT}`, { file });
     }
     const posed: Record<string, [number, number, number]> = {};
     solver.jointNames.forEach((n, i) => { posed[n] = [at[3 * i], at[3 * i + 1], at[3 * i + 2]]; });
@@ -93,14 +130,13 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
   const report = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), solved, MOVE_TOLERANCE * solver.faceSize);
   const bytes = await (await createIO()).writeBinary(model.document);
   await writeAtomic(io, out, bytes);
-  const r: ShapesResult = { model: modelFile, out, morphTargets: report.names, movedVertices: report.movedVertices, bytes: bytes.byteLength };
-  if (values.json) io.stdout(JSON.stringify(r) + '\n');
-  else {
-    const still = report.names.filter((_, i) => report.movedVertices[i] === 0);
-    io.stdout(`${modelFile} → ${out}: ${report.names.length} morph targets (${report.names.map((n) => `"${n}"`).join(', ')}) on the skin, the model at rest` +
-      (still.length ? `; ${still.map((n) => `"${n}"`).join(', ')} move${still.length === 1 ? 's' : ''} no vertex (at rest on this character)` : '') + '\n');
-  }
-  return 0;
+  return { model: modelFile, out, morphTargets: report.names, movedVertices: report.movedVertices, bytes: bytes.byteLength };
+}
+
+function summary(r: ShapesResult): string {
+  const still = r.morphTargets.filter((_, i) => r.movedVertices[i] === 0);
+  return `${r.model} → ${r.out}: ${r.morphTargets.length} morph targets (${r.morphTargets.map((n) => `"${n}"`).join(', ')}) on the skin, the model at rest` +
+    (still.length ? `; ${still.map((n) => `"${n}"`).join(', ')} move${still.length === 1 ? 's' : ''} no vertex (at rest on this character)` : '') + '\n';
 }
 
 /** The 52 ARKit blendshapes as poses (arkitShapePoses), read on the default character. */

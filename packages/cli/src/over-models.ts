@@ -1,0 +1,33 @@
+import { basename, extname, join } from 'node:path';
+import { SketchExpressError } from '@sketch-express/core';
+import type { CliIO } from './io.ts';
+
+/**
+ * The `--out-dir` half of a command over many models (sketch once, use many): `one` writes each
+ * model to `outDir/<model>.glb`; a model that fails with bad input is reported on stderr and the
+ * others are still written. Prints each summary (or, with `json`, one `{"results": [...]}` with
+ * failed models as `{"model", "error"}`); returns the exit code, 1 if any failed.
+ */
+export async function overModels<R>(
+  io: CliIO,
+  files: readonly string[],
+  outDir: string,
+  json: boolean | undefined,
+  one: (file: string, out: string) => Promise<R>,
+  summary: (r: R) => string,
+): Promise<number> {
+  const results: (R | { model: string; error: string })[] = [];
+  for (const file of files) {
+    try {
+      const r = await one(file, join(outDir, basename(file, extname(file)) + '.glb'));
+      results.push(r);
+      if (!json) io.stdout(summary(r));
+    } catch (e) {
+      if (!(e instanceof SketchExpressError)) throw e;
+      results.push({ model: file, error: e.message });
+      io.stderr(`error: ${e.message}\n`);
+    }
+  }
+  if (json) io.stdout(JSON.stringify({ results }) + '\n');
+  return results.some((r) => typeof r === 'object' && r !== null && 'error' in r) ? 1 : 0;
+}
