@@ -577,12 +577,16 @@ export class App {
 
   /**
    * A canvas's edit points (doc: normalised, laid out for the main setup) for character `ch`,
-   * canvas px. Another rig's canvas of another joint count gets the drawing transferred by the
-   * neutral curves (transferEditPoints): the main's neutral and ch's own, at their current d.
+   * canvas px. The same joints (the same rig) take them as they are, the paper's retargeting;
+   * another rig's canvas gets the drawing transferred by the neutral curves (transferEditPoints):
+   * the main's neutral and ch's own, at their current d — also at the same joint count, where the
+   * joints can sit elsewhere in the window (Rocketbox's cheek and Ava's: their neutral curves are
+   * 5–9 mm apart), so a stroke at one rig's rest leaves the other at rest too.
    */
   private editPointsFor(ch: Character, c: Canvas, n: ArrayLike<number>): Float64Array | null {
-    if (n.length === 2 * c.jointNames.length) return denormalise(n, c);
     const m = ch === this.main ? undefined : this.canvas(this.main, c.id);
+    const sameJoints = !m || (m.jointNames.length === c.jointNames.length && m.jointNames.every((j, i) => j === c.jointNames[i]));
+    if (n.length === 2 * c.jointNames.length && sameJoints) return denormalise(n, c);
     if (!m || n.length !== 2 * m.jointNames.length) return null; // another setup's stroke: at rest here
     const source = normalise(this.main.solver.neutralEditPoints(m.id), m);
     return denormalise(transferEditPoints(n, source, normalise(ch.solver.neutralEditPoints(c.id), c)), c);

@@ -239,6 +239,26 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       await expect.poll(async () => (await starterSrcs()).filter((src) => src.startsWith('data:image/jpeg')).length, { timeout: 20_000 }).toBe((await starterSrcs()).length);
       expect(new Set(await starterSrcs()).size).toBe((await starterSrcs()).length);
       expect(await api<PoseJson>('getPose')).toEqual(before);
+      if (character === 'Male_Adult_08') {
+        // Same joint count, another rig: Rocketbox's cheek (RCheek, RCaninus) and Ava's (cheek.B.R,
+        // cheek.T.R) sit differently in their windows. A stroke on this rig's neutral cheek curve
+        // leaves Ava's cheek at rest too (the neutral curves carry it), not 5–9 mm off.
+        const cheek = list.find((c) => c.id === 'cheekR')!;
+        await drawStroke(cheek, (u) => [0.1 + 0.8 * u, 0.5]);
+        const drawn = (await api<PoseJson>('getPose')).canvases.cheekR as PoseJson['canvases'][string] & { neutral: [number, number][] };
+        await api('loadPose', { format: 'sketch-express-pose', version: 1, name: 'cheek at rest', canvases: { cheekR: { ...drawn, editPoints: drawn.neutral } } });
+        const avaCheek = ['cheek.B.R', 'cheek.T.R'];
+        expect(moved(await api<Joints>('getJointPositions'), rest, cheek.jointNames)).toBeLessThan(1e-4);
+        expect(moved(await api<Joints>('getJointPositions', 'Ava'), avaRest, avaCheek)).toBeLessThan(2e-4);
+        // ... and a stroke lifting this rig's cheek lifts Ava's
+        await drawStroke(cheek, (u) => [0.1 + 0.8 * u, 0.15]);
+        const ava = await api<Joints>('getJointPositions', 'Ava');
+        for (const j of avaCheek) expect(ava[j][1] - avaRest[j][1], j).toBeGreaterThan(1e-3);
+        await api('undo');
+        await api('undo');
+        await api('undo');
+        expect(await api<PoseJson>('getPose')).toEqual(before);
+      }
       expect(errors).toEqual([]);
     });
   }
