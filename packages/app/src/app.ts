@@ -868,7 +868,7 @@ export class App {
       const nn = normalise(this.main.solver.neutralEditPoints(c.id, d), c);
       const neutral: [number, number][] = [];
       for (let i = 0; i < nn.length; i += 2) neutral.push([nn[i], nn[i + 1]]);
-      canvases[c.id] = { editPoints, d, setupD: [c.dx, c.dy], z: s.z, neutral };
+      canvases[c.id] = { editPoints, d, setupD: [c.dx, c.dy], z: s.z, neutral, joints: [...c.jointNames] };
     }
     const gaze = this.currentGaze();
     return { format: 'sketch-express-pose', version: 1, name, canvases, ...(gaze ? { gaze: [gaze[0], gaze[1]] as Gaze } : {}) };

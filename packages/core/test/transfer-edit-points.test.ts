@@ -125,6 +125,22 @@ describe('transferPose', () => {
     expect(transferPose({ ...only, canvases: {} }, target2).pose.canvases).toEqual({});
   });
 
+  it('the same count on other joints (another rig) goes by the neutral curves; the same joints, or none named, as is', () => {
+    const jaw = (joints?: string[]) => ({ ...cp([[0.5, 0.9]], [[0.5, 0.5]]), ...(joints ? { joints } : {}) });
+    const fit = (joints?: string[]) => transferPose({ format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { jaw: jaw(joints) } }, target);
+    // another rig's jaw: its displacement from its neutral (0.5, 0.5) onto this rig's (0.5, 0.4)
+    const other = fit(['chin']);
+    expect(other.transferred).toEqual(['jaw']);
+    expect(other.pose.canvases.jaw.editPoints[0][0]).toBeCloseTo(0.5, 15);
+    expect(other.pose.canvases.jaw.editPoints[0][1]).toBeCloseTo(0.8, 15);
+    for (const same of [fit(['j']), fit()]) {
+      expect(same.transferred).toEqual([]);
+      expect(same.pose.canvases.jaw.editPoints).toEqual([[0.5, 0.9]]);
+    }
+    // the result names this rig's joints
+    expect(other.pose.canvases.jaw.joints).toEqual(['j']);
+  });
+
   it('names the canvas when another count has no neutral curve', () => {
     const pose = { format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { upperLip: cp([[0, 0], [1, 0]]) } };
     expect(() => transferPose(pose, target)).toThrow(/pose canvas "upperLip" has 2 edit points for 3 joints here and no neutral curve/);
@@ -141,5 +157,13 @@ describe('parsePose: neutral', () => {
       .toThrow(/p\.json: canvases\.jaw\.neutral must be an array of 2 \[u, v\] \(one per edit point\), got 1/);
     expect(() => parsePose({ ...base, canvases: { jaw: { ...base.canvases.jaw, neutral: [[0.5, 'x'], [0.6, 0.4]] } } }, 'p.json'))
       .toThrow(/canvases\.jaw\.neutral\[0\] is \[0\.5,"x"\]/);
+  });
+
+  it('reads the joint names, one per edit point, and rejects any other', () => {
+    expect(parsePose({ ...base, canvases: { jaw: { ...base.canvases.jaw, joints: ['chin.R', 'chin.L'] } } }).canvases.jaw.joints).toEqual(['chin.R', 'chin.L']);
+    expect(parsePose(base).canvases.jaw.joints).toBeUndefined();
+    for (const joints of [['chin.R'], ['chin.R', ''], 'chin', ['chin.R', 3]]) {
+      expect(() => parsePose({ ...base, canvases: { jaw: { ...base.canvases.jaw, joints } } }, 'p.json')).toThrow(/p\.json: canvases\.jaw\.joints must be an array of 2 joint names \(one per edit point\)/);
+    }
   });
 });

@@ -104,6 +104,8 @@ export function samplePose(keys: readonly Keyframe[], timeSec: number, interpola
       for (let i = 0; i < n; i++) neutral.push([out[2 * n + 2 + 2 * i], out[2 * n + 3 + 2 * i]]);
       canvases[id].neutral = neutral;
     }
+    // the joints, when both keys name the same ones (the rig they were drawn on)
+    if (c1.joints && c2.joints && c1.joints.length === n && c1.joints.every((j, i) => j === c2.joints![i])) canvases[id].joints = [...c1.joints];
   }
   const pose: Pose = { format: POSE_FORMAT, version: 1, name: '', canvases };
   // Gaze blends like the curves (a key without one looks straight ahead), when any key has one.
@@ -151,5 +153,6 @@ function clone(c: CanvasPose): CanvasPose {
   const out: CanvasPose = { editPoints: c.editPoints.map(([u, v]) => [u, v] as [number, number]), d: [c.d[0], c.d[1]], z: c.z };
   if (c.setupD) out.setupD = [c.setupD[0], c.setupD[1]];
   if (c.neutral) out.neutral = c.neutral.map(([u, v]) => [u, v] as [number, number]);
+  if (c.joints) out.joints = [...c.joints];
   return out;
 }

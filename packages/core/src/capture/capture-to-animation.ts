@@ -177,7 +177,7 @@ export function captureToAnimation(
   }
 
   // Per moving canvas: the d that keeps every key's edit points on the canvas.
-  interface Plan { id: string; joints: number[]; window: ReturnType<typeof computeDeformationWindow>; d: [number, number]; setupD: [number, number]; z: CanvasPose['z']; neutral: [number, number][] }
+  interface Plan { id: string; joints: number[]; names: string[]; window: ReturnType<typeof computeDeformationWindow>; d: [number, number]; setupD: [number, number]; z: CanvasPose['z']; neutral: [number, number][] }
   const plans: Plan[] = [];
   const widened: Record<string, [number, number]> = {};
   for (const c of solver.setup.canvases) {
@@ -199,7 +199,7 @@ export function captureToAnimation(
     if (d[0] > opts.dx || d[1] > opts.dy) widened[c.id] = d;
     const nPx = solver.neutralEditPoints(c.id, d);
     const neutral: [number, number][] = joints.map((_, i) => [round(nPx[2 * i] / c.width), round(nPx[2 * i + 1] / c.height)]);
-    plans.push({ id: c.id, joints, window: computeDeformationWindow(restXY, d[0], d[1]), d, setupD: [c.dx, c.dy], z: opts.z, neutral });
+    plans.push({ id: c.id, joints, names: [...c.jointNames], window: computeDeformationWindow(restXY, d[0], d[1]), d, setupD: [c.dx, c.dy], z: opts.z, neutral });
   }
 
   const keys: Keyframe[] = [];
@@ -216,7 +216,7 @@ export function captureToAnimation(
         mapFromWindow(pair, 1, 1, p.window, uv);
         return [round(uv[0]), round(uv[1])];
       });
-      canvases[p.id] = { editPoints, d: p.d, setupD: p.setupD, z: p.z, neutral: p.neutral };
+      canvases[p.id] = { editPoints, d: p.d, setupD: p.setupD, z: p.z, neutral: p.neutral, joints: p.names };
     }
     return { format: POSE_FORMAT, version: 1, name: '', canvases };
   };

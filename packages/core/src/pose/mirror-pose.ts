@@ -47,6 +47,7 @@ export function mirrorPose(
       ...(cp.setupD ? { setupD: [cp.setupD[0], cp.setupD[1]] as [number, number] } : {}),
       z: cp.z,
       ...(cp.neutral ? { neutral: flip(cp.neutral) } : {}),
+      ...(cp.joints ? { joints: [...twin.jointNames] } : {}),
     };
   }
   const out: Pose = { format: POSE_FORMAT, version: 1, name: pose.name, canvases };

@@ -32,6 +32,10 @@ export function parsePose(input: string | unknown, fileName?: string): Pose {
       }
       neutral = points('neutral', c.neutral as unknown[]);
     }
+    const joints = c.joints;
+    if (joints !== undefined && (!Array.isArray(joints) || joints.length !== editPoints.length || !joints.every((j) => typeof j === 'string' && j.length > 0))) {
+      fail(`${at}.joints must be an array of ${editPoints.length} joint names (one per edit point), got ${JSON.stringify(joints).slice(0, 120)}`);
+    }
     const d = c.d;
     if (!Array.isArray(d) || d.length !== 2 || !d.every((v) => typeof v === 'number' && Number.isFinite(v) && v >= 0)) {
       fail(`${at}.d is ${JSON.stringify(d)}, expected [dx, dy] with non-negative numbers`);
@@ -48,6 +52,7 @@ export function parsePose(input: string | unknown, fileName?: string): Pose {
       ...(setupD ? { setupD: [(setupD as number[])[0], (setupD as number[])[1]] as [number, number] } : {}),
       z,
       ...(neutral ? { neutral } : {}),
+      ...(joints ? { joints: [...(joints as string[])] } : {}),
     };
   }
   const pose: Pose = { format: POSE_FORMAT, version: 1, name: typeof data.name === 'string' ? data.name : '', canvases };

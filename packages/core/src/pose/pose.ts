@@ -23,6 +23,13 @@ export interface CanvasPose {
    * joint count (transferEditPoints). Optional; same-rig retargeting does not need it.
    */
   neutral?: [number, number][];
+  /**
+   * The joints the edit points drove, in order, on the rig the pose was made on. Optional; with it
+   * a transfer knows another rig even at the same joint count (its joints sit elsewhere in the
+   * window) and carries the canvas by its neutral curve; without it a same-count canvas keeps its
+   * edit points.
+   */
+  joints?: string[];
 }
 
 export interface Pose {

@@ -19,9 +19,10 @@ export interface PoseTransferReport {
 
 /**
  * A pose made on one rig, fitted to another rig's setup by canvas id (transfer across rigs,
- * beyond the paper): canvases the target lacks are dropped; a canvas with the target's joint
- * count keeps its edit points (the paper's retargeting); one with another count is carried by
- * its neutral curve (transferEditPoints, which needs the pose's `neutral`). z carries over and
+ * beyond the paper): canvases the target lacks are dropped; a canvas with the target's joints
+ * keeps its edit points (the paper's retargeting) — as does one of the same count whose pose does
+ * not name its joints; one with another count, or naming other joints, is carried by its neutral
+ * curve (transferEditPoints, which needs the pose's `neutral`). z carries over and
  * d keeps its proportion to the setup's d (poseD); the result is in the target's terms (its d,
  * setupD and `neutral` curves). Throws, naming the canvas, when a canvas of
  * another count has no neutral curve, and when no canvas of the pose is in the target's setup.
@@ -41,7 +42,9 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
     const neutral: [number, number][] = [];
     for (let i = 0; i < k; i++) neutral.push([neutralPx[2 * i] / c.width, neutralPx[2 * i + 1] / c.height]);
     let editPoints = cp.editPoints.map(([u, v]) => [u, v] as [number, number]);
-    if (editPoints.length !== k) {
+    // Another rig's joints, even as many, sit elsewhere in the window: carried by the neutral curves.
+    const otherJoints = !!cp.joints && cp.neutral?.length === cp.editPoints.length && (cp.joints.length !== k || cp.joints.some((j, i) => j !== c.jointNames[i]));
+    if (editPoints.length !== k || otherJoints) {
       if (!cp.neutral || cp.neutral.length !== cp.editPoints.length) {
         throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points for ${k} joints here and no neutral curve to transfer it by (poses saved by this version carry one)`);
       }
@@ -49,7 +52,7 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
       editPoints = neutral.map((_, i) => [out[2 * i], out[2 * i + 1]] as [number, number]);
       report.transferred.push(id);
     }
-    canvases[id] = { editPoints, d, setupD: [c.dx, c.dy], z: cp.z, neutral };
+    canvases[id] = { editPoints, d, setupD: [c.dx, c.dy], z: cp.z, neutral, joints: [...c.jointNames] };
   }
   if (report.skipped.length > 0 && report.skipped.length === Object.keys(pose.canvases).length) {
     throw new SketchExpressError(`none of the pose's canvases (${report.skipped.map((c) => `"${c}"`).join(', ')}) is in setup "${target.setup.name}"`);

@@ -547,7 +547,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         const neutral = solver.neutralEditPoints(id);
         const nrm: [number, number][] = [];
         for (let i = 0; i < st.joints.length; i++) nrm.push([neutral[2 * i] / st.canvas.width, neutral[2 * i + 1] / st.canvas.height]);
-        canvases[id] = { editPoints: eps, d: [st.options.dx, st.options.dy], setupD: [st.canvas.dx, st.canvas.dy], z: st.options.z, neutral: nrm };
+        canvases[id] = { editPoints: eps, d: [st.options.dx, st.options.dy], setupD: [st.canvas.dx, st.canvas.dy], z: st.options.z, neutral: nrm, joints: [...st.canvas.jointNames] };
       }
       return { format: POSE_FORMAT, version: 1, name, canvases };
     },
