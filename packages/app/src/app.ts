@@ -825,6 +825,7 @@ export class App {
     }
     const on = this.captureCharacter('no character here has the ARKit blendshapes to read them from');
     try {
+      on.solver.reset(); // at the setup's d and z, as `shapes --arkit` reads them, whatever the sliders say
       return arkitShapePoses(characterCaptureRig(on), on.solver);
     } finally {
       this.sync(on); // reading them solved on it and left it at rest
@@ -1507,7 +1508,7 @@ export class App {
     if (!shown || this.live.size || shown.doc !== this.docKey()) return null;
     if (!shown.poses.has(ch.entry.name)) {
       let pose: Pose | null = null;
-      const sameRig = ch.setup.canvases.every((c) => { const m = this.canvas(this.main, c.id); return !m || m.jointNames.length === c.jointNames.length; });
+      const sameRig = ch.setup.canvases.every((c) => { const m = this.canvas(this.main, c.id); return !m || (m.jointNames.length === c.jointNames.length && m.jointNames.every((j, i) => j === c.jointNames[i])); });
       if (sameRig) {
         try { pose = shown.sampleFor(this.neutralOfCharacter(ch)); } catch { pose = null; /* keys that do not fit this character: the doc's strokes */ }
       }
@@ -1568,7 +1569,7 @@ export class App {
           // The pose library's or the starter poses as morph targets: each fitted to this rig as
           // applying it would, and solved alone (a mouth shape: the lips and jaw only).
           let shapes: ShapePose[] | undefined;
-          if (blendshapes === 'library' || blendshapes === 'starters' || blendshapes === 'arkitShapes') {
+          if ((blendshapes === 'library' || blendshapes === 'starters' || blendshapes === 'arkitShapes') && !ch.setup.skinPoints) { // (a blendshape head: refused by the export)
             const named = blendshapes === 'library'
               ? this.library.map((e) => ({ ...e.pose, name: e.name }))
               : blendshapes === 'starters' ? this.starterPoses.poses.map((p) => ({ ...p.pose, name: p.id })) : this.arkitPoses(ch);

@@ -32,6 +32,14 @@ describe('mirrorPose', () => {
     expect(Object.keys(mirrorPose(m, SETUP).pose.canvases)).toEqual(['lidR']);
   });
 
+  it('the joints a canvas names: this rig\'s become the twin\'s; another rig\'s stay that rig\'s, mirrored, in the flipped order', () => {
+    const here = mirrorPose(pose({ lidR: { ...cp([[0, 0.9], [0.4, 0.8], [1, 0.7]]), joints: ['lid.R.003', 'lid.R.002', 'lid.R.001'] } }), SETUP).pose;
+    expect(here.canvases.lidL.joints).toEqual(['lid.L.001', 'lid.L.002', 'lid.L.003']);
+    const other = mirrorPose(pose({ lidR: { ...cp([[0, 0.9], [0.4, 0.8], [1, 0.7]]), joints: ['Bip01 ROuterLid', 'Bip01 RMidLid', 'Bip01 RInnerLid'] } }), SETUP).pose;
+    expect(other.canvases.lidL.joints).toEqual(['Bip01 LInnerLid', 'Bip01 LMidLid', 'Bip01 LOuterLid']);
+    expect(mirrorPose(pose({ lidR: cp([[0, 0.9], [0.4, 0.8], [1, 0.7]]) }), SETUP).pose.canvases.lidL.joints).toBeUndefined();
+  });
+
   it('both lids swap; a symmetric centre canvas and a one-joint centre canvas flip in place', () => {
     const p = pose({
       lidR: cp([[0, 0.1], [0.5, 0.2], [1, 0.3]]),

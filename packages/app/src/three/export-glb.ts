@@ -149,7 +149,12 @@ function solveShapes(solver: AnimationSolver, poses: Pose[]): ShapePose[] {
  */
 export function solvePoseSet(solver: AnimationSolver & { restPositions: Float64Array }, poses: Pose[], fit: (p: Pose) => Pose): ShapePose[] {
   return poses.map((pose, i) => {
-    const at = solveShape(solver, pose, (p) => { solver.loadPose(fit(p)); });
+    let at: Float64Array;
+    try {
+      at = solveShape(solver, pose, (p) => { solver.loadPose(fit(p)); });
+    } catch (e) {
+      throw new SketchExpressError(`pose "${pose.name || `pose${i + 1}`}": ${(e as Error).message}`);
+    }
     const posed: Record<string, Vec3> = {};
     solver.jointNames.forEach((n, j) => { posed[n] = [at[3 * j], at[3 * j + 1], at[3 * j + 2]]; });
     return { name: pose.name || `pose${i + 1}`, posed };

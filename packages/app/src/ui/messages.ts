@@ -11,8 +11,9 @@ export class Messages {
 
   /**
    * Shows the messages in `host` from now on (null: back at the bottom of the screen), with the
-   * ones showing: the setup wizard keeps them in its own column, in the flow, where a message
-   * fixed over the page would cover the fields under it.
+   * ones showing: the setup wizard keeps them at the top of its own column, in the flow, where a
+   * message fixed over the page would cover the fields under it (an error there is scrolled into
+   * view).
    */
   dockIn(host: HTMLElement | null): void {
     const next = host ?? this.home;
@@ -55,6 +56,8 @@ export class Messages {
     el.append(x);
     this.host.append(el);
     while (this.host.children.length > 4) this.host.firstElementChild?.remove();
+    // Docked in the page's flow (the wizard), an error may be scrolled away: bring it into sight.
+    if (kind === 'error' && this.host !== this.home) el.scrollIntoView({ block: 'nearest' });
     if (kind === 'info') this.fade(el, action ? 9000 : 4000);
     return close;
   }

@@ -1,5 +1,5 @@
 import { basename, join } from 'node:path';
-import { ARKIT_SHAPES, arkitShapePoses, SketchExpressError, solveShape, Z_MODES, type Pose, type Setup, type SolverOptions, type ZMode } from '@sketch-express/core';
+import { ARKIT_SHAPES, arkitShapePoses, shapeKey, SketchExpressError, solveShape, Z_MODES, type Pose, type Setup, type SolverOptions, type ZMode } from '@sketch-express/core';
 import { addKeyMorphTargets, createModelSolver } from '@sketch-express/three/gltf';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
@@ -100,9 +100,10 @@ async function shapesOne(io: CliIO, modelFile: string, out: string, sharedSetup:
     throw new SketchExpressError(`${modelFile}: this head is posed by its own blendshapes (${o.setupFile} drives skin points); a pose of it is a mix of those, not a new shape to bake`, { file: modelFile });
   }
   if (o.arkit) {
-    const skin = model.document.getRoot().listMeshes().find((m) => m.getName() === findSkinMesh(model, setup.skinMesh).name);
-    const names = (skin?.getExtras() as { targetNames?: unknown } | undefined)?.targetNames;
-    const has = Array.isArray(names) ? ARKIT_SHAPES.filter((n) => names.some((m) => typeof m === 'string' && m.toLowerCase() === n.toLowerCase())) : [];
+    // the names as the app reads them (shapeKey: eyeBlink_L, Face.jawOpen and jaw_open count too)
+    const names = (findSkinMesh(model, setup.skinMesh).node.getMesh()?.getExtras() as { targetNames?: unknown } | undefined)?.targetNames;
+    const keys = new Set(Array.isArray(names) ? names.filter((m): m is string => typeof m === 'string').map(shapeKey) : []);
+    const has = ARKIT_SHAPES.filter((n) => keys.has(shapeKey(n)));
     if (has.length) {
       throw new SketchExpressError(`${modelFile}: its skin already has ARKit blendshapes (${has.slice(0, 3).join(', ')}${has.length > 3 ? `, … ${has.length} in all` : ''}); --arkit adds them to a rig that has none`, { file: modelFile });
     }
@@ -121,7 +122,7 @@ async function shapesOne(io: CliIO, modelFile: string, out: string, sharedSetup:
       at = solveShape(solver, pose, (p) => { solver.loadPose(p, { transfer: o.transfer }); });
     } catch (e) {
       if (!(e instanceof SketchExpressError)) throw e;
-      throw new SketchExpressError(`${file}: ${e.message}${o.transfer ? '' : TRANSFER_HINT}`, { file });
+      throw new SketchExpressError(`${sharedSetup ? `${modelFile}: ` : ''}${file}: ${e.message}${o.transfer ? '' : TRANSFER_HINT}`, { file });
     }
     const posed: Record<string, [number, number, number]> = {};
     solver.jointNames.forEach((n, i) => { posed[n] = [at[3 * i], at[3 * i + 1], at[3 * i + 2]]; });

@@ -47,12 +47,21 @@ export function mirrorPose(
       ...(cp.setupD ? { setupD: [cp.setupD[0], cp.setupD[1]] as [number, number] } : {}),
       z: cp.z,
       ...(cp.neutral ? { neutral: flip(cp.neutral) } : {}),
-      ...(cp.joints ? { joints: [...twin.jointNames] } : {}),
+      ...(cp.joints ? { joints: mirroredJoints(cp.joints, c, twin, mirrorName) } : {}),
     };
   }
   const out: Pose = { format: POSE_FORMAT, version: 1, name: pose.name, canvases };
   if (pose.gaze) out.gaze = [pose.gaze[0] === 0 ? 0 : -pose.gaze[0], pose.gaze[1]]; // the eyes look to the other side
   return { pose: out, moved, unpaired };
+}
+
+/**
+ * The joints a mirrored canvas names: the twin's when the pose was made on this setup's joints;
+ * a pose of another rig keeps naming that rig's, each mirrored, in the flipped order.
+ */
+function mirroredJoints(joints: readonly string[], c: Canvas, twin: Canvas, mirrorName: (joint: string) => string | null): string[] {
+  if (joints.length === c.jointNames.length && joints.every((j, i) => j === c.jointNames[i])) return [...twin.jointNames];
+  return joints.map((_, i) => joints[joints.length - 1 - i]).map((j) => mirrorName(j) ?? j);
 }
 
 /** The canvas on the other side: the setup's pair (either way round), or the canvas itself when symmetric. */
