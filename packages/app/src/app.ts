@@ -53,6 +53,7 @@ import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starte
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
 import { exportAnimatedGlb, exportPosedGlb, solvePoseSet, type ShapePose } from './three/export-glb.ts';
+import { videoSize } from './media/export-video.ts';
 
 export interface LibraryEntry {
   id: string;
@@ -1545,6 +1546,16 @@ export class App {
       fitPose: (pose) => transferPose(pose, this.main.solver),
       readCapture: (text, fileName, fps, options) => this.readCapture(text, fileName, fps, options),
       writeCapture: (animation) => this.writeCapture(animation),
+      videoRenderer: () => {
+        // The 3D view as the user framed it (orbit, zoom), without the wizard's joint markers, at a video's size.
+        const view = $('face-view').getBoundingClientRect();
+        const { width, height } = videoSize(view.width, view.height);
+        const grabber = this.stage.grabber(width, height, 0xf1efea);
+        const camera = this.faceCamera.clone();
+        camera.aspect = width / height;
+        camera.updateProjectionMatrix();
+        return { canvas: grabber.canvas, draw: () => { grabber.grab([this.main.root], camera); }, dispose: () => grabber.dispose() };
+      },
       exportGlb: async (animation, blendshapes) => {
         const ch = this.main;
         const s = ch.solver;

@@ -69,23 +69,57 @@ export class Stage {
 
   /** Renders to an offscreen target and returns the picture as a 2D canvas (top row first). */
   snapshot(objects: THREE.Object3D[], camera: THREE.Camera, width: number, height: number, background?: THREE.ColorRepresentation): HTMLCanvasElement {
-    const target = new THREE.WebGLRenderTarget(width, height, { samples: isSoftwareGL() ? 0 : 4, colorSpace: THREE.SRGBColorSpace });
-    this.renderer.setClearColor(background ?? 0xf1efea, 1);
-    this.renderer.setRenderTarget(target);
-    this.render(objects, camera);
-    const pixels = new Uint8Array(width * height * 4);
-    this.renderer.readRenderTargetPixels(target, 0, 0, width, height, pixels);
-    this.renderer.setRenderTarget(null);
-    target.dispose();
-    const canvas = document.createElement('canvas');
-    canvas.width = width;
-    canvas.height = height;
-    const ctx = canvas.getContext('2d')!;
-    const image = ctx.createImageData(width, height);
+    const grabber = this.grabber(width, height, background);
+    try {
+      return grabber.grab(objects, camera);
+    } finally {
+      grabber.dispose();
+    }
+  }
+
+  /** A reusable offscreen picture of `width` × `height` px, for many frames (a video). */
+  grabber(width: number, height: number, background?: THREE.ColorRepresentation): FrameGrabber {
+    return new FrameGrabber(this, width, height, background ?? 0xf1efea);
+  }
+}
+
+/**
+ * Renders the stage offscreen into one 2D canvas, again and again (the same render target,
+ * pixel buffer and canvas each time): a video's frames without an allocation per frame.
+ */
+export class FrameGrabber {
+  readonly canvas = document.createElement('canvas');
+  private readonly target: THREE.WebGLRenderTarget;
+  private readonly pixels: Uint8Array;
+  private readonly image: ImageData;
+  private readonly ctx: CanvasRenderingContext2D;
+
+  constructor(private readonly stage: Stage, readonly width: number, readonly height: number, private readonly background: THREE.ColorRepresentation) {
+    this.target = new THREE.WebGLRenderTarget(width, height, { samples: isSoftwareGL() ? 0 : 4, colorSpace: THREE.SRGBColorSpace });
+    this.pixels = new Uint8Array(width * height * 4);
+    this.canvas.width = width;
+    this.canvas.height = height;
+    this.ctx = this.canvas.getContext('2d')!;
+    this.image = this.ctx.createImageData(width, height);
+  }
+
+  /** Draws the objects seen by the camera into `canvas` (top row first) and returns it. */
+  grab(objects: THREE.Object3D[], camera: THREE.Camera): HTMLCanvasElement {
+    const { renderer } = this.stage;
+    const { width, height, pixels } = this;
+    renderer.setClearColor(this.background, 1);
+    renderer.setRenderTarget(this.target);
+    this.stage.render(objects, camera);
+    renderer.readRenderTargetPixels(this.target, 0, 0, width, height, pixels);
+    renderer.setRenderTarget(null);
     const row = width * 4;
-    for (let y = 0; y < height; y++) image.data.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
-    ctx.putImageData(image, 0, 0);
-    return canvas;
+    for (let y = 0; y < height; y++) this.image.data.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+    this.ctx.putImageData(this.image, 0, 0);
+    return this.canvas;
+  }
+
+  dispose(): void {
+    this.target.dispose();
   }
 }
 

@@ -129,6 +129,21 @@ export class AudioTrack {
   /** Where the sound ends on the timeline. */
   get endSec(): number { return this.loaded ? this.startSec + this.durationSec : 0; }
 
+  /**
+   * The sound as heard under the first `durationSec` of the timeline (silence before its
+   * start, cut at the end), for a video's sound track; null without a sound or when muted.
+   */
+  async mixdown(durationSec: number): Promise<AudioBuffer | null> {
+    const b = this.buffer;
+    if (!b || this.muted || !(durationSec > 0)) return null;
+    const ctx = new OfflineAudioContext(b.numberOfChannels, Math.max(1, Math.ceil(durationSec * b.sampleRate)), b.sampleRate);
+    const src = ctx.createBufferSource();
+    src.buffer = b;
+    src.connect(ctx.destination);
+    src.start(this.startSec);
+    return ctx.startRendering();
+  }
+
   /** Moves the sound on the timeline (not below 0 s); the next save keeps it. */
   setStart(startSec: number): void {
     this.stop();

@@ -36,6 +36,7 @@ import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
 import type { DrawingView } from './drawing-view.ts';
 import { typesText } from './dom.ts';
+import { exportVideo, type VideoExportResult } from '../media/export-video.ts';
 import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
 
 /** What the timeline needs from the app. */
@@ -66,6 +67,11 @@ export interface TimelineHost {
   fitPose(pose: Pose): PoseTransferReport & { pose: Pose };
   exportGlb(animation: TimelineAnimation, blendshapes: BlendshapeChoice): Promise<ExportGlbResult>;
   /**
+   * Draws the 3D view (its camera, the main character as posed now) offscreen at a video's
+   * size, frame after frame, on `canvas`; `dispose` frees it.
+   */
+  videoRenderer(): { canvas: HTMLCanvasElement; draw(): void; dispose(): void };
+  /**
    * A face capture (CSV of ARKit blendshape weights, e.g. Live Link Face) as an animation in
    * stroke space, keyed at `fps`, read on a character that has those blendshapes; with a note
    * saying which.
@@ -83,6 +89,15 @@ export interface TimelineHost {
 }
 
 const FPS_CHOICES = [12, 15, 24, 25, 30, 48, 50, 60];
+
+/** What the Export button writes (the choice beside it). */
+export type ExportFormat = 'glb' | 'arkit' | 'video';
+const EXPORT_FORMATS: readonly ExportFormat[] = ['glb', 'arkit', 'video'];
+const EXPORT_TITLES: Record<ExportFormat, string> = {
+  glb: 'Download the character as GLB with this animation as a glTF clip (no keys yet: posed as now)',
+  arkit: 'Download the animation as ARKit blendshape weights per frame (Live Link Face CSV)',
+  video: 'Render the animation as the 3D view shows it, frame by frame, with the sound under the keys (MP4, else WebM), and download it',
+};
 /** IndexedDB key of the timeline's view settings (not undoable, not part of the animation file). */
 const PREFS_KEY = 'timeline';
 const PREFS_DELAY_MS = 500;
@@ -103,8 +118,14 @@ export class Timeline {
   /** The capture dialog's last choice. */
   private capture: CaptureChoice = { smooth: 0, tolerance: 0 };
   blendshapes: BlendshapeChoice = 'none';
-  /** Export writes ARKit blendshape weights (CSV) instead of a GLB. */
-  arkit = false;
+  /**
+   * What Export writes: the GLB (with the blendshapes chosen), ARKit blendshape weights (a Live
+   * Link Face CSV) or a video of the 3D view.
+   */
+  exportAs: ExportFormat = 'glb';
+  /** An export is running (the button shows its progress); a video's can be cancelled. */
+  private exporting = false;
+  private videoAbort: AbortController | null = null;
   /** Time of the selected key (keys move, so the time, not an index); NaN = none. */
   private selectedSec = NaN;
   /** Time of the key that last had the focus: the one Tab comes back to (one tab stop for all keys). */
@@ -118,6 +139,7 @@ export class Timeline {
   /** Dragging the waveform moves the sound on the timeline. */
   private soundDrag: { pointerId: number; x0: number; start0: number } | null = null;
   private lastExportUrl = '';
+  private lastVideoUrl = '';
   private lastSampleError = '';
   private prefsTimer = 0;
 
@@ -157,19 +179,19 @@ export class Timeline {
     if (typeof p.loop === 'boolean') this.loop = p.loop;
     if (typeof p.onion === 'boolean') this.onion = p.onion;
     if ((BLENDSHAPE_CHOICES as readonly unknown[]).includes(p.blendshapes)) this.blendshapes = p.blendshapes as BlendshapeChoice;
-    this.arkit = p.arkit === true;
+    this.exportAs = EXPORT_FORMATS.includes(p.exportAs as ExportFormat) ? p.exportAs as ExportFormat : p.arkit === true ? 'arkit' : 'glb';
     const c = p.capture as Partial<CaptureChoice> | undefined;
     if (c && typeof c === 'object') this.capture = { smooth: num(c.smooth, 0, 10) ?? 0, tolerance: num(c.tolerance, 0, 0.5) ?? 0 };
     (document.getElementById('tl-loop') as HTMLInputElement).checked = this.loop;
     (document.getElementById('tl-onion') as HTMLInputElement).checked = this.onion;
-    (document.getElementById('tl-blendshapes') as HTMLSelectElement).value = this.arkit ? 'arkit' : this.blendshapes;
+    (document.getElementById('tl-blendshapes') as HTMLSelectElement).value = this.exportAs === 'glb' ? this.blendshapes : this.exportAs;
     this.refresh();
   }
 
   private savePrefs(): void {
     clearTimeout(this.prefsTimer);
     this.prefsTimer = window.setTimeout(() => {
-      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes, arkit: this.arkit, capture: this.capture };
+      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes, exportAs: this.exportAs, capture: this.capture };
       writeValue(PREFS_KEY, prefs).catch(() => { /* view settings only: the session's autosave reports storage trouble */ });
     }, PREFS_DELAY_MS);
   }
@@ -203,8 +225,11 @@ export class Timeline {
     return pose;
   }
 
-  /** Moves the playhead (snapped to the frame grid) and shows the pose there. */
-  setTime(timeSec: number, snap = true): void {
+  /**
+   * Moves the playhead (snapped to the frame grid) and shows the pose there; false when it could
+   * not be shown (a stroke is being drawn, or the keys no longer fit the setup).
+   */
+  setTime(timeSec: number, snap = true): boolean {
     const t = snap ? snapToFrame(timeSec, this.fps) : Math.min(MAX_ANIMATION_SECONDS, Math.max(0, timeSec));
     this.timeSec = t;
     let pose: Pose | null = null;
@@ -217,8 +242,9 @@ export class Timeline {
       if (text !== this.lastSampleError) this.host.messages.error(text);
       this.lastSampleError = text;
     }
-    if (pose) this.host.showPose(pose, (neutral) => this.sample(t, neutral));
+    const shown = pose ? this.host.showPose(pose, (neutral) => this.sample(t, neutral)) : this.anim.keys.length === 0;
     this.render();
+    return shown;
   }
 
   addKey(timeSec = this.timeSec): void {
@@ -598,13 +624,82 @@ export class Timeline {
     }
   }
 
+  /**
+   * Renders the animation as the 3D view shows it (its camera, the main character), frame by
+   * frame at the animation's rate, with the sound under the keys unless muted, to a video file;
+   * returns it and a Blob URL for it. Drawing a stroke meanwhile stops it (the frames would show
+   * the stroke); so does `cancelExport`.
+   */
+  async exportVideo(onProgress?: (done: number, total: number) => void): Promise<VideoExportResult & { url: string }> {
+    if (!this.anim.keys.length) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
+    if (this.videoAbort) throw new SketchExpressError('a video is being exported already');
+    this.pause();
+    const fps = this.fps;
+    // Every frame from 0 to the end, the end included (as the GLB clip has it).
+    const frames = Math.round(this.endSec * fps) + 1;
+    const was = this.timeSec;
+    const abort = new AbortController();
+    this.videoAbort = abort;
+    const view = this.host.videoRenderer();
+    try {
+      const audio = await this.audio.mixdown(frames / fps);
+      const r = await exportVideo({
+        canvas: view.canvas, fps, frames, audio, signal: abort.signal, onProgress,
+        drawFrame: (i) => {
+          if (!this.setTime(i / fps, false)) abort.abort(new SketchExpressError(`stopped at ${formatTime(i / fps)} s: the pose there could not be shown (a stroke being drawn, or keys that no longer fit)`));
+          else view.draw();
+        },
+      });
+      if (this.lastVideoUrl) URL.revokeObjectURL(this.lastVideoUrl);
+      this.lastVideoUrl = URL.createObjectURL(new Blob([r.bytes as BlobPart], { type: r.mimeType }));
+      return { ...r, url: this.lastVideoUrl };
+    } finally {
+      this.videoAbort = null;
+      view.dispose();
+      this.setTime(was);
+    }
+  }
+
+  /** Stops a video export under way (its promise rejects with an AbortError). */
+  cancelExport(): void {
+    this.videoAbort?.abort(new DOMException('The video export was cancelled', 'AbortError'));
+  }
+
+  private async exportVideoAndDownload(): Promise<void> {
+    const b = this.el.export as HTMLButtonElement;
+    this.exporting = true;
+    b.textContent = 'Cancel';
+    b.title = 'Stop rendering the video';
+    try {
+      const r = await this.exportVideo((done, total) => { b.textContent = `Cancel · ${Math.floor((100 * done) / total)}%`; });
+      saveBlob(new Blob([r.bytes as BlobPart], { type: r.mimeType }), `${safeName(`${this.host.characterName}-${this.anim.name || 'animation'}`)}.${r.extension}`);
+      const codec = { avc: 'H.264', vp9: 'VP9', vp8: 'VP8', av1: 'AV1' }[r.videoCodec] ?? r.videoCodec;
+      const sound = r.audioCodec ? ` with the sound ${this.audio.name}` : this.audio.loaded ? ' (sound muted)' : '';
+      this.host.messages.info(`Exported a video of ${this.host.characterName}: ${r.durationSec.toFixed(2)} s, ${r.frames} frames at ${r.fps} fps, ${r.width} × ${r.height} px, ${codec} in ${r.extension.toUpperCase()}${sound} (${(r.bytes.byteLength / 1048576).toFixed(1)} MB).`);
+    } catch (e) {
+      const err = e as Error;
+      if (err.name === 'AbortError') this.host.messages.info('Video export cancelled: nothing was written.');
+      else this.host.messages.error(`Video export failed: ${err.message}`);
+    } finally {
+      this.exporting = false;
+      this.render();
+    }
+  }
+
   private async exportAndDownload(): Promise<void> {
-    if (this.arkit) {
+    if (this.videoAbort) { this.cancelExport(); return; }
+    if (this.exporting) return;
+    if (this.exportAs === 'arkit') {
       this.exportCsv();
+      return;
+    }
+    if (this.exportAs === 'video') {
+      await this.exportVideoAndDownload();
       return;
     }
     const b = this.el.export as HTMLButtonElement;
     b.disabled = true;
+    this.exporting = true;
     b.textContent = 'Exporting…';
     try {
       const r = await this.exportGlb();
@@ -630,7 +725,7 @@ export class Timeline {
       this.host.messages.error(`Export failed: ${(e as Error).message}`);
     } finally {
       b.disabled = false;
-      b.textContent = 'Export GLB';
+      this.exporting = false;
       this.render();
     }
   }
@@ -717,16 +812,17 @@ export class Timeline {
     uploadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); e.stopPropagation(); upload.click(); } });
     const blend = document.createElement('select');
     blend.id = 'tl-blendshapes';
-    blend.setAttribute('aria-label', 'What Export writes: the GLB with or without blendshapes, or ARKit weights');
+    blend.setAttribute('aria-label', 'What Export writes: the GLB with or without blendshapes, ARKit weights or a video');
     blend.append(
       new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'),
       // (short labels: the timeline bar stays one row at 1280 px; the title says what each is)
       new Option('+ my poses', 'library'), new Option('+ starters', 'starters'), new Option('+ ARKit 52', 'arkitShapes'), new Option('ARKit CSV', 'arkit'),
+      new Option('Video', 'video'),
     );
-    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: + pose shape: the current pose; + key shapes: one per key; + my poses: one per pose of your library; + starters: one per starter pose (17 expressions and mouth shapes); + ARKit 52: the 52 ARKit face-tracking shapes, for a rig that has none — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB';
+    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: + pose shape: the current pose; + key shapes: one per key; + my poses: one per pose of your library; + starters: one per starter pose (17 expressions and mouth shapes); + ARKit 52: the 52 ARKit face-tracking shapes, for a rig that has none — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB — or, Video: the animation as the 3D view shows it, with the sound (MP4, or WebM where the browser cannot write MP4)';
     blend.addEventListener('change', () => {
-      this.arkit = blend.value === 'arkit';
-      if (!this.arkit) this.blendshapes = blend.value as BlendshapeChoice;
+      this.exportAs = EXPORT_FORMATS.includes(blend.value as ExportFormat) ? blend.value as ExportFormat : 'glb';
+      if (this.exportAs === 'glb') this.blendshapes = blend.value as BlendshapeChoice;
       this.savePrefs();
       this.render();
     });
@@ -747,7 +843,7 @@ export class Timeline {
       name,
       mkButton('save', 'Save', 'Download the animation file (JSON)', () => this.download()),
       uploadLabel, upload,
-      mkButton('export', 'Export GLB', 'Download the character as GLB with this animation as a glTF clip (no keys yet: posed as now)', () => { void this.exportAndDownload(); }),
+      mkButton('export', 'Export GLB', EXPORT_TITLES.glb, () => { void this.exportAndDownload(); }),
       blend,
     );
     g4.classList.add('tl-files');
@@ -1074,10 +1170,12 @@ export class Timeline {
     (this.el.delete as HTMLButtonElement).disabled = sel < 0;
     (this.el.paste as HTMLButtonElement).disabled = !this.clipboard;
     (this.el.save as HTMLButtonElement).disabled = a.keys.length === 0;
-    if (this.el.export.textContent !== 'Exporting…') {
-      this.el.export.textContent = this.arkit ? 'Export CSV' : 'Export GLB';
-      // a GLB exports the pose as it is without keys; a capture CSV needs frames
-      (this.el.export as HTMLButtonElement).disabled = this.arkit && a.keys.length === 0;
+    if (!this.exporting) {
+      const b = this.el.export as HTMLButtonElement;
+      b.textContent = { glb: 'Export GLB', arkit: 'Export CSV', video: 'Export video' }[this.exportAs];
+      b.title = EXPORT_TITLES[this.exportAs];
+      // a GLB exports the pose as it is without keys; a capture CSV and a video need frames
+      b.disabled = this.exportAs !== 'glb' && a.keys.length === 0;
     }
     this.root.classList.toggle('empty', a.keys.length === 0);
     this.savePrefs();
