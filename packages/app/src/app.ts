@@ -32,7 +32,7 @@ import { applyGaze, applyPositions, applyRest, buildCharacter, loadCharacter, ty
 import { GazePad } from './ui/gaze-pad.ts';
 import { characterCaptureRig, hasCaptureShapes } from './three/capture-rig.ts';
 import { arkitShapeCount, characterTemplate, morphsOf } from './three/mesh-blendshape-head.ts';
-import { frameFace, Stage } from './three/stage.ts';
+import { frameFace, Stage, type GrabTile } from './three/stage.ts';
 import { fitFrontCamera } from './three/front-camera.ts';
 import { DrawingWindow, type HeldPoint } from './ui/drawing-window.ts';
 import type { DrawingView } from './ui/drawing-view.ts';
@@ -53,7 +53,7 @@ import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starte
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
 import { exportAnimatedGlb, exportPosedGlb, solvePoseSet, type ShapePose } from './three/export-glb.ts';
-import { videoSize } from './media/export-video.ts';
+import { castLayout, videoSize } from './media/export-video.ts';
 
 export interface LibraryEntry {
   id: string;
@@ -1546,15 +1546,36 @@ export class App {
       fitPose: (pose) => transferPose(pose, this.main.solver),
       readCapture: (text, fileName, fps, options) => this.readCapture(text, fileName, fps, options),
       writeCapture: (animation) => this.writeCapture(animation),
-      videoRenderer: () => {
-        // The 3D view as the user framed it (orbit, zoom), without the wizard's joint markers, at a video's size.
-        const view = $('face-view').getBoundingClientRect();
-        const { width, height } = videoSize(view.width, view.height);
-        const grabber = this.stage.grabber(width, height, 0xf1efea);
-        const camera = this.faceCamera.clone();
-        camera.aspect = width / height;
-        camera.updateProjectionMatrix();
-        return { canvas: grabber.canvas, draw: () => { grabber.grab([this.main.root], camera); }, dispose: () => grabber.dispose() };
+      videoRenderer: (cast) => {
+        // The 3D view as the user framed it (orbit, zoom), without the wizard's joint markers, at a
+        // video's size; or the whole cast side by side, each seen from the 3D view's direction.
+        if (!cast) {
+          const view = $('face-view').getBoundingClientRect();
+          const { width, height } = videoSize(view.width, view.height);
+          const grabber = this.stage.grabber(width, height, 0xf1efea);
+          const camera = this.faceCamera.clone();
+          camera.aspect = width / height;
+          camera.updateProjectionMatrix();
+          return { canvas: grabber.canvas, draw: () => { grabber.grab([this.main.root], camera); }, dispose: () => grabber.dispose() };
+        }
+        const characters = [this.main, ...this.targets];
+        const layout = castLayout(characters.length);
+        const grabber = this.stage.grabber(layout.width, layout.height, 0xf1efea);
+        const from = this.faceCamera.position.clone().sub(this.controls.target).normalize();
+        const tiles: GrabTile[] = characters.map((ch, i) => {
+          const camera = new THREE.PerspectiveCamera(26, layout.tiles[i].width / layout.tiles[i].height, 0.01, 100);
+          const center = frameFace(camera, ch.faceBox, 2.4);
+          const dist = camera.position.distanceTo(center);
+          camera.position.copy(center).addScaledVector(from, dist);
+          camera.up.copy(this.faceCamera.up);
+          camera.lookAt(center);
+          return { ...layout.tiles[i], objects: [ch.root], camera, label: ch.entry.name };
+        });
+        return {
+          canvas: grabber.canvas,
+          draw: () => { this.flushTargets(); grabber.grabTiles(tiles); },
+          dispose: () => grabber.dispose(),
+        };
       },
       exportGlb: async (animation, blendshapes) => {
         const ch = this.main;

@@ -54,10 +54,10 @@ export interface SketchExpressApi {
   isPlaying(): boolean;
   exportGlb(options?: { blendshapes?: BlendshapeChoice }): Promise<{ url: string; byteLength: number; clip: string; fps: number; samples: number; durationSec: number; channels: string[]; morphTargets: string[]; still?: boolean }>;
   /**
-   * Renders the animation to a video as Export (Video) does, without downloading it: a Blob URL,
+   * Renders the animation to a video as Export (Video; `cast`: Video, cast) does, without downloading it: a Blob URL,
    * the file's type and codecs, frames, size. Rejects when there are no keys.
    */
-  exportVideo(): Promise<{ url: string; byteLength: number; mimeType: string; extension: string; videoCodec: string; audioCodec: string | null; frames: number; fps: number; durationSec: number; width: number; height: number }>;
+  exportVideo(options?: { cast?: boolean }): Promise<{ url: string; byteLength: number; mimeType: string; extension: string; videoCodec: string; audioCodec: string | null; frames: number; fps: number; durationSec: number; width: number; height: number }>;
   // Starter poses of the pose library (ui/starter-poses.ts, assets/poses).
   /** Resolves to the starter poses once shown: id, name, group, and whether it applies as a layer (lips and jaw only). */
   getStarterPoses(): Promise<{ id: string; name: string; group: string; layer: boolean }[]>;
@@ -146,8 +146,8 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
       const { bytes, ...r } = await app.timeline.exportGlb(o?.blendshapes);
       return { ...r, byteLength: bytes.byteLength };
     },
-    exportVideo: async () => {
-      const { bytes, ...r } = await app.timeline.exportVideo();
+    exportVideo: async (o) => {
+      const { bytes, ...r } = await app.timeline.exportVideo(o?.cast === true);
       return { ...r, byteLength: bytes.byteLength };
     },
   };

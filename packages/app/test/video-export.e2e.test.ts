@@ -8,6 +8,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { ALL_FORMATS, BufferSource, EncodedPacketSink, Input } from 'mediabunny';
 import { toneBurst } from './make-wav.ts';
+import { castLayout } from '../src/media/export-video.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -49,6 +50,46 @@ describe.skipIf(!!skip)('video export end to end', () => {
     for (let i = 0; i < buf.length; i += 0x8000) t += String.fromCharCode(...buf.subarray(i, i + 0x8000));
     return btoa(t);
   }, url), 'base64'));
+  /**
+   * The video played by the browser's own decoder: at each time, the frame as mean grey levels of
+   * 16 × 16 px blocks (row by row) and as a PNG.
+   */
+  const playFrames = (url: string, times: number[]) => page.evaluate(async ({ url, times }) => {
+    const video = document.createElement('video');
+    video.muted = true;
+    video.src = url;
+    await new Promise((ok, ko) => { video.onloadeddata = ok; video.onerror = () => ko(new Error(`the browser cannot play it: ${video.error?.message}`)); });
+    const c = document.createElement('canvas');
+    c.width = video.videoWidth;
+    c.height = video.videoHeight;
+    const g = c.getContext('2d', { willReadFrequently: true })!;
+    const shots: { pixels: number[]; png: string }[] = [];
+    for (const t of times) {
+      video.currentTime = t;
+      await new Promise((ok) => { video.onseeked = ok; });
+      g.drawImage(video, 0, 0);
+      // mean grey level of 16 × 16 px blocks
+      const { data } = g.getImageData(0, 0, c.width, c.height);
+      const bw = Math.floor(c.width / 16), bh = Math.floor(c.height / 16);
+      const blocks: number[] = [];
+      for (let by = 0; by < bh; by++) for (let bx = 0; bx < bw; bx++) {
+        let s = 0;
+        for (let y = by * 16; y < by * 16 + 16; y++) for (let x = bx * 16; x < bx * 16 + 16; x++) { const k = 4 * (y * c.width + x); s += data[k] + data[k + 1] + data[k + 2]; }
+        blocks.push(s / (16 * 16 * 3));
+      }
+      shots.push({ pixels: blocks, png: c.toDataURL('image/png') });
+    }
+    return { width: video.videoWidth, height: video.videoHeight, duration: video.duration, shots };
+}, { url, times });
+  /** Mean grey-level blocks of a frame that fall inside a rectangle of it. */
+  const blocksIn = (blocks: number[], frameWidth: number, r: { x: number; y: number; width: number; height: number }) => {
+    const bw = Math.floor(frameWidth / 16);
+    return blocks.filter((_, i) => {
+      const x = (i % bw) * 16 + 8, y = Math.floor(i / bw) * 16 + 8;
+      return x >= r.x && x < r.x + r.width && y >= r.y && y < r.y + r.height;
+    });
+  };
+  const worst = (a: number[], b: number[]) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
   /** What this browser can encode: the export picks MP4 (H.264, AAC for a sound) when it can. */
   const encoders = () => page.evaluate(async () => {
     const v = async (codec: string) => (await VideoEncoder.isConfigSupported({ codec, width: 640, height: 480 })).supported === true;
@@ -114,42 +155,32 @@ describe.skipIf(!!skip)('video export end to end', () => {
 
     // Played by the browser: frame 0 and frame 24 are the same rest pose, frame 12 the surprise.
     const url = await page.evaluate((b64) => URL.createObjectURL(new Blob([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], { type: 'video/mp4' })), Buffer.from(bytes).toString('base64'));
-    const frames = await page.evaluate(async ({ url, times }) => {
-      const video = document.createElement('video');
-      video.muted = true;
-      video.src = url;
-      await new Promise((ok, ko) => { video.onloadeddata = ok; video.onerror = () => ko(new Error(`the browser cannot play it: ${video.error?.message}`)); });
-      const c = document.createElement('canvas');
-      c.width = video.videoWidth;
-      c.height = video.videoHeight;
-      const g = c.getContext('2d', { willReadFrequently: true })!;
-      const shots: { pixels: number[]; png: string }[] = [];
-      for (const t of times) {
-        video.currentTime = t;
-        await new Promise((ok) => { video.onseeked = ok; });
-        g.drawImage(video, 0, 0);
-        // mean grey level of 16 × 16 px blocks
-        const { data } = g.getImageData(0, 0, c.width, c.height);
-        const bw = Math.floor(c.width / 16), bh = Math.floor(c.height / 16);
-        const blocks: number[] = [];
-        for (let by = 0; by < bh; by++) for (let bx = 0; bx < bw; bx++) {
-          let s = 0;
-          for (let y = by * 16; y < by * 16 + 16; y++) for (let x = bx * 16; x < bx * 16 + 16; x++) { const k = 4 * (y * c.width + x); s += data[k] + data[k + 1] + data[k + 2]; }
-          blocks.push(s / (16 * 16 * 3));
-        }
-        shots.push({ pixels: blocks, png: c.toDataURL('image/png') });
-      }
-      return { width: video.videoWidth, height: video.videoHeight, duration: video.duration, shots };
-    }, { url, times: [0.5 / 12, 12.5 / 12, 24.5 / 12] });
+    const frames = await playFrames(url, [0.5 / 12, 12.5 / 12, 24.5 / 12]);
     expect(frames.width).toBe(file.video.width);
     expect(frames.duration).toBeCloseTo(25 / 12, 1);
     frames.shots.forEach((s, i) => writeFileSync(join(out, `video-2-frame${i}.png`), Buffer.from(s.png.split(',')[1], 'base64')));
-    const worst = (a: number[], b: number[]) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
     const [rest0, surprise, rest2] = frames.shots.map((s) => s.pixels);
     expect(worst(rest0, rest2), 'the same pose, the same picture (up to the codec)').toBeLessThan(6);
     expect(worst(rest0, surprise), 'the surprise moves the brows and mouth').toBeGreaterThan(15);
     // the playhead is back where it was
     expect(await api<number>('getTime')).toBeCloseTo(2, 6);
+  });
+
+  it('Video, cast: every character side by side, each posed by the same keys (rest = rest, the surprise on every one)', async () => {
+    const cast = [await api<string>('getCharacter'), ...await api<string[]>('getCharacters')];
+    const r = await api<VideoResult>('exportVideo', { cast: true });
+    const layout = castLayout(cast.length);
+    expect([r.width, r.height, r.frames]).toEqual([layout.width, layout.height, 25]);
+    const file = await demux(await pageBytes(r.url));
+    expect([file.video.width, file.video.height, file.video.times.length]).toEqual([layout.width, layout.height, 25]);
+    const frames = await playFrames(r.url, [0.5 / 12, 12.5 / 12, 24.5 / 12]);
+    frames.shots.forEach((s, i) => writeFileSync(join(out, `video-cast-frame${i}.png`), Buffer.from(s.png.split(',')[1], 'base64')));
+    const [rest0, surprise, rest2] = frames.shots.map((s) => s.pixels);
+    layout.tiles.forEach((tile, i) => {
+      const [a, b, c] = [rest0, surprise, rest2].map((f) => blocksIn(f, r.width, tile));
+      expect(worst(a, c), `${cast[i]}: rest = rest`).toBeLessThan(6);
+      expect(worst(a, b), `${cast[i]}: the surprise shows`).toBeGreaterThan(15);
+    });
   });
 
   it('with a sound: the sound track is the sound under the keys, at its place on the timeline; muted, none', async () => {

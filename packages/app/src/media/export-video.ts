@@ -51,6 +51,25 @@ export function videoSize(viewWidth: number, viewHeight: number, height = VIDEO_
 }
 
 /**
+ * The frame of a video of the whole cast: `count` views of 4:5 side by side, in one row up to
+ * three (720 px high), else in rows of at most four, 1080 px high in all, the last row centred;
+ * even sides.
+ */
+export function castLayout(count: number): { width: number; height: number; tiles: { x: number; y: number; width: number; height: number }[] } {
+  if (!(count >= 1)) throw new SketchExpressError(`a cast video needs at least one character (got ${count})`);
+  const cols = count <= 3 ? count : Math.min(4, Math.ceil(count / 2));
+  const rows = Math.ceil(count / cols);
+  const th = rows === 1 ? VIDEO_HEIGHT : 2 * Math.floor(1080 / rows / 2);
+  const tw = 2 * Math.round((th * 0.8) / 2);
+  const tiles = Array.from({ length: count }, (_, i) => {
+    const r = Math.floor(i / cols);
+    const inRow = Math.min(cols, count - r * cols);
+    return { x: ((cols - inRow) * tw) / 2 + (i - r * cols) * tw, y: r * th, width: tw, height: th };
+  });
+  return { width: cols * tw, height: rows * th, tiles };
+}
+
+/**
  * Encodes frames drawn on demand into a video file, frame-exact (frame i at i / fps, whatever
  * the machine's speed: nothing is recorded in real time, so nothing is dropped). The container
  * and codecs are the most widely playable this browser can encode: MP4 with H.264 (and AAC

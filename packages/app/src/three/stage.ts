@@ -83,6 +83,17 @@ export class Stage {
   }
 }
 
+/** One view in a grabbed picture: what, seen from where, where in the picture (px, from the top left). */
+export interface GrabTile {
+  objects: THREE.Object3D[];
+  camera: THREE.Camera;
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+  label?: string;
+}
+
 /**
  * Renders the stage offscreen into one 2D canvas, again and again (the same render target,
  * pixel buffer and canvas each time): a video's frames without an allocation per frame.
@@ -105,16 +116,45 @@ export class FrameGrabber {
 
   /** Draws the objects seen by the camera into `canvas` (top row first) and returns it. */
   grab(objects: THREE.Object3D[], camera: THREE.Camera): HTMLCanvasElement {
+    return this.grabTiles([{ objects, camera, x: 0, y: 0, width: this.width, height: this.height }]);
+  }
+
+  /**
+   * Draws several views side by side into `canvas` (each tile in px from the top left, on the
+   * grabber's background, with an optional label in its top-left corner) and returns it.
+   */
+  grabTiles(tiles: readonly GrabTile[]): HTMLCanvasElement {
     const { renderer } = this.stage;
-    const { width, height, pixels } = this;
+    const { width, height, pixels, target } = this;
+    renderer.setRenderTarget(target);
     renderer.setClearColor(this.background, 1);
-    renderer.setRenderTarget(this.target);
-    this.stage.render(objects, camera);
-    renderer.readRenderTargetPixels(this.target, 0, 0, width, height, pixels);
+    target.scissorTest = false;
+    target.viewport.set(0, 0, width, height);
+    renderer.clear();
+    target.scissorTest = true;
+    for (const t of tiles) {
+      // render targets count y from the bottom
+      target.viewport.set(t.x, height - t.y - t.height, t.width, t.height);
+      target.scissor.copy(target.viewport);
+      renderer.setRenderTarget(target); // (re-reads the target's viewport and scissor)
+      this.stage.render(t.objects, t.camera);
+    }
+    target.scissorTest = false;
+    target.viewport.set(0, 0, width, height);
+    renderer.readRenderTargetPixels(target, 0, 0, width, height, pixels);
     renderer.setRenderTarget(null);
     const row = width * 4;
     for (let y = 0; y < height; y++) this.image.data.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
-    this.ctx.putImageData(this.image, 0, 0);
+    const ctx = this.ctx;
+    ctx.putImageData(this.image, 0, 0);
+    const labelled = tiles.filter((t) => t.label);
+    if (labelled.length) {
+      const size = Math.max(12, Math.round(height / 40));
+      ctx.font = `600 ${size}px system-ui, sans-serif`;
+      ctx.textBaseline = 'top';
+      ctx.fillStyle = '#3b3833';
+      for (const t of labelled) ctx.fillText(t.label!, t.x + size * 0.8, t.y + size * 0.6);
+    }
     return this.canvas;
   }
 

@@ -68,9 +68,10 @@ export interface TimelineHost {
   exportGlb(animation: TimelineAnimation, blendshapes: BlendshapeChoice): Promise<ExportGlbResult>;
   /**
    * Draws the 3D view (its camera, the main character as posed now) offscreen at a video's
-   * size, frame after frame, on `canvas`; `dispose` frees it.
+   * size, frame after frame, on `canvas` — or, `cast`, every character side by side, seen from
+   * the 3D view's direction; `dispose` frees it.
    */
-  videoRenderer(): { canvas: HTMLCanvasElement; draw(): void; dispose(): void };
+  videoRenderer(cast: boolean): { canvas: HTMLCanvasElement; draw(): void; dispose(): void };
   /**
    * A face capture (CSV of ARKit blendshape weights, e.g. Live Link Face) as an animation in
    * stroke space, keyed at `fps`, read on a character that has those blendshapes; with a note
@@ -91,12 +92,13 @@ export interface TimelineHost {
 const FPS_CHOICES = [12, 15, 24, 25, 30, 48, 50, 60];
 
 /** What the Export button writes (the choice beside it). */
-export type ExportFormat = 'glb' | 'arkit' | 'video';
-const EXPORT_FORMATS: readonly ExportFormat[] = ['glb', 'arkit', 'video'];
+export type ExportFormat = 'glb' | 'arkit' | 'video' | 'videoCast';
+const EXPORT_FORMATS: readonly ExportFormat[] = ['glb', 'arkit', 'video', 'videoCast'];
 const EXPORT_TITLES: Record<ExportFormat, string> = {
   glb: 'Download the character as GLB with this animation as a glTF clip (no keys yet: posed as now)',
   arkit: 'Download the animation as ARKit blendshape weights per frame (Live Link Face CSV)',
   video: 'Render the animation as the 3D view shows it, frame by frame, with the sound under the keys (MP4, else WebM), and download it',
+  videoCast: 'Render the animation on every character side by side (seen from the 3D view\'s direction), frame by frame, with the sound under the keys (MP4, else WebM), and download it',
 };
 /** IndexedDB key of the timeline's view settings (not undoable, not part of the animation file). */
 const PREFS_KEY = 'timeline';
@@ -625,12 +627,12 @@ export class Timeline {
   }
 
   /**
-   * Renders the animation as the 3D view shows it (its camera, the main character), frame by
-   * frame at the animation's rate, with the sound under the keys unless muted, to a video file;
+   * Renders the animation as the 3D view shows it (its camera, the main character) — or, `cast`,
+   * on every character side by side — frame by frame at the animation's rate, with the sound under the keys unless muted, to a video file;
    * returns it and a Blob URL for it. Drawing a stroke meanwhile stops it (the frames would show
    * the stroke); so does `cancelExport`.
    */
-  async exportVideo(onProgress?: (done: number, total: number) => void): Promise<VideoExportResult & { url: string }> {
+  async exportVideo(cast = false, onProgress?: (done: number, total: number) => void): Promise<VideoExportResult & { url: string }> {
     if (!this.anim.keys.length) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
     if (this.videoAbort) throw new SketchExpressError('a video is being exported already');
     this.pause();
@@ -640,7 +642,7 @@ export class Timeline {
     const was = this.timeSec;
     const abort = new AbortController();
     this.videoAbort = abort;
-    const view = this.host.videoRenderer();
+    const view = this.host.videoRenderer(cast);
     try {
       const audio = await this.audio.mixdown(frames / fps);
       const r = await exportVideo({
@@ -665,17 +667,17 @@ export class Timeline {
     this.videoAbort?.abort(new DOMException('The video export was cancelled', 'AbortError'));
   }
 
-  private async exportVideoAndDownload(): Promise<void> {
+  private async exportVideoAndDownload(cast: boolean): Promise<void> {
     const b = this.el.export as HTMLButtonElement;
     this.exporting = true;
     b.textContent = 'Cancel';
     b.title = 'Stop rendering the video';
     try {
-      const r = await this.exportVideo((done, total) => { b.textContent = `Cancel · ${Math.floor((100 * done) / total)}%`; });
-      saveBlob(new Blob([r.bytes as BlobPart], { type: r.mimeType }), `${safeName(`${this.host.characterName}-${this.anim.name || 'animation'}`)}.${r.extension}`);
+      const r = await this.exportVideo(cast, (done, total) => { b.textContent = `Cancel · ${Math.floor((100 * done) / total)}%`; });
+      saveBlob(new Blob([r.bytes as BlobPart], { type: r.mimeType }), `${safeName(`${cast ? 'cast' : this.host.characterName}-${this.anim.name || 'animation'}`)}.${r.extension}`);
       const codec = { avc: 'H.264', vp9: 'VP9', vp8: 'VP8', av1: 'AV1' }[r.videoCodec] ?? r.videoCodec;
       const sound = r.audioCodec ? ` with the sound ${this.audio.name}` : this.audio.loaded ? ' (sound muted)' : '';
-      this.host.messages.info(`Exported a video of ${this.host.characterName}: ${r.durationSec.toFixed(2)} s, ${r.frames} frames at ${r.fps} fps, ${r.width} × ${r.height} px, ${codec} in ${r.extension.toUpperCase()}${sound} (${(r.bytes.byteLength / 1048576).toFixed(1)} MB).`);
+      this.host.messages.info(`Exported a video of ${cast ? 'the cast' : this.host.characterName}: ${r.durationSec.toFixed(2)} s, ${r.frames} frames at ${r.fps} fps, ${r.width} × ${r.height} px, ${codec} in ${r.extension.toUpperCase()}${sound} (${(r.bytes.byteLength / 1048576).toFixed(1)} MB).`);
     } catch (e) {
       const err = e as Error;
       if (err.name === 'AbortError') this.host.messages.info('Video export cancelled: nothing was written.');
@@ -693,8 +695,8 @@ export class Timeline {
       this.exportCsv();
       return;
     }
-    if (this.exportAs === 'video') {
-      await this.exportVideoAndDownload();
+    if (this.exportAs === 'video' || this.exportAs === 'videoCast') {
+      await this.exportVideoAndDownload(this.exportAs === 'videoCast');
       return;
     }
     const b = this.el.export as HTMLButtonElement;
@@ -817,9 +819,9 @@ export class Timeline {
       new Option('No shapes', 'none'), new Option('+ pose shape', 'current'), new Option('+ key shapes', 'keys'),
       // (short labels: the timeline bar stays one row at 1280 px; the title says what each is)
       new Option('+ my poses', 'library'), new Option('+ starters', 'starters'), new Option('+ ARKit 52', 'arkitShapes'), new Option('ARKit CSV', 'arkit'),
-      new Option('Video', 'video'),
+      new Option('Video', 'video'), new Option('Video, cast', 'videoCast'),
     );
-    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: + pose shape: the current pose; + key shapes: one per key; + my poses: one per pose of your library; + starters: one per starter pose (17 expressions and mouth shapes); + ARKit 52: the 52 ARKit face-tracking shapes, for a rig that has none — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB — or, Video: the animation as the 3D view shows it, with the sound (MP4, or WebM where the browser cannot write MP4)';
+    blend.title = 'Morph targets (blendshapes) on the skin in the exported GLB: + pose shape: the current pose; + key shapes: one per key; + my poses: one per pose of your library; + starters: one per starter pose (17 expressions and mouth shapes); + ARKit 52: the 52 ARKit face-tracking shapes, for a rig that has none — or, ARKit CSV: the animation as ARKit blendshape weights per frame (Live Link Face CSV) instead of a GLB — or, Video: the animation as the 3D view shows it, with the sound (MP4, or WebM where the browser cannot write MP4) — or, Video, cast: the same on every character side by side';
     blend.addEventListener('change', () => {
       this.exportAs = EXPORT_FORMATS.includes(blend.value as ExportFormat) ? blend.value as ExportFormat : 'glb';
       if (this.exportAs === 'glb') this.blendshapes = blend.value as BlendshapeChoice;
@@ -1172,7 +1174,7 @@ export class Timeline {
     (this.el.save as HTMLButtonElement).disabled = a.keys.length === 0;
     if (!this.exporting) {
       const b = this.el.export as HTMLButtonElement;
-      b.textContent = { glb: 'Export GLB', arkit: 'Export CSV', video: 'Export video' }[this.exportAs];
+      b.textContent = { glb: 'Export GLB', arkit: 'Export CSV', video: 'Export video', videoCast: 'Export video' }[this.exportAs];
       b.title = EXPORT_TITLES[this.exportAs];
       // a GLB exports the pose as it is without keys; a capture CSV and a video need frames
       b.disabled = this.exportAs !== 'glb' && a.keys.length === 0;
