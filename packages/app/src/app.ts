@@ -43,8 +43,10 @@ interface HistoryState {
   doc: Doc;
   character: string;
   setup: Setup;
+  /** Whether the doc's strokes then were the user's own (App.poseDrawn), not a pose the timeline showed. */
+  poseDrawn?: boolean;
 }
-import { deleteValue, readValue, writeValue } from './state/storage.ts';
+import { deleteValue, readValue, revisionOf, writeIfRevision, writeValue } from './state/storage.ts';
 import { listImported } from './state/imported-models.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button, typesText } from './ui/dom.ts';
@@ -66,6 +68,11 @@ export interface LibraryEntry {
 /** What autosave writes to IndexedDB. */
 interface Session {
   version: 1;
+  /**
+   * Counts the saves (absent in older sessions: 0). A tab saves only over the revision it
+   * loaded or last wrote, so a tab left open since cannot overwrite another tab's newer work.
+   */
+  rev?: number;
   savedAt: number;
   character: string;
   doc: Doc;
@@ -103,7 +110,7 @@ export class App {
   private targets: Character[] = [];
   private doc: Doc = emptyDoc();
   /** Undo steps: the doc, and the main character's setup (the wizard's edits are undoable too). */
-  private readonly history = new History<HistoryState>((s) => ({ doc: cloneDoc(s.doc), character: s.character, setup: structuredClone(s.setup) }));
+  private readonly history = new History<HistoryState>((s) => ({ doc: cloneDoc(s.doc), character: s.character, setup: structuredClone(s.setup), poseDrawn: s.poseDrawn }));
   /** The main setup as it was when a continuous setup edit (a canvas drag in the wizard) began. */
   private pendingSetup: Setup | null = null;
   /** Doc snapshot taken when a continuous edit (slider drag) began. */
@@ -120,6 +127,10 @@ export class App {
   private saveTimer = 0;
   private saving: Promise<unknown> = Promise.resolve();
   private storageOk = true;
+  /** The session's revision this tab read or last wrote (Session.rev). */
+  private sessionRev = 0;
+  /** Set once another tab's newer save is found: where this tab's work is kept from then on. */
+  private conflictKey: string | null = null;
 
   private stage!: Stage;
   /** The layout moved: clear the shared canvas and redraw every view. */
@@ -593,6 +604,14 @@ export class App {
     return denormalise(transferEditPoints(n, source, normalise(ch.solver.neutralEditPoints(c.id), c)), c);
   }
 
+  /**
+   * Whether the doc's strokes are the user's own work (a stroke, a pose applied, a reload of a
+   * session), not a pose the timeline showed: then moving the playhead first keeps them as an
+   * undo step (if the animation does not already have them there). Undo and redo bring back the
+   * value each step had.
+   */
+  private poseDrawn = true;
+
   private syncAll(): void {
     this.sync(this.main);
     this.targetsDirty = true;
@@ -688,7 +707,10 @@ export class App {
 
   /** Records an undo step from `before` to the current doc, and saves. */
   private commit(before: Doc, _what: string): void {
-    if (!sameDoc(before, this.doc)) this.history.push({ doc: before, character: this.main.entry.name, setup: this.main.setup });
+    if (!sameDoc(before, this.doc)) {
+      this.history.push({ doc: before, character: this.main.entry.name, setup: this.main.setup, poseDrawn: this.poseDrawn });
+      if (facePart(before) !== facePart(this.doc)) this.poseDrawn = true;
+    }
     this.refreshControls();
     this.scheduleSave();
   }
@@ -701,9 +723,9 @@ export class App {
   private historyState(target?: HistoryState): HistoryState {
     const ch = target ? this.characters.get(target.character) : undefined;
     if (ch && ch !== this.main && JSON.stringify(target!.setup) !== JSON.stringify(ch.setup)) {
-      return { doc: this.doc, character: ch.entry.name, setup: ch.setup };
+      return { doc: this.doc, character: ch.entry.name, setup: ch.setup, poseDrawn: this.poseDrawn };
     }
-    return { doc: this.doc, character: this.main.entry.name, setup: this.main.setup };
+    return { doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: this.poseDrawn };
   }
 
   /** Changes the doc; `live` edits (slider drags) share one undo step until a final call. */
@@ -720,11 +742,14 @@ export class App {
   }
 
   undo(): void {
+    // Mid-stroke, the stroke is not a step yet: undoing the one before it would lose that for good once the stroke ends.
+    if (this.drawing.drawing) return;
     const prev = this.history.undo((target) => this.historyState(target));
     if (prev) this.restore(prev);
   }
 
   redo(): void {
+    if (this.drawing.drawing) return;
     const next = this.history.redo((target) => this.historyState(target));
     if (next) this.restore(next);
   }
@@ -749,6 +774,7 @@ export class App {
       }
     }
     this.doc = state.doc;
+    this.poseDrawn = state.poseDrawn ?? true;
     // a step recorded on another main character: its d in this one's terms
     if (state.character !== this.main.entry.name) rebaseDoc(this.doc, state.setup, this.main.setup);
     this.afterHistory();
@@ -772,7 +798,7 @@ export class App {
   resetFace(): void {
     this.edit((d) => {
       for (const s of Object.values(d.canvases)) s.editPoints = null;
-      d.gaze = null; // the eyes look ahead again too
+      if (d.gaze) d.gaze = null; // the eyes look ahead again too (no change, no undo step, when they do)
     });
   }
 
@@ -968,7 +994,10 @@ export class App {
     const at = this.library.indexOf(entry);
     if (at < 0) return;
     this.library.splice(at, 1);
+    const fromKeyboard = document.activeElement instanceof HTMLElement && document.activeElement.closest('#library') !== null;
     this.renderLibrary();
+    // the focus goes on to the next pose (the one before at the end; the name field when none is left)
+    if (fromKeyboard) (this.library.length ? this.libraryButton(this.library[Math.min(at, this.library.length - 1)], 'Delete') : $('pose-name'))?.focus();
     this.scheduleSave();
     this.messages.info(`Deleted pose "${entry.name}".`, {
       label: 'Undo', run: () => { this.library.splice(Math.min(at, this.library.length), 0, entry); this.renderLibrary(); this.scheduleSave(); },
@@ -1017,7 +1046,9 @@ export class App {
     if (raw === undefined) return null;
     await setAsideBadAnimation(raw, this.messages);
     try {
-      return checkSession(raw);
+      const session = checkSession(raw);
+      this.sessionRev = revisionOf(raw);
+      return session;
     } catch (e) {
       const aside = `corrupt-${new Date().toISOString()}`;
       try { await writeValue(aside, raw); await deleteValue(SESSION_KEY); } catch { /* keep going: the app must start */ }
@@ -1040,19 +1071,54 @@ export class App {
     this.saveTimer = window.setTimeout(() => { void this.saveNow(); }, SAVE_DELAY_MS);
   }
 
-  /** Writes the session now; resolves when it is stored. */
+  /**
+   * Writes the session now; resolves when it is stored. Only over the revision this tab loaded
+   * or last wrote: when another tab has saved since, this tab's work goes to its own
+   * `conflict-<time>` record instead (every later save too) and the user is told, with Reload.
+   */
   saveNow(): Promise<unknown> {
     clearTimeout(this.saveTimer);
     if (!this.storageOk || !this.main) return Promise.resolve();
-    const session: Session = {
+    const session = this.sessionNow();
+    this.saving = this.saving.then(async () => {
+      if (this.conflictKey) { await writeValue(this.conflictKey, session); return; }
+      const rev = this.sessionRev + 1;
+      const other = await writeIfRevision(SESSION_KEY, { ...session, rev }, this.sessionRev);
+      if (other === null) { this.sessionRev = rev; return; }
+      await this.keepAside(session, other);
+    }).catch((e) => {
+      this.messages.error(`Autosave failed (${describe(e)}); download your poses to keep them.`);
+    });
+    return this.saving;
+  }
+
+  /** Another tab saved the session since this one read it: this tab's work is kept apart, and the user told. */
+  private async keepAside(session: Session, otherRev: number): Promise<void> {
+    this.conflictKey = `conflict-${new Date().toISOString()}`;
+    await writeValue(this.conflictKey, { ...session, rev: otherRev });
+    this.messages.error(
+      `This session was saved from another tab after this tab opened it, so this tab no longer saves over it: its work (and every change you make here from now on) is kept in IndexedDB as "${this.conflictKey}". Reload to continue with the newer session.`,
+      { label: 'Reload', run: () => location.reload() },
+    );
+  }
+
+  /** Back on this tab: has another tab saved the session meanwhile? Then say so before any work is done here. */
+  private async checkOtherTabs(): Promise<void> {
+    if (!this.storageOk || this.conflictKey || !this.main) return;
+    await this.saving; // (this tab's own save in flight is not another tab's)
+    let raw: unknown;
+    try { raw = await readValue(SESSION_KEY); } catch { return; }
+    const rev = revisionOf(raw);
+    if (rev !== this.sessionRev && !this.conflictKey) await this.keepAside(this.sessionNow(), rev);
+  }
+
+  /** The session as it is now (what the autosave writes). */
+  private sessionNow(): Session {
+    return {
       version: 1, savedAt: Date.now(), character: this.main.entry.name, doc: cloneDoc(this.doc),
       mirror: this.mirror, showJoints: this.showJoints, selected: this.selected, library: this.library,
       ...(this.drawing.zoom > 1 + 1e-6 || this.drawing.focused ? { view: { ...this.drawing.viewRect, following: this.drawing.focused } } : {}),
     };
-    this.saving = this.saving.then(() => writeValue(SESSION_KEY, session)).catch((e) => {
-      this.messages.error(`Autosave failed (${describe(e)}); download your poses to keep them.`);
-    });
-    return this.saving;
   }
 
   // ---- views --------------------------------------------------------------------------------
@@ -1258,7 +1324,8 @@ export class App {
     button('help-button', () => help.showModal());
     button('zoom-canvas', () => this.drawing.toggleZoom());
     window.addEventListener('keydown', (e) => {
-      const typing = e.target instanceof HTMLInputElement && e.target.type === 'text';
+      // (a text, search or number field keeps its own keys: its text undo, a typed "?")
+      const typing = typesText(e.target) && !(e.target instanceof HTMLSelectElement);
       const inControl = e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement;
       const mod = e.ctrlKey || e.metaKey;
       if (mod && !typing && (e.key === 'z' || e.key === 'Z')) { e.preventDefault(); if (e.shiftKey) this.redo(); else this.undo(); }
@@ -1273,7 +1340,10 @@ export class App {
       }
     });
     // Leaving or hiding the page saves at once: a crashed tab loses at most the last few hundred ms.
-    document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') void this.saveNow(); });
+    document.addEventListener('visibilitychange', () => {
+      if (document.visibilityState === 'hidden') void this.saveNow();
+      else void this.checkOtherTabs();
+    });
     window.addEventListener('pagehide', () => { void this.saveNow(); });
     this.renderLibrary();
   }
@@ -1328,6 +1398,7 @@ export class App {
   private renderLibrary(): void {
     const list = $('library');
     list.replaceChildren();
+    this.timeline?.render(); // (+ my poses exports only with a pose in the library)
     if (this.library.length === 0) {
       const li = document.createElement('li');
       li.className = 'empty';
@@ -1363,6 +1434,12 @@ export class App {
     }
   }
 
+  /** A pose's button in the library list, by its title's first word (Apply, Rename, Download, Delete). */
+  private libraryButton(entry: LibraryEntry, action: string): HTMLButtonElement | null {
+    const li = [...$('library').children].find((el) => (el as HTMLElement).dataset.pose === entry.name);
+    return li ? [...li.querySelectorAll('button')].find((b) => b.title.startsWith(action)) ?? null : null;
+  }
+
   private renameInline(entry: LibraryEntry, li: HTMLElement, name: HTMLElement): void {
     const input = document.createElement('input');
     input.type = 'text';
@@ -1375,9 +1452,12 @@ export class App {
       done = true;
       const v = input.value.trim();
       if (keep && v) { entry.name = v; entry.pose = { ...entry.pose, name: v }; this.scheduleSave(); }
+      const typed = document.activeElement === input; // (a blur elsewhere keeps that focus)
       this.renderLibrary();
+      if (typed) this.libraryButton(entry, 'Rename')?.focus();
     };
-    input.addEventListener('keydown', (e) => { if (e.key === 'Enter') finish(true); else if (e.key === 'Escape') finish(false); });
+    // (preventDefault: the Enter must not go on to press the Rename button the focus returns to)
+    input.addEventListener('keydown', (e) => { if (e.key === 'Enter') { e.preventDefault(); finish(true); } else if (e.key === 'Escape') { e.preventDefault(); finish(false); } });
     input.addEventListener('blur', () => finish(true));
     li.replaceChild(input, name);
     input.focus();
@@ -1468,7 +1548,7 @@ export class App {
     this.faceCamera.position.copy(position);
     this.controls.target.copy(target);
     this.controls.update();
-    if (record && JSON.stringify(before.setup) !== JSON.stringify(ch.setup)) this.history.push(before);
+    if (record && JSON.stringify(before.setup) !== JSON.stringify(ch.setup)) this.history.push({ ...before, poseDrawn: this.poseDrawn });
     this.refreshControls();
     this.scheduleSave();
     return ch;
@@ -1537,11 +1617,15 @@ export class App {
       showPose: (pose, sampleFor) => {
         if (this.live.size || this.drawing.drawing || this.pending) return false;
         applyPoseToDoc(this.doc, this.main.setup, pose);
+        this.poseDrawn = false;
         this.shownSample = sampleFor ? { doc: this.docKey(), sampleFor, poses: new Map() } : null;
         this.syncAll();
         this.refreshControls();
         return true;
       },
+      poseEditedSinceShown: () => this.poseDrawn,
+      librarySize: () => this.library.length,
+      keepUndoable: () => this.history.push({ doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: true }),
       neutral: () => this.neutralOfCharacter(this.main),
       fitPose: (pose) => transferPose(pose, this.main.solver),
       readCapture: (text, fileName, fps, options) => this.readCapture(text, fileName, fps, options),
@@ -1755,4 +1839,9 @@ function mark(what: string): void {
 
 function nextFrame(): Promise<void> {
   return new Promise((r) => requestAnimationFrame(() => r()));
+}
+
+/** What a doc poses the face with (strokes, their settings, gaze, d scale), as a string to compare. */
+function facePart(doc: Doc): string {
+  return JSON.stringify([doc.canvases, doc.gaze ?? null, doc.dScale]);
 }

@@ -1,6 +1,7 @@
 /**
  * IndexedDB persistence of the session. One object store, "kv": the live session under
- * "session", corrupt records set aside under "corrupt-<time>" so nothing a user made is lost.
+ * "session", corrupt records set aside under "corrupt-<time>" so nothing a user made is lost,
+ * and a tab's work that another tab's newer save would have overwritten under "conflict-<time>".
  */
 const DB_NAME = 'sketch-express';
 const STORE = 'kv';
@@ -42,4 +43,33 @@ export function writeValue(key: string, value: unknown): Promise<unknown> {
 
 export function deleteValue(key: string): Promise<unknown> {
   return run('readwrite', (s) => s.delete(key));
+}
+
+/**
+ * Writes `value` (an object with a numeric `rev`) under `key` only if the record stored there
+ * is still at revision `expectRev` (absent, or without `rev`, counts as 0): one transaction, so
+ * two tabs cannot both win. Resolves to the stored revision when it was not (nothing written),
+ * else to null.
+ */
+export function writeIfRevision(key: string, value: { rev: number }, expectRev: number): Promise<number | null> {
+  return db().then((d) => new Promise<number | null>((resolve, reject) => {
+    const tx = d.transaction(STORE, 'readwrite');
+    const store = tx.objectStore(STORE);
+    let other: number | null = null;
+    const get = store.get(key);
+    get.onsuccess = () => {
+      const stored = revisionOf(get.result);
+      if (stored === expectRev) store.put(value, key);
+      else other = stored;
+    };
+    tx.oncomplete = () => resolve(other);
+    tx.onerror = () => reject(tx.error ?? new Error('IndexedDB transaction failed'));
+    tx.onabort = () => reject(tx.error ?? new Error('IndexedDB transaction aborted'));
+  }));
+}
+
+/** A stored record's revision: its numeric `rev`, else 0. */
+export function revisionOf(record: unknown): number {
+  const rev = (record as { rev?: unknown } | null | undefined)?.rev;
+  return typeof rev === 'number' && Number.isFinite(rev) ? rev : 0;
 }

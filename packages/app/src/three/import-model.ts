@@ -68,6 +68,13 @@ export function readGltfJson(bytes: Uint8Array, fileName: string, { externalBuff
   }
   if (!json || typeof json !== 'object' || Array.isArray(json)) fail(fileName, 'the glTF JSON is not an object');
   const asset = json.asset as { version?: unknown } | undefined;
+  // Our own JSON files, dropped here by mistake: say what they are and where they go.
+  if (!asset) {
+    const kind = json.format === 'sketch-express-pose' || (json.canvases && typeof json.canvases === 'object') ? 'a pose file: load it with Upload… under Poses'
+      : Array.isArray(json.keys) && 'fps' in json ? 'an animation file: load it with Load… on the timeline'
+        : Array.isArray(json.strokes) ? 'a strokes file (for `sketch-express solve --strokes`), not a model' : '';
+    if (kind) fail(fileName, `this is ${kind}`);
+  }
   if (!asset || typeof asset.version !== 'string' || !asset.version.startsWith('2')) {
     fail(fileName, `glTF ${asset && typeof asset.version === 'string' ? asset.version : '(no asset.version)'} is not supported (only glTF 2.0)`);
   }

@@ -14,7 +14,8 @@ const MIN_H = 20;
 
 /**
  * Editable frames over the drawing window while the setup wizard is open: a move grip and a
- * resize grip per canvas (pointer drag, or arrow keys: 4 px, Shift 20 px). The frame bodies let
+ * resize grip on the selected canvas (pointer drag, or arrow keys: 4 px, Shift 20 px; the other
+ * canvases' grips are hidden by the style sheet, so they never cover a label). The frame bodies let
  * pointer events through, so drawing keeps working to preview the setup.
  */
 export class CanvasFrames {

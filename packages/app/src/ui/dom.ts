@@ -19,3 +19,27 @@ export function typesText(t: EventTarget | null): boolean {
   return t instanceof HTMLTextAreaElement || t instanceof HTMLSelectElement || (t instanceof HTMLElement && t.isContentEditable) ||
     (t instanceof HTMLInputElement && !['checkbox', 'radio', 'range', 'button', 'submit', 'file'].includes(t.type));
 }
+
+/** How the focus last moved: true after Tab (or Shift+Tab), false after a pointer press. */
+let focusByKeyboard = false;
+let watching = false;
+
+/** Starts following how the focus moves (once; takesSpace reads it). */
+export function watchFocusOrigin(): void {
+  if (watching) return;
+  watching = true;
+  window.addEventListener('keydown', (e) => { if (e.key === 'Tab') focusByKeyboard = true; }, true);
+  window.addEventListener('pointerdown', () => { focusByKeyboard = false; }, true);
+}
+
+/**
+ * Whether Space on this target should do what the control does (tick a box, press a button)
+ * rather than a shortcut: a control reached with Tab. A control focused by a click keeps Space
+ * for the shortcut, as in an animation package (click + Key, then Space plays). (Not
+ * :focus-visible: a key press makes a clicked control match it too.)
+ */
+export function takesSpace(t: EventTarget | null): boolean {
+  if (!(t instanceof HTMLElement) || t === document.body || !focusByKeyboard) return false;
+  return t instanceof HTMLButtonElement || t.tagName === 'SUMMARY' || t.getAttribute('role') === 'button' ||
+    (t instanceof HTMLInputElement && ['checkbox', 'radio', 'button', 'submit', 'file'].includes(t.type));
+}

@@ -23,6 +23,8 @@ const COLOR_ASSIGNED = 0x2563eb;
 const COLOR_FREE = 0x94a3b8;
 /** A click on the face view shorter than this (CSS px of travel) picks a joint; longer is an orbit. */
 const CLICK_SLOP_CSS = 5;
+/** The largest d the wizard takes, mm (a face is ~100–250 mm across; 10× a canvas's usual d). */
+const MAX_D_MM = 200;
 
 /**
  * The setup wizard (paper §5): import a rigged face, review the auto-setup, create / rename /
@@ -737,10 +739,26 @@ export class SetupWizard {
     // Settings
     const settings = h('fieldset', { class: 'wiz-section wiz-grid wiz-settings' });
     settings.append(h('legend', {}, 'Selected canvas settings'));
-    const num = (id: string, label: string, step: string, set: (c: Canvas, v: number) => void) => {
+    /** A number field; a value outside `range(canvas)` is brought into it (and said so), a non-number refused. */
+    const num = (id: string, label: string, step: string, set: (c: Canvas, v: number) => void, range: (c: Canvas) => [number, number]) => {
       const l = h('label', { class: 'field' }, `${label} `);
       const i = h('input', { type: 'number', id, step, min: '0', 'aria-label': label }) as HTMLInputElement;
-      i.addEventListener('change', () => { const c = this.canvas(); const v = Number(i.value); if (c && Number.isFinite(v) && v >= 0) { set(c, v); this.apply(); } });
+      i.addEventListener('change', () => {
+        const c = this.canvas();
+        if (!c) return;
+        const v = Number(i.value);
+        const [lo, hi] = range(c);
+        if (i.value.trim() === '' || !Number.isFinite(v)) {
+          this.app.messages.error(`${label}: "${i.value}" is not a number; kept what it was.`);
+          this.renderFields(true);
+          return;
+        }
+        const fit = Math.min(hi, Math.max(lo, v));
+        if (fit !== v) this.app.messages.info(`${label} ${v} is outside ${lo}…${Number(hi.toFixed(2))}${id === 'wiz-dx' || id === 'wiz-dy' ? '' : ' (the drawing window)'}: set to ${Number(fit.toFixed(2))}.`);
+        set(c, fit);
+        this.apply();
+        this.renderFields(true);
+      });
       l.append(i);
       this.el[id] = i;
       return l;
@@ -772,7 +790,11 @@ export class SetupWizard {
         const v = Number(t);
         if (t === '') set(c, null);
         else if (Number.isFinite(v) && v >= 0) set(c, v / 1000);
-        else return;
+        else {
+          this.app.messages.error(`${label}: "${t}" is not a length of 0 mm or more (empty: automatic); kept what it was.`);
+          this.renderFields(true);
+          return;
+        }
         this.apply();
       });
       l.append(i);
@@ -785,8 +807,8 @@ export class SetupWizard {
     const stopLabel = h('label', { class: 'field', title: 'A lower lip stops at the upper lip, an upper lid at the lower lid: its joints may touch that canvas\'s posed curve but never cross it' }, 'Stops at ');
     stopLabel.append(stop);
     settings.append(
-      num('wiz-dx', 'd x, mm', '0.1', (c, v) => { c.dx = v / 1000; }),
-      num('wiz-dy', 'd y, mm', '0.1', (c, v) => { c.dy = v / 1000; }),
+      num('wiz-dx', 'd x, mm', '0.1', (c, v) => { c.dx = v / 1000; }, () => [0, MAX_D_MM]),
+      num('wiz-dy', 'd y, mm', '0.1', (c, v) => { c.dy = v / 1000; }, () => [0, MAX_D_MM]),
       zl,
       check('wiz-collisions', 'Collisions', (c, v) => { c.collisions = v; }),
       check('wiz-self', 'Self-collision', (c, v) => { c.selfCollision = v; }),
@@ -794,10 +816,11 @@ export class SetupWizard {
       stopLabel,
       optMm('wiz-gap', 'Gap, mm', 'Gap kept between a joint and what it collides with (empty: 1 % of the face size)', (c, v) => { c.collisionDistance = v; }),
       optMm('wiz-slide-gap', 'Slide gap, mm', 'The most a joint rises above a collider it slides over, like a lid closing over the eyeball (empty: the collision gap)', (c, v) => { c.slideGap = v; }),
-      num('wiz-x', 'x', '1', (c, v) => { c.x = Math.round(v); }),
-      num('wiz-y', 'y', '1', (c, v) => { c.y = Math.round(v); }),
-      num('wiz-w', 'width', '1', (c, v) => { c.width = Math.max(30, Math.round(v)); }),
-      num('wiz-h', 'height', '1', (c, v) => { c.height = Math.max(20, Math.round(v)); }),
+      // placed and sized within the drawing window
+      num('wiz-x', 'x', '1', (c, v) => { c.x = Math.round(v); }, (c) => [0, Math.max(0, this.draft.drawingWindow.width - c.width)]),
+      num('wiz-y', 'y', '1', (c, v) => { c.y = Math.round(v); }, (c) => [0, Math.max(0, this.draft.drawingWindow.height - c.height)]),
+      num('wiz-w', 'width', '1', (c, v) => { c.width = Math.round(v); }, (c) => [30, Math.max(30, this.draft.drawingWindow.width - c.x)]),
+      num('wiz-h', 'height', '1', (c, v) => { c.height = Math.round(v); }, (c) => [20, Math.max(20, this.draft.drawingWindow.height - c.y)]),
     );
 
     // Limit: how far the canvas's joints may move from rest (the setup's <limit>)
@@ -811,7 +834,11 @@ export class SetupWizard {
         const c = this.canvas();
         if (!c) return;
         const limit: JointLimit = structuredClone(c.limit) ?? { x: null, y: null, soft: 0.25, spacing: 0 };
-        if (!write(limit, i.value.trim())) return;
+        if (!write(limit, i.value.trim())) {
+          this.app.messages.error(`${label}: "${i.value.trim()}" is not a value it takes (${i.min && i.max ? `${i.min} to ${i.max}` : 'a number of mm, or empty'}); kept what it was.`);
+          this.renderFields(true);
+          return;
+        }
         c.limit = limit.x || limit.y || limit.spacing ? limit : null;
         this.apply();
       });
@@ -993,9 +1020,10 @@ export class SetupWizard {
     }
   }
 
-  private renderFields(): void {
+  /** Fills the settings from the selected canvas; `force`: the focused field too (after a refused value). */
+  private renderFields(force = false): void {
     const c = this.canvas();
-    const set = (id: string, v: string) => { const i = this.el[id] as HTMLInputElement; if (document.activeElement !== i) i.value = v; };
+    const set = (id: string, v: string) => { const i = this.el[id] as HTMLInputElement; if (force || document.activeElement !== i) i.value = v; };
     for (const id of ['wiz-canvas-name', 'wiz-dx', 'wiz-dy', 'wiz-x', 'wiz-y', 'wiz-w', 'wiz-h', 'wiz-z', 'wiz-collisions', 'wiz-self', 'wiz-delete', 'wiz-mirror', 'wiz-sort', 'wiz-stop-at', 'wiz-gap', 'wiz-slide-gap', ...LIMIT_FIELDS]) {
       (this.el[id === 'wiz-canvas-name' ? 'name' : id === 'wiz-z' ? 'z' : id] as HTMLInputElement).disabled = !c;
     }

@@ -35,7 +35,7 @@ import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
 import type { DrawingView } from './drawing-view.ts';
-import { typesText } from './dom.ts';
+import { takesSpace, typesText, watchFocusOrigin } from './dom.ts';
 import { exportVideo, type VideoExportResult } from '../media/export-video.ts';
 import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
 
@@ -61,6 +61,12 @@ export interface TimelineHost {
    * fading to or from rest fades to that character's own rest.
    */
   showPose(pose: Pose, sampleFor?: (neutral: NeutralCanvas) => Pose | null): boolean;
+  /** Whether the strokes (or gaze) changed since showPose last put a pose on them: a drawing, a pose applied, an undo. */
+  poseEditedSinceShown(): boolean;
+  /** Records the doc as it is now as an undo step (before showPose replaces an unkeyed drawing). */
+  keepUndoable(): void;
+  /** How many poses the pose library holds (+ my poses needs one). */
+  librarySize(): number;
   /** The main character's neutral canvases at the setup's d. */
   neutral(): NeutralCanvas;
   /** A pose (a key) fitted to the main setup by canvas id, made on this rig or another (transferPose). */
@@ -233,6 +239,7 @@ export class Timeline {
    */
   setTime(timeSec: number, snap = true): boolean {
     const t = snap ? snapToFrame(timeSec, this.fps) : Math.min(MAX_ANIMATION_SECONDS, Math.max(0, timeSec));
+    const before = this.timeSec;
     this.timeSec = t;
     let pose: Pose | null = null;
     try {
@@ -243,6 +250,16 @@ export class Timeline {
       const text = `The animation cannot be shown at ${formatTime(t)} s: ${(e as Error).message}`;
       if (text !== this.lastSampleError) this.host.messages.error(text);
       this.lastSampleError = text;
+    }
+    // A drawing (or a starter pose) not keyed yet would be replaced without a trace: it becomes
+    // an undo step first, and the user is told.
+    if (pose && this.host.poseEditedSinceShown()) {
+      let here: Pose | null = null;
+      try { here = this.sample(before); } catch { /* reported above */ }
+      if (here && !samePoses(this.host.currentPose(), here, this.host.neutral())) {
+        this.host.keepUndoable();
+        this.host.messages.info(`The drawing at ${formatTime(before)} s was not keyed, so the playhead now shows the animation there was: Undo brings the drawing back (then K keys it).`);
+      }
     }
     const shown = pose ? this.host.showPose(pose, (neutral) => this.sample(t, neutral)) : this.anim.keys.length === 0;
     this.render();
@@ -803,6 +820,7 @@ export class Timeline {
     upload.accept = '.json,application/json,.csv,text/csv,audio/*,.wav,.mp3,.ogg,.m4a,.flac,.opus';
     upload.id = 'tl-upload';
     upload.className = 'visually-hidden';
+    upload.tabIndex = -1; // its label is the Tab stop
     upload.addEventListener('change', () => { const f = upload.files?.[0]; upload.value = ''; if (f) void this.upload(f); });
     const uploadLabel = document.createElement('label');
     uploadLabel.className = 'button';
@@ -908,14 +926,16 @@ export class Timeline {
 
   /** Global keys: Space plays/pauses and K adds a key unless typing in a text field. */
   private bindKeys(): void {
+    watchFocusOrigin();
     window.addEventListener('keydown', (e) => {
       if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || typesText(e.target)) return;
       if (document.querySelector('dialog[open]')) return;
+      if (e.key === ' ' && takesSpace(e.target)) return; // a box or button reached with Tab: Space ticks or presses it
       if (e.key === ' ') { e.preventDefault(); if (!e.repeat) this.toggle(); }
       else if (e.key === 'k' || e.key === 'K') { e.preventDefault(); this.addKey(); }
     });
     // Space on a focused button would also click it on key-up: that is not what the user meant.
-    window.addEventListener('keyup', (e) => { if (e.key === ' ' && !typesText(e.target) && !document.querySelector('dialog[open]')) e.preventDefault(); });
+    window.addEventListener('keyup', (e) => { if (e.key === ' ' && !typesText(e.target) && !takesSpace(e.target) && !document.querySelector('dialog[open]')) e.preventDefault(); });
   }
 
   private trackKey(e: KeyboardEvent): void {
@@ -1175,9 +1195,12 @@ export class Timeline {
     if (!this.exporting) {
       const b = this.el.export as HTMLButtonElement;
       b.textContent = { glb: 'Export GLB', arkit: 'Export CSV', video: 'Export video', videoCast: 'Export video' }[this.exportAs];
-      b.title = EXPORT_TITLES[this.exportAs];
-      // a GLB exports the pose as it is without keys; a capture CSV and a video need frames
-      b.disabled = this.exportAs !== 'glb' && a.keys.length === 0;
+      // a GLB exports the pose as it is without keys; a capture CSV, a video and key shapes need keys
+      const why = a.keys.length === 0 && (this.exportAs !== 'glb' || this.blendshapes === 'keys')
+        ? 'No keys yet: draw a pose and press + Key (K)'
+        : this.exportAs === 'glb' && this.blendshapes === 'library' && this.host.librarySize() === 0 ? 'Your pose library is empty: save a pose first (Poses, Save pose)' : '';
+      b.disabled = why !== '';
+      b.title = why || EXPORT_TITLES[this.exportAs];
     }
     this.root.classList.toggle('empty', a.keys.length === 0);
     this.savePrefs();
@@ -1234,4 +1257,23 @@ function saveBlob(blob: Blob, name: string): void {
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+/**
+ * Whether two poses show the same face: the same edit points and d on every canvas (a canvas
+ * one of them leaves out is at its neutral curve), the same gaze; within 1e-6 (canvas units).
+ */
+export function samePoses(a: Pose, b: Pose, neutral: NeutralCanvas): boolean {
+  const eps = 1e-6;
+  const near = (x: readonly (readonly number[])[], y: readonly (readonly number[])[]) =>
+    x.length === y.length && x.every((p, i) => p.every((v, k) => Math.abs(v - y[i][k]) <= eps));
+  for (const id of new Set([...Object.keys(a.canvases), ...Object.keys(b.canvases)])) {
+    const ca = a.canvases[id] ?? neutral(id);
+    const cb = b.canvases[id] ?? neutral(id);
+    if (!ca || !cb) return false;
+    if (!near(ca.editPoints, cb.editPoints) || !near([ca.d], [cb.d])) return false;
+  }
+  const ga = a.gaze ?? [0, 0];
+  const gb = b.gaze ?? [0, 0];
+  return near([ga], [gb]);
 }

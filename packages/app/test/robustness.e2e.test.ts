@@ -1,0 +1,248 @@
+// End-to-end: what an exploratory test session found, each fixed and kept fixed. Two tabs on one
+// session, a drawing left unkeyed when the playhead moves, the keyboard on boxes and fields,
+// undo in the middle of a stroke, no-op edits, exports that cannot work, wizard values out of
+// range, a pose file dropped as a model. Screenshots go to packages/app/test/output/robust-*.png.
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Browser, BrowserContext, Page } from 'playwright-core';
+import { parseSetup } from '@sketch-express/core';
+import { drawStroke } from './page-strokes.ts';
+// @ts-expect-error -- plain JS helper shared with the benchmark
+import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
+
+const source = characterSource() as { query: string; dev: boolean } | null;
+const skip = !chromiumAvailable() ? 'no /usr/bin/chromium (apt-get install -y chromium)' : !source ? 'no characters: neither assets/characters/index.json nor the shared MakeHuman fixture' : '';
+if (skip) console.warn(`robustness e2e tests skipped: ${skip}`);
+
+const out = join(import.meta.dirname, 'output');
+mkdirSync(out, { recursive: true });
+
+interface CanvasInfo { id: string; label: string; rect: { x: number; y: number; width: number; height: number }; jointNames: string[] }
+interface Message { kind: string; text: string }
+
+/** Strokes across a canvas (u: 0…1 along it → canvas-relative x, y, y down). */
+const smile = (u: number): [number, number] => [0.04 + 0.92 * u, 0.7 - 0.4 * Math.sin(Math.PI * u)];
+const raise = (u: number): [number, number] => [0.04 + 0.92 * u, 0.5 - 0.4 * Math.sin(Math.PI * u)];
+
+describe.skipIf(!!skip)('robustness end to end', () => {
+  let server: { url: string; close(): Promise<void> };
+  let chrome: { browser: Browser; close(): Promise<void> };
+
+  const call = <T>(p: Page, fn: string, ...args: unknown[]): Promise<T> =>
+    p.evaluate(({ fn, args }) => (window as any).sketchExpress[fn](...args), { fn, args }) as Promise<T>;
+  const open = async (p: Page) => {
+    await p.goto(server.url + source!.query);
+    await p.waitForFunction(() => (window as any).sketchExpress);
+    await p.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+  };
+  /** A fresh browser context (its own IndexedDB) with the app open at 1280×720. */
+  const fresh = async (): Promise<{ context: BrowserContext; p: Page; errors: string[] }> => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const p = await context.newPage();
+    const errors: string[] = [];
+    p.on('pageerror', (e) => errors.push(e.message));
+    await open(p);
+    return { context, p, errors };
+  };
+  const canvas = async (p: Page, re: RegExp) => (await call<CanvasInfo[]>(p, 'getCanvases')).find((c) => re.test(c.id))!;
+  /** Keys of the IndexedDB store. */
+  const storedKeys = (p: Page) => p.evaluate(() => new Promise<string[]>((ok) => {
+    const req = indexedDB.open('sketch-express', 1);
+    req.onsuccess = () => {
+      const g = req.result.transaction('kv').objectStore('kv').getAllKeys();
+      g.onsuccess = () => { req.result.close(); ok(g.result.map(String)); };
+    };
+  }));
+
+  beforeAll(async () => {
+    server = await startApp({ dev: source!.dev });
+    chrome = await launchBrowser();
+  });
+
+  afterAll(async () => {
+    await chrome?.close();
+    await server?.close();
+  });
+
+  it('two tabs: a tab left open since cannot overwrite the newer work of another; its own work is kept apart, and it says so', async () => {
+    const { context, p: a, errors } = await fresh();
+    try {
+      const b = await context.newPage();
+      b.on('pageerror', (e) => errors.push(e.message));
+      await open(b); // both tabs read the same (empty) session
+      const upper = await canvas(a, /upper.?lip/i);
+      await drawStroke(a, upper, smile);
+      await a.fill('#pose-name', 'Tab A smile');
+      await a.click('#save-pose');
+      await call(a, 'save');
+      // the older tab changes something: its save must not replace A's session
+      await b.click('#mirror');
+      await call(b, 'save');
+      await expect.poll(async () => (await call<Message[]>(b, 'messages')).some((m) => m.kind === 'error' && /saved from another tab.*kept in IndexedDB as "conflict-/.test(m.text))).toBe(true);
+      await b.screenshot({ path: join(out, 'robust-1-other-tab.png') });
+      const keys = await storedKeys(a);
+      expect(keys.some((k) => k.startsWith('conflict-')), keys.join(', ')).toBe(true);
+      // A's work survives a reload of A
+      await b.close();
+      await open(a);
+      expect(Object.keys((await call<{ canvases: Record<string, unknown> }>(a, 'getPose')).canvases)).toContain(upper.id);
+      expect(await a.locator('#library').textContent()).toContain('Tab A smile');
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('moving the playhead over a drawing not keyed yet: it says so, and Undo brings the drawing back', async () => {
+    const { context, p, errors } = await fresh();
+    try {
+      const upper = await canvas(p, /upper.?lip/i);
+      const brow = await canvas(p, /brow/i);
+      await drawStroke(p, upper, smile);
+      await call(p, 'addKey', 0);
+      await drawStroke(p, brow, raise);
+      const drawn = await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose');
+      expect(Object.keys(drawn.canvases)).toContain(brow.id);
+      await call(p, 'setTime', 0.8); // the playhead leaves the unkeyed brow
+      const shown = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      expect(Object.keys(shown.canvases), 'the animation shows: the brow was never keyed').not.toContain(brow.id);
+      expect((await call<Message[]>(p, 'messages')).some((m) => /The drawing at 0\.00 s was not keyed.*Undo brings the drawing back/.test(m.text))).toBe(true);
+      await p.click('#undo');
+      const back = await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose');
+      expect(back.canvases[brow.id]?.editPoints).toEqual(drawn.canvases[brow.id].editPoints);
+      // keyed (at 0.8 s), the same moves lose nothing and say nothing
+      await call(p, 'addKey');
+      const before = (await call<Message[]>(p, 'messages')).length;
+      await call(p, 'setTime', 0.4);
+      await call(p, 'setTime', 0.8);
+      expect((await call<Message[]>(p, 'messages')).slice(before).some((m) => /not keyed/.test(m.text))).toBe(false);
+      expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[brow.id]?.editPoints).toEqual(drawn.canvases[brow.id].editPoints);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('the keyboard: Space ticks a box reached with Tab (a clicked one keeps Space for Play); "?" and Ctrl+Z stay in a search field; hidden file inputs are no Tab stops', async () => {
+    const { context, p, errors } = await fresh();
+    try {
+      // Tab to "Mirror drawing" (from the control before it) and press Space
+      await p.focus('#flip-face');
+      await p.keyboard.press('Tab');
+      expect(await p.evaluate(() => document.activeElement?.id)).toBe('mirror');
+      const was = await p.isChecked('#mirror');
+      await p.keyboard.press('Space');
+      expect(await p.isChecked('#mirror')).toBe(!was);
+      expect(await call<boolean>(p, 'isPlaying')).toBe(false);
+      // clicked with the mouse, then Space: the animation plays (as in an animation package)
+      await call(p, 'addKey', 0);
+      await call(p, 'addKey', 1);
+      await p.click('#tl-loop');
+      const loop = await p.isChecked('#tl-loop');
+      await p.keyboard.press('Space');
+      expect(await call<boolean>(p, 'isPlaying')).toBe(true);
+      expect(await p.isChecked('#tl-loop')).toBe(loop);
+      await call(p, 'pause');
+      // the wizard's joint search takes "?" and its own Ctrl+Z
+      await p.click('#setup-button');
+      await p.fill('#wiz-joint-search', '');
+      await p.focus('#wiz-joint-search');
+      await p.keyboard.type('lip?');
+      expect(await p.inputValue('#wiz-joint-search')).toBe('lip?');
+      expect(await p.evaluate(() => (document.getElementById('help') as HTMLDialogElement).open)).toBe(false);
+      const keysBefore = (await call<{ keys: unknown[] }>(p, 'getAnimation')).keys.length;
+      await p.keyboard.press('Control+z');
+      expect((await call<{ keys: unknown[] }>(p, 'getAnimation')).keys.length, 'the app did not undo').toBe(keysBefore);
+      await p.click('#setup-button');
+      for (const id of ['import-model', 'upload-pose', 'tl-upload']) expect(await p.getAttribute(`#${id}`, 'tabindex'), id).toBe('-1');
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('Ctrl+Z in the middle of a stroke is ignored: the key before it stays', async () => {
+    const { context, p, errors } = await fresh();
+    try {
+      const upper = await canvas(p, /upper.?lip/i);
+      const brow = await canvas(p, /brow/i);
+      await drawStroke(p, upper, smile);
+      await call(p, 'addKey', 0);
+      const { x, y, width: w, height: h } = brow.rect;
+      await p.mouse.move(x + 0.05 * w, y + 0.5 * h);
+      await p.mouse.down();
+      for (let i = 1; i <= 6; i++) await p.mouse.move(x + (0.05 + 0.08 * i) * w, y + (0.5 - 0.05 * i) * h);
+      await p.keyboard.press('Control+z');
+      for (let i = 7; i <= 11; i++) await p.mouse.move(x + (0.05 + 0.08 * i) * w, y + (0.5 - 0.05 * i) * h);
+      await p.mouse.up();
+      expect((await call<{ keys: unknown[] }>(p, 'getAnimation')).keys.length).toBe(1);
+      expect(Object.keys((await call<{ canvases: Record<string, unknown> }>(p, 'getPose')).canvases)).toEqual(expect.arrayContaining([upper.id, brow.id]));
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('no-ops and exports that cannot work: Reset face at rest adds no undo step; Export is disabled, with the reason, for key shapes without keys and my poses without poses', async () => {
+    const { context, p, errors } = await fresh();
+    try {
+      expect(await p.isDisabled('#undo')).toBe(true);
+      await p.click('#reset-face');
+      expect(await p.isDisabled('#undo'), 'nothing changed, nothing to undo').toBe(true);
+      await p.selectOption('#tl-blendshapes', 'keys');
+      expect(await p.isDisabled('#tl-export')).toBe(true);
+      expect(await p.getAttribute('#tl-export', 'title')).toMatch(/No keys yet/);
+      await p.selectOption('#tl-blendshapes', 'library');
+      expect(await p.isDisabled('#tl-export')).toBe(true);
+      expect(await p.getAttribute('#tl-export', 'title')).toMatch(/pose library is empty/);
+      await p.fill('#pose-name', 'rest');
+      await p.click('#save-pose');
+      await expect.poll(() => p.isDisabled('#tl-export')).toBe(false);
+      await p.selectOption('#tl-blendshapes', 'arkit');
+      expect(await p.getAttribute('#tl-export', 'title')).toMatch(/No keys yet/);
+      await p.selectOption('#tl-blendshapes', 'none');
+      expect(await p.isDisabled('#tl-export')).toBe(false);
+      expect(await p.getAttribute('#tl-export', 'title')).toMatch(/as GLB/);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('wizard values out of range are brought into range and said so; a non-number is refused and the field shows the value kept', async () => {
+    const { context, p, errors } = await fresh();
+    try {
+      await p.click('#setup-button');
+      const drawingWindow = parseSetup(await call<string>(p, 'getSetup')).drawingWindow;
+      await p.fill('#wiz-w', '900');
+      await p.press('#wiz-w', 'Enter');
+      await expect.poll(async () => (await call<Message[]>(p, 'messages')).some((m) => /^width 900 is outside 30…\d+ \(the drawing window\): set to \d+/.test(m.text))).toBe(true);
+      const w = Number(await p.inputValue('#wiz-w'));
+      const x = Number(await p.inputValue('#wiz-x'));
+      expect(x + w).toBeLessThanOrEqual(drawingWindow.width);
+      expect(w).toBeLessThan(900);
+      const dx = await p.inputValue('#wiz-dx');
+      await p.fill('#wiz-dx', '-5');
+      await p.press('#wiz-dx', 'Enter');
+      await expect.poll(() => p.inputValue('#wiz-dx')).toBe('0.00');
+      await p.fill('#wiz-gap', '-1');
+      await p.press('#wiz-gap', 'Enter');
+      await expect.poll(async () => (await call<Message[]>(p, 'messages')).some((m) => m.kind === 'error' && /Gap, mm: "-1" is not a length of 0 mm or more/.test(m.text))).toBe(true);
+      await p.fill('#wiz-limit-soft', '500');
+      await p.press('#wiz-limit-soft', 'Enter');
+      await expect.poll(async () => (await call<Message[]>(p, 'messages')).some((m) => m.kind === 'error' && /Soft, %: "500" is not a value it takes \(0 to 100\)/.test(m.text))).toBe(true);
+      expect(dx).not.toBe('');
+      await p.screenshot({ path: join(out, 'robust-2-wizard-range.png') });
+      // a pose file given to Import… says what it is and where it goes
+      const pose = await call<object>(p, 'getPose');
+      const message = await p.evaluate(async (json) => {
+        try { await (window as any).sketchExpress.importModel(new TextEncoder().encode(json), 'smile.json'); return ''; } catch (e) { return (e as Error).message; }
+      }, JSON.stringify(pose));
+      expect(message).toMatch(/smile\.json: this is a pose file: load it with Upload… under Poses/);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+});
