@@ -45,8 +45,10 @@ interface HistoryState {
   setup: Setup;
   /** Whether the doc's strokes then were the user's own (App.poseDrawn), not a pose the timeline showed. */
   poseDrawn?: boolean;
+  /** A drawing kept before the playhead moved off it: where the playhead was (undo goes back there). */
+  playheadSec?: number;
 }
-import { deleteValue, readValue, revisionOf, writeIfRevision, writeValue } from './state/storage.ts';
+import { deleteValue, readRevision, readWithRevision, writeIfRevision, writeValue } from './state/storage.ts';
 import { listImported } from './state/imported-models.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button, typesText } from './ui/dom.ts';
@@ -55,7 +57,7 @@ import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starte
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
 import { setAsideBadAnimation } from './state/saved-animation.ts';
 import { exportAnimatedGlb, exportPosedGlb, solvePoseSet, type ShapePose } from './three/export-glb.ts';
-import { castLayout, videoSize } from './media/export-video.ts';
+import { layoutCast, fitVideoSize } from './media/export-video.ts';
 
 export interface LibraryEntry {
   id: string;
@@ -68,11 +70,6 @@ export interface LibraryEntry {
 /** What autosave writes to IndexedDB. */
 interface Session {
   version: 1;
-  /**
-   * Counts the saves (absent in older sessions: 0). A tab saves only over the revision it
-   * loaded or last wrote, so a tab left open since cannot overwrite another tab's newer work.
-   */
-  rev?: number;
   savedAt: number;
   character: string;
   doc: Doc;
@@ -110,7 +107,7 @@ export class App {
   private targets: Character[] = [];
   private doc: Doc = emptyDoc();
   /** Undo steps: the doc, and the main character's setup (the wizard's edits are undoable too). */
-  private readonly history = new History<HistoryState>((s) => ({ doc: cloneDoc(s.doc), character: s.character, setup: structuredClone(s.setup), poseDrawn: s.poseDrawn }));
+  private readonly history = new History<HistoryState>((s) => ({ doc: cloneDoc(s.doc), character: s.character, setup: structuredClone(s.setup), poseDrawn: s.poseDrawn, playheadSec: s.playheadSec }));
   /** The main setup as it was when a continuous setup edit (a canvas drag in the wizard) began. */
   private pendingSetup: Setup | null = null;
   /** Doc snapshot taken when a continuous edit (slider drag) began. */
@@ -127,9 +124,13 @@ export class App {
   private saveTimer = 0;
   private saving: Promise<unknown> = Promise.resolve();
   private storageOk = true;
-  /** The session's revision this tab read or last wrote (Session.rev). */
+  /** The session's revision this tab read or last wrote (storage.ts writeIfRevision). */
   private sessionRev = 0;
-  /** Set once another tab's newer save is found: where this tab's work is kept from then on. */
+  /** The session as last written or read (serializeSession): an unchanged one is not written again. */
+  private savedText = '';
+  /** Another tab has saved the session since this one read it: this tab no longer writes it. */
+  private stale = false;
+  /** Where this tab's work is kept once stale (conflict-<time>), after its first change. */
   private conflictKey: string | null = null;
 
   private stage!: Stage;
@@ -234,6 +235,8 @@ export class App {
     this.loop();
     await new Promise<void>((r) => requestAnimationFrame(() => requestAnimationFrame(() => r())));
     mark('frames');
+    // What was read (as this app writes it): not written again until something changes.
+    if (session) this.savedText = serializeSession(this.sessionNow());
     $('app').setAttribute('aria-busy', 'false');
     this.readyTimeMs = performance.now();
     if (this.targets.length === 0 && cast.length > 1) {
@@ -462,6 +465,7 @@ export class App {
   }
 
   async setCharacter(name: string): Promise<void> {
+    if (this.timeline.exportingVideo) throw new SketchExpressError('a video is being exported: wait for it, or press Cancel, then change the character');
     if (!this.characters.has(name)) await this.castReady; // still joining?
     const ch = this.characters.get(name);
     if (!ch) throw new SketchExpressError(`unknown character "${name}"; there are ${[...this.characters.keys()].map((n) => `"${n}"`).join(', ')}`);
@@ -709,7 +713,7 @@ export class App {
   private commit(before: Doc, _what: string): void {
     if (!sameDoc(before, this.doc)) {
       this.history.push({ doc: before, character: this.main.entry.name, setup: this.main.setup, poseDrawn: this.poseDrawn });
-      if (facePart(before) !== facePart(this.doc)) this.poseDrawn = true;
+      if (serializeFace(before) !== serializeFace(this.doc)) this.poseDrawn = true;
     }
     this.refreshControls();
     this.scheduleSave();
@@ -725,7 +729,9 @@ export class App {
     if (ch && ch !== this.main && JSON.stringify(target!.setup) !== JSON.stringify(ch.setup)) {
       return { doc: this.doc, character: ch.entry.name, setup: ch.setup, poseDrawn: this.poseDrawn };
     }
-    return { doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: this.poseDrawn };
+    // (the other side of a kept drawing: redo goes back to where the playhead is now)
+    const playheadSec = target?.playheadSec !== undefined ? this.timeline.timeSec : undefined;
+    return { doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: this.poseDrawn, playheadSec };
   }
 
   /** Changes the doc; `live` edits (slider drags) share one undo step until a final call. */
@@ -775,6 +781,7 @@ export class App {
     }
     this.doc = state.doc;
     this.poseDrawn = state.poseDrawn ?? true;
+    if (state.playheadSec !== undefined) this.timeline.placePlayhead(state.playheadSec);
     // a step recorded on another main character: its d in this one's terms
     if (state.character !== this.main.entry.name) rebaseDoc(this.doc, state.setup, this.main.setup);
     this.afterHistory();
@@ -1037,7 +1044,7 @@ export class App {
   private async readSession(): Promise<Session | null> {
     let raw: unknown;
     try {
-      raw = await readValue(SESSION_KEY);
+      ({ value: raw, rev: this.sessionRev } = await readWithRevision(SESSION_KEY));
     } catch (e) {
       this.storageOk = false;
       this.messages.error(`Autosave is unavailable in this browser (${describe(e)}); your work will not survive a reload.`);
@@ -1046,9 +1053,7 @@ export class App {
     if (raw === undefined) return null;
     await setAsideBadAnimation(raw, this.messages);
     try {
-      const session = checkSession(raw);
-      this.sessionRev = revisionOf(raw);
-      return session;
+      return checkSession(raw);
     } catch (e) {
       const aside = `corrupt-${new Date().toISOString()}`;
       try { await writeValue(aside, raw); await deleteValue(SESSION_KEY); } catch { /* keep going: the app must start */ }
@@ -1072,44 +1077,63 @@ export class App {
   }
 
   /**
-   * Writes the session now; resolves when it is stored. Only over the revision this tab loaded
-   * or last wrote: when another tab has saved since, this tab's work goes to its own
-   * `conflict-<time>` record instead (every later save too) and the user is told, with Reload.
+   * Writes the session now if it changed since it was last written or read (an unchanged
+   * session is not written, so a tab that was only looked at never counts as a save); resolves
+   * when it is stored. Only over the revision this tab read or last wrote: once another tab has
+   * saved since, this tab's work goes to its own `conflict-<time>` record instead (every later
+   * save too), and the user is told, with Reload.
    */
   saveNow(): Promise<unknown> {
     clearTimeout(this.saveTimer);
-    if (!this.storageOk || !this.main) return Promise.resolve();
+    if (!this.storageOk || !this.main) return this.saving;
     const session = this.sessionNow();
+    const text = serializeSession(session);
+    if (text === this.savedText) return this.saving;
     this.saving = this.saving.then(async () => {
-      if (this.conflictKey) { await writeValue(this.conflictKey, session); return; }
-      const rev = this.sessionRev + 1;
-      const other = await writeIfRevision(SESSION_KEY, { ...session, rev }, this.sessionRev);
-      if (other === null) { this.sessionRev = rev; return; }
-      await this.keepAside(session, other);
+      if (!this.stale) {
+        const rev = await writeIfRevision(SESSION_KEY, session, this.sessionRev);
+        if (rev !== null) { this.sessionRev = rev; this.savedText = text; return; }
+        this.stale = true;
+      }
+      await this.keepAside(session);
+      this.savedText = text;
     }).catch((e) => {
       this.messages.error(`Autosave failed (${describe(e)}); download your poses to keep them.`);
     });
     return this.saving;
   }
 
-  /** Another tab saved the session since this one read it: this tab's work is kept apart, and the user told. */
-  private async keepAside(session: Session, otherRev: number): Promise<void> {
-    this.conflictKey = `conflict-${new Date().toISOString()}`;
-    await writeValue(this.conflictKey, { ...session, rev: otherRev });
-    this.messages.error(
-      `This session was saved from another tab after this tab opened it, so this tab no longer saves over it: its work (and every change you make here from now on) is kept in IndexedDB as "${this.conflictKey}". Reload to continue with the newer session.`,
-      { label: 'Reload', run: () => location.reload() },
-    );
+  /** Another tab saved the session since this one read it: this tab's work goes to its own record; the first time, the user is told. */
+  private async keepAside(session: Session): Promise<void> {
+    const first = !this.conflictKey;
+    this.conflictKey ??= `conflict-${new Date().toISOString()}`;
+    await writeValue(this.conflictKey, session);
+    if (first) {
+      this.messages.error(
+        `This session was saved from another tab after this tab opened it, so this tab no longer saves over it: its work is kept in IndexedDB as "${this.conflictKey}" (and so is every change you make here from now on). Reload to continue with the newer session.`,
+        { label: 'Reload', run: () => location.reload() },
+      );
+    }
   }
 
   /** Back on this tab: has another tab saved the session meanwhile? Then say so before any work is done here. */
   private async checkOtherTabs(): Promise<void> {
-    if (!this.storageOk || this.conflictKey || !this.main) return;
+    if (!this.storageOk || this.stale || !this.main) return;
     await this.saving; // (this tab's own save in flight is not another tab's)
-    let raw: unknown;
-    try { raw = await readValue(SESSION_KEY); } catch { return; }
-    const rev = revisionOf(raw);
-    if (rev !== this.sessionRev && !this.conflictKey) await this.keepAside(this.sessionNow(), rev);
+    let rev: number;
+    try { rev = await readRevision(SESSION_KEY); } catch { return; }
+    if (rev === this.sessionRev || this.stale) return;
+    this.stale = true;
+    const session = this.sessionNow();
+    if (serializeSession(session) !== this.savedText) {
+      await this.keepAside(session);
+      this.savedText = serializeSession(session);
+    } else {
+      this.messages.error(
+        'This session was changed in another tab after this tab opened it. Reload to continue with it here; a change you make in this tab is kept apart (in IndexedDB, "conflict-<time>"), never saved over it.',
+        { label: 'Reload', run: () => location.reload() },
+      );
+    }
   }
 
   /** The session as it is now (what the autosave writes). */
@@ -1268,7 +1292,9 @@ export class App {
   private bindControls(): void {
     const characterSelect = $('character') as HTMLSelectElement;
     characterSelect.replaceChildren(...this.entries.map((e) => new Option(e.name, e.name)));
-    characterSelect.addEventListener('change', () => { void this.setCharacter(characterSelect.value).catch((e) => this.messages.error(describe(e))); });
+    characterSelect.addEventListener('change', () => {
+      void this.setCharacter(characterSelect.value).catch((e) => { this.messages.error(describe(e)); characterSelect.value = this.main.entry.name; });
+    });
     button('undo', () => this.undo());
     button('redo', () => this.redo());
     button('reset-face', () => this.resetFace());
@@ -1409,6 +1435,7 @@ export class App {
     for (const entry of this.library) {
       const li = document.createElement('li');
       li.dataset.pose = entry.name;
+      li.dataset.id = entry.id;
       const img = document.createElement('img');
       img.src = entry.thumbnail;
       img.alt = '';
@@ -1436,7 +1463,7 @@ export class App {
 
   /** A pose's button in the library list, by its title's first word (Apply, Rename, Download, Delete). */
   private libraryButton(entry: LibraryEntry, action: string): HTMLButtonElement | null {
-    const li = [...$('library').children].find((el) => (el as HTMLElement).dataset.pose === entry.name);
+    const li = [...$('library').children].find((el) => (el as HTMLElement).dataset.id === entry.id);
     return li ? [...li.querySelectorAll('button')].find((b) => b.title.startsWith(action)) ?? null : null;
   }
 
@@ -1625,7 +1652,18 @@ export class App {
       },
       poseEditedSinceShown: () => this.poseDrawn,
       librarySize: () => this.library.length,
-      keepUndoable: () => this.history.push({ doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: true }),
+      keepUndoable: (playheadSec) => this.history.push({ doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: true, playheadSec }),
+      canShowPose: () => !(this.live.size || this.drawing.drawing || this.pending),
+      holdFace: () => {
+        const { canvases, gaze, dScale } = cloneDoc(this.doc);
+        const drawn = this.poseDrawn;
+        return () => {
+          Object.assign(this.doc, { canvases, gaze, dScale });
+          this.poseDrawn = drawn;
+          this.syncAll();
+          this.refreshControls();
+        };
+      },
       neutral: () => this.neutralOfCharacter(this.main),
       fitPose: (pose) => transferPose(pose, this.main.solver),
       readCapture: (text, fileName, fps, options) => this.readCapture(text, fileName, fps, options),
@@ -1635,15 +1673,16 @@ export class App {
         // video's size; or the whole cast side by side, each seen from the 3D view's direction.
         if (!cast) {
           const view = $('face-view').getBoundingClientRect();
-          const { width, height } = videoSize(view.width, view.height);
+          const { width, height } = fitVideoSize(view.width, view.height);
           const grabber = this.stage.grabber(width, height, 0xf1efea);
           const camera = this.faceCamera.clone();
           camera.aspect = width / height;
           camera.updateProjectionMatrix();
-          return { canvas: grabber.canvas, draw: () => { grabber.grab([this.main.root], camera); }, dispose: () => grabber.dispose() };
+          const ch = this.main;
+          return { canvas: grabber.canvas, draw: () => { grabber.grab([ch.root], camera); }, dispose: () => grabber.dispose() };
         }
         const characters = [this.main, ...this.targets];
-        const layout = castLayout(characters.length);
+        const layout = layoutCast(characters.length);
         const grabber = this.stage.grabber(layout.width, layout.height, 0xf1efea);
         const from = this.faceCamera.position.clone().sub(this.controls.target).normalize();
         const tiles: GrabTile[] = characters.map((ch, i) => {
@@ -1842,6 +1881,11 @@ function nextFrame(): Promise<void> {
 }
 
 /** What a doc poses the face with (strokes, their settings, gaze, d scale), as a string to compare. */
-function facePart(doc: Doc): string {
+function serializeFace(doc: Doc): string {
   return JSON.stringify([doc.canvases, doc.gaze ?? null, doc.dScale]);
+}
+
+/** A session as text to compare (its time left out: the same work saved later is the same). */
+function serializeSession(s: Session): string {
+  return JSON.stringify({ ...s, savedAt: 0 });
 }

@@ -78,6 +78,7 @@ declare global {
 }
 
 export function installTestApi(app: App, wizard: SetupWizard): void {
+  let lastVideoUrl = '';
   window.sketchExpress = {
     ready: app.ready,
     castReady: app.castReady,
@@ -148,7 +149,10 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     },
     exportVideo: async (o) => {
       const { bytes, ...r } = await app.timeline.exportVideo(o?.cast === true);
-      return { ...r, byteLength: bytes.byteLength };
+      // (the Blob URL lives until the next video export: only automation needs one)
+      if (lastVideoUrl) URL.revokeObjectURL(lastVideoUrl);
+      lastVideoUrl = URL.createObjectURL(new Blob([bytes as BlobPart], { type: r.mimeType }));
+      return { ...r, url: lastVideoUrl, byteLength: bytes.byteLength };
     },
   };
 }

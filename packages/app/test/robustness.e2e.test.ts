@@ -85,6 +85,14 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       expect(keys.some((k) => k.startsWith('conflict-')), keys.join(', ')).toBe(true);
       // A's work survives a reload of A
       await b.close();
+      // a tab that is only opened and left (no change) never locks the working one out
+      const c = await context.newPage();
+      await open(c);
+      await call(c, 'save');
+      await c.close();
+      await drawStroke(a, await canvas(a, /brow/i), raise);
+      await call(a, 'save');
+      expect((await call<Message[]>(a, 'messages')).some((m) => /another tab/.test(m.text)), 'no conflict for a tab that changed nothing').toBe(false);
       await open(a);
       expect(Object.keys((await call<{ canvases: Record<string, unknown> }>(a, 'getPose')).canvases)).toContain(upper.id);
       expect(await a.locator('#library').textContent()).toContain('Tab A smile');
@@ -107,15 +115,16 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await call(p, 'setTime', 0.8); // the playhead leaves the unkeyed brow
       const shown = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
       expect(Object.keys(shown.canvases), 'the animation shows: the brow was never keyed').not.toContain(brow.id);
-      expect((await call<Message[]>(p, 'messages')).some((m) => /The drawing at 0\.00 s was not keyed.*Undo brings the drawing back/.test(m.text))).toBe(true);
+      expect((await call<Message[]>(p, 'messages')).some((m) => /The drawing at 0\.00 s was not keyed.*Undo brings it back at 0\.00 s, then K keys it there/.test(m.text))).toBe(true);
       await p.click('#undo');
       const back = await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose');
       expect(back.canvases[brow.id]?.editPoints).toEqual(drawn.canvases[brow.id].editPoints);
-      // keyed (at 0.8 s), the same moves lose nothing and say nothing
+      expect(await call<number>(p, 'getTime'), 'the playhead is back where the drawing was').toBe(0);
+      // keyed (at 0 s, over the lip key), the same moves lose nothing and say nothing
       await call(p, 'addKey');
       const before = (await call<Message[]>(p, 'messages')).length;
       await call(p, 'setTime', 0.4);
-      await call(p, 'setTime', 0.8);
+      await call(p, 'setTime', 0);
       expect((await call<Message[]>(p, 'messages')).slice(before).some((m) => /not keyed/.test(m.text))).toBe(false);
       expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[brow.id]?.editPoints).toEqual(drawn.canvases[brow.id].editPoints);
       expect(errors).toEqual([]);

@@ -8,7 +8,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { ALL_FORMATS, BufferSource, EncodedPacketSink, Input } from 'mediabunny';
 import { toneBurst } from './make-wav.ts';
-import { castLayout } from '../src/media/export-video.ts';
+import { layoutCast } from '../src/media/export-video.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -93,7 +93,8 @@ describe.skipIf(!!skip)('video export end to end', () => {
   /** What this browser can encode: the export picks MP4 (H.264, AAC for a sound) when it can. */
   const encoders = () => page.evaluate(async () => {
     const v = async (codec: string) => (await VideoEncoder.isConfigSupported({ codec, width: 640, height: 480 })).supported === true;
-    const a = async (codec: string) => (await AudioEncoder.isConfigSupported({ codec, sampleRate: 22050, numberOfChannels: 1, bitrate: 128000 })).supported === true;
+    // (the sound is encoded as decoded: a mono WAV at the decoder's 48 kHz)
+    const a = async (codec: string) => (await AudioEncoder.isConfigSupported({ codec, sampleRate: 48000, numberOfChannels: 1, bitrate: 128000 })).supported === true;
     return { avc: await v('avc1.42001f'), aac: await a('mp4a.40.2'), opus: await a('opus') };
   });
 
@@ -131,6 +132,7 @@ describe.skipIf(!!skip)('video export end to end', () => {
     await page.getByRole('button', { name: 'Reset face' }).click();
     await api('addKey', 2);
     expect(await page.isDisabled('#tl-export')).toBe(false);
+    await api('setTime', 0.5);
     await page.screenshot({ path: join(out, 'video-1-keys.png') });
 
     const [download] = await Promise.all([page.waitForEvent('download', { timeout: 120_000 }), page.click('#tl-export')]);
@@ -163,19 +165,25 @@ describe.skipIf(!!skip)('video export end to end', () => {
     expect(worst(rest0, rest2), 'the same pose, the same picture (up to the codec)').toBeLessThan(6);
     expect(worst(rest0, surprise), 'the surprise moves the brows and mouth').toBeGreaterThan(15);
     // the playhead is back where it was
-    expect(await api<number>('getTime')).toBeCloseTo(2, 6);
+    expect(await api<number>('getTime')).toBeCloseTo(0.5, 6);
   });
 
   it('Video, cast: every character side by side, each posed by the same keys (rest = rest, the surprise on every one)', async () => {
     const cast = [await api<string>('getCharacter'), ...await api<string[]>('getCharacters')];
     const r = await api<VideoResult>('exportVideo', { cast: true });
-    const layout = castLayout(cast.length);
+    const layout = layoutCast(cast.length);
     expect([r.width, r.height, r.frames]).toEqual([layout.width, layout.height, 25]);
     const file = await demux(await pageBytes(r.url));
     expect([file.video.width, file.video.height, file.video.times.length]).toEqual([layout.width, layout.height, 25]);
     const frames = await playFrames(r.url, [0.5 / 12, 12.5 / 12, 24.5 / 12]);
     frames.shots.forEach((s, i) => writeFileSync(join(out, `video-cast-frame${i}.png`), Buffer.from(s.png.split(',')[1], 'base64')));
     const [rest0, surprise, rest2] = frames.shots.map((s) => s.pixels);
+    // where no view is (beside the centred second row): the background, not black
+    const gap = { x: 0, y: layout.tiles[cast.length - 1].y, width: layout.tiles[cast.length - 1].x - layout.tiles[cast.length - 2].width - layout.tiles[cast.length - 2].x + layout.tiles[cast.length - 2].x, height: 64 };
+    if (layout.tiles[cast.length - 1].y > 0 && layout.tiles[cast.length - 2].x > 0) {
+      const bg = (0xf1 + 0xef + 0xea) / 3;
+      for (const v of blocksIn(surprise, r.width, { ...gap, width: layout.tiles[cast.length - 2].x })) expect(Math.abs(v - bg), 'the gap shows the background').toBeLessThan(4);
+    }
     layout.tiles.forEach((tile, i) => {
       const [a, b, c] = [rest0, surprise, rest2].map((f) => blocksIn(f, r.width, tile));
       expect(worst(a, c), `${cast[i]}: rest = rest`).toBeLessThan(6);

@@ -299,6 +299,8 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     const twin = (await canvases()).find((c) => c.jointNames.includes('Bip01 LMasseter'))!;
     expect(twin.jointNames).toEqual(['Bip01 LMasseter', 'Bip01 LCheek']);
     expect(twin.label).toMatch(/mirror|Left/i);
+    // (the mirror selected the twin: grips show on the selected canvas only)
+    await page.selectOption('#wiz-canvas-list', { label: 'Right masseter (2)' });
     const grip = await page.getByRole('button', { name: /^Resize canvas Right masseter/ }).boundingBox();
     await page.mouse.move(grip!.x + grip!.width / 2, grip!.y + grip!.height / 2);
     await page.mouse.down();

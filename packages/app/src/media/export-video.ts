@@ -1,9 +1,9 @@
 import { SketchExpressError } from '@sketch-express/core';
 
 /** The longest side of an exported video is at most this (px). */
-export const MAX_VIDEO_SIDE = 1920;
+export const MAX_VIDEO_SIDE_PX = 1920;
 /** Default height of an exported video (px); its width follows the 3D view's shape. */
-export const VIDEO_HEIGHT = 720;
+export const VIDEO_HEIGHT_PX = 720;
 
 export interface VideoExportOptions {
   /**
@@ -18,7 +18,7 @@ export interface VideoExportOptions {
   drawFrame(i: number): void;
   /** The sound track, already as long as the video (null or absent: a silent video). */
   audio?: AudioBuffer | null;
-  /** Called after each encoded frame. */
+  /** Called after each frame is handed to the encoder (it may still be encoding). */
   onProgress?(done: number, total: number): void;
   /** Aborting stops the encoding: the promise rejects with an AbortError and nothing is kept. */
   signal?: AbortSignal;
@@ -38,12 +38,12 @@ export interface VideoExportResult {
   height: number;
 }
 
-/** The size of a video frame for a view of `viewWidth` × `viewHeight`: VIDEO_HEIGHT high, the view's shape, even sides. */
-export function videoSize(viewWidth: number, viewHeight: number, height = VIDEO_HEIGHT): { width: number; height: number } {
+/** The size of a video frame for a view of `viewWidth` × `viewHeight`: VIDEO_HEIGHT_PX high, the view's shape, even sides. */
+export function fitVideoSize(viewWidth: number, viewHeight: number, height = VIDEO_HEIGHT_PX): { width: number; height: number } {
   const aspect = viewWidth > 0 && viewHeight > 0 ? viewWidth / viewHeight : 16 / 9;
   let w = height * aspect;
   let h = height;
-  const k = Math.min(1, MAX_VIDEO_SIDE / Math.max(w, h));
+  const k = Math.min(1, MAX_VIDEO_SIDE_PX / Math.max(w, h));
   w *= k;
   h *= k;
   const even = (v: number) => Math.max(2, 2 * Math.round(v / 2));
@@ -55,11 +55,11 @@ export function videoSize(viewWidth: number, viewHeight: number, height = VIDEO_
  * three (720 px high), else in rows of at most four, 1080 px high in all, the last row centred;
  * even sides.
  */
-export function castLayout(count: number): { width: number; height: number; tiles: { x: number; y: number; width: number; height: number }[] } {
+export function layoutCast(count: number): { width: number; height: number; tiles: { x: number; y: number; width: number; height: number }[] } {
   if (!(count >= 1)) throw new SketchExpressError(`a cast video needs at least one character (got ${count})`);
   const cols = count <= 3 ? count : Math.min(4, Math.ceil(count / 2));
   const rows = Math.ceil(count / cols);
-  const th = rows === 1 ? VIDEO_HEIGHT : 2 * Math.floor(1080 / rows / 2);
+  const th = rows === 1 ? VIDEO_HEIGHT_PX : 2 * Math.floor(1080 / rows / 2);
   const tw = 2 * Math.round((th * 0.8) / 2);
   const tiles = Array.from({ length: count }, (_, i) => {
     const r = Math.floor(i / cols);

@@ -46,30 +46,54 @@ export function deleteValue(key: string): Promise<unknown> {
 }
 
 /**
- * Writes `value` (an object with a numeric `rev`) under `key` only if the record stored there
- * is still at revision `expectRev` (absent, or without `rev`, counts as 0): one transaction, so
- * two tabs cannot both win. Resolves to the stored revision when it was not (nothing written),
- * else to null.
+ * Revisions: `key` saved with `writeIfRevision` has its count of saves under `<key>-rev` (a
+ * small record: checking it never reads the session itself). Absent counts as 0.
  */
-export function writeIfRevision(key: string, value: { rev: number }, expectRev: number): Promise<number | null> {
-  return db().then((d) => new Promise<number | null>((resolve, reject) => {
-    const tx = d.transaction(STORE, 'readwrite');
+function revisionKey(key: string): string {
+  return `${key}-rev`;
+}
+
+function asRevision(v: unknown): number {
+  return typeof v === 'number' && Number.isFinite(v) ? v : 0;
+}
+
+/** The record under `key` and its revision, read in one transaction (so they belong together). */
+export function readWithRevision(key: string): Promise<{ value: unknown; rev: number }> {
+  return db().then((d) => new Promise((resolve, reject) => {
+    const tx = d.transaction(STORE, 'readonly');
     const store = tx.objectStore(STORE);
-    let other: number | null = null;
-    const get = store.get(key);
-    get.onsuccess = () => {
-      const stored = revisionOf(get.result);
-      if (stored === expectRev) store.put(value, key);
-      else other = stored;
-    };
-    tx.oncomplete = () => resolve(other);
+    const value = store.get(key);
+    const rev = store.get(revisionKey(key));
+    tx.oncomplete = () => resolve({ value: value.result, rev: asRevision(rev.result) });
     tx.onerror = () => reject(tx.error ?? new Error('IndexedDB transaction failed'));
     tx.onabort = () => reject(tx.error ?? new Error('IndexedDB transaction aborted'));
   }));
 }
 
-/** A stored record's revision: its numeric `rev`, else 0. */
-export function revisionOf(record: unknown): number {
-  const rev = (record as { rev?: unknown } | null | undefined)?.rev;
-  return typeof rev === 'number' && Number.isFinite(rev) ? rev : 0;
+/** The revision of `key` alone. */
+export function readRevision(key: string): Promise<number> {
+  return readValue(revisionKey(key)).then(asRevision);
+}
+
+/**
+ * Writes `value` under `key` only if its revision is still `expectRev`, and counts the save
+ * (revision + 1): one transaction, so two tabs cannot both win. Resolves to the new revision,
+ * or, when another save came first (nothing written), to null.
+ */
+export function writeIfRevision(key: string, value: unknown, expectRev: number): Promise<number | null> {
+  return db().then((d) => new Promise<number | null>((resolve, reject) => {
+    const tx = d.transaction(STORE, 'readwrite');
+    const store = tx.objectStore(STORE);
+    let written: number | null = null;
+    const get = store.get(revisionKey(key));
+    get.onsuccess = () => {
+      if (asRevision(get.result) !== expectRev) return;
+      written = expectRev + 1;
+      store.put(value, key);
+      store.put(written, revisionKey(key));
+    };
+    tx.oncomplete = () => resolve(written);
+    tx.onerror = () => reject(tx.error ?? new Error('IndexedDB transaction failed'));
+    tx.onabort = () => reject(tx.error ?? new Error('IndexedDB transaction aborted'));
+  }));
 }

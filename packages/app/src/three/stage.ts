@@ -1,4 +1,5 @@
 import * as THREE from 'three';
+import { OutputPass } from 'three/examples/jsm/postprocessing/OutputPass.js';
 
 /**
  * One renderer for every 3D view, with soft studio lighting. Its canvas covers the window above
@@ -95,23 +96,35 @@ export interface GrabTile {
 }
 
 /**
- * Renders the stage offscreen into one 2D canvas, again and again (the same render target,
- * pixel buffer and canvas each time): a video's frames without an allocation per frame.
+ * Renders the stage offscreen into one 2D canvas, again and again (the same render targets,
+ * pixel buffer and canvases each time): a video's frames without an allocation per frame.
+ * three.js tone-maps only what it draws on screen, so the views are drawn into a linear target
+ * and an OutputPass applies the renderer's tone mapping and sRGB encoding, as the 3D view has
+ * them; the picture then goes over the background (the background itself is not tone-mapped,
+ * as on screen, and any part no view covers shows it).
  */
 export class FrameGrabber {
   readonly canvas = document.createElement('canvas');
-  private readonly target: THREE.WebGLRenderTarget;
+  private readonly linear: THREE.WebGLRenderTarget;
+  private readonly output: THREE.WebGLRenderTarget;
+  private readonly pass = new OutputPass();
   private readonly pixels: Uint8Array;
   private readonly image: ImageData;
+  private readonly scratch = document.createElement('canvas');
   private readonly ctx: CanvasRenderingContext2D;
+  private readonly background: string;
+  private readonly msaa: boolean;
 
-  constructor(private readonly stage: Stage, readonly width: number, readonly height: number, private readonly background: THREE.ColorRepresentation) {
-    this.target = new THREE.WebGLRenderTarget(width, height, { samples: isSoftwareGL() ? 0 : 4, colorSpace: THREE.SRGBColorSpace });
+  constructor(private readonly stage: Stage, readonly width: number, readonly height: number, background: THREE.ColorRepresentation) {
+    const floats = stage.renderer.extensions.has('EXT_color_buffer_float') || stage.renderer.extensions.has('EXT_color_buffer_half_float');
+    this.msaa = !isSoftwareGL();
+    this.linear = new THREE.WebGLRenderTarget(width, height, { samples: this.msaa ? 4 : 0, type: floats ? THREE.HalfFloatType : THREE.UnsignedByteType });
+    this.output = new THREE.WebGLRenderTarget(width, height);
     this.pixels = new Uint8Array(width * height * 4);
-    this.canvas.width = width;
-    this.canvas.height = height;
+    for (const c of [this.canvas, this.scratch]) { c.width = width; c.height = height; }
     this.ctx = this.canvas.getContext('2d')!;
     this.image = this.ctx.createImageData(width, height);
+    this.background = `#${new THREE.Color(background).getHexString()}`;
   }
 
   /** Draws the objects seen by the camera into `canvas` (top row first) and returns it. */
@@ -120,33 +133,41 @@ export class FrameGrabber {
   }
 
   /**
-   * Draws several views side by side into `canvas` (each tile in px from the top left, on the
-   * grabber's background, with an optional label in its top-left corner) and returns it.
+   * Draws several views side by side into `canvas` (each tile in px from the top left, with an
+   * optional label in its top-left corner) and returns it.
    */
   grabTiles(tiles: readonly GrabTile[]): HTMLCanvasElement {
     const { renderer } = this.stage;
-    const { width, height, pixels, target } = this;
-    renderer.setRenderTarget(target);
-    renderer.setClearColor(this.background, 1);
-    target.scissorTest = false;
-    target.viewport.set(0, 0, width, height);
-    renderer.clear();
-    target.scissorTest = true;
+    const { width, height, pixels, linear } = this;
+    renderer.setClearColor(0x000000, 0);
+    linear.scissorTest = true;
     for (const t of tiles) {
-      // render targets count y from the bottom
-      target.viewport.set(t.x, height - t.y - t.height, t.width, t.height);
-      target.scissor.copy(target.viewport);
-      renderer.setRenderTarget(target); // (re-reads the target's viewport and scissor)
+      // render targets count y from the bottom; each view clears its own part
+      linear.viewport.set(t.x, height - t.y - t.height, t.width, t.height);
+      linear.scissor.copy(linear.viewport);
+      renderer.setRenderTarget(linear); // (reads the target's viewport and scissor)
       this.stage.render(t.objects, t.camera);
     }
-    target.scissorTest = false;
-    target.viewport.set(0, 0, width, height);
-    renderer.readRenderTargetPixels(target, 0, 0, width, height, pixels);
+    linear.scissorTest = false;
+    linear.viewport.set(0, 0, width, height);
+    this.pass.render(renderer, this.output, linear, 0, false);
+    renderer.readRenderTargetPixels(this.output, 0, 0, width, height, pixels);
     renderer.setRenderTarget(null);
     const row = width * 4;
-    for (let y = 0; y < height; y++) this.image.data.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+    const data = this.image.data;
+    for (let y = 0; y < height; y++) data.set(pixels.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+    // Multisampled edges come out premultiplied (averaged with the transparent clear); ImageData is not.
+    if (this.msaa) {
+      for (let i = 3; i < data.length; i += 4) {
+        const a = data[i];
+        if (a > 0 && a < 255) for (let k = i - 3; k < i; k++) data[k] = Math.min(255, Math.round((data[k] * 255) / a));
+      }
+    }
+    this.scratch.getContext('2d')!.putImageData(this.image, 0, 0);
     const ctx = this.ctx;
-    ctx.putImageData(this.image, 0, 0);
+    ctx.fillStyle = this.background;
+    ctx.fillRect(0, 0, width, height);
+    ctx.drawImage(this.scratch, 0, 0);
     const labelled = tiles.filter((t) => t.label);
     if (labelled.length) {
       const size = Math.max(12, Math.round(height / 40));
@@ -159,7 +180,9 @@ export class FrameGrabber {
   }
 
   dispose(): void {
-    this.target.dispose();
+    this.linear.dispose();
+    this.output.dispose();
+    this.pass.dispose();
   }
 }
 

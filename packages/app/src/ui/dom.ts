@@ -35,11 +35,12 @@ export function watchFocusOrigin(): void {
 /**
  * Whether Space on this target should do what the control does (tick a box, press a button)
  * rather than a shortcut: a control reached with Tab. A control focused by a click keeps Space
- * for the shortcut, as in an animation package (click + Key, then Space plays). (Not
- * :focus-visible: a key press makes a clicked control match it too.)
+ * for the shortcut, as in an animation package (click + Key, then Space plays), and so does an
+ * element marked `data-space="play"` (the timeline's keys). (Not :focus-visible: a key press
+ * makes a clicked control match it too.)
  */
 export function takesSpace(t: EventTarget | null): boolean {
-  if (!(t instanceof HTMLElement) || t === document.body || !focusByKeyboard) return false;
+  if (!(t instanceof HTMLElement) || t === document.body || !focusByKeyboard || t.dataset.space === 'play') return false;
   return t instanceof HTMLButtonElement || t.tagName === 'SUMMARY' || t.getAttribute('role') === 'button' ||
     (t instanceof HTMLInputElement && ['checkbox', 'radio', 'button', 'submit', 'file'].includes(t.type));
 }

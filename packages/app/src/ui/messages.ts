@@ -55,8 +55,8 @@ export class Messages {
     x.addEventListener('click', close);
     el.append(x);
     this.host.append(el);
-    // (three at most: more would cover the controls on a tablet)
-    while (this.host.children.length > 3) this.host.firstElementChild?.remove();
+    // (three at most: more would cover the controls on a tablet; the oldest note goes first, an error last)
+    while (this.host.children.length > 3) (this.host.querySelector(':scope > .info') ?? this.host.firstElementChild)?.remove();
     // Docked in the page's flow (the wizard), an error may be scrolled away: bring it into sight.
     if (kind === 'error' && this.host !== this.home) el.scrollIntoView({ block: 'nearest' });
     if (kind === 'info') this.fade(el, action ? 9000 : 4000);

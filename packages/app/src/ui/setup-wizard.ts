@@ -749,7 +749,7 @@ export class SetupWizard {
         const v = Number(i.value);
         const [lo, hi] = range(c);
         if (i.value.trim() === '' || !Number.isFinite(v)) {
-          this.app.messages.error(`${label}: "${i.value}" is not a number; kept what it was.`);
+          this.app.messages.error(`${label}: ${i.validity.badInput ? 'not a number' : 'empty'}; kept what it was.`);
           this.renderFields(true);
           return;
         }
@@ -791,7 +791,7 @@ export class SetupWizard {
         if (t === '') set(c, null);
         else if (Number.isFinite(v) && v >= 0) set(c, v / 1000);
         else {
-          this.app.messages.error(`${label}: "${t}" is not a length of 0 mm or more (empty: automatic); kept what it was.`);
+          this.app.messages.error(`${label}: ${i.validity.badInput ? 'not a number' : `"${t}" is not a length of 0 mm or more`} (empty: automatic); kept what it was.`);
           this.renderFields(true);
           return;
         }

@@ -61,10 +61,14 @@ export interface TimelineHost {
    * fading to or from rest fades to that character's own rest.
    */
   showPose(pose: Pose, sampleFor?: (neutral: NeutralCanvas) => Pose | null): boolean;
-  /** Whether the strokes (or gaze) changed since showPose last put a pose on them: a drawing, a pose applied, an undo. */
+  /** Whether the strokes (or gaze) are the user's own since showPose last put a pose on them: a drawing, a pose applied, a reload. */
   poseEditedSinceShown(): boolean;
-  /** Records the doc as it is now as an undo step (before showPose replaces an unkeyed drawing). */
-  keepUndoable(): void;
+  /** Whether showPose would show a pose now (not while a stroke or a slider drag is under way). */
+  canShowPose(): boolean;
+  /** Records the doc as it is now as an undo step whose undo also puts the playhead back at `playheadSec` (before showPose replaces an unkeyed drawing). */
+  keepUndoable(playheadSec: number): void;
+  /** Remembers the face as it is (strokes, gaze, whether they are the user's own); the function returned puts it back. */
+  holdFace(): () => void;
   /** How many poses the pose library holds (+ my poses needs one). */
   librarySize(): number;
   /** The main character's neutral canvases at the setup's d. */
@@ -147,7 +151,6 @@ export class Timeline {
   /** Dragging the waveform moves the sound on the timeline. */
   private soundDrag: { pointerId: number; x0: number; start0: number } | null = null;
   private lastExportUrl = '';
-  private lastVideoUrl = '';
   private lastSampleError = '';
   private prefsTimer = 0;
 
@@ -237,7 +240,7 @@ export class Timeline {
    * Moves the playhead (snapped to the frame grid) and shows the pose there; false when it could
    * not be shown (a stroke is being drawn, or the keys no longer fit the setup).
    */
-  setTime(timeSec: number, snap = true): boolean {
+  setTime(timeSec: number, snap = true, keepDrawing = true): boolean {
     const t = snap ? snapToFrame(timeSec, this.fps) : Math.min(MAX_ANIMATION_SECONDS, Math.max(0, timeSec));
     const before = this.timeSec;
     this.timeSec = t;
@@ -253,12 +256,12 @@ export class Timeline {
     }
     // A drawing (or a starter pose) not keyed yet would be replaced without a trace: it becomes
     // an undo step first, and the user is told.
-    if (pose && this.host.poseEditedSinceShown()) {
+    if (pose && keepDrawing && this.host.canShowPose() && this.host.poseEditedSinceShown()) {
       let here: Pose | null = null;
       try { here = this.sample(before); } catch { /* reported above */ }
-      if (here && !samePoses(this.host.currentPose(), here, this.host.neutral())) {
-        this.host.keepUndoable();
-        this.host.messages.info(`The drawing at ${formatTime(before)} s was not keyed, so the playhead now shows the animation there was: Undo brings the drawing back (then K keys it).`);
+      if (here && !isSamePose(this.host.currentPose(), here, this.host.neutral())) {
+        this.host.keepUndoable(before);
+        this.host.messages.info(`The drawing at ${formatTime(before)} s was not keyed, so the animation's pose replaced it: Undo brings it back at ${formatTime(before)} s, then K keys it there.`);
       }
     }
     const shown = pose ? this.host.showPose(pose, (neutral) => this.sample(t, neutral)) : this.anim.keys.length === 0;
@@ -266,7 +269,14 @@ export class Timeline {
     return shown;
   }
 
+  /** Moves the playhead without showing the pose there (the strokes already are what it should show: an undo). */
+  placePlayhead(timeSec: number): void {
+    this.timeSec = Math.min(MAX_ANIMATION_SECONDS, Math.max(0, timeSec));
+    this.render();
+  }
+
   addKey(timeSec = this.timeSec): void {
+    if (this.busyExporting()) return;
     const t = snapToFrame(timeSec, this.fps);
     const pose = this.host.currentPose();
     const existed = keyIndexAt(this.anim, t) >= 0;
@@ -284,6 +294,7 @@ export class Timeline {
   }
 
   deleteSelected(): void {
+    if (this.busyExporting()) return;
     const i = this.selectedIndex();
     if (i < 0) return;
     const t = this.anim.keys[i].timeSec;
@@ -332,7 +343,7 @@ export class Timeline {
   }
 
   play(): void {
-    if (this.playing) return;
+    if (this.playing || this.busyExporting()) return;
     // With a sound and no keys yet, Play lets the animator hear the line first.
     if (!this.anim.keys.length && !this.audio.loaded) { this.host.messages.info('Add a key first: draw a pose, then press "+ Key".'); return; }
     if (this.timeSec >= this.endSec - 1e-9) this.timeSec = 0;
@@ -624,7 +635,7 @@ export class Timeline {
     const r = await this.host.exportGlb(this.withSound(a), blendshapes);
     if (this.lastExportUrl) URL.revokeObjectURL(this.lastExportUrl);
     this.lastExportUrl = URL.createObjectURL(new Blob([r.bytes as BlobPart], { type: 'model/gltf-binary' }));
-    this.setTime(this.timeSec); // sampling used the main solver: show the playhead's pose again
+    // (sampling used the main solver; the host put the doc's pose back on it: a drawing not keyed stays)
     return { ...r, url: this.lastExportUrl };
   }
 
@@ -635,7 +646,6 @@ export class Timeline {
       if (!file) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
       this.pause();
       const { text, note } = this.host.writeCapture(file);
-      this.setTime(this.timeSec);
       saveBlob(new Blob([text], { type: 'text/csv' }), `${safeName(this.anim.name || `${this.host.characterName}-animation`)}.csv`);
       this.host.messages.info(`Exported the animation as ARKit blendshape weights (Live Link Face CSV): ${note}.`);
     } catch (e) {
@@ -649,7 +659,7 @@ export class Timeline {
    * returns it and a Blob URL for it. Drawing a stroke meanwhile stops it (the frames would show
    * the stroke); so does `cancelExport`.
    */
-  async exportVideo(cast = false, onProgress?: (done: number, total: number) => void): Promise<VideoExportResult & { url: string }> {
+  async exportVideo(cast = false, onProgress?: (done: number, total: number) => void): Promise<VideoExportResult> {
     if (!this.anim.keys.length) throw new SketchExpressError('the animation has no keys yet: draw a pose and press "+ Key"');
     if (this.videoAbort) throw new SketchExpressError('a video is being exported already');
     this.pause();
@@ -659,24 +669,37 @@ export class Timeline {
     const was = this.timeSec;
     const abort = new AbortController();
     this.videoAbort = abort;
-    const view = this.host.videoRenderer(cast);
+    // The face as it is (a drawing not keyed too) comes back afterwards, the playhead where it was.
+    const putBack = this.host.holdFace();
+    let view: ReturnType<TimelineHost['videoRenderer']> | null = null;
     try {
+      view = this.host.videoRenderer(cast);
       const audio = await this.audio.mixdown(frames / fps);
-      const r = await exportVideo({
-        canvas: view.canvas, fps, frames, audio, signal: abort.signal, onProgress,
+      const v = view;
+      return await exportVideo({
+        canvas: v.canvas, fps, frames, audio, signal: abort.signal, onProgress,
         drawFrame: (i) => {
-          if (!this.setTime(i / fps, false)) abort.abort(new SketchExpressError(`stopped at ${formatTime(i / fps)} s: the pose there could not be shown (a stroke being drawn, or keys that no longer fit)`));
-          else view.draw();
+          if (!this.setTime(i / fps, false, false)) abort.abort(new SketchExpressError(`stopped at ${formatTime(i / fps)} s: the pose there could not be shown (a stroke being drawn, or keys that no longer fit)`));
+          else v.draw();
         },
       });
-      if (this.lastVideoUrl) URL.revokeObjectURL(this.lastVideoUrl);
-      this.lastVideoUrl = URL.createObjectURL(new Blob([r.bytes as BlobPart], { type: r.mimeType }));
-      return { ...r, url: this.lastVideoUrl };
     } finally {
       this.videoAbort = null;
-      view.dispose();
-      this.setTime(was);
+      view?.dispose();
+      this.timeSec = was;
+      putBack();
+      this.render();
     }
+  }
+
+  /** Whether a video is being exported (the timeline's edits and playback wait for it). */
+  get exportingVideo(): boolean { return this.videoAbort !== null; }
+
+  /** True, with a message, while a video export runs: what would change the animation under it waits. */
+  private busyExporting(): boolean {
+    if (!this.videoAbort) return false;
+    this.host.messages.info('A video is being exported: wait for it, or press Cancel.');
+    return true;
   }
 
   /** Stops a video export under way (its promise rejects with an AbortError). */
@@ -1021,6 +1044,7 @@ export class Timeline {
     b.type = 'button';
     b.className = 'tl-key';
     b.dataset.time = String(k.timeSec);
+    b.dataset.space = 'play'; // (Space on a key plays, as before: dom.ts takesSpace)
     b.setAttribute('aria-label', `Key at ${formatTime(k.timeSec)} s${k.pose.name ? ` (${k.pose.name})` : ''}: Enter goes there, arrows move it, Delete removes it, Page Up and Page Down go to the other keys`);
     b.title = `Key at ${formatTime(k.timeSec)} s: drag to move, tap to go there`;
     b.addEventListener('pointerdown', (e) => {
@@ -1263,7 +1287,7 @@ function saveBlob(blob: Blob, name: string): void {
  * Whether two poses show the same face: the same edit points and d on every canvas (a canvas
  * one of them leaves out is at its neutral curve), the same gaze; within 1e-6 (canvas units).
  */
-export function samePoses(a: Pose, b: Pose, neutral: NeutralCanvas): boolean {
+export function isSamePose(a: Pose, b: Pose, neutral: NeutralCanvas): boolean {
   const eps = 1e-6;
   const near = (x: readonly (readonly number[])[], y: readonly (readonly number[])[]) =>
     x.length === y.length && x.every((p, i) => p.every((v, k) => Math.abs(v - y[i][k]) <= eps));
