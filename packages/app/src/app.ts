@@ -218,7 +218,7 @@ export class App {
       dragEnd: (id, pts) => { this.dragMove(id, pts); this.commitLive('edit point'); },
       cancel: () => { this.live.clear(); this.syncAll(); },
     });
-    this.gazePad = new GazePad($('drawing-window'), { getGaze: () => this.currentGaze(), setGaze: (g, live) => this.setGaze(g, live) });
+    this.gazePad = new GazePad($('drawing-window'), { getGaze: () => this.currentGaze(), setGaze: (g, live) => this.setGaze(g, live), undo: () => this.undo() });
     this.drawing.onView = () => this.viewChanged();
     this.bindControls();
     this.timeline = new Timeline(this.timelineHost(), $('timeline'), document.getElementById('onion') as HTMLCanvasElement | null);
@@ -749,13 +749,13 @@ export class App {
 
   undo(): void {
     // Mid-stroke, the stroke is not a step yet: undoing the one before it would lose that for good once the stroke ends.
-    if (this.drawing.drawing) return;
+    if (this.drawing.drawing || this.timeline.busyExporting()) return;
     const prev = this.history.undo((target) => this.historyState(target));
     if (prev) this.restore(prev);
   }
 
   redo(): void {
-    if (this.drawing.drawing) return;
+    if (this.drawing.drawing || this.timeline.busyExporting()) return;
     const next = this.history.redo((target) => this.historyState(target));
     if (next) this.restore(next);
   }

@@ -171,6 +171,46 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     }
   });
 
+  it('a tap that jitters by a pixel selects the canvas and draws nothing (the curve stays)', async () => {
+    const { context, p, errors } = await fresh();
+    try {
+      const upper = await canvas(p, /upper.?lip/i);
+      await drawStroke(p, upper, smile);
+      const before = (await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints;
+      const { x, y, width: w, height: h } = upper.rect;
+      await p.mouse.move(x + 0.5 * w, y + 0.95 * h); // away from the curve
+      await p.mouse.down();
+      await p.mouse.move(x + 0.5 * w + 1, y + 0.95 * h);
+      await p.mouse.up();
+      expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints).toEqual(before);
+      // a real stroke from there still draws
+      await p.mouse.move(x + 0.1 * w, y + 0.9 * h);
+      await p.mouse.down();
+      for (let i = 1; i <= 8; i++) await p.mouse.move(x + (0.1 + 0.1 * i) * w, y + 0.9 * h);
+      await p.mouse.up();
+      expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints).not.toEqual(before);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('a double-click on the gaze pad ("look ahead") is one undo step, back to the gaze before it', async () => {
+    const { context, p, errors } = await fresh();
+    try {
+      await call(p, 'setGaze', [0.5, 0]);
+      const pad = (await p.locator('#gaze-pad').boundingBox())!;
+      await p.mouse.dblclick(pad.x + pad.width * 0.85, pad.y + pad.height * 0.15);
+      const gaze = async () => (await call<{ gaze?: number[] }>(p, 'getPose')).gaze ?? null;
+      expect(await gaze()).toBeNull();
+      await p.click('#undo');
+      expect(await gaze()).toEqual([0.5, 0]);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
   it('Ctrl+Z in the middle of a stroke is ignored: the key before it stays', async () => {
     const { context, p, errors } = await fresh();
     try {

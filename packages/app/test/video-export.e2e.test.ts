@@ -239,6 +239,12 @@ describe.skipIf(!!skip)('video export end to end', () => {
     await page.click('#tl-export');
     await page.waitForFunction(() => /^Cancel · \d+%$/.test(document.getElementById('tl-export')!.textContent!), null, { timeout: 60_000 });
     await page.screenshot({ path: join(out, 'video-3-rendering.png') });
+    // while it renders, undo and + Key wait (the frames would show a changing animation)
+    const keys = (await api<{ keys: unknown[] }>('getAnimation')).keys.length;
+    await page.keyboard.press('Control+z');
+    await page.keyboard.press('k');
+    expect((await api<{ keys: unknown[] }>('getAnimation')).keys.length).toBe(keys);
+    expect((await messages()).some((m) => /A video is being exported: wait for it, or press Cancel/.test(m.text))).toBe(true);
     await page.click('#tl-export');
     await expect.poll(async () => (await messages()).some((m) => /^Video export cancelled: nothing was written/.test(m.text)), { timeout: 30_000 }).toBe(true);
     await expect.poll(() => page.textContent('#tl-export')).toBe('Export video');

@@ -403,6 +403,16 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     rest.set(restJoints[n], 3 * i);
     faceBox.expandByPoint(v.fromArray(restJoints[n]));
   });
+  // A setup of one joint (or a tight cluster) spans almost nothing: framed on it, the camera
+  // would sit millimetres away. The box is at least half the skin's narrower side across (a
+  // head's width on a head, its shoulders' depth on a body).
+  const skinSize = skinBox.getSize(new THREE.Vector3());
+  const least = 0.5 * Math.min(skinSize.x, skinSize.z);
+  const faceSize = faceBox.getSize(new THREE.Vector3());
+  if (Math.max(faceSize.x, faceSize.y) < least) {
+    const c = faceBox.getCenter(new THREE.Vector3());
+    faceBox.expandByPoint(v.set(c.x - least / 2, c.y - least / 2, c.z)).expandByPoint(v.set(c.x + least / 2, c.y + least / 2, c.z));
+  }
   return {
     entry, root, setup, solver, bones, order,
     restLocal: bones.map((b) => b.position.clone()),

@@ -3,6 +3,9 @@ import { interpolateNurbs, sampleNurbs, type Canvas, type Setup } from '@sketch-
 import { mergePartialStroke } from './merge-partial-stroke.ts';
 import { MAX_ZOOM, focusView, fullView, panView, viewAt, viewZoom, zoomViewAt, type DrawingView } from './drawing-view.ts';
 
+/** A stroke that never goes further than this from where it started (CSS px) is a tap: it selects the canvas and draws nothing. */
+const TAP_SLOP_CSS = 4;
+
 /** What the drawing window shows; supplied by the app, read every frame. */
 export interface DrawingModel {
   setup: Setup;
@@ -604,7 +607,10 @@ export class DrawingWindow {
       return;
     }
     if (g.kind === 'stroke') {
-      if (g.ink.x.length >= 2) {
+      // (a tap that jittered by a pixel or two is still a tap, not a stroke collapsing the curve to a point)
+      let reach = 0;
+      for (let i = 1; i < g.ink.x.length; i++) reach = Math.max(reach, Math.hypot(g.ink.x[i] - g.ink.x[0], g.ink.y[i] - g.ink.y[0]));
+      if (g.ink.x.length >= 2 && reach * this.scale >= TAP_SLOP_CSS) {
         const { polyline, partial } = this.polyline(g);
         this.on.strokeEnd(g.canvas.id, polyline, partial);
       } else {

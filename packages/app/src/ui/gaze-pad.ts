@@ -5,7 +5,12 @@ export interface GazePadHost {
   getGaze(): Gaze | null;
   /** A new gaze: `live` while dragging (no undo step yet), final on release or a key press. */
   setGaze(gaze: Gaze | null, live: boolean): void;
+  /** Takes back the last undo step (a double-click's first click, so "look ahead" is one step). */
+  undo(): void;
 }
+
+/** A double-click within this long of its first click makes one undo step with it (ms). */
+const DOUBLE_CLICK_MS = 600;
 
 /** Side of the pad as a fraction of the drawing window's smaller side. */
 const SIZE = 0.26;
@@ -24,6 +29,9 @@ export class GazePad {
   /** Onion skin: where the previous (warm) and next (cool) keys look. */
   private readonly ghosts: [HTMLSpanElement, HTMLSpanElement];
   private dragging: number | null = null;
+  /** The gaze when the pointer went down, and when its release last made an undo step (event time, ms). */
+  private pressedFrom: Gaze | null = null;
+  private stepAt = -Infinity;
 
   constructor(parent: HTMLElement, private readonly host: GazePadHost) {
     this.el = document.createElement('div');
@@ -52,6 +60,7 @@ export class GazePad {
       this.el.focus();
       this.el.setPointerCapture(e.pointerId);
       this.dragging = e.pointerId;
+      this.pressedFrom = this.host.getGaze();
       this.host.setGaze(this.gazeAt(e), true);
     });
     this.el.addEventListener('pointermove', (e) => {
@@ -61,11 +70,22 @@ export class GazePad {
     const end = (e: PointerEvent) => {
       if (this.dragging !== e.pointerId) return;
       this.dragging = null;
-      this.host.setGaze(this.gazeAt(e), false);
+      const g = this.gazeAt(e);
+      this.host.setGaze(g, false);
+      // (the first click of a double-click: remember that it made an undo step)
+      const from = this.pressedFrom;
+      const changed = !from || from[0] !== g[0] || from[1] !== g[1];
+      if (changed) this.stepAt = e.timeStamp;
     };
     this.el.addEventListener('pointerup', end);
     this.el.addEventListener('pointercancel', end);
-    this.el.addEventListener('dblclick', (e) => { e.preventDefault(); this.host.setGaze(null, false); });
+    this.el.addEventListener('dblclick', (e) => {
+      e.preventDefault();
+      // "look ahead" is one step: the gaze the first click set is taken back first
+      if (e.timeStamp - this.stepAt < DOUBLE_CLICK_MS) this.host.undo();
+      this.stepAt = -Infinity;
+      this.host.setGaze(null, false);
+    });
     this.el.addEventListener('keydown', (e) => {
       const g = this.host.getGaze() ?? [0, 0];
       const step = e.shiftKey ? 0.25 : STEP;

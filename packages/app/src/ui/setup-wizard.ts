@@ -286,7 +286,7 @@ export class SetupWizard {
 
   private deleteCanvas(): void {
     const c = this.canvas();
-    if (!c) return;
+    if (!c || this.draft.canvases.length <= 1) return;
     const at = this.draft.canvases.indexOf(c);
     this.draft.canvases.splice(at, 1);
     for (const k of this.draft.canvases) {
@@ -711,7 +711,17 @@ export class SetupWizard {
       btn('wiz-mirror', 'Mirror ⇄', 'Create or update the left ↔ right twin of the selected canvas (by joint names)', () => this.mirror()),
     );
     const name = h('input', { id: 'wiz-canvas-name', type: 'text', maxlength: '40', 'aria-label': 'Name of the selected canvas' }) as HTMLInputElement;
-    name.addEventListener('change', () => { const c = this.canvas(); if (c && name.value.trim()) { c.label = name.value.trim(); this.apply(); } });
+    name.addEventListener('change', () => {
+      const c = this.canvas();
+      if (!c) return;
+      if (!name.value.trim()) {
+        this.app.messages.info(`A canvas needs a name: "${c.label || c.id}" kept.`);
+        this.renderFields(true);
+        return;
+      }
+      c.label = name.value.trim();
+      this.apply();
+    });
     const nameLabel = h('label', { class: 'field wiz-wide' }, 'Name ');
     nameLabel.append(name);
     this.el.name = name;
@@ -1028,6 +1038,10 @@ export class SetupWizard {
       (this.el[id === 'wiz-canvas-name' ? 'name' : id === 'wiz-z' ? 'z' : id] as HTMLInputElement).disabled = !c;
     }
     if (!c) return;
+    // a setup needs a canvas: the last one cannot go
+    const del = this.el['wiz-delete'] as HTMLButtonElement;
+    del.disabled = this.draft.canvases.length <= 1;
+    del.title = del.disabled ? 'A setup needs at least one canvas: add another first (+ New)' : 'Delete the selected canvas';
     set('name', c.label);
     set('wiz-dx', (c.dx * 1000).toFixed(2));
     set('wiz-dy', (c.dy * 1000).toFixed(2));

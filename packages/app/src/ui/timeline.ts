@@ -695,8 +695,8 @@ export class Timeline {
   /** Whether a video is being exported (the timeline's edits and playback wait for it). */
   get exportingVideo(): boolean { return this.videoAbort !== null; }
 
-  /** True, with a message, while a video export runs: what would change the animation under it waits. */
-  private busyExporting(): boolean {
+  /** True, with a message, while a video export runs: what would change the animation under it (keys, playback, undo) waits. */
+  busyExporting(): boolean {
     if (!this.videoAbort) return false;
     this.host.messages.info('A video is being exported: wait for it, or press Cancel.');
     return true;
@@ -717,7 +717,7 @@ export class Timeline {
       saveBlob(new Blob([r.bytes as BlobPart], { type: r.mimeType }), `${safeName(`${cast ? 'cast' : this.host.characterName}-${this.anim.name || 'animation'}`)}.${r.extension}`);
       const codec = { avc: 'H.264', vp9: 'VP9', vp8: 'VP8', av1: 'AV1' }[r.videoCodec] ?? r.videoCodec;
       const sound = r.audioCodec ? ` with the sound ${this.audio.name}` : this.audio.loaded ? ' (sound muted)' : '';
-      this.host.messages.info(`Exported a video of ${cast ? 'the cast' : this.host.characterName}: ${r.durationSec.toFixed(2)} s, ${r.frames} frames at ${r.fps} fps, ${r.width} × ${r.height} px, ${codec} in ${r.extension.toUpperCase()}${sound} (${(r.bytes.byteLength / 1048576).toFixed(1)} MB).`);
+      this.host.messages.info(`Exported a video of ${cast ? 'the cast' : this.host.characterName}: ${r.durationSec.toFixed(2)} s, ${r.frames} frames at ${r.fps} fps, ${r.width} × ${r.height} px, ${codec} in ${r.extension.toUpperCase()}${sound} (${formatBytes(r.bytes.byteLength)}).`);
     } catch (e) {
       const err = e as Error;
       if (err.name === 'AbortError') this.host.messages.info('Video export cancelled: nothing was written.');
@@ -1300,4 +1300,9 @@ export function isSamePose(a: Pose, b: Pose, neutral: NeutralCanvas): boolean {
   const ga = a.gaze ?? [0, 0];
   const gb = b.gaze ?? [0, 0];
   return near([ga], [gb]);
+}
+
+/** A file size for a message: kB under a megabyte, else MB with one decimal. */
+export function formatBytes(n: number): string {
+  return n < 1048576 ? `${Math.max(1, Math.round(n / 1024))} kB` : `${(n / 1048576).toFixed(1)} MB`;
 }
