@@ -45,6 +45,16 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     await open(p);
     return { context, p, errors };
   };
+  /** Runs a test body in a fresh tab; no page error may happen in it; the context is closed after. */
+  const inFreshTab = async (body: (p: Page, context: BrowserContext, errors: string[]) => Promise<void>) => {
+    const { context, p, errors } = await fresh();
+    try {
+      await body(p, context, errors);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  };
   const canvas = async (p: Page, re: RegExp) => (await call<CanvasInfo[]>(p, 'getCanvases')).find((c) => re.test(c.id))!;
   /** Keys of the IndexedDB store. */
   const storedKeys = (p: Page) => p.evaluate(() => new Promise<string[]>((ok) => {
@@ -66,8 +76,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
   });
 
   it('two tabs: a tab left open since cannot overwrite the newer work of another; its own work is kept apart, and it says so', async () => {
-    const { context, p: a, errors } = await fresh();
-    try {
+    await inFreshTab(async (a, context, errors) => {
       const b = await context.newPage();
       b.on('pageerror', (e) => errors.push(e.message));
       await open(b); // both tabs read the same (empty) session
@@ -96,15 +105,11 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await open(a);
       expect(Object.keys((await call<{ canvases: Record<string, unknown> }>(a, 'getPose')).canvases)).toContain(upper.id);
       expect(await a.locator('#library').textContent()).toContain('Tab A smile');
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 
   it('moving the playhead over a drawing not keyed yet: it says so, and Undo brings the drawing back', async () => {
-    const { context, p, errors } = await fresh();
-    try {
+    await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
       const brow = await canvas(p, /brow/i);
       await drawStroke(p, upper, smile);
@@ -127,15 +132,11 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await call(p, 'setTime', 0);
       expect((await call<Message[]>(p, 'messages')).slice(before).some((m) => /not keyed/.test(m.text))).toBe(false);
       expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[brow.id]?.editPoints).toEqual(drawn.canvases[brow.id].editPoints);
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 
   it('the keyboard: Space ticks a box reached with Tab (a clicked one keeps Space for Play); "?" and Ctrl+Z stay in a search field; hidden file inputs are no Tab stops', async () => {
-    const { context, p, errors } = await fresh();
-    try {
+    await inFreshTab(async (p) => {
       // Tab to "Mirror drawing" (from the control before it) and press Space
       await p.focus('#flip-face');
       await p.keyboard.press('Tab');
@@ -165,15 +166,11 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       expect((await call<{ keys: unknown[] }>(p, 'getAnimation')).keys.length, 'the app did not undo').toBe(keysBefore);
       await p.click('#setup-button');
       for (const id of ['import-model', 'upload-pose', 'tl-upload']) expect(await p.getAttribute(`#${id}`, 'tabindex'), id).toBe('-1');
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 
   it('a tap that jitters by a pixel selects the canvas and draws nothing (the curve stays)', async () => {
-    const { context, p, errors } = await fresh();
-    try {
+    await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
       await drawStroke(p, upper, smile);
       const before = (await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints;
@@ -189,15 +186,11 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       for (let i = 1; i <= 8; i++) await p.mouse.move(x + (0.1 + 0.1 * i) * w, y + 0.9 * h);
       await p.mouse.up();
       expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints).not.toEqual(before);
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 
   it('a double-click on the gaze pad ("look ahead") is one undo step, back to the gaze before it', async () => {
-    const { context, p, errors } = await fresh();
-    try {
+    await inFreshTab(async (p) => {
       await call(p, 'setGaze', [0.5, 0]);
       const pad = (await p.locator('#gaze-pad').boundingBox())!;
       await p.mouse.dblclick(pad.x + pad.width * 0.85, pad.y + pad.height * 0.15);
@@ -205,15 +198,11 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       expect(await gaze()).toBeNull();
       await p.click('#undo');
       expect(await gaze()).toEqual([0.5, 0]);
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 
   it('Ctrl+Z in the middle of a stroke is ignored: the key before it stays', async () => {
-    const { context, p, errors } = await fresh();
-    try {
+    await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
       const brow = await canvas(p, /brow/i);
       await drawStroke(p, upper, smile);
@@ -227,15 +216,11 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await p.mouse.up();
       expect((await call<{ keys: unknown[] }>(p, 'getAnimation')).keys.length).toBe(1);
       expect(Object.keys((await call<{ canvases: Record<string, unknown> }>(p, 'getPose')).canvases)).toEqual(expect.arrayContaining([upper.id, brow.id]));
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 
   it('no-ops and exports that cannot work: Reset face at rest adds no undo step; Export is disabled, with the reason, for key shapes without keys and my poses without poses', async () => {
-    const { context, p, errors } = await fresh();
-    try {
+    await inFreshTab(async (p) => {
       expect(await p.isDisabled('#undo')).toBe(true);
       await p.click('#reset-face');
       expect(await p.isDisabled('#undo'), 'nothing changed, nothing to undo').toBe(true);
@@ -253,15 +238,11 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await p.selectOption('#tl-blendshapes', 'none');
       expect(await p.isDisabled('#tl-export')).toBe(false);
       expect(await p.getAttribute('#tl-export', 'title')).toMatch(/as GLB/);
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 
   it('wizard values out of range are brought into range and said so; a non-number is refused and the field shows the value kept', async () => {
-    const { context, p, errors } = await fresh();
-    try {
+    await inFreshTab(async (p) => {
       await p.click('#setup-button');
       const drawingWindow = parseSetup(await call<string>(p, 'getSetup')).drawingWindow;
       await p.fill('#wiz-w', '900');
@@ -289,9 +270,6 @@ describe.skipIf(!!skip)('robustness end to end', () => {
         try { await (window as any).sketchExpress.importModel(new TextEncoder().encode(json), 'smile.json'); return ''; } catch (e) { return (e as Error).message; }
       }, JSON.stringify(pose));
       expect(message).toMatch(/smile\.json: this is a pose file: load it with Upload… under Poses/);
-      expect(errors).toEqual([]);
-    } finally {
-      await context.close();
-    }
+    });
   });
 });
