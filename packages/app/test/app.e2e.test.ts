@@ -188,6 +188,31 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
   });
 
+  it('a partial stroke may start and end on edit points: it redraws that stretch, it is no drag', async () => {
+    const eps = await editPointsOnPage(upper);
+    if (eps.length < 5) return;
+    const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    const [a, b] = [eps[1], eps.at(-2)!];
+    const lift = upper.rect.height * 0.25;
+    const stroke = Array.from({ length: 13 }, (_, i) => {
+      const u = i / 12;
+      return [a[0] + (b[0] - a[0]) * u, a[1] + (b[1] - a[1]) * u - lift * Math.sin(Math.PI * u)] as const;
+    });
+    await drawStroke(stroke);
+    const after = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    await shot('06b2-partial-from-an-edit-point');
+    // Not a drag: the pressed edit point did not jump to where the pointer was let go.
+    expect(Math.abs(after[1][0] - (b[0] - upper.rect.x) / upper.rect.width)).toBeGreaterThan(0.1);
+    for (const k of [0, after.length - 1]) {
+      expect(after[k][0]).toBeCloseTo(before[k][0], 2);
+      expect(after[k][1]).toBeCloseTo(before[k][1], 2);
+    }
+    const mid = after.length >> 1;
+    expect(after[mid][1]).toBeLessThan(before[mid][1] - 0.1);
+    await page.keyboard.press('Control+z');
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
+  });
+
   it('dragging an edit point moves just that point and its joint', async () => {
     const eps = await editPointsOnPage(upper);
     const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { mergePartialStroke } from '../src/ui/merge-partial-stroke.ts';
+import { alongCurve, mergePartialStroke } from '../src/ui/merge-partial-stroke.ts';
 
 /** A horizontal curve y = 50 from x = 0 to 100, sampled every 1 px (101 samples). */
 const line = () => Float64Array.from({ length: 202 }, (_, k) => (k % 2 === 0 ? k / 2 : 50));
@@ -46,5 +46,21 @@ describe('mergePartialStroke', () => {
 
   it('both ends on the same curve sample is not a partial modification', () => {
     expect(mergePartialStroke(line(), flat([[50, 51], [55, 30], [50, 49]]), 5).partial).toBe(false);
+  });
+});
+
+describe('alongCurve', () => {
+  it('is the arc length between the samples nearest to the two points, either way round', () => {
+    expect(alongCurve(line(), 20.2, 47, 70.4, 53)).toBeCloseTo(50, 10);
+    expect(alongCurve(line(), 70.4, 53, 20.2, 47)).toBeCloseTo(50, 10);
+    expect(alongCurve(line(), 30, 10, 30, 90)).toBe(0);
+  });
+
+  it('follows the curve, not the chord', () => {
+    // A right angle: (0,0) → (10,0) → (10,10), sampled every 1 px.
+    const pts: number[] = [];
+    for (let i = 0; i <= 10; i++) pts.push(i, 0);
+    for (let i = 1; i <= 10; i++) pts.push(10, i);
+    expect(alongCurve(Float64Array.from(pts), 0, 0, 10, 10)).toBeCloseTo(20, 10);
   });
 });

@@ -1,6 +1,6 @@
 import { getStroke } from 'perfect-freehand';
 import { interpolateNurbs, sampleNurbs, type Canvas, type Setup } from '@sketch-express/core';
-import { mergePartialStroke } from './merge-partial-stroke.ts';
+import { alongCurve, mergePartialStroke } from './merge-partial-stroke.ts';
 import { MAX_ZOOM, focusView, fullView, panView, viewAt, viewZoom, zoomViewAt, type DrawingView } from './drawing-view.ts';
 
 /** A stroke that never goes further than this from where it started (CSS px) is a tap: it selects the canvas and draws nothing. */
@@ -54,8 +54,13 @@ const KEY_STEP = 0.02;
 interface Ink { x: number[]; y: number[]; p: number[] }
 
 type Gesture =
-  | { kind: 'stroke'; pointerId: number; canvas: Canvas; ink: Ink; old: Float64Array | null; start: number; simulate: boolean }
-  | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array }
+  | { kind: 'stroke'; pointerId: number; canvas: Canvas; ink: Ink; old: Float64Array | null; simulate: boolean }
+  /**
+   * A press on an edit point drags it, unless the pointer comes back to the curve further along
+   * than halfway to the next edit point: then it is a partial modification that began on a handle
+   * (`redraw`), decided afresh on every move and on release.
+   */
+  | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array; ink: Ink; old: Float64Array; simulate: boolean; redraw: boolean }
   | { kind: 'pan'; pointerId: number; clientX: number; clientY: number }
   | { kind: 'pinch'; pointerId: number; other: number; dist: number; at: [number, number]; zoom: number };
 
@@ -467,9 +472,13 @@ export class DrawingWindow {
     const [x, y] = this.toWindow(e);
     const g = this.grab(x, y);
     if (g) {
-      this.gesture = { kind: 'drag', pointerId: e.pointerId, ...g };
+      this.gesture = {
+        kind: 'drag', pointerId: e.pointerId, ...g, ink: { x: [], y: [], p: [] },
+        old: this.curveSamples(g.canvas.id, g.points), simulate: e.pointerType !== 'pen', redraw: false,
+      };
       this.ink.style.cursor = 'grabbing';
       this.on.select(g.canvas.id);
+      this.addPoint(x, y, e.pressure);
     } else {
       const c = this.canvasAt(x, y);
       if (!c) {
@@ -485,7 +494,7 @@ export class DrawingWindow {
       const committed = this.model.editPoints(c.id);
       this.gesture = {
         kind: 'stroke', pointerId: e.pointerId, canvas: c, ink: { x: [], y: [], p: [] },
-        old: committed ? this.curveSamples(c.id, committed) : null, start: -1,
+        old: committed ? this.curveSamples(c.id, committed) : null,
         simulate: e.pointerType !== 'pen',
       };
       this.on.select(c.id);
@@ -543,7 +552,7 @@ export class DrawingWindow {
 
   private addPoint(x: number, y: number, pressure: number): void {
     const g = this.gesture;
-    if (!g || g.kind !== 'stroke') return;
+    if (!g || (g.kind !== 'stroke' && g.kind !== 'drag')) return;
     const n = g.ink.x.length;
     if (n && g.ink.x[n - 1] === x && g.ink.y[n - 1] === y) return;
     g.ink.x.push(x);
@@ -576,21 +585,27 @@ export class DrawingWindow {
       this.setView(panView(this.view, this.model.setup.drawingWindow, dx, dy));
       return;
     }
+    // High-rate pens deliver several samples per event: keep them all for the stroke's shape.
+    const events = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
+    if (events.length) for (const ce of events) { const [x, y] = this.toWindow(ce); this.addPoint(x, y, ce.pressure); }
+    else { const [x, y] = this.toWindow(e); this.addPoint(x, y, e.pressure); }
     if (g.kind === 'stroke') {
-      // High-rate pens deliver several samples per event: keep them all for the stroke's shape.
-      const events = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
-      if (events.length) for (const ce of events) { const [x, y] = this.toWindow(ce); this.addPoint(x, y, ce.pressure); }
-      else { const [x, y] = this.toWindow(e); this.addPoint(x, y, e.pressure); }
       if (g.ink.x.length >= 2) {
-        const { polyline, partial } = this.polyline(g);
+        const { polyline, partial } = this.polyline(g.canvas, g.ink, g.old);
         this.on.strokeMove(g.canvas.id, polyline, partial);
       }
     } else {
-      const [x, y] = this.toWindow(e);
-      const c = g.canvas;
-      g.points[2 * g.index] = clamp(x - c.x, 0, c.width);
-      g.points[2 * g.index + 1] = clamp(y - c.y, 0, c.height);
-      this.on.dragMove(c.id, g.points);
+      const redraw = this.redrawFromHandle(g);
+      g.redraw = redraw !== null;
+      if (redraw) {
+        this.on.strokeMove(g.canvas.id, redraw, true);
+      } else {
+        const [x, y] = this.toWindow(e);
+        const c = g.canvas;
+        g.points[2 * g.index] = clamp(x - c.x, 0, c.width);
+        g.points[2 * g.index + 1] = clamp(y - c.y, 0, c.height);
+        this.on.dragMove(c.id, g.points);
+      }
     }
     this.dirty = true;
   }
@@ -611,13 +626,15 @@ export class DrawingWindow {
       let reach = 0;
       for (let i = 1; i < g.ink.x.length; i++) reach = Math.max(reach, Math.hypot(g.ink.x[i] - g.ink.x[0], g.ink.y[i] - g.ink.y[0]));
       if (g.ink.x.length >= 2 && reach * this.scale >= TAP_SLOP_CSS) {
-        const { polyline, partial } = this.polyline(g);
+        const { polyline, partial } = this.polyline(g.canvas, g.ink, g.old);
         this.on.strokeEnd(g.canvas.id, polyline, partial);
       } else {
         this.on.cancel(g.canvas.id); // a tap only selects the canvas
       }
     } else if (g.kind === 'drag') {
-      this.on.dragEnd(g.canvas.id, g.points);
+      const redraw = this.redrawFromHandle(g);
+      if (redraw) this.on.strokeEnd(g.canvas.id, redraw, true);
+      else this.on.dragEnd(g.canvas.id, g.points);
     }
     this.dirty = true;
   }
@@ -633,12 +650,33 @@ export class DrawingWindow {
   }
 
   /** The stroke so far in canvas px, merged with the old curve when it is a partial modification. */
-  private polyline(g: Extract<Gesture, { kind: 'stroke' }>): { polyline: Float64Array; partial: boolean } {
+  private polyline(c: Canvas, ink: Ink, old: Float64Array | null): { polyline: Float64Array; partial: boolean } {
+    const n = ink.x.length;
+    const stroke = new Float64Array(2 * n);
+    for (let i = 0; i < n; i++) { stroke[2 * i] = ink.x[i] - c.x; stroke[2 * i + 1] = ink.y[i] - c.y; }
+    return mergePartialStroke(old, stroke, PARTIAL_TOLERANCE_CSS / this.scale);
+  }
+
+  /**
+   * A drag that began on an edit point but came back to the old curve further along it than
+   * halfway to the nearest other edit point (and at least two handle radii) redraws that stretch:
+   * the merged curve, or null while it is still a drag. Edit points ~20 px apart leave little
+   * curve between their handles, so partial strokes mostly start on one.
+   */
+  private redrawFromHandle(g: Extract<Gesture, { kind: 'drag' }>): Float64Array | null {
+    if (g.ink.x.length < 2) return null;
+    const { polyline, partial } = this.polyline(g.canvas, g.ink, g.old);
+    if (!partial) return null;
     const c = g.canvas;
     const n = g.ink.x.length;
-    const stroke = new Float64Array(2 * n);
-    for (let i = 0; i < n; i++) { stroke[2 * i] = g.ink.x[i] - c.x; stroke[2 * i + 1] = g.ink.y[i] - c.y; }
-    return mergePartialStroke(g.old, stroke, PARTIAL_TOLERANCE_CSS / this.scale);
+    const along = alongCurve(g.old, g.ink.x[0] - c.x, g.ink.y[0] - c.y, g.ink.x[n - 1] - c.x, g.ink.y[n - 1] - c.y);
+    const ep = this.model.editPoints(c.id)!;
+    let gap = Infinity;
+    for (let i = 0; i < ep.length / 2; i++) {
+      if (i !== g.index) gap = Math.min(gap, Math.hypot(ep[2 * i] - ep[2 * g.index], ep[2 * i + 1] - ep[2 * g.index + 1]));
+    }
+    const reach = Math.max(gap === Infinity ? 0 : 0.5 * gap, (2 * GRAB_TOLERANCE_CSS) / this.scale);
+    return along > reach ? polyline : null;
   }
 
   private curveSamples(id: string, ep: ArrayLike<number>): Float64Array {
@@ -722,7 +760,7 @@ export class DrawingWindow {
         ctx.strokeStyle = selected ? '#c2410c' : '#1d4ed8';
         ctx.stroke();
         this.drawHeld(c, ep, px); // under the edit points, which stay on top to be grabbed
-        const dragging = this.gesture?.kind === 'drag' && this.gesture.canvas.id === c.id ? this.gesture.index : -1;
+        const dragging = this.gesture?.kind === 'drag' && !this.gesture.redraw && this.gesture.canvas.id === c.id ? this.gesture.index : -1;
         for (let i = 0; i < ep.length / 2; i++) {
           ctx.beginPath();
           ctx.arc(c.x + ep[2 * i], c.y + ep[2 * i + 1], (i === dragging ? 6 : 4.5) * px, 0, Math.PI * 2);
@@ -735,7 +773,7 @@ export class DrawingWindow {
       }
     }
     const g = this.gesture;
-    if (g?.kind === 'stroke' && g.ink.x.length) {
+    if ((g?.kind === 'stroke' || (g?.kind === 'drag' && g.redraw)) && g.ink.x.length) {
       const pts = g.ink.x.map((x, i) => [x, g.ink.y[i], g.ink.p[i]]);
       const outline = getStroke(pts, { size: 7 * px, thinning: 0.55, smoothing: 0.5, streamline: 0.35, simulatePressure: g.simulate, last: false });
       if (outline.length) {

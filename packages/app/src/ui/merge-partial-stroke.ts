@@ -32,6 +32,15 @@ export function mergePartialStroke(
   return { polyline: out, partial: true };
 }
 
+/** Arc length along the sampled curve between the samples nearest to (x0, y0) and (x1, y1). */
+export function alongCurve(samples: Float64Array, x0: number, y0: number, x1: number, y1: number): number {
+  const [a] = nearest(samples, x0, y0);
+  const [b] = nearest(samples, x1, y1);
+  let s = 0;
+  for (let i = Math.min(a, b); i < Math.max(a, b); i++) s += Math.hypot(samples[2 * i + 2] - samples[2 * i], samples[2 * i + 3] - samples[2 * i + 1]);
+  return s;
+}
+
 function reversed(p: Float64Array): Float64Array {
   const n = p.length / 2;
   const out = new Float64Array(p.length);
