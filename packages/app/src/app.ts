@@ -48,10 +48,11 @@ interface HistoryState {
   /** A drawing kept before the playhead moved off it: where the playhead was (undo goes back there). */
   playheadSec?: number;
 }
+import { KeptCopies } from './ui/kept-copies.ts';
 import { deleteValue, readRevision, readWithRevision, writeIfRevision, writeValue } from './state/storage.ts';
 import { listImported } from './state/imported-models.ts';
 import { Messages } from './ui/messages.ts';
-import { $, button, typesText } from './ui/dom.ts';
+import { $, button, safeFileName, saveBlob, typesText } from './ui/dom.ts';
 import { Timeline, type CaptureChoice, type TimelineHost } from './ui/timeline.ts';
 import { readStarterPoses, StarterPoseList, type StarterPose } from './ui/starter-poses.ts';
 import { applyPoseToDoc, emptyAnimation, neutralOf, type NeutralTable } from './state/animation.ts';
@@ -94,6 +95,12 @@ interface Tile {
 /** The app: the session model, the three views and the controls, wired together. */
 export class App {
   readonly messages = new Messages($('status'));
+  /** Records set aside rather than lost (ui/kept-copies.ts), in a dialog from Help and from the messages that set them aside. */
+  readonly keptCopies = new KeptCopies($('kept') as HTMLDialogElement, $('kept-list'), {
+    describeSession: (raw) => describeSession(checkSession(structuredClone(raw))),
+    open: (key, raw) => this.openKept(key, raw),
+    error: (text) => this.messages.error(text),
+  });
   readonly ready: Promise<void>;
   readyTimeMs = NaN;
   /** When the last bundled character joined the retargeting view (ms since navigation). */
@@ -1012,14 +1019,7 @@ export class App {
   }
 
   private download(pose: Pose, name: string): void {
-    const blob = new Blob([serializePose(pose)], { type: 'application/json' });
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(blob);
-    a.download = `${name.replace(/[^\w.-]+/g, '_') || 'pose'}.json`;
-    document.body.append(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+    saveBlob(new Blob([serializePose(pose)], { type: 'application/json' }), `${safeFileName(name, 'pose')}.json`);
   }
 
   /** Reads an uploaded pose file: on success it joins the library and is applied; on failure nothing changes. */
@@ -1057,7 +1057,7 @@ export class App {
     } catch (e) {
       const aside = `corrupt-${new Date().toISOString()}`;
       try { await writeValue(aside, raw); await deleteValue(SESSION_KEY); } catch { /* keep going: the app must start */ }
-      this.messages.error(`The saved session could not be read (${describe(e)}). It was set aside in IndexedDB as "${aside}"; starting fresh.`);
+      this.messages.error(`The saved session could not be read (${describe(e)}). It was set aside in IndexedDB as "${aside}" (Help → Kept copies); starting fresh.`, this.keptAction());
       return null;
     }
   }
@@ -1110,10 +1110,38 @@ export class App {
     await writeValue(this.conflictKey, session);
     if (first) {
       this.messages.error(
-        `This session was saved from another tab after this tab opened it, so this tab no longer saves over it: its work is kept in IndexedDB as "${this.conflictKey}" (and so is every change you make here from now on). Reload to continue with the newer session.`,
+        `This session was saved from another tab after this tab opened it, so this tab no longer saves over it: its work is kept in IndexedDB as "${this.conflictKey}" (and so is every change you make here from now on; Help → Kept copies opens it again). Reload to continue with the newer session.`,
         { label: 'Reload', run: () => location.reload() },
       );
     }
+  }
+
+  private keptAction(): { label: string; run: () => void } {
+    return { label: 'Kept copies', run: () => { void this.keptCopies.show(); } };
+  }
+
+  /**
+   * Opens a kept session (ui/kept-copies.ts) in place of the current one: the current one is
+   * kept as `replaced-<time>` first, the copy becomes the session (over the revision this tab
+   * holds: not over another tab's newer save) and leaves the kept copies, and the page reloads
+   * with it. Nothing is written when another tab saved since; the user is told to reload first.
+   */
+  private async openKept(key: string, raw: unknown): Promise<void> {
+    if (!this.storageOk) { this.messages.error('Autosave is unavailable in this browser: a kept copy cannot be opened.'); return; }
+    try {
+      await this.saveNow();
+      if (this.stale) throw new Error('another tab saved the session since this tab opened it: reload this tab, then open the copy');
+      const rev = await readRevision(SESSION_KEY);
+      if (rev !== this.sessionRev) throw new Error('another tab saved the session just now: reload this tab, then open the copy');
+      await writeValue(`replaced-${new Date().toISOString()}`, this.sessionNow());
+      if ((await writeIfRevision(SESSION_KEY, raw, this.sessionRev)) === null) throw new Error('another tab saved the session just now: reload this tab, then open the copy');
+      await deleteValue(key);
+    } catch (e) {
+      this.messages.error(`The kept copy was not opened (${describe(e)}); nothing changed.`);
+      return;
+    }
+    this.storageOk = false; // this page's state is no longer the session: it must not be saved over it on the way out
+    location.reload();
   }
 
   /** Back on this tab: has another tab saved the session meanwhile? Then say so before any work is done here. */
@@ -1347,7 +1375,12 @@ export class App {
     $('upload-label').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); upload.click(); } });
 
     const help = $('help') as HTMLDialogElement;
-    button('help-button', () => help.showModal());
+    const keptButton = button('kept-button', () => { help.close(); void this.keptCopies.show(); });
+    const showHelp = () => {
+      help.showModal();
+      void this.keptCopies.count().then((n) => { keptButton.textContent = n ? `Kept copies (${n})…` : 'Kept copies…'; });
+    };
+    button('help-button', showHelp);
     button('zoom-canvas', () => this.drawing.toggleZoom());
     window.addEventListener('keydown', (e) => {
       // (a text, search or number field keeps its own keys: its text undo, a typed "?")
@@ -1357,7 +1390,7 @@ export class App {
       if (mod && !typing && (e.key === 'z' || e.key === 'Z')) { e.preventDefault(); if (e.shiftKey) this.redo(); else this.undo(); }
       else if (mod && !typing && (e.key === 'y' || e.key === 'Y')) { e.preventDefault(); this.redo(); }
       else if (!mod && !inControl && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
-      else if (!mod && !typing && e.key === '?') { e.preventDefault(); help.showModal(); }
+      else if (!mod && !typing && e.key === '?') { e.preventDefault(); showHelp(); }
       else if (!mod && !typing && e.shiftKey && (e.key === 'F' || e.key === 'f')) { e.preventDefault(); this.flipFace(); }
       else if (!mod && !e.altKey && !e.shiftKey && (e.key === 'z' || e.key === 'Z') && !typesText(e.target) && !document.querySelector('dialog[open]')) { e.preventDefault(); this.drawing.toggleZoom(); }
       else if (!mod && !e.altKey && /^[1-9]$/.test(e.key) && !typesText(e.target) && !document.querySelector('dialog[open]')) {
@@ -1810,6 +1843,15 @@ export class App {
     }
     return { collided: s.jointNames.filter((_, i) => s.collided[i]), limited: s.jointNames.filter((_, i) => s.limited[i]), held, warnings: [...s.warnings] };
   }
+}
+
+/** One line about a session: its character, poses, keys and when it was saved. */
+function describeSession(s: Session): string {
+  const poses = s.library.length;
+  const keys = s.doc.animation?.keys.length ?? 0;
+  const drawn = Object.values(s.doc.canvases).filter((c) => c.editPoints).length;
+  const saved = Number.isFinite(s.savedAt) ? `, saved ${new Date(s.savedAt).toLocaleString()}` : '';
+  return `${s.character}: ${drawn} canvas${drawn === 1 ? '' : 'es'} drawn, ${poses} pose${poses === 1 ? '' : 's'} in the library, ${keys} key${keys === 1 ? '' : 's'}${saved}.`;
 }
 
 function checkSession(raw: unknown): Session {

@@ -2,7 +2,7 @@
 // session, a drawing left unkeyed when the playhead moves, the keyboard on boxes and fields,
 // undo in the middle of a stroke, no-op edits, exports that cannot work, wizard values out of
 // range, a pose file dropped as a model. Screenshots go to packages/app/test/output/robust-*.png.
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
@@ -270,6 +270,73 @@ describe.skipIf(!!skip)('robustness end to end', () => {
         try { await (window as any).sketchExpress.importModel(new TextEncoder().encode(json), 'smile.json'); return ''; } catch (e) { return (e as Error).message; }
       }, JSON.stringify(pose));
       expect(message).toMatch(/smile\.json: this is a pose file: load it with Upload… under Poses/);
+    });
+  });
+
+  it('kept copies: another tab\'s work and an unreadable session are listed (Help → Kept copies); one downloads, opens in place of the session (kept in turn), and deletes on a second click', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      await drawStroke(p, upper, smile);
+      await p.fill('#pose-name', 'Kept smile');
+      await p.click('#save-pose');
+      await call(p, 'save');
+      // what a second tab's conflict and a corrupt start would have left
+      await p.evaluate(() => new Promise<void>((ok) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => {
+          const tx = req.result.transaction('kv', 'readwrite');
+          const store = tx.objectStore('kv');
+          const get = store.get('session');
+          get.onsuccess = () => {
+            store.put(get.result, 'conflict-2026-01-02T03:04:05.000Z');
+            store.put({ version: 7 }, 'corrupt-2026-01-01T00:00:00.000Z');
+          };
+          tx.oncomplete = () => { req.result.close(); ok(); };
+        };
+      }));
+      // the session moves on without them: the face reset, the library emptied
+      await p.click('#reset-face');
+      await p.getByRole('button', { name: /delete pose/i }).click();
+      await call(p, 'save');
+      expect(await p.locator('#library').textContent()).not.toContain('Kept smile');
+
+      await p.click('#help-button');
+      await expect.poll(() => p.locator('#kept-button').textContent()).toBe('Kept copies (2)…');
+      await p.click('#kept-button');
+      const rows = p.locator('#kept-list > li');
+      await expect.poll(() => rows.count()).toBe(2);
+      const conflict = rows.nth(0);
+      expect(await conflict.textContent()).toMatch(/Work from another tab.*Ava: 1 canvas drawn, 1 pose in the library, 0 keys/);
+      expect(await rows.nth(1).textContent()).toMatch(/Unreadable session.*Cannot be opened: unknown version 7\./);
+      expect(await rows.nth(1).getByRole('button', { name: /^Open/ }).count(), 'an unreadable session cannot be opened').toBe(0);
+      await p.screenshot({ path: join(out, 'robust-9-kept-copies.png') });
+
+      const [download] = await Promise.all([p.waitForEvent('download'), conflict.getByRole('button', { name: /^Download/ }).click()]);
+      expect(download.suggestedFilename()).toBe('sketch-express-conflict-2026-01-02T03_04_05.000Z.json');
+      const kept = JSON.parse(readFileSync(await download.path(), 'utf8'));
+      expect(kept.library.map((e: { name: string }) => e.name)).toEqual(['Kept smile']);
+
+      await Promise.all([p.waitForEvent('load'), conflict.getByRole('button', { name: /^Open/ }).click()]);
+      await p.waitForFunction(() => (window as any).sketchExpress);
+      await p.evaluate(async () => { await (window as any).sketchExpress.ready; });
+      expect(await p.locator('#library').textContent()).toContain('Kept smile');
+      expect(Object.keys((await call<{ canvases: Record<string, unknown> }>(p, 'getPose')).canvases)).toContain(upper.id);
+      const keys = await storedKeys(p);
+      expect(keys).not.toContain('conflict-2026-01-02T03:04:05.000Z');
+      expect(keys.filter((k) => k.startsWith('replaced-')), 'the session it replaced is kept').toHaveLength(1);
+
+      // the replaced one lists first (newest); the unreadable one deletes on a second click
+      await p.keyboard.press('?');
+      await p.click('#kept-button');
+      await expect.poll(() => rows.count()).toBe(2);
+      expect(await rows.nth(0).textContent()).toMatch(/Session replaced by an opened copy.*Ava: 0 canvases drawn, 0 poses in the library/);
+      const del = rows.nth(1).getByRole('button', { name: /^Delete/ });
+      await del.click();
+      expect(await del.textContent()).toBe('Delete for good?');
+      expect(await storedKeys(p)).toContain('corrupt-2026-01-01T00:00:00.000Z');
+      await del.click();
+      await expect.poll(() => rows.count()).toBe(1);
+      expect(await storedKeys(p)).not.toContain('corrupt-2026-01-01T00:00:00.000Z');
     });
   });
 });

@@ -18,6 +18,6 @@ export async function setAsideBadAnimation(raw: unknown, messages: Messages): Pr
     const aside = `corrupt-animation-${new Date().toISOString()}`;
     try { await writeValue(aside, holder.animation); } catch { /* still start */ }
     delete holder.animation;
-    messages.error(`The saved animation could not be read (${(e as Error).message}). It was set aside in IndexedDB as "${aside}"; the timeline starts empty.`);
+    messages.error(`The saved animation could not be read (${(e as Error).message}). It was set aside in IndexedDB as "${aside}" (Help → Kept copies); the timeline starts empty.`);
   }
 }

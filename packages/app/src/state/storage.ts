@@ -1,7 +1,9 @@
 /**
  * IndexedDB persistence of the session. One object store, "kv": the live session under
- * "session", corrupt records set aside under "corrupt-<time>" so nothing a user made is lost,
- * and a tab's work that another tab's newer save would have overwritten under "conflict-<time>".
+ * "session", corrupt records set aside under "corrupt-<time>" (and "corrupt-animation-",
+ * "corrupt-audio-") so nothing a user made is lost, a tab's work that another tab's newer save
+ * would have overwritten under "conflict-<time>", and a session replaced by opening one of those
+ * under "replaced-<time>" (ui/kept-copies.ts lists them all).
  */
 const DB_NAME = 'sketch-express';
 const STORE = 'kv';
@@ -43,6 +45,11 @@ export function writeValue(key: string, value: unknown): Promise<unknown> {
 
 export function deleteValue(key: string): Promise<unknown> {
   return run('readwrite', (s) => s.delete(key));
+}
+
+/** Every key of the store. */
+export function listKeys(): Promise<string[]> {
+  return run('readonly', (s) => s.getAllKeys()).then((keys) => keys.map(String));
 }
 
 /**

@@ -184,7 +184,7 @@ export class AudioTrack {
     } catch (e) {
       const aside = `corrupt-audio-${new Date().toISOString()}`;
       try { await writeValue(aside, v); await deleteValue(STORE_KEY); } catch { /* still start */ }
-      return { restored: false, error: `The saved sound could not be read (${(e as Error).message}). It was set aside in IndexedDB as "${aside}"; load it again with Load….` };
+      return { restored: false, error: `The saved sound could not be read (${(e as Error).message}). It was set aside in IndexedDB as "${aside}" (Help → Kept copies); load it again with Load….` };
     }
   }
 

@@ -5,6 +5,22 @@ export function $(id: string): HTMLElement {
   return el;
 }
 
+/** Offers `blob` to the user as a download named `name`. */
+export function saveBlob(blob: Blob, name: string): void {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+/** A file name from a user's text: every run of characters other than letters, digits, '.', '-' and '_' becomes '_'. */
+export function safeFileName(name: string, fallback: string): string {
+  return name.replace(/[^\w.-]+/g, '_') || fallback;
+}
+
 export function button(id: string, fn: () => void): HTMLButtonElement {
   const b = $(id) as HTMLButtonElement;
   b.addEventListener('click', fn);

@@ -14,7 +14,7 @@ import { CanvasFrames } from './canvas-frames.ts';
 import { isAudioFile } from './audio-track.ts';
 import { forgetImported, keepImported, listImported, readImportedBytes, type ImportedRecord } from '../state/imported-models.ts';
 import { readValue } from '../state/storage.ts';
-import { $ } from './dom.ts';
+import { $, safeFileName, saveBlob } from './dom.ts';
 
 interface Rig { joints: RigJoint[]; meshes: string[] }
 
@@ -585,14 +585,7 @@ export class SetupWizard {
   }
 
   private saveXml(): void {
-    const blob = new Blob([this.setupXml()], { type: 'application/xml' });
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(blob);
-    a.download = `${(this.draft.name || 'setup').replace(/[^\w.-]+/g, '_')}.xml`;
-    document.body.append(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+    saveBlob(new Blob([this.setupXml()], { type: 'application/xml' }), `${safeFileName(this.draft.name, 'setup')}.xml`);
   }
 
   private bindImport(): void {

@@ -35,7 +35,7 @@ import { readValue, writeValue } from '../state/storage.ts';
 import type { Messages } from './messages.ts';
 import { OnionSkin } from './onion-skin.ts';
 import type { DrawingView } from './drawing-view.ts';
-import { takesSpace, typesText, watchFocusOrigin } from './dom.ts';
+import { safeFileName, saveBlob, takesSpace, typesText, watchFocusOrigin } from './dom.ts';
 import { exportVideo, type VideoExportResult } from '../media/export-video.ts';
 import { AudioTrack, isAudioFile, MAX_AUDIO_BYTES } from './audio-track.ts';
 
@@ -1270,17 +1270,7 @@ export function formatTime(t: number): string {
 }
 
 function safeName(name: string): string {
-  return name.replace(/[^\w.-]+/g, '_') || 'animation';
-}
-
-function saveBlob(blob: Blob, name: string): void {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(blob);
-  a.download = name;
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  return safeFileName(name, 'animation');
 }
 
 /**
