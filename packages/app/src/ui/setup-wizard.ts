@@ -807,7 +807,7 @@ export class SetupWizard {
     const stop = h('select', { id: 'wiz-stop-at', 'aria-label': 'Stops at: the canvas whose curve this one may touch but never cross' }) as HTMLSelectElement;
     stop.addEventListener('change', () => { const c = this.canvas(); if (c) { c.stopAt = stop.value || null; this.apply(); } });
     this.el['wiz-stop-at'] = stop;
-    const stopLabel = h('label', { class: 'field', title: 'A lower lip stops at the upper lip, an upper lid at the lower lid: its joints may touch that canvas\'s posed curve but never cross it' }, 'Stops at ');
+    const stopLabel = h('label', { class: 'field wide', title: 'A lower lip stops at the upper lip, an upper lid at the lower lid: its joints may touch that canvas\'s posed curve but never cross it' }, 'Stops at ');
     stopLabel.append(stop);
     settings.append(
       num('wiz-dx', 'd x, mm', '0.1', (c, v) => { c.dx = v / 1000; }, () => [0, MAX_D_MM]),
@@ -886,7 +886,7 @@ export class SetupWizard {
     const eyes = h('fieldset', { class: 'wiz-section wiz-grid', id: 'wiz-eyes' });
     eyes.append(h('legend', {}, 'Eye joints (the gaze turns them when the model has no eye blendshapes)'));
     for (const side of ['left', 'right'] as const) {
-      const l = h('label', { class: 'field' }, `${side === 'left' ? 'Left' : 'Right'} eye `);
+      const l = h('label', { class: 'field wide' }, `${side === 'left' ? 'Left' : 'Right'} eye `);
       const sel = h('select', { id: `wiz-eye-${side}`, 'aria-label': `${side === 'left' ? 'Left' : 'Right'} eye joint (the character's ${side})` }) as HTMLSelectElement;
       sel.addEventListener('change', () => this.setEyes());
       l.append(sel);
