@@ -3,10 +3,23 @@ import { UsageError } from './io.ts';
 
 type Options = NonNullable<ParseArgsConfig['options']>;
 
-/** node:util parseArgs with usage errors that say which command and which flag. */
+/**
+ * node:util parseArgs with usage errors that say which command and which flag. A value flag may
+ * take a negative number as its next word (`--gaze -0.5,0.2`, `--at -1`), which parseArgs alone
+ * reads as an option.
+ */
 export function parseCommandArgs<T extends Options>(command: string, argv: string[], options: T, allowPositionals = false) {
+  const args: string[] = [];
+  for (let i = 0; i < argv.length; i++) {
+    const name = /^--([^=]+)$/.exec(argv[i])?.[1];
+    if (name && options[name]?.type === 'string' && i + 1 < argv.length && /^-\.?\d/.test(argv[i + 1])) {
+      args.push(`--${name}=${argv[++i]}`);
+    } else {
+      args.push(argv[i]);
+    }
+  }
   try {
-    return parseArgs({ args: argv, options: { ...options, verbose: { type: 'boolean' } }, allowPositionals, strict: true });
+    return parseArgs({ args, options: { ...options, verbose: { type: 'boolean' } }, allowPositionals, strict: true });
   } catch (e) {
     throw new UsageError(`${command}: ${(e as Error).message.replace(/\. To specify a positional argument.*$/s, '')}`);
   }
@@ -28,5 +41,13 @@ export function positiveNumber(command: string, flag: string, value: string | un
   if (value === undefined) return undefined;
   const n = Number(value);
   if (value.trim() === '' || !Number.isFinite(n) || n <= 0 || n > max) throw new UsageError(`${command}: --${flag} must be a number > 0 and ≤ ${max}, got "${value}"`);
+  return n;
+}
+
+/** A number flag in [0, max], or undefined when absent. */
+export function nonNegativeNumber(command: string, flag: string, value: string | undefined, max: number): number | undefined {
+  if (value === undefined) return undefined;
+  const n = Number(value);
+  if (value.trim() === '' || !Number.isFinite(n) || n < 0 || n > max) throw new UsageError(`${command}: --${flag} must be a number ≥ 0 and ≤ ${max}, got "${value}"`);
   return n;
 }

@@ -1,4 +1,4 @@
-import { readFile, rename, writeFile, mkdir, unlink } from 'node:fs/promises';
+import { lstat, mkdir, readFile, readlink, realpath, rename, stat, unlink, writeFile } from 'node:fs/promises';
 import { dirname, basename, join, resolve } from 'node:path';
 import { SketchExpressError } from '@sketch-express/core';
 
@@ -41,9 +41,24 @@ export async function readText(io: CliIO, file: string): Promise<string> {
   return (await readInput(io, file)).toString('utf8');
 }
 
-/** Writes through a temporary file and a rename, so a failed run never leaves a partial output. */
+/**
+ * Writes through a temporary file and a rename, so a failed run never leaves a partial output.
+ * A symbolic link is followed (the file it points to is replaced, the link stays); what is not a
+ * regular file — /dev/null, a named pipe, a terminal — is written to directly, never replaced.
+ */
 export async function writeAtomic(io: CliIO, file: string, data: Uint8Array | string): Promise<void> {
-  const path = resolve(io.cwd, file);
+  let path = resolve(io.cwd, file);
+  try {
+    path = await realpath(path);
+    if (!(await stat(path)).isFile()) {
+      await writeFile(path, data);
+      return;
+    }
+  } catch (e) {
+    // (no such file yet: written below; a dangling link: its target is created)
+    if ((e as NodeJS.ErrnoException).code !== 'ENOENT') throw new SketchExpressError(`${file}: cannot write (${(e as Error).message})`, { file });
+    path = await danglingTarget(path);
+  }
   const tmp = join(dirname(path), `.${basename(path)}.${process.pid}.${Date.now()}.tmp`);
   try {
     await mkdir(dirname(path), { recursive: true });
@@ -53,4 +68,19 @@ export async function writeAtomic(io: CliIO, file: string, data: Uint8Array | st
     await unlink(tmp).catch(() => {});
     throw new SketchExpressError(`${file}: cannot write (${(e as Error).message})`, { file });
   }
+}
+
+/** Where a path that does not exist yet will be written: a dangling symbolic link's target (links followed), else the path itself. */
+async function danglingTarget(path: string): Promise<string> {
+  for (let hops = 0; hops < 40; hops++) {
+    let link: string;
+    try {
+      if (!(await lstat(path)).isSymbolicLink()) return path;
+      link = await readlink(path);
+    } catch {
+      return path;
+    }
+    path = resolve(dirname(path), link);
+  }
+  return path;
 }

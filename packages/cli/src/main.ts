@@ -58,7 +58,8 @@ export async function main(argv: string[], io: CliIO = processIO): Promise<numbe
       io.stderr(`error: ${err.message}\n${command ? `usage: ${command.usage}\n` : 'run "sketch-express help" for the commands\n'}`);
       return 2;
     }
-    io.stderr(`error: ${e instanceof SketchExpressError ? err.message : `unexpected failure: ${err.message}`}\n`);
+    // (a library may reject with a string or anything else: it is still named)
+    io.stderr(`error: ${e instanceof SketchExpressError ? err.message : `unexpected failure: ${e instanceof Error ? err.message : String(e)}`}\n`);
     if (verbose && err.stack) io.stderr(err.stack + '\n');
     return 1;
   }

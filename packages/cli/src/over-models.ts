@@ -1,12 +1,14 @@
 import { basename, extname, join } from 'node:path';
 import { SketchExpressError } from '@sketch-express/core';
-import type { CliIO } from './io.ts';
+import { UsageError, type CliIO } from './io.ts';
 
 /**
  * The `--out-dir` half of a command over many models (sketch once, use many): `one` writes each
  * model to `outDir/<model>.glb`; a model that fails with bad input is reported on stderr and the
  * others are still written. Prints each summary (or, with `json`, one `{"results": [...]}` with
- * failed models as `{"model", "error"}`); returns the exit code, 1 if any failed.
+ * failed models as `{"model", "error"}`); returns the exit code, 1 if any failed. Two models
+ * that would be written to the same file (one name in two folders; names that differ only in
+ * case, which some file systems do not tell apart) are a usage error before anything is written.
  */
 export async function overModels<R>(
   io: CliIO,
@@ -16,10 +18,20 @@ export async function overModels<R>(
   one: (file: string, out: string) => Promise<R>,
   summary: (r: R) => string,
 ): Promise<number> {
+  const outName = (file: string) => basename(file, extname(file)) + '.glb';
+  const seen = new Map<string, string>();
+  for (const file of files) {
+    const key = outName(file).toLowerCase();
+    const other = seen.get(key);
+    if (other !== undefined) {
+      throw new UsageError(`${other} and ${file} would both be written to ${join(outDir, outName(file))}: give models of different file names (or run once per folder with its own --out-dir)`);
+    }
+    seen.set(key, file);
+  }
   const results: (R | { model: string; error: string })[] = [];
   for (const file of files) {
     try {
-      const r = await one(file, join(outDir, basename(file, extname(file)) + '.glb'));
+      const r = await one(file, join(outDir, outName(file)));
       results.push(r);
       if (!json) io.stdout(summary(r));
     } catch (e) {

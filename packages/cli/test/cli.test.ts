@@ -1,5 +1,5 @@
 import { describe, expect, it, beforeAll } from 'vitest';
-import { existsSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { validateBytes } from 'gltf-validator';
 import { readModelBytes } from '../src/model/read-model.ts';
@@ -140,6 +140,32 @@ describe.skipIf(!HAVE_FIXTURES)('retarget and validate', () => {
     expect(r.stderr).toMatch(/error: .*Male_Adult_08\.glb: the character lacks 6 joints the setup needs: "oris03\.R", "oris05"/);
     expect(existsSync(join(dir, 'out/makehuman_default_rig.glb'))).toBe(true);
     expect(existsSync(join(dir, 'out/Male_Adult_08.glb'))).toBe(false);
+  });
+
+  it('--out-dir refuses, before writing anything, two models that would be written to one file', async () => {
+    mkdirSync(join(dir, 'dupA'), { recursive: true });
+    mkdirSync(join(dir, 'dupB'), { recursive: true });
+    copyFileSync(MH, join(dir, 'dupA/hero.glb'));
+    copyFileSync(MH, join(dir, 'dupB/Hero.glb'));
+    await runCli(['solve', '--model', MH, '--setup', 'setup.xml', '--strokes', 'smile.json', '--pose-out', 'smile-pose.json'], dir);
+    const r = await runCli(['retarget', '--pose', 'smile-pose.json', '--setup', 'setup.xml', '--out-dir', 'dupout', 'dupA/hero.glb', 'dupB/Hero.glb'], dir);
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/dupA\/hero\.glb and dupB\/Hero\.glb would both be written to dupout\/Hero\.glb/);
+    expect(existsSync(join(dir, 'dupout'))).toBe(false);
+  });
+
+  it('validate: what is no glTF at all is named (an empty file, text); --json still prints one object; warnings are listed', async () => {
+    writeFileSync(join(dir, 'empty.glb'), '');
+    writeFileSync(join(dir, 'text.glb'), 'hello\n');
+    const empty = await runCli(['validate', 'empty.glb'], dir);
+    expect(empty.code).toBe(1);
+    expect(empty.stderr).toBe('error: empty.glb: not a glTF binary (GLB) the Khronos validator can read (the file is empty)\n');
+    const text = await runCli(['validate', 'text.glb', '--json'], dir);
+    expect(text.code).toBe(1);
+    expect(JSON.parse(text.stdout)).toEqual({ file: 'text.glb', valid: false, error: 'text.glb: not a glTF binary (GLB) the Khronos validator can read (Invalid data: could not detect glTF format.)' });
+    const rb = await runCli(['validate', ROCKETBOX], dir);
+    expect(rb.code).toBe(0);
+    expect(rb.stdout).toMatch(/warnings: 2\)\n  warning: NODE_SKINNED_MESH_NON_ROOT .*\n  warning: NODE_SKINNED_MESH_LOCAL_TRANSFORMS /);
   });
 
   it('validate tells setups, poses, strokes and models apart', async () => {

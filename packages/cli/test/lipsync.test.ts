@@ -125,7 +125,9 @@ describe('sketch-express lipsync', () => {
       [['lipsync', 'line.wav', '--out', 'x.json', '--floor-db', '6'], 2, /--floor-db must be a number of decibels in \[-120, 0\), got "6"/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--model', AVA], 2, /both --model and --setup, or neither/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--fps', '0'], 2, /--fps must be a number > 0/],
-      [['lipsync', 'line.wav', '--out', 'x.json', '--at=-1'], 2, /--at must be a number > 0 and ≤ 3600, got "-1"/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--at=-1'], 2, /--at must be a number ≥ 0 and ≤ 3600, got "-1"/],
+      // (a negative number after a value flag is its value, not an unknown option)
+      [['lipsync', 'line.wav', '--out', 'x.json', '--at', '-1'], 2, /--at must be a number ≥ 0 and ≤ 3600, got "-1"/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--at', '3599'], 1, /^error: line\.wav: 2 s of sound from 3599 s ends after the longest animation \(3600 s\)/],
       [['lipsync', 'noise.wav', '--out', 'x.json'], 1, /^error: noise\.wav: not a sound this tool decodes/],
       [['lipsync', 'silence.wav', '--out', 'x.json'], 1, /^error: silence\.wav: /],

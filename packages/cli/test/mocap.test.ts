@@ -149,7 +149,7 @@ describe('sketch-express mocap', () => {
     expect((await runCli(['mocap', '--out', 'x.json'], dir)).stderr).toMatch(/give one capture file/);
     expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--model', AVA], dir)).stderr).toMatch(/both --model and --setup, or neither/);
     expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--fps', '0'], dir)).stderr).toMatch(/--fps must be a number > 0/);
-    expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--smooth', 'soft'], dir)).stderr).toMatch(/--smooth must be a number > 0 and ≤ 10, got "soft"/);
+    expect((await runCli(['mocap', 'take.csv', '--out', 'x.json', '--smooth', 'soft'], dir)).stderr).toMatch(/--smooth must be a number ≥ 0 and ≤ 10, got "soft"/);
     const stepped = await runCli(['mocap', 'take.csv', '--out', 'x.json', '--interpolation', 'step', '--tolerance', '0.01'], dir);
     expect(stepped.code).toBe(2);
     expect(stepped.stderr).toMatch(/^error: mocap: --tolerance \(fewer keys\) needs --interpolation linear or smooth/);

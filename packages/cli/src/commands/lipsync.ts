@@ -21,7 +21,7 @@ import {
   type Keyframe,
   type Pose,
 } from '@sketch-express/core';
-import { parseCommandArgs, positiveNumber } from '../args.ts';
+import { nonNegativeNumber, parseCommandArgs, positiveNumber } from '../args.ts';
 import { readInput, readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags } from '../capture-character.ts';
 import { defaultCharacter } from './characters.ts';
@@ -83,7 +83,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   const tolerance = values.tolerance === '0' ? 0 : positiveNumber('lipsync', 'tolerance', values.tolerance, 0.5) ?? LIP_SYNC.tolerance;
   const floorDb = values['floor-db'] === undefined ? LIP_SYNC.floorDb : Number(values['floor-db']);
   if (!(Number.isFinite(floorDb) && floorDb < 0 && floorDb >= -120)) throw new UsageError(`lipsync: --floor-db must be a number of decibels in [-120, 0), got "${values['floor-db']}"`);
-  const at = values.at === undefined || values.at === '0' ? 0 : positiveNumber('lipsync', 'at', values.at, MAX_ANIMATION_SECONDS)!;
+  const at = nonNegativeNumber('lipsync', 'at', values.at, MAX_ANIMATION_SECONDS) ?? 0;
   const file = positionals[0];
 
   const base = values.animation ? parseAnimation(await readText(io, values.animation), values.animation) : null;

@@ -8,7 +8,7 @@ import {
   SketchExpressError,
   type Interpolation,
 } from '@sketch-express/core';
-import { oneOf, parseCommandArgs, positiveNumber } from '../args.ts';
+import { nonNegativeNumber, oneOf, parseCommandArgs, positiveNumber } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 
@@ -63,7 +63,7 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   const fps = positiveNumber('mocap', 'fps', values.fps, MAX_ANIMATION_FPS) ?? 30;
   const captureFps = positiveNumber('mocap', 'capture-fps', values['capture-fps'], MAX_ANIMATION_FPS);
   const interpolation = oneOf<Interpolation>('mocap', 'interpolation', values.interpolation, INTERPOLATIONS) ?? 'linear';
-  const smooth = values.smooth === '0' ? 0 : positiveNumber('mocap', 'smooth', values.smooth, 10) ?? 0;
+  const smooth = nonNegativeNumber('mocap', 'smooth', values.smooth, 10) ?? 0;
   const tolerance = values.tolerance === '0' ? 0 : positiveNumber('mocap', 'tolerance', values.tolerance, 0.5) ?? 0;
   if (interpolation === 'step' && tolerance) throw new UsageError('mocap: --tolerance (fewer keys) needs --interpolation linear or smooth; a stepped capture keeps a key per frame');
   const file = positionals[0];

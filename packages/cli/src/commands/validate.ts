@@ -15,6 +15,22 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
   const { values, positionals } = parseCommandArgs('validate', argv, { json: { type: 'boolean' } }, true);
   if (positionals.length !== 1) throw new UsageError('validate: give exactly one FILE');
   const file = positionals[0];
+  let report: Record<string, unknown>;
+  try {
+    report = await check(io, file);
+  } catch (e) {
+    // --json: stdout is still one JSON object, the error in it (and on stderr, as always)
+    if (values.json && e instanceof SketchExpressError) io.stdout(JSON.stringify({ file, valid: false, error: e.message }) + '\n');
+    throw e;
+  }
+  if (values.json) io.stdout(JSON.stringify({ file, valid: true, ...report }) + '\n');
+  else io.stdout(`${file}: valid ${report.kind} (${Object.entries(report).filter(([k]) => k !== 'kind' && k !== 'warningMessages').map(([k, v]) => `${k}: ${Array.isArray(v) ? v.length : v}`).join(', ')})\n${
+    Array.isArray(report.warningMessages) ? report.warningMessages.map((m) => `  warning: ${m}\n`).join('') : ''}`);
+  return 0;
+}
+
+/** What `file` is, as a report; throws a SketchExpressError naming what is wrong. */
+async function check(io: CliIO, file: string): Promise<Record<string, unknown>> {
   const bytes = await readInput(io, file);
   const ext = extname(file).toLowerCase();
   let report: Record<string, unknown>;
@@ -22,9 +38,17 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
     const { validateBytes, validateString } = await import('gltf-validator');
     // A .gltf's buffers and textures are read next to it (uris are percent-encoded).
     const external = async (uri: string) => new Uint8Array(await readInput(io, join(dirname(file), decodeURIComponent(uri))));
-    const result = ext === '.gltf'
-      ? await validateString(bytes.toString('utf8'), { maxIssues: 20, uri: file, externalResourceFunction: external })
-      : await validateBytes(new Uint8Array(bytes), { maxIssues: 20 });
+    let result;
+    try {
+      result = ext === '.gltf'
+        ? await validateString(bytes.toString('utf8'), { maxIssues: 20, uri: file, externalResourceFunction: external })
+        : await validateBytes(new Uint8Array(bytes), { maxIssues: 20 });
+    } catch (e) {
+      // (the validator rejects with a plain string for what is no glTF at all)
+      if (e instanceof SketchExpressError) throw e;
+      const why = e instanceof Error ? e.message : String(e);
+      throw new SketchExpressError(`${file}: not a glTF ${ext === '.glb' ? 'binary (GLB)' : 'file'} the Khronos validator can read (${bytes.byteLength === 0 ? 'the file is empty' : why})`, { file });
+    }
     const errors = result.issues.numErrors;
     if (errors > 0) {
       const first = result.issues.messages.filter((m: { severity: number }) => m.severity === 0).slice(0, 3);
@@ -45,6 +69,8 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
       ...(head ? { blendshapeMesh: head.name, blendshapes: targetNames(model, head, '').length } : {}),
       meshes: model.meshes.map((m) => ({ name: m.name, vertices: m.positions.length / 3, triangles: m.index.length / 3, skinned: m.skinned })),
       warnings: result.issues.numWarnings,
+      warningMessages: result.issues.messages.filter((m: { severity: number }) => m.severity === 1)
+        .map((m: { code: string; message: string; pointer?: string }) => `${m.code} ${m.message}${m.pointer ? ` at ${m.pointer}` : ''}`),
     };
   } else if (ext === '.xml') {
     const setup = parseSetup(bytes.toString('utf8'), { fileName: file });
@@ -84,7 +110,5 @@ export async function validateCommand(argv: string[], io: CliIO): Promise<number
   } else {
     throw new SketchExpressError(`${file}: unknown file type "${ext || '(none)'}"; expected .xml, .json, .csv or .glb`, { file });
   }
-  if (values.json) io.stdout(JSON.stringify({ file, valid: true, ...report }) + '\n');
-  else io.stdout(`${file}: valid ${report.kind} (${Object.entries(report).filter(([k]) => k !== 'kind').map(([k, v]) => `${k}: ${Array.isArray(v) ? v.length : v}`).join(', ')})\n`);
-  return 0;
+  return report;
 }
