@@ -1403,7 +1403,7 @@ export class App {
       if (document.visibilityState === 'hidden') void this.saveNow();
       else void this.checkOtherTabs();
     });
-    window.addEventListener('pagehide', () => { void this.saveNow(); });
+    window.addEventListener('pagehide', () => { void this.saveNow(); void this.timeline.flushPrefs(); });
     this.renderLibrary();
   }
 
@@ -1681,6 +1681,9 @@ export class App {
         this.shownSample = sampleFor ? { doc: this.docKey(), sampleFor, poses: new Map() } : null;
         this.syncAll();
         this.refreshControls();
+        // What the playhead shows is what a reload shows (a drawing it replaced must not come back
+        // then, without its undo step); while playing, the save waits for the last frame.
+        this.scheduleSave();
         return true;
       },
       poseEditedSinceShown: () => this.poseDrawn,

@@ -96,7 +96,7 @@ export function installTestApi(app: App, wizard: SetupWizard): void {
     setCharacter: (name) => app.setCharacter(name),
     undo: () => app.undo(),
     redo: () => app.redo(),
-    save: async () => { await app.saveNow(); },
+    save: async () => { await Promise.all([app.saveNow(), app.timeline.flushPrefs()]); },
     stats: () => ({ readyMs: app.readyTimeMs, castMs: app.castTimeMs, handlerMs: [...app.handlerMs], frameMs: [...app.frameMs] }),
     diagnostics: () => app.diagnostics(),
     messages: () => app.messages.log.map(({ kind, text }) => ({ kind, text })),

@@ -135,6 +135,35 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('a drawing the playhead replaced does not come back with a reload: the session saved is the face shown', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      const brow = await canvas(p, /brow/i);
+      await drawStroke(p, upper, smile);
+      await call(p, 'addKey', 0);
+      await call(p, 'setTime', 1);
+      await drawStroke(p, brow, raise);
+      await p.waitForTimeout(800); // the drawing is autosaved
+      await call(p, 'setTime', 0.5); // replaces the unkeyed brow (Undo would bring it back)
+      const shown = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      expect(Object.keys(shown.canvases)).not.toContain(brow.id);
+      // the autosave writes it by itself (a reload's own last save may not finish before the page goes)
+      await p.waitForTimeout(1200);
+      const stored = await p.evaluate(() => new Promise<Record<string, { editPoints: unknown }>>((ok) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => {
+          const g = req.result.transaction('kv').objectStore('kv').get('session');
+          g.onsuccess = () => { req.result.close(); ok(g.result.doc.canvases); };
+        };
+      }));
+      expect(stored[brow.id].editPoints, 'the saved session no longer has the replaced brow').toBeNull();
+      await open(p);
+      const back = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      expect(Object.keys(back.canvases).sort()).toEqual(Object.keys(shown.canvases).sort());
+      expect(await call<number>(p, 'getTime')).toBe(0.5);
+    });
+  });
+
   it('the keyboard: Space ticks a box reached with Tab (a clicked one keeps Space for Play); "?" and Ctrl+Z stay in a search field; hidden file inputs are no Tab stops', async () => {
     await inFreshTab(async (p) => {
       // Tab to "Mirror drawing" (from the control before it) and press Space
@@ -301,6 +330,8 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       expect(await p.locator('#library').textContent()).not.toContain('Kept smile');
 
       await p.click('#help-button');
+      // Help opens at its top (its title has the focus, not the Close button at the end)
+      expect(await p.evaluate(() => [document.getElementById('help')!.scrollTop, document.activeElement?.id])).toEqual([0, 'help-title']);
       await expect.poll(() => p.locator('#kept-button').textContent()).toBe('Kept copies (2)…');
       await p.click('#kept-button');
       const rows = p.locator('#kept-list > li');

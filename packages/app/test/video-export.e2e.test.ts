@@ -237,7 +237,8 @@ describe.skipIf(!!skip)('video export end to end', () => {
     await page.selectOption('#tl-fps', '60'); // 121 frames: time to cancel
     await api('setTime', 0.5);
     await page.click('#tl-export');
-    await page.waitForFunction(() => /^Cancel · \d+%$/.test(document.getElementById('tl-export')!.textContent!), null, { timeout: 60_000 });
+    await page.waitForFunction(() => /^Cancel the video export \(\d+% done\)$/.test(document.getElementById('tl-export')!.getAttribute('aria-label') ?? ''), null, { timeout: 60_000 });
+    expect(await page.locator('#tl-export').textContent(), 'the label keeps its width: the progress fills the button').toBe('Cancel');
     await page.screenshot({ path: join(out, 'video-3-rendering.png') });
     // while it renders, undo and + Key wait (the frames would show a changing animation)
     const keys = (await api<{ keys: unknown[] }>('getAnimation')).keys.length;

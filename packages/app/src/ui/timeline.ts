@@ -153,6 +153,7 @@ export class Timeline {
   private lastExportUrl = '';
   private lastSampleError = '';
   private prefsTimer = 0;
+  private prefsPending = false;
 
   private readonly el: Record<string, HTMLElement> = {};
   private readonly onionSkin: OnionSkin | null;
@@ -185,7 +186,7 @@ export class Timeline {
     if (!v || typeof v !== 'object') return;
     const p = v as Record<string, unknown>;
     const num = (x: unknown, lo: number, hi: number) => (typeof x === 'number' && Number.isFinite(x) && x >= lo && x <= hi ? x : null);
-    this.lengthSec = num(p.lengthSec, 0.1, MAX_ANIMATION_SECONDS) ?? this.lengthSec;
+    this.lengthSec = num(p.lengthSec, MIN_LENGTH_SEC, MAX_ANIMATION_SECONDS) ?? this.lengthSec;
     this.timeSec = num(p.timeSec, 0, MAX_ANIMATION_SECONDS) ?? this.timeSec;
     if (typeof p.loop === 'boolean') this.loop = p.loop;
     if (typeof p.onion === 'boolean') this.onion = p.onion;
@@ -200,11 +201,19 @@ export class Timeline {
   }
 
   private savePrefs(): void {
+    this.prefsPending = true;
     clearTimeout(this.prefsTimer);
-    this.prefsTimer = window.setTimeout(() => {
-      const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes, exportAs: this.exportAs, capture: this.capture };
-      writeValue(PREFS_KEY, prefs).catch(() => { /* view settings only: the session's autosave reports storage trouble */ });
-    }, PREFS_DELAY_MS);
+    this.prefsTimer = window.setTimeout(() => { void this.flushPrefs(); }, PREFS_DELAY_MS);
+  }
+
+  /** Writes the playhead and view settings now when a change waits to be written (the page hidden, a test's save). */
+  flushPrefs(): Promise<void> {
+    clearTimeout(this.prefsTimer);
+    if (!this.prefsPending) return Promise.resolve();
+    this.prefsPending = false;
+    const prefs = { timeSec: this.timeSec, lengthSec: this.lengthSec, loop: this.loop, onion: this.onion, blendshapes: this.blendshapes, exportAs: this.exportAs, capture: this.capture };
+    // (view settings only: the session's autosave reports storage trouble)
+    return writeValue(PREFS_KEY, prefs).then(() => {}, () => {});
   }
 
   // ---- model -----------------------------------------------------------------------------------
@@ -713,7 +722,14 @@ export class Timeline {
     b.textContent = 'Cancel';
     b.title = 'Stop rendering the video';
     try {
-      const r = await this.exportVideo(cast, (done, total) => { b.textContent = `Cancel · ${Math.floor((100 * done) / total)}%`; });
+      // The progress fills the button (a wider label would wrap the timeline's row and shift the views).
+      const r = await this.exportVideo(cast, (done, total) => {
+        const pc = Math.floor((100 * done) / total);
+        b.style.setProperty('--progress', `${pc}%`);
+        b.classList.add('progress');
+        b.setAttribute('aria-label', `Cancel the video export (${pc}% done)`);
+        b.title = `Stop rendering the video: ${pc}% done`;
+      });
       saveBlob(new Blob([r.bytes as BlobPart], { type: r.mimeType }), `${safeName(`${cast ? 'cast' : this.host.characterName}-${this.anim.name || 'animation'}`)}.${r.extension}`);
       const codec = { avc: 'H.264', vp9: 'VP9', vp8: 'VP8', av1: 'AV1' }[r.videoCodec] ?? r.videoCodec;
       const sound = r.audioCodec ? ` with the sound ${this.audio.name}` : this.audio.loaded ? ' (sound muted)' : '';
@@ -724,6 +740,9 @@ export class Timeline {
       else this.host.messages.error(`Video export failed: ${err.message}`);
     } finally {
       this.exporting = false;
+      b.classList.remove('progress');
+      b.style.removeProperty('--progress');
+      b.removeAttribute('aria-label');
       this.render();
     }
   }
@@ -822,13 +841,15 @@ export class Timeline {
     const length = document.createElement('input');
     length.type = 'number';
     length.id = 'tl-length';
-    length.min = '0.1';
+    length.min = String(MIN_LENGTH_SEC);
     length.max = String(MAX_ANIMATION_SECONDS);
     length.step = '0.1';
     length.setAttribute('aria-label', 'Timeline length in seconds');
     length.addEventListener('change', () => {
       const v = Number(length.value);
-      if (Number.isFinite(v) && v > 0) { this.lengthSec = Math.min(MAX_ANIMATION_SECONDS, v); this.render(); } else length.value = String(this.lengthSec);
+      // (a value out of range is brought into it, and the field shows the value kept)
+      if (Number.isFinite(v) && v > 0 && length.value.trim() !== '') { this.lengthSec = Math.min(MAX_ANIMATION_SECONDS, Math.max(MIN_LENGTH_SEC, v)); this.render(); }
+      length.value = String(this.lengthSec);
     });
     this.el.length = length;
     const lengthLabel = document.createElement('label');
@@ -1166,7 +1187,7 @@ export class Timeline {
       this.el.ruler.dataset.key = rulerKey;
       const ruler = this.el.ruler;
       ruler.replaceChildren();
-      const major = span <= 3 ? 0.5 : span <= 12 ? 1 : span <= 60 ? 5 : 30;
+      const major = rulerStep((width - 24) / span);
       const pxPerFrame = (width - 24) / (span * a.fps);
       if (pxPerFrame >= 5) {
         for (let f = 0; f <= span * a.fps + 1e-6; f++) {
@@ -1179,7 +1200,7 @@ export class Timeline {
         const t = div('tl-tick major');
         t.style.left = `${this.xOf(s, width)}px`;
         const label = document.createElement('span');
-        label.textContent = `${Number(s.toFixed(2))} s`;
+        label.textContent = rulerLabel(s);
         t.append(label);
         ruler.append(t);
       }
@@ -1263,6 +1284,25 @@ function check(id: string, text: string, value: boolean, fn: (v: boolean) => voi
   input.addEventListener('change', () => fn(input.checked));
   label.append(input, ` ${text}`);
   return { label, input };
+}
+
+/** The shortest timeline length (s) the length field takes. */
+const MIN_LENGTH_SEC = 0.1;
+/** Seconds between labelled ruler ticks: the shortest of these that leaves `RULER_LABEL_PX` between labels. */
+const RULER_STEPS = [0.5, 1, 2, 5, 10, 15, 30, 60, 120, 300, 600, 900, 1800, 3600];
+const RULER_LABEL_PX = 56;
+
+/** Seconds between the ruler's labelled ticks at `pxPerSec` pixels per second. */
+export function rulerStep(pxPerSec: number): number {
+  return RULER_STEPS.find((s) => s * pxPerSec >= RULER_LABEL_PX) ?? RULER_STEPS[RULER_STEPS.length - 1];
+}
+
+/** A ruler label: seconds under a minute ("1.5 s"), minutes and seconds from one minute on ("2:30"). */
+export function rulerLabel(sec: number): string {
+  if (sec < 60) return `${Number(sec.toFixed(2))} s`;
+  const m = Math.floor(sec / 60);
+  const rest = Math.round(sec - 60 * m);
+  return `${m}:${String(rest).padStart(2, '0')}`;
 }
 
 export function formatTime(t: number): string {
