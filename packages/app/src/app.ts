@@ -223,7 +223,7 @@ export class App {
       strokeEnd: (id, pts, partial) => { this.strokeMove(id, pts, partial); this.commitLive(partial ? 'partial stroke' : 'stroke'); },
       dragMove: (id, pts) => this.dragMove(id, pts),
       dragEnd: (id, pts) => { this.dragMove(id, pts); this.commitLive('edit point'); },
-      cancel: () => { this.live.clear(); this.syncAll(); },
+      cancel: (_id, why) => { this.live.clear(); this.syncAll(); if (why) this.messages.info(why); },
     });
     this.gazePad = new GazePad($('drawing-window'), { getGaze: () => this.currentGaze(), setGaze: (g, live) => this.setGaze(g, live), undo: () => this.undo() });
     this.drawing.onView = () => this.viewChanged();

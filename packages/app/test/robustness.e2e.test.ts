@@ -198,7 +198,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
-  it('a tap that jitters by a pixel selects the canvas and draws nothing (the curve stays)', async () => {
+  it('a tap that jitters by a pixel, a click that slips by a few, or a stroke straight across the curve, draws nothing (the curve stays)', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
       await drawStroke(p, upper, smile);
@@ -209,6 +209,20 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await p.mouse.move(x + 0.5 * w + 1, y + 0.95 * h);
       await p.mouse.up();
       expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints).toEqual(before);
+      // a click that slipped by 6 px (past the tap's 4) would squeeze the whole curve together: taken back, and said so
+      await p.mouse.move(x + 0.5 * w, y + 0.95 * h);
+      await p.mouse.down();
+      for (let i = 1; i <= 3; i++) await p.mouse.move(x + 0.5 * w + 2 * i, y + 0.95 * h);
+      await p.mouse.up();
+      expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints).toEqual(before);
+      expect((await call<Message[]>(p, 'messages')).some((m) => new RegExp(`That stroke was too short for ${upper.label}: it would squeeze its ${upper.jointNames.length} joints together`).test(m.text))).toBe(true);
+      // a stroke straight up the lips would stack their joints and fold the mouth: taken back, and said so
+      await p.mouse.move(x + 0.5 * w, y + 0.05 * h);
+      await p.mouse.down();
+      for (let i = 1; i <= 6; i++) await p.mouse.move(x + 0.5 * w, y + (0.05 + 0.15 * i) * h);
+      await p.mouse.up();
+      expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints).toEqual(before);
+      expect((await call<Message[]>(p, 'messages')).some((m) => /That stroke ran across Upper lip's curve/.test(m.text))).toBe(true);
       // a real stroke from there still draws
       await p.mouse.move(x + 0.1 * w, y + 0.9 * h);
       await p.mouse.down();

@@ -5,6 +5,11 @@ import { MAX_ZOOM, focusView, fullView, panView, viewAt, viewZoom, zoomViewAt, t
 
 /** A stroke that never goes further than this from where it started (CSS px) is a tap: it selects the canvas and draws nothing. */
 const TAP_SLOP_CSS = 4;
+/**
+ * A stroke that replaces a curve but spans less than this fraction of its canvas's longer side
+ * (a click that slipped) would squeeze every joint of the canvas into a point: it is taken back.
+ */
+const SHORT_STROKE_FRACTION = 0.1;
 
 /** What the drawing window shows; supplied by the app, read every frame. */
 export interface DrawingModel {
@@ -40,7 +45,8 @@ export interface DrawingHandlers {
   /** Edit point `index` dragged: the whole edit point array as it would be. */
   dragMove(canvasId: string, editPoints: Float64Array): void;
   dragEnd(canvasId: string, editPoints: Float64Array): void;
-  cancel(canvasId: string): void;
+  /** The gesture is taken back (a tap, a second finger, Escape); `why` says so when the user should know. */
+  cancel(canvasId: string, why?: string): void;
 }
 
 const CURVE_SAMPLES = 96;
@@ -627,7 +633,14 @@ export class DrawingWindow {
       for (let i = 1; i < g.ink.x.length; i++) reach = Math.max(reach, Math.hypot(g.ink.x[i] - g.ink.x[0], g.ink.y[i] - g.ink.y[0]));
       if (g.ink.x.length >= 2 && reach * this.scale >= TAP_SLOP_CSS) {
         const { polyline, partial } = this.polyline(g.canvas, g.ink, g.old);
-        this.on.strokeEnd(g.canvas.id, polyline, partial);
+        const c = g.canvas;
+        if (!partial && spanOf(polyline) < SHORT_STROKE_FRACTION * Math.max(c.width, c.height)) {
+          this.on.cancel(c.id, `That stroke was too short for ${c.label || c.id}: it would squeeze its ${c.jointNames.length} joints together. Draw across the box, or from the curve back to it to change a part.`);
+        } else if (!partial && acrossRest(polyline, this.model.neutral(c.id))) {
+          this.on.cancel(c.id, `That stroke ran across ${c.label || c.id}'s curve (up and down where its joints run side by side): it would stack them and fold the skin. Draw along the box, as its dashed rest curve runs.`);
+        } else {
+          this.on.strokeEnd(c.id, polyline, partial);
+        }
       } else {
         this.on.cancel(g.canvas.id); // a tap only selects the canvas
       }
@@ -826,6 +839,34 @@ export class DrawingWindow {
       if (i === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
     }
   }
+}
+
+/** Strokes more than this angle (degrees) off the rest curve's direction run across it. */
+const ACROSS_DEG = 65;
+
+/**
+ * Whether a stroke (flat x,y) runs across the canvas's rest curve (its edit points, flat x,y):
+ * its chord (first to last point) is more than `ACROSS_DEG` off the rest chord either way. A stroke
+ * that comes back near where it began (a loop, chord under half its extent) has no direction and
+ * is never across; nor is anything on a canvas of one joint.
+ */
+export function acrossRest(stroke: Float64Array, rest: ArrayLike<number>): boolean {
+  if (rest.length < 4 || stroke.length < 4) return false;
+  const rx = rest[rest.length - 2] - rest[0], ry = rest[rest.length - 1] - rest[1];
+  const sx = stroke[stroke.length - 2] - stroke[0], sy = stroke[stroke.length - 1] - stroke[1];
+  const r = Math.hypot(rx, ry), c = Math.hypot(sx, sy);
+  if (!(r > 0) || c < 0.5 * spanOf(stroke)) return false;
+  return Math.abs(rx * sx + ry * sy) / (r * c) < Math.cos((ACROSS_DEG * Math.PI) / 180);
+}
+
+/** The larger side of the bounding box of flat x,y points. */
+function spanOf(p: Float64Array): number {
+  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  for (let i = 0; i < p.length; i += 2) {
+    x0 = Math.min(x0, p[i]); x1 = Math.max(x1, p[i]);
+    y0 = Math.min(y0, p[i + 1]); y1 = Math.max(y1, p[i + 1]);
+  }
+  return Math.max(x1 - x0, y1 - y0);
 }
 
 function centreDistance(c: Canvas, x: number, y: number): number {
