@@ -47,27 +47,56 @@ export async function readText(io: CliIO, file: string): Promise<string> {
  * regular file — /dev/null, a named pipe, a terminal — is written to directly, never replaced.
  */
 export async function writeAtomic(io: CliIO, file: string, data: Uint8Array | string): Promise<void> {
+  await writeAllAtomic(io, [[file, data]]);
+}
+
+/**
+ * Several outputs of one run (a GLB and its pose): every one is written to its temporary file
+ * first, and only when all of them are there are they renamed into place, so an output that
+ * cannot be written (a directory, no permission) leaves none of the others behind.
+ */
+export async function writeAllAtomic(io: CliIO, outputs: readonly (readonly [string, Uint8Array | string])[]): Promise<void> {
+  const staged: Staged[] = [];
+  try {
+    for (const [file, data] of outputs) staged.push(await stage(io, file, data));
+    for (const s of staged) {
+      if (s.tmp) await rename(s.tmp, s.path);
+      else await writeFile(s.path, s.data);
+    }
+  } catch (e) {
+    for (const s of staged) if (s.tmp) await unlink(s.tmp).catch(() => {});
+    if (e instanceof SketchExpressError) throw e;
+    const file = staged.at(-1)?.file ?? outputs[0]?.[0] ?? '';
+    throw new SketchExpressError(`${file}: cannot write (${(e as Error).message})`, { file });
+  }
+}
+
+interface Staged { file: string; path: string; tmp: string | null; data: Uint8Array | string }
+
+/** Where `file` goes and, for a regular file, its data written to a temporary file next to it. */
+async function stage(io: CliIO, file: string, data: Uint8Array | string): Promise<Staged> {
+  const fail = (why: string) => new SketchExpressError(`${file}: cannot write (${why})`, { file });
   let path = resolve(io.cwd, file);
   try {
     path = await realpath(path);
-    if (!(await stat(path)).isFile()) {
-      await writeFile(path, data);
-      return;
-    }
+    const st = await stat(path);
+    if (st.isDirectory()) throw fail('is a directory');
+    if (!st.isFile()) return { file, path, tmp: null, data };
   } catch (e) {
+    if (e instanceof SketchExpressError) throw e;
     // (no such file yet: written below; a dangling link: its target is created)
-    if ((e as NodeJS.ErrnoException).code !== 'ENOENT') throw new SketchExpressError(`${file}: cannot write (${(e as Error).message})`, { file });
+    if ((e as NodeJS.ErrnoException).code !== 'ENOENT') throw fail((e as Error).message);
     path = await danglingTarget(path);
   }
   const tmp = join(dirname(path), `.${basename(path)}.${process.pid}.${Date.now()}.tmp`);
   try {
     await mkdir(dirname(path), { recursive: true });
     await writeFile(tmp, data);
-    await rename(tmp, path);
   } catch (e) {
     await unlink(tmp).catch(() => {});
-    throw new SketchExpressError(`${file}: cannot write (${(e as Error).message})`, { file });
+    throw fail((e as Error).message);
   }
+  return { file, path, tmp, data };
 }
 
 /** Where a path that does not exist yet will be written: a dangling symbolic link's target (links followed), else the path itself. */

@@ -35,4 +35,25 @@ describe('model import never crashes on bad bytes', () => {
     await expect(readModelBytes(new Uint8Array(), 'empty.glb')).rejects.toThrow(/empty\.glb: not a readable GLB/);
     await expect(readModelBytes(new TextEncoder().encode('{"asset": 1}'), 'text.glb')).rejects.toThrow(/text\.glb: not a readable GLB/);
   });
+
+  it('an accessor whose count runs past its buffer (a damaged file) is refused, naming it, not read short', async () => {
+    // the GLB's JSON chunk with accessor 0's count raised to 2^31, re-packed (padded to 4 bytes)
+    const view = new DataView(GLB.buffer, GLB.byteOffset);
+    const jsonLength = view.getUint32(12, true);
+    const json = JSON.parse(new TextDecoder().decode(GLB.subarray(20, 20 + jsonLength)));
+    json.accessors[0].count = 2 ** 31;
+    let text = JSON.stringify(json);
+    while (text.length % 4) text += ' ';
+    const head = new TextEncoder().encode(text);
+    const rest = GLB.subarray(20 + jsonLength);
+    const out = new Uint8Array(20 + head.length + rest.length);
+    const w = new DataView(out.buffer);
+    out.set(GLB.subarray(0, 12));
+    w.setUint32(8, out.length, true);
+    w.setUint32(12, head.length, true);
+    w.setUint32(16, 0x4e4f534a, true); // 'JSON'
+    out.set(head, 20);
+    out.set(rest, 20 + head.length);
+    await expect(readModelBytes(out, 'damaged.glb')).rejects.toThrow(/damaged\.glb: accessor 0 .*holds \d+ values, not a whole number of \w+ elements \(\d+ each\): its count runs past its buffer/);
+  });
 });

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
-import { existsSync, lstatSync, readFileSync, readdirSync, statSync, symlinkSync, writeFileSync } from 'node:fs';
+import { existsSync, lstatSync, mkdirSync, readFileSync, readdirSync, statSync, symlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { writeAtomic } from '../src/io.ts';
+import { writeAllAtomic, writeAtomic } from '../src/io.ts';
 import { tempDir } from './run-cli.ts';
 
 const io = (cwd: string) => ({ stdout: () => {}, stderr: () => {}, cwd });
@@ -35,5 +35,15 @@ describe('writeAtomic', () => {
   it.skipIf(!existsSync('/dev/null'))('writes to /dev/null without replacing the device', async () => {
     await writeAtomic(io(tempDir()), '/dev/null', 'discarded');
     expect(statSync('/dev/null').isCharacterDevice()).toBe(true);
+  });
+
+  it('a directory is refused by name, and of several outputs none is written when one cannot be', async () => {
+    const dir = tempDir();
+    mkdirSync(join(dir, 'adir'));
+    await expect(writeAtomic(io(dir), 'adir', 'x')).rejects.toThrow(/^adir: cannot write \(is a directory\)$/);
+    await expect(writeAllAtomic(io(dir), [['posed.glb', 'glb'], ['adir', 'pose']])).rejects.toThrow(/adir: cannot write \(is a directory\)/);
+    expect(readdirSync(dir)).toEqual(['adir']);
+    await writeAllAtomic(io(dir), [['posed.glb', 'glb'], ['pose.json', 'pose']]);
+    expect(readdirSync(dir).sort()).toEqual(['adir', 'pose.json', 'posed.glb']);
   });
 });

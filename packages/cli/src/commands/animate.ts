@@ -15,7 +15,7 @@ import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
-import { TRANSFER_HINT } from './solve.ts';
+import { transferHint } from './solve.ts';
 import { overModels } from '../over-models.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
@@ -130,7 +130,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     samples = sampleAnimation(o.animation, solver, { transfer: o.transfer, ...(o.fps === undefined ? {} : { fps: o.fps }) });
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
-    throw new SketchExpressError(`${o.animationFile}: ${e.message}${o.transfer ? '' : TRANSFER_HINT}`, { file: o.animationFile });
+    throw new SketchExpressError(`${o.animationFile}: ${e.message}${o.transfer ? '' : transferHint(e)}`, { file: o.animationFile });
   }
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
   const clipName = o.animation.name || basename(o.animationFile, extname(o.animationFile));

@@ -2,7 +2,7 @@ import { animationToCapture, MAX_ANIMATION_FPS, parseAnimation, serializeFaceCap
 import { parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
-import { TRANSFER_HINT } from './solve.ts';
+import { transferHint } from './solve.ts';
 import { createModelBlendshapeDriver } from '@sketch-express/three/gltf';
 
 export const BLENDSHAPES_USAGE = `sketch-express blendshapes --animation A.json --out weights.csv [--model M.glb --setup S.xml]
@@ -38,7 +38,7 @@ export async function blendshapesCommand(argv: string[], io: CliIO): Promise<num
     capture = animationToCapture(animation, solver, rig, { fps, transfer: !!values.transfer }, driver);
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
-    throw new SketchExpressError(`${animationFile}: ${e.message}${values.transfer ? '' : TRANSFER_HINT}`, { file: animationFile });
+    throw new SketchExpressError(`${animationFile}: ${e.message}${values.transfer ? '' : transferHint(e)}`, { file: animationFile });
   }
   await writeAtomic(io, out, serializeFaceCapture(capture));
   const frames = capture.times.length;

@@ -5,7 +5,7 @@ import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { applyPose, createModelSolver, fitBlendshapes, showGaze } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
 import { overModels } from '../over-models.ts';
-import { TRANSFER_HINT, transferNotes } from './solve.ts';
+import { transferHint, transferNotes } from './solve.ts';
 
 export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--transfer] [--json] A.glb B.glb ...`;
 
@@ -31,7 +31,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
       const report = solver.loadPose(pose, { transfer: !!values.transfer });
       if (!values.json) transferNotes(io, report, `${file}: `);
     } catch (e) {
-      throw new SketchExpressError(`${file}: ${(e as Error).message}${values.transfer ? '' : TRANSFER_HINT}`, { file });
+      throw new SketchExpressError(`${file}: ${(e as Error).message}${values.transfer ? '' : transferHint(e)}`, { file });
     }
     solver.solve();
     applyPose(model, solver, fitBlendshapes(model, solver));

@@ -6,7 +6,7 @@ import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { REPO_ROOT } from '../repo-root.ts';
-import { TRANSFER_HINT } from './solve.ts';
+import { transferHint } from './solve.ts';
 import { overModels } from '../over-models.ts';
 import { loadCaptureCharacter } from '../capture-character.ts';
 
@@ -122,7 +122,7 @@ async function shapesOne(io: CliIO, modelFile: string, out: string, sharedSetup:
       at = solveShape(solver, pose, (p) => { solver.loadPose(p, { transfer: o.transfer }); });
     } catch (e) {
       if (!(e instanceof SketchExpressError)) throw e;
-      throw new SketchExpressError(`${sharedSetup ? `${modelFile}: ` : ''}${file}: ${e.message}${o.transfer ? '' : TRANSFER_HINT}`, { file });
+      throw new SketchExpressError(`${sharedSetup ? `${modelFile}: ` : ''}${file}: ${e.message}${o.transfer ? '' : transferHint(e)}`, { file });
     }
     const posed: Record<string, [number, number, number]> = {};
     solver.jointNames.forEach((n, i) => { posed[n] = [at[3 * i], at[3 * i + 1], at[3 * i + 2]]; });

@@ -1,7 +1,7 @@
 import { basename, extname } from 'node:path';
 import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
 import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
-import { UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { UsageError, writeAllAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
 import { applyPose, createModelSolver, fitBlendshapes, showGaze, type FittedBlendshapes } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
@@ -61,7 +61,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
       const report = solver.loadPose(pose, { transfer: !!values.transfer });
       if (!values.json) transferNotes(io, report);
     } catch (e) {
-      throw new SketchExpressError(`${values.pose}: ${(e as Error).message}${values.transfer ? '' : TRANSFER_HINT}`, { file: values.pose });
+      throw new SketchExpressError(`${values.pose}: ${(e as Error).message}${values.transfer ? '' : transferHint(e)}`, { file: values.pose });
     }
   }
   solver.solve();
@@ -70,12 +70,15 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   if (gaze) pose.gaze = gaze;
   const blendshapes = fitBlendshapes(model, solver);
 
+  // (both outputs or neither: a --pose-out that cannot be written leaves no --out behind)
+  const outputs: [string, Uint8Array | string][] = [];
   if (values.out) {
     applyPose(model, solver, blendshapes);
     if (gaze && !showGaze(model, setup, gaze) && !values.json) io.stderr(`note: ${modelFile} has no eye blendshapes (eyeLook*) and ${setupFile} names no <eyes> joints; the gaze is kept in the pose only\n`);
-    await writeAtomic(io, values.out, await (await createIO()).writeBinary(model.document));
+    outputs.push([values.out, await (await createIO()).writeBinary(model.document)]);
   }
-  if (values['pose-out']) await writeAtomic(io, values['pose-out'], serializePose(pose));
+  if (values['pose-out']) outputs.push([values['pose-out'], serializePose(pose)]);
+  await writeAllAtomic(io, outputs);
 
   if (values.json) io.stdout(JSON.stringify({ ...solveReport(solver), ...(blendshapes ? { blendshapes: blendshapeReport(blendshapes) } : {}), ...(gaze ? { gaze } : {}) }) + '\n');
   else io.stdout(summary(solver, values.out, values['pose-out'], blendshapes));
@@ -101,7 +104,11 @@ export function gazeOption(command: string, value: string | undefined): Gaze | u
 }
 
 /** Appended to a pose that does not fit: the way to use it anyway. */
-export const TRANSFER_HINT = ' (made on another rig? --transfer carries it over by canvas id)';
+/** The hint for a pose that does not fit the setup (its canvases or their joint counts): made on another rig? Nothing for other errors. */
+export function transferHint(e: unknown): string {
+  const m = e instanceof Error ? e.message : String(e);
+  return /canvases this setup lacks|edit points; this setup's canvas has/.test(m) ? ' (made on another rig? --transfer carries it over by canvas id)' : '';
+}
 
 /** What --transfer did, on stderr. */
 export function transferNotes(io: CliIO, report: PoseTransferReport, prefix = ''): void {

@@ -33,6 +33,7 @@ export async function readModelBytes(bytes: Uint8Array, file: string): Promise<M
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable GLB (${(e as Error).message})`, { file });
   }
+  checkAccessors(document, file);
   return describeDocument(document, file);
 }
 
@@ -67,6 +68,20 @@ export async function readModelGltf(text: string, file: string, read: (uri: stri
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`, { file });
   }
+  checkAccessors(document, file);
   return describeDocument(document, file);
 }
 
+/**
+ * Every accessor holds whole elements: one whose count runs past its buffer (a damaged or
+ * hand-edited file) is read short, and would be written back as an invalid glTF.
+ */
+function checkAccessors(document: Document, file: string): void {
+  document.getRoot().listAccessors().forEach((a, i) => {
+    const n = a.getArray()?.length ?? 0;
+    const size = a.getElementSize();
+    if (n % size !== 0) {
+      throw new SketchExpressError(`${file}: accessor ${i}${a.getName() ? ` ("${a.getName()}")` : ''} holds ${n} values, not a whole number of ${a.getType()} elements (${size} each): its count runs past its buffer; the file is damaged (sketch-express validate ${file} says more)`, { file });
+    }
+  });
+}

@@ -214,7 +214,8 @@ export function captureToAnimation(
         pair[0] = xy[o];
         pair[1] = xy[o + 1];
         mapFromWindow(pair, 1, 1, p.window, uv);
-        return [round(uv[0]), round(uv[1])];
+        // (within the canvas's size beyond its edges, the range a pose may hold: a capture past it is held there)
+        return [round(Math.min(2, Math.max(-1, uv[0]))), round(Math.min(2, Math.max(-1, uv[1])))];
       });
       canvases[p.id] = { editPoints, d: p.d, setupD: p.setupD, z: p.z, neutral: p.neutral, joints: p.names };
     }

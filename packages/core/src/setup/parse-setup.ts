@@ -11,6 +11,8 @@ export interface ParseSetupOptions {
 
 /** Larger than any real setup by far; refuses to parse arbitrary big uploads. */
 export const MAX_SETUP_BYTES = 4 * 1024 * 1024;
+/** The largest length (d, collision distances, ray height) a setup may give, in model units. */
+const MAX_LENGTH = 1e6;
 
 /**
  * Parses the XML setup file. The parser never expands or fetches entities: a DOCTYPE is refused
@@ -132,6 +134,8 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
     if (a[key] === undefined && fallback !== undefined) return fallback;
     const v = num(a, key, line);
     if (v < 0) fail(`${key}="${a[key]}" must not be negative`, line);
+    // (a length in model units: metres, centimetres, millimetres — never a million of them)
+    if (v > MAX_LENGTH) fail(`${key}="${a[key]}" is over ${MAX_LENGTH} model units: no face is that large`, line);
     return v;
   }
   function flag(a: Record<string, string>, key: string, line: number, fallback: boolean): boolean {

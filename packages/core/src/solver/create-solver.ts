@@ -20,6 +20,8 @@ import type { Vec3 } from '../math.ts';
 
 /** Steps of the surface path when a collider stop must be confirmed (see collideAlongPath). */
 const PATH_STEPS = 8;
+/** d may be at most this many times the larger of the face's size and the canvas's setup d. */
+const MAX_D_TIMES = 1000;
 const NO_SURFACES: readonly Surface[] = [];
 
 export type RestJoints = Record<string, ArrayLike<number>> | Map<string, ArrayLike<number>>;
@@ -189,6 +191,25 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     }
   }
   const faceSize = Math.max(Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]), 1e-6);
+
+  /** A finite edit point (canvas px) at most a canvas's size beyond its edge: farther is no drawing, and would fling the joints away. */
+  const checkEditPoint = (id: string, c: Canvas, i: number, value: number) => {
+    if (!Number.isFinite(value)) throw new SketchExpressError(`canvas "${id}": edit point ${i >> 1} is not finite (${value})`);
+    const size = i % 2 === 0 ? c.width : c.height;
+    if (value < -size || value > 2 * size) {
+      throw new SketchExpressError(`canvas "${id}": edit point ${i >> 1} has ${i % 2 === 0 ? 'x' : 'y'} = ${value} px, more than the canvas's ${i % 2 === 0 ? 'width' : 'height'} (${size} px) outside it; expected ${-size}…${2 * size}`);
+    }
+  };
+  /** A finite d ≥ 0, at most MAX_D_TIMES the larger of the face's size and the setup's d (a typo's 1e300 would fling the joints: the limits grow with d). */
+  const checkD = (id: string, c: Canvas, dx: number, dy: number) => {
+    if (!(dx >= 0 && dy >= 0 && Number.isFinite(dx) && Number.isFinite(dy))) {
+      throw new SketchExpressError(`canvas "${id}": d must be finite and ≥ 0, got (${dx}, ${dy})`);
+    }
+    const base = Math.max(faceSize, c.dx, c.dy);
+    if (Math.max(dx, dy) > MAX_D_TIMES * base) {
+      throw new SketchExpressError(`canvas "${id}": d (${dx}, ${dy}) is over ${MAX_D_TIMES} times the larger of the face's size and the setup's d (${base.toPrecision(3)} model units): no expression moves a joint that far`);
+    }
+  };
 
   const warnings: string[] = [];
   const notes: string[] = [];
@@ -468,10 +489,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         if (ep.length !== st.editPoints.length) {
           throw new SketchExpressError(`canvas "${id}" has ${st.joints.length} joints, got ${ep.length / 2} edit points`);
         }
-        for (let i = 0; i < ep.length; i++) {
-          if (!Number.isFinite(ep[i])) throw new SketchExpressError(`canvas "${id}": edit point ${i >> 1} is not finite (${ep[i]})`);
-          st.editPoints[i] = ep[i];
-        }
+        for (let i = 0; i < ep.length; i++) checkEditPoint(id, st.canvas, i, ep[i]);
+        st.editPoints.set(ep);
         st.active = true;
       }
       st.dirty = true;
@@ -486,9 +505,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       if (next.dx !== undefined || next.dy !== undefined) {
         const dx = next.dx ?? opt.dx;
         const dy = next.dy ?? opt.dy;
-        if (!(dx >= 0 && dy >= 0 && Number.isFinite(dx) && Number.isFinite(dy))) {
-          throw new SketchExpressError(`canvas "${id}": d must be finite and ≥ 0, got (${dx}, ${dy})`);
-        }
+        checkD(id, st.canvas, dx, dy);
         opt.dx = dx;
         opt.dy = dy;
         computeDeformationWindow(st.rest, dx, dy, st.window);
@@ -564,6 +581,9 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         if (cp.editPoints.length !== st.joints.length) {
           throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points; this setup's canvas has ${st.joints.length} joints`);
         }
+        // (checked before anything changes: a bad pose leaves the solver as it was)
+        cp.editPoints.forEach(([u, v], i) => { checkEditPoint(id, st.canvas, 2 * i, u * st.canvas.width); checkEditPoint(id, st.canvas, 2 * i + 1, v * st.canvas.height); });
+        checkD(id, st.canvas, ...poseD(cp, st.canvas));
       }
       for (const [id, st] of states) {
         const cp = pose.canvases[id];

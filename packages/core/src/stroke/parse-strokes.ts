@@ -28,7 +28,9 @@ export function parseStrokes(input: string | unknown, fileName?: string): Canvas
     const flat = new Float64Array(2 * (points as unknown[]).length);
     (points as unknown[]).forEach((p, k) => {
       if (!Array.isArray(p) || p.length < 2 || typeof p[0] !== 'number' || typeof p[1] !== 'number' || !Number.isFinite(p[0]) || !Number.isFinite(p[1])) {
-        fail(`${at}.points[${k}] is ${JSON.stringify(p)}, expected [x, y] with finite numbers`);
+        // (JSON.stringify would show 1e999, read as Infinity, as null)
+        const shown = Array.isArray(p) ? `[${p.map((v) => (typeof v === 'number' ? String(v) : JSON.stringify(v))).join(', ')}]` : JSON.stringify(p);
+        fail(`${at}.points[${k}] is ${shown}, expected [x, y] with finite numbers`);
       }
       flat[2 * k] = (p as number[])[0];
       flat[2 * k + 1] = (p as number[])[1];
