@@ -5,7 +5,10 @@ import {
   captureToAnimation,
   parseFaceCapture,
   parsePose,
+  acrossSource,
   arkitShapePoses,
+  joinAcross,
+  splitAcross,
   parseSetup,
   serializeFaceCapture,
   serializePose,
@@ -554,10 +557,12 @@ export class App {
     // On the timeline, a retargeting character plays its own sample (its own rest in the blends).
     const sampled = isMain ? null : this.sampleForCharacter(ch);
     for (const c of ch.setup.canvases) {
-      const s = this.doc.canvases[c.id];
+      // A canvas the main setup has as a pair, or as one across the face (brows ↔ browR + browL), is fed by those.
+      const across = isMain || this.canvas(this.main, c.id) ? null : acrossSource(c.id, (id) => !!this.canvas(ch, id), (id) => !!this.canvas(this.main, id));
+      const s = this.doc.canvases[across ? across.from[0] : c.id];
       if (!s) continue;
       const cp = sampled?.canvases[c.id];
-      const m = isMain ? c : this.canvas(this.main, c.id) ?? c;
+      const m = isMain ? c : this.canvas(this.main, across ? across.from[0] : c.id) ?? c;
       const pd = cp ? poseD(cp, m) : null; // a sampled key's d, in the main setup's terms
       ch.solver.setCanvasOptions(c.id, {
         dx: (pd ? pd[0] : s.dx * this.doc.dScale.x) * t.x * dRatio(c.dx, m.dx),
@@ -568,6 +573,10 @@ export class App {
       });
       if (sampled) {
         ch.solver.setEditPoints(c.id, cp ? denormalise(cp.editPoints.flat(), c) : null);
+        continue;
+      }
+      if (across) {
+        ch.solver.setEditPoints(c.id, this.editPointsAcross(ch, c, across));
         continue;
       }
       const n = this.live.get(c.id) ?? s.editPoints;
@@ -613,6 +622,27 @@ export class App {
     if (!m || n.length !== 2 * m.jointNames.length) return null; // another setup's stroke: at rest here
     const source = normalise(this.main.solver.neutralEditPoints(m.id), m);
     return denormalise(transferEditPoints(n, source, normalise(ch.solver.neutralEditPoints(c.id), c)), c);
+  }
+
+  /**
+   * Canvas `c` of another rig's character `ch`, fed by the main setup's canvases across the face
+   * (core across-the-face.ts): their edit points (live or drawn; an undrawn one at its neutral)
+   * and neutral curves laid out as `c`, then transferred by the neutral curves. Null (at rest)
+   * while none of them is drawn.
+   */
+  private editPointsAcross(ch: Character, c: Canvas, across: NonNullable<ReturnType<typeof acrossSource>>): Float64Array | null {
+    const parts = across.from.map((id) => {
+      const m = this.canvas(this.main, id)!;
+      const neutral = normalise(this.main.solver.neutralEditPoints(id), m);
+      const drawn = this.live.get(id) ?? this.doc.canvases[id]?.editPoints;
+      return { neutral, points: drawn && drawn.length === neutral.length ? drawn : null };
+    });
+    if (parts.every((p) => !p.points)) return null;
+    const points = parts.map((p) => p.points ?? p.neutral);
+    const [ep, neutral] = across.side === 'across'
+      ? [joinAcross(points[0], points[1]), joinAcross(parts[0].neutral, parts[1].neutral)]
+      : [splitAcross(points[0], across.side), splitAcross(parts[0].neutral, across.side)];
+    return denormalise(transferEditPoints(ep, neutral, normalise(ch.solver.neutralEditPoints(c.id), c)), c);
   }
 
   /**

@@ -213,6 +213,14 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       await drawStroke(browC, (u) => [0.05 + 0.9 * u, 0.6 - 0.45 * Math.sin(Math.PI * u)]);
       const browUp = await api<Joints>('getJointPositions');
       expect(moved(browUp, smile, browC.jointNames)).toBeGreaterThan(1e-4);
+      if (brow === 'brows') {
+        // ... and Ava's brows rise along: Rocketbox's one canvas across the face ("brows", a brow
+        // joint on the centre line) feeds both of hers (browR, browL)
+        await expect.poll(async () => {
+          const ava = await api<Joints>('getJointPositions', 'Ava');
+          return Math.min(...['brow.T.R.002', 'brow.T.L.002'].map((j) => ava[j][1] - avaRest[j][1]));
+        }).toBeGreaterThan(1e-3);
+      }
       // What the app shows is what a batch writes: `sketch-express solve` of this setup and pose
       // on the same file puts every joint where the app has it (the skin is all of the model's
       // primitives in both, with the file's normals).

@@ -45,6 +45,7 @@ export {
 export { solvePose } from './retarget/solve-pose.ts';
 export { transferEditPoints } from './retarget/transfer-edit-points.ts';
 export { transferPose, type PoseTransferReport, type TransferTarget } from './retarget/transfer-pose.ts';
+export { ACROSS_THE_FACE, acrossSource, joinAcross, splitAcross, type AcrossTheFace } from './retarget/across-the-face.ts';
 
 export type { Keyframe, Interpolation } from './animation/keyframe.ts';
 export { samplePose, type NeutralCanvas } from './animation/sample-pose.ts';

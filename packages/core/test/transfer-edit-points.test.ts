@@ -147,6 +147,48 @@ describe('transferPose', () => {
   });
 });
 
+describe('transferPose across the face: a right and left pair ↔ one canvas', () => {
+  const pose = (canvases: Record<string, { editPoints: [number, number][]; neutral: [number, number][]; joints?: string[] }>) => ({
+    format: 'sketch-express-pose' as const, version: 1 as const, name: 'surprise',
+    canvases: Object.fromEntries(Object.entries(canvases).map(([id, c]) => [id, { ...c, d: [0.01, 0.01] as [number, number], z: 'tangent' as const }])),
+  });
+  const rig = (canvases: { id: string; n: number; neutral: number[] }[]) => ({
+    setup: { name: 'rig', canvases: canvases.map((c) => ({ id: c.id, width: 100, height: 100, dx: 0.01, dy: 0.01, jointNames: Array.from({ length: c.n }, (_, i) => `${c.id}${i}`) })) } as never,
+    neutralEditPoints: (id: string) => Float64Array.from(canvases.find((c) => c.id === id)!.neutral.map((v) => v * 100)),
+  });
+
+  it('browR + browL (the cast) → brows (a rig with a brow joint on the centre line): both raised, each half where it was drawn', () => {
+    // each brow raised by 0.2 of its canvas, the outer end 0.1 more
+    const r = { editPoints: [[0.1, 0.3], [0.5, 0.3], [0.9, 0.4]] as [number, number][], neutral: [[0.1, 0.5], [0.5, 0.5], [0.9, 0.6]] as [number, number][] };
+    const l = { editPoints: [[0.1, 0.4], [0.5, 0.3], [0.9, 0.3]] as [number, number][], neutral: [[0.1, 0.6], [0.5, 0.5], [0.9, 0.5]] as [number, number][] };
+    const target = rig([{ id: 'brows', n: 5, neutral: [0.1, 0.5, 0.3, 0.5, 0.5, 0.5, 0.7, 0.5, 0.9, 0.5] }]);
+    const out = transferPose(pose({ browR: { ...r, joints: ['b1', 'b2', 'b3'] }, browL: { ...l, joints: ['b4', 'b5', 'b6'] } }), target);
+    expect(out.skipped).toEqual([]);
+    expect(out.transferred).toEqual(['brows']);
+    const ep = out.pose.canvases.brows.editPoints;
+    expect(ep).toHaveLength(5);
+    // every point up by 0.2 (displacements −0.2 resampled from 6 to 5: the middle point between both brows' inner ends)
+    for (const [, v] of ep) expect(v).toBeCloseTo(0.3, 12);
+    ep.forEach(([u], i) => expect(u).toBeCloseTo([0.1, 0.3, 0.5, 0.7, 0.9][i], 12));
+  });
+
+  it('brows → browR + browL: the first half of its points to the right brow, the second to the left, the middle one to both', () => {
+    const x = { editPoints: [[0.1, 0.3], [0.3, 0.4], [0.5, 0.45], [0.7, 0.2], [0.9, 0.1]] as [number, number][], neutral: [[0.1, 0.5], [0.3, 0.5], [0.5, 0.5], [0.7, 0.5], [0.9, 0.5]] as [number, number][] };
+    const target = rig([{ id: 'browR', n: 3, neutral: [0.1, 0.5, 0.5, 0.5, 0.9, 0.5] }, { id: 'browL', n: 3, neutral: [0.1, 0.5, 0.5, 0.5, 0.9, 0.5] }]);
+    const out = transferPose(pose({ brows: x }), target);
+    expect(out.skipped).toEqual([]);
+    expect(out.transferred.sort()).toEqual(['browL', 'browR']);
+    expect(out.pose.canvases.browR.editPoints.map(([, v]) => v)).toEqual([0.3, 0.4, 0.45].map((v) => expect.closeTo(v, 12)));
+    expect(out.pose.canvases.browL.editPoints.map(([, v]) => v)).toEqual([0.45, 0.2, 0.1].map((v) => expect.closeTo(v, 12)));
+  });
+
+  it('a rig that has both, or a pose without neutral curves, is left as it is', () => {
+    const noNeutral = { format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { browR: { editPoints: [[0.5, 0.5]] as [number, number][], d: [0.01, 0.01] as [number, number], z: 'tangent' as const } } };
+    const target = rig([{ id: 'brows', n: 5, neutral: [0.1, 0.5, 0.3, 0.5, 0.5, 0.5, 0.7, 0.5, 0.9, 0.5] }, { id: 'jaw', n: 1, neutral: [0.5, 0.5] }]);
+    expect(() => transferPose(noNeutral, target)).toThrow(/none of the pose's canvases \("browR"\) is in setup "rig"/);
+  });
+});
+
 describe('parsePose: neutral', () => {
   const base = { version: 1, canvases: { jaw: { editPoints: [[0.5, 0.5], [0.6, 0.5]], d: [0, 0], z: 'none' } } };
   it('reads a neutral curve with one point per edit point and rejects any other', () => {

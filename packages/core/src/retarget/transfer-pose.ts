@@ -3,6 +3,7 @@ import { POSE_FORMAT, type CanvasPose, type Pose } from '../pose/pose.ts';
 import type { Setup } from '../setup/setup.ts';
 import { poseD } from '../pose/pose-d.ts';
 import { transferEditPoints } from './transfer-edit-points.ts';
+import { acrossSource, joinAcross, splitAcross } from './across-the-face.ts';
 
 /** What transferPose needs of the target: its setup and its neutral curves (a Solver has both). */
 export interface TransferTarget {
@@ -22,7 +23,8 @@ export interface PoseTransferReport {
  * beyond the paper): canvases the target lacks are dropped; a canvas with the target's joints
  * keeps its edit points (the paper's retargeting) — as does one of the same count whose pose does
  * not name its joints; one with another count, or naming other joints, is carried by its neutral
- * curve (transferEditPoints, which needs the pose's `neutral`). z carries over and
+ * curve (transferEditPoints, which needs the pose's `neutral`); a right and left pair (browR,
+ * browL) goes into one canvas across the face (brows) and back (across-the-face.ts). z carries over and
  * d keeps its proportion to the setup's d (poseD); the result is in the target's terms (its d,
  * setupD and `neutral` curves). Throws, naming the canvas, when a canvas of
  * another count has no neutral curve, and when no canvas of the pose is in the target's setup.
@@ -30,7 +32,7 @@ export interface PoseTransferReport {
 export function transferPose(pose: Pose, target: TransferTarget): PoseTransferReport & { pose: Pose } {
   const report: PoseTransferReport = { transferred: [], skipped: [] };
   const canvases: Record<string, CanvasPose> = {};
-  for (const [id, cp] of Object.entries(pose.canvases)) {
+  for (const [id, cp] of Object.entries(acrossTheFace(pose.canvases, target.setup))) {
     const c = target.setup.canvases.find((k) => k.id === id);
     if (!c) {
       report.skipped.push(id);
@@ -58,4 +60,48 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
     throw new SketchExpressError(`none of the pose's canvases (${report.skipped.map((c) => `"${c}"`).join(', ')}) is in setup "${target.setup.name}"`);
   }
   return { ...report, pose: { format: POSE_FORMAT, version: 1, name: pose.name, canvases, ...(pose.gaze ? { gaze: [pose.gaze[0], pose.gaze[1]] as [number, number] } : {}) } };
+}
+
+/**
+ * The pose's canvases with each right and left pair the target has as one canvas across the face
+ * joined into it, and each across-the-face canvas the target has as a pair split into them
+ * (across-the-face.ts), edit points and neutral curves alike; only with neutral curves. The
+ * result names its joints, so the transfer goes by the neutral curves even when the counts agree.
+ */
+function acrossTheFace(poseCanvases: Record<string, CanvasPose>, setup: Setup): Record<string, CanvasPose> {
+  const has = (id: string) => setup.canvases.some((c) => c.id === id);
+  const out = { ...poseCanvases };
+  const inPose = (id: string) => !!poseCanvases[id]?.neutral && poseCanvases[id].neutral!.length === poseCanvases[id].editPoints.length;
+  const pairs = (f: Float64Array) => Array.from({ length: f.length >> 1 }, (_, i) => [f[2 * i], f[2 * i + 1]] as [number, number]);
+  const names = (id: string) => poseCanvases[id].joints ?? poseCanvases[id].editPoints.map((_, i) => `${id}.${i}`);
+  for (const c of setup.canvases) {
+    const from = acrossSource(c.id, has, inPose);
+    if (!from) continue;
+    const src = from.from.map((id) => poseCanvases[id]);
+    if (from.side === 'across') {
+      const [r, l] = src;
+      out[c.id] = {
+        ...r,
+        editPoints: pairs(joinAcross(r.editPoints.flat(), l.editPoints.flat())),
+        neutral: pairs(joinAcross(r.neutral!.flat(), l.neutral!.flat())),
+        joints: [...names(from.from[0]), ...names(from.from[1])],
+      };
+    } else {
+      const x = src[0];
+      const n = x.editPoints.length;
+      const half = Math.ceil(n / 2);
+      const all = names(from.from[0]);
+      out[c.id] = {
+        ...x,
+        editPoints: pairs(splitAcross(x.editPoints.flat(), from.side)),
+        neutral: pairs(splitAcross(x.neutral!.flat(), from.side)),
+        joints: from.side === 'right' ? all.slice(0, half) : all.slice(n - half),
+      };
+    }
+  }
+  for (const c of setup.canvases) {
+    const from = acrossSource(c.id, has, inPose);
+    if (from) for (const id of from.from) delete out[id];
+  }
+  return out;
 }
