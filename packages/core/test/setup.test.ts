@@ -52,6 +52,7 @@ describe('parseSetup', () => {
     ['negative d', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="-1" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: dx="-1" must not be negative/],
     ['negative slideGap', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="0" dy="0" slideGap="-0.002"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: slideGap="-0.002" must not be negative/],
     ['absurd d', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="1e30" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: dx="1e30" is over 1000000 model units: no face is that large/],
+    ['missing width', `<sketchExpressSetup version="1">\n<canvas id="lips" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: missing attribute width on canvas "lips"/],
     ['unknown mode', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="0" dy="0" z="sideways"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: canvas "a": unknown mode z="sideways"/],
     ['not a number', `<sketchExpressSetup version="1">\n<canvas id="a" width="wide" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /width="wide" is not a number/],
     ['wrong root', `<setup/>`, /root element is <setup>/],

@@ -26,6 +26,11 @@ export class Messages {
   info(text: string, action?: { label: string; run: () => void }): () => void { return this.show('info', text, action); }
   error(text: string, action?: { label: string; run: () => void }): () => void { return this.show('error', text, action); }
 
+  /** Takes away the messages showing whose text matches (an error that no longer holds). */
+  dismiss(match: RegExp): void {
+    for (const m of [...this.host.children]) if (match.test(m.firstElementChild?.textContent ?? '')) m.remove();
+  }
+
   private show(kind: 'info' | 'error', text: string, action?: { label: string; run: () => void }): () => void {
     this.log.push({ kind, text, time: Date.now() });
     const same = !action && [...this.host.children].find((m) => m.classList.contains(kind) && m.firstElementChild?.textContent === text && m.querySelectorAll('button').length === 1);

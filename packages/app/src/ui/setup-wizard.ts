@@ -484,6 +484,8 @@ export class SetupWizard {
       const noted = [...notesBefore, ...model.notes];
       const notes = noted.length ? ` Note: ${noted.join('; ')}.` : '';
       reading();
+      // (the failed imports before this one are over: their errors would push the new setup down)
+      this.app.messages.dismiss(/^Could not import /);
       this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.${notes}`);
       return name;
     } catch (e) {

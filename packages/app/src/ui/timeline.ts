@@ -585,6 +585,7 @@ export class Timeline {
   private async upload(file: File): Promise<void> {
     if (isAudioFile(file)) return this.loadAudioFile(file);
     try {
+      if (/\.(glb|gltf|vrm)$/i.test(file.name)) throw new SketchExpressError(`${file.name}: this is a model, not an animation: bring it in with Import… at the top (or drop it on the window)`);
       const capture = /\.(csv|tsv|txt)$/i.test(file.name) || /csv/.test(file.type);
       if (file.size > 64 * 1024 * 1024) throw new SketchExpressError(`${file.name}: ${Math.round(file.size / 1048576)} MB is too large for ${capture ? 'a face capture' : 'an animation file'}`);
       const text = await file.text();

@@ -59,7 +59,9 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
   if (many && values.model) throw new UsageError('shapes: with --out-dir give the models as A.glb B.glb ... and the poses with --pose P.json');
   if (many && positionals.length === 0) throw new UsageError('shapes: give at least one model (A.glb B.glb ...)');
   const poseFiles = many ? (values.pose ?? []) : [...(values.pose ?? []), ...positionals];
-  if (!values.starters && !values.arkit && poseFiles.length === 0) throw new UsageError('shapes: give the poses to bake (P.json ...), --starters, --arkit, or several');
+  if (!values.starters && !values.arkit && poseFiles.length === 0) {
+    throw new UsageError(`shapes: give the poses to bake (${many ? '--pose P.json, once per pose' : 'P.json ... or --pose P.json'}), --starters, --arkit, or several`);
+  }
   const z = oneOf<ZMode>('shapes', 'z', values.z, Z_MODES) ?? null;
   const collisions = oneOf('shapes', 'collisions', values.collisions, ['on', 'off'] as const);
   const limits = oneOf('shapes', 'limits', values.limits, ['on', 'off'] as const) !== 'off';

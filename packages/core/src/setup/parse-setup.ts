@@ -38,7 +38,8 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
   let rootSeen = false;
 
   parser.on('doctype', () => fail('DOCTYPE declarations are not allowed in a setup file', parser.line));
-  parser.on('error', (e) => fail(`malformed XML: ${e.message.replace(/^[^:]*:\d+:\d+: /, '')}`, parser.line));
+  // (saxes says "line:column: what." with or without a file name first; the line is ours, the period the caller's)
+  parser.on('error', (e) => fail(`malformed XML: ${e.message.replace(/^(?:[^:]*:)?\d+:\d+: /, '').replace(/\.+$/, '')}`, parser.line));
   parser.on('text', (t) => {
     if (t.trim() && stack.length > 0) fail(`unexpected text "${t.trim().slice(0, 40)}" inside <${stack[stack.length - 1]}>`, parser.line);
   });
@@ -112,13 +113,13 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
 
   function required(a: Record<string, string>, key: string, line: number): string {
     const v = a[key];
-    if (v === undefined || v.trim() === '') fail(`missing attribute ${key}`, line);
+    if (v === undefined || v.trim() === '') fail(`missing attribute ${key}${a.id ? ` on canvas "${a.id}"` : ''}`, line);
     return v.trim();
   }
   function num(a: Record<string, string>, key: string, line: number, fallback?: number): number {
     const raw = a[key];
     if (raw === undefined) {
-      if (fallback === undefined) fail(`missing attribute ${key}`, line);
+      if (fallback === undefined) fail(`missing attribute ${key}${a.id ? ` on canvas "${a.id}"` : ''}`, line);
       return fallback!;
     }
     const v = Number(raw);
