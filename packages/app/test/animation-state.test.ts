@@ -10,6 +10,7 @@ import {
   neighbourKeys,
   readStoredAnimation,
   setKey,
+  snapKeysToFrames,
   snapToFrame,
 } from '../src/state/animation.ts';
 import { checkDoc, cloneDoc, completeDoc, emptyDoc, sameDoc } from '../src/state/doc.ts';
@@ -31,6 +32,23 @@ describe('snapToFrame', () => {
     expect(snapToFrame(0.51, 30)).toBe(0.5);
     expect(snapToFrame(1 / 30 + 0.001, 30)).toBe(0.033333);
     expect(snapToFrame(-1, 24)).toBe(0);
+  });
+});
+
+describe('snapKeysToFrames (a new frame rate)', () => {
+  it('puts every key on the new grid, in order', () => {
+    const a = emptyAnimation();
+    for (const t of [0, 0.5, 2.2]) setKey(a, t, pose(String(t)));
+    expect(snapKeysToFrames(a, 24)).toBeNull();
+    expect(times(a)).toEqual([0, 0.5, 2.208333]); // 2.2 s = frame 52.8 → 53
+    expect(a.keys.map((k) => k.pose.name)).toEqual(['0', '0.5', '2.2']);
+  });
+
+  it('moves none when two keys would share a frame, and names them', () => {
+    const a = emptyAnimation();
+    for (const t of [0, 1 / 30, 2 / 30]) setKey(a, snapToFrame(t, 30), pose(String(t)));
+    expect(snapKeysToFrames(a, 12)).toEqual([0, 0.033333]);
+    expect(times(a)).toEqual([0, 0.033333, 0.066667]);
   });
 });
 

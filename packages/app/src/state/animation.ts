@@ -35,6 +35,20 @@ export function snapToFrame(timeSec: number, fps: number): number {
   return Math.round(Math.round(t * fps) / fps * 1e6) / 1e6;
 }
 
+/**
+ * Puts every key on the frame grid of `fps` (a new frame rate): the keys keep their order and
+ * nothing is lost. When two keys would land on one frame, none moves; returns their times
+ * (seconds) so the caller can say so, else null.
+ */
+export function snapKeysToFrames(anim: TimelineAnimation, fps: number): [number, number] | null {
+  const snapped = anim.keys.map((k) => snapToFrame(k.timeSec, fps));
+  for (let i = 1; i < snapped.length; i++) {
+    if (Math.abs(snapped[i] - snapped[i - 1]) <= SAME_TIME_SEC) return [anim.keys[i - 1].timeSec, anim.keys[i].timeSec];
+  }
+  anim.keys.forEach((k, i) => { k.timeSec = snapped[i]; });
+  return null;
+}
+
 export function keyIndexAt(anim: TimelineAnimation, timeSec: number): number {
   return anim.keys.findIndex((k) => Math.abs(k.timeSec - timeSec) <= SAME_TIME_SEC);
 }

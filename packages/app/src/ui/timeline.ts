@@ -27,6 +27,7 @@ import {
   moveKey,
   neighbourKeys,
   setKey,
+  snapKeysToFrames,
   snapToFrame,
   type TimelineAnimation,
 } from '../state/animation.ts';
@@ -342,7 +343,12 @@ export class Timeline {
 
   setFps(fps: number): void {
     if (!(fps > 0 && fps <= MAX_ANIMATION_FPS)) return;
-    this.host.editAnimation((a) => { a.fps = fps; });
+    let shared: [number, number] | null = null;
+    this.host.editAnimation((a) => { a.fps = fps; shared = snapKeysToFrames(a, fps); });
+    if (shared) {
+      const [t0, t1] = shared as [number, number];
+      this.host.messages.info(`The keys at ${formatTime(t0)} and ${formatTime(t1)} s would share one frame at ${fps} fps, so the keys stay where they were (between frames); move one, then choose ${fps} fps again to put them on its frames.`);
+    }
     this.refresh();
   }
 
