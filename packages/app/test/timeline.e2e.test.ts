@@ -188,6 +188,31 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await page.mouse.move(xMid, track.y + track.height / 2, { steps: 4 });
     await page.mouse.up();
     expect(Math.abs((await api<number>('getTime')) - 0.5)).toBeLessThanOrEqual(1 / 30 + 1e-9);
+    // A scrub that starts just right of the key at 0 s (at the track's left end) is a scrub: the
+    // mouse's key handle is the diamond, not a finger-sized box; and a press on a key that
+    // wobbles by 3 px is a tap (go there), not a move.
+    const keyTimes = async () => (await api<{ keys: { time: number }[] }>('getAnimation')).keys.map((k) => k.time);
+    const c0 = key0.x + key0.width / 2;
+    expect(key0.width).toBeLessThanOrEqual(24);
+    await page.mouse.move(c0 + 14, track.y + track.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(xMid, track.y + track.height / 2, { steps: 4 });
+    await page.mouse.up();
+    expect(await keyTimes()).toEqual([0, 1]);
+    expect(Math.abs((await api<number>('getTime')) - 0.5)).toBeLessThanOrEqual(1 / 30 + 1e-9);
+    // (on a minute-long track 3 px are several frames)
+    await page.fill('#tl-length', '60');
+    await page.press('#tl-length', 'Enter');
+    const far = (await page.locator('.tl-key[data-time="1"]').boundingBox())!;
+    const c1 = far.x + far.width / 2;
+    await page.mouse.move(c1, far.y + far.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(c1 + 3, far.y + far.height / 2, { steps: 2 });
+    await page.mouse.up();
+    expect(await keyTimes()).toEqual([0, 1]);
+    expect(await api<number>('getTime')).toBe(1);
+    await page.fill('#tl-length', '2');
+    await page.press('#tl-length', 'Enter');
     await api('setTime', 0.5);
     const mid = await allJoints();
     const j = corner();

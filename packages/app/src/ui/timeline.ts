@@ -147,7 +147,7 @@ export class Timeline {
   private playStartMs = 0;
   private playStartSec = 0;
   private raf = 0;
-  private drag: { pointerId: number; index: number; fromSec: number; toSec: number; handle: HTMLElement; moved: boolean } | null = null;
+  private drag: { pointerId: number; index: number; fromSec: number; toSec: number; handle: HTMLElement; moved: boolean; fromX: number } | null = null;
   private scrubbing: number | null = null;
   /** Dragging the waveform moves the sound on the timeline. */
   private soundDrag: { pointerId: number; x0: number; start0: number } | null = null;
@@ -1081,7 +1081,7 @@ export class Timeline {
       e.preventDefault();
       this.pause();
       this.selectedSec = k.timeSec;
-      this.drag = { pointerId: e.pointerId, index, fromSec: k.timeSec, toSec: k.timeSec, handle: b, moved: false };
+      this.drag = { pointerId: e.pointerId, index, fromSec: k.timeSec, toSec: k.timeSec, handle: b, moved: false, fromX: e.clientX };
       try { b.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
       b.focus();
       this.render();
@@ -1089,6 +1089,8 @@ export class Timeline {
     b.addEventListener('pointermove', (e) => {
       const d = this.drag;
       if (!d || d.pointerId !== e.pointerId) return;
+      // (a press that wobbles by a few pixels is a tap: the key stays)
+      if (!d.moved && Math.abs(e.clientX - d.fromX) < KEY_DRAG_SLOP_PX) return;
       const t = snapToFrame(this.timeAt(e.clientX), this.fps);
       if (Math.abs(t - d.fromSec) > 1e-9) d.moved = true;
       d.toSec = t;
@@ -1293,6 +1295,8 @@ function check(id: string, text: string, value: boolean, fn: (v: boolean) => voi
   return { label, input };
 }
 
+/** How far (CSS px) a key must be dragged before it moves: less is a tap (go to the key). */
+const KEY_DRAG_SLOP_PX = 5;
 /** The shortest timeline length (s) the length field takes. */
 const MIN_LENGTH_SEC = 0.1;
 /** Seconds between labelled ruler ticks: the shortest of these that leaves `RULER_LABEL_PX` between labels. */
