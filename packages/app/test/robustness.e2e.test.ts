@@ -223,6 +223,8 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await p.mouse.up();
       expect((await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[upper.id].editPoints).toEqual(before);
       expect((await call<Message[]>(p, 'messages')).some((m) => /That stroke ran across Upper lip's curve/.test(m.text))).toBe(true);
+      // the newer note replaced the older one on screen (notes piled up over the canvas settings)
+      expect(await p.locator('#status .message.info').allTextContents()).toEqual([expect.stringMatching(/^That stroke ran across/)]);
       // a real stroke from there still draws
       await p.mouse.move(x + 0.1 * w, y + 0.9 * h);
       await p.mouse.down();

@@ -1,7 +1,7 @@
 /**
  * Short messages at the bottom of the screen: info fades, errors stay until closed. The same
  * message again (undo after undo) is not stacked: the one showing comes to the front and its
- * time starts over.
+ * time starts over; a new note replaces the plain notes showing (one with a button stays).
  */
 export class Messages {
   readonly log: { kind: 'info' | 'error'; text: string; time: number }[] = [];
@@ -39,6 +39,9 @@ export class Messages {
       if (kind === 'info') this.fade(same, 4000);
       return () => same.remove();
     }
+    // A newer note replaces the notes showing (three applied poses were three boxes over the
+    // controls); a note with a button (Undo) and every error stay.
+    if (kind === 'info') for (const m of [...this.host.querySelectorAll(':scope > .info')]) if (m.querySelectorAll('button').length === 1) m.remove();
     const el = document.createElement('div');
     el.className = `message ${kind}`;
     el.setAttribute('role', kind === 'error' ? 'alert' : 'status');
