@@ -663,7 +663,15 @@ export class App {
   private flushTargets(): void {
     if (!this.targetsDirty) return;
     this.targetsDirty = false;
-    for (const t of this.targets) this.sync(t);
+    for (const t of this.targets) {
+      // (one character the strokes do not fit stays as it was; the others still follow)
+      try {
+        this.sync(t);
+      } catch (e) {
+        if (!this.unfitTargets.has(t.entry.name)) this.messages.error(`${t.entry.name} in the retargeting view could not follow: ${describe(e)}`);
+        this.unfitTargets.add(t.entry.name);
+      }
+    }
     this.retargetDirty = true;
   }
 
@@ -946,6 +954,17 @@ export class App {
     return { format: 'sketch-express-pose', version: 1, name, canvases, ...(gaze ? { gaze: [gaze[0], gaze[1]] as Gaze } : {}) };
   }
 
+  /** Retargeting characters that failed to follow once (said once). */
+  private readonly unfitTargets = new Set<string>();
+
+  /** The starter or library pose applied last, with the face it gave: a key of that face is named after it. */
+  private applied: { name: string; face: string } | null = null;
+
+  /** The name of the starter or library pose the face still is (nothing drawn since it was applied), else ''. */
+  appliedPoseName(): string {
+    return this.applied && this.live.size === 0 && this.applied.face === serializeFace(this.doc) ? this.applied.name : '';
+  }
+
   /**
    * Applies a pose (one undo step), fitted to this rig by canvas id; throws, changing nothing,
    * when it does not fit. `layer`: only the pose's canvases change (and the gaze if it has one):
@@ -1019,6 +1038,7 @@ export class App {
   applyStarter(p: StarterPose): void {
     try {
       const notes = this.loadPose(p.pose, undefined, true, p.layer);
+      if (!p.layer) this.applied = { name: p.name, face: serializeFace(this.doc) };
       this.messages.info(`Applied the starter pose "${p.name}"${p.layer ? ' to the lips and jaw' : ''}${notes.length ? `; ${notes.join('; ')}` : ''} (K keys it).`);
     } catch (e) {
       this.messages.error(describe(e));
@@ -1028,6 +1048,7 @@ export class App {
   private applyEntry(entry: LibraryEntry): void {
     try {
       const notes = this.loadPose(entry.pose, undefined, true);
+      this.applied = { name: entry.name, face: serializeFace(this.doc) };
       this.messages.info(`Applied pose "${entry.name}"${notes.length ? `; ${notes.join('; ')}` : ''}.`);
     } catch (e) {
       this.messages.error(describe(e));
@@ -1158,19 +1179,29 @@ export class App {
    */
   private async openKept(key: string, raw: unknown): Promise<void> {
     if (!this.storageOk) { this.messages.error('Autosave is unavailable in this browser: a kept copy cannot be opened.'); return; }
+    const aside = `replaced-${new Date().toISOString()}`;
     try {
       await this.saveNow();
       if (this.stale) throw new Error('another tab saved the session since this tab opened it: reload this tab, then open the copy');
       const rev = await readRevision(SESSION_KEY);
       if (rev !== this.sessionRev) throw new Error('another tab saved the session just now: reload this tab, then open the copy');
-      await writeValue(`replaced-${new Date().toISOString()}`, this.sessionNow());
-      if ((await writeIfRevision(SESSION_KEY, raw, this.sessionRev)) === null) throw new Error('another tab saved the session just now: reload this tab, then open the copy');
-      await deleteValue(key);
+      // From here this page's state is on its way out: no autosave may write it meanwhile.
+      this.storageOk = false;
+      clearTimeout(this.saveTimer);
+      await writeValue(aside, this.sessionNow());
+      const written = await writeIfRevision(SESSION_KEY, raw, this.sessionRev);
+      if (written === null) {
+        await deleteValue(aside).catch(() => {});
+        throw new Error('another tab saved the session just now: reload this tab, then open the copy');
+      }
+      this.sessionRev = written;
     } catch (e) {
+      this.storageOk = true;
       this.messages.error(`The kept copy was not opened (${describe(e)}); nothing changed.`);
       return;
     }
-    this.storageOk = false; // this page's state is no longer the session: it must not be saved over it on the way out
+    // (the copy is the session now; should it fail to leave the kept copies, it is only listed twice)
+    await deleteValue(key).catch(() => {});
     location.reload();
   }
 
@@ -1701,6 +1732,7 @@ export class App {
       animation: () => (this.doc.animation ??= emptyAnimation()),
       editAnimation: (fn) => this.edit((d) => fn(d.animation ??= emptyAnimation())),
       currentPose: (name) => this.getPose(name),
+      appliedPoseName: () => this.appliedPoseName(),
       showOnionGaze: (prev, next) => this.gazePad.showGhosts(prev, next),
       drawingView: () => this.drawing.viewRect,
       mouthShapes: () => this.mouthShapes(),
@@ -1712,8 +1744,9 @@ export class App {
         this.syncAll();
         this.refreshControls();
         // What the playhead shows is what a reload shows (a drawing it replaced must not come back
-        // then, without its undo step); while playing, the save waits for the last frame.
-        this.scheduleSave();
+        // then, without its undo step); while playing, the save waits for the last frame. A video
+        // export shows frames and puts the face back after (holdFace), which saves.
+        if (!this.timeline.exportingVideo) this.scheduleSave();
         return true;
       },
       poseEditedSinceShown: () => this.poseDrawn,
@@ -1728,6 +1761,7 @@ export class App {
           this.poseDrawn = drawn;
           this.syncAll();
           this.refreshControls();
+          this.scheduleSave();
         };
       },
       neutral: () => this.neutralOfCharacter(this.main),

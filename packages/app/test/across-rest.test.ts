@@ -11,12 +11,12 @@ describe('acrossRest: a stroke that runs across the rest curve', () => {
     expect(acrossRest(flat([[50, 95], [50, 5]]), lip)).toBe(true);
   });
 
-  it('strokes along it are not, drawn left to right or right to left, smiling or frowning, or 60° off', () => {
+  it('strokes along it are not, drawn left to right or right to left, smiling or frowning, or 60° off; 75° is', () => {
     expect(acrossRest(flat([[5, 20], [50, 70], [95, 20]]), lip)).toBe(false);
     expect(acrossRest(flat([[95, 60], [50, 40], [5, 60]]), lip)).toBe(false);
     const a = (60 * Math.PI) / 180;
     expect(acrossRest(flat([[50, 50], [50 + 40 * Math.cos(a), 50 + 40 * Math.sin(a)]]), lip)).toBe(false);
-    const b = (70 * Math.PI) / 180;
+    const b = (75 * Math.PI) / 180;
     expect(acrossRest(flat([[50, 50], [50 + 40 * Math.cos(b), 50 + 40 * Math.sin(b)]]), lip)).toBe(true);
   });
 

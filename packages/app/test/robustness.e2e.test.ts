@@ -164,6 +164,17 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('a key of a starter or library pose, unchanged, is named after it; a drawn one after its time', async () => {
+    await inFreshTab(async (p) => {
+      await call(p, 'applyStarterPose', 'smile');
+      await call(p, 'addKey', 0);
+      await drawStroke(p, await canvas(p, /brow/i), raise);
+      await call(p, 'addKey', 1);
+      const keys = (await call<{ keys: { time: number; pose: { name: string } }[] }>(p, 'getAnimation')).keys;
+      expect(keys.map((k) => k.pose.name)).toEqual(['Smile', 'key 1.00']);
+    });
+  });
+
   it('the keyboard: Space ticks a box reached with Tab (a clicked one keeps Space for Play); "?" and Ctrl+Z stay in a search field; hidden file inputs are no Tab stops', async () => {
     await inFreshTab(async (p) => {
       // Tab to "Mirror drawing" (from the control before it) and press Space

@@ -77,17 +77,18 @@ interface Staged { file: string; path: string; tmp: string | null; data: Uint8Ar
 async function stage(io: CliIO, file: string, data: Uint8Array | string): Promise<Staged> {
   const fail = (why: string) => new SketchExpressError(`${file}: cannot write (${why})`, { file });
   let path = resolve(io.cwd, file);
+  // stat follows links: a directory is refused, what is no regular file (/dev/null, a pipe as
+  // /dev/stdout) is written to as it is named; a regular file is replaced where it really is.
+  let st: Awaited<ReturnType<typeof stat>> | null = null;
   try {
-    path = await realpath(path);
-    const st = await stat(path);
-    if (st.isDirectory()) throw fail('is a directory');
-    if (!st.isFile()) return { file, path, tmp: null, data };
+    st = await stat(path);
   } catch (e) {
-    if (e instanceof SketchExpressError) throw e;
-    // (no such file yet: written below; a dangling link: its target is created)
     if ((e as NodeJS.ErrnoException).code !== 'ENOENT') throw fail((e as Error).message);
-    path = await danglingTarget(path);
   }
+  if (st?.isDirectory()) throw fail('is a directory');
+  if (st && !st.isFile()) return { file, path, tmp: null, data };
+  // (no such file yet, or a dangling link: its target is created)
+  path = st ? await realpath(path) : await danglingTarget(path);
   const tmp = join(dirname(path), `.${basename(path)}.${process.pid}.${Date.now()}.tmp`);
   try {
     await mkdir(dirname(path), { recursive: true });

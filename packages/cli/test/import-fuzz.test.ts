@@ -36,12 +36,14 @@ describe('model import never crashes on bad bytes', () => {
     await expect(readModelBytes(new TextEncoder().encode('{"asset": 1}'), 'text.glb')).rejects.toThrow(/text\.glb: not a readable GLB/);
   });
 
-  it('an accessor whose count runs past its buffer (a damaged file) is refused, naming it, not read short', async () => {
+  it('an accessor whose count runs past its buffer view (a damaged file) is refused, naming it, not read into the next view', async () => {
     // the GLB's JSON chunk with accessor 0's count raised to 2^31, re-packed (padded to 4 bytes)
     const view = new DataView(GLB.buffer, GLB.byteOffset);
     const jsonLength = view.getUint32(12, true);
     const json = JSON.parse(new TextDecoder().decode(GLB.subarray(20, 20 + jsonLength)));
-    json.accessors[0].count = 2 ** 31;
+    // an index accessor (SCALAR): one that runs past its view reads the next view's bytes, whole elements
+    const index = json.accessors.findIndex((a: { type: string }) => a.type === 'SCALAR');
+    json.accessors[index].count = json.bufferViews[json.accessors[index].bufferView].byteLength / 2 + 1;
     let text = JSON.stringify(json);
     while (text.length % 4) text += ' ';
     const head = new TextEncoder().encode(text);
@@ -54,6 +56,6 @@ describe('model import never crashes on bad bytes', () => {
     w.setUint32(16, 0x4e4f534a, true); // 'JSON'
     out.set(head, 20);
     out.set(rest, 20 + head.length);
-    await expect(readModelBytes(out, 'damaged.glb')).rejects.toThrow(/damaged\.glb: accessor 0 .*holds \d+ values, not a whole number of \w+ elements \(\d+ each\): its count runs past its buffer/);
+    await expect(readModelBytes(out, 'damaged.glb')).rejects.toThrow(new RegExp(`damaged\\.glb: accessor ${index} .*holds \\d+ SCALAR elements, \\d+ bytes, but its buffer view \\d+ has \\d+: the file is damaged`));
   });
 });

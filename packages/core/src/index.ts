@@ -28,7 +28,7 @@ export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/par
 export { serializeSetup } from './setup/serialize-setup.ts';
 
 export { POSE_FORMAT, type Pose, type CanvasPose } from './pose/pose.ts';
-export { parsePose, serializePose, MAX_POSE_BYTES } from './pose/parse-pose.ts';
+export { EDIT_POINT_MAX, EDIT_POINT_MIN, parsePose, serializePose, MAX_POSE_BYTES } from './pose/parse-pose.ts';
 export { poseD } from './pose/pose-d.ts';
 export { mirrorPose, type MirroredPose } from './pose/mirror-pose.ts';
 export { GAZE_PITCH_DEG, GAZE_SHAPES, GAZE_YAW_DEG, gazeEyeRotation, gazeFromWeights, gazeWeights, type Gaze, type GazeShape } from './gaze/gaze.ts';

@@ -186,22 +186,38 @@ describe('createSolver on a sphere head', () => {
     expect(() => solver.loadPose({ format: 'sketch-express-pose', version: 1, name: '', canvases: { mouth: { editPoints: [[0, 0]], d: [0, 0], z: 'none' } } })).toThrow(/1 edit points; this setup's canvas has 3 joints/);
   });
 
-  it('edit points far off the canvas and absurd d are refused, naming the value and the range; a refused pose changes nothing', () => {
+  it('edit points far off the canvas are held a canvas\'s size beyond it, absurd d is held (controls) or refused (a pose), never thrown on late', () => {
     const solver = createSolver({ setup: SETUP, restJoints: REST, skin });
     const pose = (editPoints: [number, number][], d: [number, number] = [0.01, 0.01]) => ({ format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { mouth: { editPoints, d, z: 'none' as const } } });
+    // a canvas's size beyond each edge is taken as it is (-1…2 normalised: a drawing dragged past the box)
+    solver.loadPose(pose([[-1, 2], [0.5, 0.5], [2, -1]]));
+    solver.solve();
+    const edge = solver.positions.slice();
+    // farther is held there: the same face
+    solver.loadPose(pose([[-5, 9], [0.5, 0.5], [7, -3]]));
+    solver.solve();
+    expect(solver.positions).toEqual(edge);
+    expect(solver.getEditPoints('mouth')).toEqual(Float64Array.of(-400, 400, 200, 100, 800, -200));
+    solver.setEditPoints('mouth', Float64Array.of(-1e9, 1e9, 200, 100, 1e9, -1e9));
+    solver.solve();
+    expect(solver.positions).toEqual(edge);
+    // non-finite is refused, naming the point; a refused pose changes nothing
     solver.loadPose(pose([[0.1, 0.5], [0.5, 0.7], [0.9, 0.5]]));
     solver.solve();
     const before = solver.positions.slice();
-    // a canvas's size beyond each edge is still taken (-1…2 normalised): a drawing dragged past the box
-    expect(() => solver.loadPose(pose([[-1, 2], [0.5, 0.5], [2, -1]]))).not.toThrow();
-    solver.loadPose(pose([[0.1, 0.5], [0.5, 0.7], [0.9, 0.5]]));
-    expect(() => solver.loadPose(pose([[0.1, 0.5], [1e308, 0.5], [0.9, 0.5]]))).toThrow(/canvas "mouth": edit point 1 has x = 4e\+310|canvas "mouth": edit point 1 is not finite/);
-    expect(() => solver.loadPose(pose([[0.1, 0.5], [0.5, -3], [0.9, 0.5]]))).toThrow(/canvas "mouth": edit point 1 has y = -600 px, more than the canvas's height \(200 px\) outside it; expected -200…400/);
-    expect(() => solver.loadPose(pose([[0.1, 0.5], [0.5, 0.7], [0.9, 0.5]], [1e300, 1e300]))).toThrow(/canvas "mouth": d \(1e\+300, 1e\+300\) is over 1000 times/);
-    expect(() => solver.setEditPoints('mouth', Float64Array.of(0, 0, 5000, 0, 0, 0))).toThrow(/edit point 1 has x = 5000 px/);
-    expect(() => solver.setCanvasOptions('mouth', { dx: 1e9 })).toThrow(/d \(1000000000, 0.01\) is over 1000 times/);
+    expect(() => solver.loadPose(pose([[0.1, 0.5], [1e308, 0.5], [0.9, 0.5]]))).toThrow(/canvas "mouth": edit point 1 is not finite/);
+    expect(() => solver.loadPose(pose([[0.1, 0.5], [0.5, 0.7], [0.9, 0.5]], [1e300, 1e300]))).toThrow(/pose canvas "mouth": d \(1e\+300, 1e\+300\) is over 1000 times/);
     solver.solve();
     expect(solver.positions).toEqual(before);
+    // a control's d is held at the bound
+    solver.setCanvasOptions('mouth', { dx: 1e9 });
+    expect(solver.getCanvasOptions('mouth').dx).toBeCloseTo(1000 * Math.max(solver.faceSize, 0.01), 9);
+  });
+
+  it('parsePose refuses edit points outside -1…2, naming the point', () => {
+    const file = (editPoints: unknown) => ({ version: 1, canvases: { mouth: { editPoints, d: [0.01, 0.01], z: 'none' } } });
+    expect(() => parsePose(file([[0.5, -3], [0.5, 0.5]]), 'p.json')).toThrow(/p\.json: canvases\.mouth\.editPoints\[0\] is \[0\.5,-3\], outside the canvas by more than its size; expected u and v in -1…2/);
+    expect(() => parsePose(file([[-1, 2], [0.5, 0.5]]), 'p.json')).not.toThrow();
   });
 });
 

@@ -157,19 +157,23 @@ describe('transferPose across the face: a right and left pair ↔ one canvas', (
     neutralEditPoints: (id: string) => Float64Array.from(canvases.find((c) => c.id === id)!.neutral.map((v) => v * 100)),
   });
 
-  it('browR + browL (the cast) → brows (a rig with a brow joint on the centre line): both raised, each half where it was drawn', () => {
-    // each brow raised by 0.2 of its canvas, the outer end 0.1 more
+  it('browR + browL (the cast) → brows (a rig with a brow joint on the centre line): each brow\'s raise in its own half', () => {
+    // the right brow raised by 0.2 of its canvas, the left one by 0.1
     const r = { editPoints: [[0.1, 0.3], [0.5, 0.3], [0.9, 0.4]] as [number, number][], neutral: [[0.1, 0.5], [0.5, 0.5], [0.9, 0.6]] as [number, number][] };
-    const l = { editPoints: [[0.1, 0.4], [0.5, 0.3], [0.9, 0.3]] as [number, number][], neutral: [[0.1, 0.6], [0.5, 0.5], [0.9, 0.5]] as [number, number][] };
-    const target = rig([{ id: 'brows', n: 5, neutral: [0.1, 0.5, 0.3, 0.5, 0.5, 0.5, 0.7, 0.5, 0.9, 0.5] }]);
+    const l = { editPoints: [[0.1, 0.5], [0.5, 0.4], [0.9, 0.4]] as [number, number][], neutral: [[0.1, 0.6], [0.5, 0.5], [0.9, 0.5]] as [number, number][] };
+    const target = rig([{ id: 'brows', n: 7, neutral: [0.1, 0.5, 0.2, 0.5, 0.35, 0.5, 0.5, 0.5, 0.65, 0.5, 0.8, 0.5, 0.9, 0.5] }]);
     const out = transferPose(pose({ browR: { ...r, joints: ['b1', 'b2', 'b3'] }, browL: { ...l, joints: ['b4', 'b5', 'b6'] } }), target);
     expect(out.skipped).toEqual([]);
     expect(out.transferred).toEqual(['brows']);
     const ep = out.pose.canvases.brows.editPoints;
-    expect(ep).toHaveLength(5);
-    // every point up by 0.2 (displacements −0.2 resampled from 6 to 5: the middle point between both brows' inner ends)
-    for (const [, v] of ep) expect(v).toBeCloseTo(0.3, 12);
-    ep.forEach(([u], i) => expect(u).toBeCloseTo([0.1, 0.3, 0.5, 0.7, 0.9][i], 12));
+    // displacements −0.2 ×3 then −0.1 ×3, resampled from 6 to 7 (index j·5/6): the right (first) half
+    // goes up 0.2, the left (last) half 0.1, the middle in between
+    const dv = ep.map(([, v]) => 0.5 - v);
+    [0.2, 0.2, 0.2, 0.15, 0.1, 0.1, 0.1].forEach((want, i) => expect(dv[i], `point ${i}`).toBeCloseTo(want, 12));
+    ep.forEach(([u], i) => expect(u).toBeCloseTo([0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9][i], 12));
+    // one brow drawn: the other stays at rest
+    const one = transferPose(pose({ browL: { ...l, joints: ['b4', 'b5', 'b6'] } }), target).pose.canvases.brows.editPoints.map(([, v]) => 0.5 - v);
+    [0, 0, 0, 0.05, 0.1, 0.1, 0.1].forEach((want, i) => expect(one[i], `point ${i}`).toBeCloseTo(want, 12));
   });
 
   it('brows → browR + browL: the first half of its points to the right brow, the second to the left, the middle one to both', () => {
@@ -182,7 +186,7 @@ describe('transferPose across the face: a right and left pair ↔ one canvas', (
     expect(out.pose.canvases.browL.editPoints.map(([, v]) => v)).toEqual([0.45, 0.2, 0.1].map((v) => expect.closeTo(v, 12)));
   });
 
-  it('a rig that has both, or a pose without neutral curves, is left as it is', () => {
+  it('a pose without neutral curves is not carried across (as before: skipped)', () => {
     const noNeutral = { format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { browR: { editPoints: [[0.5, 0.5]] as [number, number][], d: [0.01, 0.01] as [number, number], z: 'tangent' as const } } };
     const target = rig([{ id: 'brows', n: 5, neutral: [0.1, 0.5, 0.3, 0.5, 0.5, 0.5, 0.7, 0.5, 0.9, 0.5] }, { id: 'jaw', n: 1, neutral: [0.5, 0.5] }]);
     expect(() => transferPose(noNeutral, target)).toThrow(/none of the pose's canvases \("browR"\) is in setup "rig"/);

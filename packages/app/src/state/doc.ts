@@ -1,4 +1,4 @@
-import type { Setup } from '@sketch-express/core';
+import { EDIT_POINT_MAX, EDIT_POINT_MIN, type Setup } from '@sketch-express/core';
 import type { TimelineAnimation } from './animation.ts';
 
 export type ZMode = 'tangent' | 'normal' | 'none';
@@ -91,7 +91,7 @@ export function checkDoc(value: unknown): Doc {
   if (!d.canvases || typeof d.canvases !== 'object') fail('no canvases');
   for (const [id, c] of Object.entries(d.canvases)) {
     if (!c || typeof c !== 'object') fail(`canvas "${id}" is not an object`);
-    if (c.editPoints !== null && (!Array.isArray(c.editPoints) || c.editPoints.some((n) => !Number.isFinite(n)))) fail(`canvas "${id}" has bad edit points`);
+    if (c.editPoints !== null && (!Array.isArray(c.editPoints) || c.editPoints.some((n) => !Number.isFinite(n) || n < EDIT_POINT_MIN || n > EDIT_POINT_MAX))) fail(`canvas "${id}" has bad edit points`);
     if (!Number.isFinite(c.dx) || !Number.isFinite(c.dy) || c.dx < 0 || c.dy < 0) fail(`canvas "${id}" has a bad d`);
     if (!['tangent', 'normal', 'none'].includes(c.z)) fail(`canvas "${id}" has an unknown z mode "${String(c.z)}"`);
     if (typeof c.collisions !== 'boolean') fail(`canvas "${id}" has a bad collisions flag`);

@@ -66,7 +66,7 @@ type Gesture =
    * than halfway to the next edit point: then it is a partial modification that began on a handle
    * (`redraw`), decided afresh on every move and on release.
    */
-  | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array; ink: Ink; old: Float64Array; simulate: boolean; redraw: boolean }
+  | { kind: 'drag'; pointerId: number; canvas: Canvas; index: number; points: Float64Array; pressed: Float64Array; ink: Ink; old: Float64Array; simulate: boolean; redraw: boolean }
   | { kind: 'pan'; pointerId: number; clientX: number; clientY: number }
   | { kind: 'pinch'; pointerId: number; other: number; dist: number; at: [number, number]; zoom: number };
 
@@ -479,7 +479,7 @@ export class DrawingWindow {
     const g = this.grab(x, y);
     if (g) {
       this.gesture = {
-        kind: 'drag', pointerId: e.pointerId, ...g, ink: { x: [], y: [], p: [] },
+        kind: 'drag', pointerId: e.pointerId, ...g, pressed: Float64Array.from(g.points), ink: { x: [], y: [], p: [] },
         old: this.curveSamples(g.canvas.id, g.points), simulate: e.pointerType !== 'pen', redraw: false,
       };
       this.ink.style.cursor = 'grabbing';
@@ -634,9 +634,9 @@ export class DrawingWindow {
       if (g.ink.x.length >= 2 && reach * this.scale >= TAP_SLOP_CSS) {
         const { polyline, partial } = this.polyline(g.canvas, g.ink, g.old);
         const c = g.canvas;
-        if (!partial && spanOf(polyline) < SHORT_STROKE_FRACTION * Math.max(c.width, c.height)) {
+        if (!partial && c.jointNames.length > 1 && spanOf(polyline) < SHORT_STROKE_FRACTION * Math.max(c.width, c.height)) {
           this.on.cancel(c.id, `That stroke was too short for ${c.label || c.id}: it would squeeze its ${c.jointNames.length} joints together. Draw across the box, or from the curve back to it to change a part.`);
-        } else if (!partial && acrossRest(polyline, this.model.neutral(c.id))) {
+        } else if (!partial && c.jointNames.length >= 3 && acrossRest(polyline, this.model.neutral(c.id))) {
           this.on.cancel(c.id, `That stroke ran across ${c.label || c.id}'s curve (up and down where its joints run side by side): it would stack them and fold the skin. Draw along the box, as its dashed rest curve runs.`);
         } else {
           this.on.strokeEnd(c.id, polyline, partial);
@@ -683,7 +683,8 @@ export class DrawingWindow {
     const c = g.canvas;
     const n = g.ink.x.length;
     const along = alongCurve(g.old, g.ink.x[0] - c.x, g.ink.y[0] - c.y, g.ink.x[n - 1] - c.x, g.ink.y[n - 1] - c.y);
-    const ep = this.model.editPoints(c.id)!;
+    // (the edit points as pressed: the live ones follow the pointer, and would move the threshold with it)
+    const ep = g.pressed;
     let gap = Infinity;
     for (let i = 0; i < ep.length / 2; i++) {
       if (i !== g.index) gap = Math.min(gap, Math.hypot(ep[2 * i] - ep[2 * g.index], ep[2 * i + 1] - ep[2 * g.index + 1]));
@@ -841,8 +842,11 @@ export class DrawingWindow {
   }
 }
 
-/** Strokes more than this angle (degrees) off the rest curve's direction run across it. */
-const ACROSS_DEG = 65;
+/**
+ * Strokes more than this angle (degrees) off the rest curve's direction run across it (checked on
+ * canvases of three joints or more, which such a stroke stacks: a steep angry brow still draws).
+ */
+const ACROSS_DEG = 72;
 
 /**
  * Whether a stroke (flat x,y) runs across the canvas's rest curve (its edit points, flat x,y):

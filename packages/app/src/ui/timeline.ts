@@ -56,6 +56,8 @@ export interface TimelineHost {
   editAnimation(fn: (a: TimelineAnimation) => void): void;
   /** The pose drawn now (the doc), as the pose file has it. */
   currentPose(name?: string): Pose;
+  /** The starter or library pose the face still is, by name ('' when drawn since): its key takes the name. */
+  appliedPoseName(): string;
   /**
    * Shows a pose on every character without an undo step; false while a stroke is being drawn.
    * `sampleFor` samples the same time with another character's neutral canvases, so a canvas
@@ -290,7 +292,7 @@ export class Timeline {
     const t = snapToFrame(timeSec, this.fps);
     const pose = this.host.currentPose();
     const existed = keyIndexAt(this.anim, t) >= 0;
-    this.host.editAnimation((a) => { setKey(a, t, { ...pose, name: pose.name || `key ${formatTime(t)}` }); });
+    this.host.editAnimation((a) => { setKey(a, t, { ...pose, name: pose.name || this.host.appliedPoseName() || `key ${formatTime(t)}` }); });
     this.selectedSec = t;
     this.timeSec = t;
     if (t > this.lengthSec) this.lengthSec = t;

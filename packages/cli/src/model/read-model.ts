@@ -27,13 +27,13 @@ export async function readModelBytes(bytes: Uint8Array, file: string): Promise<M
   if (bytes.byteLength > MAX_MODEL_BYTES) {
     throw new SketchExpressError(`${file}: ${(bytes.byteLength / 2 ** 20).toFixed(1)} MiB is over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
   }
+  checkAccessorBounds(glbJson(bytes), file);
   let document: Document;
   try {
     document = await (await createIO()).readBinary(bytes);
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable GLB (${(e as Error).message})`, { file });
   }
-  checkAccessors(document, file);
   return describeDocument(document, file);
 }
 
@@ -62,26 +62,55 @@ export async function readModelGltf(text: string, file: string, read: (uri: stri
   }
   const total = Object.values(resources).reduce((n, b) => n + b.byteLength, text.length);
   if (total > MAX_MODEL_BYTES) throw new SketchExpressError(`${file}: with its files over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
+  checkAccessorBounds(json, file);
   let document: Document;
   try {
     document = await (await createIO()).readJSON({ json: json as never, resources });
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`, { file });
   }
-  checkAccessors(document, file);
   return describeDocument(document, file);
 }
 
+const COMPONENT_BYTES: Record<number, number> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
+const TYPE_COMPONENTS: Record<string, number> = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
+
 /**
- * Every accessor holds whole elements: one whose count runs past its buffer (a damaged or
- * hand-edited file) is read short, and would be written back as an invalid glTF.
+ * Every accessor fits in its buffer view (offset + stride · (count − 1) + element size ≤ the
+ * view's length): one whose count runs past it (a damaged or hand-edited file) would be read into
+ * the next view's bytes, or short, and written back as an invalid glTF. `json` is the glTF JSON
+ * (a GLB's first chunk); anything it cannot tell is left to the reader.
  */
-function checkAccessors(document: Document, file: string): void {
-  document.getRoot().listAccessors().forEach((a, i) => {
-    const n = a.getArray()?.length ?? 0;
-    const size = a.getElementSize();
-    if (n % size !== 0) {
-      throw new SketchExpressError(`${file}: accessor ${i}${a.getName() ? ` ("${a.getName()}")` : ''} holds ${n} values, not a whole number of ${a.getType()} elements (${size} each): its count runs past its buffer; the file is damaged (sketch-express validate ${file} says more)`, { file });
+function checkAccessorBounds(json: unknown, file: string): void {
+  const g = json as { accessors?: unknown[]; bufferViews?: { byteLength?: unknown; byteStride?: unknown }[] } | null;
+  if (!g || !Array.isArray(g.accessors) || !Array.isArray(g.bufferViews)) return;
+  g.accessors.forEach((raw, i) => {
+    const a = raw as { bufferView?: unknown; byteOffset?: unknown; count?: unknown; componentType?: unknown; type?: unknown; name?: unknown } | null;
+    if (!a || typeof a.bufferView !== 'number' || typeof a.count !== 'number') return;
+    const view = g.bufferViews![a.bufferView];
+    const bytes = COMPONENT_BYTES[a.componentType as number];
+    const components = TYPE_COMPONENTS[a.type as string];
+    if (!view || typeof view.byteLength !== 'number' || !bytes || !components) return;
+    const element = bytes * components;
+    const stride = typeof view.byteStride === 'number' && view.byteStride > 0 ? view.byteStride : element;
+    const offset = typeof a.byteOffset === 'number' ? a.byteOffset : 0;
+    const need = a.count > 0 ? offset + stride * (a.count - 1) + element : 0;
+    if (need > view.byteLength) {
+      throw new SketchExpressError(`${file}: accessor ${i}${typeof a.name === 'string' && a.name ? ` ("${a.name}")` : ''} holds ${a.count} ${a.type} elements, ${need} bytes, but its buffer view ${a.bufferView} has ${view.byteLength}: the file is damaged (sketch-express validate ${file} says more)`, { file });
     }
   });
+}
+
+/** A GLB's JSON chunk, parsed; null when the bytes do not hold one (the reader then says what is wrong). */
+function glbJson(bytes: Uint8Array): unknown {
+  if (bytes.byteLength < 20) return null;
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (view.getUint32(0, true) !== 0x46546c67 || view.getUint32(16, true) !== 0x4e4f534a) return null; // 'glTF', 'JSON'
+  const length = view.getUint32(12, true);
+  if (20 + length > bytes.byteLength) return null;
+  try {
+    return JSON.parse(new TextDecoder().decode(bytes.subarray(20, 20 + length)));
+  } catch {
+    return null;
+  }
 }

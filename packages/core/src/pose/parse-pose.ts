@@ -2,6 +2,10 @@ import { readJsonInput } from '../json-input.ts';
 import { Z_MODES, type ZMode } from '../setup/setup.ts';
 import { POSE_FORMAT, type CanvasPose, type Pose } from './pose.ts';
 
+/** The range of a canvas-normalised edit point: the canvas (0…1) and its own size beyond each edge. */
+export const EDIT_POINT_MIN = -1;
+export const EDIT_POINT_MAX = 2;
+
 export const MAX_POSE_BYTES = 16 * 1024 * 1024;
 
 /** Reads a pose from JSON text or an already parsed value; errors name the file and the field. */
@@ -20,6 +24,10 @@ export function parsePose(input: string | unknown, fileName?: string): Pose {
     const points = (field: string, list: unknown[]) => list.map((p, i) => {
       if (!Array.isArray(p) || p.length !== 2 || !p.every((v) => typeof v === 'number' && Number.isFinite(v))) {
         fail(`${at}.${field}[${i}] is ${JSON.stringify(p)}, expected [u, v] with finite numbers`);
+      }
+      // (a point farther than a canvas's size beyond its edges is no drawing: it would fling the joints)
+      if (!(p as number[]).every((v) => v >= EDIT_POINT_MIN && v <= EDIT_POINT_MAX)) {
+        fail(`${at}.${field}[${i}] is ${JSON.stringify(p)}, outside the canvas by more than its size; expected u and v in ${EDIT_POINT_MIN}…${EDIT_POINT_MAX}`);
       }
       const q = p as number[];
       return [q[0], q[1]] as [number, number];

@@ -3,7 +3,7 @@ import { POSE_FORMAT, type CanvasPose, type Pose } from '../pose/pose.ts';
 import type { Setup } from '../setup/setup.ts';
 import { poseD } from '../pose/pose-d.ts';
 import { transferEditPoints } from './transfer-edit-points.ts';
-import { acrossSource, joinAcross, splitAcross } from './across-the-face.ts';
+import { ACROSS_THE_FACE, acrossSource, joinAcross, splitAcross } from './across-the-face.ts';
 
 /** What transferPose needs of the target: its setup and its neutral curves (a Solver has both). */
 export interface TransferTarget {
@@ -72,19 +72,24 @@ function acrossTheFace(poseCanvases: Record<string, CanvasPose>, setup: Setup): 
   const has = (id: string) => setup.canvases.some((c) => c.id === id);
   const out = { ...poseCanvases };
   const inPose = (id: string) => !!poseCanvases[id]?.neutral && poseCanvases[id].neutral!.length === poseCanvases[id].editPoints.length;
+  // (a pair with one side drawn: the other side at rest — its stand-in the drawn side's neutral
+  // curve, as drawn as neutral: no displacement, which is all the transfer carries)
+  const atRest = (cp: CanvasPose): CanvasPose => ({ ...cp, editPoints: cp.neutral!.map(([u, v]) => [u, v] as [number, number]), joints: undefined });
+  const pairSide = (id: string, other: string) => poseCanvases[id] ?? (inPose(other) ? atRest(poseCanvases[other]) : undefined);
   const pairs = (f: Float64Array) => Array.from({ length: f.length >> 1 }, (_, i) => [f[2 * i], f[2 * i + 1]] as [number, number]);
   const names = (id: string) => poseCanvases[id].joints ?? poseCanvases[id].editPoints.map((_, i) => `${id}.${i}`);
+  const pairHas = (id: string) => inPose(id) || ACROSS_THE_FACE.some((p) => (id === p.right && inPose(p.left)) || (id === p.left && inPose(p.right)));
   for (const c of setup.canvases) {
-    const from = acrossSource(c.id, has, inPose);
+    const from = acrossSource(c.id, has, pairHas);
     if (!from) continue;
-    const src = from.from.map((id) => poseCanvases[id]);
+    const src = from.side === 'across' ? [pairSide(from.pair.right, from.pair.left)!, pairSide(from.pair.left, from.pair.right)!] : [poseCanvases[from.from[0]]];
     if (from.side === 'across') {
       const [r, l] = src;
       out[c.id] = {
         ...r,
         editPoints: pairs(joinAcross(r.editPoints.flat(), l.editPoints.flat())),
         neutral: pairs(joinAcross(r.neutral!.flat(), l.neutral!.flat())),
-        joints: [...names(from.from[0]), ...names(from.from[1])],
+        joints: [...(src[0].joints ?? src[0].editPoints.map((_, i) => `${from.pair.right}.${i}`)), ...(src[1].joints ?? src[1].editPoints.map((_, i) => `${from.pair.left}.${i}`))],
       };
     } else {
       const x = src[0];
@@ -100,7 +105,7 @@ function acrossTheFace(poseCanvases: Record<string, CanvasPose>, setup: Setup): 
     }
   }
   for (const c of setup.canvases) {
-    const from = acrossSource(c.id, has, inPose);
+    const from = acrossSource(c.id, has, pairHas);
     if (from) for (const id of from.from) delete out[id];
   }
   return out;

@@ -1,4 +1,5 @@
 import { SketchExpressError } from '../errors.ts';
+import { EDIT_POINT_MAX, EDIT_POINT_MIN } from '../pose/parse-pose.ts';
 import { resolveCollision, type CollisionOptions } from '../collision/resolve-collision.ts';
 import { clampJointToCurveSide, restSide } from '../collision/stop-at-curve.ts';
 import { startsInside } from '../collision/starts-inside.ts';
@@ -192,24 +193,23 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
   }
   const faceSize = Math.max(Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]), 1e-6);
 
-  /** A finite edit point (canvas px) at most a canvas's size beyond its edge: farther is no drawing, and would fling the joints away. */
-  const checkEditPoint = (id: string, c: Canvas, i: number, value: number) => {
+  /**
+   * A finite edit point (canvas px), held within a canvas's size beyond its edges (EDIT_POINT_MIN…MAX
+   * of the canvas): farther is no drawing, and would fling the joints away. Files are refused there
+   * by parsePose; here, what reaches the solver (an app's live state) is held, never thrown on late.
+   */
+  const holdEditPoint = (id: string, c: Canvas, i: number, value: number): number => {
     if (!Number.isFinite(value)) throw new SketchExpressError(`canvas "${id}": edit point ${i >> 1} is not finite (${value})`);
     const size = i % 2 === 0 ? c.width : c.height;
-    if (value < -size || value > 2 * size) {
-      throw new SketchExpressError(`canvas "${id}": edit point ${i >> 1} has ${i % 2 === 0 ? 'x' : 'y'} = ${value} px, more than the canvas's ${i % 2 === 0 ? 'width' : 'height'} (${size} px) outside it; expected ${-size}…${2 * size}`);
-    }
+    return Math.min(EDIT_POINT_MAX * size, Math.max(EDIT_POINT_MIN * size, value));
   };
-  /** A finite d ≥ 0, at most MAX_D_TIMES the larger of the face's size and the setup's d (a typo's 1e300 would fling the joints: the limits grow with d). */
-  const checkD = (id: string, c: Canvas, dx: number, dy: number) => {
+  /** d must be finite and ≥ 0; the most it may be: MAX_D_TIMES the larger of the face's size and the setup's d (a typo's 1e300 would fling the joints: the limits grow with d). */
+  const checkD = (id: string, dx: number, dy: number) => {
     if (!(dx >= 0 && dy >= 0 && Number.isFinite(dx) && Number.isFinite(dy))) {
       throw new SketchExpressError(`canvas "${id}": d must be finite and ≥ 0, got (${dx}, ${dy})`);
     }
-    const base = Math.max(faceSize, c.dx, c.dy);
-    if (Math.max(dx, dy) > MAX_D_TIMES * base) {
-      throw new SketchExpressError(`canvas "${id}": d (${dx}, ${dy}) is over ${MAX_D_TIMES} times the larger of the face's size and the setup's d (${base.toPrecision(3)} model units): no expression moves a joint that far`);
-    }
   };
+  const maxD = (c: Canvas) => MAX_D_TIMES * Math.max(faceSize, c.dx, c.dy);
 
   const warnings: string[] = [];
   const notes: string[] = [];
@@ -489,8 +489,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         if (ep.length !== st.editPoints.length) {
           throw new SketchExpressError(`canvas "${id}" has ${st.joints.length} joints, got ${ep.length / 2} edit points`);
         }
-        for (let i = 0; i < ep.length; i++) checkEditPoint(id, st.canvas, i, ep[i]);
-        st.editPoints.set(ep);
+        for (let i = 0; i < ep.length; i++) st.editPoints[i] = holdEditPoint(id, st.canvas, i, ep[i]);
         st.active = true;
       }
       st.dirty = true;
@@ -505,10 +504,12 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       if (next.dx !== undefined || next.dy !== undefined) {
         const dx = next.dx ?? opt.dx;
         const dy = next.dy ?? opt.dy;
-        checkD(id, st.canvas, dx, dy);
-        opt.dx = dx;
-        opt.dy = dy;
-        computeDeformationWindow(st.rest, dx, dy, st.window);
+        checkD(id, dx, dy);
+        // (held, not refused: what the app's controls and samples give reaches here after its state changed)
+        const most = maxD(st.canvas);
+        opt.dx = Math.min(dx, most);
+        opt.dy = Math.min(dy, most);
+        computeDeformationWindow(st.rest, opt.dx, opt.dy, st.window);
       }
       if (next.z !== undefined) opt.z = next.z;
       if (next.collisions !== undefined) opt.collisions = next.collisions;
@@ -582,8 +583,12 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
           throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points; this setup's canvas has ${st.joints.length} joints`);
         }
         // (checked before anything changes: a bad pose leaves the solver as it was)
-        cp.editPoints.forEach(([u, v], i) => { checkEditPoint(id, st.canvas, 2 * i, u * st.canvas.width); checkEditPoint(id, st.canvas, 2 * i + 1, v * st.canvas.height); });
-        checkD(id, st.canvas, ...poseD(cp, st.canvas));
+        cp.editPoints.forEach(([u, v], i) => { holdEditPoint(id, st.canvas, 2 * i, u * st.canvas.width); holdEditPoint(id, st.canvas, 2 * i + 1, v * st.canvas.height); });
+        const [dx, dy] = poseD(cp, st.canvas);
+        checkD(id, dx, dy);
+        if (Math.max(dx, dy) > maxD(st.canvas)) {
+          throw new SketchExpressError(`pose canvas "${id}": d (${dx}, ${dy}) is over ${MAX_D_TIMES} times the larger of the face's size and the setup's d (${(maxD(st.canvas) / MAX_D_TIMES).toPrecision(3)} model units): no expression moves a joint that far`);
+        }
       }
       for (const [id, st] of states) {
         const cp = pose.canvases[id];
@@ -593,8 +598,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
           continue;
         }
         cp.editPoints.forEach(([u, v], i) => {
-          st.editPoints[2 * i] = u * st.canvas.width;
-          st.editPoints[2 * i + 1] = v * st.canvas.height;
+          st.editPoints[2 * i] = holdEditPoint(id, st.canvas, 2 * i, u * st.canvas.width);
+          st.editPoints[2 * i + 1] = holdEditPoint(id, st.canvas, 2 * i + 1, v * st.canvas.height);
         });
         [st.options.dx, st.options.dy] = poseD(cp, st.canvas);
         st.options.z = o.z ?? cp.z;
