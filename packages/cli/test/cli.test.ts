@@ -142,6 +142,20 @@ describe.skipIf(!HAVE_FIXTURES)('retarget and validate', () => {
     expect(existsSync(join(dir, 'out/Male_Adult_08.glb'))).toBe(false);
   });
 
+  it('on Rocketbox (one bone per lid) the cast\'s blink closes the upper lids onto the lower ones, not through them (stopAt on a one-joint curve)', async () => {
+    const setup = await runCli(['setup', 'suggest', ROCKETBOX], dir);
+    expect(setup.code).toBe(0);
+    writeFileSync(join(dir, 'rb.xml'), setup.stdout);
+    const r = await runCli(['solve', '--model', ROCKETBOX, '--setup', 'rb.xml', '--pose', join(REPO_ROOT, 'assets/poses/blink.json'), '--transfer', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const joints = JSON.parse(r.stdout).joints as Record<string, { rest: number[]; posed: number[] }>;
+    for (const side of ['R', 'L']) {
+      const top = joints[`Bip01 ${side}EyeBlinkTop`], bottom = joints[`Bip01 ${side}EyeBlinkBottom`];
+      expect(top.posed[1] - top.rest[1], `${side} upper lid closes`).toBeLessThan(-0.008);
+      expect(top.posed[1] - bottom.posed[1], `${side} upper lid stays above the lower`).toBeGreaterThan(0);
+    }
+  });
+
   it('--out-dir refuses, before writing anything, two models that would be written to one file', async () => {
     mkdirSync(join(dir, 'dupA'), { recursive: true });
     mkdirSync(join(dir, 'dupB'), { recursive: true });

@@ -13,6 +13,17 @@ describe('curveHeightAt / clampToCurveSide', () => {
     expect(curveHeightAt(pos, [0, 1, 2], 2.6)).toBeNaN();
     expect(curveHeightAt(pos, [0, 1, 2], 3)).toBeNaN();
   });
+  it('a curve of one joint (a lid with one bone) holds its height `reach` to either side; without reach only at its x', () => {
+    const one = [0.3, 1, 0];
+    expect(curveHeightAt(one, [0], 0.3)).toBe(1);
+    expect(curveHeightAt(one, [0], 0.31)).toBeNaN();
+    expect(curveHeightAt(one, [0], 0.31, 0.05)).toBe(1);
+    expect(curveHeightAt(one, [0], 0.25, 0.05)).toBe(1);
+    expect(curveHeightAt(one, [0], 0.36, 0.05)).toBeNaN();
+    // a wide curve keeps its quarter-width margin when reach is less
+    expect(curveHeightAt(pos, [0, 1, 2], 2.4, 0.1)).toBe(0);
+    expect(curveHeightAt(pos, [0, 1, 2], 2.7, 0.8)).toBe(0);
+  });
   it('clamps only joints on the wrong side', () => {
     expect(clampToCurveSide(pos, [0, 1, 2], 1, 2, -1, 0.1)).toBe(0.9); // below the curve: at most 1 − gap
     expect(clampToCurveSide(pos, [0, 1, 2], 1, 0.5, -1, 0.1)).toBe(0.5);

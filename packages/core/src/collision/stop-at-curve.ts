@@ -8,10 +8,11 @@ const heightScratch = new Float64Array(1);
  * flat x,y,z `positions`, left to right) joined in XY. Returns segment i (between order[i] and
  * order[i + 1]); past either end, −(k + 2) for the end joint order[k], whose height holds for a
  * quarter of the polyline's width (where two lids meet at the eye corners, each curve's end
- * joints lie a little beyond the other's); further out OFF. Integers in and out: this runs per
+ * joints lie a little beyond the other's), or for `reach` when that is more (a curve of one
+ * joint, as a Rocketbox lid, has no width: its height holds that far to either side); further out OFF. Integers in and out: this runs per
  * event, and a number passed to or returned from a call that is not inlined is boxed on the heap.
  */
-function locateOnCurve(positions: ArrayLike<number>, order: ArrayLike<number>, xs: ArrayLike<number>, xi: number): number {
+function locateOnCurve(positions: ArrayLike<number>, order: ArrayLike<number>, xs: ArrayLike<number>, xi: number, reach: number): number {
   const x = xs[xi];
   let minX = Infinity;
   let maxX = -Infinity;
@@ -33,9 +34,10 @@ function locateOnCurve(positions: ArrayLike<number>, order: ArrayLike<number>, x
     const xb = positions[3 * order[i + 1]];
     if (x >= Math.min(xa, xb) && x <= Math.max(xa, xb)) return i;
   }
-  const margin = 0.25 * (maxX - minX);
-  if (x < minX && x >= minX - margin) return -(kMin + 2);
-  if (x > maxX && x <= maxX + margin) return -(kMax + 2);
+  const margin = Math.max(0.25 * (maxX - minX), reach);
+  // (≤, ≥: a curve of one joint has no segment, and x may be exactly its joint's)
+  if (x <= minX && x >= minX - margin) return -(kMin + 2);
+  if (x >= maxX && x <= maxX + margin) return -(kMax + 2);
   return OFF;
 }
 
@@ -64,9 +66,9 @@ function writeCurveHeight(positions: ArrayLike<number>, order: ArrayLike<number>
  * of the polyline's width (where two lids meet at the eye corners, each curve's end joints lie a
  * little beyond the other's); further out the result is NaN.
  */
-export function curveHeightAt(positions: ArrayLike<number>, order: ArrayLike<number>, x: number): number {
+export function curveHeightAt(positions: ArrayLike<number>, order: ArrayLike<number>, x: number, reach = 0): number {
   xScratch[0] = x;
-  writeCurveHeight(positions, order, locateOnCurve(positions, order, xScratch, 0), xScratch, 0, heightScratch);
+  writeCurveHeight(positions, order, locateOnCurve(positions, order, xScratch, 0, reach), xScratch, 0, heightScratch);
   return heightScratch[0];
 }
 
@@ -74,8 +76,8 @@ export function curveHeightAt(positions: ArrayLike<number>, order: ArrayLike<num
  * Which side of another canvas's rest curve a joint starts on: +1 above, −1 below, 0 when the
  * curve does not span the joint's X (then it is never constrained).
  */
-export function restSide(restPositions: ArrayLike<number>, joint: number, order: ArrayLike<number>): number {
-  const y = curveHeightAt(restPositions, order, restPositions[3 * joint]);
+export function restSide(restPositions: ArrayLike<number>, joint: number, order: ArrayLike<number>, reach = 0): number {
+  const y = curveHeightAt(restPositions, order, restPositions[3 * joint], reach);
   if (Number.isNaN(y)) return 0;
   return restPositions[3 * joint + 1] >= y ? 1 : -1;
 }
@@ -104,9 +106,10 @@ export function clampJointToCurveSide(
   joint: number,
   side: number,
   collision: { readonly distance: number },
+  reach = 0,
 ): boolean {
   if (side === 0) return false;
-  const at = locateOnCurve(positions, order, positions, 3 * joint);
+  const at = locateOnCurve(positions, order, positions, 3 * joint, reach);
   if (at === OFF) return false;
   writeCurveHeight(positions, order, at, positions, 3 * joint, heightScratch);
   const y = positions[3 * joint + 1];

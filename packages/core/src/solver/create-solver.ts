@@ -279,7 +279,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     const other = st.canvas.stopAt ? states.get(st.canvas.stopAt) : undefined;
     if (!other) continue;
     st.stopAt = other;
-    st.joints.forEach((j, i) => (st.sides[i] = restSide(restPositions, j, other.joints)));
+    // (the other curve's end heights hold at least its setup d beyond its ends: a lid of one joint has no width)
+    st.joints.forEach((j, i) => (st.sides[i] = restSide(restPositions, j, other.joints, other.canvas.dx)));
   }
 
   const state = (id: string): CanvasState => {
@@ -431,7 +432,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     const other = st.stopAt!;
     for (let i = 0; i < st.joints.length; i++) {
       const j = st.joints[i];
-      if (!clampJointToCurveSide(positions, other.joints, j, st.sides[i], st.collision)) continue;
+      if (!clampJointToCurveSide(positions, other.joints, j, st.sides[i], st.collision, other.canvas.dx)) continue;
       collided[j] = 1;
       if (st.options.z === 'tangent') {
         j1[0] = positions[3 * j];
