@@ -70,32 +70,33 @@ export function transferPose(pose: Pose, target: TransferTarget): PoseTransferRe
  */
 function acrossTheFace(poseCanvases: Record<string, CanvasPose>, setup: Setup): Record<string, CanvasPose> {
   const has = (id: string) => setup.canvases.some((c) => c.id === id);
-  const out = { ...poseCanvases };
   const inPose = (id: string) => !!poseCanvases[id]?.neutral && poseCanvases[id].neutral!.length === poseCanvases[id].editPoints.length;
-  // (a pair with one side drawn: the other side at rest — its stand-in the drawn side's neutral
-  // curve, as drawn as neutral: no displacement, which is all the transfer carries)
-  const atRest = (cp: CanvasPose): CanvasPose => ({ ...cp, editPoints: cp.neutral!.map(([u, v]) => [u, v] as [number, number]), joints: undefined });
-  const pairSide = (id: string, other: string) => poseCanvases[id] ?? (inPose(other) ? atRest(poseCanvases[other]) : undefined);
-  const pairs = (f: Float64Array) => Array.from({ length: f.length >> 1 }, (_, i) => [f[2 * i], f[2 * i + 1]] as [number, number]);
-  const names = (id: string) => poseCanvases[id].joints ?? poseCanvases[id].editPoints.map((_, i) => `${id}.${i}`);
+  // A pair with one side drawn: the other side at rest. Its stand-in is the drawn side's neutral
+  // curve, drawn as neutral: no displacement, which is all the transfer carries.
   const pairHas = (id: string) => inPose(id) || ACROSS_THE_FACE.some((p) => (id === p.right && inPose(p.left)) || (id === p.left && inPose(p.right)));
+  const side = (id: string, other: string): CanvasPose => poseCanvases[id] ?? { ...poseCanvases[other], editPoints: poseCanvases[other].neutral!, joints: undefined };
+  const names = (cp: CanvasPose, id: string) => cp.joints ?? cp.editPoints.map((_, i) => `${id}.${i}`);
+  const pairs = (f: Float64Array) => Array.from({ length: f.length >> 1 }, (_, i) => [f[2 * i], f[2 * i + 1]] as [number, number]);
+  const out = { ...poseCanvases };
+  const used: string[] = [];
   for (const c of setup.canvases) {
     const from = acrossSource(c.id, has, pairHas);
     if (!from) continue;
-    const src = from.side === 'across' ? [pairSide(from.pair.right, from.pair.left)!, pairSide(from.pair.left, from.pair.right)!] : [poseCanvases[from.from[0]]];
+    used.push(...from.from);
     if (from.side === 'across') {
-      const [r, l] = src;
+      const r = side(from.pair.right, from.pair.left);
+      const l = side(from.pair.left, from.pair.right);
       out[c.id] = {
         ...r,
         editPoints: pairs(joinAcross(r.editPoints.flat(), l.editPoints.flat())),
         neutral: pairs(joinAcross(r.neutral!.flat(), l.neutral!.flat())),
-        joints: [...(src[0].joints ?? src[0].editPoints.map((_, i) => `${from.pair.right}.${i}`)), ...(src[1].joints ?? src[1].editPoints.map((_, i) => `${from.pair.left}.${i}`))],
+        joints: [...names(r, from.pair.right), ...names(l, from.pair.left)],
       };
     } else {
-      const x = src[0];
+      const x = poseCanvases[from.pair.across];
       const n = x.editPoints.length;
       const half = Math.ceil(n / 2);
-      const all = names(from.from[0]);
+      const all = names(x, from.pair.across);
       out[c.id] = {
         ...x,
         editPoints: pairs(splitAcross(x.editPoints.flat(), from.side)),
@@ -104,9 +105,6 @@ function acrossTheFace(poseCanvases: Record<string, CanvasPose>, setup: Setup): 
       };
     }
   }
-  for (const c of setup.canvases) {
-    const from = acrossSource(c.id, has, pairHas);
-    if (from) for (const id of from.from) delete out[id];
-  }
+  for (const id of used) delete out[id];
   return out;
 }
