@@ -83,6 +83,29 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
     });
   }
 
+  it('Male_Adult_08.glb: a lower lid raised step by step follows the lid skin (its bone sits 1 mm outside the eyeball modelled in the skin, 5.6 mm under the lid) instead of jumping 5.6 mm forward onto it', async () => {
+    const rig = RIGS[0];
+    const model = await readModelBytes(new Uint8Array(readFileSync(rig)), rig);
+    const solver = createModelSolver(model, parseSetup((await runCli(['setup', 'suggest', rig])).stdout));
+    for (const [canvas, joint] of [['lowerLidR', 'Bip01 REyeBlinkBottom'], ['lowerLidL', 'Bip01 LEyeBlinkBottom']]) {
+      const c = solver.setup.canvases.find((k) => k.id === canvas)!;
+      const ep = solver.neutralEditPoints(canvas);
+      let prev = solver.getJointPosition(joint);
+      const rest = prev;
+      let worst = 0;
+      for (let step = 0; step < 20; step++) {
+        ep[1] -= c.height / 40; // up: half the canvas in 20 steps (1.1 mm of lid each)
+        solver.setEditPoints(canvas, ep);
+        solver.solve();
+        const p = solver.getJointPosition(joint);
+        worst = Math.max(worst, Math.abs(p[2] - prev[2]));
+        prev = p;
+      }
+      expect(prev[1] - rest[1]).toBeGreaterThan(0.003); // it did rise
+      expect(worst).toBeLessThan(0.0005); // measured 0.04 mm (5.6 mm before the layer rule)
+    }
+  });
+
   const proposal = (model: Model) => suggestSetup({
     joints: [...model.joints].map(([name, position]) => ({ name, position, parent: model.jointParents.get(name) ?? null })),
     meshes: model.meshes.map((m) => m.name),

@@ -1,4 +1,4 @@
-import { createHit, createRay, type Surface } from '../ray/surface.ts';
+import { createHit, createRay, RAY_FAR, RAY_NEAR, type Surface } from '../ray/surface.ts';
 import { aimZTangentRay, driftsAway } from './cast-z-tangent.ts';
 
 /**
@@ -49,7 +49,8 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   out.normal[1] = ny;
   out.normal[2] = nz;
   const signed = (rest[0] - hit.point[0]) * nx + (rest[1] - hit.point[1]) * ny + (rest[2] - hit.point[2]) * nz;
-  const h = rayHeight + Math.max(0, -signed);
+  // inside its closest skin, that is its depth; outside it, it may still be under another layer
+  const h = rayHeight + (signed < 0 ? -signed : layerAbove(rest, out.normal, skin, rayHeight));
   out.height = h;
   // Exactly the rays castZTangent casts, so that a neutral stroke finds the same skin point and
   // lands on the rest position: along −n from h (hits near the joint's X, Y only), and the retry
@@ -59,4 +60,31 @@ export function computeJointFrame(rest: ArrayLike<number>, skin: Surface, rayHei
   out.depthZ = signed * nz;
   if (skin.raycast(aimZTangentRay(ray, rest, out, 1), hit)) out.depthZ = rest[2] - hit.point[2];
   return out;
+}
+
+/** How far above a joint (in ray heights) layerAbove looks for skin over it. */
+export const LAYER_REACH = 2;
+
+/**
+ * The depth of a joint outside its closest skin under another layer of it: the distance along n to
+ * the first skin the ray from the joint meets within LAYER_REACH · rayHeight, when the ray leaves
+ * the skin there (the hit faces along n); else 0. A lid bone can sit 1 mm outside the eyeball
+ * modelled in the skin (Rocketbox's) and 5.6 mm under the lid: its closest point is the eyeball,
+ * so without this p_aux would start just under the lid, the rest ray would meet the eyeball, and
+ * the lower lid raised 1 mm would meet the lid instead and jump 5.6 mm forward. With it p_aux
+ * starts above the lid and the rest ray meets the lid, as every later one does. Skin the ray
+ * enters (a nose beside a cheek joint) faces against n and is not a layer over the joint.
+ */
+function layerAbove(rest: ArrayLike<number>, n: readonly number[], skin: Surface, rayHeight: number): number {
+  ray[0] = rest[0];
+  ray[1] = rest[1];
+  ray[2] = rest[2];
+  ray[3] = n[0];
+  ray[4] = n[1];
+  ray[5] = n[2];
+  ray[RAY_NEAR] = 0;
+  ray[RAY_FAR] = LAYER_REACH * rayHeight;
+  if (!skin.raycast(ray, hit)) return 0;
+  const leaves = hit.normal[0] * n[0] + hit.normal[1] * n[1] + hit.normal[2] * n[2] > 0;
+  return leaves ? hit.distance : 0;
 }
