@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { castZTangent, driftsAway } from '../src/mapping/cast-z-tangent.ts';
+import { castZTangent, driftsAway, RISEN_SKIN } from '../src/mapping/cast-z-tangent.ts';
 import { createBruteForceSurface } from '../src/index.ts';
 
 describe('castZTangent keeps the new X, Y', () => {
@@ -64,5 +64,32 @@ describe('castZTangent with a rising slide gap (Canvas.slideGap): a closed lid s
     const out = new Float64Array(3);
     expect(castZTangent([0, -0.02, 0], frame, skin, out, 0, { meshes: [eye], gap: 0.0008, maxGap: 0.0008 })).toBe(0);
     expect(out[2]).toBeCloseTo(0, 15);
+  });
+});
+
+describe('castZTangent where the skin rose over p_aux: the retry, not the eyeball behind', () => {
+  // Skin: flat (z = 0) for y < 0, then a ramp z = 0.8·y (a lid raised toward the brow's bulge);
+  // an eyeball plane z = −0.003 under it, a slide mesh of the canvas. The joint rests at the origin.
+  const skin = createBruteForceSurface(
+    [-1, -1, 0, 1, -1, 0, 1, 0, 0, -1, 0, 0, 1, 0.05, 0.04, -1, 0.05, 0.04],
+    [0, 1, 2, 0, 2, 3, 3, 2, 4, 3, 4, 5],
+  );
+  const eye = createBruteForceSurface([-1, -1, -0.003, 1, -1, -0.003, 1, 1, -0.003, -1, 1, -0.003], [0, 1, 2, 0, 2, 3]);
+  const frame = { normal: [0, 0, 1] as [number, number, number], offset: 0, height: 0.005, depthZ: 0, rest: [0, 0, 0] as [number, number, number] };
+  const slide = { meshes: [eye], gap: 0.0008, maxGap: 0.0025 };
+
+  it('skin 1 mm over p_aux (at y = 7.5 mm the ramp is at z = 6 mm, p_aux at 5 mm): the joint stays on the skin, X, Y kept', () => {
+    expect(RISEN_SKIN * frame.height).toBeGreaterThan(0.001);
+    const out = new Float64Array(3);
+    expect(castZTangent([0, 0.0075, 0], frame, skin, out, 0, slide)).toBe(0);
+    expect(out[0]).toBe(0);
+    expect(out[1]).toBe(0.0075);
+    expect(out[2]).toBeCloseTo(0.006, 12);
+  });
+
+  it('skin far in front of p_aux (at y = 10 mm the ramp is 3 mm over it, beyond RISEN_SKIN · h): the opening rule stands and the eyeball catches the joint', () => {
+    const out = new Float64Array(3);
+    expect(castZTangent([0, 0.01, 0], frame, skin, out, 0, slide)).toBe(1);
+    expect(out[2]).toBeLessThan(0);
   });
 });

@@ -33,7 +33,9 @@ export const RETRY_FAR = 5;
  * ray is tried on the `slide` meshes (the canvas's colliders: eyeballs, teeth) before the retry,
  * and the joint slides over the first one hit, `slide.gap` above it along that mesh's normal (plus
  * SLIDE_RISE of its distance from rest, up to `slide.maxGap`): a lid drawn down glides over the
- * eyeball and can close, the skin it pulls along staying outside the eyeball. The retry is tried on them too. Hits
+ * eyeball and can close, the skin it pulls along staying outside the eyeball. The retry is tried
+ * on them too. A ray that found no skin because the skin rose just over p_aux (coveredByRisenSkin)
+ * is no opening: the retry meets that skin first. Hits
  * that land more than h away from the new X, Y count as misses (driftsAway). If nothing is hit
  * the joint stays at j1 (the new X, Y at its rest depth). Returns −1 for that fallback, 0 for the skin, k + 1 for slide mesh k;
  * the result is always finite.
@@ -71,9 +73,14 @@ export function castZTangent(
       }
       return 0;
     }
+    // No skin on the ray because the skin rose over p_aux (a lid raised under the brow), not
+    // because of an opening: the retry meets that skin, and an eyeball behind must not catch the
+    // joint (Walter's upper lid raised 6 mm went 7 mm back onto its eyeball).
+    if (attempt === 0 && coveredByRisenSkin(j1, frame, skin)) continue;
     // Over an opening: the same ray against the slide meshes (before the retry, which could reach
     // skin through the opening); the nearest hit wins: each hit shortens the ray, so a later mesh
     // must be nearer.
+    aimZTangentRay(ray, j1, frame, attempt);
     let best = -1;
     const meshes = slide.meshes;
     const moved = Math.hypot(j1[0] - frame.rest[0], j1[1] - frame.rest[1]);
@@ -96,6 +103,23 @@ export function castZTangent(
   out[offset + 1] = j1[1];
   out[offset + 2] = j1[2];
   return -1;
+}
+
+/** How far in front of p_aux (in h) the skin at the new X, Y may be to count as risen over it. */
+export const RISEN_SKIN = 0.5;
+
+/**
+ * Whether the skin at the new X, Y has risen just over p_aux: the retry ray (along −Z from 4h
+ * above j1) meets skin in front of p_aux by less than RISEN_SKIN · h. Attempt 0 then started
+ * under the skin and found none for that reason, not over an opening. Skin far in front is
+ * another part of the face over the joint (the upper lip in front of a mouth corner pushed 13 mm
+ * into the mouth), and the opening rule stands.
+ */
+function coveredByRisenSkin(j1: ArrayLike<number>, frame: JointFrame, skin: Surface): boolean {
+  const auxZ = j1[2] + frame.normal[2] * frame.height;
+  if (!skin.raycast(aimZTangentRay(ray, j1, frame, 1), hit)) return false;
+  const rise = hit.point[2] - auxZ;
+  return rise > 0 && rise < RISEN_SKIN * frame.height;
 }
 
 const lifted = new Float64Array(3);
