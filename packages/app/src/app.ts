@@ -53,6 +53,7 @@ interface HistoryState {
 }
 import { KeptCopies } from './ui/kept-copies.ts';
 import { deleteValue, readRevision, readWithRevision, writeIfRevision, writeValue } from './state/storage.ts';
+import { clearUnloadBackup, readUnloadBackup, writeUnloadBackup } from './state/unload-backup.ts';
 import { listImported } from './state/imported-models.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button, safeFileName, saveBlob, typesText } from './ui/dom.ts';
@@ -140,6 +141,8 @@ export class App {
   private savedText = '';
   /** Another tab has saved the session since this one read it: this tab no longer writes it. */
   private stale = false;
+  /** The session started from the copy the last page left (takeUnloadBackup): saved at once. */
+  private unsavedAtStart = false;
   /** Where this tab's work is kept once stale (conflict-<time>), after its first change. */
   private conflictKey: string | null = null;
 
@@ -247,6 +250,7 @@ export class App {
     mark('frames');
     // What was read (as this app writes it): not written again until something changes.
     if (session) this.savedText = serializeSession(this.sessionNow());
+    if (this.unsavedAtStart) { this.savedText = ''; void this.saveNow(); }
     $('app').setAttribute('aria-busy', 'false');
     this.readyTimeMs = performance.now();
     if (this.targets.length === 0 && cast.length > 1) {
@@ -1101,6 +1105,7 @@ export class App {
       this.messages.error(`Autosave is unavailable in this browser (${describe(e)}); your work will not survive a reload.`);
       return null;
     }
+    raw = await this.takeUnloadBackup(raw);
     if (raw === undefined) return null;
     await setAsideBadAnimation(raw, this.messages);
     try {
@@ -1119,6 +1124,48 @@ export class App {
       const kept = (await listImported()).find((r) => r.name === name);
       if (kept) rebaseDoc(this.doc, parseSetup(kept.setup, { fileName: `${name} setup` }), to);
     } catch { /* not kept, or unreadable: the wizard's restore reports it */ }
+  }
+
+  /**
+   * The copy the last page wrote as it was left (state/unload-backup.ts), against `raw`, the
+   * session IndexedDB holds: the session to start from. When the copy is the newer work it is
+   * returned and saved once the app runs; when it cannot be told apart from another tab's later
+   * save, it is kept aside (Help → Kept copies).
+   */
+  private async takeUnloadBackup(raw: unknown): Promise<unknown> {
+    const left = readUnloadBackup();
+    if (!left) return raw;
+    try {
+      if ('unreadable' in left) {
+        await this.setAsideUnload(left.unreadable);
+      } else if (raw !== undefined && sameSession(left.backup.session, raw)) {
+        // it landed
+      } else if (!readable(left.backup.session)) {
+        await this.setAsideUnload(left.backup.session);
+      } else if (!left.backup.stale && left.backup.rev === this.sessionRev) {
+        this.unsavedAtStart = true; // the copy stays until this session is saved (saveNow)
+        return left.backup.session;
+      } else {
+        await writeValue(`conflict-${new Date().toISOString()}`, left.backup.session);
+        this.messages.info('The last changes made before this page was left came after another tab\'s save; they are kept as a copy (Help → Kept copies).', this.keptAction());
+      }
+      clearUnloadBackup();
+    } catch { /* IndexedDB refused the copy: it stays in localStorage for the next start */ }
+    return raw;
+  }
+
+  private async setAsideUnload(value: unknown): Promise<void> {
+    const aside = `corrupt-unload-${new Date().toISOString()}`;
+    await writeValue(aside, value);
+    this.messages.error(`The copy of the last changes made before this page was left could not be read; it was set aside as "${aside}" (Help → Kept copies).`, this.keptAction());
+  }
+
+  /** The session, when it has changed since it was saved, copied synchronously (state/unload-backup.ts). */
+  private copyForUnload(): void {
+    if (!this.storageOk || !this.main) return;
+    const session = this.sessionNow();
+    if (serializeSession(session) === this.savedText) return;
+    writeUnloadBackup({ rev: this.sessionRev, stale: this.stale, session });
   }
 
   private scheduleSave(): void {
@@ -1143,7 +1190,7 @@ export class App {
     this.saving = this.saving.then(async () => {
       if (!this.stale) {
         const rev = await writeIfRevision(SESSION_KEY, session, this.sessionRev);
-        if (rev !== null) { this.sessionRev = rev; this.savedText = text; return; }
+        if (rev !== null) { this.sessionRev = rev; this.savedText = text; clearUnloadBackup(); return; }
         this.stale = true;
       }
       await this.keepAside(session);
@@ -1460,11 +1507,13 @@ export class App {
       }
     });
     // Leaving or hiding the page saves at once: a crashed tab loses at most the last few hundred ms.
+    // IndexedDB writes land asynchronously, so a synchronous copy goes to localStorage first
+    // (state/unload-backup.ts): a reload right after a stroke no longer loses it.
     document.addEventListener('visibilitychange', () => {
-      if (document.visibilityState === 'hidden') void this.saveNow();
+      if (document.visibilityState === 'hidden') { this.copyForUnload(); void this.saveNow(); }
       else void this.checkOtherTabs();
     });
-    window.addEventListener('pagehide', () => { void this.saveNow(); void this.timeline.flushPrefs(); });
+    window.addEventListener('pagehide', () => { this.copyForUnload(); void this.saveNow(); void this.timeline.flushPrefs(); });
     this.renderLibrary();
   }
 
@@ -1997,4 +2046,15 @@ function serializeFace(doc: Doc): string {
 /** A session as text to compare (its time left out: the same work saved later is the same). */
 function serializeSession(s: Session): string {
   return JSON.stringify({ ...s, savedAt: 0 });
+}
+
+/** Whether checkSession reads a stored session. */
+function readable(raw: unknown): boolean {
+  try { checkSession(raw); return true; } catch { return false; }
+}
+
+/** Two stored sessions (as read, unchecked) are the same work: equal but for when they were saved. */
+function sameSession(a: unknown, b: unknown): boolean {
+  const text = (v: unknown) => JSON.stringify(v && typeof v === 'object' ? { ...v, savedAt: 0 } : v);
+  return text(a) === text(b);
 }

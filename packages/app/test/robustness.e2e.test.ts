@@ -135,6 +135,53 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('a reload right after a stroke keeps it (a synchronous copy as the page goes; IndexedDB alone could not finish in time)', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      await drawStroke(p, upper, smile);
+      const drawn = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      await p.reload(); // at once: the 300 ms autosave has not run
+      await p.waitForFunction(() => (window as any).sketchExpress);
+      await p.evaluate(async () => { await (window as any).sketchExpress.ready; });
+      expect(await call(p, 'getPose')).toEqual(drawn);
+      // saved to IndexedDB at start, the copy goes
+      await expect.poll(() => p.evaluate(() => localStorage.getItem('sketch-express-unload'))).toBeNull();
+      await open(p);
+      expect(await call(p, 'getPose')).toEqual(drawn);
+    });
+  });
+
+  it('a copy left by a page whose session another tab saved over is kept aside, and an unreadable one set aside: the session stays, both are said', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      await drawStroke(p, upper, smile);
+      await call(p, 'save');
+      const saved = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      // a copy made over an older revision, with other work in it (mirror drawing switched)
+      await p.evaluate(() => new Promise<void>((ok) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => {
+          const g = req.result.transaction('kv').objectStore('kv').get('session');
+          g.onsuccess = () => {
+            req.result.close();
+            localStorage.setItem('sketch-express-unload', JSON.stringify({ rev: -5, stale: false, session: { ...g.result, mirror: !g.result.mirror } }));
+            ok();
+          };
+        };
+      }));
+      await open(p);
+      expect(await call(p, 'getPose')).toEqual(saved);
+      expect((await storedKeys(p)).filter((k) => k.startsWith('conflict-'))).toHaveLength(1);
+      expect((await call<Message[]>(p, 'messages')).map((m) => m.text).join(' ')).toMatch(/kept as a copy/);
+      expect(await p.evaluate(() => localStorage.getItem('sketch-express-unload'))).toBeNull();
+      await p.evaluate(() => localStorage.setItem('sketch-express-unload', '{"rev": 1, "sess'));
+      await open(p);
+      expect(await call(p, 'getPose')).toEqual(saved);
+      expect((await storedKeys(p)).filter((k) => k.startsWith('corrupt-unload-'))).toHaveLength(1);
+      expect((await call<Message[]>(p, 'messages')).find((m) => m.kind === 'error')?.text).toMatch(/could not be read; it was set aside as "corrupt-unload-/);
+    });
+  });
+
   it('a drawing the playhead replaced does not come back with a reload: the session saved is the face shown', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);

@@ -1,8 +1,8 @@
 /**
  * IndexedDB persistence of the session. One object store, "kv": the live session under
  * "session", corrupt records set aside under "corrupt-<time>" (and "corrupt-animation-",
- * "corrupt-audio-") so nothing a user made is lost, a tab's work that another tab's newer save
- * would have overwritten under "conflict-<time>", and a session replaced by opening one of those
+ * "corrupt-audio-", "corrupt-unload-") so nothing a user made is lost, a tab's work that another
+ * tab's newer save would have overwritten under "conflict-<time>", and a session replaced by opening one of those
  * under "replaced-<time>" (ui/kept-copies.ts lists them all).
  */
 const DB_NAME = 'sketch-express';

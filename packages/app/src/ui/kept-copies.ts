@@ -5,6 +5,7 @@ import { safeFileName, saveBlob } from './dom.ts';
 const KINDS: { prefix: string; label: string; session: boolean }[] = [
   { prefix: 'corrupt-animation-', label: 'Unreadable animation', session: false },
   { prefix: 'corrupt-audio-', label: 'Unreadable sound', session: false },
+  { prefix: 'corrupt-unload-', label: 'Unreadable copy of the last changes', session: false },
   { prefix: 'corrupt-', label: 'Unreadable session', session: true },
   { prefix: 'conflict-', label: 'Work from another tab', session: true },
   { prefix: 'replaced-', label: 'Session replaced by an opened copy', session: true },
