@@ -135,6 +135,32 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('dragging the key just made away from the playhead: no "not keyed" message, and one Undo puts the key back', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      const frown = (u: number): [number, number] => [0.04 + 0.92 * u, 0.3 + 0.4 * Math.sin(Math.PI * u)];
+      await drawStroke(p, upper, smile);
+      await call(p, 'addKey', 0);
+      await call(p, 'setTime', 1);
+      await drawStroke(p, upper, frown);
+      await call(p, 'addKey');
+      const keyTimes = async () => (await call<{ keys: { time: number }[] }>(p, 'getAnimation')).keys.map((k) => k.time);
+      expect(await keyTimes()).toEqual([0, 1]);
+      const before = (await call<Message[]>(p, 'messages')).length;
+      const k1 = (await p.locator('.tl-key[data-time="1"]').boundingBox())!;
+      const k0 = (await p.locator('.tl-key[data-time="0"]').boundingBox())!;
+      await p.mouse.move(k1.x + k1.width / 2, k1.y + k1.height / 2);
+      await p.mouse.down();
+      await p.mouse.move(k1.x + k1.width / 2 + (k1.x - k0.x) * 0.5, k1.y + k1.height / 2, { steps: 6 });
+      await p.mouse.up();
+      const moved = await keyTimes();
+      expect(Math.abs(moved[1] - 1.5)).toBeLessThanOrEqual(2 / 30);
+      expect((await call<Message[]>(p, 'messages')).slice(before).map((m) => m.text).join(' ')).not.toMatch(/not keyed/);
+      await p.keyboard.press('Control+z');
+      expect(await keyTimes()).toEqual([0, 1]);
+    });
+  });
+
   it('a reload right after a stroke keeps it (a synchronous copy as the page goes; IndexedDB alone could not finish in time)', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);

@@ -337,10 +337,24 @@ export class Timeline {
   moveKeyTo(index: number, timeSec: number): void {
     const t = snapToFrame(timeSec, this.fps);
     let replaced = false;
+    // The face at the playhead as the keys were: a key it shows (the one just keyed, say) is
+    // moved, not lost, so showing the pose there after is no unkeyed drawing replaced.
+    const shown = this.showsKeys();
     this.host.editAnimation((a) => { replaced = moveKey(a, index, t).replaced; });
     this.selectedSec = t;
     if (replaced) this.host.messages.info(`The moved key replaced the one at ${formatTime(t)} s (Undo restores it).`);
-    this.setTime(this.timeSec);
+    this.setTime(this.timeSec, true, !shown);
+  }
+
+  /** Whether the face is what the keys give at the playhead (nothing unkeyed would be replaced there). */
+  private showsKeys(): boolean {
+    if (!this.host.poseEditedSinceShown()) return true;
+    try {
+      const here = this.sample(this.timeSec);
+      return !here || isSamePose(this.host.currentPose(), here, this.host.neutral());
+    } catch {
+      return false;
+    }
   }
 
   setFps(fps: number): void {
@@ -560,6 +574,7 @@ export class Timeline {
       return 0;
     }
     const replaced = this.anim.keys.length - kept;
+    const shown = this.showsKeys();
     this.host.editAnimation((an) => {
       an.keys = an.keys.filter((k) => outside(k.timeSec));
       for (const k of keys) setKey(an, k.timeSec, k.pose);
@@ -567,7 +582,7 @@ export class Timeline {
     this.selectedSec = NaN;
     if (keys[keys.length - 1].timeSec > this.lengthSec) this.lengthSec = keys[keys.length - 1].timeSec;
     this.refresh();
-    this.setTime(this.timeSec);
+    this.setTime(this.timeSec, true, !shown);
     this.host.messages.info(`Lip sync from ${a.name}: ${keys.length} keys of the jaw and lips over ${formatTime(a.durationSec)} s${replaced ? ` (replacing ${replaced} key${replaced === 1 ? '' : 's'} there; the brows and eyes keep their motion)` : ''}. Undo takes them back.`);
     return keys.length;
   }
