@@ -1088,9 +1088,9 @@ export class App {
       this.library.unshift({ id: `${Date.now().toString(36)}-up`, name, pose: { ...pose, name }, thumbnail: this.thumbnail(), created: Date.now() });
       this.renderLibrary();
       this.scheduleSave();
-      this.messages.info(`Loaded pose "${name}" from ${file.name}.`);
+      this.messages.info(`Loaded pose "${name}" from ${file.name}.`, undefined, 'pose-file');
     } catch (e) {
-      this.messages.error(`Could not load ${file.name}: ${describe(e).replace(`${file.name}: `, '')}. Nothing was changed.`);
+      this.messages.error(`Could not load ${file.name}: ${describe(e).replace(`${file.name}: `, '')}. Nothing was changed.`, undefined, 'pose-file');
     }
   }
 
@@ -1208,7 +1208,7 @@ export class App {
     await writeValue(this.conflictKey, session);
     if (first) {
       this.messages.error(
-        `This session was saved from another tab after this tab opened it, so this tab no longer saves over it: its work is kept in IndexedDB as "${this.conflictKey}" (and so is every change you make here from now on; Help → Kept copies opens it again). Reload to continue with the newer session.`,
+        `This session was saved from another tab after this tab opened it, so this tab no longer saves over it. What you do here is kept as a separate copy, "${this.conflictKey}" (Help → Kept copies). Reload to continue with the newer session.`,
         { label: 'Reload', run: () => location.reload() },
       );
     }
@@ -1483,6 +1483,13 @@ export class App {
     $('upload-label').addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); upload.click(); } });
 
     const help = $('help') as HTMLDialogElement;
+    // A tap beside a dialog closes it, as Escape does (a tablet has no Escape key).
+    for (const d of [help, $('kept') as HTMLDialogElement]) {
+      d.addEventListener('click', (e) => {
+        const r = d.getBoundingClientRect();
+        if (e.target === d && (e.clientX < r.left || e.clientX > r.right || e.clientY < r.top || e.clientY > r.bottom)) d.close();
+      });
+    }
     const keptButton = button('kept-button', () => { help.close(); void this.keptCopies.show(); });
     const showHelp = () => {
       help.showModal();

@@ -88,7 +88,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       // the older tab changes something: its save must not replace A's session
       await b.click('#mirror');
       await call(b, 'save');
-      await expect.poll(async () => (await call<Message[]>(b, 'messages')).some((m) => m.kind === 'error' && /saved from another tab.*kept in IndexedDB as "conflict-/.test(m.text))).toBe(true);
+      await expect.poll(async () => (await call<Message[]>(b, 'messages')).some((m) => m.kind === 'error' && /saved from another tab.*kept as a separate copy, "conflict-/.test(m.text))).toBe(true);
       await b.screenshot({ path: join(out, 'robust-1-other-tab.png') });
       const keys = await storedKeys(a);
       expect(keys.some((k) => k.startsWith('conflict-')), keys.join(', ')).toBe(true);
@@ -158,6 +158,37 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       expect((await call<Message[]>(p, 'messages')).slice(before).map((m) => m.text).join(' ')).not.toMatch(/not keyed/);
       await p.keyboard.press('Control+z');
       expect(await keyTimes()).toEqual([0, 1]);
+    });
+  });
+
+  it('file messages: three bad pose uploads then a good one leave one message (a PNG is named as such); the help closes from its top and by a tap beside it; the ruler\'s last label reads whole', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      await drawStroke(p, upper, smile);
+      const pose = JSON.stringify(await call(p, 'getPose'));
+      const png = Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13, 0x49, 0x48, 0x44, 0x52]);
+      await p.setInputFiles('#upload-pose', { name: 'face.png', mimeType: 'image/png', buffer: png });
+      await expect.poll(() => p.locator('.message.error').last().textContent()).toMatch(/face\.png: this is a PNG image, not a JSON pose\. Nothing was changed/);
+      await p.setInputFiles('#upload-pose', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1,') });
+      await p.setInputFiles('#upload-pose', { name: 'bom.json', mimeType: 'application/json', buffer: Buffer.from('\uFEFF' + pose) });
+      await expect.poll(() => p.locator('.message').allTextContents()).toEqual([expect.stringMatching(/Loaded pose .* from bom\.json/)]);
+      await p.screenshot({ path: join(out, 'robust-file-messages.png') });
+      // help: the Close at its top is in reach without scrolling; a tap beside the dialog closes it
+      await p.getByRole('button', { name: '? Help' }).click();
+      const close = p.getByRole('button', { name: 'Close help' });
+      const box = (await close.boundingBox())!;
+      expect(box.y + box.height).toBeLessThan(720);
+      await close.click();
+      expect(await p.evaluate(() => (document.getElementById('help') as HTMLDialogElement).open)).toBe(false);
+      await p.getByRole('button', { name: '? Help' }).click();
+      await p.mouse.click(8, 360);
+      expect(await p.evaluate(() => (document.getElementById('help') as HTMLDialogElement).open)).toBe(false);
+      // the ruler's labels all lie inside the track
+      const clipped = await p.evaluate(() => {
+        const track = document.getElementById('tl-track')!.getBoundingClientRect();
+        return [...document.querySelectorAll('.tl-tick.major span')].filter((s) => s.getBoundingClientRect().right > track.right + 0.5).map((s) => s.textContent);
+      });
+      expect(clipped).toEqual([]);
     });
   });
 

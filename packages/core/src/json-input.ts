@@ -14,9 +14,26 @@ export function readJsonInput(input: string | unknown, fileName: string | undefi
   };
   if (typeof input !== 'string') return { data: input, fail };
   if (input.length > maxChars) fail(`${what} is ${input.length} characters; the limit is ${maxChars}`);
+  // A byte-order mark (Notepad, PowerShell) is no part of the JSON.
+  const text = input.charCodeAt(0) === 0xfeff ? input.slice(1) : input;
+  const binary = binaryKind(text);
+  if (binary) fail(`this is ${binary}, not a JSON ${what}`);
   try {
-    return { data: JSON.parse(input), fail };
+    return { data: JSON.parse(text), fail };
   } catch (e) {
     return fail(`not valid JSON (${(e as Error).message})`);
   }
+}
+
+/** What a file that is not text looks like (a PNG, a GLB, …), from its first characters; null for text. */
+function binaryKind(text: string): string | null {
+  const head = text.slice(0, 512);
+  if (head.startsWith('\uFFFDPNG') || head.startsWith('\x89PNG')) return 'a PNG image';
+  if (head.startsWith('glTF')) return 'a GLB model';
+  if (head.startsWith('RIFF')) return 'a RIFF file (a WAV sound?)';
+  if (head.startsWith('%PDF')) return 'a PDF document';
+  if (head.startsWith('PK\u0003\u0004')) return 'a ZIP archive';
+  if (head.startsWith('\uFFFD\uFFFD\uFFFD') || head.startsWith('\xFF\xD8\xFF')) return 'a JPEG image or other binary data';
+  // eslint-disable-next-line no-control-regex -- control characters are what marks binary data
+  return /[\u0000-\u0008\u000E-\u001F]/.test(head) ? 'binary data' : null;
 }

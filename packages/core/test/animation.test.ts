@@ -228,6 +228,10 @@ describe('parseAnimation / serializeAnimation', () => {
     expect(serializeAnimation(anim({ soundStart: 2 }))).not.toContain('soundStart'); // no sound, no start
   });
 
+  it('a leading byte-order mark (Notepad, PowerShell) is no part of the JSON', () => {
+    expect(parseAnimation('\uFEFF' + text)).toEqual(parseAnimation(text));
+  });
+
   it('fills defaults: name "", fps 30, linear, pose format', () => {
     const a = parseAnimation({ version: 1, keys: [{ time: 0, pose: { version: 1, canvases: {} } }] });
     expect(a).toEqual({ format: 'sketch-express-animation', version: 1, name: '', fps: 30, interpolation: 'linear', keys: [{ timeSec: 0, pose: { format: 'sketch-express-pose', version: 1, name: '', canvases: {} } }] });
@@ -238,6 +242,8 @@ describe('parseAnimation / serializeAnimation', () => {
   const k = (time: unknown, p: unknown = good.keys[0].pose) => ({ time, pose: p });
   const cases: [string, unknown, string][] = [
     ['not JSON', '{"version": 1,', 'a.json: not valid JSON ('],
+    ['a PNG image (read as text)', '\uFFFDPNG\r\n\u001A\n\u0000\u0000\u0000\rIHDR', 'a.json: this is a PNG image, not a JSON animation'],
+    ['other binary data', '\u0000\u0001\u0002{}', 'a.json: this is binary data, not a JSON animation'],
     ['an array', '[]', 'a.json: an animation must be a JSON object'],
     ['another format', { ...good, format: 'sketch-express-pose' }, 'a.json: format is "sketch-express-pose", expected "sketch-express-animation"'],
     ['version 2', { ...good, version: 2 }, 'a.json: unsupported animation version 2, expected 1'],

@@ -1,8 +1,12 @@
 /**
  * Short messages at the bottom of the screen: info fades, errors stay until closed. The same
  * message again (undo after undo) is not stacked: the one showing comes to the front and its
- * time starts over; a new note replaces the plain notes showing (one with a button stays).
+ * time starts over; a new note replaces the plain notes showing (one with a button stays). A
+ * message of a topic (the pose file read, the model imported) replaces those of its topic showing,
+ * errors too: the good file read after three bad ones leaves one message, not four.
  */
+type Action = { label: string; run: () => void } | undefined;
+
 export class Messages {
   readonly log: { kind: 'info' | 'error'; text: string; time: number }[] = [];
   private readonly timers = new WeakMap<Element, ReturnType<typeof setTimeout>>();
@@ -23,16 +27,17 @@ export class Messages {
   }
 
   /** Shows a message; returns what takes it away early (a "Reading …" once the reading is done). */
-  info(text: string, action?: { label: string; run: () => void }): () => void { return this.show('info', text, action); }
-  error(text: string, action?: { label: string; run: () => void }): () => void { return this.show('error', text, action); }
+  info(text: string, action?: Action, topic?: string): () => void { return this.show('info', text, action, topic); }
+  error(text: string, action?: Action, topic?: string): () => void { return this.show('error', text, action, topic); }
 
   /** Takes away the messages showing whose text matches (an error that no longer holds). */
   dismiss(match: RegExp): void {
     for (const m of [...this.host.children]) if (match.test(m.firstElementChild?.textContent ?? '')) m.remove();
   }
 
-  private show(kind: 'info' | 'error', text: string, action?: { label: string; run: () => void }): () => void {
+  private show(kind: 'info' | 'error', text: string, action?: Action, topic?: string): () => void {
     this.log.push({ kind, text, time: Date.now() });
+    if (topic) for (const m of [...this.host.children]) if ((m as HTMLElement).dataset.topic === topic) m.remove();
     const same = !action && [...this.host.children].find((m) => m.classList.contains(kind) && m.firstElementChild?.textContent === text && m.querySelectorAll('button').length === 1);
     if (same) {
       this.host.append(same);
@@ -44,6 +49,7 @@ export class Messages {
     if (kind === 'info') for (const m of [...this.host.querySelectorAll(':scope > .info')]) if (m.querySelectorAll('button').length === 1) m.remove();
     const el = document.createElement('div');
     el.className = `message ${kind}`;
+    if (topic) el.dataset.topic = topic;
     el.setAttribute('role', kind === 'error' ? 'alert' : 'status');
     const span = document.createElement('span');
     span.textContent = text;

@@ -486,7 +486,7 @@ export class SetupWizard {
       reading();
       // (the failed imports before this one are over: their errors would push the new setup down)
       this.app.messages.dismiss(/^Could not import /);
-      this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.${notes}`);
+      this.app.messages.info(`Imported ${fileName} as "${name}". ${summary} Review it, then press Done.${notes}`, undefined, 'model-file');
       return name;
     } catch (e) {
       reading();
@@ -545,7 +545,7 @@ export class SetupWizard {
 
   private importFailed(fileName: string, e: unknown): void {
     const text = describe(e).replace(`${fileName}: `, '');
-    this.app.messages.error(`Could not import ${fileName}: ${text}. Your session is unchanged.`);
+    this.app.messages.error(`Could not import ${fileName}: ${text}. Your session is unchanged.`, undefined, 'model-file');
   }
 
   /** The main character's setup as XML (what Save writes). */
@@ -615,7 +615,7 @@ export class SetupWizard {
       // a .gltf with its .bin and textures, dropped together
       if (all.length > 1 && all.some((f) => /\.gltf$/i.test(f.name))) { void this.importFiles(all).catch(() => { /* reported */ }); return; }
       if (isAudioFile(file)) void this.app.timeline.loadAudioFile(file); // a sound to animate to
-      else if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXml(t, file.name)).catch((err) => this.app.messages.error(`Could not load ${file.name}: ${describe(err)}`));
+      else if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXml(t, file.name)).catch((err) => this.app.messages.error(`Could not load ${file.name}: ${describe(err)}`, undefined, 'setup-file'));
       else void this.importFile(file).catch(() => { /* reported */ });
     });
   }
@@ -903,7 +903,7 @@ export class SetupWizard {
     load.addEventListener('change', () => {
       const f = load.files?.[0];
       load.value = '';
-      if (f) void f.text().then((t) => { this.loadSetupXml(t, f.name); this.app.messages.info(`Loaded setup ${f.name}.`); }).catch((e) => this.app.messages.error(`Could not load ${f.name}: ${describe(e).replace(`${f.name}: `, '')}. Nothing was changed.`));
+      if (f) void f.text().then((t) => { this.loadSetupXml(t, f.name); this.app.messages.info(`Loaded setup ${f.name}.`, undefined, 'setup-file'); }).catch((e) => this.app.messages.error(`Could not load ${f.name}: ${describe(e).replace(`${f.name}: `, '')}. Nothing was changed.`, undefined, 'setup-file'));
     });
     const loadLabel = h('label', { class: 'button', for: 'wiz-load-input', tabindex: '0', role: 'button', id: 'wiz-load' }, 'Load XML…');
     loadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); load.click(); } });

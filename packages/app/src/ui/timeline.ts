@@ -522,7 +522,7 @@ export class Timeline {
       if (file.size > MAX_AUDIO_BYTES) throw new SketchExpressError(`${Math.round(file.size / 1048576)} MB is too large for a sound (at most ${MAX_AUDIO_BYTES / 1048576} MB)`);
       await this.loadAudio(await file.arrayBuffer(), file.name, file.type);
     } catch (e) {
-      this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}.${this.audio.loaded ? ` The sound ${this.audio.name} stays.` : ''}`);
+      this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}.${this.audio.loaded ? ` The sound ${this.audio.name} stays.` : ''}`, undefined, 'timeline-file');
     }
   }
 
@@ -532,7 +532,7 @@ export class Timeline {
     await this.audio.load(bytes, name, type);
     if (startSec) this.audio.setStart(startSec);
     this.refresh();
-    this.host.messages.info(`Loaded the sound ${name} (${formatTime(this.audio.durationSec)} s) under the keys: Play plays it, scrubbing lets you hear each frame.`);
+    this.host.messages.info(`Loaded the sound ${name} (${formatTime(this.audio.durationSec)} s) under the keys: Play plays it, scrubbing lets you hear each frame.`, undefined, 'timeline-file');
     try {
       await this.audio.save();
     } catch (e) {
@@ -624,13 +624,13 @@ export class Timeline {
         try { read = this.host.readCapture(text, file.name, this.anim.fps, choice); } finally { reading(); }
         const { animation, note: readOn } = read;
         const note = this.load(serializeAnimation(animation), file.name); // validated like a file
-        this.host.messages.info(`Loaded the face capture ${file.name}: ${this.anim.keys.length} keys at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`);
+        this.host.messages.info(`Loaded the face capture ${file.name}: ${this.anim.keys.length} keys at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`, undefined, 'timeline-file');
         return;
       }
       const note = this.load(text, file.name);
-      this.host.messages.info(`Loaded the animation from ${file.name}: ${this.anim.keys.length} keys${note ? `; ${note}` : ''}.`);
+      this.host.messages.info(`Loaded the animation from ${file.name}: ${this.anim.keys.length} keys${note ? `; ${note}` : ''}.`, undefined, 'timeline-file');
     } catch (e) {
-      this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}. Nothing was changed.`);
+      this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}. Nothing was changed.`, undefined, 'timeline-file');
     }
   }
 
@@ -794,13 +794,14 @@ export class Timeline {
       document.body.append(a);
       a.click();
       a.remove();
-      const morph = r.morphTargets.length ? `, ${r.morphTargets.length} blendshapes` : '';
+      const shapes = (n: number) => `${n} blendshape${n === 1 ? '' : 's'}`;
+      const morph = r.morphTargets.length ? `, ${shapes(r.morphTargets.length)}` : '';
       const mb = `${(r.bytes.byteLength / 1048576).toFixed(1)} MB`;
       if (r.still) {
         const set = { library: 'the poses of your library', starters: 'the starter poses', arkitShapes: 'the ARKit shapes' }[this.blendshapes as string] ?? '';
         this.host.messages.info(r.morphTargets.length
           ? set
-            ? `Exported ${this.host.characterName} at rest with ${set} as ${r.morphTargets.length} blendshapes: ${r.morphTargets.length > 12 ? `${r.morphTargets.slice(0, 8).join(', ')}, …` : r.morphTargets.join(', ')} (${mb}).`
+            ? `Exported ${this.host.characterName} at rest with ${set} as ${shapes(r.morphTargets.length)}: ${r.morphTargets.length > 12 ? `${r.morphTargets.slice(0, 8).join(', ')}, …` : r.morphTargets.join(', ')} (${mb}).`
             : `Exported ${this.host.characterName} at rest with the current pose as the blendshape "${r.morphTargets[0]}" (no keys yet; ${mb}).`
           : `Exported ${this.host.characterName} posed as now: no keys yet, so a still pose, ${r.channels.length} joints moved (${mb}); + Key (K) makes an animation.`);
       } else {
@@ -1223,8 +1224,10 @@ export class Timeline {
         }
       }
       for (let s = 0; s <= span + 1e-9; s += major) {
-        const t = div('tl-tick major');
-        t.style.left = `${this.xOf(s, width)}px`;
+        const x = this.xOf(s, width);
+        // a label near the right end reads leftward from its tick (it was cut: "2" for "2 s")
+        const t = div(x > width - 32 ? 'tl-tick major end' : 'tl-tick major');
+        t.style.left = `${x}px`;
         const label = document.createElement('span');
         label.textContent = rulerLabel(s);
         t.append(label);

@@ -1,5 +1,5 @@
 import { dirname, extname, join } from 'node:path';
-import { parseAnimation, parseFaceCapture, parsePose, parseSetup, parseStrokes, SketchExpressError } from '@sketch-express/core';
+import { MAX_ANIMATION_BYTES, parseAnimation, parseFaceCapture, parsePose, parseSetup, parseStrokes, readJsonInput, SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs } from '../args.ts';
 import { readInput, UsageError, type CliIO } from '../io.ts';
 import { loadModel } from '../load.ts';
@@ -79,12 +79,7 @@ async function check(io: CliIO, file: string): Promise<Record<string, unknown>> 
       ? { kind: 'setup of skin points (a head posed by blendshapes)', canvases: setup.canvases.length, skinPoints: joints }
       : { kind: 'setup', canvases: setup.canvases.length, joints };
   } else if (ext === '.json') {
-    let data: unknown;
-    try {
-      data = JSON.parse(bytes.toString('utf8'));
-    } catch (e) {
-      throw new SketchExpressError(`${file}: not valid JSON (${(e as Error).message})`, { file });
-    }
+    const { data } = readJsonInput(bytes.toString('utf8'), file, MAX_ANIMATION_BYTES, 'file');
     if (data && typeof data === 'object' && 'strokes' in data) {
       report = { kind: 'strokes', strokes: parseStrokes(data, file).length };
     } else if (data && typeof data === 'object' && 'keys' in data) {
