@@ -1,3 +1,4 @@
+import { extname } from 'node:path';
 import { parseArgs, type ParseArgsConfig } from 'node:util';
 import { UsageError } from './io.ts';
 
@@ -50,4 +51,21 @@ export function nonNegativeNumber(command: string, flag: string, value: string |
   const n = Number(value);
   if (value.trim() === '' || !Number.isFinite(n) || n < 0 || n > max) throw new UsageError(`${command}: --${flag} must be a number ≥ 0 and ≤ ${max}, got "${value}"`);
   return n;
+}
+
+const WRITES: Record<string, string> = { '.glb': 'a binary glTF', '.json': 'a JSON', '.csv': 'a CSV', '.xml': 'an XML' };
+
+/**
+ * An output flag's file, which must end in `ext` (case aside): `--out a.gltf` wrote binary glTF
+ * into a file every tool reads as JSON glTF. Devices (/dev/stdout, /dev/null) take any name.
+ * Undefined passes through.
+ */
+export function outputFile(command: string, flag: string, value: string | undefined, ext: keyof typeof WRITES | string): string | undefined {
+  if (value === undefined || value.startsWith('/dev/')) return value;
+  const got = extname(value).toLowerCase();
+  if (got !== ext) {
+    const fixed = `${got ? value.slice(0, -got.length) : value}${ext}`;
+    throw new UsageError(`${command}: --${flag} ${value}: this writes ${WRITES[ext] ?? ext} file, so its name must end in ${ext} (${fixed}?)`);
+  }
+  return value;
 }

@@ -1,5 +1,5 @@
 import { lstat, mkdir, readFile, readlink, realpath, rename, stat, unlink, writeFile } from 'node:fs/promises';
-import { dirname, basename, join, resolve } from 'node:path';
+import { dirname, basename, join, relative, resolve } from 'node:path';
 import { SketchExpressError } from '@sketch-express/core';
 
 /** Where the CLI reads and writes; tests pass their own to run commands in-process. */
@@ -23,11 +23,36 @@ export class UsageError extends Error {
   }
 }
 
+/**
+ * The regular files a run has read and written, by real path (links resolved): an output that is
+ * one of them is refused before anything is written (`--out-dir` over the models read, `--out`
+ * over `--model`, `--pose-out` over `--strokes`, two outputs on one path).
+ */
+const touched = new WeakMap<CliIO, { read: Map<string, string>; written: Map<string, string> }>();
+function touchedBy(io: CliIO) {
+  let t = touched.get(io);
+  if (!t) touched.set(io, (t = { read: new Map(), written: new Map() }));
+  return t;
+}
+
+/** The real path a file is (or, not there yet, will be) at; null when it is no regular file (a directory, /dev/stdout). */
+async function regularTarget(path: string): Promise<string | null> {
+  try {
+    const st = await stat(path);
+    return st.isFile() ? await realpath(path) : null;
+  } catch {
+    const target = await danglingTarget(path);
+    try { return join(await realpath(dirname(target)), basename(target)); } catch { return target; }
+  }
+}
+
 export async function readInput(io: CliIO, file: string, maxBytes = 200 * 1024 * 1024): Promise<Buffer> {
   const path = resolve(io.cwd, file);
   try {
     const buf = await readFile(path);
     if (buf.byteLength > maxBytes) throw new SketchExpressError(`${file}: ${buf.byteLength} bytes is over the ${maxBytes}-byte limit`, { file });
+    const real = await regularTarget(path);
+    if (real) touchedBy(io).read.set(real, file);
     return buf;
   } catch (e) {
     if (e instanceof SketchExpressError) throw e;
@@ -56,6 +81,18 @@ export async function writeAtomic(io: CliIO, file: string, data: Uint8Array | st
  * cannot be written (a directory, no permission) leaves none of the others behind.
  */
 export async function writeAllAtomic(io: CliIO, outputs: readonly (readonly [string, Uint8Array | string])[]): Promise<void> {
+  const { read, written } = touchedBy(io);
+  const targets = new Map<string, string>();
+  for (const [file] of outputs) {
+    if (file === '-') throw new UsageError('an output named "-" would be a file called "-"; to write to standard output, name /dev/stdout');
+    const real = await regularTarget(resolve(io.cwd, file));
+    if (!real) continue;
+    const input = read.get(real);
+    if (input !== undefined) throw new UsageError(`${file} is ${input === file ? 'also' : `the same file as ${input},`} an input of this run: writing it would destroy that input; choose another output path`);
+    const other = targets.get(real) ?? written.get(real);
+    if (other !== undefined) throw new UsageError(`${file} and ${other} are the same file: each output needs its own path`);
+    targets.set(real, file);
+  }
   const staged: Staged[] = [];
   try {
     for (const [file, data] of outputs) staged.push(await stage(io, file, data));
@@ -63,6 +100,7 @@ export async function writeAllAtomic(io: CliIO, outputs: readonly (readonly [str
       if (s.tmp) await rename(s.tmp, s.path);
       else await writeFile(s.path, s.data);
     }
+    for (const [real, file] of targets) written.set(real, file);
   } catch (e) {
     for (const s of staged) if (s.tmp) await unlink(s.tmp).catch(() => {});
     if (e instanceof SketchExpressError) throw e;
@@ -91,7 +129,9 @@ async function stage(io: CliIO, file: string, data: Uint8Array | string): Promis
   path = st ? await realpath(path) : await danglingTarget(path);
   const tmp = join(dirname(path), `.${basename(path)}.${process.pid}.${Date.now()}.tmp`);
   try {
-    await mkdir(dirname(path), { recursive: true });
+    const created = await mkdir(dirname(path), { recursive: true });
+    // (one missing folder is what --out-dir names; more is worth a word: a typo in the path?)
+    if (created && created !== dirname(path)) io.stderr(`note: created the folders from ${relative(io.cwd, created) || created} down for ${file}\n`);
     await writeFile(tmp, data);
   } catch (e) {
     await unlink(tmp).catch(() => {});

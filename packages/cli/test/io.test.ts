@@ -1,8 +1,10 @@
 import { describe, expect, it } from 'vitest';
 import { existsSync, lstatSync, mkdirSync, readFileSync, readdirSync, statSync, symlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { writeAllAtomic, writeAtomic } from '../src/io.ts';
-import { tempDir } from './run-cli.ts';
+import { createHash } from 'node:crypto';
+import { readInput, writeAllAtomic, writeAtomic } from '../src/io.ts';
+import { REPO_ROOT } from '../src/repo-root.ts';
+import { runCli, tempDir } from './run-cli.ts';
 
 const io = (cwd: string) => ({ stdout: () => {}, stderr: () => {}, cwd });
 
@@ -45,5 +47,58 @@ describe('writeAtomic', () => {
     expect(readdirSync(dir)).toEqual(['adir']);
     await writeAllAtomic(io(dir), [['posed.glb', 'glb'], ['pose.json', 'pose']]);
     expect(readdirSync(dir).sort()).toEqual(['adir', 'pose.json', 'posed.glb']);
+  });
+});
+
+describe('an output is never an input of the same run', () => {
+  const md5 = (f: string) => createHash('md5').update(readFileSync(f)).digest('hex');
+  const ava = join(REPO_ROOT, 'assets/characters/ava.glb');
+  const setup = join(REPO_ROOT, 'assets/setups/makehuman-face.xml');
+  const smile = join(REPO_ROOT, 'assets/poses/smile.json');
+
+  it('--out-dir over the models read, --out over --model, --pose-out over --strokes: refused (exit 2), the input untouched, nothing written', async () => {
+    const dir = tempDir();
+    mkdirSync(join(dir, 'cast'));
+    writeFileSync(join(dir, 'cast/ava.glb'), readFileSync(ava));
+    const before = md5(join(dir, 'cast/ava.glb'));
+    const r = await runCli(['retarget', '--pose', smile, '--setup', setup, '--out-dir', 'cast', 'cast/ava.glb'], dir);
+    expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(/cast\/ava\.glb is also an input of this run: writing it would destroy that input; choose another output path/);
+    expect(md5(join(dir, 'cast/ava.glb'))).toBe(before);
+    const solve = await runCli(['solve', '--model', 'cast/ava.glb', '--setup', setup, '--pose', smile, '--out', './cast/../cast/ava.glb'], dir);
+    expect(solve.code).toBe(2);
+    expect(solve.stderr).toMatch(/\.\/cast\/\.\.\/cast\/ava\.glb is the same file as cast\/ava\.glb, an input of this run/);
+    expect(md5(join(dir, 'cast/ava.glb'))).toBe(before);
+    writeFileSync(join(dir, 's.json'), JSON.stringify({ strokes: [{ canvas: 'upperLip', points: [[10, 150], [200, 60], [390, 150]] }] }));
+    const strokes = readFileSync(join(dir, 's.json'), 'utf8');
+    const pose = await runCli(['solve', '--model', ava, '--setup', setup, '--strokes', 's.json', '--out', 'posed.glb', '--pose-out', 's.json'], dir);
+    expect(pose.code).toBe(2);
+    expect(readFileSync(join(dir, 's.json'), 'utf8')).toBe(strokes);
+    expect(existsSync(join(dir, 'posed.glb')), 'of two outputs, none is written').toBe(false);
+  });
+
+  it('two outputs on one path, a link to an input, and "-" are refused; a deep missing folder is made with a note', async () => {
+    const dir = tempDir();
+    await expect(writeAllAtomic(io(dir), [['x.json', 'a'], ['./x.json', 'b']])).rejects.toThrow(/\.\/x\.json and x\.json are the same file: each output needs its own path/);
+    expect(existsSync(join(dir, 'x.json'))).toBe(false);
+    // an output named for another format than it holds (a .gltf that would hold binary glTF)
+    const gltf = await runCli(['solve', '--model', ava, '--setup', setup, '--pose', smile, '--out', 'x.gltf', '--pose-out', 'x.glb'], dir);
+    expect(gltf.code).toBe(2);
+    expect(gltf.stderr).toMatch(/solve: --out x\.gltf: this writes a binary glTF file, so its name must end in \.glb \(x\.glb\?\)/);
+    const pose = await runCli(['solve', '--model', ava, '--setup', setup, '--pose', smile, '--pose-out', 'x.glb'], dir);
+    expect(pose.stderr).toMatch(/--pose-out x\.glb: this writes a JSON file, so its name must end in \.json \(x\.json\?\)/);
+    expect(readdirSync(dir)).toEqual([]);
+    writeFileSync(join(dir, 'take.json'), 'keep me');
+    symlinkSync('take.json', join(dir, 'link.json'));
+    const quiet = io(dir);
+    await readInput(quiet, 'take.json');
+    await expect(writeAtomic(quiet, 'link.json', 'over')).rejects.toThrow(/link\.json is the same file as take\.json, an input of this run/);
+    expect(readFileSync(join(dir, 'take.json'), 'utf8')).toBe('keep me');
+    await expect(writeAtomic(quiet, '-', 'x')).rejects.toThrow(/to write to standard output, name \/dev\/stdout/);
+    const notes: string[] = [];
+    await writeAtomic({ ...io(dir), stderr: (t) => notes.push(t) }, 'a/b/c.json', '{}');
+    expect(notes).toEqual(['note: created the folders from a down for a/b/c.json\n']);
+    await writeAtomic({ ...io(dir), stderr: (t) => notes.push(t) }, 'd/e.json', '{}');
+    expect(notes, 'one missing folder (what --out-dir names) is made without a word').toHaveLength(1);
   });
 });

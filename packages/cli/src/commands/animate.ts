@@ -10,7 +10,7 @@ import {
   type SolverOptions,
   type ZMode,
 } from '@sketch-express/core';
-import { oneOf, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
+import { oneOf, outputFile, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
@@ -78,6 +78,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
     },
     true,
   );
+  outputFile('animate', 'out', values.out, '.glb');
   const setupFile = requireOption('animate', values.setup, 'setup');
   const animationFile = requireOption('animate', values.animation, 'animation');
   if (!values.out === !values['out-dir']) throw new UsageError('animate: give exactly one of --out (one model) or --out-dir (many models)');

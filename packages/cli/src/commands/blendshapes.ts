@@ -1,6 +1,6 @@
 import { basename } from 'node:path';
 import { animationToCapture, MAX_ANIMATION_FPS, parseAnimation, serializeFaceCapture, shapePeaks, SketchExpressError } from '@sketch-express/core';
-import { parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
+import { outputFile, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 import { transferHint } from './solve.ts';
@@ -28,6 +28,7 @@ export async function blendshapesCommand(argv: string[], io: CliIO): Promise<num
   if (positionals.length) throw new UsageError(`blendshapes: unexpected ${positionals.map((p) => `"${p}"`).join(' ')}; give the animation with --animation`);
   const animationFile = requireOption('blendshapes', values.animation, 'animation');
   const out = requireOption('blendshapes', values.out, 'out');
+  outputFile('blendshapes', 'out', out, '.csv');
   checkCaptureCharacterFlags('blendshapes', values);
   const fps = positiveNumber('blendshapes', 'fps', values.fps, MAX_ANIMATION_FPS);
   const animation = parseAnimation(await readText(io, animationFile), animationFile);

@@ -21,7 +21,7 @@ import {
   type Keyframe,
   type Pose,
 } from '@sketch-express/core';
-import { nonNegativeNumber, parseCommandArgs, positiveNumber } from '../args.ts';
+import { nonNegativeNumber, outputFile, parseCommandArgs, positiveNumber } from '../args.ts';
 import { readInput, readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags } from '../capture-character.ts';
 import { defaultCharacter } from './characters.ts';
@@ -78,6 +78,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   );
   if (positionals.length !== 1) throw new UsageError(`lipsync: give one sound file (WAV, MP3, Ogg, FLAC, …), got ${positionals.length}`);
   if (!values.out) throw new UsageError('lipsync: missing --out (the animation JSON to write)');
+  outputFile('lipsync', 'out', values.out, '.json');
   checkCaptureCharacterFlags('lipsync', values);
   const fpsFlag = positiveNumber('lipsync', 'fps', values.fps, MAX_ANIMATION_FPS);
   const tolerance = values.tolerance === '0' ? 0 : positiveNumber('lipsync', 'tolerance', values.tolerance, 0.5) ?? LIP_SYNC.tolerance;

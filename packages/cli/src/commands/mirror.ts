@@ -1,5 +1,5 @@
 import { mirrorPose, parseAnimation, serializeAnimation, serializePose, SketchExpressError, type Pose } from '@sketch-express/core';
-import { parseCommandArgs, requireOption } from '../args.ts';
+import { outputFile, parseCommandArgs, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadPose, loadSetup } from '../load.ts';
 
@@ -22,6 +22,7 @@ export async function mirrorCommand(argv: string[], io: CliIO): Promise<number> 
   if (!values.pose === !values.animation) throw new UsageError('mirror: give exactly one of --pose and --animation');
   const setupFile = requireOption('mirror', values.setup, 'setup');
   const out = requireOption('mirror', values.out, 'out');
+  outputFile('mirror', 'out', out, '.json');
   const setup = await loadSetup(io, setupFile);
   const file = (values.pose ?? values.animation)!;
   const flip = (pose: Pose, what: string) => {

@@ -8,7 +8,7 @@ import {
   SketchExpressError,
   type Interpolation,
 } from '@sketch-express/core';
-import { nonNegativeNumber, oneOf, parseCommandArgs, positiveNumber } from '../args.ts';
+import { nonNegativeNumber, oneOf, outputFile, parseCommandArgs, positiveNumber } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 
@@ -59,6 +59,7 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   );
   if (positionals.length !== 1) throw new UsageError(`mocap: give one capture file (CSV), got ${positionals.length}`);
   if (!values.out) throw new UsageError('mocap: missing --out (the animation JSON to write)');
+  outputFile('mocap', 'out', values.out, '.json');
   checkCaptureCharacterFlags('mocap', values);
   const fps = positiveNumber('mocap', 'fps', values.fps, MAX_ANIMATION_FPS) ?? 30;
   const captureFps = positiveNumber('mocap', 'capture-fps', values['capture-fps'], MAX_ANIMATION_FPS);

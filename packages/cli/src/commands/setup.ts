@@ -2,7 +2,7 @@ import { basename } from 'node:path';
 import { serializeSetup, SketchExpressError, suggestBlendshapeSetup, suggestSetup, type Setup } from '@sketch-express/core';
 import { createBvhSurface } from '@sketch-express/three';
 import { findBlendshapeMesh, findSkinMesh, readBlendshapeHead, type Model } from '@sketch-express/three/gltf';
-import { oneOf, parseCommandArgs } from '../args.ts';
+import { oneOf, outputFile, parseCommandArgs } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { defaultCharacter } from './characters.ts';
@@ -14,6 +14,7 @@ export async function setupCommand(argv: string[], io: CliIO): Promise<number> {
   const [sub, ...rest] = argv;
   if (sub !== 'suggest') throw new UsageError(`setup: unknown subcommand ${sub ? `"${sub}"` : '(none)'}; expected "suggest"`);
   const { values, positionals } = parseCommandArgs('setup suggest', rest, { out: { type: 'string' }, json: { type: 'boolean' }, by: { type: 'string' } }, true);
+  outputFile('setup suggest', 'out', values.out, '.xml');
   if (positionals.length !== 1) throw new UsageError('setup suggest: give exactly one MODEL.glb');
   const by = oneOf('setup suggest', 'by', values.by, ['joints', 'blendshapes'] as const);
   const file = positionals[0];

@@ -1,7 +1,7 @@
 import { basename, join } from 'node:path';
 import { ARKIT_SHAPES, arkitShapePoses, shapeKey, SketchExpressError, solveShape, Z_MODES, type Pose, type Setup, type SolverOptions, type ZMode } from '@sketch-express/core';
 import { addKeyMorphTargets, createModelSolver } from '@sketch-express/three/gltf';
-import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
+import { oneOf, outputFile, parseCommandArgs, requireOption } from '../args.ts';
 import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
@@ -51,6 +51,7 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
     limits: { type: 'string' },
     json: { type: 'boolean' },
   }, true);
+  outputFile('shapes', 'out', values.out, '.glb');
   const setupFile = requireOption('shapes', values.setup, 'setup');
   if (!values.out === !values['out-dir']) throw new UsageError('shapes: give exactly one of --out (one model) or --out-dir (many models)');
   // One model: --model, the poses as positionals. Many: the models as positionals, the poses with --pose.

@@ -1,6 +1,6 @@
 import { basename, extname } from 'node:path';
 import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
-import { oneOf, parseCommandArgs, requireOption } from '../args.ts';
+import { oneOf, outputFile, parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAllAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
 import { applyPose, createModelSolver, fitBlendshapes, showGaze, type FittedBlendshapes } from '@sketch-express/three/gltf';
@@ -26,6 +26,8 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
     transfer: { type: 'boolean' },
     gaze: { type: 'string' },
   });
+  outputFile('solve', 'out', values.out, '.glb');
+  outputFile('solve', 'pose-out', values['pose-out'], '.json');
   const modelFile = requireOption('solve', values.model, 'model');
   const gazeFlag = gazeOption('solve', values.gaze);
   const setupFile = requireOption('solve', values.setup, 'setup');
