@@ -263,7 +263,16 @@ describe('captureToAnimation', () => {
 
   it('too long for an animation at that rate: the message says to lower the fps', () => {
     const long = parseFaceCapture('time,MouthSmileLeft\n0,0\n400,1\n');
-    expect(() => captureToAnimation(long, rig, solver, { fps: 30 })).toThrow(/lasts 400\.0 s: 12001 keys at 30 fps, more than the 10000.*lower fps/);
+    expect(() => captureToAnimation(long, rig, solver, { fps: 30 })).toThrow(/lasts 400\.0 s: 12001 keys at 30 fps, more than the 10000.*lower fps \(24 or less\)/);
+    expect(captureToAnimation(long, rig, solver, { fps: 24 }).animation.keys).toHaveLength(9601);
+  });
+
+  it('longer than an animation may last: refused before any key is made (1e7 s was 3e8 keys and a crash); a sparse capture\'s rate is not rounded to 0', () => {
+    for (const end of ['4000', '1e7', '1e308']) {
+      const capture = parseFaceCapture(`time,MouthSmileLeft\n0,0\n${end},1\n`);
+      expect(() => captureToAnimation(capture, rig, solver, { fps: 1 })).toThrow(/an animation lasts at most 3600 s: cut the capture/);
+    }
+    expect(parseFaceCapture('time,MouthSmileLeft\n0,0\n4000,1\n').fps).toBe(0.00025);
   });
 });
 

@@ -1,4 +1,4 @@
-import { ANIMATION_FORMAT, MAX_ANIMATION_KEYS, type Animation } from '../animation/animation.ts';
+import { ANIMATION_FORMAT, MAX_ANIMATION_KEYS, MAX_ANIMATION_SECONDS, type Animation } from '../animation/animation.ts';
 import type { Interpolation, Keyframe } from '../animation/keyframe.ts';
 import { reduceKeys } from '../animation/reduce-keys.ts';
 import { SketchExpressError } from '../errors.ts';
@@ -116,12 +116,18 @@ export function captureToAnimation(
   const weights = options.smooth ? smoothWeights(capture, options.smooth) : capture.weights;
   const frames = capture.times.length;
   const duration = capture.times[frames - 1];
-  const times: number[] = [];
-  for (let i = 0; i <= Math.floor(duration * fps + 1e-9); i++) times.push(i / fps);
-  if (duration - times[times.length - 1] > 1e-4) times.push(duration);
-  if (times.length > MAX_ANIMATION_KEYS) {
-    throw new SketchExpressError(`the capture lasts ${duration.toFixed(1)} s: ${times.length} keys at ${fps} fps, more than the ${MAX_ANIMATION_KEYS} an animation may have; use a lower fps`);
+  // (counted before any key is made: a capture of 1e7 s at 30 fps is no array to build)
+  if (duration > MAX_ANIMATION_SECONDS) {
+    throw new SketchExpressError(`the capture lasts ${duration.toFixed(1)} s; an animation lasts at most ${MAX_ANIMATION_SECONDS} s: cut the capture`);
   }
+  const last = Math.floor(duration * fps + 1e-9);
+  const count = last + 1 + (duration - last / fps > 1e-4 ? 1 : 0);
+  if (count > MAX_ANIMATION_KEYS) {
+    throw new SketchExpressError(`the capture lasts ${duration.toFixed(1)} s: ${count} keys at ${fps} fps, more than the ${MAX_ANIMATION_KEYS} an animation may have; use a lower fps (${Math.floor((MAX_ANIMATION_KEYS - 1) / duration)} or less)`);
+  }
+  const times: number[] = [];
+  for (let i = 0; i <= last; i++) times.push(i / fps);
+  if (count > last + 1) times.push(duration);
 
   // Window-space X, Y of every joint at every key, and which joints move at all.
   const S = capture.shapes.length;

@@ -125,7 +125,7 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
     }
   }
   if (timeKind === 'seconds' && !fps) {
-    fps = rows.length > 1 ? Math.round(((rows.length - 1) / times[rows.length - 1]) * 1000) / 1000 : 30;
+    fps = rows.length > 1 ? Number(((rows.length - 1) / times[rows.length - 1]).toPrecision(4)) : 30;
   }
 
   const weights = new Float32Array(rows.length * shapes.length);
