@@ -28,6 +28,7 @@ beforeAll(() => {
   writeFileSync(join(dir, 'smile.json'), JSON.stringify(SMILE));
   writeFileSync(join(dir, 'none.json'), JSON.stringify({ version: 1, canvases: {} }));
   writeFileSync(join(dir, 'dot.json'), JSON.stringify({ strokes: [{ canvas: 'upperLip', points: [[10, 10]] }] }));
+  writeFileSync(join(dir, 'tap.json'), JSON.stringify({ strokes: [{ canvas: 'upperLip', points: [[10, 10], [10, 10], [10, 10]] }] }));
   writeFileSync(join(dir, 'elsewhere.json'), JSON.stringify({ strokes: [{ canvas: 'nose', points: [[10, 10], [20, 20]] }] }));
   writeFileSync(join(dir, 'bad-joint.xml'), SETUP.replace('oris05', 'oris99'));
   writeFileSync(join(dir, 'broken.xml'), SETUP.slice(0, 120));
@@ -102,6 +103,7 @@ describe.skipIf(!HAVE_FIXTURES)('solve on the MakeHuman rig', () => {
   const inputErrors: [string, string[], RegExp][] = [
     ['a missing file', ['--strokes', 'nope.json'], /^error: nope\.json: cannot read \(no such file\)\n$/],
     ['a one-point stroke', ['--strokes', 'dot.json'], /^error: dot\.json: strokes\[0\] on canvas "upperLip" has 1 point\(s\); a stroke needs at least 2\n$/],
+    ['a stroke of no length (a tap)', ['--strokes', 'tap.json'], /^error: tap\.json: strokes\[0\] on canvas "upperLip" has no length: all its points are at \[10, 10\]\n$/],
     ['a stroke on an unknown canvas', ['--strokes', 'elsewhere.json'], /^error: elsewhere\.json: stroke on unknown canvas "nose"; setup\.xml has "upperLip", "lowerLip"\n$/],
     ['an unknown joint', ['--strokes', 'smile.json', '--setup', 'bad-joint.xml'], /^error: bad-joint\.xml: line 3: canvas "upperLip" lists unknown joint "oris99"\n$/],
     ['malformed XML', ['--strokes', 'smile.json', '--setup', 'broken.xml'], /^error: broken\.xml: line \d+: malformed XML/],

@@ -36,6 +36,8 @@ export function parseStrokes(input: string | unknown, fileName?: string): Canvas
       flat[2 * k + 1] = (p as number[])[1];
     });
     if (flat.length < 4) fail(`${at} on canvas "${canvas}" has ${flat.length / 2} point(s); a stroke needs at least 2`);
+    // (a tap: its edit points would all be one point, and the canvas's joints would bunch there)
+    if (flat.every((v, i) => v === flat[i % 2])) fail(`${at} on canvas "${canvas}" has no length: all its points are at [${flat[0]}, ${flat[1]}]`);
     out.push({ canvas: canvas as string, points: flat });
   });
   return out;
