@@ -163,6 +163,16 @@ describe.skipIf(!HAVE_MH)('animate on the MakeHuman rig', () => {
     expect(report.channels).toBe(7);
   });
 
+  it('a still animation (keys at rest) reports the one flat channel it writes, as the file holds it', async () => {
+    writeFileSync(join(dir, 'still.json'), JSON.stringify({ version: 1, fps: 30, keys: [{ time: 0, pose: pose('rest', {}) }, { time: 1, pose: pose('rest', {}) }] }));
+    const r = await runCli(['animate', '--model', MH, '--setup', 'setup.xml', '--animation', 'still.json', '--out', 'still.glb', '--json'], dir);
+    expect(r.code).toBe(0);
+    const doc = await new NodeIO().readBinary(new Uint8Array(readFileSync(join(dir, 'still.glb'))));
+    const inFile = doc.getRoot().listAnimations().find((a) => a.getName() === 'still')!.listChannels().length;
+    expect(inFile).toBe(1);
+    expect(JSON.parse(r.stdout).channels).toBe(inFile);
+  });
+
   it('passes the Khronos glTF validator with 0 errors and 0 warnings', async () => {
     const v = await validateBytes(talk, { maxIssues: 50 });
     console.log(`validator on talk.glb: ${v.issues.numErrors} errors, ${v.issues.numWarnings} warnings, ${v.issues.numInfos} infos, ${v.issues.numHints} hints`);

@@ -170,7 +170,8 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     fps: samples.fps,
     samples: clip.samples,
     durationSec: clip.durationSec,
-    channels: 'nodes' in clip ? clip.nodes.length : clip.channels.length,
+    // (a still animation is one flat channel in the file: glTF needs one)
+    channels: 'nodes' in clip ? clip.nodes.length : Math.max(1, clip.channels.length),
     channelKind: 'nodes' in clip ? 'weights' : 'translation',
     gazeChannels: gazeNodes.length,
     morphTargets,
@@ -180,7 +181,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
 
 function summary(r: AnimateResult): string {
   let s = `${r.model} → ${r.out}: clip "${r.clip}", ${r.durationSec.toFixed(3)} s, ${r.samples} samples at ${r.fps} fps, ` +
-    (r.channelKind === 'weights' ? `${r.channels} morph weight channel${r.channels === 1 ? '' : 's'}` : `${r.channels} joint translation channels`) +
+    (r.channelKind === 'weights' ? `${r.channels} morph weight channel${r.channels === 1 ? '' : 's'}` : `${r.channels} joint translation channel${r.channels === 1 ? '' : 's'}`) +
     (r.gazeChannels ? ` and ${r.gazeChannels} gaze channel${r.gazeChannels === 1 ? '' : 's'}` : '');
   if (r.morphTargets.length) s += `, ${r.morphTargets.length} morph targets (${r.morphTargets.map((n) => `"${n}"`).join(', ')})`;
   return s + '\n';
