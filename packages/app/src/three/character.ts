@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createBvhSurface, gltfMeshGroups, gltfName, meshName, meshNodeName, meshPartName, tagGltfMeshes, type SurfaceMesh } from '@sketch-express/three';
-import { createBlendshapeDriver, createSolver, GAZE_SHAPES, gazeEyeRotation, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
+import { createBlendshapeDriver, createHit, createRay, createSolver, GAZE_SHAPES, RAY_FAR, gazeEyeRotation, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
 /** One entry of assets/characters/index.json. */
@@ -215,6 +215,31 @@ function surfaceMesh(g: THREE.BufferGeometry): SurfaceMesh {
   };
 }
 
+/**
+ * The head's width (x) and depth (z) at `center`'s height: rays across the skin's box along X
+ * and along Z through `center`, from outside; where one finds no skin, the skin box's side.
+ */
+function headSize(skin: Surface, skinBox: THREE.Box3, center: THREE.Vector3): { x: number; z: number } {
+  const size = skinBox.getSize(new THREE.Vector3());
+  const across = (axis: 0 | 2): number => {
+    const lo = skinBox.min.getComponent(axis) - 1e-3;
+    const span = size.getComponent(axis) + 2e-3;
+    const hits: number[] = [];
+    for (const dir of [1, -1]) {
+      const ray = createRay();
+      ray[0] = center.x; ray[1] = center.y; ray[2] = center.z;
+      ray[axis] = dir > 0 ? lo : lo + span;
+      ray[3 + axis] = dir;
+      ray[RAY_FAR] = span;
+      const hit = createHit();
+      if (!skin.raycast(ray, hit)) return size.getComponent(axis);
+      hits.push(hit.point[axis]);
+    }
+    return Math.max(0, hits[1] - hits[0]);
+  };
+  return { x: across(0), z: across(2) };
+}
+
 function depth(o: THREE.Object3D): number {
   let d = 0;
   for (let p = o.parent; p; p = p.parent) d++;
@@ -404,10 +429,11 @@ export function buildCharacter(entry: CharacterEntry, root: THREE.Object3D, setu
     faceBox.expandByPoint(v.fromArray(restJoints[n]));
   });
   // A setup of one joint (or a tight cluster) spans almost nothing: framed on it, the camera
-  // would sit millimetres away. The box is at least half the skin's narrower side across (a
-  // head's width on a head, its shoulders' depth on a body).
-  const skinSize = skinBox.getSize(new THREE.Vector3());
-  const least = 0.5 * Math.min(skinSize.x, skinSize.z);
+  // would sit millimetres away. The box is at least half the head's narrower side across: the
+  // skin's at the face's height (on a whole body, the skin's own box is the arms' span and the
+  // shoulders' depth, and an imported rig's face showed 100 px wide).
+  const headBox = headSize(skin, skinBox, faceBox.getCenter(new THREE.Vector3()));
+  const least = 0.5 * Math.min(headBox.x, headBox.z);
   const faceSize = faceBox.getSize(new THREE.Vector3());
   if (Math.max(faceSize.x, faceSize.y) < least) {
     const c = faceBox.getCenter(new THREE.Vector3());
