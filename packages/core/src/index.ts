@@ -22,7 +22,7 @@ export { readJsonInput } from './json-input.ts';
 export { resolveCollision, isStrokeAllowedAfterCollision, type CollisionOptions } from './collision/resolve-collision.ts';
 
 export { CANVAS_DEFAULTS, Z_MODES, getCanvas, type Canvas, type JointLimit, type Setup, type ZMode } from './setup/setup.ts';
-export { applyJointLimit, limitOffset, limitScale, scaleJointLimit } from './limit/apply-joint-limit.ts';
+export { applyJointLimit, LIMIT_GROWTH, limitOffset, limitScale, scaleJointLimit } from './limit/apply-joint-limit.ts';
 export { keepJointSpacing } from './limit/keep-joint-spacing.ts';
 export { startsInside } from './collision/starts-inside.ts';
 export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/parse-setup.ts';

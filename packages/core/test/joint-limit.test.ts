@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { createBruteForceSurface, createSolver, keepJointSpacing, limitOffset, mirrorCanvas, parseSetup, scaleJointLimit, serializeSetup, SketchExpressError } from '../src/index.ts';
+import { createBruteForceSurface, createSolver, keepJointSpacing, LIMIT_GROWTH, limitOffset, limitScale, mirrorCanvas, parseSetup, scaleJointLimit, serializeSetup, SketchExpressError } from '../src/index.ts';
 import { sphereMesh } from './sphere-mesh.ts';
 
 const R = 0.1;
@@ -266,6 +266,20 @@ describe('limits follow the window', () => {
     expect(y2).toBeGreaterThan(0.008);
     expect(y2).toBeLessThan(0.016);
     expect(scaleJointLimit({ x: [-0.004, 0.006], y: null, soft: 0.25, spacing: 0.1 }, 0.5, 2)).toEqual({ x: [-0.002, 0.003], y: null, soft: 0.25, spacing: 0.1 });
+  });
+
+  it(`the limit grows with d up to LIMIT_GROWTH (${LIMIT_GROWTH}×) the setup's bounds, no further: a d 10× the setup's holds the joint within ${LIMIT_GROWTH}× the bound`, () => {
+    expect(limitScale(0.03, 0.036)).toBeCloseTo(1.2, 12);
+    expect(limitScale(0.03, 0.3)).toBe(LIMIT_GROWTH);
+    expect(limitScale(0, 0.3)).toBe(1);
+    const solver = createSolver({ setup: parseSetup(XML), restJoints: REST, skin });
+    solver.setCanvasOptions('browR', { dx: 0.3, dy: 0.3 });
+    solver.setEditPoints('browR', [200, 0, 200, 0]);
+    solver.solve();
+    const i = solver.jointIndex('b.R.1');
+    expect(solver.positions[3 * i] - solver.restPositions[3 * i]).toBeLessThanOrEqual(LIMIT_GROWTH * 0.006 + 1e-12);
+    expect(solver.positions[3 * i + 1] - solver.restPositions[3 * i + 1]).toBeLessThanOrEqual(LIMIT_GROWTH * 0.008 + 1e-12);
+    expect(solver.positions[3 * i + 1] - solver.restPositions[3 * i + 1]).toBeGreaterThan(0.0085); // past 1×: it did grow
   });
 });
 

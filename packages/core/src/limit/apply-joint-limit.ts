@@ -45,12 +45,18 @@ export function applyJointLimit(xy: Float64Array, at: number, restX: number, res
   return changed;
 }
 
+/** The most a canvas's limit grows with its d: LIMIT_GROWTH times the setup's bounds. */
+export const LIMIT_GROWTH = 1.5;
+
 /**
  * How much a canvas's limit grows along one axis: its d now over the setup's d (1 when the
- * setup's d is 0). The solver scales the bounds by it; the app draws them the same way.
+ * setup's d is 0), at most LIMIT_GROWTH — past that a wider window no longer widens the limit
+ * (the app's d at 40 mm times 3 on the upper lip took the mouth corners 100 mm up to the eyes,
+ * tearing the skin, with Limits on). The solver scales the bounds by it; the app draws them the
+ * same way.
  */
 export function limitScale(setupD: number, d: number): number {
-  return setupD > 0 ? d / setupD : 1;
+  return setupD > 0 ? Math.min(LIMIT_GROWTH, d / setupD) : 1;
 }
 
 /** The same limit for a head (sx, sy) times the size: bounds scaled, soft and spacing kept. */
