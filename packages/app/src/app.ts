@@ -88,6 +88,8 @@ interface Session {
 
 const SESSION_KEY = 'session';
 const SAVE_DELAY_MS = 300;
+/** Arrow-key nudges of a slider closer together than this are one undo step (App.nudgeable). */
+const NUDGE_MS = 700;
 
 interface Tile {
   character: Character;
@@ -141,6 +143,8 @@ export class App {
   private savedText = '';
   /** Another tab has saved the session since this one read it: this tab no longer writes it. */
   private stale = false;
+  /** Keyboard nudges of a slider not yet committed as their undo step (App.nudgeable). */
+  private nudgeTimer: number | undefined;
   /** The session started from the copy the last page left (takeUnloadBackup): saved at once. */
   private unsavedAtStart = false;
   /** Where this tab's work is kept once stale (conflict-<time>), after its first change. */
@@ -748,6 +752,7 @@ export class App {
 
   private commitLive(what: string): void {
     if (this.live.size === 0) return;
+    this.endNudge();
     const before = cloneDoc(this.doc);
     for (const [id, n] of this.live) {
       const s = this.doc.canvases[id];
@@ -783,8 +788,39 @@ export class App {
     return { doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: this.poseDrawn, playheadSec };
   }
 
+  /**
+   * A slider's input and change events as edits: a drag is one undo step (live until released),
+   * and so are arrow-key nudges in a row (twenty presses were twenty steps): they stay live until
+   * the keys rest NUDGE_MS, the slider loses the focus, or another edit or an undo comes.
+   */
+  private nudgeable(input: HTMLInputElement, set: (live: boolean) => void): void {
+    let keyAt = -Infinity;
+    input.addEventListener('keydown', () => { keyAt = performance.now(); });
+    input.addEventListener('input', () => set(true));
+    input.addEventListener('change', () => {
+      if (performance.now() - keyAt > 250) { set(false); return; }
+      set(true);
+      clearTimeout(this.nudgeTimer);
+      this.nudgeTimer = window.setTimeout(() => this.endNudge(), NUDGE_MS);
+    });
+    input.addEventListener('blur', () => this.endNudge());
+  }
+
+  /** Commits keyboard nudges still live (nudgeable) as their one undo step. */
+  private endNudge(): void {
+    if (this.nudgeTimer === undefined) return;
+    clearTimeout(this.nudgeTimer);
+    this.nudgeTimer = undefined;
+    if (!this.pending) return;
+    const before = this.pending;
+    this.pending = null;
+    this.commit(before, 'edit');
+    this.syncAll();
+  }
+
   /** Changes the doc; `live` edits (slider drags) share one undo step until a final call. */
   private edit(fn: (doc: Doc) => void, live = false): void {
+    if (!live) this.endNudge();
     this.pending ??= cloneDoc(this.doc);
     fn(this.doc);
     if (!live) {
@@ -799,12 +835,14 @@ export class App {
   undo(): void {
     // Mid-stroke, the stroke is not a step yet: undoing the one before it would lose that for good once the stroke ends.
     if (this.drawing.drawing || this.timeline.busyExporting()) return;
+    this.endNudge();
     const prev = this.history.undo((target) => this.historyState(target));
     if (prev) this.restore(prev);
   }
 
   redo(): void {
     if (this.drawing.drawing || this.timeline.busyExporting()) return;
+    this.endNudge();
     const next = this.history.redo((target) => this.historyState(target));
     if (next) this.restore(next);
   }
@@ -1452,13 +1490,11 @@ export class App {
     for (const axis of ['dx', 'dy'] as const) {
       const input = $(axis) as HTMLInputElement;
       const set = (live: boolean) => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s[axis] = Number(input.value); }, live);
-      input.addEventListener('input', () => set(true));
-      input.addEventListener('change', () => set(false));
+      this.nudgeable(input, set);
       const all = $(`${axis}-all`) as HTMLInputElement;
       const k = axis === 'dx' ? 'x' : 'y';
       const setAll = (live: boolean) => this.edit((d) => { d.dScale[k] = Number(all.value); }, live);
-      all.addEventListener('input', () => setAll(true));
-      all.addEventListener('change', () => setAll(false));
+      this.nudgeable(all, setAll);
     }
     const z = $('z-mode') as HTMLSelectElement;
     z.addEventListener('change', () => this.edit((d) => { const s = d.canvases[this.selected]; if (s) s.z = z.value as Doc['canvases'][string]['z']; }));

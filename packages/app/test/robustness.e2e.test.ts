@@ -192,6 +192,27 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('arrow-key nudges of a d slider in a row are one undo step, whether Ctrl+Z comes after the keys rest or at once', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      await drawStroke(p, upper, smile);
+      const value = () => p.locator('#dx').inputValue();
+      const start = await value();
+      await p.locator('#dx').focus();
+      for (let i = 0; i < 5; i++) await p.keyboard.press('ArrowRight');
+      expect(Number(await value())).toBeGreaterThan(Number(start));
+      await p.waitForTimeout(1000); // the keys rest: the nudges are committed
+      await p.keyboard.press('Control+z');
+      expect(await value()).toBe(start);
+      expect(Object.keys((await call<{ canvases: object }>(p, 'getPose')).canvases), 'one undo took back the nudges only, not the stroke').toContain(upper.id);
+      for (let i = 0; i < 4; i++) await p.keyboard.press('ArrowRight');
+      await p.keyboard.press('Control+z'); // at once
+      expect(await value()).toBe(start);
+      await p.keyboard.press('Control+Shift+z');
+      expect(Number(await value())).toBeGreaterThan(Number(start));
+    });
+  });
+
   it('a reload right after a stroke keeps it (a synchronous copy as the page goes; IndexedDB alone could not finish in time)', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
