@@ -186,6 +186,16 @@ describe('createSolver on a sphere head', () => {
     expect(() => solver.loadPose({ format: 'sketch-express-pose', version: 1, name: '', canvases: { mouth: { editPoints: [[0, 0]], d: [0, 0], z: 'none' } } })).toThrow(/1 edit points; this setup's canvas has 3 joints/);
   });
 
+  it('a pose canvas that drove other joints (another rig, same count) is refused unless transferred; its own joints load', () => {
+    const solver = createSolver({ setup: SETUP, restJoints: REST, skin });
+    const mouth = (joints: string[]) => ({ format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { mouth: { editPoints: [[0, 0.2], [0.5, 0.5], [1, 0.2]] as [number, number][], d: [0.01, 0.01] as [number, number], z: 'none' as const, neutral: [[0, 0.5], [0.5, 0.5], [1, 0.5]] as [number, number][], joints } } });
+    expect(() => solver.loadPose(mouth(['lip.R', 'lip', 'lip.L']))).toThrow(/pose canvas "mouth" drove the joints "lip\.R", "lip", "lip\.L"; this setup's canvas has "a", "b", "c", so the pose was made on another rig/);
+    expect(solver.getEditPoints('mouth'), 'nothing changed').toBeNull();
+    solver.loadPose(mouth(['lip.R', 'lip', 'lip.L']), { transfer: true });
+    solver.loadPose(mouth(['a', 'b', 'c']));
+    expect(solver.getEditPoints('mouth')![1]).toBeCloseTo(0.2 * 200, 9);
+  });
+
   it('edit points far off the canvas are held a canvas\'s size beyond it, absurd d is held (controls) or refused (a pose), never thrown on late', () => {
     const solver = createSolver({ setup: SETUP, restJoints: REST, skin });
     const pose = (editPoints: [number, number][], d: [number, number] = [0.01, 0.01]) => ({ format: 'sketch-express-pose' as const, version: 1 as const, name: '', canvases: { mouth: { editPoints, d, z: 'none' as const } } });

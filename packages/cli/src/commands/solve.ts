@@ -109,7 +109,7 @@ export function gazeOption(command: string, value: string | undefined): Gaze | u
 /** The hint for a pose that does not fit the setup (its canvases or their joint counts): made on another rig? Nothing for other errors. */
 export function transferHint(e: unknown): string {
   const m = e instanceof Error ? e.message : String(e);
-  return /canvases this setup lacks|edit points; this setup's canvas has/.test(m) ? ' (made on another rig? --transfer carries it over by canvas id)' : '';
+  return /canvases this setup lacks|edit points; this setup's canvas has|was made on another rig/.test(m) ? ' (made on another rig? --transfer carries it over by canvas id)' : '';
 }
 
 /** What --transfer did, on stderr. */

@@ -583,6 +583,11 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         if (cp.editPoints.length !== st.joints.length) {
           throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points; this setup's canvas has ${st.joints.length} joints`);
         }
+        // Another rig's canvas of the same joint count: its edit points would drive other joints
+        // (the cast's cheek.T.R as Rocketbox's RCaninus, 8 mm off), so it must be transferred.
+        if (cp.joints && cp.joints.some((n, i) => n !== st.canvas.jointNames[i])) {
+          throw new SketchExpressError(`pose canvas "${id}" drove the joints ${cp.joints.map((n) => `"${n}"`).join(', ')}; this setup's canvas has ${st.canvas.jointNames.map((n) => `"${n}"`).join(', ')}, so the pose was made on another rig`);
+        }
         // (checked before anything changes: a bad pose leaves the solver as it was)
         cp.editPoints.forEach(([u, v], i) => { holdEditPoint(id, st.canvas, 2 * i, u * st.canvas.width); holdEditPoint(id, st.canvas, 2 * i + 1, v * st.canvas.height); });
         const [dx, dy] = poseD(cp, st.canvas);
