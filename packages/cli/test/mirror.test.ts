@@ -1,9 +1,9 @@
 // `mirror`: a pose or an animation flipped left ↔ right, solved on the default character.
 import { describe, expect, it } from 'vitest';
-import { readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { mirrorJointName, parseAnimation, parsePose, parseSetup } from '@sketch-express/core';
-import { runCli, tempDir } from './run-cli.ts';
+import { FIXTURES, runCli, tempDir } from './run-cli.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 
 const CAST = join(REPO_ROOT, 'assets/characters/ava.glb');
@@ -78,6 +78,32 @@ describe('mirror', () => {
     expect(flipped.keys.map((k) => k.timeSec)).toEqual([0, 0.5]);
     expect(flipped.keys[0].pose.canvases).toEqual({});
     expect(flipped.keys[1].pose.canvases.browL.editPoints[0][0]).toBeCloseTo(1 - canvases.browR.editPoints.at(-1)![0], 12);
+  });
+
+  it.skipIf(!existsSync(join(FIXTURES, 'Male_Adult_08.glb')))('a pose of the cast mirrored with another rig\'s setup (Rocketbox: one bone per lid) flips by canvas id; solved with --transfer the other eye closes', async () => {
+    const dir = tempDir();
+    const rig = join(FIXTURES, 'Male_Adult_08.glb');
+    writeFileSync(join(dir, 'rb.xml'), (await runCli(['setup', 'suggest', rig])).stdout);
+    const wink = join(REPO_ROOT, 'assets/poses/wink.json');
+    const m = await runCli(['mirror', '--pose', wink, '--setup', 'rb.xml', '--out', 'w.json'], dir);
+    expect(m.code).toBe(0);
+    expect(m.stdout).not.toMatch(/no mirror twin/);
+    const flipped = parsePose(readFileSync(join(dir, 'w.json'), 'utf8'));
+    const source = parsePose(readFileSync(wink, 'utf8'));
+    expect(Object.keys(flipped.canvases).sort()).toEqual(Object.keys(source.canvases).map((id) => SETUP.canvases.find((c) => c.id === id)!.mirror ?? id).sort());
+    const lid = async (pose: string) => {
+      const r = await runCli(['solve', '--model', rig, '--setup', 'rb.xml', '--pose', pose, '--transfer', '--json'], dir);
+      expect(r.code).toBe(0);
+      const j = (JSON.parse(r.stdout) as Report).joints;
+      return ['R', 'L'].map((side) => j[`Bip01 ${side}EyeBlinkTop`].posed[1] - j[`Bip01 ${side}EyeBlinkTop`].rest[1]);
+    };
+    const [r0, l0] = await lid(wink);
+    const [r1, l1] = await lid('w.json');
+    expect(l0).toBeLessThan(-0.005); // the wink closes the left eye
+    expect(Math.abs(r0)).toBeLessThan(0.001);
+    expect(r1).toBeLessThan(-0.005); // the mirrored one the right
+    expect(Math.abs(l1)).toBeLessThan(0.001);
+    expect(r1).toBeCloseTo(l0, 3);
   });
 
   it('bad usage exits 2; a pose with a canvas the setup lacks exits 1 naming the file and the canvas, writing nothing', async () => {

@@ -17,8 +17,9 @@ export interface MirroredPose {
  * `mirror` pair, looked up both ways) flipped across the canvas: u → 1 − u with the edit points
  * in reverse order, as mirror drawing does, with its d and mode; a centre canvas (upper lip,
  * nose, jaw) is its own twin when its joints are symmetric by name (joint i mirrors joint
- * k − 1 − i, a centre joint itself). A canvas with neither, or whose twin has another joint
- * count, stays as it is and is reported. Canvases the setup lacks throw, naming them.
+ * k − 1 − i, a centre joint itself). A canvas with neither, or whose twin in the setup has another
+ * joint count than it, stays as it is and is reported; a pose made on another rig (another edit
+ * point count) flips by canvas id all the same. Canvases the setup lacks throw, naming them.
  * `mirrorName` maps a joint to its twin (default: by its name's side marker).
  */
 export function mirrorPose(
@@ -35,7 +36,9 @@ export function mirrorPose(
   for (const [id, cp] of Object.entries(pose.canvases)) {
     const c = byId.get(id)!;
     const twin = twinOf(c, setup, mirrorName);
-    if (!twin || twin.jointNames.length !== cp.editPoints.length) {
+    // (the twin must match its own canvas; the pose's edit points may be another rig's, at its
+    // joint count: they flip all the same, and a transfer fits them later)
+    if (!twin || twin.jointNames.length !== c.jointNames.length) {
       unpaired.push(id);
       canvases[id] ??= copy(cp);
       continue;
