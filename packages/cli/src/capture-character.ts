@@ -20,7 +20,7 @@ export async function loadCaptureCharacter(io: CliIO, values: { model?: string; 
   const setup = await loadSetup(io, files.setup, model);
   const solver = createModelSolver(model, setup);
   try {
-    return { modelFile: files.model, model, solver, rig: readCaptureRig(model, findSetupSkin(model, setup), solver.restPositions) };
+    return { modelFile: files.model, model, solver, rig: readCaptureRig(model, findSetupSkin(model, setup), solver.restSkinPoints) };
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;
     throw new SketchExpressError(`${e.message} (give --model and --setup of one, or leave them out for the default character)`, { file: files.model });

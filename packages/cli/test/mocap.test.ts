@@ -101,6 +101,19 @@ describe('sketch-express mocap', () => {
     expect(JSON.parse(rb.stdout).channels).toBeGreaterThan(3);
   });
 
+  it.skipIf(!existsSync(ROCKETBOX))('on a bone rig given ARKit shapes (shapes --arkit), a blink moves the lower lids, read at the skin under their bones (not the eyeball they sit outside); a region the capture leaves still is named', async () => {
+    const dir = tempDir();
+    writeFileSync(join(dir, 'rb.xml'), (await runCli(['setup', 'suggest', ROCKETBOX])).stdout);
+    expect((await runCli(['shapes', '--model', ROCKETBOX, '--setup', 'rb.xml', '--arkit', '--transfer', '--out', 'rb-arkit.glb'], dir)).code).toBe(0);
+    writeFileSync(join(dir, 'jb.csv'), 'time,JawOpen,EyeBlinkLeft\n0,0,0\n0.5,1,1\n1,0,0\n');
+    const r = await runCli(['mocap', 'jb.csv', '--model', 'rb-arkit.glb', '--setup', 'rb.xml', '--out', 'jb.json', '--json'], dir);
+    expect(r.code).toBe(0);
+    const canvases = JSON.parse(r.stdout).canvases as string[];
+    expect(canvases).toEqual(expect.arrayContaining(['lowerLidL', 'lowerLidR', 'upperLip', 'lowerLip']));
+    expect(canvases).not.toContain('jaw');
+    expect(r.stderr).toMatch(/note: jawOpen moves no joint of "jaw": on rb-arkit\.glb the skin under those joints stays still in that shape/);
+  });
+
   it('validate checks a capture and says what it holds', async () => {
     const dir = tempDir();
     writeFileSync(join(dir, 'take.csv'), liveLinkTake());

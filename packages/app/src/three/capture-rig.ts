@@ -54,7 +54,7 @@ export function characterCaptureRig(ch: Character): CaptureRig {
   const rest = mergeWorld(meshes);
   const positions = rest.getAttribute('position').array as Float32Array;
   const index = rest.index!.array as ArrayLike<number>;
-  const anchors = anchorJoints(positions, index, ch.rest);
+  const anchors = anchorJoints(positions, index, ch.solver.restSkinPoints); // the skin under each joint, as the CLI
   const starts: number[] = [];
   let count = 0;
   for (const m of meshes) {

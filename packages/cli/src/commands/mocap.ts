@@ -99,11 +99,38 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   };
   if (r.missing.length) io.stderr(`note: ${model.file} has no morph target for ${r.missing.join(', ')}; those columns have no effect\n`);
   if (r.clamped) io.stderr(`note: ${r.clamped} weights outside [0, 1] were clamped\n`);
+  for (const [shape, ids] of stillRegions(r.used, solver.setup.canvases.map((c) => c.id), r.canvases)) {
+    io.stderr(`note: ${shape} moves no joint of ${ids.map((id) => `"${id}"`).join(', ')}: on ${basename(model.file)} the skin under those joints stays still in that shape\n`);
+  }
   for (const [id, d] of Object.entries(r.widened)) {
     io.stderr(`note: canvas "${id}": d widened to (${mm(d[0])}, ${mm(d[1])}) mm so the capture's motion stays on the canvas\n`);
   }
   io.stdout(values.json ? JSON.stringify(r) + '\n' : summary(r));
   return 0;
+}
+
+/** ARKit shape name prefixes, and the canvases (by id) each is meant to move. */
+const REGIONS: [RegExp, RegExp][] = [
+  [/^jaw/i, /jaw/i],
+  [/^eye(Blink|Squint|Wide)/i, /lid/i],
+  [/^brow/i, /brow/i],
+  [/^mouth/i, /lip/i],
+  [/^cheek/i, /cheek/i],
+  [/^nose/i, /nose/i],
+];
+
+/**
+ * Used shapes whose region's canvases all stay at rest (a rig whose lid joints read an eyeball the
+ * blink does not move): each with those canvases, for a note.
+ */
+function stillRegions(used: readonly string[], all: readonly string[], driven: readonly string[]): [string, string[]][] {
+  const out: [string, string[]][] = [];
+  for (const shape of used) {
+    const region = REGIONS.find(([name]) => name.test(shape))?.[1];
+    const ids = region ? all.filter((id) => region.test(id)) : [];
+    if (ids.length && !ids.some((id) => driven.includes(id))) out.push([shape, ids]);
+  }
+  return out;
 }
 
 const mm = (v: number) => (v * 1000).toFixed(1);

@@ -103,6 +103,14 @@ export interface Solver {
   readonly restPositions: Float64Array;
   /** Rest outward skin normal at each joint (Z-normal moves along it), x,y,z in jointNames order. */
   readonly restNormals: Float64Array;
+  /**
+   * The skin point under each joint at rest, x,y,z in jointNames order: where Stage 2's rest ray
+   * meets the skin (rest − n · offset), the point a joint follows on the skin. For a joint on the
+   * skin it is the joint; for one under a layer (a lid bone outside an eyeball modelled in the
+   * skin) it is that layer, not the closest skin (the eyeball). A face capture reads its shapes
+   * there.
+   */
+  readonly restSkinPoints: Float64Array;
   /** 1 where the last solve stopped the joint at a collision. */
   readonly collided: Uint8Array;
   /** 1 where the last solve held the joint back at its canvas's limit (setup `<limit>`). */
@@ -274,6 +282,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
 
   const restNormals = new Float64Array(3 * J);
   frames.forEach((f, j) => restNormals.set(f.normal, 3 * j));
+  const restSkinPoints = new Float64Array(3 * J);
+  frames.forEach((f, j) => { for (let k = 0; k < 3; k++) restSkinPoints[3 * j + k] = restPositions[3 * j + k] - f.normal[k] * f.offset; });
 
   for (const st of states.values()) {
     const other = st.canvas.stopAt ? states.get(st.canvas.stopAt) : undefined;
@@ -452,6 +462,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
     positions,
     restPositions,
     restNormals,
+    restSkinPoints,
     collided,
     limited,
     faceSize,
