@@ -15,7 +15,7 @@ export function checkCaptureCharacterFlags(command: string, values: { model?: st
  * model and setup, else the first bundled character; its solver and its blendshapes at the joints.
  */
 export async function loadCaptureCharacter(io: CliIO, values: { model?: string; setup?: string }): Promise<{ modelFile: string; model: Model; solver: Solver; rig: CaptureRig }> {
-  const files = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
+  const files = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter(io);
   const model = await loadModel(io, files.model);
   const setup = await loadSetup(io, files.setup, model);
   const solver = createModelSolver(model, setup);

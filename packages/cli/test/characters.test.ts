@@ -9,7 +9,7 @@ import { REPO_ROOT } from '../src/repo-root.ts';
 import { runCli, tempDir } from './run-cli.ts';
 import { extremeFolds } from './extreme-folds.ts';
 
-const cast = JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string }[];
+const cast = JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string; description: string }[];
 
 async function load(entry: { model: string; setup: string }) {
   const model = await readModelBytes(new Uint8Array(readFileSync(join(REPO_ROOT, entry.model))), entry.model);
@@ -18,13 +18,14 @@ async function load(entry: { model: string; setup: string }) {
 }
 
 describe('sketch-express characters', () => {
-  it('--json lists the cast with paths relative to the repo root, default first', async () => {
+  it('--json lists the cast with paths relative to the repo root and each description, default first', async () => {
     const r = await runCli(['characters', '--json']);
     expect(r.code).toBe(0);
     const list = JSON.parse(r.stdout);
     expect(list.length).toBeGreaterThanOrEqual(5);
-    expect(Object.keys(list[0])).toEqual(['name', 'model', 'setup']);
-    expect(list[0]).toEqual({ name: cast[0].name, model: cast[0].model, setup: cast[0].setup });
+    expect(Object.keys(list[0])).toEqual(['name', 'model', 'setup', 'description']);
+    expect(list[0]).toEqual({ name: cast[0].name, model: cast[0].model, setup: cast[0].setup, description: cast[0].description });
+    expect(list[0].description).toMatch(/\w/);
     for (const c of list) expect(c.model).toMatch(/^assets\/characters\/.+\.glb$/);
   });
 });

@@ -3,7 +3,7 @@
 // space; `animate` then plays it on the cast and, with --transfer, on the third-party rigs.
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { join, relative } from 'node:path';
 import { NodeIO } from '@gltf-transform/core';
 import { parseAnimation, parseFaceCapture } from '@sketch-express/core';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
@@ -35,6 +35,8 @@ describe('sketch-express mocap', () => {
     expect(r.code, r.stderr).toBe(0);
     const report = JSON.parse(r.stdout);
     expect(report).toMatchObject({ keys: 61, fps: 30, captureFps: 60, durationSec: 2 });
+    // the default character, named as a path from the run's folder (it was absolute)
+    expect(report.model).toBe(relative(dir, join(REPO_ROOT, 'assets/characters/ava.glb')));
     expect(report.used).toEqual(['eyeBlinkLeft', 'jawOpen', 'mouthSmileLeft', 'mouthSmileRight']);
     expect(report.ignored).toEqual(['BlendShapeCount', 'HeadYaw', 'HeadPitch']);
     expect(report.canvases).toEqual(expect.arrayContaining(['upperLip', 'lowerLip', 'jaw']));

@@ -1,5 +1,5 @@
 import { readFile } from 'node:fs/promises';
-import { join } from 'node:path';
+import { join, relative } from 'node:path';
 import { SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs } from '../args.ts';
 import type { CliIO } from '../io.ts';
@@ -27,11 +27,15 @@ export async function readCharacterIndex(): Promise<CharacterEntry[]> {
   return list;
 }
 
-/** The default character's model and setup (absolute paths): the first of the bundled cast. */
-export async function defaultCharacter(): Promise<{ model: string; setup: string }> {
+/**
+ * The default character's model and setup, the first of the bundled cast: paths relative to the
+ * run's folder (as reports show them: `assets/characters/ava.glb` from the repository root).
+ */
+export async function defaultCharacter(io: CliIO): Promise<{ model: string; setup: string }> {
   const [first] = await readCharacterIndex();
   if (!first) throw new SketchExpressError('assets/characters/index.json: no characters; give --model and --setup');
-  return { model: join(REPO_ROOT, first.model), setup: join(REPO_ROOT, first.setup) };
+  const from = (p: string) => relative(io.cwd, join(REPO_ROOT, p)) || '.';
+  return { model: from(first.model), setup: from(first.setup) };
 }
 
 /** Lists the bundled cast; the first is the default. Paths are relative to the repository root. */
@@ -39,7 +43,7 @@ export async function charactersCommand(argv: string[], io: CliIO): Promise<numb
   const { values } = parseCommandArgs('characters', argv, { json: { type: 'boolean' } });
   const list = await readCharacterIndex();
   if (values.json) {
-    io.stdout(JSON.stringify(list.map(({ name, model, setup }) => ({ name, model, setup }))) + '\n');
+    io.stdout(JSON.stringify(list.map(({ name, model, setup, description }) => ({ name, model, setup, ...(description ? { description } : {}) }))) + '\n');
   } else {
     for (const [i, c] of list.entries()) io.stdout(`${c.name}${i === 0 ? ' (default)' : ''}\t${c.model}\t${c.setup}${c.description ? `\t${c.description}` : ''}\n`);
   }

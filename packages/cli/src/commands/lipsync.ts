@@ -108,7 +108,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   if (at + durationSec > MAX_ANIMATION_SECONDS) throw new SketchExpressError(`${file}: ${Math.round(durationSec)} s of sound${at ? ` from ${at} s` : ''} ends after the longest animation (${MAX_ANIMATION_SECONDS} s)`, { file });
 
   // The character gives the neutral canvases (what a key without a canvas means) and the setup the shapes are fitted to.
-  const files = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter();
+  const files = values.model && values.setup ? { model: values.model, setup: values.setup } : await defaultCharacter(io);
   const model = await loadModel(io, files.model);
   const solver = createModelSolver(model, await loadSetup(io, files.setup, model));
   const fit = (p: Pose, what: string) => {

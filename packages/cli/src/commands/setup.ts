@@ -73,7 +73,7 @@ async function suggestByBlendshapes(
   skin: Model['meshes'][number],
   values: { out?: string; json?: boolean },
 ): Promise<number> {
-  const character = await defaultCharacter();
+  const character = await defaultCharacter(io);
   const templateModel = await loadModel(io, character.model);
   const templateSetup: Setup = await loadSetup(io, character.setup, templateModel);
   const template = {
