@@ -1181,6 +1181,13 @@ export class App {
       } else if (!readable(left.backup.session)) {
         await this.setAsideUnload(left.backup.session);
       } else if (!left.backup.stale && left.backup.rev === this.sessionRev) {
+        // (a stored session that cannot be read is set aside and said, even with a copy to use)
+        const why = raw === undefined ? null : unreadable(raw);
+        if (why) {
+          const aside = `corrupt-${new Date().toISOString()}`;
+          await writeValue(aside, raw);
+          this.messages.error(`The saved session could not be read (${why}). It was set aside as "${aside}" (Help → Kept copies); the copy of the last changes made before the page was left is used instead.`, this.keptAction());
+        }
         this.unsavedAtStart = true; // the copy stays until this session is saved (saveNow)
         return left.backup.session;
       } else {
@@ -2093,7 +2100,12 @@ function serializeSession(s: Session): string {
 
 /** Whether checkSession reads a stored session. */
 function readable(raw: unknown): boolean {
-  try { checkSession(raw); return true; } catch { return false; }
+  return unreadable(raw) === null;
+}
+
+/** Why checkSession refuses a stored session, or null when it reads it. */
+function unreadable(raw: unknown): string | null {
+  try { checkSession(raw); return null; } catch (e) { return describe(e); }
 }
 
 /** Two stored sessions (as read, unchecked) are the same work: equal but for when they were saved. */

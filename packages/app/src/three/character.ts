@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createBvhSurface, gltfMeshGroups, gltfName, meshName, meshNodeName, meshPartName, tagGltfMeshes, type SurfaceMesh } from '@sketch-express/three';
-import { createBlendshapeDriver, createHit, createRay, createSolver, GAZE_SHAPES, RAY_FAR, gazeEyeRotation, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
+import { createBlendshapeDriver, createHit, createRay, createSolver, GAZE_SHAPES, setRay, gazeEyeRotation, gazeWeights, parseSetup, shapeKey, SketchExpressError, type BlendshapeDriver, type BlendshapeHead, type Setup, type Solver, type Surface } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 
 /** One entry of assets/characters/index.json. */
@@ -226,11 +226,9 @@ function headSize(skin: Surface, skinBox: THREE.Box3, center: THREE.Vector3): { 
     const span = size.getComponent(axis) + 2e-3;
     const hits: number[] = [];
     for (const dir of [1, -1]) {
-      const ray = createRay();
-      ray[0] = center.x; ray[1] = center.y; ray[2] = center.z;
-      ray[axis] = dir > 0 ? lo : lo + span;
-      ray[3 + axis] = dir;
-      ray[RAY_FAR] = span;
+      const origin = center.toArray();
+      origin[axis] = dir > 0 ? lo : lo + span;
+      const ray = setRay(createRay(), origin, axis === 0 ? [dir, 0, 0] : [0, 0, dir], 0, span);
       const hit = createHit();
       if (!skin.raycast(ray, hit)) return size.getComponent(axis);
       hits.push(hit.point[axis]);

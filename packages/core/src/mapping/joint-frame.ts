@@ -1,4 +1,4 @@
-import { createHit, createRay, RAY_FAR, RAY_NEAR, type Surface } from '../ray/surface.ts';
+import { createHit, createRay, setRay, type Surface } from '../ray/surface.ts';
 import { aimZTangentRay, driftsAway } from './cast-z-tangent.ts';
 
 /**
@@ -76,15 +76,7 @@ export const LAYER_REACH = 2;
  * enters (a nose beside a cheek joint) faces against n and is not a layer over the joint.
  */
 function layerAbove(rest: ArrayLike<number>, n: readonly number[], skin: Surface, rayHeight: number): number {
-  ray[0] = rest[0];
-  ray[1] = rest[1];
-  ray[2] = rest[2];
-  ray[3] = n[0];
-  ray[4] = n[1];
-  ray[5] = n[2];
-  ray[RAY_NEAR] = 0;
-  ray[RAY_FAR] = LAYER_REACH * rayHeight;
-  if (!skin.raycast(ray, hit)) return 0;
+  if (!skin.raycast(setRay(ray, rest, n, 0, LAYER_REACH * rayHeight), hit)) return 0;
   const leaves = hit.normal[0] * n[0] + hit.normal[1] * n[1] + hit.normal[2] * n[2] > 0;
   return leaves ? hit.distance : 0;
 }
