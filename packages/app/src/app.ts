@@ -53,7 +53,7 @@ interface HistoryState {
 }
 import { KeptCopies } from './ui/kept-copies.ts';
 import { deleteValue, readRevision, readWithRevision, writeIfRevision, writeValue } from './state/storage.ts';
-import { clearUnloadBackup, readUnloadBackup, writeUnloadBackup } from './state/unload-backup.ts';
+import { clearUnloadBackup, readUnloadBackups, unloadKey, writeUnloadBackup } from './state/unload-backup.ts';
 import { listImported } from './state/imported-models.ts';
 import { Messages } from './ui/messages.ts';
 import { $, button, safeFileName, saveBlob, typesText } from './ui/dom.ts';
@@ -145,8 +145,13 @@ export class App {
   private stale = false;
   /** Keyboard nudges of a slider not yet committed as their undo step (App.nudgeable). */
   private nudgeTimer: number | undefined;
-  /** The session started from the copy the last page left (takeUnloadBackup): saved at once. */
-  private unsavedAtStart = false;
+  /** The key of the copy the session started from (takeUnloadBackup): saved at once, then the copy goes. */
+  private unsavedAtStart: string | null = null;
+  /** This page's synchronous copy (state/unload-backup.ts): its key, and the session it holds. */
+  private readonly unloadKey = unloadKey();
+  private unloadText: string | null = null;
+  /** Saves queued or being written (a copy made meanwhile counts them: takeUnloadBackup). */
+  private savesInFlight = 0;
   /** Where this tab's work is kept once stale (conflict-<time>), after its first change. */
   private conflictKey: string | null = null;
 
@@ -1171,32 +1176,45 @@ export class App {
    * save, it is kept aside (Help → Kept copies).
    */
   private async takeUnloadBackup(raw: unknown): Promise<unknown> {
-    const left = readUnloadBackup();
-    if (!left) return raw;
-    try {
-      if ('unreadable' in left) {
-        await this.setAsideUnload(left.unreadable);
-      } else if (raw !== undefined && sameSession(left.backup.session, raw)) {
-        // it landed
-      } else if (!readable(left.backup.session)) {
-        await this.setAsideUnload(left.backup.session);
-      } else if (!left.backup.stale && left.backup.rev === this.sessionRev) {
-        // (a stored session that cannot be read is set aside and said, even with a copy to use)
-        const why = raw === undefined ? null : unreadable(raw);
-        if (why) {
-          const aside = `corrupt-${new Date().toISOString()}`;
-          await writeValue(aside, raw);
-          this.messages.error(`The saved session could not be read (${why}). It was set aside as "${aside}" (Help → Kept copies); the copy of the last changes made before the page was left is used instead.`, this.keptAction());
+    let taken: { key: string; session: unknown } | null = null;
+    for (const left of readUnloadBackups()) {
+      try {
+        if ('unreadable' in left) {
+          await this.setAsideUnload(left.unreadable);
+        } else if (raw !== undefined && sameSession(left.backup.session, raw)) {
+          // it landed
+        } else if (!readable(left.backup.session)) {
+          await this.setAsideUnload(left.backup.session);
+        } else if (!left.backup.stale && this.sessionRev >= left.backup.rev && this.sessionRev <= left.backup.rev + left.backup.inFlight) {
+          // The newer work: IndexedDB holds the revision it was made over, or the page's own saves
+          // that were being written then. Of two such copies (two tabs), the later wins, the
+          // other is kept.
+          if (taken) await this.keepUnloadCopy(taken.session);
+          if (taken) clearUnloadBackup(taken.key);
+          taken = { key: left.key, session: left.backup.session };
+          continue;
+        } else {
+          await this.keepUnloadCopy(left.backup.session);
         }
-        this.unsavedAtStart = true; // the copy stays until this session is saved (saveNow)
-        return left.backup.session;
-      } else {
-        await writeValue(`conflict-${new Date().toISOString()}`, left.backup.session);
-        this.messages.info('The last changes made before this page was left came after another tab\'s save; they are kept as a copy (Help → Kept copies).', this.keptAction());
-      }
-      clearUnloadBackup();
-    } catch { /* IndexedDB refused the copy: it stays in localStorage for the next start */ }
-    return raw;
+        clearUnloadBackup(left.key);
+      } catch { /* IndexedDB refused the copy: it stays in localStorage for the next start */ }
+    }
+    if (!taken) return raw;
+    // (a stored session that cannot be read is set aside and said, even with a copy to use)
+    const why = raw === undefined ? null : unreadable(raw);
+    if (why) {
+      const aside = `corrupt-${new Date().toISOString()}`;
+      try { await writeValue(aside, raw); } catch { /* the copy is used all the same */ }
+      this.messages.error(`The saved session could not be read (${why}). It was set aside as "${aside}" (Help → Kept copies); the copy of the last changes made before the page was left is used instead.`, this.keptAction());
+    }
+    this.unsavedAtStart = taken.key; // the copy stays until this session is saved (saveNow)
+    return taken.session;
+  }
+
+  /** A copy left by a page that another tab's save came after: kept, and said. */
+  private async keepUnloadCopy(session: unknown): Promise<void> {
+    await writeValue(`conflict-${new Date().toISOString()}`, session);
+    this.messages.info('The last changes made before a page was left came after another tab\'s save; they are kept as a copy (Help → Kept copies).', this.keptAction());
   }
 
   private async setAsideUnload(value: unknown): Promise<void> {
@@ -1209,8 +1227,22 @@ export class App {
   private copyForUnload(): void {
     if (!this.storageOk || !this.main) return;
     const session = this.sessionNow();
-    if (serializeSession(session) === this.savedText) return;
-    writeUnloadBackup({ rev: this.sessionRev, stale: this.stale, session });
+    const text = serializeSession(session);
+    if (text === this.savedText) return;
+    this.unloadText = writeUnloadBackup(this.unloadKey, { rev: this.sessionRev, inFlight: this.savesInFlight, stale: this.stale, session }) ? text : null;
+  }
+
+  /** A save of `text` landed (or was kept aside): this page's copy goes when it holds that very session. */
+  private saved(text: string): void {
+    this.savedText = text;
+    if (text === this.unloadText) {
+      clearUnloadBackup(this.unloadKey);
+      this.unloadText = null;
+    }
+    if (this.unsavedAtStart) {
+      clearUnloadBackup(this.unsavedAtStart);
+      this.unsavedAtStart = null;
+    }
   }
 
   private scheduleSave(): void {
@@ -1232,17 +1264,18 @@ export class App {
     const session = this.sessionNow();
     const text = serializeSession(session);
     if (text === this.savedText) return this.saving;
+    this.savesInFlight++;
     this.saving = this.saving.then(async () => {
       if (!this.stale) {
         const rev = await writeIfRevision(SESSION_KEY, session, this.sessionRev);
-        if (rev !== null) { this.sessionRev = rev; this.savedText = text; clearUnloadBackup(); return; }
+        if (rev !== null) { this.sessionRev = rev; this.saved(text); return; }
         this.stale = true;
       }
       await this.keepAside(session);
-      this.savedText = text;
+      this.saved(text);
     }).catch((e) => {
       this.messages.error(`Autosave failed (${describe(e)}); download your poses to keep them.`);
-    });
+    }).finally(() => { this.savesInFlight--; });
     return this.saving;
   }
 
@@ -1836,6 +1869,7 @@ export class App {
       drawingView: () => this.drawing.viewRect,
       mouthShapes: () => this.mouthShapes(),
       showPose: (pose, sampleFor) => {
+        this.endNudge(); // (keyboard nudges waiting to be one undo step are one now: the playhead may show its pose)
         if (this.live.size || this.drawing.drawing || this.pending) return false;
         applyPoseToDoc(this.doc, this.main.setup, pose);
         this.poseDrawn = false;
@@ -1851,7 +1885,7 @@ export class App {
       poseEditedSinceShown: () => this.poseDrawn,
       librarySize: () => this.library.length,
       keepUndoable: (playheadSec) => this.history.push({ doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: true, playheadSec }),
-      canShowPose: () => !(this.live.size || this.drawing.drawing || this.pending),
+      canShowPose: () => { this.endNudge(); return !(this.live.size || this.drawing.drawing || this.pending); },
       holdFace: () => {
         const { canvases, gaze, dScale } = cloneDoc(this.doc);
         const drawn = this.poseDrawn;

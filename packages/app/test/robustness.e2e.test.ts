@@ -55,6 +55,8 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await context.close();
     }
   };
+  /** The synchronous copies pages left (state/unload-backup.ts). */
+  const copiesLeft = (p: Page) => p.evaluate(() => Object.keys(localStorage).filter((k) => k.startsWith('sketch-express-unload-')));
   const canvas = async (p: Page, re: RegExp) => (await call<CanvasInfo[]>(p, 'getCanvases')).find((c) => re.test(c.id))!;
   /** Keys of the IndexedDB store. */
   const storedKeys = (p: Page) => p.evaluate(() => new Promise<string[]>((ok) => {
@@ -223,36 +225,49 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await p.evaluate(async () => { await (window as any).sketchExpress.ready; });
       expect(await call(p, 'getPose')).toEqual(drawn);
       // saved to IndexedDB at start, the copy goes
-      await expect.poll(() => p.evaluate(() => localStorage.getItem('sketch-express-unload'))).toBeNull();
+      await expect.poll(() => copiesLeft(p)).toEqual([]);
       await open(p);
       expect(await call(p, 'getPose')).toEqual(drawn);
     });
   });
 
-  it('a copy left by a page whose session another tab saved over is kept aside, and an unreadable one set aside: the session stays, both are said', async () => {
+  it('copies left by pages: one made while the page\'s own save was being written becomes the session; one another tab\'s save came after is kept aside; an unreadable one is set aside; each said', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
       await drawStroke(p, upper, smile);
       await call(p, 'save');
       const saved = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
-      // a copy made over an older revision, with other work in it (mirror drawing switched)
-      await p.evaluate(() => new Promise<void>((ok) => {
+      /** Leaves a copy as a page would: the stored session with mirror drawing switched (other work), over the stored revision + `offset`, with `inFlight` saves; returns the copy's mirror. */
+      const leave = (offset: number, inFlight: number, key: string) => p.evaluate(({ offset, inFlight, key }) => new Promise<boolean>((ok) => {
         const req = indexedDB.open('sketch-express', 1);
         req.onsuccess = () => {
-          const g = req.result.transaction('kv').objectStore('kv').get('session');
-          g.onsuccess = () => {
+          const store = req.result.transaction('kv').objectStore('kv');
+          const g = store.get('session');
+          const r = store.get('session-rev');
+          r.onsuccess = () => {
             req.result.close();
-            localStorage.setItem('sketch-express-unload', JSON.stringify({ rev: -5, stale: false, session: { ...g.result, mirror: !g.result.mirror } }));
-            ok();
+            localStorage.setItem(key, JSON.stringify({ rev: r.result + offset, inFlight, stale: false, session: { ...g.result, mirror: !g.result.mirror } }));
+            ok(!g.result.mirror);
           };
         };
-      }));
+      }), { offset, inFlight, key });
+      // made over the revision before, while one save of its own was being written (it landed after): the newer work
+      const mirror = await leave(-1, 1, 'sketch-express-unload-a');
+      await open(p);
+      expect(await p.locator('#mirror').isChecked()).toBe(mirror);
+      expect((await storedKeys(p)).filter((k) => k.startsWith('conflict-'))).toEqual([]);
+      await expect.poll(() => copiesLeft(p)).toEqual([]); // saved at start, the copy goes
+      await p.locator('#mirror').setChecked(!mirror);
+      await call(p, 'save');
+      // made two revisions back with none of its own in flight: another tab saved after it
+      await leave(-2, 0, 'sketch-express-unload-b');
       await open(p);
       expect(await call(p, 'getPose')).toEqual(saved);
+      expect(await p.locator('#mirror').isChecked()).toBe(!mirror);
       expect((await storedKeys(p)).filter((k) => k.startsWith('conflict-'))).toHaveLength(1);
       expect((await call<Message[]>(p, 'messages')).map((m) => m.text).join(' ')).toMatch(/kept as a copy/);
-      expect(await p.evaluate(() => localStorage.getItem('sketch-express-unload'))).toBeNull();
-      await p.evaluate(() => localStorage.setItem('sketch-express-unload', '{"rev": 1, "sess'));
+      expect(await copiesLeft(p)).toEqual([]);
+      await p.evaluate(() => localStorage.setItem('sketch-express-unload-c', '{"rev": 1, "sess'));
       await open(p);
       expect(await call(p, 'getPose')).toEqual(saved);
       expect((await storedKeys(p)).filter((k) => k.startsWith('corrupt-unload-'))).toHaveLength(1);
