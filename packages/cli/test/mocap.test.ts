@@ -33,6 +33,7 @@ describe('sketch-express mocap', () => {
     writeFileSync(join(dir, 'take.csv'), liveLinkTake());
     const r = await runCli(['mocap', 'take.csv', '--out', 'take.json', '--json'], dir);
     expect(r.code, r.stderr).toBe(0);
+    expect(r.stderr, 'no region is said to stay still: the take moves what it moves').not.toMatch(/no joint of/);
     const report = JSON.parse(r.stdout);
     expect(report).toMatchObject({ keys: 61, fps: 30, captureFps: 60, durationSec: 2 });
     // the default character, named as a path from the run's folder (it was absolute)

@@ -61,7 +61,8 @@ export async function exportAnimatedGlb(
   }
   const { io, document } = await readModelDocument(model, file);
   const gltf = describeDocument(document, file);
-  const samples = sampleAnimation(animation, solver);
+  // (keys made on another character carry its joints: fitted here, as the timeline shows them)
+  const samples = sampleAnimation(animation, solver, { transfer: true });
   const tolerance = MOVE_TOLERANCE * solver.faceSize;
   const name = animation.name || 'animation';
   const clip = setup.skinPoints
@@ -134,7 +135,7 @@ export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: S
 function solveShapes(solver: AnimationSolver, poses: Pose[]): ShapePose[] {
   const out = poses.map((pose, i) => {
     solver.reset();
-    solver.loadPose(pose);
+    solver.loadPose(pose, { transfer: true }); // (a key made on another character: fitted here)
     solver.solve();
     return { name: pose.name || `pose${i + 1}`, posed: positionsOf(solver) };
   });

@@ -99,8 +99,15 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   };
   if (r.missing.length) io.stderr(`note: ${model.file} has no morph target for ${r.missing.join(', ')}; those columns have no effect\n`);
   if (r.clamped) io.stderr(`note: ${r.clamped} weights outside [0, 1] were clamped\n`);
-  for (const [shape, ids] of stillRegions(r.used, solver.setup.canvases.map((c) => c.id), r.canvases)) {
-    io.stderr(`note: ${shape} moves no joint of ${ids.map((id) => `"${id}"`).join(', ')}: on ${basename(model.file)} the skin under those joints stays still in that shape\n`);
+  // (shapes the take moves at all: a 52-column take where only a blink moves is no 37 notes)
+  const S = capture.shapes.length;
+  const moving = r.used.filter((shape) => {
+    const k = capture.shapes.indexOf(shape);
+    for (let f = 0; k >= 0 && f * S + k < capture.weights.length; f++) if (capture.weights[f * S + k] > 0.05) return true;
+    return false;
+  });
+  for (const [shapes, ids] of stillRegions(moving, solver.setup.canvases.map((c) => c.id), r.canvases)) {
+    io.stderr(`note: ${shapes.join(', ')} move${shapes.length === 1 ? 's' : ''} no joint of ${ids.map((id) => `"${id}"`).join(', ')}: on ${basename(model.file)} the skin under those joints stays still in ${shapes.length === 1 ? 'that shape' : 'those shapes'}\n`);
   }
   for (const [id, d] of Object.entries(r.widened)) {
     io.stderr(`note: canvas "${id}": d widened to (${mm(d[0])}, ${mm(d[1])}) mm so the capture's motion stays on the canvas\n`);
@@ -120,15 +127,16 @@ const REGIONS: [RegExp, RegExp][] = [
 ];
 
 /**
- * Used shapes whose region's canvases all stay at rest (a rig whose lid joints read an eyeball the
- * blink does not move): each with those canvases, for a note.
+ * The regions whose canvases all stay at rest though shapes of the take meant to move them do
+ * (a rig whose jaw bone reads skin the jawOpen shape does not move): per region, those shapes
+ * and its canvases, for one note.
  */
-function stillRegions(used: readonly string[], all: readonly string[], driven: readonly string[]): [string, string[]][] {
-  const out: [string, string[]][] = [];
-  for (const shape of used) {
-    const region = REGIONS.find(([name]) => name.test(shape))?.[1];
-    const ids = region ? all.filter((id) => region.test(id)) : [];
-    if (ids.length && !ids.some((id) => driven.includes(id))) out.push([shape, ids]);
+function stillRegions(moving: readonly string[], all: readonly string[], driven: readonly string[]): [string[], string[]][] {
+  const out: [string[], string[]][] = [];
+  for (const [name, region] of REGIONS) {
+    const shapes = moving.filter((s) => name.test(s));
+    const ids = all.filter((id) => region.test(id));
+    if (shapes.length && ids.length && !ids.some((id) => driven.includes(id))) out.push([shapes, ids]);
   }
   return out;
 }
