@@ -1,3 +1,4 @@
+import { statSync } from 'node:fs';
 import { extname } from 'node:path';
 import { parseArgs, type ParseArgsConfig } from 'node:util';
 import { UsageError } from './io.ts';
@@ -57,15 +58,26 @@ const WRITES: Record<string, string> = { '.glb': 'a binary glTF', '.json': 'a JS
 
 /**
  * An output flag's file, which must end in `ext` (case aside): `--out a.gltf` wrote binary glTF
- * into a file every tool reads as JSON glTF. Devices (/dev/stdout, /dev/null) take any name.
+ * into a file every tool reads as JSON glTF. What exists and is no regular file or folder
+ * (/dev/stdout, /dev/null, a pipe) takes any name.
  * Undefined passes through.
  */
 export function outputFile(command: string, flag: string, value: string | undefined, ext: keyof typeof WRITES | string): string | undefined {
-  if (value === undefined || value.startsWith('/dev/')) return value;
+  if (value === undefined || isDevice(value)) return value;
   const got = extname(value).toLowerCase();
   if (got !== ext) {
     const fixed = `${got ? value.slice(0, -got.length) : value}${ext}`;
     throw new UsageError(`${command}: --${flag} ${value}: this writes ${WRITES[ext] ?? ext} file, so its name must end in ${ext} (${fixed}?)`);
   }
   return value;
+}
+
+/** Whether `path` names something there that is neither a regular file nor a folder (a device, a pipe). */
+function isDevice(path: string): boolean {
+  try {
+    const st = statSync(path);
+    return !st.isFile() && !st.isDirectory();
+  } catch {
+    return false;
+  }
 }

@@ -35,6 +35,11 @@ function touchedBy(io: CliIO) {
   return t;
 }
 
+/** The real path `file` (from the run's folder) is, or will be, at; null when it is no regular file. */
+export function realFilePath(io: CliIO, file: string): Promise<string | null> {
+  return regularTarget(resolve(io.cwd, file));
+}
+
 /** The real path a file is (or, not there yet, will be) at; null when it is no regular file (a directory, /dev/stdout). */
 async function regularTarget(path: string): Promise<string | null> {
   try {

@@ -1,6 +1,6 @@
 import { basename, extname, join } from 'node:path';
 import { SketchExpressError } from '@sketch-express/core';
-import { UsageError, type CliIO } from './io.ts';
+import { realFilePath, UsageError, type CliIO } from './io.ts';
 
 /**
  * The `--out-dir` half of a command over many models (sketch once, use many): `one` writes each
@@ -8,7 +8,8 @@ import { UsageError, type CliIO } from './io.ts';
  * others are still written. Prints each summary (or, with `json`, one `{"results": [...]}` with
  * failed models as `{"model", "error"}`); returns the exit code, 1 if any failed. Two models
  * that would be written to the same file (one name in two folders; names that differ only in
- * case, which some file systems do not tell apart) are a usage error before anything is written.
+ * case, which some file systems do not tell apart), or an output over one of the models, are a
+ * usage error before anything is written.
  */
 export async function overModels<R>(
   io: CliIO,
@@ -27,6 +28,17 @@ export async function overModels<R>(
       throw new UsageError(`${other} and ${file} would both be written to ${join(outDir, outName(file))}: give models of different file names (or run once per folder with its own --out-dir)`);
     }
     seen.set(key, file);
+  }
+  // An output over one of the models (--out-dir their own folder) is refused before any is written.
+  const inputs = new Map<string, string>();
+  for (const file of files) {
+    const real = await realFilePath(io, file);
+    if (real) inputs.set(real, file);
+  }
+  for (const file of files) {
+    const out = join(outDir, outName(file));
+    const input = inputs.get((await realFilePath(io, out)) ?? '');
+    if (input !== undefined) throw new UsageError(`${out} is ${input === out ? 'also' : `the same file as ${input},`} an input of this run: writing it would destroy that input; choose another --out-dir`);
   }
   const results: (R | { model: string; error: string })[] = [];
   for (const file of files) {

@@ -3,6 +3,7 @@ import { existsSync, lstatSync, mkdirSync, readFileSync, readdirSync, statSync, 
 import { join } from 'node:path';
 import { createHash } from 'node:crypto';
 import { readInput, writeAllAtomic, writeAtomic } from '../src/io.ts';
+import { outputFile } from '../src/args.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 import { runCli, tempDir } from './run-cli.ts';
 
@@ -63,8 +64,14 @@ describe('an output is never an input of the same run', () => {
     const before = md5(join(dir, 'cast/ava.glb'));
     const r = await runCli(['retarget', '--pose', smile, '--setup', setup, '--out-dir', 'cast', 'cast/ava.glb'], dir);
     expect(r.code).toBe(2);
-    expect(r.stderr).toMatch(/cast\/ava\.glb is also an input of this run: writing it would destroy that input; choose another output path/);
+    expect(r.stderr).toMatch(/cast\/ava\.glb is also an input of this run: writing it would destroy that input; choose another --out-dir/);
     expect(md5(join(dir, 'cast/ava.glb'))).toBe(before);
+    // a model from elsewhere first: still refused before anything is written
+    mkdirSync(join(dir, 'other'));
+    writeFileSync(join(dir, 'other/pip.glb'), readFileSync(join(REPO_ROOT, 'assets/characters/pip.glb')));
+    const batch = await runCli(['retarget', '--pose', smile, '--setup', setup, '--out-dir', 'cast', 'other/pip.glb', 'cast/ava.glb'], dir);
+    expect(batch.code).toBe(2);
+    expect(readdirSync(join(dir, 'cast'))).toEqual(['ava.glb']);
     const solve = await runCli(['solve', '--model', 'cast/ava.glb', '--setup', setup, '--pose', smile, '--out', './cast/../cast/ava.glb'], dir);
     expect(solve.code).toBe(2);
     expect(solve.stderr).toMatch(/\.\/cast\/\.\.\/cast\/ava\.glb is the same file as cast\/ava\.glb, an input of this run/);
@@ -100,5 +107,15 @@ describe('an output is never an input of the same run', () => {
     expect(notes).toEqual(['note: created the folders from a down for a/b/c.json\n']);
     await writeAtomic({ ...io(dir), stderr: (t) => notes.push(t) }, 'd/e.json', '{}');
     expect(notes, 'one missing folder (what --out-dir names) is made without a word').toHaveLength(1);
+  });
+});
+
+describe('outputFile', () => {
+  it('a name must end in what the output holds; only what exists and is no regular file or folder (a device) takes any name', () => {
+    expect(outputFile('solve', 'out', 'a.GLB', '.glb')).toBe('a.GLB');
+    expect(() => outputFile('solve', 'out', 'a', '.glb')).toThrow(/name must end in \.glb \(a\.glb\?\)/);
+    expect(outputFile('solve', 'out', '/dev/null', '.glb')).toBe('/dev/null');
+    // a regular file under /dev (a RAM disk) is a file like any other
+    expect(() => outputFile('solve', 'out', '/dev/shm/x.gltf', '.glb')).toThrow(/--out \/dev\/shm\/x\.gltf: this writes a binary glTF file/);
   });
 });

@@ -28,6 +28,10 @@ export function readJsonInput(input: string | unknown, fileName: string | undefi
 /** What a file that is not text looks like (a PNG, a GLB, …), from its first characters; null for text. */
 function binaryKind(text: string): string | null {
   const head = text.slice(0, 512);
+  // UTF-16 (PowerShell 5's `>`, Notepad's "Unicode"): its byte-order mark read as UTF-8 is two
+  // replacement characters; without one, every other byte of ASCII text is 0.
+  if (head.startsWith('\uFFFD\uFFFD') && /^\uFFFD\uFFFD(\u0000.|.\u0000)/.test(head)) return 'UTF-16 text (save it as UTF-8)';
+  if (/^(?:[\x20-\x7E]\u0000){4}|^(?:\u0000[\x20-\x7E]){4}/.test(head)) return 'UTF-16 text (save it as UTF-8)';
   if (head.startsWith('\uFFFDPNG') || head.startsWith('\x89PNG')) return 'a PNG image';
   if (head.startsWith('glTF')) return 'a GLB model';
   if (head.startsWith('RIFF')) return 'a RIFF file (a WAV sound?)';

@@ -244,6 +244,8 @@ describe('parseAnimation / serializeAnimation', () => {
     ['not JSON', '{"version": 1,', 'a.json: not valid JSON ('],
     ['a PNG image (read as text)', '\uFFFDPNG\r\n\u001A\n\u0000\u0000\u0000\rIHDR', 'a.json: this is a PNG image, not a JSON animation'],
     ['other binary data', '\u0000\u0001\u0002{}', 'a.json: this is binary data, not a JSON animation'],
+    ['UTF-16 with its byte-order mark (read as UTF-8)', '\uFFFD\uFFFD{\u0000"\u0000v\u0000', 'a.json: this is UTF-16 text (save it as UTF-8), not a JSON animation'],
+    ['UTF-16 without one', '{\u0000"\u0000v\u0000e\u0000r\u0000', 'a.json: this is UTF-16 text (save it as UTF-8), not a JSON animation'],
     ['an array', '[]', 'a.json: an animation must be a JSON object'],
     ['another format', { ...good, format: 'sketch-express-pose' }, 'a.json: format is "sketch-express-pose", expected "sketch-express-animation"'],
     ['version 2', { ...good, version: 2 }, 'a.json: unsupported animation version 2, expected 1'],
