@@ -259,7 +259,14 @@ export class App {
     mark('frames');
     // What was read (as this app writes it): not written again until something changes.
     if (session) this.savedText = serializeSession(this.sessionNow());
-    if (this.unsavedAtStart) { this.savedText = ''; void this.saveNow(); }
+    // Started from a page's copy (takeUnloadBackup): saved now — unless its main character is an
+    // imported one, which comes back only once its model is restored (the wizard reads the stored
+    // session for it): saved now, the session would name the bundled character it started on, and
+    // the imported one's strokes went with it. Its next save writes it then.
+    if (this.unsavedAtStart) {
+      this.savedText = '';
+      if (!session?.character || this.bundledNames.has(session.character)) void this.saveNow();
+    }
     $('app').setAttribute('aria-busy', 'false');
     this.readyTimeMs = performance.now();
     if (this.targets.length === 0 && cast.length > 1) {

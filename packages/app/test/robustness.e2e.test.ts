@@ -2,7 +2,8 @@
 // session, a drawing left unkeyed when the playhead moves, the keyboard on boxes and fields,
 // undo in the middle of a stroke, no-op edits, exports that cannot work, wizard values out of
 // range, a pose file dropped as a model. Screenshots go to packages/app/test/output/robust-*.png.
-import { mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { FIXTURES } from '../../cli/test/fixtures.ts';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
@@ -227,6 +228,24 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       // saved to IndexedDB at start, the copy goes
       await expect.poll(() => copiesLeft(p)).toEqual([]);
       await open(p);
+      expect(await call(p, 'getPose')).toEqual(drawn);
+    });
+  });
+
+  it.skipIf(!existsSync(join(FIXTURES, 'Male_Adult_08.glb')))('a reload right after drawing on an imported main character keeps the character and the stroke (the start save no longer names the bundled one it started on)', async () => {
+    await inFreshTab(async (p) => {
+      await p.setInputFiles('#import-model', join(FIXTURES, 'Male_Adult_08.glb'));
+      await p.waitForFunction(() => (window as any).sketchExpress.messages().some((m: Message) => /Imported Male_Adult_08/.test(m.text)), null, { timeout: 120000 });
+      await call(p, 'closeSetup');
+      await call(p, 'save');
+      const brows = await canvas(p, /^brows$/);
+      await drawStroke(p, brows, raise);
+      const drawn = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      expect(Object.keys(drawn.canvases)).toContain('brows');
+      await p.reload(); // at once
+      await p.waitForFunction(() => (window as any).sketchExpress);
+      await p.evaluate(async () => { await (window as any).sketchExpress.ready; });
+      await expect.poll(() => call<string>(p, 'getCharacter'), { timeout: 60000 }).toBe('Male_Adult_08');
       expect(await call(p, 'getPose')).toEqual(drawn);
     });
   });
