@@ -699,6 +699,7 @@ export class App {
 
   private select(id: string): void {
     if (this.selected === id) return;
+    this.endNudge(); // (nudges of the canvas before are its own undo step)
     this.selected = id;
     this.refreshControls();
     this.drawing.invalidate();

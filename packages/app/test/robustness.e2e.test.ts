@@ -161,6 +161,12 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       expect((await call<Message[]>(p, 'messages')).slice(before).map((m) => m.text).join(' ')).not.toMatch(/not keyed/);
       await p.keyboard.press('Control+z');
       expect(await keyTimes()).toEqual([0, 1]);
+      // K again on the same face: no replacement, no undo step that changes nothing
+      await call(p, 'setTime', 1);
+      await call(p, 'addKey');
+      expect((await call<Message[]>(p, 'messages')).at(-1)?.text).toBe('The key at 1.00 s already holds this pose.');
+      await p.keyboard.press('Control+z');
+      expect(await keyTimes(), 'one undo takes back the key made at 1 s, not a step that changed nothing').toEqual([0]);
     });
   });
 
@@ -213,6 +219,19 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       expect(await value()).toBe(start);
       await p.keyboard.press('Control+Shift+z');
       expect(Number(await value())).toBeGreaterThan(Number(start));
+      // nudges on one canvas, then (within the 0.7 s) on another: two undo steps
+      await p.locator('#dx').focus();
+      for (let i = 0; i < 2; i++) await p.keyboard.press('ArrowRight');
+      const lipD = await value();
+      const brow = await canvas(p, /brow/i);
+      await p.selectOption('#canvas-select', brow.id);
+      const browStart = await value();
+      await p.locator('#dx').focus();
+      for (let i = 0; i < 3; i++) await p.keyboard.press('ArrowRight');
+      await p.keyboard.press('Control+z');
+      expect(await value()).toBe(browStart);
+      await p.selectOption('#canvas-select', upper.id);
+      expect(await value(), 'the lip keeps its nudges').toBe(lipD);
     });
   });
 

@@ -543,6 +543,16 @@ export class SetupWizard {
     } catch { /* the session stays on the character it started with */ }
   }
 
+  /** A setup XML file read (Load XML… or dropped on the window): loaded and said, replacing earlier messages about setup files. */
+  private loadSetupXmlFile(text: string, fileName: string): void {
+    this.loadSetupXml(text, fileName);
+    this.app.messages.info(`Loaded setup ${fileName}.`, undefined, 'setup-file');
+  }
+
+  private setupFileFailed(fileName: string, e: unknown): void {
+    this.app.messages.error(`Could not load ${fileName}: ${describe(e).replace(`${fileName}: `, '')}. Nothing was changed.`, undefined, 'setup-file');
+  }
+
   private importFailed(fileName: string, e: unknown): void {
     const text = describe(e).replace(`${fileName}: `, '');
     this.app.messages.error(`Could not import ${fileName}: ${text}. Your session is unchanged.`, undefined, 'model-file');
@@ -615,7 +625,7 @@ export class SetupWizard {
       // a .gltf with its .bin and textures, dropped together
       if (all.length > 1 && all.some((f) => /\.gltf$/i.test(f.name))) { void this.importFiles(all).catch(() => { /* reported */ }); return; }
       if (isAudioFile(file)) void this.app.timeline.loadAudioFile(file); // a sound to animate to
-      else if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXml(t, file.name)).catch((err) => this.app.messages.error(`Could not load ${file.name}: ${describe(err)}`, undefined, 'setup-file'));
+      else if (/\.xml$/i.test(file.name)) void file.text().then((t) => this.loadSetupXmlFile(t, file.name)).catch((err) => this.setupFileFailed(file.name, err));
       else void this.importFile(file).catch(() => { /* reported */ });
     });
   }
@@ -903,7 +913,7 @@ export class SetupWizard {
     load.addEventListener('change', () => {
       const f = load.files?.[0];
       load.value = '';
-      if (f) void f.text().then((t) => { this.loadSetupXml(t, f.name); this.app.messages.info(`Loaded setup ${f.name}.`, undefined, 'setup-file'); }).catch((e) => this.app.messages.error(`Could not load ${f.name}: ${describe(e).replace(`${f.name}: `, '')}. Nothing was changed.`, undefined, 'setup-file'));
+      if (f) void f.text().then((t) => this.loadSetupXmlFile(t, f.name)).catch((e) => this.setupFileFailed(f.name, e));
     });
     const loadLabel = h('label', { class: 'button', for: 'wiz-load-input', tabindex: '0', role: 'button', id: 'wiz-load' }, 'Load XML…');
     loadLabel.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); load.click(); } });

@@ -291,7 +291,18 @@ export class Timeline {
     if (this.busyExporting()) return;
     const t = snapToFrame(timeSec, this.fps);
     const pose = this.host.currentPose();
-    const existed = keyIndexAt(this.anim, t) >= 0;
+    const at = keyIndexAt(this.anim, t);
+    const existed = at >= 0;
+    // K again on the same face: nothing to replace, no undo step that changes nothing
+    const kept = existed ? this.anim.keys[at].pose : null;
+    const sameZ = (a: Pose, b: Pose) => Object.entries(a.canvases).every(([id, c]) => (b.canvases[id]?.z ?? c.z) === c.z);
+    if (kept && isSamePose(pose, kept, this.host.neutral()) && sameZ(pose, kept) && sameZ(kept, pose)) {
+      this.selectedSec = t;
+      this.timeSec = t;
+      this.host.messages.info(`The key at ${formatTime(t)} s already holds this pose.`);
+      this.refresh();
+      return;
+    }
     this.host.editAnimation((a) => { setKey(a, t, { ...pose, name: pose.name || this.host.appliedPoseName() || `key ${formatTime(t)}` }); });
     this.selectedSec = t;
     this.timeSec = t;
