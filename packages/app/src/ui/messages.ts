@@ -1,5 +1,5 @@
 /**
- * Short messages at the bottom of the screen: info fades, errors stay until closed. The same
+ * Short messages at the foot of the 3D view (of the screen where the page scrolls): info fades, errors stay until closed. The same
  * message again (undo after undo) is not stacked: the one showing comes to the front and its
  * time starts over; a new note replaces the plain notes showing (one with a button stays). A
  * message of a topic (the pose file read, the model imported) replaces those of its topic showing,
@@ -14,7 +14,7 @@ export class Messages {
   constructor(private readonly home: HTMLElement) { this.host = home; }
 
   /**
-   * Shows the messages in `host` from now on (null: back at the bottom of the screen), with the
+   * Shows the messages in `host` from now on (null: back at the foot of the 3D view), with the
    * ones showing: the setup wizard keeps them at the top of its own column, in the flow, where a
    * message fixed over the page would cover the fields under it (an error there is scrolled into
    * view).
