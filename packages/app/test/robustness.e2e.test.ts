@@ -170,7 +170,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
-  it('file messages: three bad pose uploads then a good one leave one message (a PNG is named as such); the help closes from its top and by a tap beside it; the ruler\'s last label reads whole', async () => {
+  it('file messages: three bad pose uploads then a good one leave one message (a PNG is named as such), on the 3D view, over no control; the help closes from its top and by a tap beside it; the ruler\'s last label reads whole', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
       await drawStroke(p, upper, smile);
@@ -178,6 +178,15 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       const png = Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13, 0x49, 0x48, 0x44, 0x52]);
       await p.setInputFiles('#upload-pose', { name: 'face.png', mimeType: 'image/png', buffer: png });
       await expect.poll(() => p.locator('.message.error').last().textContent()).toMatch(/face\.png: this is a PNG image, not a JSON pose\. Nothing was changed/);
+      // the error lies on the 3D view, over none of the controls, the canvases or the timeline
+      const covered = await p.evaluate(() => {
+        const m = document.querySelector('.message.error')!.getBoundingClientRect();
+        const hit = (r: DOMRect) => m.left < r.right && r.left < m.right && m.top < r.bottom && r.top < m.bottom;
+        const view = document.querySelector('.face-panel')!.getBoundingClientRect();
+        const inView = m.left >= view.left && m.right <= view.right && m.top >= view.top && m.bottom <= view.bottom;
+        return { inView, over: ['.controls-panel', '.drawing-panel', '.timeline-panel', '.side'].filter((q) => hit(document.querySelector(q)!.getBoundingClientRect())) };
+      });
+      expect(covered).toEqual({ inView: true, over: [] });
       await p.setInputFiles('#upload-pose', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1,') });
       await p.setInputFiles('#upload-pose', { name: 'bom.json', mimeType: 'application/json', buffer: Buffer.from('\uFEFF' + pose) });
       await expect.poll(() => p.locator('.message').allTextContents()).toEqual([expect.stringMatching(/Loaded pose .* from bom\.json/)]);
