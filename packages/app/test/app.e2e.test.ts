@@ -154,7 +154,7 @@ describe.skipIf(!!skip)('web app end to end', () => {
 
   it('a short stroke from the curve back to the curve replaces just that part', async () => {
     const eps = await editPointsOnPage(upper);
-    if (eps.length < 5) return; // needs room between the corners (the bundled upper lip has 7)
+    expect(eps.length, 'room between the corners (the bundled upper lip has 7)').toBeGreaterThanOrEqual(5);
     const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
     const samples = sampleNurbs(interpolateNurbs(eps.flat()), 400);
     // Curve samples away from any edit point (a press on an edit point would drag it).
@@ -190,7 +190,7 @@ describe.skipIf(!!skip)('web app end to end', () => {
 
   it('a partial stroke may start and end on edit points: it redraws that stretch, it is no drag', async () => {
     const eps = await editPointsOnPage(upper);
-    if (eps.length < 5) return;
+    expect(eps.length).toBeGreaterThanOrEqual(5);
     const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
     const [a, b] = [eps[1], eps.at(-2)!];
     const lift = upper.rect.height * 0.25;
@@ -211,6 +211,32 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect(after[mid][1]).toBeLessThan(before[mid][1] - 0.1);
     await page.keyboard.press('Control+z');
     expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
+  });
+
+  it('a stroke from an end\'s edit point to the other end redraws the whole curve (either way), it is no drag of that point', async () => {
+    const eps = await editPointsOnPage(upper);
+    const before = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    const r = upper.rect;
+    for (const [a, b] of [[eps[0], eps.at(-1)!], [eps.at(-1)!, eps[0]]]) {
+      // 5 px off the end points (on their handles), a deeper curve between
+      const stroke = Array.from({ length: 17 }, (_, i) => {
+        const u = i / 16;
+        return [a[0] + (b[0] - a[0]) * u, a[1] + (b[1] - a[1]) * u + 5 + r.height * 0.3 * Math.sin(Math.PI * u)] as const;
+      });
+      await drawStroke(stroke);
+      const after = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+      if (a === eps[0]) await shot('06b3-redraw-from-an-end-point');
+      // the corners are the stroke's ends (left to right whichever way it was drawn), the middle its lowest point
+      const left = a[0] < b[0] ? a : b;
+      const right = a[0] < b[0] ? b : a;
+      expect(after[0][0]).toBeCloseTo((left[0] - r.x) / r.width, 2);
+      expect(after.at(-1)![0]).toBeCloseTo((right[0] - r.x) / r.width, 2);
+      const mid = after.length >> 1;
+      expect(after[mid][1]).toBeCloseTo(((a[1] + b[1]) / 2 + 5 + r.height * 0.3 - r.y) / r.height, 1);
+      for (let k = 1; k < after.length; k++) expect(after[k][0], 'edit points in order, none dragged across').toBeGreaterThan(after[k - 1][0]);
+      await page.keyboard.press('Control+z');
+      expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
+    }
   });
 
   it('dragging an edit point moves just that point and its joint', async () => {

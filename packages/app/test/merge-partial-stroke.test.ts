@@ -29,17 +29,19 @@ describe('mergePartialStroke', () => {
 
   it('replaces the whole curve when an end is far from it', () => {
     const stroke = flat([[40, 52], [50, 30], [60, 20]]);
-    expect(mergePartialStroke(line(), stroke, 5)).toEqual({ polyline: stroke, partial: false });
+    expect(mergePartialStroke(line(), stroke, 5)).toEqual({ polyline: stroke, partial: false, whole: false });
   });
 
-  it('replaces the whole curve when the stroke runs end to end', () => {
+  it('replaces the whole curve when the stroke runs end to end, and says it redraws all of it (either way)', () => {
     const stroke = flat([[1, 50], [50, 30], [99, 50]]);
-    expect(mergePartialStroke(line(), stroke, 5).partial).toBe(false);
+    expect(mergePartialStroke(line(), stroke, 5)).toEqual({ polyline: stroke, partial: false, whole: true });
+    const back = flat([[99, 50], [50, 30], [1, 50]]);
+    expect(mergePartialStroke(line(), back, 5)).toEqual({ polyline: stroke, partial: false, whole: true });
   });
 
   it('without an old curve, or with a one-point stroke, gives the stroke back', () => {
     const stroke = flat([[10, 10], [20, 20]]);
-    expect(mergePartialStroke(null, stroke, 5)).toEqual({ polyline: stroke, partial: false });
+    expect(mergePartialStroke(null, stroke, 5)).toEqual({ polyline: stroke, partial: false, whole: false });
     const dot = flat([[40, 50]]);
     expect(mergePartialStroke(line(), dot, 5).partial).toBe(false);
   });

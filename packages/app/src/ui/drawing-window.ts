@@ -604,7 +604,7 @@ export class DrawingWindow {
       const redraw = this.redrawFromHandle(g);
       g.redraw = redraw !== null;
       if (redraw) {
-        this.on.strokeMove(g.canvas.id, redraw, true);
+        this.on.strokeMove(g.canvas.id, redraw.polyline, redraw.partial);
       } else {
         const [x, y] = this.toWindow(e);
         const c = g.canvas;
@@ -633,23 +633,27 @@ export class DrawingWindow {
       for (let i = 1; i < g.ink.x.length; i++) reach = Math.max(reach, Math.hypot(g.ink.x[i] - g.ink.x[0], g.ink.y[i] - g.ink.y[0]));
       if (g.ink.x.length >= 2 && reach * this.scale >= TAP_SLOP_CSS) {
         const { polyline, partial } = this.polyline(g.canvas, g.ink, g.old);
-        const c = g.canvas;
-        if (!partial && c.jointNames.length > 1 && spanOf(polyline) < SHORT_STROKE_FRACTION * Math.max(c.width, c.height)) {
-          this.on.cancel(c.id, `That stroke was too short for ${c.label || c.id}: it would squeeze its ${c.jointNames.length} joints together. Draw across the box, or from the curve back to it to change a part.`);
-        } else if (!partial && c.jointNames.length >= 3 && acrossRest(polyline, this.model.neutral(c.id))) {
-          this.on.cancel(c.id, `That stroke ran across ${c.label || c.id}'s curve (up and down where its joints run side by side): it would stack them and fold the skin. Draw along the box, as its dashed rest curve runs.`);
-        } else {
-          this.on.strokeEnd(c.id, polyline, partial);
-        }
+        this.endStroke(g.canvas, polyline, partial);
       } else {
         this.on.cancel(g.canvas.id); // a tap only selects the canvas
       }
     } else if (g.kind === 'drag') {
       const redraw = this.redrawFromHandle(g);
-      if (redraw) this.on.strokeEnd(g.canvas.id, redraw, true);
+      if (redraw) this.endStroke(g.canvas, redraw.polyline, redraw.partial);
       else this.on.dragEnd(g.canvas.id, g.points);
     }
     this.dirty = true;
+  }
+
+  /** A stroke drawn: the curve, unless it is one that would squeeze or stack the joints (said). */
+  private endStroke(c: Canvas, polyline: Float64Array, partial: boolean): void {
+    if (!partial && c.jointNames.length > 1 && spanOf(polyline) < SHORT_STROKE_FRACTION * Math.max(c.width, c.height)) {
+      this.on.cancel(c.id, `That stroke was too short for ${c.label || c.id}: it would squeeze its ${c.jointNames.length} joints together. Draw across the box, or from the curve back to it to change a part.`);
+    } else if (!partial && c.jointNames.length >= 3 && acrossRest(polyline, this.model.neutral(c.id))) {
+      this.on.cancel(c.id, `That stroke ran across ${c.label || c.id}'s curve (up and down where its joints run side by side): it would stack them and fold the skin. Draw along the box, as its dashed rest curve runs.`);
+    } else {
+      this.on.strokeEnd(c.id, polyline, partial);
+    }
   }
 
   private cancel(e: PointerEvent): void {
@@ -663,7 +667,7 @@ export class DrawingWindow {
   }
 
   /** The stroke so far in canvas px, merged with the old curve when it is a partial modification. */
-  private polyline(c: Canvas, ink: Ink, old: Float64Array | null): { polyline: Float64Array; partial: boolean } {
+  private polyline(c: Canvas, ink: Ink, old: Float64Array | null): { polyline: Float64Array; partial: boolean; whole: boolean } {
     const n = ink.x.length;
     const stroke = new Float64Array(2 * n);
     for (let i = 0; i < n; i++) { stroke[2 * i] = ink.x[i] - c.x; stroke[2 * i + 1] = ink.y[i] - c.y; }
@@ -672,14 +676,15 @@ export class DrawingWindow {
 
   /**
    * A drag that began on an edit point but came back to the old curve further along it than
-   * halfway to the nearest other edit point (and at least two handle radii) redraws that stretch:
-   * the merged curve, or null while it is still a drag. Edit points ~20 px apart leave little
-   * curve between their handles, so partial strokes mostly start on one.
+   * halfway to the nearest other edit point (and at least two handle radii) redraws that stretch
+   * — or all of the curve, when it began on an end's point and came back at the other end: the
+   * merged curve, or null while it is still a drag. Edit points ~20 px apart leave little curve
+   * between their handles, so partial strokes and redraws mostly start on one.
    */
-  private redrawFromHandle(g: Extract<Gesture, { kind: 'drag' }>): Float64Array | null {
+  private redrawFromHandle(g: Extract<Gesture, { kind: 'drag' }>): { polyline: Float64Array; partial: boolean } | null {
     if (g.ink.x.length < 2) return null;
-    const { polyline, partial } = this.polyline(g.canvas, g.ink, g.old);
-    if (!partial) return null;
+    const { polyline, partial, whole } = this.polyline(g.canvas, g.ink, g.old);
+    if (!partial && !whole) return null;
     const c = g.canvas;
     const n = g.ink.x.length;
     const along = alongCurve(g.old, g.ink.x[0] - c.x, g.ink.y[0] - c.y, g.ink.x[n - 1] - c.x, g.ink.y[n - 1] - c.y);
@@ -690,7 +695,7 @@ export class DrawingWindow {
       if (i !== g.index) gap = Math.min(gap, Math.hypot(ep[2 * i] - ep[2 * g.index], ep[2 * i + 1] - ep[2 * g.index + 1]));
     }
     const reach = Math.max(gap === Infinity ? 0 : 0.5 * gap, (2 * GRAB_TOLERANCE_CSS) / this.scale);
-    return along > reach ? polyline : null;
+    return along > reach ? { polyline, partial } : null;
   }
 
   private curveSamples(id: string, ep: ArrayLike<number>): Float64Array {
