@@ -1,7 +1,7 @@
 import { statSync } from 'node:fs';
 import { extname } from 'node:path';
 import { parseArgs, type ParseArgsConfig } from 'node:util';
-import { UsageError } from './io.ts';
+import { standardStream, UsageError } from './io.ts';
 
 type Options = NonNullable<ParseArgsConfig['options']>;
 
@@ -58,12 +58,12 @@ const WRITES: Record<string, string> = { '.glb': 'a binary glTF', '.json': 'a JS
 
 /**
  * An output flag's file, which must end in `ext` (case aside): `--out a.gltf` wrote binary glTF
- * into a file every tool reads as JSON glTF. What exists and is no regular file or folder
- * (/dev/stdout, /dev/null, a pipe) takes any name.
+ * into a file every tool reads as JSON glTF. A standard stream (/dev/stdout, whatever it is
+ * redirected to) and what exists and is no regular file or folder (/dev/null, a pipe) take any name.
  * Undefined passes through.
  */
 export function outputFile(command: string, flag: string, value: string | undefined, ext: keyof typeof WRITES | string): string | undefined {
-  if (value === undefined || isDevice(value)) return value;
+  if (value === undefined || standardStream(value) || isDevice(value)) return value;
   const got = extname(value).toLowerCase();
   if (got !== ext) {
     const fixed = `${got ? value.slice(0, -got.length) : value}${ext}`;

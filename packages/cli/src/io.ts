@@ -4,8 +4,9 @@ import { SketchExpressError } from '@sketch-express/core';
 
 /** Where the CLI reads and writes; tests pass their own to run commands in-process. */
 export interface CliIO {
-  stdout(text: string): void;
-  stderr(text: string): void;
+  /** Standard output: reports, and the data of an output named /dev/stdout (bytes for a GLB). */
+  stdout(data: string | Uint8Array): void;
+  stderr(data: string | Uint8Array): void;
   cwd: string;
 }
 
@@ -14,6 +15,26 @@ export const processIO: CliIO = {
   stderr: (t) => void process.stderr.write(t),
   cwd: process.cwd(),
 };
+
+/**
+ * The standard stream an output path names (/dev/stdout, /dev/stderr, /dev/fd/1, /proc/self/fd/2,
+ * …), whatever it is redirected to: such an output is written through the process's own stream,
+ * so `> out.glb`, `>> log.json` and pipes all get the data whole, in place. Null for any other path.
+ */
+export function standardStream(file: string): 'stdout' | 'stderr' | null {
+  const m = /^\/(?:dev\/(std(?:out|err))|(?:dev\/fd|proc\/self\/fd)\/([12]))$/.exec(file);
+  if (!m) return null;
+  return m[1] === 'stdout' || m[2] === '1' ? 'stdout' : 'stderr';
+}
+
+/**
+ * A run's report (what was solved and written): on standard output, unless an output of the run
+ * went there as data (`--out /dev/stdout`): then on standard error, so the data stays whole.
+ */
+export function report(io: CliIO, text: string): void {
+  if (touchedBy(io).stdoutTaken) io.stderr(text);
+  else io.stdout(text);
+}
 
 /** Bad command-line usage: exit code 2. */
 export class UsageError extends Error {
@@ -28,10 +49,10 @@ export class UsageError extends Error {
  * one of them is refused before anything is written (`--out-dir` over the models read, `--out`
  * over `--model`, `--pose-out` over `--strokes`, two outputs on one path).
  */
-const touched = new WeakMap<CliIO, { read: Map<string, string>; written: Map<string, string> }>();
+const touched = new WeakMap<CliIO, { read: Map<string, string>; written: Map<string, string>; stdoutTaken: boolean }>();
 function touchedBy(io: CliIO) {
   let t = touched.get(io);
-  if (!t) touched.set(io, (t = { read: new Map(), written: new Map() }));
+  if (!t) touched.set(io, (t = { read: new Map(), written: new Map(), stdoutTaken: false }));
   return t;
 }
 
@@ -86,10 +107,17 @@ export async function writeAtomic(io: CliIO, file: string, data: Uint8Array | st
  * cannot be written (a directory, no permission) leaves none of the others behind.
  */
 export async function writeAllAtomic(io: CliIO, outputs: readonly (readonly [string, Uint8Array | string])[]): Promise<void> {
-  const { read, written } = touchedBy(io);
+  const touchedNow = touchedBy(io);
+  const { read, written } = touchedNow;
   const targets = new Map<string, string>();
+  const streams = outputs.filter(([file]) => standardStream(file));
+  for (const [i, [file]] of streams.entries()) {
+    const twin = streams.find(([f], j) => j < i && standardStream(f) === standardStream(file));
+    if (twin) throw new UsageError(`${twin[0]} and ${file} are both standard ${standardStream(file)}: only one output can go there`);
+  }
   for (const [file] of outputs) {
     if (file === '-') throw new UsageError('an output named "-" would be a file called "-"; to write to standard output, name /dev/stdout');
+    if (standardStream(file)) continue;
     const real = await regularTarget(resolve(io.cwd, file));
     if (!real) continue;
     const input = read.get(real);
@@ -100,12 +128,17 @@ export async function writeAllAtomic(io: CliIO, outputs: readonly (readonly [str
   }
   const staged: Staged[] = [];
   try {
-    for (const [file, data] of outputs) staged.push(await stage(io, file, data));
+    for (const [file, data] of outputs) if (!standardStream(file)) staged.push(await stage(io, file, data));
     for (const s of staged) {
       if (s.tmp) await rename(s.tmp, s.path);
       else await writeFile(s.path, s.data);
     }
     for (const [real, file] of targets) written.set(real, file);
+    // (last: the files are in place; the stream cannot be taken back)
+    for (const [file, data] of streams) {
+      if (standardStream(file) === 'stdout') { io.stdout(data); touchedNow.stdoutTaken = true; }
+      else io.stderr(data);
+    }
   } catch (e) {
     for (const s of staged) if (s.tmp) await unlink(s.tmp).catch(() => {});
     if (e instanceof SketchExpressError) throw e;
@@ -134,7 +167,7 @@ async function stage(io: CliIO, file: string, data: Uint8Array | string): Promis
   path = st ? await realpath(path) : await danglingTarget(path);
   const tmp = join(dirname(path), `.${basename(path)}.${process.pid}.${Date.now()}.tmp`);
   try {
-    const created = await mkdir(dirname(path), { recursive: true });
+    const created = await makeFolders(dirname(path));
     // (one missing folder is what --out-dir names; more is worth a word: a typo in the path?)
     if (created && created !== dirname(path)) io.stderr(`note: created the folders from ${relative(io.cwd, created) || created} down for ${file}\n`);
     await writeFile(tmp, data);
@@ -143,6 +176,28 @@ async function stage(io: CliIO, file: string, data: Uint8Array | string): Promis
     throw fail((e as Error).message);
   }
   return { file, path, tmp, data };
+}
+
+/**
+ * mkdir -p, one level at a time: Node's recursive mkdir retries for ever where a folder cannot be
+ * made though its parent is there (/proc/nope/o.glb: ENOENT again and again), and a batch run
+ * hung. Returns the first folder made, or undefined when all were there (as mkdir does).
+ */
+async function makeFolders(dir: string): Promise<string | undefined> {
+  const missing: string[] = [];
+  for (let d = dir; ; d = dirname(d)) {
+    try {
+      if (!(await stat(d)).isDirectory()) throw Object.assign(new Error(`ENOTDIR: ${d} is not a folder`), { code: 'ENOTDIR' });
+      break;
+    } catch (e) {
+      if ((e as NodeJS.ErrnoException).code !== 'ENOENT' || dirname(d) === d) throw e;
+      missing.push(d);
+    }
+  }
+  for (const d of missing.reverse()) {
+    try { await mkdir(d); } catch (e) { if ((e as NodeJS.ErrnoException).code !== 'EEXIST') throw e; }
+  }
+  return missing[0];
 }
 
 /** Where a path that does not exist yet will be written: a dangling symbolic link's target (links followed), else the path itself. */

@@ -1,6 +1,6 @@
 import { basename, extname, join } from 'node:path';
 import { SketchExpressError } from '@sketch-express/core';
-import { realFilePath, UsageError, type CliIO } from './io.ts';
+import { realFilePath, report, UsageError, type CliIO } from './io.ts';
 
 /**
  * The `--out-dir` half of a command over many models (sketch once, use many): `one` writes each
@@ -45,13 +45,13 @@ export async function overModels<R>(
     try {
       const r = await one(file, join(outDir, outName(file)));
       results.push(r);
-      if (!json) io.stdout(summary(r));
+      if (!json) report(io, summary(r));
     } catch (e) {
       if (!(e instanceof SketchExpressError)) throw e;
       results.push({ model: file, error: e.message });
       io.stderr(`error: ${e.message}\n`);
     }
   }
-  if (json) io.stdout(JSON.stringify({ results }) + '\n');
+  if (json) report(io, JSON.stringify({ results }) + '\n');
   return results.some((r) => typeof r === 'object' && r !== null && 'error' in r) ? 1 : 0;
 }

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { existsSync, lstatSync, mkdirSync, readFileSync, readdirSync, statSync, symlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { createHash } from 'node:crypto';
-import { readInput, writeAllAtomic, writeAtomic } from '../src/io.ts';
+import { readInput, standardStream, writeAllAtomic, writeAtomic } from '../src/io.ts';
 import { outputFile } from '../src/args.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 import { runCli, tempDir } from './run-cli.ts';
@@ -103,9 +103,9 @@ describe('an output is never an input of the same run', () => {
     expect(readFileSync(join(dir, 'take.json'), 'utf8')).toBe('keep me');
     await expect(writeAtomic(quiet, '-', 'x')).rejects.toThrow(/to write to standard output, name \/dev\/stdout/);
     const notes: string[] = [];
-    await writeAtomic({ ...io(dir), stderr: (t) => notes.push(t) }, 'a/b/c.json', '{}');
+    await writeAtomic({ ...io(dir), stderr: (t) => notes.push(String(t)) }, 'a/b/c.json', '{}');
     expect(notes).toEqual(['note: created the folders from a down for a/b/c.json\n']);
-    await writeAtomic({ ...io(dir), stderr: (t) => notes.push(t) }, 'd/e.json', '{}');
+    await writeAtomic({ ...io(dir), stderr: (t) => notes.push(String(t)) }, 'd/e.json', '{}');
     expect(notes, 'one missing folder (what --out-dir names) is made without a word').toHaveLength(1);
   });
 });
@@ -117,5 +117,42 @@ describe('outputFile', () => {
     expect(outputFile('solve', 'out', '/dev/null', '.glb')).toBe('/dev/null');
     // a regular file under /dev (a RAM disk) is a file like any other
     expect(() => outputFile('solve', 'out', '/dev/shm/x.gltf', '.glb')).toThrow(/--out \/dev\/shm\/x\.gltf: this writes a binary glTF file/);
+    // a standard stream by its name, whatever it is redirected to (a regular file, for `> pose.json`)
+    for (const name of ['/dev/stdout', '/dev/stderr', '/dev/fd/1', '/proc/self/fd/1']) expect(outputFile('solve', 'out', name, '.glb')).toBe(name);
+    expect(standardStream('/dev/fd/1')).toBe('stdout');
+    expect(standardStream('/proc/self/fd/2')).toBe('stderr');
+    expect(standardStream('/dev/fd/3')).toBe(null);
   });
+});
+
+describe('an output on standard output', () => {
+  const ava = join(REPO_ROOT, 'assets/characters/ava.glb');
+  const setup = join(REPO_ROOT, 'assets/setups/makehuman-face.xml');
+  const smile = join(REPO_ROOT, 'assets/poses/smile.json');
+
+  it('is the data alone (the report goes to standard error); a GLB\'s bytes whole; two outputs on one stream are refused', async () => {
+    const pose = await runCli(['solve', '--model', ava, '--setup', setup, '--pose', smile, '--pose-out', '/dev/stdout']);
+    expect(pose.code).toBe(0);
+    expect(JSON.parse(pose.stdout).format).toBe('sketch-express-pose');
+    expect(pose.stderr).toMatch(/solved \d+ canvases[\s\S]*wrote \/dev\/stdout/);
+    const dir = tempDir();
+    const glb = await runCli(['solve', '--model', ava, '--setup', setup, '--pose', smile, '--out', '/dev/fd/1', '--pose-out', join(dir, 'p.json'), '--json']);
+    expect(glb.code).toBe(0);
+    expect(glb.stdout.slice(0, 4)).toBe('glTF');
+    expect(glb.stdout.length).toBe(glb.stdout.charCodeAt(8) + 256 * glb.stdout.charCodeAt(9) + 65536 * glb.stdout.charCodeAt(10) + 16777216 * glb.stdout.charCodeAt(11));
+    expect(JSON.parse(glb.stderr.split('\n').find((l) => l.startsWith('{'))!).canvases).toBeDefined();
+    const both = await runCli(['solve', '--model', ava, '--setup', setup, '--pose', smile, '--out', '/dev/stdout', '--pose-out', '/dev/fd/1']);
+    expect(both.code).toBe(2);
+    expect(both.stderr).toMatch(/\/dev\/stdout and \/dev\/fd\/1 are both standard stdout: only one output can go there/);
+    expect(both.stdout).toBe('');
+  });
+});
+
+describe('a folder that cannot be made', () => {
+  it.runIf(existsSync('/proc/self'))('is an error at once, not a hang (Node\'s recursive mkdir retries /proc/nope for ever)', async () => {
+    await expect(writeAtomic(io(tempDir()), '/proc/nope/a/o.json', '{}')).rejects.toThrow(/\/proc\/nope\/a\/o\.json: cannot write \(ENOENT/);
+    const file = join(tempDir(), 'f');
+    writeFileSync(file, 'x');
+    await expect(writeAtomic(io(tempDir()), join(file, 'a', 'o.json'), '{}')).rejects.toThrow(/cannot write \(ENOTDIR/);
+  }, 20000);
 });

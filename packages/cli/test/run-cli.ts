@@ -7,7 +7,9 @@ import { main } from '../src/main.ts';
 export async function runCli(argv: string[], cwd = process.cwd()) {
   let stdout = '';
   let stderr = '';
-  const code = await main(argv, { stdout: (t) => (stdout += t), stderr: (t) => (stderr += t), cwd });
+  // (bytes, a GLB sent to /dev/stdout, as latin1: one character per byte)
+  const text = (t: string | Uint8Array) => (typeof t === 'string' ? t : Buffer.from(t).toString('latin1'));
+  const code = await main(argv, { stdout: (t) => (stdout += text(t)), stderr: (t) => (stderr += text(t)), cwd });
   return { code, stdout, stderr };
 }
 

@@ -11,7 +11,7 @@ import {
   type ZMode,
 } from '@sketch-express/core';
 import { oneOf, outputFile, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
-import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
@@ -106,7 +106,7 @@ export async function animateCommand(argv: string[], io: CliIO): Promise<number>
 
   if (values.out !== undefined) {
     const r = await animateOne(io, values.model!, values.out, null, options);
-    io.stdout(values.json ? JSON.stringify(r) + '\n' : summary(r));
+    report(io, values.json ? JSON.stringify(r) + '\n' : summary(r));
     return 0;
   }
   // Many models: like retarget, one bad model is reported and the others are still written.

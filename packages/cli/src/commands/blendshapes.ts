@@ -1,7 +1,7 @@
 import { basename } from 'node:path';
 import { animationToCapture, MAX_ANIMATION_FPS, parseAnimation, serializeFaceCapture, shapePeaks, SketchExpressError } from '@sketch-express/core';
 import { outputFile, parseCommandArgs, positiveNumber, requireOption } from '../args.ts';
-import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 import { transferHint } from './solve.ts';
 import { createModelBlendshapeDriver } from '@sketch-express/three/gltf';
@@ -47,7 +47,7 @@ export async function blendshapesCommand(argv: string[], io: CliIO): Promise<num
   const S = capture.shapes.length;
   const peak = shapePeaks(capture);
   const result = { animation: animationFile, out, model: modelFile, frames, fps: capture.fps, shapes: S, peaks: Object.fromEntries(peak.map(([n, m]) => [n, Math.round(m * 1000) / 1000])) };
-  io.stdout(values.json
+  report(io, values.json
     ? JSON.stringify(result) + '\n'
     : `${animationFile} → ${out}: ${frames} frames at ${capture.fps} fps, ${S} blendshapes fitted on ${basename(modelFile)}; strongest: ${peak.slice(0, 5).map(([n, m]) => `${n} ${m.toFixed(2)}`).join(', ') || 'none (the animation stays at rest)'}\n`);
   return 0;

@@ -2,7 +2,7 @@ import { readFile } from 'node:fs/promises';
 import { join, relative } from 'node:path';
 import { SketchExpressError } from '@sketch-express/core';
 import { parseCommandArgs } from '../args.ts';
-import type { CliIO } from '../io.ts';
+import { report, type CliIO } from '../io.ts';
 import { REPO_ROOT } from '../repo-root.ts';
 
 export const CHARACTERS_USAGE = 'sketch-express characters [--json]';
@@ -43,9 +43,9 @@ export async function charactersCommand(argv: string[], io: CliIO): Promise<numb
   const { values } = parseCommandArgs('characters', argv, { json: { type: 'boolean' } });
   const list = await readCharacterIndex();
   if (values.json) {
-    io.stdout(JSON.stringify(list.map(({ name, model, setup, description }) => ({ name, model, setup, ...(description ? { description } : {}) }))) + '\n');
+    report(io, JSON.stringify(list.map(({ name, model, setup, description }) => ({ name, model, setup, ...(description ? { description } : {}) }))) + '\n');
   } else {
-    for (const [i, c] of list.entries()) io.stdout(`${c.name}${i === 0 ? ' (default)' : ''}\t${c.model}\t${c.setup}${c.description ? `\t${c.description}` : ''}\n`);
+    for (const [i, c] of list.entries()) report(io, `${c.name}${i === 0 ? ' (default)' : ''}\t${c.model}\t${c.setup}${c.description ? `\t${c.description}` : ''}\n`);
   }
   return 0;
 }

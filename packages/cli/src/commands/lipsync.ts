@@ -22,7 +22,7 @@ import {
   type Pose,
 } from '@sketch-express/core';
 import { nonNegativeNumber, outputFile, parseCommandArgs, positiveNumber } from '../args.ts';
-import { readInput, readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { readInput, readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags } from '../capture-character.ts';
 import { defaultCharacter } from './characters.ts';
 import { loadModel, loadSetup } from '../load.ts';
@@ -154,7 +154,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
     sound: file, out: values.out, model: files.model, keys: keys.length, replaced: baseKeys.length - outside.length, fps, startSec: at,
     durationSec, sampleRate: sound.sampleRate, channels: sound.channelData.length,
   };
-  io.stdout(values.json ? JSON.stringify(r) + '\n'
+  report(io, values.json ? JSON.stringify(r) + '\n'
     : `${r.sound} → ${r.out}: ${r.durationSec.toFixed(3)} s of sound (${r.channels} channel${r.channels === 1 ? '' : 's'}, ${r.sampleRate} Hz), ${r.keys} keys of the jaw and lips at ${r.fps} fps` +
       `${at ? ` from ${at} s` : ''}${base ? ` over ${values.animation} (${r.replaced} of its keys replaced, ${outside.length} outside the sound kept)` : ''}\n`);
   return 0;

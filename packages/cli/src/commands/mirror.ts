@@ -1,6 +1,6 @@
 import { mirrorPose, parseAnimation, serializeAnimation, serializePose, SketchExpressError, type Pose } from '@sketch-express/core';
 import { outputFile, parseCommandArgs, requireOption } from '../args.ts';
-import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadPose, loadSetup } from '../load.ts';
 
 export const MIRROR_USAGE = 'sketch-express mirror (--pose P.json | --animation A.json) --setup S.xml --out OUT.json [--json]';
@@ -57,7 +57,7 @@ export async function mirrorCommand(argv: string[], io: CliIO): Promise<number> 
   }
   const result = { in: file, out, ...(values.animation ? { keys } : {}), moved: Object.fromEntries(moved), unpaired: [...unpaired] };
   const pairs = [...moved].map(([a, b]) => (a === b ? `${a} (in place)` : `${a} → ${b}`));
-  io.stdout(values.json
+  report(io, values.json
     ? JSON.stringify(result) + '\n'
     : `${file} → ${out}: ${values.animation ? `${keys} keys, ` : ''}flipped ${pairs.join(', ') || 'nothing (no strokes)'}${unpaired.size ? `; kept as they were (no mirror twin): ${[...unpaired].join(', ')}` : ''}\n`);
   return 0;

@@ -9,7 +9,7 @@ import {
   type Interpolation,
 } from '@sketch-express/core';
 import { nonNegativeNumber, oneOf, outputFile, parseCommandArgs, positiveNumber } from '../args.ts';
-import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags, loadCaptureCharacter } from '../capture-character.ts';
 
 export const MOCAP_USAGE = `sketch-express mocap CAPTURE.csv --out A.json [--model M.glb --setup S.xml]
@@ -112,7 +112,7 @@ export async function mocapCommand(argv: string[], io: CliIO): Promise<number> {
   for (const [id, d] of Object.entries(r.widened)) {
     io.stderr(`note: canvas "${id}": d widened to (${mm(d[0])}, ${mm(d[1])}) mm so the capture's motion stays on the canvas\n`);
   }
-  io.stdout(values.json ? JSON.stringify(r) + '\n' : summary(r));
+  report(io, values.json ? JSON.stringify(r) + '\n' : summary(r));
   return 0;
 }
 

@@ -3,7 +3,7 @@ import { serializeSetup, SketchExpressError, suggestBlendshapeSetup, suggestSetu
 import { createBvhSurface } from '@sketch-express/three';
 import { findBlendshapeMesh, findSkinMesh, readBlendshapeHead, type Model } from '@sketch-express/three/gltf';
 import { oneOf, outputFile, parseCommandArgs } from '../args.ts';
-import { UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { defaultCharacter } from './characters.ts';
 
@@ -40,9 +40,9 @@ export async function setupCommand(argv: string[], io: CliIO): Promise<number> {
   const xml = serializeSetup(suggestion.setup);
   if (values.out) await writeAtomic(io, values.out, xml);
   if (values.json) {
-    io.stdout(JSON.stringify({ setup: suggestion.setup, assigned: suggestion.assigned, skipped: suggestion.skipped, faceSize: suggestion.faceSize }) + '\n');
+    report(io, JSON.stringify({ setup: suggestion.setup, assigned: suggestion.assigned, skipped: suggestion.skipped, faceSize: suggestion.faceSize }) + '\n');
   } else if (!values.out) {
-    io.stdout(xml);
+    report(io, xml);
   }
   const { canvases } = suggestion.setup;
   io.stderr(
@@ -96,8 +96,8 @@ async function suggestByBlendshapes(
   }
   const xml = serializeSetup(suggestion.setup);
   if (values.out) await writeAtomic(io, values.out, xml);
-  if (values.json) io.stdout(JSON.stringify({ setup: suggestion.setup, placed: suggestion.placed, sharedShapes: suggestion.sharedShapes }) + '\n');
-  else if (!values.out) io.stdout(xml);
+  if (values.json) report(io, JSON.stringify({ setup: suggestion.setup, placed: suggestion.placed, sharedShapes: suggestion.sharedShapes }) + '\n');
+  else if (!values.out) report(io, xml);
   const weak = suggestion.placed.filter((p) => p.match < 0.8);
   io.stderr(
     `note: ${suggestion.setup.canvases.length} canvases, ${suggestion.placed.length} skin points on "${skin.name || '(unnamed mesh)'}", carried over from ${basename(character.setup)} ` +

@@ -2,7 +2,7 @@ import { basename, join } from 'node:path';
 import { ARKIT_SHAPES, arkitShapePoses, shapeKey, SketchExpressError, solveShape, Z_MODES, type Pose, type Setup, type SolverOptions, type ZMode } from '@sketch-express/core';
 import { addKeyMorphTargets, createModelSolver } from '@sketch-express/three/gltf';
 import { oneOf, outputFile, parseCommandArgs, requireOption } from '../args.ts';
-import { readText, UsageError, writeAtomic, type CliIO } from '../io.ts';
+import { readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { REPO_ROOT } from '../repo-root.ts';
@@ -78,7 +78,7 @@ export async function shapesCommand(argv: string[], io: CliIO): Promise<number> 
 
   if (!many) {
     const r = await shapesOne(io, values.model!, values.out!, null, o);
-    io.stdout(values.json ? JSON.stringify(r) + '\n' : summary(r));
+    report(io, values.json ? JSON.stringify(r) + '\n' : summary(r));
     return 0;
   }
   // Many models (sketch once, use many): one bad model is reported and the others are still written.

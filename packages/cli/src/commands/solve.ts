@@ -1,7 +1,7 @@
 import { basename, extname } from 'node:path';
 import { SketchExpressError, serializePose, Z_MODES, type Gaze, type Pose, type PoseTransferReport, type ResampleMode, type Solver, type ZMode } from '@sketch-express/core';
 import { oneOf, outputFile, parseCommandArgs, requireOption } from '../args.ts';
-import { UsageError, writeAllAtomic, type CliIO } from '../io.ts';
+import { report, UsageError, writeAllAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
 import { applyPose, createModelSolver, fitBlendshapes, showGaze, type FittedBlendshapes } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
@@ -82,8 +82,8 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   if (values['pose-out']) outputs.push([values['pose-out'], serializePose(pose)]);
   await writeAllAtomic(io, outputs);
 
-  if (values.json) io.stdout(JSON.stringify({ ...solveReport(solver), ...(blendshapes ? { blendshapes: blendshapeReport(blendshapes) } : {}), ...(gaze ? { gaze } : {}) }) + '\n');
-  else io.stdout(summary(solver, values.out, values['pose-out'], blendshapes));
+  if (values.json) report(io, JSON.stringify({ ...solveReport(solver), ...(blendshapes ? { blendshapes: blendshapeReport(blendshapes) } : {}), ...(gaze ? { gaze } : {}) }) + '\n');
+  else report(io, summary(solver, values.out, values['pose-out'], blendshapes));
   return 0;
 }
 
