@@ -6,6 +6,7 @@ import {
   deleteKey,
   emptyAnimation,
   keyIndexAt,
+  keyNameAt,
   moveKey,
   neighbourKeys,
   readStoredAnimation,
@@ -88,6 +89,21 @@ describe('setKey / moveKey / deleteKey', () => {
     expect(times(a)).toEqual([2]);
     expect(keyIndexAt(a, 2)).toBe(0);
     expect(keyIndexAt(a, 1)).toBe(-1);
+  });
+
+  it('a name made from a key\'s time ("key 1.50") follows it, moved, pasted or snapped; other names stay', () => {
+    const a = emptyAnimation();
+    setKey(a, 1.5, pose(keyNameAt(1.5)));
+    setKey(a, 0.5, pose('Smile'));
+    moveKey(a, 1, 1.8);
+    moveKey(a, 0, 0.25);
+    expect(a.keys.map((k) => k.pose.name)).toEqual(['Smile', 'key 1.80']);
+    setKey(a, 12.2, a.keys[1].pose); // a paste
+    expect(a.keys[2].pose.name).toBe('key 12.2');
+    expect(snapKeysToFrames(a, 2)).toBe(null);
+    expect(a.keys.map((k) => [k.timeSec, k.pose.name])).toEqual([[0.5, 'Smile'], [2, 'key 2.00'], [12, 'key 12.0']]);
+    setKey(a, 3, pose('key frame'));
+    expect(a.keys.find((k) => k.timeSec === 3)!.pose.name).toBe('key frame');
   });
 });
 

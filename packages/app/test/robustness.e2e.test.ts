@@ -138,7 +138,25 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
-  it('dragging the key just made away from the playhead: no "not keyed" message, and one Undo puts the key back', async () => {
+  it('a new interpolation keeps a drawing not keyed yet', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      const brow = await canvas(p, /brow/i);
+      await drawStroke(p, upper, smile);
+      await call(p, 'addKey', 0);
+      await call(p, 'setTime', 1);
+      await drawStroke(p, brow, raise);
+      const drawn = await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose');
+      const said = (await call<Message[]>(p, 'messages')).length;
+      await p.selectOption('#tl-interpolation', 'smooth');
+      const after = await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose');
+      expect(after.canvases[brow.id]?.editPoints, 'the unkeyed brow stays').toEqual(drawn.canvases[brow.id].editPoints);
+      expect((await call<Message[]>(p, 'messages')).slice(said).some((m) => /not keyed/.test(m.text))).toBe(false);
+      expect((await call<{ interpolation: string }>(p, 'getAnimation')).interpolation).toBe('smooth');
+    });
+  });
+
+  it('dragging the key just made away from the playhead: no "not keyed" message, its name follows its time, and one Undo puts the key back', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
       const frown = (u: number): [number, number] => [0.04 + 0.92 * u, 0.3 + 0.4 * Math.sin(Math.PI * u)];
@@ -158,6 +176,8 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await p.mouse.up();
       const moved = await keyTimes();
       expect(Math.abs(moved[1] - 1.5)).toBeLessThanOrEqual(2 / 30);
+      const names = (await call<{ keys: { pose: { name: string } }[] }>(p, 'getAnimation')).keys.map((k) => k.pose.name);
+      expect(names[1], 'a name made from its time follows the key').toBe(`key ${moved[1].toFixed(2)}`);
       expect((await call<Message[]>(p, 'messages')).slice(before).map((m) => m.text).join(' ')).not.toMatch(/not keyed/);
       await p.keyboard.press('Control+z');
       expect(await keyTimes()).toEqual([0, 1]);

@@ -45,8 +45,19 @@ export function snapKeysToFrames(anim: TimelineAnimation, fps: number): [number,
   for (let i = 1; i < snapped.length; i++) {
     if (Math.abs(snapped[i] - snapped[i - 1]) <= SAME_TIME_SEC) return [anim.keys[i - 1].timeSec, anim.keys[i].timeSec];
   }
-  anim.keys.forEach((k, i) => { k.timeSec = snapped[i]; });
+  anim.keys.forEach((k, i) => { k.timeSec = snapped[i]; k.pose = atTime(k.pose, k.timeSec); });
   return null;
+}
+
+/** The name + Key gives a drawn pose keyed at timeSec ("key 1.50"): such a name follows its key's time (moved, pasted, snapped). */
+export function keyNameAt(timeSec: number): string {
+  return `key ${timeSec.toFixed(timeSec < 10 ? 2 : 1)}`;
+}
+const TIMED_NAME = /^key \d+\.\d+$/;
+
+/** The pose a key at timeSec holds: a name made from another time is made from this one. */
+function atTime(pose: Pose, timeSec: number): Pose {
+  return pose.name && TIMED_NAME.test(pose.name) ? { ...pose, name: keyNameAt(timeSec) } : pose;
 }
 
 export function keyIndexAt(anim: TimelineAnimation, timeSec: number): number {
@@ -58,13 +69,14 @@ export function setKey(anim: TimelineAnimation, timeSec: number, pose: Pose): nu
   if (!(Number.isFinite(timeSec) && timeSec >= 0 && timeSec <= MAX_ANIMATION_SECONDS)) {
     throw new SketchExpressError(`a key's time must be 0 … ${MAX_ANIMATION_SECONDS} s, got ${timeSec}`);
   }
-  const key: Keyframe = { timeSec, pose: structuredClone(pose) };
   const at = keyIndexAt(anim, timeSec);
   if (at >= 0) {
     // Same time to within a µs: keep the existing key's time, so times never drift.
-    anim.keys[at] = { ...key, timeSec: anim.keys[at].timeSec };
+    const t = anim.keys[at].timeSec;
+    anim.keys[at] = { timeSec: t, pose: atTime(structuredClone(pose), t) };
     return at;
   }
+  const key: Keyframe = { timeSec, pose: atTime(structuredClone(pose), timeSec) };
   let i = 0;
   while (i < anim.keys.length && anim.keys[i].timeSec < timeSec) i++;
   anim.keys.splice(i, 0, key);

@@ -24,6 +24,7 @@ import {
   checkAnimationFits,
   deleteKey,
   keyIndexAt,
+  keyNameAt,
   moveKey,
   neighbourKeys,
   setKey,
@@ -303,7 +304,7 @@ export class Timeline {
       this.refresh();
       return;
     }
-    this.host.editAnimation((a) => { setKey(a, t, { ...pose, name: pose.name || this.host.appliedPoseName() || `key ${formatTime(t)}` }); });
+    this.host.editAnimation((a) => { setKey(a, t, { ...pose, name: pose.name || this.host.appliedPoseName() || keyNameAt(t) }); });
     this.selectedSec = t;
     this.timeSec = t;
     if (t > this.lengthSec) this.lengthSec = t;
@@ -380,8 +381,11 @@ export class Timeline {
   }
 
   setInterpolation(i: Interpolation): void {
+    // The face the keys gave shows as the new interpolation gives it; a drawing not keyed yet stays.
+    const shown = this.showsKeys();
     this.host.editAnimation((a) => { a.interpolation = i; });
-    this.setTime(this.timeSec);
+    if (shown) this.setTime(this.timeSec);
+    else this.render();
   }
 
   play(): void {
