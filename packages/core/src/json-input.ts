@@ -16,6 +16,7 @@ export function readJsonInput(input: string | unknown, fileName: string | undefi
   if (input.length > maxChars) fail(`${what} is ${input.length} characters; the limit is ${maxChars}`);
   // A byte-order mark (Notepad, PowerShell) is no part of the JSON.
   const text = input.charCodeAt(0) === 0xfeff ? input.slice(1) : input;
+  if (text.trim() === '') fail(`the file is empty; expected a JSON ${what}`);
   const binary = binaryKind(text);
   if (binary) fail(`this is ${binary}, not a JSON ${what}`);
   try {

@@ -242,6 +242,8 @@ describe('parseAnimation / serializeAnimation', () => {
   const k = (time: unknown, p: unknown = good.keys[0].pose) => ({ time, pose: p });
   const cases: [string, unknown, string][] = [
     ['not JSON', '{"version": 1,', 'a.json: not valid JSON ('],
+    ['an empty file', ' \n', 'a.json: the file is empty; expected a JSON animation'],
+    ['a pose without its format', { version: 1, canvases: {} }, 'a.json: this is a pose (it has "canvases", no "keys"), not an animation; expected "format": "sketch-express-animation" and "keys"'],
     ['a PNG image (read as text)', '\uFFFDPNG\r\n\u001A\n\u0000\u0000\u0000\rIHDR', 'a.json: this is a PNG image, not a JSON animation'],
     ['other binary data', '\u0000\u0001\u0002{}', 'a.json: this is binary data, not a JSON animation'],
     ['UTF-16 with its byte-order mark (read as UTF-8)', '\uFFFD\uFFFD{\u0000"\u0000v\u0000', 'a.json: this is UTF-16 text (save it as UTF-8), not a JSON animation'],

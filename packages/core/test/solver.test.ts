@@ -229,6 +229,11 @@ describe('createSolver on a sphere head', () => {
     expect(() => parsePose(file([[0.5, -3], [0.5, 0.5]]), 'p.json')).toThrow(/p\.json: canvases\.mouth\.editPoints\[0\] is \[0\.5,-3\], outside the canvas by more than its size; expected u and v in -1…2/);
     expect(() => parsePose(file([[-1, 2], [0.5, 0.5]]), 'p.json')).not.toThrow();
   });
+
+  it('parsePose names an empty file, and an animation given as a pose', () => {
+    expect(() => parsePose('', 'p.json')).toThrow(/^p\.json: the file is empty; expected a JSON pose$/);
+    expect(() => parsePose({ version: 1, fps: 30, keys: [] }, 'talk.json')).toThrow(/^talk\.json: this is an animation \(it has "keys", no "canvases"\), not a pose; expected "format": "sketch-express-pose" and "canvases"$/);
+  });
 });
 
 describe('collisions', () => {

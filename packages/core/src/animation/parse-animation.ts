@@ -24,6 +24,7 @@ export function parseAnimation(input: string | unknown, fileName?: string): Anim
   const { data, fail } = readJsonInput(input, fileName, MAX_ANIMATION_BYTES, 'animation');
   if (!isObject(data)) return fail('an animation must be a JSON object');
   if (data.format !== undefined && data.format !== ANIMATION_FORMAT) fail(`format is ${show(data.format)}, expected "${ANIMATION_FORMAT}"`);
+  if (data.keys === undefined && isObject(data.canvases)) fail(`this is a pose (it has "canvases", no "keys"), not an animation; expected "format": "${ANIMATION_FORMAT}" and "keys"`);
   if (data.version !== 1) fail(`unsupported animation version ${show(data.version)}, expected 1`);
   if (data.name !== undefined && typeof data.name !== 'string') fail(`name is ${show(data.name)}, expected a string`);
   if (data.sound !== undefined && (typeof data.sound !== 'string' || !data.sound || data.sound.length > 1024 || /[\u0000-\u001f]/.test(data.sound))) {
