@@ -850,7 +850,10 @@ export class App {
     if (this.drawing.drawing || this.timeline.busyExporting()) return;
     this.endNudge();
     const prev = this.history.undo((target) => this.historyState(target));
-    if (prev) this.restore(prev);
+    if (!prev) return;
+    this.restore(prev);
+    // (a note that Undo would bring something back has been acted on)
+    this.messages.dismiss(/Undo (brings|restores|takes)/);
   }
 
   redo(): void {

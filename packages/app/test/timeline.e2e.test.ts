@@ -288,8 +288,10 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(await api<number>('getTime')).toBe(1);
     await page.getByRole('button', { name: 'Delete', exact: true }).click();
     expect(await keyTimes()).toEqual([0]);
+    await expect.poll(() => page.locator('#status').textContent()).toMatch(/Deleted the key at 1\.00 s \(Undo brings it back\)/);
     await page.getByRole('button', { name: /Undo/ }).click();
     expect(await keyTimes()).toEqual([0, 1]);
+    expect(await page.locator('#status').textContent(), 'the note offering Undo goes once Undo is done').not.toMatch(/Undo brings it back/);
     await page.keyboard.press('Control+Shift+Z');
     expect(await keyTimes()).toEqual([0]);
     await page.keyboard.press('Control+Z');
