@@ -55,6 +55,12 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     expect(JSON.parse(r.stdout)).toMatchObject({ valid: true, kind: 'blendshape head', blendshapeMesh: 'skin', blendshapes: 52 });
   });
 
+  it('solve with a setup of joints names the model as what lacks them (no skin), not each joint of the setup', async () => {
+    const r = await runCli(['solve', '--model', pip, '--setup', SETUP, '--strokes', join(dir, 'none.json')]);
+    expect(r.code).toBe(1);
+    expect(r.stderr).toBe(`error: ${pip}: has no skin (no joints to pose), and the setup ${SETUP} poses joints; export the model with its armature (skin) — a head posed by ARKit blendshapes instead takes the setup "setup suggest" proposes for it\n`);
+  });
+
   it('the auto-setup carries the default setup over: skin points within a few mm of the real rig, moving like it', async () => {
     // Oracle: the bundled Pip's own Rigify joints, placed by the rig on the same skin.
     const ava = await load(character('ava'));

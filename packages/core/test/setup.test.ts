@@ -76,6 +76,8 @@ describe('parseSetup', () => {
     expect(() => parseSetup(xxe)).toThrow(/DOCTYPE/);
     const undeclared = `<sketchExpressSetup version="1"><canvas id="&x;" width="1" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`;
     expect(() => parseSetup(undeclared)).toThrow(SketchExpressError);
+    expect(() => parseSetup(`<sketchExpressSetup version="1" name="a &amp; b">\n<canvas id="&nbsp;"/></sketchExpressSetup>`, { fileName: 's.xml' }))
+      .toThrow(/^s\.xml: line 2: malformed XML: undefined entity "&nbsp;" \(a setup may use only &amp; &lt; &gt; &quot; &apos; and character references/);
   });
 
   it('refuses huge input without parsing it', () => {

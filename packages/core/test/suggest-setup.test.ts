@@ -98,10 +98,10 @@ describe('suggestSetup', () => {
     expect(byId.upperLidR.dy).toBeCloseTo((0.03 * 0.17) / 0.1159, 4);
     expect(byId.lowerLip.dx).toBeCloseTo((0.01 * 0.17) / 0.1159, 4); // one joint: no spread
     expect(byId.upperLip.dx).toBeCloseTo(0.3 * 0.05, 6); // 0.3 · the 50 mm mouth, more than the floor
-    // ... but with no lower lid to stop it, an upper lid keeps a small window (5 % of the face)
+    // ... but with no lower lid to stop it, an upper lid's window is about an eye's opening (7.5 % of the face)
     const noLower = suggestSetup({ joints: joints.filter((k) => k.name !== 'lid.B.R') }).setup.canvases.find((c) => c.id === 'upperLidR')!;
     expect(noLower.stopAt).toBeUndefined();
-    expect(noLower.dy).toBeCloseTo(0.05 * 0.17, 6);
+    expect(noLower.dy).toBeCloseTo(0.075 * 0.17, 4);
     // and it survives the XML
     expect(parseSetup(serializeSetup(small.setup)).canvases.map((c) => c.limit)).toEqual(small.setup.canvases.map((c) => c.limit));
   });

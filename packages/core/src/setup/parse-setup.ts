@@ -39,7 +39,15 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
 
   parser.on('doctype', () => fail('DOCTYPE declarations are not allowed in a setup file', parser.line));
   // (saxes says "line:column: what." with or without a file name first; the line is ours, the period the caller's)
-  parser.on('error', (e) => fail(`malformed XML: ${e.message.replace(/^(?:[^:]*:)?\d+:\d+: /, '').replace(/\.+$/, '')}`, parser.line));
+  parser.on('error', (e) => {
+    let why = e.message.replace(/^(?:[^:]*:)?\d+:\d+: /, '').replace(/\.+$/, '');
+    // (saxes does not say which: the first entity on that line that XML does not define)
+    if (why === 'undefined entity') {
+      const name = (xml.split('\n')[parser.line - 1] ?? '').match(/&(?!(?:amp|lt|gt|quot|apos);)[A-Za-z_][\w.-]*;/)?.[0];
+      why = `undefined entity${name ? ` "${name}"` : ''} (a setup may use only &amp; &lt; &gt; &quot; &apos; and character references such as &#233;)`;
+    }
+    fail(`malformed XML: ${why}`, parser.line);
+  });
   parser.on('text', (t) => {
     if (t.trim() && stack.length > 0) fail(`unexpected text "${t.trim().slice(0, 40)}" inside <${stack[stack.length - 1]}>`, parser.line);
   });

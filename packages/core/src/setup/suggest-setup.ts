@@ -275,7 +275,8 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     const [fx, fy] = D_M[regionKey(r)].map((v) => (v * size) / LIMIT_FACE);
     // The cast's upper lids reach 30 mm down because the lower lid stops them (stopAt). With no
     // lower lid to close onto (a rig whose lower-lid bones coincide with the upper ones) nothing
-    // would: such a lid keeps a small window (5 % of the face), as its joints' spread alone gives.
+    // would: such a lid's window is about an eye's opening (7.5 % of the face: 9.8 mm on the
+    // MakeHuman rig's 131 mm, where it closes at the canvas's foot; 5 % left a slit of eye).
     const unstopped = r.startsWith('upperLid') && !regions.has(r.replace('upper', 'lower') as FaceRegion);
     const side = r.endsWith('R') ? 'R' : r.endsWith('L') ? 'L' : null;
     const lid = r.includes('Lid');
@@ -288,7 +289,7 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
       width: slot.width,
       height: slot.height,
       dx: round(Math.max(0.3 * (maxX - minX), fx)),
-      dy: round(Math.max(0.6 * (maxY - minY), unstopped ? 0.05 * size : fy)),
+      dy: round(Math.max(0.6 * (maxY - minY), unstopped ? 0.075 * size : fy)),
       z: slot.z,
       jointNames: list.map((j) => j.name),
       collisions: true,

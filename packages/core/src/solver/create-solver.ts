@@ -499,7 +499,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
         st.active = false;
       } else {
         if (ep.length !== st.editPoints.length) {
-          throw new SketchExpressError(`canvas "${id}" has ${st.joints.length} joints, got ${ep.length / 2} edit points`);
+          throw new SketchExpressError(`canvas "${id}" has ${st.joints.length} joint${st.joints.length === 1 ? '' : 's'}, got ${ep.length / 2} edit points`);
         }
         for (let i = 0; i < ep.length; i++) st.editPoints[i] = holdEditPoint(id, st.canvas, i, ep[i]);
         st.active = true;
@@ -592,7 +592,7 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
       for (const [id, cp] of Object.entries(pose.canvases)) {
         const st = states.get(id)!;
         if (cp.editPoints.length !== st.joints.length) {
-          throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points; this setup's canvas has ${st.joints.length} joints`);
+          throw new SketchExpressError(`pose canvas "${id}" has ${cp.editPoints.length} edit points; this setup's canvas has ${st.joints.length} joint${st.joints.length === 1 ? '' : 's'}`);
         }
         // Another rig's canvas of the same joint count: its edit points would drive other joints
         // (the cast's cheek.T.R as Rocketbox's RCaninus, 8 mm off), so it must be transferred.
