@@ -182,6 +182,12 @@ describe.skipIf(!HAVE_FIXTURES)('retarget and validate', () => {
     const rb = await runCli(['validate', ROCKETBOX], dir);
     expect(rb.code).toBe(0);
     expect(rb.stdout).toMatch(/warnings: 2\)\n  warning: NODE_SKINNED_MESH_NON_ROOT .*\n  warning: NODE_SKINNED_MESH_LOCAL_TRANSFORMS /);
+    // one mesh, its three materials' parts (what colliders may name) listed under it
+    expect(rb.stdout).toMatch(/\(joints: 80, meshes: 1, warnings: 2\)/);
+    const meshes = JSON.parse((await runCli(['validate', ROCKETBOX, '--json'], dir)).stdout).meshes;
+    expect(meshes.map((m: { name: string; parts: { name: string }[] }) => [m.name, m.parts.map((p) => p.name)])).toEqual([
+      ['m014_hipoly_81_bones_opacity', ['m014_hipoly_81_bones_opacity/m014_body', 'm014_hipoly_81_bones_opacity/m014_head', 'm014_hipoly_81_bones_opacity/m014_opacity']],
+    ]);
   });
 
   it('validate tells setups, poses, strokes and models apart', async () => {

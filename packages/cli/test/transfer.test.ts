@@ -91,7 +91,7 @@ describe.skipIf(!HAVE)('solve --pose --transfer: a pose made on the cast, on oth
     writeFileSync(join(dir, 'auto.xml'), s.stdout);
     const strict = await runCli(['retarget', '--pose', 'smile.pose.json', '--setup', 'auto.xml', '--out-dir', 'out', RIGS[0]], dir);
     expect(strict.code).toBe(1);
-    expect(strict.stderr).toMatch(/--transfer carries it over by canvas id\)\n$/);
+    expect(strict.stderr).toMatch(/^error: smile\.pose\.json on .*Male_Adult_08\.glb: pose canvas .*--transfer carries it over by canvas id\)\n$/);
     const r = await runCli(['retarget', '--pose', 'smile.pose.json', '--setup', 'auto.xml', '--out-dir', 'out', '--transfer', RIGS[0]], dir);
     expect(r.code, r.stderr).toBe(0);
     expect(r.stderr).toMatch(/^note: .*Male_Adult_08\.glb: transferred "upperLip", "lowerLip" to this setup's joint counts\n/);

@@ -28,10 +28,15 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
     let solver;
     try {
       solver = createModelSolver(model, setup);
+    } catch (e) {
+      throw new SketchExpressError(`${file}: ${(e as Error).message}`, { file });
+    }
+    try {
       const report = solver.loadPose(pose, { transfer: !!values.transfer });
       if (!values.json) transferNotes(io, report, `${file}: `);
     } catch (e) {
-      throw new SketchExpressError(`${file}: ${(e as Error).message}${values.transfer ? '' : transferHint(e)}`, { file });
+      // (the pose does not fit this model's setup: the pose file is what to change, or --transfer)
+      throw new SketchExpressError(`${poseFile} on ${file}: ${(e as Error).message}${values.transfer ? '' : transferHint(e)}`, { file: poseFile });
     }
     solver.solve();
     applyPose(model, solver, fitBlendshapes(model, solver));

@@ -67,7 +67,11 @@ async function check(io: CliIO, file: string): Promise<Record<string, unknown>> 
       kind: model.joints.size ? 'model' : 'blendshape head',
       joints: model.joints.size,
       ...(head ? { blendshapeMesh: head.name, blendshapes: targetNames(model, head, '').length } : {}),
-      meshes: model.meshes.map((m) => ({ name: m.name, vertices: m.positions.length / 3, triangles: m.index.length / 3, skinned: m.skinned })),
+      // (a mesh's parts by material, which colliders may name, are listed under it, not as meshes)
+      meshes: model.meshes.filter((m) => !m.partOf).map((m) => ({
+        name: m.name, vertices: m.positions.length / 3, triangles: m.index.length / 3, skinned: m.skinned,
+        ...(m.parts ? { parts: m.parts.map((p) => ({ name: p.name, vertices: p.positions.length / 3, triangles: p.index.length / 3 })) } : {}),
+      })),
       warnings: result.issues.numWarnings,
       warningMessages: result.issues.messages.filter((m: { severity: number }) => m.severity === 1)
         .map((m: { code: string; message: string; pointer?: string }) => `${m.code} ${m.message}${m.pointer ? ` at ${m.pointer}` : ''}`),
