@@ -306,7 +306,11 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await page.click('#wiz-mirror');
     const twin = (await canvases()).find((c) => c.jointNames.includes('Bip01 LMasseter'))!;
     expect(twin.jointNames).toEqual(['Bip01 LMasseter', 'Bip01 LCheek']);
-    expect(twin.label).toMatch(/mirror|Left/i);
+    expect(twin.label).toBe('Left masseter');
+    expect((await api<{ text: string }[]>('messages')).at(-1)?.text).toBe('Mirrored "Right masseter" to "Left masseter"; "Left masseter" is now the canvas selected.');
+    // Save XML names the file after the setup, without the model's .glb
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#wiz-save')]);
+    expect(download.suggestedFilename()).toMatch(/^Auto-setup_for_Male_Adult_08\.xml$/);
     // (the mirror selected the twin: grips show on the selected canvas only)
     await page.selectOption('#wiz-canvas-list', { label: 'Right masseter (2)' });
     const grip = await page.getByRole('button', { name: /^Resize canvas Right masseter/ }).boundingBox();

@@ -34,6 +34,11 @@ describe('mirrorCanvas', () => {
     const m = mirrorCanvas(setup.canvases[0], setup, rig);
     expect(m).toMatchObject({ id: 'browL', label: 'Left brow', x: 330, y: 90, jointNames: ['brow.T.L.001', 'brow.T.L.002', 'brow.T.L.003'], colliders: ['eye.L'], mirror: 'browR' });
   });
+  it('swaps the side in a label: a word, a letter of its own or at a name\'s end; else "(mirror)"', () => {
+    const named = (label: string) => mirrorCanvas({ ...setup.canvases[0], label }, setup, rig).label;
+    expect(['Right brow', 'brow right', 'R brow test', 'brow R', 'lid.R', 'browR', 'Brow'].map(named))
+      .toEqual(['Left brow', 'brow left', 'L brow test', 'brow L', 'lid.L', 'browL', 'Brow (mirror)']);
+  });
   it('the twin stops at the twin of what the canvas stops at; a centre canvas stays', () => {
     const lids = parseSetup(`<sketchExpressSetup version="1"><drawingWindow width="600" height="760"/>
       <canvas id="upperLidL" label="Left upper lid" x="330" y="200" width="120" height="60" dx="0.01" dy="0.01" stopAt="lowerLidL"><joint name="lid.T.L"/></canvas>

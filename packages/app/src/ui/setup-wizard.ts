@@ -326,7 +326,7 @@ export class SetupWizard {
     c.mirror = twin.id;
     if (existing >= 0) this.draft.canvases[existing] = twin; else this.draft.canvases.splice(this.draft.canvases.indexOf(c) + 1, 0, twin);
     this.selected = twin.id;
-    if (this.apply()) this.app.messages.info(`Mirrored "${c.label}" to "${twin.label}".`);
+    if (this.apply()) this.app.messages.info(`Mirrored "${c.label || c.id}" to "${twin.label || twin.id}"; "${twin.label || twin.id}" is now the canvas selected.`);
   }
 
   /** Adds a joint to the selected canvas (last), or removes it when it is there already. */
@@ -597,7 +597,8 @@ export class SetupWizard {
   }
 
   private saveXml(): void {
-    saveBlob(new Blob([this.setupXml()], { type: 'application/xml' }), `${safeFileName(this.draft.name, 'setup')}.xml`);
+    // ("Auto-setup for rig.glb" → Auto-setup_for_rig.xml, not …rig.glb.xml)
+    saveBlob(new Blob([this.setupXml()], { type: 'application/xml' }), `${safeFileName(this.draft.name.replace(/\.(glb|gltf)\b/gi, ''), 'setup')}.xml`);
   }
 
   private bindImport(): void {

@@ -69,7 +69,10 @@ function swapWords(s: string): string | null {
   const words = s.replace(/(Left|Right|left|right)/, (w) => ({ Left: 'Right', Right: 'Left', left: 'right', right: 'left' })[w]!);
   if (words !== s) return words;
   const tail = s.replace(/([a-z])([LR])$/, (_, a, c) => a + swap(c));
-  return tail !== s ? tail : null;
+  if (tail !== s) return tail;
+  // "R brow", "brow R", "lid.L": a lone side letter
+  const letter = s.replace(/(^|[^A-Za-z0-9])([LR])(?![A-Za-z0-9])/, (_, a, c) => a + swap(c));
+  return letter !== s ? letter : null;
 }
 
 /** Setup joints a character lacks, canvas by canvas: what to tell a user applying a setup to another rig. */
