@@ -578,7 +578,19 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await page.waitForTimeout(200);
     const canvases = await api<CanvasInfo[]>('getCanvases');
     for (const c of canvases) expect(c.rect.x + c.rect.width).toBeLessThanOrEqual(1024);
+    // in landscape, the desktop's columns: the timeline's keys in sight with the canvases, no scrolling
+    const fit = await page.evaluate(() => ({ scroll: document.documentElement.scrollHeight - innerHeight, track: document.getElementById('tl-track')!.getBoundingClientRect().bottom }));
+    expect(fit.scroll).toBeLessThanOrEqual(0);
+    expect(fit.track).toBeLessThanOrEqual(768);
     await shot('10-tablet');
+    // upright, the page scrolls under the drawing window and the face, side by side
+    await page.setViewportSize({ width: 820, height: 1180 });
+    await page.waitForTimeout(200);
+    const [draw, face] = await Promise.all(['.drawing-panel', '.face-panel'].map((q) => page.locator(q).boundingBox()));
+    expect(Math.abs(draw!.y - face!.y)).toBeLessThan(2);
+    expect(draw!.x + draw!.width).toBeLessThanOrEqual(face!.x);
+    expect(draw!.height).toBeGreaterThan(0.5 * 1180);
+    await shot('10b-tablet-upright');
     expect(errors).toEqual([]);
   });
 });
