@@ -56,6 +56,16 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await context.close();
     }
   };
+  /** A smile keyed at 0 s, then at 1 s a raised brow drawn and not keyed. */
+  const browUnkeyedAt1s = async (p: Page) => {
+    const upper = await canvas(p, /upper.?lip/i);
+    const brow = await canvas(p, /brow/i);
+    await drawStroke(p, upper, smile);
+    await call(p, 'addKey', 0);
+    await call(p, 'setTime', 1);
+    await drawStroke(p, brow, raise);
+    return { upper, brow };
+  };
   /** The synchronous copies pages left (state/unload-backup.ts). */
   const copiesLeft = (p: Page) => p.evaluate(() => Object.keys(localStorage).filter((k) => k.startsWith('sketch-express-unload-')));
   const canvas = async (p: Page, re: RegExp) => (await call<CanvasInfo[]>(p, 'getCanvases')).find((c) => re.test(c.id))!;
@@ -140,12 +150,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
 
   it('a new interpolation keeps a drawing not keyed yet', async () => {
     await inFreshTab(async (p) => {
-      const upper = await canvas(p, /upper.?lip/i);
-      const brow = await canvas(p, /brow/i);
-      await drawStroke(p, upper, smile);
-      await call(p, 'addKey', 0);
-      await call(p, 'setTime', 1);
-      await drawStroke(p, brow, raise);
+      const { brow } = await browUnkeyedAt1s(p);
       const drawn = await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose');
       const said = (await call<Message[]>(p, 'messages')).length;
       await p.selectOption('#tl-interpolation', 'smooth');
@@ -344,12 +349,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
 
   it('a drawing the playhead replaced does not come back with a reload: the session saved is the face shown', async () => {
     await inFreshTab(async (p) => {
-      const upper = await canvas(p, /upper.?lip/i);
-      const brow = await canvas(p, /brow/i);
-      await drawStroke(p, upper, smile);
-      await call(p, 'addKey', 0);
-      await call(p, 'setTime', 1);
-      await drawStroke(p, brow, raise);
+      const { brow } = await browUnkeyedAt1s(p);
       await p.waitForTimeout(800); // the drawing is autosaved
       await call(p, 'setTime', 0.5); // replaces the unkeyed brow (Undo would bring it back)
       const shown = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
