@@ -113,11 +113,13 @@ export async function writeAllAtomic(io: CliIO, outputs: readonly (readonly [str
   const streams = outputs.filter(([file]) => standardStream(file));
   for (const [i, [file]] of streams.entries()) {
     const twin = streams.find(([f], j) => j < i && standardStream(f) === standardStream(file));
-    if (twin) throw new UsageError(`${twin[0]} and ${file} are both standard ${standardStream(file)}: only one output can go there`);
+    if (twin) throw new UsageError(`${twin[0]} and ${file} are both standard ${standardStream(file) === 'stdout' ? 'output' : 'error'}: only one output can go there`);
   }
   for (const [file] of outputs) {
     if (file === '-') throw new UsageError('an output named "-" would be a file called "-"; to write to standard output, name /dev/stdout');
-    if (standardStream(file)) continue;
+    // (a standard stream redirected to a file is that file: `--out /dev/stdout --pose-out p.json > p.json`
+    // would lose one; the process's own streams only, not a test's)
+    if (standardStream(file) && io !== processIO) continue;
     const real = await regularTarget(resolve(io.cwd, file));
     if (!real) continue;
     const input = read.get(real);

@@ -1,5 +1,6 @@
 import { dirname, join } from 'node:path';
-import { parsePose, parseSetup, parseStrokes, SketchExpressError, type Pose, type Setup } from '@sketch-express/core';
+import { parsePose, parseSetup, parseStrokes, type Pose, type Setup } from '@sketch-express/core';
+import { noSkinError } from '@sketch-express/three/gltf';
 import { readInput, readText, type CliIO } from './io.ts';
 import { readModelBytes, readModelGltf, type Model } from './model/read-model.ts';
 
@@ -22,9 +23,7 @@ export async function loadSetup(io: CliIO, file: string, model?: Model): Promise
   // A model with no skin: it is the model that is wrong, not each joint the setup names.
   if (model && model.joints.size === 0) {
     const setup = parseSetup(text, { fileName: file });
-    if (!setup.skinPoints && setup.canvases.some((c) => c.jointNames.length)) {
-      throw new SketchExpressError(`${model.file}: has no skin (no joints to pose), and the setup ${file} poses joints; export the model with its armature (skin) — a head posed by ARKit blendshapes instead takes the setup "setup suggest" proposes for it`, { file: model.file });
-    }
+    if (!setup.skinPoints && setup.canvases.some((c) => c.jointNames.length)) throw noSkinError(model.file, file);
   }
   return parseSetup(text, { fileName: file, jointNames: model ? model.joints.keys() : undefined });
 }

@@ -55,3 +55,8 @@ export async function overModels<R>(
   if (json) report(io, JSON.stringify({ results }) + '\n');
   return results.some((r) => typeof r === 'object' && r !== null && 'error' in r) ? 1 : 0;
 }
+
+/** An error about one model of a run over many, named by it once (a message that starts with it already is kept). */
+export function aboutModel(file: string, e: SketchExpressError): SketchExpressError {
+  return e.message.startsWith(`${file}: `) ? e : new SketchExpressError(`${file}: ${e.message}`, { file });
+}

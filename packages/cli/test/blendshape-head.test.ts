@@ -59,6 +59,11 @@ describe('heads posed by blendshapes (no bones): ARKit-named morph targets only'
     const r = await runCli(['solve', '--model', pip, '--setup', SETUP, '--strokes', join(dir, 'none.json')]);
     expect(r.code).toBe(1);
     expect(r.stderr).toBe(`error: ${pip}: has no skin (no joints to pose), and the setup ${SETUP} poses joints; export the model with its armature (skin) — a head posed by ARKit blendshapes instead takes the setup "setup suggest" proposes for it\n`);
+    // over many models too, the model named once (not every joint)
+    const smile = join(REPO_ROOT, 'assets/poses/smile.json');
+    const many = await runCli(['retarget', '--pose', smile, '--setup', SETUP, '--out-dir', join(dir, 'many'), pip]);
+    expect(many.code).toBe(1);
+    expect(many.stderr).toBe(`error: ${pip}: has no skin (no joints to pose), and the setup poses joints; export the model with its armature (skin) — a head posed by ARKit blendshapes instead takes the setup "setup suggest" proposes for it\n`);
   });
 
   it('the auto-setup carries the default setup over: skin points within a few mm of the real rig, moving like it', async () => {

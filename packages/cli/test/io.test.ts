@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { existsSync, lstatSync, mkdirSync, readFileSync, readdirSync, statSync, symlinkSync, writeFileSync } from 'node:fs';
+import { closeSync, existsSync, lstatSync, mkdirSync, openSync, readFileSync, readdirSync, statSync, symlinkSync, writeFileSync } from 'node:fs';
+import { spawnSync } from 'node:child_process';
 import { join } from 'node:path';
 import { createHash } from 'node:crypto';
 import { readInput, standardStream, writeAllAtomic, writeAtomic } from '../src/io.ts';
@@ -143,9 +144,33 @@ describe('an output on standard output', () => {
     expect(JSON.parse(glb.stderr.split('\n').find((l) => l.startsWith('{'))!).canvases).toBeDefined();
     const both = await runCli(['solve', '--model', ava, '--setup', setup, '--pose', smile, '--out', '/dev/stdout', '--pose-out', '/dev/fd/1']);
     expect(both.code).toBe(2);
-    expect(both.stderr).toMatch(/\/dev\/stdout and \/dev\/fd\/1 are both standard stdout: only one output can go there/);
+    expect(both.stderr).toMatch(/\/dev\/stdout and \/dev\/fd\/1 are both standard output: only one output can go there/);
     expect(both.stdout).toBe('');
   });
+});
+
+describe('standard output redirected to a file', () => {
+  it('is that file: another output on it is refused, nothing lost; else it gets the data whole', () => {
+    const dir = tempDir();
+    const cli = join(REPO_ROOT, 'packages/cli/bin/sketch-express.js');
+    const args = ['solve', '--model', join(REPO_ROOT, 'assets/characters/ava.glb'), '--setup', join(REPO_ROOT, 'assets/setups/makehuman-face.xml'), '--pose', join(REPO_ROOT, 'assets/poses/smile.json')];
+    const run = (extra: string[], stdoutFile: string) => {
+      const fd = openSync(join(dir, stdoutFile), 'w');
+      try {
+        return spawnSync(process.execPath, [cli, ...args, ...extra], { cwd: dir, stdio: ['ignore', fd, 'pipe'], encoding: 'utf8' });
+      } finally {
+        closeSync(fd);
+      }
+    };
+    const same = run(['--out', '/dev/stdout', '--pose-out', 'p.json'], 'p.json');
+    expect(same.status).toBe(2);
+    expect(same.stderr).toMatch(/^error: p\.json and \/dev\/stdout are the same file: each output needs its own path/);
+    const fine = run(['--pose-out', '/dev/stdout', '--out', 'posed.glb'], 'pose.json');
+    expect(fine.status, fine.stderr).toBe(0);
+    expect(JSON.parse(readFileSync(join(dir, 'pose.json'), 'utf8')).format).toBe('sketch-express-pose');
+    expect(readFileSync(join(dir, 'posed.glb')).subarray(0, 4).toString()).toBe('glTF');
+    expect(fine.stderr).toMatch(/wrote posed\.glb/);
+  }, 60000);
 });
 
 describe('a folder that cannot be made', () => {

@@ -16,7 +16,7 @@ import { loadModel, loadSetup } from '../load.ts';
 import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { transferHint } from './solve.ts';
-import { overModels } from '../over-models.ts';
+import { aboutModel, overModels } from '../over-models.ts';
 
 export const ANIMATE_USAGE = `sketch-express animate --model M.glb --setup S.xml --animation A.json --out anim.glb
     [--fps N] [--blendshapes keys|none] [--z tangent|normal|none] [--collisions on|off] [--limits on|off] [--transfer] [--json]
@@ -123,7 +123,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
     solver = createModelSolver(model, setup, o.solverOptions);
   } catch (e) {
     if (!(e instanceof SketchExpressError) || !sharedSetup) throw e;
-    throw new SketchExpressError(`${file}: ${e.message}`, { file });
+    throw aboutModel(file, e);
   }
   for (const w of solver.warnings) io.stderr(`warning: ${file}: ${w}\n`);
   let samples;

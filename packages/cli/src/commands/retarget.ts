@@ -4,7 +4,7 @@ import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { applyPose, createModelSolver, fitBlendshapes, showGaze } from '@sketch-express/three/gltf';
 import { createIO } from '../model/read-model.ts';
-import { overModels } from '../over-models.ts';
+import { aboutModel, overModels } from '../over-models.ts';
 import { transferHint, transferNotes } from './solve.ts';
 
 export const RETARGET_USAGE = `sketch-express retarget --pose P.json --setup S.xml --out-dir D [--transfer] [--json] A.glb B.glb ...`;
@@ -29,7 +29,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
     try {
       solver = createModelSolver(model, setup);
     } catch (e) {
-      throw new SketchExpressError(`${file}: ${(e as Error).message}`, { file });
+      throw e instanceof SketchExpressError ? aboutModel(file, e) : e;
     }
     try {
       const report = solver.loadPose(pose, { transfer: !!values.transfer });

@@ -7,7 +7,7 @@ import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { createIO, findSkinMesh } from '../model/read-model.ts';
 import { REPO_ROOT } from '../repo-root.ts';
 import { transferHint } from './solve.ts';
-import { overModels } from '../over-models.ts';
+import { aboutModel, overModels } from '../over-models.ts';
 import { loadCaptureCharacter } from '../capture-character.ts';
 
 export const SHAPES_USAGE = `sketch-express shapes --model M.glb --setup S.xml --out shapes.glb [--starters] [--arkit] [P.json ...]
@@ -116,7 +116,7 @@ async function shapesOne(io: CliIO, modelFile: string, out: string, sharedSetup:
     solver = createModelSolver(model, setup, o.solverOptions);
   } catch (e) {
     if (!(e instanceof SketchExpressError) || !sharedSetup) throw e;
-    throw new SketchExpressError(`${modelFile}: ${e.message}`, { file: modelFile });
+    throw aboutModel(modelFile, e);
   }
   for (const w of solver.warnings) io.stderr(`warning: ${modelFile}: ${w}\n`);
   const solved = o.poses.map(({ file, pose }) => {

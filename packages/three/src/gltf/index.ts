@@ -2,7 +2,7 @@
 // a separate entry point so the app's main bundle does not carry glTF-Transform.
 export { describeDocument, findSkinMesh, vertexMatrices, withoutColliderParts, type Model, type ModelMesh } from './describe-document.ts';
 export { poseModel, jointNodes } from './pose-model.ts';
-export { createModelSolver, type ModelSurfaceOptions } from './create-model-solver.ts';
+export { createModelSolver, noSkinError, type ModelSurfaceOptions } from './create-model-solver.ts';
 export { addAnimationClip, type AnimationClipReport } from './add-animation-clip.ts';
 export { addKeyMorphTargets, type MorphTargetReport } from './add-key-morph-targets.ts';
 export { readCaptureRig } from './read-capture-rig.ts';
