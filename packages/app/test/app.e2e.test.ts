@@ -237,6 +237,20 @@ describe.skipIf(!!skip)('web app end to end', () => {
       await page.keyboard.press('Control+z');
       expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
     }
+    // ... and when it ends well away from the old far end (a frown whose right corner drops 35 px)
+    const [a, b] = [eps[0], eps.at(-1)!];
+    const frown = Array.from({ length: 17 }, (_, i) => {
+      const u = i / 16;
+      return [a[0] + (b[0] - a[0]) * u, a[1] + 3 + 35 * u - r.height * 0.2 * Math.sin(Math.PI * u)] as const;
+    });
+    await drawStroke(frown);
+    const after = (await api<PoseJson>('getPose')).canvases[upper.id].editPoints;
+    expect(after[0][0]).toBeCloseTo((a[0] - r.x) / r.width, 2);
+    expect(after.at(-1)![0]).toBeCloseTo((b[0] - r.x) / r.width, 2);
+    expect(after.at(-1)![1]).toBeCloseTo(Math.min(1, (b[1] + 38 - r.y) / r.height), 1);
+    for (let k = 1; k < after.length; k++) expect(after[k][0]).toBeGreaterThan(after[k - 1][0]);
+    await page.keyboard.press('Control+z');
+    expect((await api<PoseJson>('getPose')).canvases[upper.id].editPoints).toEqual(before);
   });
 
   it('dragging an edit point moves just that point and its joint', async () => {

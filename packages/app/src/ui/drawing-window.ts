@@ -684,7 +684,7 @@ export class DrawingWindow {
   private redrawFromHandle(g: Extract<Gesture, { kind: 'drag' }>): { polyline: Float64Array; partial: boolean } | null {
     if (g.ink.x.length < 2) return null;
     const { polyline, partial, whole } = this.polyline(g.canvas, g.ink, g.old);
-    if (!partial && !whole) return null;
+    if (!partial && !whole) return this.pastNeighbour(g) ? { polyline, partial: false } : null;
     const c = g.canvas;
     const n = g.ink.x.length;
     const along = alongCurve(g.old, g.ink.x[0] - c.x, g.ink.y[0] - c.y, g.ink.x[n - 1] - c.x, g.ink.y[n - 1] - c.y);
@@ -696,6 +696,24 @@ export class DrawingWindow {
     }
     const reach = Math.max(gap === Infinity ? 0 : 0.5 * gap, (2 * GRAB_TOLERANCE_CSS) / this.scale);
     return along > reach ? { polyline, partial } : null;
+  }
+
+  /**
+   * Whether a drag of an end's edit point has gone past its neighbour along the curve's chord: a
+   * stroke begun on that point (a redraw ending away from the old curve's far end), not a drag,
+   * which would pull a mouth corner across the mouth and fold it.
+   */
+  private pastNeighbour(g: Extract<Gesture, { kind: 'drag' }>): boolean {
+    const ep = g.pressed;
+    const n = ep.length / 2;
+    if (n < 2 || (g.index !== 0 && g.index !== n - 1)) return false;
+    const ux = ep[2 * n - 2] - ep[0];
+    const uy = ep[2 * n - 1] - ep[1];
+    if (Math.hypot(ux, uy) < 1e-9) return false;
+    const along = (x: number, y: number) => (x - ep[0]) * ux + (y - ep[1]) * uy;
+    const k = g.ink.x.length - 1;
+    const at = along(g.ink.x[k] - g.canvas.x, g.ink.y[k] - g.canvas.y);
+    return g.index === 0 ? at > along(ep[2], ep[3]) : at < along(ep[2 * n - 4], ep[2 * n - 3]);
   }
 
   private curveSamples(id: string, ep: ArrayLike<number>): Float64Array {
