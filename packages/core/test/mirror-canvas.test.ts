@@ -36,8 +36,8 @@ describe('mirrorCanvas', () => {
   });
   it('swaps the side in a label: a word, a letter of its own or at a name\'s end; else "(mirror)"', () => {
     const named = (label: string) => mirrorCanvas({ ...setup.canvases[0], label }, setup, rig).label;
-    expect(['Right brow', 'brow right', 'R brow test', 'brow R', 'lid.R', 'browR', 'Brow'].map(named))
-      .toEqual(['Left brow', 'brow left', 'L brow test', 'brow L', 'lid.L', 'browL', 'Brow (mirror)']);
+    expect(['Right brow', 'brow right', 'browLeft', 'R brow test', 'brow R', 'lid.R', 'browR', 'L/R lids', 'Brow', 'Brightness'].map(named))
+      .toEqual(['Left brow', 'brow left', 'browRight', 'L brow test', 'brow L', 'lid.L', 'browL', 'R/L lids', 'Brow (mirror)', 'Brightness (mirror)']);
   });
   it('the twin stops at the twin of what the canvas stops at; a centre canvas stays', () => {
     const lids = parseSetup(`<sketchExpressSetup version="1"><drawingWindow width="600" height="760"/>

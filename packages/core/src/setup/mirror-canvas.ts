@@ -66,12 +66,13 @@ export function mirrorCanvas(
 
 /** "browR" → "browL", "Right brow" → "Left brow"; null when nothing says the side. */
 function swapWords(s: string): string | null {
-  const words = s.replace(/(Left|Right|left|right)/, (w) => ({ Left: 'Right', Right: 'Left', left: 'right', right: 'left' })[w]!);
+  // (a word of its own or a camel-case part: "Left brow", "browLeft", not "Brightness")
+  const words = s.replace(/(?:Left|Right)(?![a-z])|(?<![A-Za-z])(?:left|right)(?![a-z])/g, (w) => ({ Left: 'Right', Right: 'Left', left: 'right', right: 'left' })[w]!);
   if (words !== s) return words;
   const tail = s.replace(/([a-z])([LR])$/, (_, a, c) => a + swap(c));
   if (tail !== s) return tail;
   // "R brow", "brow R", "lid.L": a lone side letter
-  const letter = s.replace(/(^|[^A-Za-z0-9])([LR])(?![A-Za-z0-9])/, (_, a, c) => a + swap(c));
+  const letter = s.replace(/(^|[^A-Za-z0-9])([LR])(?![A-Za-z0-9])/g, (_, a, c) => a + swap(c));
   return letter !== s ? letter : null;
 }
 
