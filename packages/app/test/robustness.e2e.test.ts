@@ -148,6 +148,18 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('an animation loaded in a fresh session: no "not keyed" note for the rest face, and one undo step', async () => {
+    await inFreshTab(async (p) => {
+      const talk = readFileSync(join(import.meta.dirname, '..', '..', '..', 'examples', 'talk.json'), 'utf8');
+      await call(p, 'loadAnimation', talk);
+      const keys = async () => (await call<{ keys: unknown[] }>(p, 'getAnimation')).keys.length;
+      expect(await keys()).toBeGreaterThan(1);
+      expect((await call<Message[]>(p, 'messages')).some((m) => /not keyed/.test(m.text))).toBe(false);
+      await p.click('#undo');
+      expect(await keys(), 'one Undo takes the whole load back').toBe(0);
+    });
+  });
+
   it('a new interpolation keeps a drawing not keyed yet', async () => {
     await inFreshTab(async (p) => {
       const { brow } = await browUnkeyedAt1s(p);

@@ -269,7 +269,7 @@ export class Timeline {
     }
     // A drawing (or a starter pose) not keyed yet would be replaced without a trace: it becomes
     // an undo step first, and the user is told.
-    if (pose && keepDrawing && this.host.canShowPose() && this.host.poseEditedSinceShown()) {
+    if (pose && keepDrawing && this.host.canShowPose() && this.host.poseEditedSinceShown() && !this.restShown()) {
       let here: Pose | null = null;
       try { here = this.sample(before); } catch { /* reported above */ }
       if (here && !isSamePose(this.host.currentPose(), here, this.host.neutral())) {
@@ -358,9 +358,15 @@ export class Timeline {
     this.setTime(this.timeSec, true, !shown);
   }
 
+  /** Whether the face is at rest: no curve drawn, the eyes ahead — nothing a pose shown there could lose (a fresh session). */
+  private restShown(): boolean {
+    const mine = this.host.currentPose();
+    return Object.keys(mine.canvases).length === 0 && !mine.gaze;
+  }
+
   /** Whether the face is what the keys give at the playhead (nothing unkeyed would be replaced there). */
   private showsKeys(): boolean {
-    if (!this.host.poseEditedSinceShown()) return true;
+    if (!this.host.poseEditedSinceShown() || this.restShown()) return true;
     try {
       const here = this.sample(this.timeSec);
       return !here || isSamePose(this.host.currentPose(), here, this.host.neutral());
@@ -598,7 +604,7 @@ export class Timeline {
     if (keys[keys.length - 1].timeSec > this.lengthSec) this.lengthSec = keys[keys.length - 1].timeSec;
     this.refresh();
     this.setTime(this.timeSec, true, !shown);
-    this.host.messages.info(`Lip sync from ${a.name}: ${keys.length} keys of the jaw and lips over ${formatTime(a.durationSec)} s${replaced ? ` (replacing ${replaced} key${replaced === 1 ? '' : 's'} there; the brows and eyes keep their motion)` : ''}. Undo takes them back.`);
+    this.host.messages.info(`Lip sync from ${a.name}: ${plural(keys.length, 'key')} of the jaw and lips over ${formatTime(a.durationSec)} s${replaced ? ` (replacing ${replaced} key${replaced === 1 ? '' : 's'} there; the brows and eyes keep their motion)` : ''}. Undo takes them back.`);
     return keys.length;
   }
 
@@ -639,11 +645,11 @@ export class Timeline {
         try { read = this.host.readCapture(text, file.name, this.anim.fps, choice); } finally { reading(); }
         const { animation, note: readOn } = read;
         const note = this.load(serializeAnimation(animation), file.name); // validated like a file
-        this.host.messages.info(`Loaded the face capture ${file.name}: ${this.anim.keys.length} keys at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`, undefined, 'timeline-file');
+        this.host.messages.info(`Loaded the face capture ${file.name}: ${plural(this.anim.keys.length, 'key')} at ${this.anim.fps} fps, ${readOn}${note ? `; ${note}` : ''}.`, undefined, 'timeline-file');
         return;
       }
       const note = this.load(text, file.name);
-      this.host.messages.info(`Loaded the animation from ${file.name}: ${this.anim.keys.length} keys${note ? `; ${note}` : ''}.`, undefined, 'timeline-file');
+      this.host.messages.info(`Loaded the animation from ${file.name}: ${plural(this.anim.keys.length, 'key')}${note ? `; ${note}` : ''}.`, undefined, 'timeline-file');
     } catch (e) {
       this.host.messages.error(`Could not load ${file.name}: ${(e as Error).message.replace(`${file.name}: `, '')}. Nothing was changed.`, undefined, 'timeline-file');
     }
@@ -659,7 +665,7 @@ export class Timeline {
     keys.value = String(this.capture.tolerance);
     const seconds = take.times[take.times.length - 1];
     document.getElementById('capture-about')!.textContent =
-      `${fileName}: ${take.times.length} frames over ${seconds.toFixed(2)} s at ${take.fps} fps, ${take.shapes.length} blendshape${take.shapes.length === 1 ? '' : 's'}; keyed at ${this.anim.fps} fps.`;
+      `${fileName}: ${plural(take.times.length, 'frame')} over ${seconds.toFixed(2)} s at ${take.fps} fps, ${take.shapes.length} blendshape${take.shapes.length === 1 ? '' : 's'}; keyed at ${this.anim.fps} fps.`;
     return new Promise((resolve) => {
       dialog.addEventListener('close', () => {
         if (dialog.returnValue !== 'load') return resolve(null);
@@ -1349,6 +1355,11 @@ export function rulerLabel(sec: number): string {
   const m = Math.floor(sec / 60);
   const rest = Math.round(sec - 60 * m);
   return `${m}:${String(rest).padStart(2, '0')}`;
+}
+
+/** "1 key", "3 keys". */
+function plural(n: number, word: string): string {
+  return `${n} ${word}${n === 1 ? '' : 's'}`;
 }
 
 export function formatTime(t: number): string {

@@ -69,7 +69,13 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
   for (let i = h + 1; i < lines.length; i++) {
     if (lines[i].trim() === '') continue;
     if (rows.length >= MAX_CAPTURE_FRAMES) fail(`more than ${MAX_CAPTURE_FRAMES} frames`, i + 1);
-    rows.push({ line: i + 1, cells: lines[i].split(sep) });
+    const cells = lines[i].split(sep);
+    // (more values than names: one name is missing from the header, and every value after it
+    // would drive the wrong shape — a jaw shut, a lip pulled the other way; a trailing separator is fine)
+    if (cells.length > names.length && cells.slice(names.length).some((c) => c.trim() !== '')) {
+      fail(`the row has ${cells.length} columns but the header names ${names.length}: a column's name is missing from the header, so the values after it would go to the wrong shapes`, i + 1);
+    }
+    rows.push({ line: i + 1, cells });
   }
   if (!rows.length) fail('the capture has a header but no frames');
 
