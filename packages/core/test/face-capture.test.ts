@@ -263,6 +263,23 @@ describe('captureToAnimation', () => {
     expect(eyes.animation.keys.map((k) => [Object.keys(k.pose.canvases).length, k.pose.gaze])).toEqual([[0, [0, 0]], [0, [0, 1]]]);
   });
 
+  it('animationToCapture keeps frames on the grid; a last key between two frames is held on to the next (the take ends on it)', () => {
+    const take = parseFaceCapture('time,MouthSmileLeft\n0,0\n1,0.25\n2.45,0.8\n');
+    const conv = captureToAnimation(take, rig, solver, { fps: 1 });
+    expect(conv.animation.keys.map((k) => k.timeSec)).toEqual([0, 1, 2, 2.45]);
+    const back = animationToCapture(conv.animation, solver, rig, { fps: 1 });
+    expect([...back.times]).toEqual([0, 1, 2, 3]);
+    // the held frame is the last key's own: what a rate with 2.45 s on its grid gives there
+    const S = back.shapes.length;
+    const fine = animationToCapture(conv.animation, solver, rig, { fps: 20 });
+    const at = [...fine.times].findIndex((t) => Math.abs(t - 2.45) < 1e-9);
+    expect(at).toBe(fine.times.length - 1);
+    expect([...back.weights.subarray(3 * S, 4 * S)]).toEqual([...fine.weights.subarray(at * S, (at + 1) * S)]);
+    expect(back.weights[3 * S + back.shapes.indexOf('mouthSmileLeft')]).toBeGreaterThan(back.weights[S + back.shapes.indexOf('mouthSmileLeft')]);
+    // on the grid, nothing is added
+    expect([...animationToCapture({ ...conv.animation, keys: conv.animation.keys.slice(0, 3) }, solver, rig, { fps: 1 }).times]).toEqual([0, 1, 2]);
+  });
+
   it('too long for an animation at that rate: the message says to lower the fps', () => {
     const long = parseFaceCapture('time,MouthSmileLeft\n0,0\n400,1\n');
     expect(() => captureToAnimation(long, rig, solver, { fps: 30 })).toThrow(/lasts 400\.0 s: 12001 keys at 30 fps, more than the 10000.*lower fps \(24 or less\)/);

@@ -20,7 +20,8 @@ export interface AnimationToCaptureOptions extends FitBlendshapesOptions {
  * frame, for characters driven by ARKit coefficients (Live Link, VRM, game engines). Each frame is
  * solved on a character that has the blendshapes (sampleAnimation), and the weights that best
  * reproduce its joints' displacements are fitted (createBlendshapeFit). Only frames on the frame
- * grid are kept (an importer expects whole timecode frames).
+ * grid are kept (an importer expects whole timecode frames); a last key between frames is held
+ * on to the next one.
  *
  * With a `driver` (a head posed by blendshapes, whose setup is skin points), the weights are the
  * driver's — exactly what the head shows and its GLB animates — for its ARKit-named shapes,
@@ -47,7 +48,13 @@ export function animationToCapture(
   const g = new Float64Array(8);
   const frames: number[] = [];
   // Frames are k / fps; a key's own time (stored to the µs) stands in for the frame it is on.
-  samples.timesSec.forEach((t, f) => { if (Math.abs(t * fps - Math.round(t * fps)) <= 2e-6 * fps) frames.push(f); });
+  const onGrid = (t: number) => Math.abs(t * fps - Math.round(t * fps)) <= 2e-6 * fps;
+  samples.timesSec.forEach((t, f) => { if (onGrid(t)) frames.push(f); });
+  // The last key between two frames (a capture keyed at its own times) is held on to the next
+  // frame, so the take ends on it rather than a frame before.
+  const end = samples.timesSec.length - 1;
+  const heldEnd = end > 0 && !onGrid(samples.timesSec[end]);
+  if (heldEnd) frames.push(end);
   const times = new Float64Array(frames.length);
   const weights = new Float32Array(frames.length * S);
   const d = new Float64Array(3 * J);
@@ -66,7 +73,7 @@ export function animationToCapture(
       gazeWeights([samples.gaze[2 * f], samples.gaze[2 * f + 1]], g);
       gazeColumns.forEach(([c, i]) => (weights[r * S + c] = g[i]));
     }
-    times[r] = Math.round(samples.timesSec[f] * fps) / fps;
+    times[r] = (heldEnd && f === end ? Math.ceil(samples.timesSec[f] * fps) : Math.round(samples.timesSec[f] * fps)) / fps;
   });
   return { times, shapes, weights, fps, ignored: [], clamped: 0 };
 }
