@@ -92,6 +92,8 @@ describe('parseFaceCapture', () => {
     expect(bad('time,jawOpen\n0,0\n0.1,abc\n')).toMatch(/take\.csv: line 3: jawOpen "abc" is not a number/);
     expect(bad('time,jawOpen\n0,0\n0.1,\n')).toMatch(/line 3: jawOpen "" is not a number/);
     expect(bad('time,jawOpen,mouthPucker\n0,0,0\n0.1,0.5\n')).toMatch(/line 3: mouthPucker is missing: the row has 2 of the header's 3 columns/);
+    expect(bad('time;jawOpen\n0;0,5\n')).toMatch(/line 2: jawOpen "0,5" is not a number \(a decimal comma\? save the CSV with decimal points: 0\.5, not 0,5\)/);
+    expect(bad('Timecode;JawOpen\n00:00:00:00,000;0\n')).toMatch(/Timecode "00:00:00:00,000" is not HH:MM:SS:FF \(a decimal comma\?/);
     expect(bad('time,jawOpen\n0,0,0.5\n')).toMatch(/line 2: the row has 3 columns but the header names 2: a column's name is missing from the header/);
     expect(() => parseFaceCapture('time,jawOpen\n0,0.5,\n0.1,0.25, \n')).not.toThrow(); // a trailing separator
     expect(bad('Timecode,jawOpen\n00:00:01,0\n')).toMatch(/line 2: Timecode "00:00:01" is not HH:MM:SS:FF/);

@@ -89,13 +89,13 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
     const cell = cells[timeCol].trim().replace(/^"(.*)"$/, '$1');
     if (timeKind === 'timecode') {
       const m = /^(\d+):(\d{1,2}):(\d{1,2})[:;.](\d+(?:\.\d+)?)$/.exec(cell);
-      if (!m) fail(`Timecode "${cell}" is not HH:MM:SS:FF`, line);
+      if (!m) fail(`Timecode "${cell}" is not HH:MM:SS:FF${decimalComma(cell)}`, line);
       raw[r] = Number(m![1]) * 3600 + Number(m![2]) * 60 + Number(m![3]);
       frames[r] = Number(m![4]);
       maxFrame = Math.max(maxFrame, Math.floor(frames[r]));
     } else {
       const v = cell === '' ? NaN : Number(cell);
-      if (!Number.isFinite(v)) fail(`${names[timeCol]} "${cell}" is not a number`, line);
+      if (!Number.isFinite(v)) fail(`${names[timeCol]} "${cell}" is not a number${decimalComma(cell)}`, line);
       raw[r] = v;
     }
   }
@@ -142,7 +142,7 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
       if (cells[shapeCols[k]] === undefined) fail(`${names[shapeCols[k]]} is missing: the row has ${cells.length} of the header's ${names.length} columns`, line);
       const cell = cells[shapeCols[k]].trim();
       const v = cell === '' ? NaN : Number(cell);
-      if (!Number.isFinite(v)) fail(`${names[shapeCols[k]]} "${cell}" is not a number`, line);
+      if (!Number.isFinite(v)) fail(`${names[shapeCols[k]]} "${cell}" is not a number${decimalComma(cell)}`, line);
       const w = Math.min(1, Math.max(0, v));
       if (w !== v) clamped++;
       weights[r * shapes.length + k] = w;
@@ -153,4 +153,9 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
 
 function formatTime(t: number): string {
   return `${t.toFixed(3)} s`;
+}
+
+/** A hint for a value written with a decimal comma (a spreadsheet in a European locale saves "0,5"). */
+function decimalComma(cell: string): string {
+  return /\d,\d/.test(cell) ? ' (a decimal comma? save the CSV with decimal points: 0.5, not 0,5)' : '';
 }
