@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { isAudioFile, peakBetween, waveformPeaks } from '../src/ui/audio-track.ts';
+import { isAudioFile, isEmptyWav, peakBetween, waveformPeaks } from '../src/ui/audio-track.ts';
+import { makeWav } from './make-wav.ts';
 
 describe('waveformPeaks', () => {
   it('takes the loudest sample of each bucket over every channel (worked example)', () => {
@@ -55,5 +56,15 @@ describe('isAudioFile', () => {
     expect(isAudioFile({ name: 'take.csv', type: 'text/csv' })).toBe(false);
     expect(isAudioFile({ name: 'anim.json', type: 'application/json' })).toBe(false);
     expect(isAudioFile({ name: 'head.glb', type: 'model/gltf-binary' })).toBe(false);
+  });
+});
+
+describe('isEmptyWav', () => {
+  const buffer = (b: Buffer) => b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+  it('tells a WAV with no samples (said as empty, not undecodable) from one with samples or another file', () => {
+    expect(isEmptyWav(buffer(makeWav(0, () => 0)))).toBe(true);
+    expect(isEmptyWav(buffer(makeWav(0.1, () => 0)))).toBe(false);
+    expect(isEmptyWav(buffer(Buffer.from('ID3 not a wav at all')))).toBe(false);
+    expect(isEmptyWav(new ArrayBuffer(0))).toBe(false);
   });
 });

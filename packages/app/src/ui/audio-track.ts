@@ -34,6 +34,19 @@ interface StoredAudio { name: string; type: string; bytes: ArrayBuffer; startSec
  * The loudest sample of each 1/PEAKS_PER_SECOND s over every channel (0…1), for drawing the
  * waveform: a pixel column shows the largest peak of the buckets it covers.
  */
+/** Whether the bytes are a RIFF WAVE file whose data chunk holds no samples. */
+export function isEmptyWav(bytes: ArrayBuffer): boolean {
+  const v = new DataView(bytes);
+  const tag = (at: number) => String.fromCharCode(v.getUint8(at), v.getUint8(at + 1), v.getUint8(at + 2), v.getUint8(at + 3));
+  if (v.byteLength < 12 || tag(0) !== 'RIFF' || tag(8) !== 'WAVE') return false;
+  for (let at = 12; at + 8 <= v.byteLength;) {
+    const size = v.getUint32(at + 4, true);
+    if (tag(at) === 'data') return size === 0 || at + 8 >= v.byteLength;
+    at += 8 + size + (size & 1);
+  }
+  return false;
+}
+
 export function waveformPeaks(channels: readonly Float32Array[], sampleRate: number, perSecond = PEAKS_PER_SECOND): Float32Array {
   const n = channels.length ? channels[0].length : 0;
   const bucket = sampleRate / perSecond;
@@ -111,7 +124,8 @@ export class AudioTrack {
       // decodeAudioData detaches what it is given: keep the bytes for the autosave.
       buffer = await new OfflineAudioContext(1, 1, 48000).decodeAudioData(bytes.slice(0));
     } catch {
-      throw new SketchExpressError(`${name}: not a sound this browser can decode (try WAV, MP3 or Ogg)`);
+      // (a WAV with no samples is a sound, just an empty one: browsers refuse to decode it)
+      throw new SketchExpressError(isEmptyWav(bytes) ? `${name}: the sound is empty (0 s)` : `${name}: not a sound this browser can decode (try WAV, MP3 or Ogg)`);
     }
     if (!(buffer.duration > 0)) throw new SketchExpressError(`${name}: the sound is empty (0 s)`);
     if (buffer.duration > MAX_ANIMATION_SECONDS) throw new SketchExpressError(`${name}: ${Math.round(buffer.duration)} s is longer than an animation can be (${MAX_ANIMATION_SECONDS} s)`);
