@@ -907,10 +907,12 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       // Files that are not sounds: a clear message, the sound stays.
       await p.setInputFiles('#tl-upload', { name: 'noise.wav', mimeType: 'audio/wav', buffer: Buffer.from('RIFF this is not really a wave file at all') });
       await p.setInputFiles('#tl-upload', { name: 'empty.mp3', mimeType: 'audio/mpeg', buffer: Buffer.alloc(0) });
-      await p.waitForFunction(() => (window as any).sketchExpress.messages().filter((m: { kind: string }) => m.kind === 'error').length >= 2);
+      await p.setInputFiles('#tl-upload', { name: 'silent.wav', mimeType: 'audio/wav', buffer: makeWav(0, () => 0) });
+      await p.waitForFunction(() => (window as any).sketchExpress.messages().filter((m: { kind: string }) => m.kind === 'error').length >= 3);
       const errs = (await messages()).filter((m) => m.kind === 'error').map((m) => m.text);
       expect(errs.some((t) => /Could not load noise\.wav: not a sound this browser can decode.*The sound line01\.wav stays/.test(t)), JSON.stringify(errs)).toBe(true);
       expect(errs.some((t) => /Could not load empty\.mp3: the file is empty/.test(t)), JSON.stringify(errs)).toBe(true);
+      expect(errs.some((t) => /Could not load silent\.wav: the sound is empty \(0 s\)/.test(t)), JSON.stringify(errs)).toBe(true);
       expect((await papi<Audio>('getAudio'))!.name).toBe('line01.wav');
 
       // A sound dropped on the window replaces it.
