@@ -604,7 +604,7 @@ export class Timeline {
     if (keys[keys.length - 1].timeSec > this.lengthSec) this.lengthSec = keys[keys.length - 1].timeSec;
     this.refresh();
     this.setTime(this.timeSec, true, !shown);
-    this.host.messages.info(`Lip sync from ${a.name}: ${plural(keys.length, 'key')} of the jaw and lips over ${formatTime(a.durationSec)} s${replaced ? ` (replacing ${replaced} key${replaced === 1 ? '' : 's'} there; the brows and eyes keep their motion)` : ''}. Undo takes them back.`);
+    this.host.messages.info(`Lip sync from ${a.name}: ${plural(keys.length, 'key')} of the jaw and lips over ${formatTime(a.durationSec)} s${replaced ? ` (replacing ${plural(replaced, 'key')} there; the brows and eyes keep their motion)` : ''}. Undo takes them back.`);
     return keys.length;
   }
 
@@ -665,7 +665,7 @@ export class Timeline {
     keys.value = String(this.capture.tolerance);
     const seconds = take.times[take.times.length - 1];
     document.getElementById('capture-about')!.textContent =
-      `${fileName}: ${plural(take.times.length, 'frame')} over ${seconds.toFixed(2)} s at ${take.fps} fps, ${take.shapes.length} blendshape${take.shapes.length === 1 ? '' : 's'}; keyed at ${this.anim.fps} fps.`;
+      `${fileName}: ${plural(take.times.length, 'frame')} over ${seconds.toFixed(2)} s at ${take.fps} fps, ${plural(take.shapes.length, 'blendshape')}; keyed at ${this.anim.fps} fps.`;
     return new Promise((resolve) => {
       dialog.addEventListener('close', () => {
         if (dialog.returnValue !== 'load') return resolve(null);
