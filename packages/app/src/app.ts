@@ -103,7 +103,11 @@ export class App {
   readonly messages = new Messages($('status'));
   /** Records set aside rather than lost (ui/kept-copies.ts), in a dialog from Help and from the messages that set them aside. */
   readonly keptCopies = new KeptCopies($('kept') as HTMLDialogElement, $('kept-list'), {
-    describeSession: (raw) => describeSession(checkSession(structuredClone(raw))),
+    describeSession: (raw) => {
+      const dropped: string[] = [];
+      const about = describeSession(checkSession(structuredClone(raw), dropped));
+      return dropped.length ? `${about} Damaged, opened without: ${dropped.join('; ')}.` : about;
+    },
     open: (key, raw) => this.openKept(key, raw),
     error: (text) => this.messages.error(text),
   });
@@ -502,6 +506,11 @@ export class App {
     if (ch !== this.main) this.useCharacter(ch);
     this.scheduleSave();
     await nextFrame();
+  }
+
+  /** Whether `name` is one of the bundled cast (assets/characters/index.json). */
+  isBundled(name: string): boolean {
+    return this.bundledNames.has(name);
   }
 
   characterNames(): string[] {
@@ -1163,7 +1172,17 @@ export class App {
     if (raw === undefined) return null;
     await setAsideBadAnimation(raw, this.messages);
     try {
-      return checkSession(raw);
+      // A session with a damaged part: the rest is used, the whole record kept as it was.
+      const asRead = structuredClone(raw);
+      const dropped: string[] = [];
+      const session = checkSession(raw, dropped);
+      if (dropped.length) {
+        const aside = `corrupt-${new Date().toISOString()}`;
+        try { await writeValue(aside, asRead); } catch { /* the rest is used all the same */ }
+        const list = dropped.length > 3 ? `${dropped.slice(0, 3).join('; ')}; and ${dropped.length - 3} more` : dropped.join('; ');
+        this.messages.error(`Part of the saved session could not be read (${list}); the rest is restored. The session as it was saved is kept as "${aside}" (Help → Kept copies).`, this.keptAction());
+      }
+      return session;
     } catch (e) {
       const aside = `corrupt-${new Date().toISOString()}`;
       try { await writeValue(aside, raw); await deleteValue(SESSION_KEY); } catch { /* keep going: the app must start */ }
@@ -2065,16 +2084,33 @@ function describeSession(s: Session): string {
   return `${s.character}: ${drawn} canvas${drawn === 1 ? '' : 'es'} drawn, ${poses} pose${poses === 1 ? '' : 's'} in the library, ${keys} key${keys === 1 ? '' : 's'}${saved}.`;
 }
 
-function checkSession(raw: unknown): Session {
+/**
+ * Reads a stored session (in place); throws a readable message when it is not one. With
+ * `dropped`, a damaged part (a canvas, a library pose, …) is left out or reset instead and said
+ * there, so one bad value does not cost the rest of the work; what cannot be repaired (not an
+ * object, another version, no strokes) still throws.
+ */
+function checkSession(raw: unknown, dropped?: string[]): Session {
   if (!raw || typeof raw !== 'object') throw new Error('not an object');
   const s = raw as Session;
   if (s.version !== 1) throw new Error(`unknown version ${JSON.stringify(s.version)}`);
-  checkDoc(s.doc);
-  if (!Array.isArray(s.library)) throw new Error('the pose library is not a list');
-  s.library = s.library.map((e, i) => {
-    if (!e || typeof e.name !== 'string' || typeof e.id !== 'string') throw new Error(`pose library entry ${i} is damaged`);
-    return { ...e, pose: parsePose(e.pose, `library pose "${e.name}"`), thumbnail: typeof e.thumbnail === 'string' ? e.thumbnail : '' };
+  checkDoc(s.doc, dropped);
+  if (!Array.isArray(s.library)) {
+    if (!dropped) throw new Error('the pose library is not a list');
+    s.library = [];
+    dropped.push('the pose library is not a list');
+  }
+  const library: LibraryEntry[] = [];
+  s.library.forEach((e, i) => {
+    try {
+      if (!e || typeof e.name !== 'string' || typeof e.id !== 'string') throw new Error(`pose library entry ${i} is damaged`);
+      library.push({ ...e, pose: parsePose(e.pose, `library pose "${e.name}"`), thumbnail: typeof e.thumbnail === 'string' ? e.thumbnail : '' });
+    } catch (err) {
+      if (!dropped) throw err;
+      dropped.push(describe(err));
+    }
   });
+  s.library = library;
   s.mirror = !!s.mirror;
   s.showJoints = !!s.showJoints;
   s.selected = typeof s.selected === 'string' ? s.selected : '';

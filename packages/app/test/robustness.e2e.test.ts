@@ -548,6 +548,65 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('a saved session with a damaged canvas and a damaged library pose, on a character this browser no longer has: the rest comes back, each loss is said, the record is kept whole', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      const brow = await canvas(p, /brow/i);
+      await drawStroke(p, upper, smile);
+      await drawStroke(p, brow, raise);
+      for (const name of ['Good one', 'Bad one']) {
+        await p.fill('#pose-name', name);
+        await p.click('#save-pose');
+      }
+      await call(p, 'save');
+      const drawn = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      // damaged from a plain page of the same origin (the app saves on the way out)
+      await p.goto(server.url + 'not-the-app');
+      await p.evaluate((browId) => new Promise<void>((ok, fail) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => {
+          const tx = req.result.transaction('kv', 'readwrite');
+          const store = tx.objectStore('kv');
+          const get = store.get('session');
+          get.onsuccess = () => {
+            const s = get.result;
+            s.doc.canvases[browId].editPoints = ['x', 0.5];
+            s.library.find((e: { name: string }) => e.name === 'Bad one').pose = 'garbage';
+            s.character = 'Nobody';
+            store.put(s, 'session');
+          };
+          tx.oncomplete = () => { req.result.close(); ok(); };
+          tx.onerror = () => fail(tx.error);
+        };
+      }), brow.id);
+      await open(p);
+      await expect.poll(() => call<Message[]>(p, 'messages').then((m) => m.map((x) => x.text).join('\n'))).toMatch(/"Nobody", a character this browser no longer has.*shown on Ava/);
+      const messages = await call<Message[]>(p, 'messages');
+      const error = messages.find((m) => m.kind === 'error')?.text ?? '';
+      expect(error).toMatch(new RegExp(`Part of the saved session could not be read \\(canvas "${brow.id}" has bad edit points; library pose "Bad one": .*\\); the rest is restored\\. The session as it was saved is kept as "corrupt-`));
+      const pose = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
+      expect(pose.canvases[upper.id]).toEqual(drawn.canvases[upper.id]);
+      expect(pose.canvases[brow.id], 'the damaged canvas is back at rest').toBeUndefined();
+      expect((await p.locator('#library').textContent()) ?? '').toContain('Good one');
+      expect((await p.locator('#library').textContent()) ?? '').not.toContain('Bad one');
+      // the whole record, damage and all, is kept, and opens again from Help → Kept copies
+      const aside = (await storedKeys(p)).filter((k) => k.startsWith('corrupt-'));
+      expect(aside).toHaveLength(1);
+      const kept = await p.evaluate((key) => new Promise<{ library: { name: string }[]; character: string }>((ok) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => { const g = req.result.transaction('kv').objectStore('kv').get(key); g.onsuccess = () => { req.result.close(); ok(g.result); }; };
+      }), aside[0]);
+      expect(kept.library.map((e) => e.name)).toEqual(['Bad one', 'Good one']);
+      expect(kept.character).toBe('Nobody');
+      await p.click('#help-button');
+      await p.click('#kept-button');
+      const row = p.locator('#kept-list > li').first();
+      await expect.poll(() => row.textContent()).toMatch(/Nobody: 1 canvas drawn, 1 pose in the library, 0 keys.*Damaged, opened without: canvas/);
+      expect(await row.getByRole('button', { name: /^Open/ }).count()).toBe(1);
+      await p.screenshot({ path: join(out, 'robust-10-damaged-session.png') });
+    });
+  });
+
   it('kept copies: another tab\'s work and an unreadable session are listed (Help → Kept copies); one downloads, opens in place of the session (kept in turn), and deletes on a second click', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);

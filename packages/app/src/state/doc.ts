@@ -83,28 +83,49 @@ export function rebaseDoc(doc: Doc, from: Setup, to: Setup): void {
   }
 }
 
-/** Checks a value read back from storage or a file; throws a readable message when it is not a Doc. */
-export function checkDoc(value: unknown): Doc {
+/**
+ * Checks a value read back from storage or a file; throws a readable message when it is not a Doc.
+ * With `dropped`, a damaged part is repaired instead and said there: a damaged canvas is dropped
+ * (it comes back at rest, completeDoc), a bad d scale, retargeting d or gaze is reset. What
+ * cannot be repaired (not an object, no canvases) still throws.
+ */
+export function checkDoc(value: unknown, dropped?: string[]): Doc {
   const fail = (what: string): never => { throw new Error(`saved strokes: ${what}`); };
+  /** A damaged part: an error, or (salvaging) repaired by `repair` and said. */
+  const damaged = (what: string, repair: () => void): void => {
+    if (!dropped) fail(what);
+    repair();
+    dropped!.push(what);
+  };
   if (!value || typeof value !== 'object') fail('not an object');
   const d = value as Doc;
-  if (!d.canvases || typeof d.canvases !== 'object') fail('no canvases');
+  if (!d.canvases || typeof d.canvases !== 'object' || Array.isArray(d.canvases)) fail('no canvases');
   for (const [id, c] of Object.entries(d.canvases)) {
-    if (!c || typeof c !== 'object') fail(`canvas "${id}" is not an object`);
-    if (c.editPoints !== null && (!Array.isArray(c.editPoints) || c.editPoints.some((n) => !Number.isFinite(n) || n < EDIT_POINT_MIN || n > EDIT_POINT_MAX))) fail(`canvas "${id}" has bad edit points`);
-    if (!Number.isFinite(c.dx) || !Number.isFinite(c.dy) || c.dx < 0 || c.dy < 0) fail(`canvas "${id}" has a bad d`);
-    if (!['tangent', 'normal', 'none'].includes(c.z)) fail(`canvas "${id}" has an unknown z mode "${String(c.z)}"`);
-    if (typeof c.collisions !== 'boolean') fail(`canvas "${id}" has a bad collisions flag`);
-    if (c.limits === undefined) c.limits = true;
-    else if (typeof c.limits !== 'boolean') fail(`canvas "${id}" has a bad limits flag`);
+    const why = canvasDamage(id, c);
+    if (why) damaged(why, () => { delete d.canvases[id]; });
   }
-  if (!d.dScale || !Number.isFinite(d.dScale.x) || !Number.isFinite(d.dScale.y)) fail('bad d scale');
-  if (!d.targets || typeof d.targets !== 'object') fail('bad targets');
+  if (!d.dScale || !Number.isFinite(d.dScale.x) || !Number.isFinite(d.dScale.y) || d.dScale.x < 0 || d.dScale.y < 0) damaged('bad d scale', () => { d.dScale = { x: 1, y: 1 }; });
+  if (!d.targets || typeof d.targets !== 'object') damaged('bad retargeting d', () => { d.targets = {}; });
+  for (const [name, t] of Object.entries(d.targets)) {
+    if (!t || !Number.isFinite(t.x) || !Number.isFinite(t.y) || t.x < 0 || t.y < 0) damaged(`bad retargeting d for "${name}"`, () => { delete d.targets[name]; });
+  }
   if (typeof d.collisions !== 'boolean') d.collisions = true;
   if (d.limits === undefined) d.limits = true;
-  else if (typeof d.limits !== 'boolean') fail('bad limits flag');
-  if (d.gaze != null && !(Array.isArray(d.gaze) && d.gaze.length === 2 && d.gaze.every((v) => Number.isFinite(v) && Math.abs(v) <= 1))) fail('bad gaze');
+  else if (typeof d.limits !== 'boolean') damaged('bad limits flag', () => { d.limits = true; });
+  if (d.gaze != null && !(Array.isArray(d.gaze) && d.gaze.length === 2 && d.gaze.every((v) => Number.isFinite(v) && Math.abs(v) <= 1))) damaged('bad gaze', () => { d.gaze = null; });
   return d;
+}
+
+/** What is wrong with one saved canvas, or null (an absent limits flag, from older sessions, becomes true). */
+function canvasDamage(id: string, c: CanvasState): string | null {
+  if (!c || typeof c !== 'object') return `canvas "${id}" is not an object`;
+  if (c.editPoints !== null && (!Array.isArray(c.editPoints) || c.editPoints.some((n) => !Number.isFinite(n) || n < EDIT_POINT_MIN || n > EDIT_POINT_MAX))) return `canvas "${id}" has bad edit points`;
+  if (!Number.isFinite(c.dx) || !Number.isFinite(c.dy) || c.dx < 0 || c.dy < 0) return `canvas "${id}" has a bad d`;
+  if (!['tangent', 'normal', 'none'].includes(c.z)) return `canvas "${id}" has an unknown z mode "${String(c.z)}"`;
+  if (typeof c.collisions !== 'boolean') return `canvas "${id}" has a bad collisions flag`;
+  if (c.limits === undefined) c.limits = true;
+  else if (typeof c.limits !== 'boolean') return `canvas "${id}" has a bad limits flag`;
+  return null;
 }
 
 /**

@@ -518,6 +518,7 @@ export class SetupWizard {
     let list: ImportedRecord[];
     try { list = await listImported(); } catch { return; /* no IndexedDB: the app said so at start */ }
     const taken = new Set([this.app.mainName, ...this.app.characterNames()]);
+    const failed = new Set<string>();
     for (const r of list) {
       if (taken.has(r.name)) continue;
       try {
@@ -532,6 +533,7 @@ export class SetupWizard {
         this.app.addCharacter(ch, false);
         this.kept.set(r.name, r);
       } catch (e) {
+        failed.add(r.name);
         this.app.messages.error(`The imported model "${r.name}" could not be restored (${describe(e)}); it was removed from this browser.`);
         void forgetImported(r.name).catch(() => {});
       }
@@ -540,6 +542,11 @@ export class SetupWizard {
       const session = await readValue('session') as { character?: unknown } | undefined;
       const name = typeof session?.character === 'string' ? session.character : '';
       if (this.kept.has(name) && this.app.mainName !== name) await this.app.setCharacter(name);
+      // a character neither bundled nor kept (its import was cleared with the site's data, or the
+      // cast changed): the strokes are on the one the app started with, and that is said
+      else if (name && name !== this.app.mainName && !failed.has(name) && !this.app.isBundled(name)) {
+        this.app.messages.info(`The saved session was on "${name}", a character this browser no longer has (import its model again to get it back); its strokes are shown on ${this.app.mainName}.`);
+      }
     } catch { /* the session stays on the character it started with */ }
   }
 
