@@ -548,6 +548,40 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('a canvas of two edit points (a cheek): a drag along it towards the other point moves just that point, and stops before passing it', async () => {
+    await inFreshTab(async (p) => {
+      const cheek = (await call<CanvasInfo[]>(p, 'getCanvases')).find((c) => /cheek/i.test(c.id) && c.jointNames.length === 2)!;
+      expect(cheek, 'the bundled setup has a two-joint cheek canvas').toBeTruthy();
+      await drawStroke(p, cheek, (u) => [0.2 + 0.6 * u, 0.3 + 0.4 * u]);
+      const points = async () => (await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose')).canvases[cheek.id].editPoints;
+      const r = cheek.rect;
+      const onPage = ([u, v]: number[]) => [r.x + u * r.width, r.y + v * r.height] as const;
+      const drag = async (from: readonly [number, number], to: readonly [number, number]) => {
+        await p.mouse.move(...from);
+        await p.mouse.down();
+        for (let i = 1; i <= 12; i++) await p.mouse.move(from[0] + (to[0] - from[0]) * i / 12, from[1] + (to[1] - from[1]) * i / 12);
+        await p.mouse.up();
+      };
+      const [a, b] = (await points()).map(onPage);
+      // 70 % of the way along: the point goes there (it used to snap back, read as a redraw)
+      const to = [a[0] + 0.7 * (b[0] - a[0]), a[1] + 0.7 * (b[1] - a[1])] as const;
+      await drag(a, to);
+      const moved = (await points()).map(onPage);
+      expect(moved[0][0]).toBeCloseTo(to[0], 0);
+      expect(moved[0][1]).toBeCloseTo(to[1], 0);
+      expect(moved[1][0]).toBeCloseTo(b[0], 0);
+      expect(moved[1][1]).toBeCloseTo(b[1], 0);
+      // on past the other point: it stops before it (the joints would swap); the other stays
+      await drag(moved[0], [b[0] + 0.3 * (b[0] - a[0]), b[1] + 0.3 * (b[1] - a[1])]);
+      const [c, d] = (await points()).map(onPage);
+      expect(d[0]).toBeCloseTo(b[0], 0);
+      expect(d[1]).toBeCloseTo(b[1], 0);
+      const along = ((d[0] - c[0]) * (b[0] - a[0]) + (d[1] - c[1]) * (b[1] - a[1])) / Math.hypot(b[0] - a[0], b[1] - a[1]);
+      expect(along, 'still before the other point, a handle apart').toBeGreaterThan(4);
+      await p.screenshot({ path: join(out, 'robust-11-two-point-drag.png') });
+    });
+  });
+
   it('a saved session with a damaged canvas and a damaged library pose, on a character this browser no longer has: the rest comes back, each loss is said, the record is kept whole', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);

@@ -1,5 +1,6 @@
 import { getStroke } from 'perfect-freehand';
 import { interpolateNurbs, sampleNurbs, type Canvas, type Setup } from '@sketch-express/core';
+import { keepSide } from './keep-side.ts';
 import { alongCurve, mergePartialStroke } from './merge-partial-stroke.ts';
 import { MAX_ZOOM, focusView, fullView, panView, viewAt, viewZoom, zoomViewAt, type DrawingView } from './drawing-view.ts';
 
@@ -610,6 +611,7 @@ export class DrawingWindow {
         const c = g.canvas;
         g.points[2 * g.index] = clamp(x - c.x, 0, c.width);
         g.points[2 * g.index + 1] = clamp(y - c.y, 0, c.height);
+        if (g.points.length === 4) keepSide(g.points, g.index as 0 | 1, g.pressed, GRAB_TOLERANCE_CSS / this.scale);
         this.on.dragMove(c.id, g.points);
       }
     }
@@ -682,7 +684,9 @@ export class DrawingWindow {
    * between their handles, so partial strokes and redraws mostly start on one.
    */
   private redrawFromHandle(g: Extract<Gesture, { kind: 'drag' }>): { polyline: Float64Array; partial: boolean } | null {
-    if (g.ink.x.length < 2) return null;
+    // Two edit points: a straight segment, with no stretch between its handles to redraw (the
+    // merged stroke would put the dragged point back where it was pressed): a press on one drags it.
+    if (g.ink.x.length < 2 || g.pressed.length === 4) return null;
     const { polyline, partial, whole } = this.polyline(g.canvas, g.ink, g.old);
     if (!partial && !whole) return this.pastNeighbour(g) ? { polyline, partial: false } : null;
     const c = g.canvas;
