@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { isAudioFile, isEmptyWav, peakBetween, waveformPeaks } from '../src/ui/audio-track.ts';
+import { isAudioFile, isEmptyWav, peakBetween, waveformPeaks, wavShortfall } from '../src/ui/audio-track.ts';
 import { makeWav } from './make-wav.ts';
 
 describe('waveformPeaks', () => {
@@ -66,5 +66,24 @@ describe('isEmptyWav', () => {
     expect(isEmptyWav(buffer(makeWav(0.1, () => 0)))).toBe(false);
     expect(isEmptyWav(buffer(Buffer.from('ID3 not a wav at all')))).toBe(false);
     expect(isEmptyWav(new ArrayBuffer(0))).toBe(false);
+  });
+});
+
+describe('wavShortfall', () => {
+  const buffer = (b: Buffer) => b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+  it('says how much of a WAV cut short is there (a 3 s take at 22050 Hz, 16-bit mono, cut after 1.2 s)', () => {
+    const whole = makeWav(3, (t) => Math.sin(t * 1000));
+    const cut = whole.subarray(0, 44 + 2 * Math.round(1.2 * 22050));
+    const s = wavShortfall(buffer(cut))!;
+    expect(s.declaredSec).toBeCloseTo(3, 9);
+    expect(s.presentSec).toBeCloseTo(1.2, 9);
+  });
+  it('is null for a whole WAV, a streaming one of unknown size, and another file', () => {
+    expect(wavShortfall(buffer(makeWav(1, () => 0)))).toBeNull();
+    const streaming = makeWav(1, () => 0);
+    streaming.writeUInt32LE(0xffffffff, 40);
+    expect(wavShortfall(buffer(streaming))).toBeNull();
+    expect(wavShortfall(buffer(Buffer.from('OggS not a wav')))).toBeNull();
+    expect(wavShortfall(new ArrayBuffer(0))).toBeNull();
   });
 });

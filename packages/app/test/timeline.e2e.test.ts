@@ -915,6 +915,12 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(errs.some((t) => /Could not load silent\.wav: the sound is empty \(0 s\)/.test(t)), JSON.stringify(errs)).toBe(true);
       expect((await papi<Audio>('getAudio'))!.name).toBe('line01.wav');
 
+      // A WAV cut short (a download that stopped) plays what it holds, and says it is cut short.
+      const take = makeWav(3, (t) => 0.5 * Math.sin(2 * Math.PI * 220 * t));
+      await p.setInputFiles('#tl-upload', { name: 'cut.wav', mimeType: 'audio/wav', buffer: take.subarray(0, 44 + 2 * Math.round(1.2 * 22050)) });
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'cut.wav');
+      expect((await messages()).map((m) => m.text).join('\n')).toMatch(/Loaded the sound cut\.wav \(1\.20 s\).*It is cut short: its header declares 3\.00 s, the file holds 1\.20 s/);
+
       // A sound dropped on the window replaces it.
       await p.evaluate((b64) => {
         const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));

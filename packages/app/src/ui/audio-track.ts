@@ -47,6 +47,29 @@ export function isEmptyWav(bytes: ArrayBuffer): boolean {
   return false;
 }
 
+/**
+ * A RIFF WAVE file cut short (a download or a recording that stopped): the seconds its data
+ * chunk declares and the seconds it holds; null when it is whole, not a WAV, or declares no size
+ * (0xFFFFFFFF, as streaming recorders write).
+ */
+export function wavShortfall(bytes: ArrayBuffer): { declaredSec: number; presentSec: number } | null {
+  const v = new DataView(bytes);
+  const tag = (at: number) => String.fromCharCode(v.getUint8(at), v.getUint8(at + 1), v.getUint8(at + 2), v.getUint8(at + 3));
+  if (v.byteLength < 12 || tag(0) !== 'RIFF' || tag(8) !== 'WAVE') return null;
+  let byteRate = 0;
+  for (let at = 12; at + 8 <= v.byteLength;) {
+    const size = v.getUint32(at + 4, true);
+    if (tag(at) === 'fmt ' && at + 20 <= v.byteLength) byteRate = v.getUint32(at + 16, true);
+    if (tag(at) === 'data') {
+      const present = v.byteLength - (at + 8);
+      if (size === 0xffffffff || !(byteRate > 0) || present >= size) return null;
+      return { declaredSec: size / byteRate, presentSec: present / byteRate };
+    }
+    at += 8 + size + (size & 1);
+  }
+  return null;
+}
+
 export function waveformPeaks(channels: readonly Float32Array[], sampleRate: number, perSecond = PEAKS_PER_SECOND): Float32Array {
   const n = channels.length ? channels[0].length : 0;
   const bucket = sampleRate / perSecond;
@@ -138,7 +161,11 @@ export class AudioTrack {
     this.drawnKey = '';
     this.startSec = 0;
     this.stored = { name, type, bytes };
+    this.shortfall = wavShortfall(bytes);
   }
+
+  /** The loaded WAV was cut short: the seconds its header declares and those it holds (wavShortfall); else null. */
+  shortfall: { declaredSec: number; presentSec: number } | null = null;
 
   /** Where the sound ends on the timeline. */
   get endSec(): number { return this.loaded ? this.startSec + this.durationSec : 0; }

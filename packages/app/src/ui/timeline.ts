@@ -553,7 +553,9 @@ export class Timeline {
     await this.audio.load(bytes, name, type);
     if (startSec) this.audio.setStart(startSec);
     this.refresh();
-    this.host.messages.info(`Loaded the sound ${name} (${formatTime(this.audio.durationSec)} s) under the keys: Play plays it, scrubbing lets you hear each frame.`, undefined, 'timeline-file');
+    const cut = this.audio.shortfall;
+    const short = cut ? ` It is cut short: its header declares ${formatTime(cut.declaredSec)} s, the file holds ${formatTime(cut.presentSec)} s (a download or recording that stopped?).` : '';
+    this.host.messages.info(`Loaded the sound ${name} (${formatTime(this.audio.durationSec)} s) under the keys: Play plays it, scrubbing lets you hear each frame.${short}`, undefined, 'timeline-file');
     try {
       await this.audio.save();
     } catch (e) {
