@@ -21,6 +21,7 @@ const pose = (name: string, v = 0.5): Pose => ({
   canvases: { mouth: { editPoints: [[0, v], [0.5, v], [1, v]], d: [0.01, 0.02], z: 'tangent' } },
 });
 const times = (a: ReturnType<typeof emptyAnimation>) => a.keys.map((k) => k.timeSec);
+const keyNameAtTest = (t: number) => `key ${t.toFixed(2)}`;
 
 const SETUP = `<?xml version="1.0"?>
 <sketchExpressSetup version="1" name="tiny"><drawingWindow width="200" height="100"/>
@@ -43,6 +44,19 @@ describe('snapKeysToFrames (a new frame rate)', () => {
     expect(snapKeysToFrames(a, 24)).toBeNull();
     expect(times(a)).toEqual([0, 0.5, 2.208333]); // 2.2 s = frame 52.8 → 53
     expect(a.keys.map((k) => k.pose.name)).toEqual(['0', '0.5', '2.2']);
+  });
+
+  it('leaves the keys an undo step holds as they were (new key objects, cloneDoc shares them)', () => {
+    const doc = emptyDoc();
+    doc.animation = emptyAnimation();
+    for (const t of [0, 0.7]) setKey(doc.animation, t, pose(keyNameAtTest(t)));
+    const before = cloneDoc(doc);
+    expect(snapKeysToFrames(doc.animation, 12)).toBeNull();
+    expect(times(doc.animation)).toEqual([0, 0.666667]);
+    expect(doc.animation.keys[1].pose.name).toBe('key 0.67');
+    expect(times(before.animation!)).toEqual([0, 0.7]);
+    expect(before.animation!.keys[1].pose.name).toBe('key 0.70');
+    expect(doc.animation.keys[0], 'a key already on the grid is kept as it is').toBe(before.animation!.keys[0]);
   });
 
   it('moves none when two keys would share a frame, and names them', () => {

@@ -335,6 +335,52 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(await keyTimes()).toEqual([0, 1]);
   });
 
+  it('paste over a key says it replaced it (one undo step); deleting the key under the playhead shows the animation without it; a new frame rate undoes to the keys\' own times', async () => {
+    expect(await keyTimes()).toEqual([0, 1]);
+    const messages = async () => (await api<{ kind: string; text: string }[]>('messages')).map((m) => m.text).join('\n');
+    // Paste the smile over the frown at 1 s (the face shows the frown, keyed): replaced, no "not keyed" note
+    await page.locator('.tl-key[data-time="0"]').click();
+    await page.getByRole('button', { name: 'Copy', exact: true }).click();
+    await api('setTime', 1);
+    await page.getByRole('button', { name: 'Paste', exact: true }).click();
+    expect(await messages()).toMatch(/Replaced the key at 1\.00 s with the copied one/);
+    expect(await messages()).not.toMatch(/was not keyed/);
+    expect(maxError(await api<Joints>('getJointPositions'), keyA.main, Object.keys(keyA.main))).toBeLessThan(1e-9);
+    await api('undo');
+    expect(await keyTimes()).toEqual([0, 1]);
+    expect(maxError(await api<Joints>('getJointPositions'), keyB.main, Object.keys(keyB.main)), 'one undo: the frown key and face back').toBeLessThan(1e-9);
+
+    // A key at 0.5 s of another face, selected and deleted: the face is the animation's at 0.5 s without it
+    await api('setTime', 0.7);
+    await api('applyStarterPose', 'surprise');
+    await page.keyboard.press('k');
+    expect(await keyTimes()).toEqual([0, 0.7, 1]);
+    const surprise = await api<Joints>('getJointPositions');
+    await page.locator('.tl-key[data-time="0.7"]').click();
+    await page.getByRole('button', { name: 'Delete', exact: true }).click();
+    expect(await keyTimes()).toEqual([0, 1]);
+    const after = await api<Joints>('getJointPositions');
+    await api('setTime', 0);
+    await api('setTime', 0.7);
+    const animated = await api<Joints>('getJointPositions');
+    expect(maxError(after, animated, Object.keys(animated))).toBeLessThan(1e-9);
+    expect(maxError(after, surprise, Object.keys(surprise)), 'no longer the deleted key\'s face').toBeGreaterThan(1e-3);
+    await api('undo');
+    expect(await keyTimes()).toEqual([0, 0.7, 1]);
+
+    // 12 fps puts 0.7 s on frame 8 (0.666667 s); Undo puts it back at 0.7 s, and Redo at 0.666667 s again
+    await page.selectOption('#tl-fps', '12');
+    expect(await keyTimes()).toEqual([0, 0.666667, 1]);
+    await api('undo');
+    expect(await keyTimes()).toEqual([0, 0.7, 1]);
+    expect(await page.locator('#tl-fps').inputValue()).toBe('30');
+    await api('redo');
+    expect(await keyTimes()).toEqual([0, 0.666667, 1]);
+    await api('undo');
+    await api('undo');
+    expect(await keyTimes()).toEqual([0, 1]);
+  });
+
   it('exports the character as GLB: a named clip that plays the key poses in three.js, blendshapes per key, 0 validator errors', async () => {
     const r = await api<{ url: string; byteLength: number; clip: string; fps: number; samples: number; channels: string[]; morphTargets: string[] }>('exportGlb', { blendshapes: 'keys' });
     expect(r.byteLength).toBeGreaterThan(1000);

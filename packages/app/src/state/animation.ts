@@ -45,7 +45,8 @@ export function snapKeysToFrames(anim: TimelineAnimation, fps: number): [number,
   for (let i = 1; i < snapped.length; i++) {
     if (Math.abs(snapped[i] - snapped[i - 1]) <= SAME_TIME_SEC) return [anim.keys[i - 1].timeSec, anim.keys[i].timeSec];
   }
-  anim.keys.forEach((k, i) => { k.timeSec = snapped[i]; k.pose = atTime(k.pose, k.timeSec); });
+  // new key objects: undo steps share the old ones (cloneDoc), which must keep their times
+  anim.keys = anim.keys.map((k, i) => (k.timeSec === snapped[i] ? k : { timeSec: snapped[i], pose: atTime(k.pose, snapped[i]) }));
   return null;
 }
 

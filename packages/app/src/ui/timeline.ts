@@ -322,10 +322,13 @@ export class Timeline {
     const i = this.selectedIndex();
     if (i < 0) return;
     const t = this.anim.keys[i].timeSec;
+    const shown = this.showsKeys();
     this.host.editAnimation((a) => deleteKey(a, i));
     this.selectedSec = NaN;
     this.host.messages.info(`Deleted the key at ${formatTime(t)} s (Undo brings it back).`);
     this.refresh();
+    // the face shows the animation without it (it showed the deleted key's pose); a drawing not keyed stays
+    if (shown && this.anim.keys.length) this.setTime(this.timeSec, true, false);
   }
 
   copySelected(): void {
@@ -337,13 +340,17 @@ export class Timeline {
   }
 
   paste(timeSec = this.timeSec): void {
-    if (!this.clipboard) return;
+    if (!this.clipboard || this.busyExporting()) return;
     const t = snapToFrame(timeSec, this.fps);
     const pose = this.clipboard;
+    // as for a moved key: a face the keys gave (the key just made, say) is no unkeyed drawing lost
+    const shown = this.showsKeys();
+    const existed = keyIndexAt(this.anim, t) >= 0;
     this.host.editAnimation((a) => { setKey(a, t, pose); });
     this.selectedSec = t;
     if (t > this.lengthSec) this.lengthSec = t;
-    this.setTime(t);
+    if (existed) this.host.messages.info(`Replaced the key at ${formatTime(t)} s with the copied one (Undo restores it).`);
+    this.setTime(t, true, !shown);
   }
 
   moveKeyTo(index: number, timeSec: number): void {
