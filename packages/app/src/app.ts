@@ -1394,7 +1394,10 @@ export class App {
   private resize(): void {
     // The drawing window grew well past the picture's resolution: render a sharper one at rest.
     if (this.drawing && this.pictureScale && this.pictureResolution() > this.pictureScale * 1.25) this.schedulePicture(300);
-    this.stage.renderer.setSize(Math.max(1, window.innerWidth), Math.max(1, window.innerHeight), false);
+    // (sized as the canvas shows, not as the window: a page wider than a phone's screen would
+    // stretch the drawing buffer and misplace every view)
+    const gl = this.stage.renderer.domElement;
+    this.stage.renderer.setSize(Math.max(1, gl.clientWidth), Math.max(1, gl.clientHeight), false);
     const fv = $('face-view').getBoundingClientRect();
     this.faceCamera.aspect = Math.max(1, fv.width) / Math.max(1, fv.height);
     this.faceCamera.updateProjectionMatrix();

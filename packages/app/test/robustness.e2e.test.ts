@@ -582,6 +582,29 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('a phone (390×844, touch): nothing is wider than the screen, the 3D views are drawn where their panels are, Help fits', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+    try {
+      const p = await context.newPage();
+      await open(p);
+      const sizes = await p.evaluate(() => {
+        const gl = document.getElementById('gl') as HTMLCanvasElement;
+        return { page: document.documentElement.scrollWidth, buffer: [gl.width, gl.height], shown: [gl.clientWidth * devicePixelRatio, gl.clientHeight * devicePixelRatio] };
+      });
+      expect(sizes.page, 'no sideways scrolling (the timeline\'s file buttons wrap)').toBeLessThanOrEqual(390);
+      expect(sizes.buffer, 'the drawing buffer is the canvas as shown').toEqual(sizes.shown);
+      await p.evaluate(() => window.scrollTo(0, 1500));
+      await p.screenshot({ path: join(out, 'robust-12-phone.png') });
+      await p.evaluate(() => window.scrollTo(0, 0));
+      await p.locator('#help-button').tap();
+      const help = (await p.locator('#help').boundingBox())!;
+      expect(help.x).toBeGreaterThanOrEqual(0);
+      expect(help.x + help.width).toBeLessThanOrEqual(390);
+    } finally {
+      await context.close();
+    }
+  });
+
   it('a saved session with a damaged canvas and a damaged library pose, on a character this browser no longer has: the rest comes back, each loss is said, the record is kept whole', async () => {
     await inFreshTab(async (p) => {
       const upper = await canvas(p, /upper.?lip/i);
