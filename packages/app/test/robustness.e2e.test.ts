@@ -582,6 +582,32 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('palm rejection on a tablet: a pen coming down while a resting hand draws takes over, the hand\'s stroke is taken back', async () => {
+    const context = await chrome.browser.newContext({ viewport: { width: 1024, height: 768 }, hasTouch: true });
+    try {
+      const p = await context.newPage();
+      await open(p);
+      const cdp = await context.newCDPSession(p);
+      const cheek = await canvas(p, /cheek/i);
+      const brow = await canvas(p, /brow/i);
+      const at = (c: CanvasInfo, u: number, v: number) => [c.rect.x + u * c.rect.width, c.rect.y + v * c.rect.height] as const;
+      const palm = (type: 'touchStart' | 'touchMove' | 'touchEnd', [x, y]: readonly [number, number]) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: type === 'touchEnd' ? [] : [{ x, y, id: 1, radiusX: 20, radiusY: 20, force: 0.5 }] });
+      const pen = (type: 'mousePressed' | 'mouseMoved' | 'mouseReleased', [x, y]: readonly [number, number]) => cdp.send('Input.dispatchMouseEvent', { type, x, y, button: 'left', buttons: type === 'mouseReleased' ? 0 : 1, clickCount: 1, pointerType: 'pen', force: 0.6 });
+      // the hand lands on the cheek and slides a little, then the pen draws a raised brow
+      await palm('touchStart', at(cheek, 0.5, 0.5));
+      for (let i = 1; i <= 4; i++) await palm('touchMove', at(cheek, 0.5 + 0.05 * i, 0.5 + 0.04 * i));
+      await pen('mousePressed', at(brow, 0.05, 0.6));
+      for (let i = 1; i <= 12; i++) await pen('mouseMoved', at(brow, 0.05 + 0.9 * i / 12, 0.6 - 0.4 * Math.sin(Math.PI * i / 12)));
+      await pen('mouseReleased', at(brow, 0.95, 0.6));
+      await palm('touchMove', at(cheek, 0.8, 0.8));
+      await palm('touchEnd', at(cheek, 0.8, 0.8));
+      const drawn = Object.keys((await call<{ canvases: Record<string, unknown> }>(p, 'getPose')).canvases);
+      expect(drawn).toEqual([brow.id]);
+    } finally {
+      await context.close();
+    }
+  });
+
   it('a phone (390×844, touch): nothing is wider than the screen, the 3D views are drawn where their panels are, Help fits', async () => {
     const context = await chrome.browser.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
     try {

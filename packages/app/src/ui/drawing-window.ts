@@ -465,6 +465,13 @@ export class DrawingWindow {
         return;
       }
     }
+    // Palm rejection: a pen coming down while a touch (the hand resting on the screen) draws,
+    // drags or pinches takes over; what the touch began is taken back.
+    if (e.pointerType === 'pen' && this.gesture && this.touches.has(this.gesture.pointerId)) {
+      const g = this.gesture;
+      if (g.kind === 'stroke' || g.kind === 'drag') this.on.cancel(g.canvas.id);
+      this.gesture = null;
+    }
     if (this.gesture) return;
     if (e.pointerType === 'mouse' && e.button !== 0) {
       // Right or middle button: pans a zoomed view.
