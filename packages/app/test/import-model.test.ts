@@ -39,6 +39,8 @@ describe('readGltfJson', () => {
     ['glTF 1.0', text('{"asset":{"version":"1.0"}}'), /glTF 1\.0 is not supported/],
     ['no asset', text('{}'), /no asset\.version/],
     ['Draco', text(JSON.stringify({ ...asset, extensionsUsed: ['KHR_draco_mesh_compression'] })), /Draco mesh compression, which this app cannot decode/],
+    ['a required extension it cannot read', glb({ ...asset, extensionsUsed: ['EXT_future_mesh', 'KHR_texture_transform'], extensionsRequired: ['EXT_future_mesh', 'KHR_texture_transform'] }),
+      /requires the glTF extension "EXT_future_mesh", which this app does not support .*export the model without it/],
     ['external buffer', text(JSON.stringify({ ...asset, buffers: [{ uri: 'scene.bin', byteLength: 4 }] })), /buffers are in separate files \(scene\.bin\): pick or drop the \.gltf together with them \(or export a single \.glb\)/],
   ];
   for (const [name, bytes, re] of cases) {
@@ -48,6 +50,9 @@ describe('readGltfJson', () => {
   }
   it('accepts meshopt compression (gltfpack output): the loader has three\'s decoder', () => {
     expect(readGltfJson(glb({ ...asset, extensionsRequired: ['EXT_meshopt_compression', 'KHR_mesh_quantization'] }), 'x.glb').binary).toBe(true);
+  });
+  it('an extension it cannot read that is only used, not required, is no reason to refuse (the spec has a loader ignore it)', () => {
+    expect(readGltfJson(glb({ ...asset, extensionsUsed: ['EXT_future_mesh'] }), 'x.glb').binary).toBe(true);
   });
   it('leaves KTX2 (Basis) textures out instead of refusing the file: references gone, other textures and the binary chunk kept', () => {
     const json = {

@@ -166,3 +166,29 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
     expect(r.stderr).toMatch(/expected "suggest"/);
   });
 });
+
+describe('setup suggest and validate on a rig with two joints of one name', () => {
+  it('ava.glb with "lip.T.L.001" renamed "lip.T.L": suggest lists the name once (the XML reads back), says so on stderr and in --json; validate warns', async () => {
+    const dir = tempDir();
+    const doc = await new NodeIO().read(join(REPO_ROOT, 'assets/characters/ava.glb'));
+    const copy = doc.getRoot().listNodes().find((n) => n.getName() === 'lip.T.L.001')!;
+    copy.setName('lip.T.L');
+    writeFileSync(join(dir, 'dup.glb'), await new NodeIO().writeBinary(doc));
+    const r = await runCli(['setup', 'suggest', 'dup.glb', '--json'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    const out = JSON.parse(r.stdout);
+    expect(out.duplicates).toEqual([{ joint: 'lip.T.L', count: 2 }]);
+    expect(r.stderr).toMatch(/warning: 2 nodes of the rig are named "lip\.T\.L": a setup names joints, so only the first is posed/);
+    const names = out.setup.canvases.flatMap((c: { jointNames: string[] }) => c.jointNames);
+    expect(names.filter((n: string) => n === 'lip.T.L')).toHaveLength(1);
+    // the XML reads back
+    const x = await runCli(['setup', 'suggest', 'dup.glb', '--out', 'dup.xml'], dir);
+    expect(x.code, x.stderr).toBe(0);
+    expect(() => parseSetup(readFileSync(join(dir, 'dup.xml'), 'utf8'), { fileName: 'dup.xml' })).not.toThrow();
+    const v = await runCli(['validate', 'dup.glb', '--json'], dir);
+    expect(v.code, v.stderr).toBe(0);
+    const report = JSON.parse(v.stdout);
+    expect(report.warnings).toBeGreaterThanOrEqual(1);
+    expect(report.warningMessages[0]).toMatch(/^DUPLICATE_JOINT_NAME 2 joints of the skin are named "lip\.T\.L": .*only the first in the scene is posed/);
+  });
+});

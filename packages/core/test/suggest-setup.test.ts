@@ -106,6 +106,52 @@ describe('suggestSetup', () => {
     expect(parseSetup(serializeSetup(small.setup)).canvases.map((c) => c.limit)).toEqual(small.setup.canvases.map((c) => c.limit));
   });
 
+  it('two joints of one name: the name is listed once (the setup reads back), the first is kept, and the proposal says so', () => {
+    const joints = [
+      j('head', 0, 0.1, 0, null),
+      j('lips.R', -0.025, 0.07), j('lip.T.R', -0.01, 0.075), j('lip.T.L', 0.01, 0.075), j('lips.L', 0.025, 0.07),
+      j('lip.T.L', 0.012, 0.09), // a renamed copy, elsewhere
+      j('lip.B.R', -0.01, 0.065), j('lip.B.L', 0.01, 0.065),
+    ];
+    const { setup, duplicates, notes, assigned } = suggestSetup({ joints });
+    const upper = setup.canvases.find((c) => c.id === 'upperLip')!;
+    expect(upper.jointNames).toEqual(['lips.R', 'lip.T.R', 'lip.T.L', 'lips.L']);
+    expect(assigned.filter((a) => a.joint === 'lip.T.L')).toHaveLength(1);
+    expect(duplicates).toEqual([{ joint: 'lip.T.L', count: 2 }]);
+    expect(notes.join(' ')).toMatch(/2 nodes of the rig are named "lip\.T\.L".*only the first is posed/);
+    expect(parseSetup(serializeSetup(setup), { jointNames: joints.map((k) => k.name) }).canvases.find((c) => c.id === 'upperLip')!.jointNames).toEqual(upper.jointNames);
+  });
+
+  it('unnamed joints near an eyeball are its lids (upper above its centre, lower below) even where the height bands say brow, and the ones above it further out are brows', () => {
+    // big, high eyes (a cartoon): the lids sit in the brow band (v > 0.82, chin 0 → brows 0.2)
+    const eyeR = { centre: [-0.04, 0.17, 0.085], r: 0.014 };
+    const box = (c: number[], r: number) => ({ min: [c[0] - r, c[1] - r, c[2] - r] as [number, number, number], max: [c[0] + r, c[1] + r, c[2] + r] as [number, number, number] });
+    const joints = [
+      j('Head', 0, 0.1, 0, null),
+      j('bone_01', -0.04, 0.2, 0.1, 'Head'), j('bone_02', 0.04, 0.2, 0.1, 'Head'), // brows
+      j('bone_03', -0.04, 0.186, 0.092, 'Head'), j('bone_04', 0.04, 0.186, 0.092, 'Head'), // upper lids
+      j('bone_05', -0.04, 0.155, 0.092, 'Head'), j('bone_06', 0.04, 0.155, 0.092, 'Head'), // lower lids
+      j('bone_07', 0, 0.12, 0.12, 'Head'), // nose
+      j('bone_08', -0.02, 0.07, 0.1, 'Head'), j('bone_09', 0.02, 0.07, 0.1, 'Head'), j('bone_10', 0, 0, 0.1, 'Head'), // mouth, chin
+    ];
+    const meshBounds = { 'Eye_R': box(eyeR.centre, eyeR.r), 'Eye_L': box([0.04, 0.17, 0.085], eyeR.r) };
+    const { assigned, notes } = suggestSetup({ joints, meshes: ['Body', 'Eye_R', 'Eye_L'], meshBounds });
+    const region = Object.fromEntries(assigned.map((a) => [a.joint, a.region]));
+    expect(region).toMatchObject({
+      bone_01: 'browR', bone_02: 'browL', bone_03: 'upperLidR', bone_04: 'upperLidL', bone_05: 'lowerLidR', bone_06: 'lowerLidL', bone_07: 'nose',
+    });
+    // without the eyes the bands alone put those lids in the brows
+    const blind = suggestSetup({ joints });
+    expect(blind.assigned.find((a) => a.joint === 'bone_05')?.region, 'a lower lid taken for an upper one').toBe('upperLidR');
+    expect(blind.skipped.find((s) => s.joint === 'bone_03')?.reason, 'put on the brow beside bone_01').toMatch(/same X as "bone_01"/);
+    // one mesh holding both eyes (twice as wide as high) places both
+    const both = { Eyes: { min: [-0.054, 0.156, 0.071] as [number, number, number], max: [0.054, 0.184, 0.099] as [number, number, number] } };
+    const one = Object.fromEntries(suggestSetup({ joints, meshes: ['Body', 'Eyes'], meshBounds: both }).assigned.map((a) => [a.joint, a.region]));
+    expect(one).toMatchObject({ bone_03: 'upperLidR', bone_04: 'upperLidL', bone_05: 'lowerLidR', bone_06: 'lowerLidL', bone_01: 'browR' });
+    expect(notes.join(' ')).toMatch(new RegExp(`${assigned.length} joints were assigned by position \\("bone_01", .*review the canvases`));
+    expect(assigned.length).toBeGreaterThanOrEqual(9);
+  });
+
   it('a body rig without facial joints is refused with a clear message', () => {
     const body = [j('Hips', 0, 1, 0, null), j('Spine', 0, 1.2, 0, 'Hips'), j('Head', 0, 1.6, 0, 'Spine'), j('HeadTop_End', 0, 1.8, 0, 'Head')];
     expect(() => suggestSetup({ joints: body })).toThrow(SketchExpressError);

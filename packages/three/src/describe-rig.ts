@@ -1,5 +1,5 @@
-import { Bone, Mesh, SkinnedMesh, Vector3, type Object3D } from 'three';
-import { SketchExpressError, suggestSetup, type RigJoint, type SetupSuggestion } from '@sketch-express/core';
+import { Bone, Box3, Mesh, SkinnedMesh, Vector3, type Object3D } from 'three';
+import { SketchExpressError, suggestSetup, type RigJoint, type SetupSuggestion, type Vec3 } from '@sketch-express/core';
 import { gltfName, gltfPrimitives, meshName, meshPartName } from './gltf-mesh.ts';
 
 export interface RigDescription {
@@ -10,6 +10,8 @@ export interface RigDescription {
    * primitives once, followed by its parts by material (`"mesh/eye"`) when it has them.
    */
   meshes: string[];
+  /** World bounds at rest of the eye meshes (and mesh parts) by name: where the auto-setup finds the eyes. */
+  meshBounds: Record<string, { min: Vec3; max: Vec3 }>;
   skinnedMeshes: SkinnedMesh[];
 }
 
@@ -27,11 +29,18 @@ export function describeRig(root: Object3D): RigDescription {
   const bones = new Set<Bone>();
   const skinnedMeshes: SkinnedMesh[] = [];
   const meshes: string[] = [];
+  const eyeParts = new Map<string, Mesh[]>();
   root.traverse((o) => {
     if ((o as SkinnedMesh).isSkinnedMesh) {
       const sm = o as SkinnedMesh;
       skinnedMeshes.push(sm);
       for (const b of sm.skeleton.bones) bones.add(b);
+    }
+    if ((o as Mesh).isMesh) {
+      const name = meshName(o as Mesh);
+      const part = meshPartName(o as Mesh);
+      // (only the eyes' bounds are used: measuring the skin, vertex by vertex, would be wasted)
+      for (const n of [name, part]) if (n && /eye/i.test(n)) eyeParts.set(n, [...(eyeParts.get(n) ?? []), o as Mesh]);
     }
     if ((o as Mesh).isMesh && !meshes.includes(meshName(o as Mesh))) {
       // the mesh, then its parts by material (as the CLI lists them)
@@ -42,12 +51,33 @@ export function describeRig(root: Object3D): RigDescription {
       }
     }
   });
-  const joints: RigJoint[] = [...bones].map((b) => {
+  // In scene order, as the character looks bones up by name: of two bones of one name, the
+  // first is the one a setup's name poses (and the one suggestSetup keeps).
+  const joints: RigJoint[] = [];
+  const seen = new Set<Object3D>();
+  root.traverse((o) => {
+    const b = o as Bone;
+    if (!bones.has(b)) return;
+    seen.add(b);
     b.getWorldPosition(_p);
     const parent = b.parent && (bones.has(b.parent as Bone) || (b.parent as Bone).isBone) ? gltfName(b.parent) : null;
-    return { name: gltfName(b), position: [_p.x, _p.y, _p.z], parent };
+    joints.push({ name: gltfName(b), position: [_p.x, _p.y, _p.z], parent });
   });
-  return { joints, meshes, skinnedMeshes };
+  for (const b of bones) {
+    // (a skeleton's bone outside the scene: last, as before)
+    if (seen.has(b)) continue;
+    b.getWorldPosition(_p);
+    joints.push({ name: gltfName(b), position: [_p.x, _p.y, _p.z], parent: b.parent ? gltfName(b.parent) : null });
+  }
+  const meshBounds: RigDescription['meshBounds'] = {};
+  const box = new Box3();
+  for (const [name, list] of eyeParts) {
+    box.makeEmpty();
+    // precise: through the skin (getVertexPosition), so a skinned eye is where it is drawn
+    for (const m of list) box.expandByObject(m, true);
+    if (!box.isEmpty()) meshBounds[name] = { min: [box.min.x, box.min.y, box.min.z], max: [box.max.x, box.max.y, box.max.z] };
+  }
+  return { joints, meshes, meshBounds, skinnedMeshes };
 }
 
 /**
@@ -63,7 +93,7 @@ export function inspectImportedRig(root: Object3D, byteLength: number, fileName:
     throw new SketchExpressError(`${fileName}: the model has no skin (no skinned mesh with joints), so there is nothing to pose`, { file: fileName });
   }
   try {
-    return { rig, suggestion: suggestSetup({ joints: rig.joints, meshes: rig.meshes, name: `Auto-setup for ${fileName}` }) };
+    return { rig, suggestion: suggestSetup({ joints: rig.joints, meshes: rig.meshes, meshBounds: rig.meshBounds, name: `Auto-setup for ${fileName}` }) };
   } catch (e) {
     throw new SketchExpressError(`${fileName}: ${(e as Error).message}`, { file: fileName });
   }

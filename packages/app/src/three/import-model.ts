@@ -27,6 +27,21 @@ const NEEDS_DECODER: Record<string, string> = {
   KHR_texture_basisu: '', // its textures are left out (withoutKtx2Textures): posing needs none
   KHR_mesh_quantization: '', // supported by GLTFLoader
 };
+/**
+ * Extensions a file may *require* (`extensionsRequired`): those three's GLTFLoader reads and the
+ * GLB export (glTF-Transform's WebIO) writes back. The glTF spec has a loader refuse a file that
+ * requires any other: GLTFLoader only warns and draws what it can, and the export failed later.
+ * (KHR_draco_mesh_compression is here so that NEEDS_DECODER names it; KHR_texture_basisu's
+ * textures are left out.)
+ */
+export const READABLE_REQUIRED_EXTENSIONS: readonly string[] = [
+  'EXT_mesh_gpu_instancing', 'EXT_meshopt_compression', 'EXT_texture_avif', 'EXT_texture_webp',
+  'KHR_draco_mesh_compression', 'KHR_lights_punctual', 'KHR_materials_anisotropy', 'KHR_materials_clearcoat',
+  'KHR_materials_dispersion', 'KHR_materials_emissive_strength', 'KHR_materials_ior', 'KHR_materials_iridescence',
+  'KHR_materials_sheen', 'KHR_materials_specular', 'KHR_materials_transmission', 'KHR_materials_unlit',
+  'KHR_materials_volume', 'KHR_mesh_quantization', 'KHR_texture_basisu', 'KHR_texture_transform',
+];
+
 /** A 1×1 transparent PNG: stands in for external images (posing needs no textures). */
 export const BLANK_PNG = 'data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAQAAAC1HAwCAAAAC0lEQVR42mNkYAAAAAYAAjCB0C8AAAAASUVORK5CYII=';
 
@@ -82,6 +97,11 @@ export function readGltfJson(bytes: Uint8Array, fileName: string, { externalBuff
   const blocking = used.filter((e) => NEEDS_DECODER[e]);
   if (blocking.length) {
     fail(fileName, `uses ${blocking.map((e) => NEEDS_DECODER[e]).join(' and ')}, which this app cannot decode; export it uncompressed (e.g. Blender: glTF export without Draco)`);
+  }
+  const unknown = asArray(json.extensionsRequired).filter((e) => !READABLE_REQUIRED_EXTENSIONS.includes(e));
+  if (unknown.length) {
+    const list = unknown.map((e) => `"${e}"`).join(', ');
+    fail(fileName, `requires the glTF extension${unknown.length > 1 ? 's' : ''} ${list}, which this app does not support (a glTF reader must refuse a file whose required extensions it cannot read); export the model without ${unknown.length > 1 ? 'them' : 'it'}`);
   }
   const external = (json.buffers as { uri?: unknown }[] | undefined ?? []).filter((b) => typeof b?.uri === 'string' && !(b.uri as string).startsWith('data:'));
   if (external.length && !externalBuffers) {
@@ -171,6 +191,8 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
   let joints: Error | null = null;
   try {
     const { rig, suggestion } = inspectImportedRig(root, bytes.byteLength, fileName);
+    // duplicate joint names, joints placed by position: said with the import
+    notes.push(...suggestion.notes);
     return { fileName, byteLength: bytes.byteLength, root, rig, notes, suggestion: { ...suggestion, kind: 'joints', weak: [] } };
   } catch (e) {
     if (!(e instanceof SketchExpressError)) throw e;

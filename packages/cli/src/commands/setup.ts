@@ -1,7 +1,7 @@
 import { basename } from 'node:path';
 import { serializeSetup, SketchExpressError, suggestBlendshapeSetup, suggestSetup, type Setup } from '@sketch-express/core';
 import { createBvhSurface } from '@sketch-express/three';
-import { findBlendshapeMesh, findSkinMesh, readBlendshapeHead, type Model } from '@sketch-express/three/gltf';
+import { describeModelRig, findBlendshapeMesh, findSkinMesh, readBlendshapeHead, type Model } from '@sketch-express/three/gltf';
 import { oneOf, outputFile, parseCommandArgs } from '../args.ts';
 import { report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
@@ -29,18 +29,17 @@ export async function setupCommand(argv: string[], io: CliIO): Promise<number> {
   }
   let suggestion;
   try {
-    suggestion = suggestSetup({
-      joints: [...model.joints].map(([name, position]) => ({ name, position, parent: model.jointParents.get(name) ?? null })),
-      meshes: model.meshes.map((m) => m.name),
-      name: `Auto-setup for ${basename(file)}`,
-    });
+    suggestion = suggestSetup({ ...describeModelRig(model), name: `Auto-setup for ${basename(file)}` });
   } catch (e) {
     throw Object.assign(e as Error, { message: `${file}: ${(e as Error).message}` });
   }
   const xml = serializeSetup(suggestion.setup);
   if (values.out) await writeAtomic(io, values.out, xml);
   if (values.json) {
-    report(io, JSON.stringify({ setup: suggestion.setup, assigned: suggestion.assigned, skipped: suggestion.skipped, faceSize: suggestion.faceSize }) + '\n');
+    report(io, JSON.stringify({
+      setup: suggestion.setup, assigned: suggestion.assigned, skipped: suggestion.skipped, faceSize: suggestion.faceSize,
+      duplicates: suggestion.duplicates, notes: suggestion.notes,
+    }) + '\n');
   } else if (!values.out) {
     report(io, xml);
   }
@@ -48,7 +47,8 @@ export async function setupCommand(argv: string[], io: CliIO): Promise<number> {
   io.stderr(
     `note: ${canvases.length} canvases, ${canvases.reduce((s, c) => s + c.jointNames.length, 0)} joints (${canvases.map((c) => `${c.id}: ${c.jointNames.length}`).join(', ')})` +
       (suggestion.skipped.length ? `; skipped ${suggestion.skipped.map((s) => `"${s.joint}"`).join(', ')}` : '') +
-      '\n',
+      '\n' +
+      suggestion.notes.map((n) => `warning: ${n}\n`).join(''),
   );
   return 0;
 }

@@ -3,7 +3,7 @@ import { MAX_ANIMATION_BYTES, parseAnimation, parseFaceCapture, parsePose, parse
 import { parseCommandArgs } from '../args.ts';
 import { readInput, UsageError, type CliIO } from '../io.ts';
 import { loadModel } from '../load.ts';
-import { findBlendshapeMesh, targetNames } from '@sketch-express/three/gltf';
+import { findBlendshapeMesh, skinJoints, targetNames } from '@sketch-express/three/gltf';
 
 export const VALIDATE_USAGE = 'sketch-express validate FILE [--json]   (setup .xml; pose, strokes or animation .json; face capture .csv; model .glb or .gltf)';
 
@@ -63,6 +63,11 @@ async function check(io: CliIO, file: string): Promise<Record<string, unknown>> 
     if (model.joints.size === 0 && !head) {
       throw new SketchExpressError(`${file}: valid glTF but it has no skin (no joints to pose) and no named ARKit blendshapes (morph targets) to pose instead`, { file });
     }
+    // Two joints of one name: a setup can name only one of them (the first in the scene is posed).
+    const shared = skinJoints(model.document).duplicates.map((d) =>
+      `DUPLICATE_JOINT_NAME ${d.count} joints of the skin are named "${d.joint}": a setup names joints, so only the first in the scene is posed; rename them apart to pose each`);
+    const warningMessages = [...shared, ...result.issues.messages.filter((m: { severity: number }) => m.severity === 1)
+      .map((m: { code: string; message: string; pointer?: string }) => `${m.code} ${m.message}${m.pointer ? ` at ${m.pointer}` : ''}`)];
     report = {
       kind: model.joints.size ? 'model' : 'blendshape head',
       joints: model.joints.size,
@@ -72,9 +77,8 @@ async function check(io: CliIO, file: string): Promise<Record<string, unknown>> 
         name: m.name, vertices: m.positions.length / 3, triangles: m.index.length / 3, skinned: m.skinned,
         ...(m.parts ? { parts: m.parts.map((p) => ({ name: p.name, vertices: p.positions.length / 3, triangles: p.index.length / 3 })) } : {}),
       })),
-      warnings: result.issues.numWarnings,
-      warningMessages: result.issues.messages.filter((m: { severity: number }) => m.severity === 1)
-        .map((m: { code: string; message: string; pointer?: string }) => `${m.code} ${m.message}${m.pointer ? ` at ${m.pointer}` : ''}`),
+      warnings: result.issues.numWarnings + shared.length,
+      warningMessages,
     };
   } else if (ext === '.xml') {
     const setup = parseSetup(bytes.toString('utf8'), { fileName: file });

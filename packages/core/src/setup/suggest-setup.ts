@@ -16,6 +16,12 @@ export interface SuggestSetupInput {
    * by material as `"mesh/material"` (a one-object head's eye and teeth materials).
    */
   meshes?: string[];
+  /**
+   * World bounds at rest of meshes (by the names in `meshes`), model units. The eye meshes' bounds
+   * place the eyes, so joints with names that say nothing are told lid from brow by how far they
+   * sit from an eyeball's centre, and upper from lower lid by their height against it.
+   */
+  meshBounds?: Record<string, { min: Vec3; max: Vec3 }>;
   name?: string;
 }
 
@@ -34,6 +40,13 @@ export interface SetupSuggestion {
    * height (chin to brow) and width.
    */
   faceSize: number;
+  /**
+   * Names that several joints of the rig share, with how many: a setup names joints, so only the
+   * first of `joints` with that name is used (the others are left out and stay at rest).
+   */
+  duplicates: { joint: string; count: number }[];
+  /** What a user should know about the proposal, as sentences (duplicate names, joints placed by position). */
+  notes: string[];
 }
 
 interface Slot {
@@ -134,15 +147,24 @@ const RULES: [RegExp, 'brow' | 'lid' | 'nose' | 'cheek' | 'lip' | 'jaw', 'upper'
  * fewer than 2 joints usable on canvases.
  */
 export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
-  const byName = new Map(input.joints.map((j) => [j.name, j]));
-  const head = input.joints.find((j) => /(^|[^a-z])head$/.test(clean(j.name)));
+  // Two nodes of one name (a renamed copy): a canvas listing the name twice cannot be read back,
+  // and the name can mean only one node, so the first is kept and the others are said.
+  const byName = new Map<string, RigJoint>();
+  const counts = new Map<string, number>();
+  for (const j of input.joints) {
+    counts.set(j.name, (counts.get(j.name) ?? 0) + 1);
+    if (!byName.has(j.name)) byName.set(j.name, j);
+  }
+  const joints = [...byName.values()];
+  const duplicates = [...counts].filter(([, n]) => n > 1).map(([joint, count]) => ({ joint, count }));
+  const head = joints.find((j) => /(^|[^a-z])head$/.test(clean(j.name)));
   const under = (j: RigJoint, root: RigJoint): boolean => {
     for (let p = j.parent; p; p = byName.get(p)?.parent ?? null) if (p === root.name) return true;
     return false;
   };
   const skipped: SetupSuggestion['skipped'] = [];
   const candidates: { joint: RigJoint; rule: (typeof RULES)[number] | null }[] = [];
-  for (const j of input.joints) {
+  for (const j of joints) {
     const n = clean(j.name);
     if (NOT_FACIAL.test(n)) {
       if (head && under(j, head) && !/[._ ]end$|_end$|headtop/.test(n)) skipped.push({ joint: j.name, reason: 'not posed by strokes (eye, tongue, teeth, ear or helper)' });
@@ -194,6 +216,49 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     return lids.length ? lids.reduce((a, b) => a + b, 0) / lids.length : null;
   };
 
+  // A part of a mesh ("head/eye": the primitives of one material) is left out when the whole mesh is listed too.
+  const meshes = (input.meshes ?? []).filter((m, _, all) => !(m.includes('/') && all.includes(m.slice(0, m.lastIndexOf('/')))
+    && /eye|teeth|tooth/i.test(m.slice(0, m.lastIndexOf('/')))));
+  const meshSide = (side: 'L' | 'R') => new RegExp(`(^|[^a-z])${side}([^a-z]|$)|${side === 'L' ? 'left' : 'right'}`, 'i');
+  const eyeMeshes = meshes.filter((m) => /eye/i.test(m) && !/lash|brow|lid/i.test(m));
+  // Each lid its own eyeball; one mesh (or material) holding both eyes serves both lids.
+  const eyeMesh = (side: 'L' | 'R') => {
+    const sided = eyeMeshes.filter((m) => meshSide(side).test(m));
+    return sided.length ? sided : eyeMeshes.filter((m) => !meshSide('L').test(m) && !meshSide('R').test(m));
+  };
+  // The eyeballs, from the eye meshes' bounds: a sphere each, or two in one mesh twice as wide as
+  // it is high. Lids lie on the eyeball (Ava's 1.05–1.17 radii from its centre), brows above it
+  // further out (1.7 and more), so an unnamed joint near the eye is a lid, never a brow.
+  const eyeballs: { centre: Vec3; radius: number }[] = [];
+  for (const m of eyeMeshes) {
+    const b = input.meshBounds?.[m];
+    if (!b) continue;
+    const w = b.max[0] - b.min[0];
+    const h = b.max[1] - b.min[1];
+    const r = h / 2;
+    if (!(r > 0) || r > 0.25 * size) continue;
+    const c: Vec3 = [(b.min[0] + b.max[0]) / 2, (b.min[1] + b.max[1]) / 2, (b.min[2] + b.max[2]) / 2];
+    if (w > 3.2 * r) eyeballs.push({ centre: [b.min[0] + r, c[1], c[2]], radius: r }, { centre: [b.max[0] - r, c[1], c[2]], radius: r });
+    else eyeballs.push({ centre: c, radius: r });
+  }
+  const byEye = (p: Vec3): FaceRegion | null => {
+    let eye: (typeof eyeballs)[number] | null = null;
+    let best = Infinity;
+    for (const e of eyeballs) {
+      const k = dist(p, e.centre) / e.radius;
+      if (k < best) { best = k; eye = e; }
+    }
+    if (!eye) return null;
+    const dy = (p[1] - eye.centre[1]) / eye.radius;
+    const side = sideOf(eye.centre) === 'C' ? (p[0] >= cx ? 'L' : 'R') : sideOf(eye.centre);
+    if (best < LID_RADII) return `${dy >= 0 ? 'upper' : 'lower'}Lid${side}` as FaceRegion;
+    if (dy > 0.3 && best < 4) {
+      const s = sideOf(p);
+      return s === 'L' ? 'browL' : s === 'R' ? 'browR' : p[0] >= cx ? 'browL' : 'browR';
+    }
+    return null;
+  };
+
   const sorted = [...candidates].sort((a, b) => (a.rule ? 0 : 1) - (b.rule ? 0 : 1) || a.joint.name.localeCompare(b.joint.name));
   for (const { joint, rule } of sorted) {
     const p = joint.position;
@@ -212,11 +277,14 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
       else place(joint, 'jaw', 'name');
       continue;
     }
-    // Position bands, v = 0 at the chin, 1 at the top of the brows.
+    // Near an eyeball: its lid, or the brow over it. Else position bands, v = 0 at the chin, 1 at
+    // the top of the brows (the lid band only when the eyes are not known).
     const v = (p[1] - y0) / (y1 - y0 || 1);
     let r: FaceRegion;
-    if (v > 0.82) r = side === 'L' ? 'browL' : side === 'R' ? 'browR' : p[0] >= cx ? 'browL' : 'browR';
-    else if (v > 0.62) r = `${v > 0.7 ? 'upper' : 'lower'}Lid${side === 'C' ? (p[0] >= cx ? 'L' : 'R') : side}` as FaceRegion;
+    const near = byEye(p);
+    if (near) r = near;
+    else if (v > 0.82) r = side === 'L' ? 'browL' : side === 'R' ? 'browR' : p[0] >= cx ? 'browL' : 'browR';
+    else if (v > 0.62 && !eyeballs.length) r = `${v > 0.7 ? 'upper' : 'lower'}Lid${side === 'C' ? (p[0] >= cx ? 'L' : 'R') : side}` as FaceRegion;
     else if (v > 0.42) r = side === 'C' || Math.abs(p[0] - cx) < 0.12 * size ? 'nose' : side === 'L' ? 'cheekL' : 'cheekR';
     else if (v > 0.12) r = p[1] >= cornerY ? 'upperLip' : 'lowerLip';
     else r = 'jaw';
@@ -247,16 +315,6 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     regions.set(r, kept);
   }
 
-  // A part of a mesh ("head/eye": the primitives of one material) is left out when the whole mesh is listed too.
-  const meshes = (input.meshes ?? []).filter((m, _, all) => !(m.includes('/') && all.includes(m.slice(0, m.lastIndexOf('/')))
-    && /eye|teeth|tooth/i.test(m.slice(0, m.lastIndexOf('/')))));
-  const meshSide = (side: 'L' | 'R') => new RegExp(`(^|[^a-z])${side}([^a-z]|$)|${side === 'L' ? 'left' : 'right'}`, 'i');
-  const eyeMeshes = meshes.filter((m) => /eye/i.test(m) && !/lash|brow|lid/i.test(m));
-  // Each lid its own eyeball; one mesh (or material) holding both eyes serves both lids.
-  const eyeMesh = (side: 'L' | 'R') => {
-    const sided = eyeMeshes.filter((m) => meshSide(side).test(m));
-    return sided.length ? sided : eyeMeshes.filter((m) => !meshSide('L').test(m) && !meshSide('R').test(m));
-  };
   const teeth = meshes.filter((m) => /teeth|tooth/i.test(m));
 
   const canvases: Canvas[] = [];
@@ -319,12 +377,24 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   }
   const setup: Setup = { version: 1, name: input.name ?? 'Auto-setup', drawingWindow: { width: 600, height: 760 }, skinMesh: null, canvases };
   // Eye joints (eye.L, LeftEye, "Bip01 LEye"): one each side of the centre line, turned by the gaze.
-  const eyes = input.joints.filter((j) => EYE.test(clean(j.name)));
+  const eyes = joints.filter((j) => EYE.test(clean(j.name)));
   const left = eyes.filter((j) => sideOf(j.position) === 'L');
   const right = eyes.filter((j) => sideOf(j.position) === 'R');
   if (left.length === 1 && right.length === 1) setup.eyes = { left: left[0].name, right: right[0].name };
-  return { setup, assigned, skipped, faceSize: size };
+  const notes: string[] = [];
+  for (const d of duplicates) {
+    notes.push(`${d.count} nodes of the rig are named "${d.joint}": a setup names joints, so only the first is posed and the other${d.count > 2 ? 's stay' : ' stays'} at rest (rename them apart in your 3D tool to pose each)`);
+  }
+  const byPosition = assigned.filter((a) => a.by === 'position');
+  if (byPosition.length) {
+    const shown = byPosition.slice(0, 4).map((a) => `"${a.joint}"`).join(', ') + (byPosition.length > 4 ? ', …' : '');
+    notes.push(`${byPosition.length} joint${byPosition.length > 1 ? 's were' : ' was'} assigned by position (${shown}): no name says which face part ${byPosition.length > 1 ? 'they move' : 'it moves'}, so review the canvases`);
+  }
+  return { setup, assigned, skipped, faceSize: size, duplicates, notes };
 }
+
+/** How far from an eyeball's centre, in its radii, an unnamed joint is still taken for a lid. */
+const LID_RADII = 1.4;
 
 /** An eye joint's name (after `clean`): eye or eyeball with a side marker before or after. */
 const EYE = /^((l|r|left|right)[._ -]?)?eye(ball)?([._ -]?(l|r|left|right))?$/;

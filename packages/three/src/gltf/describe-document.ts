@@ -1,6 +1,6 @@
 import type { Document, Node, Primitive } from '@gltf-transform/core';
 import { Matrix3, Matrix4, Vector3 } from 'three';
-import { SketchExpressError, type Vec3 } from '@sketch-express/core';
+import { SketchExpressError, type RigJoint, type Vec3 } from '@sketch-express/core';
 import type { SurfaceMesh } from '../create-bvh-surface.ts';
 import { PART_SEPARATOR, partMaterials } from '../gltf-mesh.ts';
 
@@ -47,12 +47,10 @@ export function describeDocument(document: Document, file: string): Model {
   const root = document.getRoot();
   const joints = new Map<string, Vec3>();
   const jointParents = new Map<string, string | null>();
-  for (const skin of root.listSkins()) {
-    for (const j of skin.listJoints()) {
-      const w = j.getWorldTranslation();
-      joints.set(j.getName(), [w[0], w[1], w[2]]);
-      jointParents.set(j.getName(), j.getParentNode()?.getName() ?? null);
-    }
+  for (const [name, j] of skinJoints(document).nodes) {
+    const w = j.getWorldTranslation();
+    joints.set(name, [w[0], w[1], w[2]]);
+    jointParents.set(name, j.getParentNode()?.getName() ?? null);
   }
   const meshes: ModelMesh[] = [];
   for (const node of root.listNodes()) {
@@ -83,6 +81,67 @@ export function describeDocument(document: Document, file: string): Model {
     }
   }
   return { file, document, joints, jointParents, meshes };
+}
+
+/**
+ * Every skin joint node by name, and the names several joint nodes share (with how many). Of
+ * two joints of one name the first in the scene (depth first, children in order) is the one a
+ * setup's name means: the one the app's character poses (it looks bones up by name in scene
+ * order), so the CLI poses the same node.
+ */
+export function skinJoints(document: Document): { nodes: Map<string, Node>; duplicates: { joint: string; count: number }[] } {
+  const root = document.getRoot();
+  const order = new Map<Node, number>();
+  (root.getDefaultScene() ?? root.listScenes()[0])?.traverse((n) => { if (!order.has(n)) order.set(n, order.size); });
+  const nodes = new Map<string, Node>();
+  const all = new Map<string, Set<Node>>();
+  const rank = (n: Node) => order.get(n) ?? Infinity;
+  for (const skin of root.listSkins()) {
+    for (const j of skin.listJoints()) {
+      const name = j.getName();
+      if (!all.has(name)) all.set(name, new Set());
+      all.get(name)!.add(j);
+      const had = nodes.get(name);
+      if (!had || rank(j) < rank(had)) nodes.set(name, j);
+    }
+  }
+  const duplicates = [...all].filter(([, set]) => set.size > 1).map(([joint, set]) => ({ joint, count: set.size }));
+  return { nodes, duplicates };
+}
+
+/**
+ * The rig as the auto-setup (suggestSetup) sees it, as describeRig reads it in the app: joints
+ * (each joint node, so names shared by several come as often as they are), mesh names with their
+ * parts, and the eye meshes' bounds.
+ */
+export function describeModelRig(model: Model): { joints: RigJoint[]; meshes: string[]; meshBounds: Record<string, { min: Vec3; max: Vec3 }> } {
+  const { nodes, duplicates } = skinJoints(model.document);
+  const joints: RigJoint[] = [...model.joints].map(([name, position]) => ({ name, position, parent: model.jointParents.get(name) ?? null }));
+  // the others of a shared name after the one a setup poses (suggestSetup keeps the first and says so)
+  const extra = new Set<Node>();
+  for (const skin of duplicates.length ? model.document.getRoot().listSkins() : []) {
+    for (const j of skin.listJoints()) {
+      if (nodes.get(j.getName()) === j || extra.has(j) || !duplicates.some((d) => d.joint === j.getName())) continue;
+      extra.add(j);
+      const w = j.getWorldTranslation();
+      joints.push({ name: j.getName(), position: [w[0], w[1], w[2]], parent: j.getParentNode()?.getName() ?? null });
+    }
+  }
+  const meshBounds: Record<string, { min: Vec3; max: Vec3 }> = {};
+  for (const m of model.meshes) {
+    if (!/eye/i.test(m.name) || m.positions.length === 0) continue;
+    const min: Vec3 = [Infinity, Infinity, Infinity];
+    const max: Vec3 = [-Infinity, -Infinity, -Infinity];
+    const p = m.positions;
+    for (let i = 0; i < p.length; i += 3) {
+      for (let k = 0; k < 3; k++) {
+        if (p[i + k] < min[k]) min[k] = p[i + k];
+        if (p[i + k] > max[k]) max[k] = p[i + k];
+      }
+    }
+    meshBounds[m.name] = { min, max };
+  }
+  return { joints, meshes: model.meshes.map((m) => m.name), meshBounds };
 }
 
 function worldPrimitive(node: Node, prim: Primitive): MeshData {

@@ -1,7 +1,7 @@
 import { Matrix4, Vector3 } from 'three';
 import type { Node } from '@gltf-transform/core';
 import type { Vec3 } from '@sketch-express/core';
-import type { Model } from './describe-document.ts';
+import { skinJoints, type Model } from './describe-document.ts';
 
 /**
  * Moves joints of the model's document to posed world positions by changing their local
@@ -30,8 +30,7 @@ export function poseModel(model: Model, posed: Record<string, Vec3>): void {
   }
 }
 
+/** Each joint node by name (of two of one name, the first in the scene: skinJoints). */
 export function jointNodes(model: Model): Map<string, Node> {
-  const out = new Map<string, Node>();
-  for (const skin of model.document.getRoot().listSkins()) for (const j of skin.listJoints()) out.set(j.getName(), j);
-  return out;
+  return skinJoints(model.document).nodes;
 }
