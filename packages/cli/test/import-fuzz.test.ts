@@ -37,25 +37,44 @@ describe('model import never crashes on bad bytes', () => {
   });
 
   it('an accessor whose count runs past its buffer view (a damaged file) is refused, naming it, not read into the next view', async () => {
-    // the GLB's JSON chunk with accessor 0's count raised to 2^31, re-packed (padded to 4 bytes)
-    const view = new DataView(GLB.buffer, GLB.byteOffset);
-    const jsonLength = view.getUint32(12, true);
-    const json = JSON.parse(new TextDecoder().decode(GLB.subarray(20, 20 + jsonLength)));
-    // an index accessor (SCALAR): one that runs past its view reads the next view's bytes, whole elements
-    const index = json.accessors.findIndex((a: { type: string }) => a.type === 'SCALAR');
-    json.accessors[index].count = json.bufferViews[json.accessors[index].bufferView].byteLength / 2 + 1;
-    let text = JSON.stringify(json);
-    while (text.length % 4) text += ' ';
-    const head = new TextEncoder().encode(text);
-    const rest = GLB.subarray(20 + jsonLength);
-    const out = new Uint8Array(20 + head.length + rest.length);
-    const w = new DataView(out.buffer);
-    out.set(GLB.subarray(0, 12));
-    w.setUint32(8, out.length, true);
-    w.setUint32(12, head.length, true);
-    w.setUint32(16, 0x4e4f534a, true); // 'JSON'
-    out.set(head, 20);
-    out.set(rest, 20 + head.length);
+    let index = -1;
+    const out = withJson((json) => {
+      // an index accessor (SCALAR): one that runs past its view reads the next view's bytes, whole elements
+      index = json.accessors.findIndex((a: { type: string }) => a.type === 'SCALAR');
+      json.accessors[index].count = json.bufferViews[json.accessors[index].bufferView].byteLength / 2 + 1;
+    });
     await expect(readModelBytes(out, 'damaged.glb')).rejects.toThrow(new RegExp(`damaged\\.glb: accessor ${index} .*holds \\d+ SCALAR elements, \\d+ bytes, but its buffer view \\d+ has \\d+: the file is damaged`));
   });
+
+  it('Draco compression, and a required extension glTF-Transform cannot read, are said in words before the reader runs', async () => {
+    // (the reader's own message for Draco named its decoder's internals: "reading 'DT_FLOAT32'")
+    const draco = withJson((json) => { json.extensionsUsed = ['KHR_draco_mesh_compression']; json.extensionsRequired = ['KHR_draco_mesh_compression']; });
+    await expect(readModelBytes(draco, 'draco.glb')).rejects.toThrow(/^draco\.glb: its meshes use Draco compression \(KHR_draco_mesh_compression\), which sketch-express cannot decode; export it uncompressed/);
+    const future = withJson((json) => { json.extensionsUsed = ['EXT_future_mesh']; json.extensionsRequired = ['EXT_future_mesh']; });
+    await expect(readModelBytes(future, 'future.glb')).rejects.toThrow(/^future\.glb: requires the glTF extension "EXT_future_mesh", which sketch-express cannot read/);
+    // only used, not required: read (a reader ignores what it does not know)
+    const used = withJson((json) => { json.extensionsUsed = ['EXT_future_mesh']; });
+    expect((await readModelBytes(used, 'used.glb')).joints.size).toBe(41);
+  });
 });
+
+/** ava.glb with its JSON chunk changed by `mutate`, re-packed (padded to 4 bytes), the binary chunk kept. */
+function withJson(mutate: (json: any) => void): Uint8Array {
+  const view = new DataView(GLB.buffer, GLB.byteOffset);
+  const jsonLength = view.getUint32(12, true);
+  const json = JSON.parse(new TextDecoder().decode(GLB.subarray(20, 20 + jsonLength)));
+  mutate(json);
+  let text = JSON.stringify(json);
+  while (text.length % 4) text += ' ';
+  const head = new TextEncoder().encode(text);
+  const rest = GLB.subarray(20 + jsonLength);
+  const out = new Uint8Array(20 + head.length + rest.length);
+  const w = new DataView(out.buffer);
+  out.set(GLB.subarray(0, 12));
+  w.setUint32(8, out.length, true);
+  w.setUint32(12, head.length, true);
+  w.setUint32(16, 0x4e4f534a, true); // 'JSON'
+  out.set(head, 20);
+  out.set(rest, 20 + head.length);
+  return out;
+}

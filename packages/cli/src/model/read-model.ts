@@ -27,7 +27,9 @@ export async function readModelBytes(bytes: Uint8Array, file: string): Promise<M
   if (bytes.byteLength > MAX_MODEL_BYTES) {
     throw new SketchExpressError(`${file}: ${(bytes.byteLength / 2 ** 20).toFixed(1)} MiB is over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
   }
-  checkAccessorBounds(glbJson(bytes), file);
+  const json = glbJson(bytes);
+  checkExtensions(json, file);
+  checkAccessorBounds(json, file);
   let document: Document;
   try {
     document = await (await createIO()).readBinary(bytes);
@@ -62,6 +64,7 @@ export async function readModelGltf(text: string, file: string, read: (uri: stri
   }
   const total = Object.values(resources).reduce((n, b) => n + b.byteLength, text.length);
   if (total > MAX_MODEL_BYTES) throw new SketchExpressError(`${file}: with its files over the ${MAX_MODEL_BYTES / 2 ** 20} MiB limit`, { file });
+  checkExtensions(json, file);
   checkAccessorBounds(json, file);
   let document: Document;
   try {
@@ -99,6 +102,25 @@ function checkAccessorBounds(json: unknown, file: string): void {
       throw new SketchExpressError(`${file}: accessor ${i}${typeof a.name === 'string' && a.name ? ` ("${a.name}")` : ''} holds ${a.count} ${a.type} elements, ${need} bytes, but its buffer view ${a.bufferView} has ${view.byteLength}: the file is damaged (sketch-express validate ${file} says more)`, { file });
     }
   });
+}
+
+/**
+ * Draco-compressed meshes need a decoder the CLI does not ship, and an extension the file
+ * requires but glTF-Transform cannot read would be lost on export: both are said in words (the
+ * reader's own messages name a decoder's internals, such as "reading 'DT_FLOAT32'").
+ */
+function checkExtensions(json: unknown, file: string): void {
+  const g = json as { extensionsUsed?: unknown; extensionsRequired?: unknown } | null;
+  if (!g || typeof g !== 'object') return;
+  const list = (v: unknown) => (Array.isArray(v) ? v.filter((e): e is string => typeof e === 'string') : []);
+  if ([...list(g.extensionsUsed), ...list(g.extensionsRequired)].includes('KHR_draco_mesh_compression')) {
+    throw new SketchExpressError(`${file}: its meshes use Draco compression (KHR_draco_mesh_compression), which sketch-express cannot decode; export it uncompressed (e.g. Blender: glTF export without Draco) or with meshopt compression`, { file });
+  }
+  const known = new Set<string>(ALL_EXTENSIONS.map((e) => e.EXTENSION_NAME));
+  const unknown = list(g.extensionsRequired).filter((e) => !known.has(e));
+  if (unknown.length) {
+    throw new SketchExpressError(`${file}: requires the glTF extension${unknown.length > 1 ? 's' : ''} ${unknown.map((e) => `"${e}"`).join(', ')}, which sketch-express cannot read; export the model without ${unknown.length > 1 ? 'them' : 'it'}`, { file });
+  }
 }
 
 /** A GLB's JSON chunk, parsed; null when the bytes do not hold one (the reader then says what is wrong). */
