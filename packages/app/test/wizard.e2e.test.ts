@@ -561,6 +561,13 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     expect(await api<string>('getSetup')).toBe(setupBefore);
     await page.waitForTimeout(200);
     await shot('7-missing-joints');
+    // The bundled setup with its d in centimetres (×100): it loads, and says it looks made for other units.
+    const cm = join(tmp, 'centimetres.xml');
+    writeFileSync(cm, readFileSync(join(REPO_ROOT, 'assets/setups/makehuman-face.xml'), 'utf8').replace(/ (dx|dy)="([\d.]+)"/g, (_, k, v) => ` ${k}="${Number(v) * 100}"`));
+    await page.setInputFiles('#wiz-load-input', cm);
+    await expect.poll(lastError).toMatch(/^Loaded setup centimetres\.xml, but the setup's d \(canvas "[^"]+": [\d.]+\) is [\d.]+ times the face's size on this model .*was it made for a model in other units\?/);
+    await page.setInputFiles('#wiz-load-input', join(REPO_ROOT, 'assets/setups/makehuman-face.xml'));
+    await expect.poll(async () => (await api<{ kind: string; text: string }[]>('messages')).at(-1)).toEqual({ kind: 'info', text: 'Loaded setup makehuman-face.xml.' });
     await page.click('#wiz-done');
   });
 

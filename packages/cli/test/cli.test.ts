@@ -211,3 +211,23 @@ describe.skipIf(!HAVE_FIXTURES)('retarget and validate', () => {
     expect(broken.stderr).toMatch(/broken\.xml: line/);
   });
 });
+
+describe('a setup made for other units', () => {
+  it('the bundled setup with its d in centimetres (×100): solve and retarget warn, naming the d and the face size; in metres, no warning on any character', async () => {
+    const d = tempDir();
+    const xml = readFileSync(join(REPO_ROOT, 'assets/setups/makehuman-face.xml'), 'utf8');
+    writeFileSync(join(d, 'cm.xml'), xml.replace(/ (dx|dy)="([\d.]+)"/g, (_, k, v) => ` ${k}="${Number(v) * 100}"`));
+    writeFileSync(join(d, 'none.json'), JSON.stringify({ version: 1, canvases: {} }));
+    const ava = join(REPO_ROOT, 'assets/characters/ava.glb');
+    const solve = await runCli(['solve', '--model', ava, '--setup', 'cm.xml', '--pose', 'none.json', '--json'], d);
+    expect(solve.code, solve.stderr).toBe(0);
+    expect(solve.stderr).toMatch(/^warning: the setup's d \(canvas "[^"]+": [\d.]+\) is [\d.]+ times the face's size on this model \([\d.]+ model units\): was it made for a model in other units\?/);
+    const cast = ['ava', 'bruno', 'milo', 'pip', 'walter'].map((n) => join(REPO_ROOT, `assets/characters/${n}.glb`));
+    const many = await runCli(['retarget', '--pose', 'none.json', '--setup', 'cm.xml', '--out-dir', 'out', ...cast], d);
+    expect(many.code, many.stderr).toBe(0);
+    expect(many.stderr.match(/^warning: .*\.glb: the setup's d .* times the face's size/gm)).toHaveLength(cast.length);
+    const fits = await runCli(['retarget', '--pose', 'none.json', '--setup', join(REPO_ROOT, 'assets/setups/makehuman-face.xml'), '--out-dir', 'out2', ...cast], d);
+    expect(fits.code, fits.stderr).toBe(0);
+    expect(fits.stderr).not.toMatch(/warning/);
+  });
+});

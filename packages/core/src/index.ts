@@ -27,6 +27,7 @@ export { keepJointSpacing } from './limit/keep-joint-spacing.ts';
 export { startsInside } from './collision/starts-inside.ts';
 export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/parse-setup.ts';
 export { serializeSetup } from './setup/serialize-setup.ts';
+export { checkSetupScale } from './setup/check-setup-scale.ts';
 
 export { POSE_FORMAT, type Pose, type CanvasPose } from './pose/pose.ts';
 export { EDIT_POINT_MAX, EDIT_POINT_MIN, parsePose, serializePose, MAX_POSE_BYTES } from './pose/parse-pose.ts';

@@ -553,7 +553,10 @@ export class SetupWizard {
   /** A setup XML file read (Load XML… or dropped on the window): loaded and said, replacing earlier messages about setup files. */
   private loadSetupXmlFile(text: string, fileName: string): void {
     this.loadSetupXml(text, fileName);
-    this.app.messages.info(`Loaded setup ${fileName}.`, undefined, 'setup-file');
+    // (a setup in other units than the model's: d 100 times too large or small; a collider it names that the model lacks)
+    const warnings = this.app.diagnostics().warnings;
+    if (warnings.length) this.app.messages.error(`Loaded setup ${fileName}, but ${warnings.join('; ')}.`, undefined, 'setup-file');
+    else this.app.messages.info(`Loaded setup ${fileName}.`, undefined, 'setup-file');
   }
 
   private setupFileFailed(fileName: string, e: unknown): void {

@@ -31,6 +31,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
     } catch (e) {
       throw e instanceof SketchExpressError ? aboutModel(file, e) : e;
     }
+    for (const w of solver.warnings) io.stderr(`warning: ${file}: ${w}\n`);
     try {
       const report = solver.loadPose(pose, { transfer: !!values.transfer });
       if (!values.json) transferNotes(io, report, `${file}: `);

@@ -10,6 +10,7 @@ import { applyJointLimit, limitScale } from '../limit/apply-joint-limit.ts';
 import { keepJointSpacing } from '../limit/keep-joint-spacing.ts';
 import type { Surface } from '../ray/surface.ts';
 import type { Canvas, Setup, ZMode } from '../setup/setup.ts';
+import { checkSetupScale } from '../setup/check-setup-scale.ts';
 import { repairStrokeInto, type StrokeRepairStats } from '../stroke/repair-stroke.ts';
 import { resampleStroke } from '../stroke/resample-stroke.ts';
 import type { ResampleMode } from '../stroke/stroke.ts';
@@ -220,6 +221,8 @@ export function createSolver(input: SolverInput, options: Partial<SolverOptions>
   const maxD = (c: Canvas) => MAX_D_TIMES * Math.max(faceSize, c.dx, c.dy);
 
   const warnings: string[] = [];
+  const scale = checkSetupScale(setup, faceSize);
+  if (scale) warnings.push(scale);
   const notes: string[] = [];
   const frames: JointFrame[] = [];
   const states = new Map<string, CanvasState>();
