@@ -26,7 +26,7 @@ export function readJsonInput(input: string | unknown, fileName: string | undefi
   }
 }
 
-/** What a file that is not text looks like (a PNG, a GLB, …), from its first characters; null for text. */
+/** What a file that is not JSON looks like (a PNG, a GLB, a setup's XML, …), from its first characters; null for what may be JSON. */
 function binaryKind(text: string): string | null {
   const head = text.slice(0, 512);
   // UTF-16 (PowerShell 5's `>`, Notepad's "Unicode"): its byte-order mark read as UTF-8 is two
@@ -37,6 +37,9 @@ function binaryKind(text: string): string | null {
   if (head.startsWith('glTF')) return 'a GLB model';
   if (head.startsWith('RIFF')) return 'a RIFF file (a WAV sound?)';
   if (head.startsWith('%PDF')) return 'a PDF document';
+  // (text, but not JSON: a setup picked where a pose or an animation goes)
+  if (/^\s*(<\?xml[^>]*>\s*)?(<!--[\s\S]*?-->\s*)*<sketchExpressSetup\b/.test(head)) return 'a setup (XML)';
+  if (/^\s*<(\?xml|!DOCTYPE|[A-Za-z])/.test(head)) return 'an XML or HTML file';
   if (head.startsWith('PK\u0003\u0004')) return 'a ZIP archive';
   if (head.startsWith('\uFFFD\uFFFD\uFFFD') || head.startsWith('\xFF\xD8\xFF')) return 'a JPEG image or other binary data';
   // eslint-disable-next-line no-control-regex -- control characters are what marks binary data

@@ -246,6 +246,8 @@ describe('parseAnimation / serializeAnimation', () => {
     ['a pose without its format', { version: 1, canvases: {} }, 'a.json: this is a pose (it has "canvases", no "keys"), not an animation; expected "format": "sketch-express-animation" and "keys"'],
     ['a PNG image (read as text)', '\uFFFDPNG\r\n\u001A\n\u0000\u0000\u0000\rIHDR', 'a.json: this is a PNG image, not a JSON animation'],
     ['other binary data', '\u0000\u0001\u0002{}', 'a.json: this is binary data, not a JSON animation'],
+    ['a setup (XML)', '<?xml version="1.0"?>\n<!-- made by hand -->\n<sketchExpressSetup version="1"></sketchExpressSetup>', 'a.json: this is a setup (XML), not a JSON animation'],
+    ['an HTML page (a download that saved the error page)', '<!DOCTYPE html><html>', 'a.json: this is an XML or HTML file, not a JSON animation'],
     ['UTF-16 with its byte-order mark (read as UTF-8)', '\uFFFD\uFFFD{\u0000"\u0000v\u0000', 'a.json: this is UTF-16 text (save it as UTF-8), not a JSON animation'],
     ['UTF-16 without one', '{\u0000"\u0000v\u0000e\u0000r\u0000', 'a.json: this is UTF-16 text (save it as UTF-8), not a JSON animation'],
     ['an array', '[]', 'a.json: an animation must be a JSON object'],
