@@ -1,12 +1,14 @@
 // Batch lip sync: `lipsync` turns a dialogue line (a sound file) into keys of the jaw and lips
-// that open with its loudness, over an optional base animation; `animate` bakes it onto any
-// character. Sounds are built sample by sample (test/make-wav.ts); nothing is shipped.
+// that open with its loudness toward each frame's mouth shape (by vowel and hiss), over an optional
+// base animation; `animate` bakes it onto any character. Sounds are built sample by sample
+// (test/make-wav.ts, core's test/synth-speech.ts); nothing is shipped.
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { parseAnimation, parsePose } from '@sketch-express/core';
+import { parseAnimation, parsePose, samplePose, type Pose } from '@sketch-express/core';
 import { clipWorldPositions, loadGltfInThree } from '../../three/test/support/play-gltf-clip.ts';
 import { makeWav } from '../../app/test/make-wav.ts';
+import { concat, PETERSON_BARNEY, synthNoise, synthVowel } from '../../core/test/synth-speech.ts';
 import { FIXTURES, runCli, tempDir } from './run-cli.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 
@@ -47,6 +49,41 @@ describe('sketch-express lipsync', () => {
       const closedJaw = JSON.parse(rest.stdout).joints.jaw.posed[1];
       for (const [s, e] of SYLLABLES) expect(jawY((s + e) / 2) - closedJaw, `${model} open at ${(s + e) / 2} s`).toBeLessThan(-0.01);
       for (const t of [0.1, 0.65, 1.2, 1.9]) expect(Math.abs(jawY(t) - closedJaw), `${model} closed at ${t} s`).toBeLessThan(1e-4);
+    }
+  });
+
+  it('by vowel: a line of /a/, silence, /u/ and a hiss has the mouth at the starter shapes A, closed (M·B·P), U and F·V in turn; --shapes open-close opens all three to A', async () => {
+    const dir = tempDir();
+    const rate = 22050;
+    // 0.5 s each, as loud as each other (so each opens fully at its middle)
+    const x = concat(synthVowel(PETERSON_BARNEY.a, 0.5, rate), new Float32Array(rate / 2), synthVowel(PETERSON_BARNEY.u, 0.5, rate), synthNoise(0.5, rate, 11));
+    writeFileSync(join(dir, 'vowels.wav'), makeWav(2, (t) => x[Math.min(x.length - 1, Math.round(t * rate))], rate));
+    const starter = (id: string) => parsePose(readFileSync(join(REPO_ROOT, 'assets/poses', `${id}.json`), 'utf8'));
+    const ids = ['mouthA', 'mouthE', 'mouthO', 'mouthU', 'mouthMBP', 'mouthFV'];
+    /** The largest edit-point difference of the lip-sync canvases. */
+    const distance = (p: Pose, q: Pose) => Math.max(...['upperLip', 'lowerLip', 'jaw'].flatMap((id) =>
+      p.canvases[id].editPoints.flatMap(([u, v], i) => [Math.abs(u - q.canvases[id].editPoints[i][0]), Math.abs(v - q.canvases[id].editPoints[i][1])])));
+    const mouthsAt = async (extra: string[], out: string) => {
+      const r = await runCli(['lipsync', 'vowels.wav', '--out', out, '--json', ...extra], dir);
+      expect(r.code, r.stderr).toBe(0);
+      const anim = parseAnimation(readFileSync(join(dir, out), 'utf8'), out);
+      return { report: JSON.parse(r.stdout), at: (t: number) => samplePose(anim.keys, t, 'linear', () => null) };
+    };
+    const nearest = (p: Pose) => ids.map((id) => [id, distance(p, starter(id))] as const).sort((a, b) => a[1] - b[1])[0];
+
+    const byVowel = await mouthsAt([], 'vowels.json');
+    expect(byVowel.report).toMatchObject({ mode: 'visemes', shapes: ['MBP', 'A', 'E', 'O', 'U', 'FV'] });
+    for (const [t, want] of [[0.25, 'mouthA'], [0.75, 'mouthMBP'], [1.25, 'mouthU'], [1.75, 'mouthFV']] as const) {
+      const [id, d] = nearest(byVowel.at(t));
+      expect(id, `at ${t} s`).toBe(want);
+      expect(d, `at ${t} s: the starter ${want} itself (within the key reduction's 1 %)`).toBeLessThan(0.015);
+    }
+    const loudness = await mouthsAt(['--shapes', 'open-close'], 'loudness.json');
+    expect(loudness.report).toMatchObject({ mode: 'open-close', shapes: ['MBP', 'A'] });
+    for (const [t, want] of [[0.25, 'mouthA'], [0.75, 'mouthMBP'], [1.25, 'mouthA'], [1.75, 'mouthA']] as const) {
+      const [id, d] = nearest(loudness.at(t));
+      expect(id, `open-close at ${t} s`).toBe(want);
+      expect(d).toBeLessThan(0.015);
     }
   });
 
@@ -125,6 +162,7 @@ describe('sketch-express lipsync', () => {
       [['lipsync', 'line.wav', '--out', 'x.json', '--floor-db', '6'], 2, /--floor-db must be a number of decibels in \[-120, 0\), got "6"/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--model', AVA], 2, /both --model and --setup, or neither/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--fps', '0'], 2, /--fps must be a number > 0/],
+      [['lipsync', 'line.wav', '--out', 'x.json', '--shapes', 'phonemes'], 2, /^error: lipsync: --shapes must be visemes or open-close, got "phonemes"/],
       [['lipsync', 'line.wav', '--out', 'x.json', '--at=-1'], 2, /--at must be a number ≥ 0 and ≤ 3600, got "-1"/],
       // (a negative number after a value flag is its value, not an unknown option)
       [['lipsync', 'line.wav', '--out', 'x.json', '--at', '-1'], 2, /--at must be a number ≥ 0 and ≤ 3600, got "-1"/],

@@ -55,6 +55,16 @@ export { reduceKeys } from './animation/reduce-keys.ts';
 export { isNeutralCanvas } from './pose/is-neutral-canvas.ts';
 export { poseAtNeutral, solveShape, type ShapeSolver } from './pose/solve-shape.ts';
 export { LIP_SYNC, lipSyncKeys, mouthOpenness } from './animation/lip-sync.ts';
+export { VISEMES, type Viseme } from './sound/viseme.ts';
+export { measureFrameRms } from './sound/measure-frame-rms.ts';
+export { downsample, downsampleFactor } from './sound/downsample.ts';
+export { computeLpc } from './sound/compute-lpc.ts';
+export { findPolynomialRoots } from './sound/find-polynomial-roots.ts';
+export { estimateFormants, ESTIMATE_FORMANTS_DEFAULTS, type EstimateFormantsOptions, type Formant } from './sound/estimate-formants.ts';
+export { classifyVowel, VOWEL_FORMANTS } from './sound/classify-vowel.ts';
+export { classifyVisemes, CLASSIFY_VISEMES_DEFAULTS, type ClassifyVisemesOptions } from './sound/classify-visemes.ts';
+export { holdVisemes } from './animation/hold-visemes.ts';
+export { visemeKeys, VISEME_KEYS_DEFAULTS, type MouthShapes, type VisemeKeysOptions } from './animation/viseme-keys.ts';
 export { suggestSetup, type SuggestSetupInput, type SetupSuggestion, type RigJoint, type FaceRegion } from './setup/suggest-setup.ts';
 export {
   ANIMATION_FORMAT,

@@ -2,6 +2,7 @@ import { basename, extname, join } from 'node:path';
 import decode from 'audio-decode';
 import {
   ANIMATION_FORMAT,
+  classifyVisemes,
   isNeutralCanvas,
   lipSyncKeys,
   LIP_SYNC,
@@ -17,11 +18,15 @@ import {
   serializeAnimation,
   SketchExpressError,
   transferPose,
+  visemeKeys,
   type Animation,
   type Keyframe,
+  type MouthShapes,
   type Pose,
+  type Viseme,
+  VISEMES,
 } from '@sketch-express/core';
-import { nonNegativeNumber, outputFile, parseCommandArgs, positiveNumber } from '../args.ts';
+import { nonNegativeNumber, oneOf, outputFile, parseCommandArgs, positiveNumber } from '../args.ts';
 import { readInput, readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { checkCaptureCharacterFlags } from '../capture-character.ts';
 import { defaultCharacter } from './characters.ts';
@@ -30,7 +35,18 @@ import { createModelSolver } from '@sketch-express/three/gltf';
 import { REPO_ROOT } from '../repo-root.ts';
 
 export const LIPSYNC_USAGE = `sketch-express lipsync SOUND --out A.json [--animation BASE.json] [--at SECONDS] [--model M.glb --setup S.xml]
-    [--fps N] [--closed POSE.json] [--open POSE.json] [--floor-db DB] [--tolerance T] [--name NAME] [--json]`;
+    [--fps N] [--shapes visemes|open-close] [--closed POSE.json] [--open POSE.json] [--floor-db DB] [--tolerance T] [--name NAME] [--json]
+    --shapes visemes (default): each frame's mouth shape by its sound (M·B·P in silence, F·V on a hiss, A, E, O or U
+      by the vowel's formants), opened by its loudness; open-close: M·B·P to A by loudness alone`;
+
+/** How the mouth takes the sound: by vowel and hiss (the starter shapes E, O, U, F·V too), or open and closed by loudness. */
+const SHAPE_MODES = ['visemes', 'open-close'] as const;
+
+/** The mouth shapes as the report (and the starter poses' names) spell them. */
+const SHAPE_NAMES: Record<Viseme, string> = { MBP: 'M·B·P', A: 'A', E: 'E', O: 'O', U: 'U', FV: 'F·V' };
+
+/** The starter mouth shapes beyond closed and open, by their pose file's id. */
+const MORE_SHAPES: [Exclude<Viseme, 'MBP' | 'A'>, string][] = [['E', 'mouthE'], ['O', 'mouthO'], ['U', 'mouthU'], ['FV', 'mouthFV']];
 
 /** The sound's size limit: a dialogue line is a few MB; an hour of WAV is 600. */
 const MAX_SOUND_BYTES = 1024 * 1024 * 1024;
@@ -45,16 +61,22 @@ export interface LipSyncResult {
   durationSec: number;
   /** Where the sound (and the lip sync) starts on the timeline. */
   startSec: number;
+  /** --shapes: `visemes` or `open-close`. */
+  mode: (typeof SHAPE_MODES)[number];
+  /** The mouth shapes the keys use (a starter shape the setup cannot take is played by a stand-in: O ⇄ U, else A). */
+  shapes: Viseme[];
   sampleRate: number;
   channels: number;
 }
 
 /**
  * Rough lip sync for batch dialogue (the app's sound strip *Lip sync*, on files): a sound becomes
- * keys of the jaw and lips that open with its loudness — the closed (M·B·P) and open (A) mouth
- * shapes blended in stroke space (assets/poses, or --closed/--open), reduced to the keys a linear
- * blend needs — laid over a base animation's face (its keys in the sound's span are replaced).
- * The result is an animation file: `animate` bakes it onto any character.
+ * keys of the jaw and lips that open with its loudness — from the closed mouth (M·B·P) toward each
+ * frame's shape: by default the one its sound calls for (classifyVisemes: A, E, O, U by the
+ * vowel's formants, F·V on a hiss; visemeKeys), with `--shapes open-close` always the open one (A,
+ * lipSyncKeys); blended in stroke space (assets/poses, or --closed/--open), reduced to the keys a
+ * linear blend needs — laid over a base animation's face (its keys in the sound's span are
+ * replaced). The result is an animation file: `animate` bakes it onto any character.
  */
 export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number> {
   const { values, positionals } = parseCommandArgs(
@@ -67,6 +89,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
       model: { type: 'string' },
       setup: { type: 'string' },
       fps: { type: 'string' },
+      shapes: { type: 'string' },
       closed: { type: 'string' },
       open: { type: 'string' },
       'floor-db': { type: 'string' },
@@ -85,6 +108,7 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   const floorDb = values['floor-db'] === undefined ? LIP_SYNC.floorDb : Number(values['floor-db']);
   if (!(Number.isFinite(floorDb) && floorDb < 0 && floorDb >= -120)) throw new UsageError(`lipsync: --floor-db must be a number of decibels in [-120, 0), got "${values['floor-db']}"`);
   const at = nonNegativeNumber('lipsync', 'at', values.at, MAX_ANIMATION_SECONDS) ?? 0;
+  const mode = oneOf('lipsync', 'shapes', values.shapes, SHAPE_MODES) ?? 'visemes';
   const file = positionals[0];
 
   const base = values.animation ? parseAnimation(await readText(io, values.animation), values.animation) : null;
@@ -116,8 +140,22 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   };
   const closed = fit(closedIn, values.closed ?? 'assets/poses/mouthMBP.json');
   const opened = fit(openedIn, values.open ?? 'assets/poses/mouthA.json');
-  if (!LIP_SYNC.canvases.some((id) => closed.canvases[id] && opened.canvases[id])) {
+  const lips = LIP_SYNC.canvases.filter((id) => closed.canvases[id] && opened.canvases[id]);
+  if (!lips.length) {
     throw new SketchExpressError(`${files.setup}: none of the lip-sync canvases (${LIP_SYNC.canvases.join(', ')}) is in both mouth shapes for this setup`, { file: files.setup });
+  }
+  // The other starter shapes, each where this setup takes it with the lip canvases closed and open
+  // have (so every key has the same canvases); a shape it cannot take is played by a stand-in.
+  const shapes: MouthShapes = { MBP: closed, A: opened };
+  if (mode === 'visemes') {
+    for (const [v, id] of MORE_SHAPES) {
+      try {
+        const p = transferPose(parsePose(await readText(io, join(REPO_ROOT, 'assets/poses', `${id}.json`)), `assets/poses/${id}.json`), solver).pose;
+        if (lips.every((c) => p.canvases[c])) shapes[v] = p;
+      } catch {
+        // not on this setup (or not installed): its stand-in plays it
+      }
+    }
   }
   const baseKeys: Keyframe[] = base ? base.keys.map((k, i) => ({ ...k, pose: fit(k.pose, `${values.animation}: keys[${i}].pose`) })) : [];
   const neutral = neutralCanvasOf(solver);
@@ -132,7 +170,10 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
     return p;
   };
   // A stepped animation holds each key: every frame keeps its own (the reduction assumes a blend).
-  const keys = lipSyncKeys(open, fps, closed, opened, baseAt, neutral, { startSec: at, tolerance: base?.interpolation === 'step' ? 0 : tolerance });
+  const options = { startSec: at, tolerance: base?.interpolation === 'step' ? 0 : tolerance };
+  const keys = mode === 'visemes'
+    ? visemeKeys(classifyVisemes(sound.channelData, sound.sampleRate, fps, { floorDb }), open, fps, shapes, baseAt, neutral, options)
+    : lipSyncKeys(open, fps, closed, opened, baseAt, neutral, options);
 
   // The base's keys within the sound's span are replaced; those before and after it stay.
   const outside = baseKeys.filter((k) => k.timeSec < keys[0].timeSec - 1e-6 || k.timeSec > keys[keys.length - 1].timeSec + 1e-6);
@@ -152,10 +193,12 @@ export async function lipsyncCommand(argv: string[], io: CliIO): Promise<number>
   await writeAtomic(io, values.out, serializeAnimation(animation));
   const r: LipSyncResult = {
     sound: file, out: values.out, model: files.model, keys: keys.length, replaced: baseKeys.length - outside.length, fps, startSec: at,
+    mode, shapes: (Object.keys(shapes) as Viseme[]).sort((p, q) => VISEMES.indexOf(p) - VISEMES.indexOf(q)),
     durationSec, sampleRate: sound.sampleRate, channels: sound.channelData.length,
   };
   report(io, values.json ? JSON.stringify(r) + '\n'
     : `${r.sound} → ${r.out}: ${r.durationSec.toFixed(3)} s of sound (${r.channels} channel${r.channels === 1 ? '' : 's'}, ${r.sampleRate} Hz), ${r.keys} keys of the jaw and lips at ${r.fps} fps` +
+      ` (${mode === 'visemes' ? `mouth shapes ${r.shapes.map((v) => SHAPE_NAMES[v]).join(', ')}` : 'M·B·P to A by loudness'})` +
       `${at ? ` from ${at} s` : ''}${base ? ` over ${values.animation} (${r.replaced} of its keys replaced, ${outside.length} outside the sound kept)` : ''}\n`);
   return 0;
 }

@@ -2,6 +2,7 @@ import type { Pose } from '../pose/pose.ts';
 import type { Keyframe } from './keyframe.ts';
 import { reduceKeys } from './reduce-keys.ts';
 import { samplePose, type NeutralCanvas } from './sample-pose.ts';
+import { measureFrameRms } from '../sound/measure-frame-rms.ts';
 
 /**
  * Rough lip sync from a sound (the automatic first pass of game-dialogue tools): the mouth opens
@@ -24,16 +25,8 @@ export const LIP_SYNC = {
  * loud frame does not snap the jaw. Silence everywhere gives all zeros.
  */
 export function mouthOpenness(channels: readonly Float32Array[], sampleRate: number, fps: number, floorDb = LIP_SYNC.floorDb): Float32Array {
-  const n = channels.length ? channels[0].length : 0;
-  const frames = Math.max(1, Math.ceil((n / sampleRate) * fps));
-  const rms = new Float64Array(frames);
-  for (let f = 0; f < frames; f++) {
-    const a = Math.max(0, Math.round(((f - 0.5) / fps) * sampleRate));
-    const b = Math.min(n, Math.round(((f + 0.5) / fps) * sampleRate));
-    let sum = 0;
-    for (const ch of channels) for (let i = a; i < b; i++) sum += ch[i] * ch[i];
-    rms[f] = b > a ? Math.sqrt(sum / ((b - a) * channels.length)) : 0;
-  }
+  const rms = measureFrameRms(channels, sampleRate, fps);
+  const frames = rms.length;
   let loudest = 0;
   for (const r of rms) loudest = Math.max(loudest, r);
   const raw = new Float64Array(frames);
@@ -76,6 +69,14 @@ export function lipSyncKeys(
     for (const id of LIP_SYNC.canvases) if (blend.canvases[id]) canvases[id] = blend.canvases[id];
     mouth.push({ timeSec: Math.round((startSec + f / fps) * 1e6) / 1e6, pose: { ...blend, canvases } });
   }
+  return layOverBase(mouth, base, tolerance);
+}
+
+/**
+ * Lip sync's last stage (lipSyncKeys, visemeKeys): the per-frame mouth keys reduced by reduceKeys
+ * (unless tolerance is 0), each laid over `base` at its time, which keeps its other canvases.
+ */
+export function layOverBase(mouth: Keyframe[], base: (timeSec: number) => Pose, tolerance: number): Keyframe[] {
   return (tolerance > 0 ? reduceKeys(mouth, tolerance) : mouth).map((k) => {
     const b = base(k.timeSec);
     return { timeSec: k.timeSec, pose: { ...b, name: b.name || 'lip sync', canvases: { ...b.canvases, ...k.pose.canvases } } };
