@@ -335,6 +335,35 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     expect(await keyTimes()).toEqual([0, 1]);
   });
 
+  it('a key nudged with the arrows stops a frame short of the next key (it replaced it); a list chosen from with the pointer leaves Space to Play', async () => {
+    const { context, p, papi } = await fresh();
+    try {
+      const times = async () => (await papi<AnimationJson>('getAnimation')).keys.map((k) => k.time);
+      await papi('addKey', 0);
+      await papi('addKey', 1);
+      expect(await times()).toEqual([0, 1]);
+      await p.locator('.tl-key[data-time="1"]').focus();
+      for (let i = 0; i < 4; i++) await p.keyboard.press('Shift+ArrowLeft');
+      expect(await times()).toEqual([0, 0.033333]);
+      await expect.poll(() => p.locator('#status').textContent()).toMatch(/The key at 0\.00 s is the next frame: the arrows stop there/);
+      for (let i = 0; i < 3; i++) await papi('undo');
+      expect(await times()).toEqual([0, 1]);
+      // (a press and the focus, as a click gives them: a real click opens the list's popup)
+      await p.locator('#tl-fps').dispatchEvent('pointerdown');
+      await p.locator('#tl-fps').focus();
+      await p.keyboard.press('Space');
+      expect(await papi<boolean>('isPlaying'), 'Space on the clicked frame-rate list plays').toBe(true);
+      await p.keyboard.press('Space');
+      expect(await papi<boolean>('isPlaying')).toBe(false);
+      await papi('setTime', 0.5);
+      await p.keyboard.press('k');
+      expect(await times(), 'K keys').toEqual([0, 0.5, 1]);
+      expect((await papi<{ fps: number }>('getAnimation')).fps, 'the list is left as it was').toBe(30);
+    } finally {
+      await context.close();
+    }
+  });
+
   it('paste over a key says it replaced it (one undo step); deleting the key under the playhead shows the animation without it; a new frame rate undoes to the keys\' own times', async () => {
     expect(await keyTimes()).toEqual([0, 1]);
     const messages = async () => (await api<{ kind: string; text: string }[]>('messages')).map((m) => m.text).join('\n');
@@ -377,8 +406,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await api('redo');
     expect(await keyTimes()).toEqual([0, 0.666667, 1]);
     await api('undo');
+    await api('undo'); // the key at 0.7 s
+    expect(await keyTimes()).toEqual([0, 1]);
+    // and the surprise applied at 0.7 s: the session as the test found it (an unkeyed drawing left
+    // there would be replaced, and said so, by the next test's scrubbing, and hold an undo step)
     await api('undo');
     expect(await keyTimes()).toEqual([0, 1]);
+    await api('setTime', 1);
+    expect(maxError(await api<Joints>('getJointPositions'), keyB.main, Object.keys(keyB.main))).toBeLessThan(1e-9);
   });
 
   it('exports the character as GLB: a named clip that plays the key poses in three.js, blendshapes per key, 0 validator errors', async () => {
@@ -867,11 +902,11 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       type Audio = { name: string; durationSec: number; playing: boolean; muted: boolean; heardSec: number | null; lastScrubSec: number | null } | null;
       const messages = () => papi<{ kind: string; text: string }[]>('messages');
       /** A record in IndexedDB: the sound's ('audio': bytes, and the start it was loaded with) or where it starts ('audio-start'). */
-      const stored = (key: string) => p.evaluate((k) => new Promise<{ name?: string; startSec?: number; byteLength?: number } | null>((ok) => {
+      const stored = (key: string) => p.evaluate((k) => new Promise<{ name?: string; startSec?: number; byteLength?: number; muted?: boolean } | null>((ok) => {
         const req = indexedDB.open('sketch-express', 1);
         req.onsuccess = () => {
           const g = req.result.transaction('kv').objectStore('kv').get(k);
-          g.onsuccess = () => { req.result.close(); const r = g.result; ok(r ? { name: r.name, startSec: r.startSec, byteLength: r.bytes?.byteLength } : null); };
+          g.onsuccess = () => { req.result.close(); const r = g.result; ok(r ? { name: r.name, startSec: r.startSec, byteLength: r.bytes?.byteLength, muted: r.muted } : null); };
         };
       }), key);
       // A "line": silence, a tone from 0.8 s to 1.8 s, silence, 3 s in all (longer than the 2 s timeline).
@@ -926,14 +961,15 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       expect(await p.getAttribute('#tl-audio-mute', 'aria-pressed')).toBe('true');
       await p.click('#tl-audio-mute');
       // Drag the waveform half a second later: the sound starts there (the label says so); Alt+→ one frame more.
+      // The span (3 s) is held while dragging: it grew with the sound's end and ran the sound ahead of the pointer.
       const wave = (await p.locator('#tl-wave').boundingBox())!;
       await p.mouse.move(xAt(1.0), wave.y + wave.height / 2);
       await p.mouse.down();
-      await p.mouse.move(xAt(1.25), wave.y + wave.height / 2);
-      await p.mouse.move(xAt(1.5), wave.y + wave.height / 2);
+      for (let i = 1; i <= 10; i++) await p.mouse.move(xAt(1.0 + 0.05 * i), wave.y + wave.height / 2);
+      expect((await papi<{ startSec: number }>('getAudio'))!.startSec, 'under the pointer while dragging').toBeCloseTo(0.5, 5);
       await p.mouse.up();
       const moved = (await papi<Audio & { startSec: number }>('getAudio'))!;
-      expect(Math.abs(moved.startSec - 0.5), 'half a second later, to a frame').toBeLessThanOrEqual(1 / 30 + 1e-6);
+      expect(moved.startSec, 'half a second later, on frame 15').toBeCloseTo(0.5, 5);
       expect(Math.abs(moved.startSec * 30 - Math.round(moved.startSec * 30)), 'on the frame grid').toBeLessThan(1e-4);
       expect(await p.locator('#tl-audio .tl-audio-name').textContent()).toBe(`♪ line01.wav · 3.00 s from ${moved.startSec.toFixed(2)} s`);
       expect(Number(await p.getAttribute('#tl-track', 'aria-valuemax')), 'the span covers the moved sound').toBeGreaterThanOrEqual(3.5);
@@ -981,6 +1017,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       for (let i = 0; i < 3; i++) await p.keyboard.press('Alt+ArrowRight');
       // stored (the write is asynchronous: a reload right away could still find the one before),
       // in a record of its own: a nudge does not write the sound's bytes again
+      await p.click('#tl-audio-mute'); // muted, and kept muted over the reload
+      await expect.poll(async () => (await stored('audio-start'))?.muted).toBe(true);
       await expect.poll(async () => (await stored('audio-start'))?.startSec).toBeCloseTo(0.1, 5);
       expect((await stored('audio-start'))!.name).toBe('line02.wav');
       const kept = (await stored('audio'))!;
@@ -991,6 +1029,8 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await open(p);
       await p.waitForFunction(() => (window as any).sketchExpress.getAudio()?.name === 'line02.wav', null, { timeout: 5000 });
       expect((await papi<{ startSec: number }>('getAudio'))!.startSec, 'where it starts is kept too').toBeCloseTo(0.1, 5);
+      expect((await papi<Audio>('getAudio'))!.muted, 'and that it is muted').toBe(true);
+      expect(await p.getAttribute('#tl-audio-mute', 'aria-pressed')).toBe('true');
       // the span is 2.6 s now (2.5 s of sound from 0.1 s); the tone is at 0.2–0.6 s of the sound
       expect(await inkHeight(0.5, 2.6), 'the waveform is drawn again, where the sound now is').toBeGreaterThan(0.7 * strip.height);
       expect(await inkHeight(0.15, 2.6)).toBeLessThanOrEqual(2);

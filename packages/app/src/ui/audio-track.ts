@@ -199,9 +199,9 @@ export class AudioTrack {
     await this.saveStart();
   }
 
-  /** Saves where the sound starts (after setStart), without writing its bytes again. */
+  /** Saves where the sound starts (after setStart) and whether it is muted, without writing its bytes again. */
   saveStart(): Promise<unknown> {
-    return this.stored ? writeValue(START_KEY, { name: this.stored.name, startSec: this.startSec }) : Promise.resolve();
+    return this.stored ? writeValue(START_KEY, { name: this.stored.name, startSec: this.startSec, muted: this.muted }) : Promise.resolve();
   }
 
   /**
@@ -218,9 +218,11 @@ export class AudioTrack {
       if (!s || typeof s.name !== 'string' || !(s.bytes instanceof ArrayBuffer)) throw new SketchExpressError('the stored record is not a sound file');
       await this.load(s.bytes, s.name, typeof s.type === 'string' ? s.type : '');
       // Where it starts: its own record when that names this sound, else the one kept with the bytes (older sessions).
-      const start = at as { name?: unknown; startSec?: unknown } | undefined;
-      const startSec = start && start.name === s.name && typeof start.startSec === 'number' ? start.startSec : s.startSec;
+      const start = at as { name?: unknown; startSec?: unknown; muted?: unknown } | undefined;
+      const own = !!start && start.name === s.name;
+      const startSec = own && typeof start.startSec === 'number' ? start.startSec : s.startSec;
       if (typeof startSec === 'number' && Number.isFinite(startSec)) this.setStart(startSec);
+      if (own && typeof start.muted === 'boolean') this.setMuted(start.muted);
       return { restored: true };
     } catch (e) {
       const aside = `corrupt-audio-${new Date().toISOString()}`;

@@ -153,7 +153,7 @@ export class Timeline {
   private drag: { pointerId: number; index: number; fromSec: number; toSec: number; handle: HTMLElement; moved: boolean; fromX: number } | null = null;
   private scrubbing: number | null = null;
   /** Dragging the waveform moves the sound on the timeline. */
-  private soundDrag: { pointerId: number; x0: number; start0: number } | null = null;
+  private soundDrag: { pointerId: number; x0: number; start0: number; spanSec: number } | null = null;
   private lastExportUrl = '';
   private lastSampleError = '';
   private prefsTimer = 0;
@@ -229,6 +229,8 @@ export class Timeline {
 
   /** Visible span: the set length, extended to show the last key and the whole sound. */
   get spanSec(): number {
+    // Held while the sound is dragged: a span that grew with the sound's end ran it ahead of the pointer.
+    if (this.soundDrag) return this.soundDrag.spanSec;
     const keys = this.anim.keys;
     const last = keys.length ? keys[keys.length - 1].timeSec : 0;
     return Math.max(this.lengthSec, last + (last > 0 ? 0.25 : 0), this.audio?.endSec ?? 0, 0.5);
@@ -996,7 +998,8 @@ export class Timeline {
     const mute = document.createElement('button');
     mute.type = 'button';
     mute.id = 'tl-audio-mute';
-    mute.addEventListener('click', () => { this.audio.setMuted(!this.audio.muted); this.render(); });
+    // (kept with where the sound starts: a reload keeps it muted)
+    mute.addEventListener('click', () => { this.audio.setMuted(!this.audio.muted); void this.audio.saveStart().catch(() => {}); this.render(); });
     const removeSound = document.createElement('button');
     removeSound.type = 'button';
     removeSound.id = 'tl-audio-remove';
@@ -1027,7 +1030,10 @@ export class Timeline {
   private bindKeys(): void {
     watchFocusOrigin();
     window.addEventListener('keydown', (e) => {
-      if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || typesText(e.target)) return;
+      // (a list chosen from with the pointer, the frame rate or the interpolation, leaves Space and K to the timeline)
+      const list = e.target instanceof HTMLSelectElement;
+      if (e.defaultPrevented || e.ctrlKey || e.metaKey || e.altKey || (typesText(e.target) && !list)) return;
+      if (list && takesSpace(e.target)) return;
       if (document.querySelector('dialog[open]')) return;
       if (e.key === ' ' && takesSpace(e.target)) return; // a box or button reached with Tab: Space ticks or presses it
       if (e.key === ' ') { e.preventDefault(); if (!e.repeat) this.toggle(); }
@@ -1081,7 +1087,7 @@ export class Timeline {
     this.pause();
     if (this.audio.loaded && e.clientY >= this.el.wave.getBoundingClientRect().top) {
       // On the waveform: drag the sound along the timeline (a line that starts after a beat).
-      this.soundDrag = { pointerId: e.pointerId, x0: e.clientX, start0: this.audio.startSec };
+      this.soundDrag = { pointerId: e.pointerId, x0: e.clientX, start0: this.audio.startSec, spanSec: this.spanSec };
       try { this.el.track.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
       e.preventDefault();
       return;
@@ -1170,7 +1176,16 @@ export class Timeline {
         e.stopPropagation();
         const dt = (e.key === 'ArrowLeft' ? -1 : 1) * (e.shiftKey ? 10 : 1) * frame;
         this.selectedSec = k.timeSec;
-        this.moveKeyTo(index, Math.max(0, k.timeSec + dt));
+        // A nudge stops a frame short of the next key (it replaced it: a drag onto a key still does).
+        const i = keyIndexAt(this.anim, k.timeSec);
+        const other = this.anim.keys[i + Math.sign(dt)];
+        let to = snapToFrame(Math.max(0, k.timeSec + dt), this.fps);
+        if (other && (dt > 0 ? to >= other.timeSec : to <= other.timeSec)) to = snapToFrame(other.timeSec - Math.sign(dt) * frame, this.fps);
+        if (other && (dt > 0 ? to >= other.timeSec || to <= k.timeSec : to <= other.timeSec || to >= k.timeSec)) {
+          this.host.messages.info(`The key at ${formatTime(other.timeSec)} s is the next frame: the arrows stop there (drag this key onto it to replace it).`);
+        } else if (to !== k.timeSec) {
+          this.moveKeyTo(index, to);
+        }
         this.focusKey(this.selectedSec);
       } else if (e.key === 'Delete' || e.key === 'Backspace') {
         e.preventDefault();
