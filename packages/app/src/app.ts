@@ -1075,8 +1075,22 @@ export class App {
     return this.stage.snapshot([this.main.root], cam, 112, 112).toDataURL('image/jpeg', 0.85);
   }
 
+  /**
+   * A library name not taken yet (by another entry than `self`): "Smile" saved twice is
+   * "Smile (2)", so each pose in the list, and each downloaded file, can be told apart.
+   */
+  private freeName(name: string, self?: LibraryEntry): string {
+    const taken = new Set(this.library.filter((e) => e !== self).map((e) => e.name.toLowerCase()));
+    if (!taken.has(name.toLowerCase())) return name;
+    for (let i = 2; ; i++) {
+      const suffix = ` (${i})`;
+      const next = [...name].slice(0, POSE_NAME_MAX - suffix.length).join('') + suffix;
+      if (!taken.has(next.toLowerCase())) return next;
+    }
+  }
+
   savePose(name: string): LibraryEntry {
-    const clean = name.trim() || `Pose ${this.library.length + 1}`;
+    const clean = this.freeName(poseName(name) || `Pose ${this.library.length + 1}`);
     const entry: LibraryEntry = { id: `${Date.now().toString(36)}-${Math.random().toString(36).slice(2, 7)}`, name: clean, pose: this.getPose(clean), thumbnail: this.thumbnail(), created: Date.now() };
     this.library.unshift(entry);
     this.renderLibrary();
@@ -1147,13 +1161,16 @@ export class App {
       const text = await file.text();
       const pose = parsePose(text, file.name);
       this.loadPose(pose, file.name);
-      const name = pose.name || file.name.replace(/\.json$/i, '');
+      // (a file's name, as another tool wrote it: trimmed, on one line, as long as a typed one at most)
+      const name = this.freeName(poseName(pose.name ?? '') || poseName(file.name.replace(/\.json$/i, '')) || `Pose ${this.library.length + 1}`);
       this.library.unshift({ id: `${Date.now().toString(36)}-up`, name, pose: { ...pose, name }, thumbnail: this.thumbnail(), created: Date.now() });
       this.renderLibrary();
       this.scheduleSave();
       this.messages.info(`Loaded pose "${name}" from ${file.name}.`, undefined, 'pose-file');
     } catch (e) {
-      this.messages.error(`Could not load ${file.name}: ${describe(e).replace(`${file.name}: `, '')}. Nothing was changed.`, undefined, 'pose-file');
+      const why = describe(e).replace(`${file.name}: `, '');
+      const hint = /this is a setup \(XML\)/.test(why) ? ' Load a setup with Setup → Load XML….' : '';
+      this.messages.error(`Could not load ${file.name}: ${why}. Nothing was changed.${hint}`, undefined, 'pose-file');
     }
   }
 
@@ -1607,17 +1624,23 @@ export class App {
     button('help-button', showHelp);
     button('zoom-canvas', () => this.drawing.toggleZoom());
     window.addEventListener('keydown', (e) => {
+      // A modal dialog open (Help, Kept copies): the page behind it takes no shortcuts.
+      if (document.querySelector('dialog[open]')) return;
       // (a text, search or number field keeps its own keys: its text undo, a typed "?")
       const typing = typesText(e.target) && !(e.target instanceof HTMLSelectElement);
-      const inControl = e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement;
+      // Delete clears the canvas from the page or the drawing window; any other focused element
+      // (a button, a "button" label, a summary, the timeline's track, the gaze pad, the library's
+      // list) keeps it.
+      const t = e.target instanceof Element ? e.target : null;
+      const onFace = !t || t === document.body || t === document.documentElement || t.id === 'ink';
       const mod = e.ctrlKey || e.metaKey;
       if (mod && !typing && (e.key === 'z' || e.key === 'Z')) { e.preventDefault(); if (e.shiftKey) this.redo(); else this.undo(); }
       else if (mod && !typing && (e.key === 'y' || e.key === 'Y')) { e.preventDefault(); this.redo(); }
-      else if (!mod && !inControl && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
+      else if (!mod && onFace && (e.key === 'Delete' || e.key === 'Backspace')) { e.preventDefault(); this.clearCanvas(); }
       else if (!mod && !typing && e.key === '?') { e.preventDefault(); showHelp(); }
       else if (!mod && !typing && e.shiftKey && (e.key === 'F' || e.key === 'f')) { e.preventDefault(); this.flipFace(); }
-      else if (!mod && !e.altKey && !e.shiftKey && (e.key === 'z' || e.key === 'Z') && !typesText(e.target) && !document.querySelector('dialog[open]')) { e.preventDefault(); this.drawing.toggleZoom(); }
-      else if (!mod && !e.altKey && /^[1-9]$/.test(e.key) && !typesText(e.target) && !document.querySelector('dialog[open]')) {
+      else if (!mod && !e.altKey && !e.shiftKey && (e.key === 'z' || e.key === 'Z') && !typesText(e.target)) { e.preventDefault(); this.drawing.toggleZoom(); }
+      else if (!mod && !e.altKey && /^[1-9]$/.test(e.key) && !typesText(e.target)) {
         const p = this.starterPoses.byDigit(Number(e.key));
         if (p) { e.preventDefault(); this.applyStarter(p); }
       }
@@ -1730,13 +1753,14 @@ export class App {
     const input = document.createElement('input');
     input.type = 'text';
     input.value = entry.name;
-    input.maxLength = 60;
+    input.maxLength = POSE_NAME_MAX;
     input.setAttribute('aria-label', `New name for ${entry.name}`);
     let done = false;
     const finish = (keep: boolean) => {
       if (done) return;
       done = true;
-      const v = input.value.trim();
+      const typedName = poseName(input.value);
+      const v = typedName && this.freeName(typedName, entry);
       if (keep && v) { entry.name = v; entry.pose = { ...entry.pose, name: v }; this.scheduleSave(); }
       const typed = document.activeElement === input; // (a blur elsewhere keeps that focus)
       this.renderLibrary();
@@ -2097,7 +2121,7 @@ function checkSession(raw: unknown, dropped?: string[]): Session {
   if (!raw || typeof raw !== 'object') throw new Error('not an object');
   const s = raw as Session;
   if (s.version !== 1) throw new Error(`unknown version ${JSON.stringify(s.version)}`);
-  checkDoc(s.doc, dropped);
+  s.doc = checkDoc(s.doc, dropped);
   if (!Array.isArray(s.library)) {
     if (!dropped) throw new Error('the pose library is not a list');
     s.library = [];
@@ -2153,6 +2177,15 @@ export function mirrorNormalised(n: ArrayLike<number>): number[] {
   const out = new Array<number>(n.length);
   for (let i = 0; i < k; i++) { out[2 * i] = 1 - n[2 * (k - 1 - i)]; out[2 * i + 1] = n[2 * (k - 1 - i) + 1]; }
   return out;
+}
+
+/** The most characters of a pose name (the name fields' maxlength). */
+const POSE_NAME_MAX = 60;
+
+/** A pose name as the library keeps it: on one line (control characters and runs of spaces become one space), trimmed, at most POSE_NAME_MAX characters. */
+function poseName(raw: string): string {
+  // eslint-disable-next-line no-control-regex
+  return [...raw.replace(/[\u0000-\u001f\u007f\s]+/g, ' ').trim()].slice(0, POSE_NAME_MAX).join('').trim();
 }
 
 function formatLength(m: number): string {

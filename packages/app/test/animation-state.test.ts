@@ -250,3 +250,23 @@ describe('checkDoc: the limits switches', () => {
     expect(() => checkDoc(doc)).toThrow('saved strokes: bad limits flag');
   });
 });
+
+describe('checkDoc salvaging (dropped given)', () => {
+  it('no canvases: all at rest, the rest of the doc kept; not an object: an empty doc; each loss said', () => {
+    const doc = completeDoc(emptyDoc(), parseSetup(SETUP)) as unknown as Record<string, unknown>;
+    doc.canvases = null;
+    doc.dScale = { x: 2, y: 1 };
+    const dropped: string[] = [];
+    const read = checkDoc(doc, dropped);
+    expect(read.canvases).toEqual({});
+    expect(read.dScale).toEqual({ x: 2, y: 1 });
+    expect(dropped).toEqual(['no canvases']);
+    for (const bad of [42, null, 'x', [1, 2]]) {
+      const lost: string[] = [];
+      expect(sameDoc(checkDoc(bad, lost), emptyDoc())).toBe(true);
+      expect(lost).toEqual(['the strokes and the timeline are not an object']);
+      expect(() => checkDoc(bad)).toThrow('saved strokes: not an object');
+    }
+    expect(() => checkDoc({ ...doc, canvases: null })).toThrow('saved strokes: no canvases');
+  });
+});

@@ -224,6 +224,8 @@ describe.skipIf(!!skip)('robustness end to end', () => {
         return { inView, over: ['.controls-panel', '.drawing-panel', '.timeline-panel', '.side'].filter((q) => hit(document.querySelector(q)!.getBoundingClientRect())) };
       });
       expect(covered).toEqual({ inView: true, over: [] });
+      await p.setInputFiles('#upload-pose', { name: 'makehuman-face.xml', mimeType: 'application/xml', buffer: Buffer.from('<?xml version="1.0"?>\n<sketchExpressSetup version="1"/>') });
+      await expect.poll(() => p.locator('.message.error').last().textContent()).toMatch(/makehuman-face\.xml: this is a setup \(XML\), not a JSON pose\. Nothing was changed\. Load a setup with Setup → Load XML…/);
       await p.setInputFiles('#upload-pose', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"version": 1,') });
       await p.setInputFiles('#upload-pose', { name: 'bom.json', mimeType: 'application/json', buffer: Buffer.from('\uFEFF' + pose) });
       await expect.poll(() => p.locator('.message').allTextContents()).toEqual([expect.stringMatching(/Loaded pose .* from bom\.json/)]);
@@ -687,6 +689,69 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await expect.poll(() => row.textContent()).toMatch(/Nobody: 1 canvas drawn, 1 pose in the library, 0 keys.*Damaged, opened without: canvas/);
       expect(await row.getByRole('button', { name: /^Open/ }).count()).toBe(1);
       await p.screenshot({ path: join(out, 'robust-10-damaged-session.png') });
+    });
+  });
+
+  it('a saved session whose strokes are not an object at all: the library comes back, the face at rest, the loss said', async () => {
+    await inFreshTab(async (p) => {
+      await drawStroke(p, await canvas(p, /upper.?lip/i), smile);
+      await p.fill('#pose-name', 'Still here');
+      await p.click('#save-pose');
+      await call(p, 'save');
+      await p.goto(server.url + 'not-the-app');
+      await p.evaluate(() => new Promise<void>((ok, fail) => {
+        const req = indexedDB.open('sketch-express', 1);
+        req.onsuccess = () => {
+          const tx = req.result.transaction('kv', 'readwrite');
+          const store = tx.objectStore('kv');
+          const get = store.get('session');
+          get.onsuccess = () => { store.put({ ...get.result, doc: 42 }, 'session'); };
+          tx.oncomplete = () => { req.result.close(); ok(); };
+          tx.onerror = () => fail(tx.error);
+        };
+      }));
+      await open(p);
+      await expect.poll(() => call<Message[]>(p, 'messages').then((m) => m.find((x) => x.kind === 'error')?.text ?? ''))
+        .toMatch(/^Part of the saved session could not be read \(the strokes and the timeline are not an object\); the rest is restored\./);
+      expect((await call<{ canvases: Record<string, unknown> }>(p, 'getPose')).canvases).toEqual({});
+      expect((await p.locator('#library').textContent()) ?? '').toContain('Still here');
+    });
+  });
+
+  it('the keyboard: Delete clears the canvas from the drawing window, not from a focused "button" label, summary or the timeline track; with Help open no shortcut acts behind it', async () => {
+    await inFreshTab(async (p) => {
+      const upper = await canvas(p, /upper.?lip/i);
+      await drawStroke(p, upper, smile);
+      const drawn = () => call<{ canvases: Record<string, unknown> }>(p, 'getPose').then((x) => Object.keys(x.canvases));
+      expect(await drawn()).toEqual([upper.id]);
+      for (const target of ['#upload-label', '#import-label', 'summary', '#tl-track']) {
+        const el = p.locator(target).first();
+        if (!(await el.count())) throw new Error(`no ${target} on the page`);
+        await el.focus();
+        await p.keyboard.press('Delete');
+        await p.keyboard.press('Backspace');
+        expect(await drawn(), `Delete on ${target}`).toEqual([upper.id]);
+      }
+      await p.click('#help-button');
+      await expect.poll(() => p.evaluate(() => !!document.querySelector('dialog[open]'))).toBe(true);
+      for (const key of ['Delete', 'Control+z', 'Shift+F', '1']) await p.keyboard.press(key);
+      expect(await drawn(), 'behind the Help dialog').toEqual([upper.id]);
+      await p.keyboard.press('Escape');
+      await expect.poll(() => p.evaluate(() => !!document.querySelector('dialog[open]'))).toBe(false);
+      // an uploaded pose's name from another tool: on one line, trimmed, 60 characters at most (as a typed one)
+      const pose = await call<{ name?: string }>(p, 'getPose');
+      const long = '  Big\n\tsmile   ' + 'x'.repeat(100) + ' ';
+      await p.setInputFiles('#upload-pose', { name: 'other-tool.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify({ ...pose, name: long })) });
+      await expect.poll(() => p.locator('#library > li').first().getAttribute('data-pose')).toBe(('Big smile ' + 'x'.repeat(100)).slice(0, 60));
+      // a name saved twice is told apart (the list and the downloaded files)
+      for (let i = 0; i < 2; i++) {
+        await p.fill('#pose-name', 'Twice');
+        await p.click('#save-pose');
+      }
+      expect(await p.locator('#library > li').evaluateAll((li) => li.slice(0, 2).map((e) => (e as HTMLElement).dataset.pose))).toEqual(['Twice (2)', 'Twice']);
+      await p.locator('#ink').focus();
+      await p.keyboard.press('Delete');
+      expect(await drawn()).toEqual([]);
     });
   });
 

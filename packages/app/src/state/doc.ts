@@ -86,8 +86,9 @@ export function rebaseDoc(doc: Doc, from: Setup, to: Setup): void {
 /**
  * Checks a value read back from storage or a file; throws a readable message when it is not a Doc.
  * With `dropped`, a damaged part is repaired instead and said there: a damaged canvas is dropped
- * (it comes back at rest, completeDoc), a bad d scale, retargeting d or gaze is reset. What
- * cannot be repaired (not an object, no canvases) still throws.
+ * (it comes back at rest, completeDoc), a bad d scale, retargeting d or gaze is reset, no
+ * canvases are none (all at rest), and a doc that is not an object is an empty one (returned:
+ * use the return value).
  */
 export function checkDoc(value: unknown, dropped?: string[]): Doc {
   const fail = (what: string): never => { throw new Error(`saved strokes: ${what}`); };
@@ -97,9 +98,14 @@ export function checkDoc(value: unknown, dropped?: string[]): Doc {
     repair();
     dropped!.push(what);
   };
-  if (!value || typeof value !== 'object') fail('not an object');
+  if (!value || typeof value !== 'object' || Array.isArray(value)) {
+    // (salvaging: the strokes start over at rest; the session's library and settings stay)
+    if (!dropped) fail('not an object');
+    dropped!.push('the strokes and the timeline are not an object');
+    return emptyDoc();
+  }
   const d = value as Doc;
-  if (!d.canvases || typeof d.canvases !== 'object' || Array.isArray(d.canvases)) fail('no canvases');
+  if (!d.canvases || typeof d.canvases !== 'object' || Array.isArray(d.canvases)) damaged('no canvases', () => { d.canvases = {}; });
   for (const [id, c] of Object.entries(d.canvases)) {
     const why = canvasDamage(id, c);
     if (why) damaged(why, () => { delete d.canvases[id]; });

@@ -16,9 +16,13 @@ export function saveBlob(blob: Blob, name: string): void {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
-/** A file name from a user's text: every run of characters other than letters, digits, '.', '-' and '_' becomes '_'. */
+/** A file name from a user's text: every run of characters other than letters and digits (of any script), '.' and '-' becomes '_'. */
 export function safeFileName(name: string, fallback: string): string {
-  return name.replace(/[^\w.-]+/g, '_') || fallback;
+  // Letters and digits of every script stay ("Sourire d'Émilie" → "Sourire_d_Émilie", "笑顔" too);
+  // what a file system refuses or reads as a path (/ \\ : * ? " < > |, control characters) and
+  // spaces become "_"; no leading dot (a hidden file); at most 100 characters.
+  const clean = [...name.normalize('NFC').replace(/[^\p{L}\p{M}\p{N}.-]+/gu, '_').replace(/^[._]+|_+$/g, '')].slice(0, 100).join('');
+  return clean || fallback;
 }
 
 export function button(id: string, fn: () => void): HTMLButtonElement {
@@ -52,11 +56,13 @@ export function watchFocusOrigin(): void {
  * Whether Space on this target should do what the control does (tick a box, press a button)
  * rather than a shortcut: a control reached with Tab. A control focused by a click keeps Space
  * for the shortcut, as in an animation package (click + Key, then Space plays), and so does an
- * element marked `data-space="play"` (the timeline's keys). (Not :focus-visible: a key press
+ * element marked `data-space="play"` (the timeline's keys). A list (select) reached with Tab
+ * keeps Space (it opens) and its letters (they pick an option); one clicked leaves them to the
+ * shortcuts, like a clicked button. (Not :focus-visible: a key press
  * makes a clicked control match it too.)
  */
 export function takesSpace(t: EventTarget | null): boolean {
   if (!(t instanceof HTMLElement) || t === document.body || !focusByKeyboard || t.dataset.space === 'play') return false;
-  return t instanceof HTMLButtonElement || t.tagName === 'SUMMARY' || t.getAttribute('role') === 'button' ||
+  return t instanceof HTMLButtonElement || t instanceof HTMLSelectElement || t.tagName === 'SUMMARY' || t.getAttribute('role') === 'button' ||
     (t instanceof HTMLInputElement && ['checkbox', 'radio', 'button', 'submit', 'file'].includes(t.type));
 }
