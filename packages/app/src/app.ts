@@ -17,6 +17,7 @@ import {
   transferEditPoints,
   transferPose,
   LIP_SYNC,
+  type MouthShapes,
   type Animation,
   type BlendshapeTemplate,
   type Canvas,
@@ -1099,8 +1100,12 @@ export class App {
     return entry;
   }
 
-  /** The starter mouth shapes M·B·P (closed) and A (open), fitted to this setup: lip sync's two ends. */
-  private mouthShapes(): { closed: Pose; opened: Pose } | { error: string } {
+  /**
+   * The starter mouth shapes fitted to this setup: M·B·P (closed) and A (open), lip sync's two
+   * ends, and E, O, U and F·V where this setup takes them with the lip canvases those two have (a
+   * shape it cannot take is played by a stand-in: visemeKeys).
+   */
+  private mouthShapes(): { shapes: MouthShapes } | { error: string } {
     const find = (id: string) => this.starterPoses.poses.find((p) => p.id === id)?.pose;
     const closed = find('mouthMBP');
     const opened = find('mouthA');
@@ -1108,8 +1113,18 @@ export class App {
     try {
       const a = transferPose(closed, this.main.solver);
       const b = transferPose(opened, this.main.solver);
-      if (!LIP_SYNC.canvases.some((id) => a.pose.canvases[id] && b.pose.canvases[id])) return { error: `this setup has none of the canvases ${LIP_SYNC.canvases.join(', ')}` };
-      return { closed: a.pose, opened: b.pose };
+      const lips = LIP_SYNC.canvases.filter((id) => a.pose.canvases[id] && b.pose.canvases[id]);
+      if (!lips.length) return { error: `this setup has none of the canvases ${LIP_SYNC.canvases.join(', ')}` };
+      const shapes: MouthShapes = { MBP: a.pose, A: b.pose };
+      for (const [v, id] of [['E', 'mouthE'], ['O', 'mouthO'], ['U', 'mouthU'], ['FV', 'mouthFV']] as const) {
+        const pose = find(id);
+        if (!pose) continue;
+        try {
+          const fitted = transferPose(pose, this.main.solver).pose;
+          if (lips.every((c) => fitted.canvases[c])) shapes[v] = fitted;
+        } catch { /* not on this setup: its stand-in plays it */ }
+      }
+      return { shapes };
     } catch (e) {
       return { error: describe(e) };
     }

@@ -20,6 +20,7 @@ import { readModelBytes } from '../../cli/src/model/read-model.ts';
 import { drawStroke } from './page-strokes.ts';
 import { patchStored } from './stored-record.ts';
 import { makeWav, toneBurst } from './make-wav.ts';
+import { concat, PETERSON_BARNEY, synthNoise, synthVowel } from '../../core/test/synth-speech.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
 
@@ -1138,6 +1139,54 @@ describe.skipIf(!!skip)('timeline end to end', () => {
       await p.screenshot({ path: join(out, 'timeline-16-lip-sync.png') });
       await papi('undo');
       expect((await papi<AnimationJson>('getAnimation')).keys.map((k) => k.time)).toEqual([0]);
+    } finally {
+      await context.close();
+    }
+  });
+
+  it('lip sync by vowel: a spoken /a/, silence, /u/ and a hiss key the lips to the A, M·B·P, U and F·V mouth shapes', async () => {
+    const { context, p, papi } = await fresh();
+    try {
+      const LIPS = ['upperLip', 'lowerLip', 'jaw'];
+      type Canvases = Record<string, { editPoints: number[][] }>;
+      const lips = async () => {
+        const c = (await papi<{ canvases: Canvases }>('getPose')).canvases;
+        return Object.fromEntries(LIPS.map((id) => [id, c[id]?.editPoints ?? null]));
+      };
+      const shapes: Record<string, Record<string, number[][] | null>> = {};
+      for (const id of ['mouthA', 'mouthE', 'mouthO', 'mouthU', 'mouthMBP', 'mouthFV']) {
+        await papi('applyStarterPose', id);
+        shapes[id] = await lips();
+      }
+      await p.click('#reset-face');
+      const distance = (a: Record<string, number[][] | null>, b: Record<string, number[][] | null>) => {
+        let worst = 0;
+        for (const id of LIPS) {
+          const x = a[id], y = b[id];
+          if (!x || !y) continue;
+          x.forEach((pt, i) => { worst = Math.max(worst, Math.hypot(pt[0] - y[i][0], pt[1] - y[i][1])); });
+        }
+        return worst;
+      };
+      const rate = 22050;
+      const quiet = (s: number) => new Float32Array(Math.round(s * rate));
+      const line = concat(quiet(0.2), synthVowel(PETERSON_BARNEY.a, 0.4, rate), quiet(0.3), synthVowel(PETERSON_BARNEY.u, 0.4, rate), quiet(0.3), synthNoise(0.3, rate, 7), quiet(0.2));
+      const wav = makeWav(line.length / rate, (t) => line[Math.min(line.length - 1, Math.round(t * rate))], rate);
+      await p.setInputFiles('#tl-upload', { name: 'a-u-s.wav', mimeType: 'audio/wav', buffer: wav });
+      await p.waitForFunction(() => (window as any).sketchExpress.getAudio());
+      await p.click('#tl-audio-lipsync');
+      const found: string[] = [];
+      for (const [t, want] of [[0.4, 'mouthA'], [0.75, 'mouthMBP'], [1.1, 'mouthU'], [1.75, 'mouthFV']] as const) {
+        await papi('setTime', t);
+        const here = await lips();
+        const ranked = Object.keys(shapes).sort((a, b) => distance(here, shapes[a]) - distance(here, shapes[b]));
+        found.push(`${t} s: ${ranked[0]} (${distance(here, shapes[want]).toFixed(3)} from ${want})`);
+        expect(ranked[0], `${t} s: ${found.at(-1)}`).toBe(want);
+        expect(distance(here, shapes[want]), `${t} s`).toBeLessThan(0.03);
+      }
+      console.log(`lip sync by vowel: ${found.join('; ')}`);
+      await papi('setTime', 1.1);
+      await p.screenshot({ path: join(out, 'timeline-17-lip-sync-u.png') });
     } finally {
       await context.close();
     }

@@ -68,6 +68,21 @@ describe('classifyVisemes', () => {
     }
   });
 
+  it('a hiss recorded at 16 or 22 kHz and decoded at 48 kHz (as a browser does; here by linear interpolation, which dulls its top) is still FV', () => {
+    // (the band measured ended at the new Nyquist: nothing above the old one read as quiet, and the hiss took the shape A)
+    for (const rate of [16000, 22050]) {
+      const x = concat(synthNoise(0.5, rate, 3), synthVowel(PB.u, 0.5, rate));
+      const up = new Float32Array(Math.round((x.length * 48000) / rate));
+      for (let i = 0; i < up.length; i++) {
+        const t = (i * rate) / 48000, k = Math.floor(t);
+        up[i] = (x[k] ?? 0) * (1 - (t - k)) + (x[k + 1] ?? 0) * (t - k);
+      }
+      const v = classifyVisemes([up], 48000, 30);
+      expect(letters(v.slice(1, 14)), `${rate} Hz → 48 kHz`).toBe('f'.repeat(13));
+      expect(letters(v.slice(17, 30)), `${rate} Hz → 48 kHz`).toBe('U'.repeat(13));
+    }
+  });
+
   it('channels are mixed; a quiet frame (−30 dB and below) is silence even when it hisses', () => {
     const rate = 22050;
     const a = synthVowel(PB.a, 0.5, rate);

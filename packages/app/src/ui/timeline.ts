@@ -2,9 +2,10 @@ import {
   MAX_ANIMATION_FPS,
   MAX_ANIMATION_SECONDS,
   MAX_ANIMATION_KEYS,
+  classifyVisemes,
   isNeutralCanvas,
-  lipSyncKeys,
   mouthOpenness,
+  visemeKeys,
   parseAnimation,
   parseFaceCapture,
   samplePose,
@@ -14,6 +15,7 @@ import {
   type FaceCapture,
   type Gaze,
   type Interpolation,
+  type MouthShapes,
   type NeutralCanvas,
   type PoseTransferReport,
   type Pose,
@@ -99,7 +101,7 @@ export interface TimelineHost {
   /** Onion skin of the gaze: where the previous and next keys look (null: no key, or straight ahead). */
   showOnionGaze?(prev: Gaze | null, next: Gaze | null): void;
   /** The closed (M·B·P) and open (A) mouth shapes fitted to this setup, for lip sync; null when unavailable, with the reason. */
-  mouthShapes(): { closed: Pose; opened: Pose } | { error: string };
+  mouthShapes(): { shapes: MouthShapes } | { error: string };
   readonly messages: Messages;
 }
 
@@ -573,8 +575,9 @@ export class Timeline {
   }
 
   /**
-   * Rough lip sync from the sound: keys of the jaw and lips that open with its loudness (M·B·P
-   * closed to A open, blended in stroke space), reduced to the keys a linear blend needs, laid
+   * Rough lip sync from the sound: keys of the jaw and lips, each frame's mouth shape by its sound
+   * (A, E, O, U by the vowel's formants, F·V on a hiss: classifyVisemes) opened from M·B·P by its
+   * loudness (blended in stroke space: visemeKeys), reduced to the keys a linear blend needs, laid
    * over the face the animation has at each time (brows and eyes keep their motion). Keys within
    * the sound's span are replaced; one undo step. Returns the number of keys, or 0 with a message.
    */
@@ -585,14 +588,17 @@ export class Timeline {
     if ('error' in shapes) { this.host.messages.error(`Lip sync needs the mouth shapes: ${shapes.error}.`); return 0; }
     this.pause();
     const fps = this.fps;
-    const open = mouthOpenness(a.channelData(), a.sampleRate, fps);
+    const channels = a.channelData();
+    const open = mouthOpenness(channels, a.sampleRate, fps);
     const neutral = this.host.neutral();
     const drawn = this.host.currentPose();
     const animated = this.anim.keys.length > 0;
     let keys;
     try {
-      // A stepped animation holds each key: then every frame keeps its own (the reduction assumes a blend).
-      keys = lipSyncKeys(open, fps, shapes.closed, shapes.opened, (t) => (animated ? this.sample(t, neutral) : null) ?? drawn, neutral,
+      // Each frame's shape from the sound (A, E, O, U by its vowel, F·V on a hiss, M·B·P in
+      // silence), opened by its loudness. A stepped animation holds each key: then every frame
+      // keeps its own (the reduction assumes a blend).
+      keys = visemeKeys(classifyVisemes(channels, a.sampleRate, fps), open, fps, shapes.shapes, (t) => (animated ? this.sample(t, neutral) : null) ?? drawn, neutral,
         { startSec: snapToFrame(a.startSec, fps), ...(this.anim.interpolation === 'step' ? { tolerance: 0 } : {}) });
     } catch (e) {
       this.host.messages.error(`Lip sync failed: ${(e as Error).message}`);
@@ -993,7 +999,7 @@ export class Timeline {
     lipSync.type = 'button';
     lipSync.id = 'tl-audio-lipsync';
     lipSync.textContent = 'Lip sync';
-    lipSync.title = 'Key the jaw and lips from the sound: the mouth opens with its loudness and closes in silence (a rough first pass to refine; the brows and eyes keep their motion; Undo takes it back)';
+    lipSync.title = 'Key the jaw and lips from the sound: the mouth takes the shape of each vowel (A, E, O, U; F·V on a hiss), opens with its loudness and closes in silence (a rough first pass to refine; the brows and eyes keep their motion; Undo takes it back)';
     lipSync.addEventListener('click', () => { this.lipSync(); });
     const mute = document.createElement('button');
     mute.type = 'button';

@@ -13,10 +13,11 @@ export interface ClassifyVisemesOptions {
   /** A hiss has its energy up here: S ~4–8 kHz, SH ~2.5–6 kHz, F and V spread flat to 8 kHz and beyond. */
   fricativeHz?: number;
   /**
-   * …as this much power per Hz above `fricativeHz` as below it, or more (a ratio of densities, so
-   * the same at any rate; the band edge is a 24 dB/octave high-pass): white noise (a flat F)
-   * gives ~0.7, S and SH, whose power is mostly up there, more; a vowel, whose power falls with
-   * frequency, well under 0.05.
+   * …as this much power per Hz from `fricativeHz` to 8 kHz (or the Nyquist) as below it, or more
+   * (a ratio of densities, so the same at any rate; the band edges are 24 dB/octave filters):
+   * white noise (a flat F) gives 0.4–0.9, and 0.2–0.3 when a 16 or 22 kHz sound is resampled to
+   * 48 kHz by linear interpolation (which dulls its top); S and SH, whose power is mostly up there,
+   * more; a vowel, whose power falls with frequency, well under 0.05 (the synthetic ones under 0.005).
    */
   fricativeDensity?: number;
   /**
@@ -38,7 +39,7 @@ export const CLASSIFY_VISEMES_DEFAULTS: Required<ClassifyVisemesOptions> = {
   floorDb: LIP_SYNC.floorDb,
   minWindowSec: 0.025,
   fricativeHz: 3000,
-  fricativeDensity: 0.3,
+  fricativeDensity: 0.1,
   fricativeCrossingsHz: 3000,
   voicingMax: 0.45,
 };
@@ -65,6 +66,11 @@ export function classifyVisemes(channels: readonly Float32Array[], sampleRate: n
   // margin read around the window: the downsampling filter's half length, and the high-pass's settling
   const margin = 8 * q + Math.ceil(0.002 * sampleRate);
   const hp = o.fricativeHz < 0.45 * sampleRate ? highPass(o.fricativeHz, sampleRate) : null;
+  // The band's top: a sound decoded at a higher rate than it was made at (a browser decodes at its
+  // own, 48 kHz) has nothing above its old Nyquist, which a band up to the new one would count as
+  // quiet (a 22 kHz hiss at 48 kHz measured 0.2, under the threshold, and took the shape A).
+  const lp = hp && FRICATIVE_TOP_HZ < 0.45 * sampleRate ? lowPass(FRICATIVE_TOP_HZ, sampleRate) : null;
+  const topHz = lp ? FRICATIVE_TOP_HZ : sampleRate / 2;
   const out: Viseme[] = new Array(rms.length);
   for (let f = 0; f < rms.length; f++) {
     if (!(rms[f] > 0) || 20 * Math.log10(rms[f] / loudest) <= o.floorDb) {
@@ -75,7 +81,7 @@ export function classifyVisemes(channels: readonly Float32Array[], sampleRate: n
     const b = Math.min(n, Math.round((f / fps + halfSec) * sampleRate));
     const len = b - a;
     const m = mix(channels, a - margin, len + 2 * margin);
-    const hiss = hp ? measureHighDensity(m, margin, len, hp, o.fricativeHz, sampleRate) >= o.fricativeDensity : measureCrossingsHz(m, margin, len, sampleRate) >= o.fricativeCrossingsHz;
+    const hiss = hp ? measureHighDensity(m, margin, len, hp, lp, o.fricativeHz, topHz) >= o.fricativeDensity : measureCrossingsHz(m, margin, len, sampleRate) >= o.fricativeCrossingsHz;
     const count = Math.floor(len / q);
     const d = downsample(m, margin, count, q, grow(count));
     if (hiss && measureVoicing(d, count, rate) < o.voicingMax) {
@@ -89,31 +95,44 @@ export function classifyVisemes(channels: readonly Float32Array[], sampleRate: n
 }
 
 /**
- * The power per Hz above the high-pass's cut-off over that below it, in x[from, from + len) (the
- * filter runs from x[0] to settle): the low band's power is the total less the high band's.
+ * The power per Hz between the high-pass's cut-off and `topHz` (the low-pass's, when given) over
+ * that below the cut-off, in x[from, from + len) (the filters run from x[0] to settle): the low
+ * band's power is the total less what the high-pass passes.
  */
-function measureHighDensity(x: Float32Array, from: number, len: number, hp: Float64Array, cutHz: number, rate: number): number {
+function measureHighDensity(x: Float32Array, from: number, len: number, hp: Float64Array, lp: Float64Array | null, cutHz: number, topHz: number): number {
   let all = 0;
-  let high = 0;
-  let x1 = 0, x2 = 0, y1 = 0, y2 = 0, z1 = 0, z2 = 0;
+  let above = 0;
+  let band = 0;
+  const high = createCascade(hp);
+  const low = lp && createCascade(lp);
   for (let i = 0; i < from + len; i++) {
-    // two Butterworth sections in cascade: 24 dB/octave below the cut-off
     const v = x[i];
-    const y = hp[0] * v + hp[1] * x1 + hp[2] * x2 - hp[3] * y1 - hp[4] * y2;
-    const z = hp[0] * y + hp[1] * y1 + hp[2] * y2 - hp[3] * z1 - hp[4] * z2;
+    const z = high(v);
+    const w = low ? low(z) : z;
+    if (i >= from) {
+      all += v * v;
+      above += z * z;
+      band += w * w;
+    }
+  }
+  if (!(band > 0)) return 0;
+  return band / (topHz - cutHz) / (Math.max(0, all - above) / cutHz);
+}
+
+/** Two biquad sections of one design in cascade (24 dB/octave), as a function of the next sample. */
+function createCascade(c: Float64Array): (v: number) => number {
+  let x1 = 0, x2 = 0, y1 = 0, y2 = 0, z1 = 0, z2 = 0;
+  return (v) => {
+    const y = c[0] * v + c[1] * x1 + c[2] * x2 - c[3] * y1 - c[4] * y2;
+    const z = c[0] * y + c[1] * y1 + c[2] * y2 - c[3] * z1 - c[4] * z2;
     x2 = x1;
     x1 = v;
     y2 = y1;
     y1 = y;
     z2 = z1;
     z1 = z;
-    if (i >= from) {
-      all += v * v;
-      high += z * z;
-    }
-  }
-  if (!(high > 0)) return 0;
-  return high / (rate / 2 - cutHz) / (Math.max(0, all - high) / cutHz);
+    return z;
+  };
 }
 
 /** Zero crossings per second in x[from, from + len). */
@@ -144,6 +163,18 @@ function measureVoicing(x: Float32Array, n: number, rate: number): number {
   }
   return best;
 }
+
+/** RBJ cookbook low-pass, Q = 1/√2: [b0, b1, b2, a1, a2] over a0. */
+function lowPass(fHz: number, rate: number): Float64Array {
+  const w = (2 * Math.PI * fHz) / rate;
+  const alpha = Math.sin(w) / Math.SQRT2;
+  const cos = Math.cos(w);
+  const a0 = 1 + alpha;
+  return Float64Array.of((1 - cos) / 2 / a0, (1 - cos) / a0, (1 - cos) / 2 / a0, (-2 * cos) / a0, (1 - alpha) / a0);
+}
+
+/** Where the band a hiss is measured in ends (Hz): S ~4–8 kHz, F flat to 8 kHz and beyond. */
+const FRICATIVE_TOP_HZ = 8000;
 
 /** RBJ cookbook high-pass, Q = 1/√2: [b0, b1, b2, a1, a2] over a0. */
 function highPass(fHz: number, rate: number): Float64Array {
