@@ -509,6 +509,18 @@ export class App {
     await nextFrame();
   }
 
+  /**
+   * Makes a character the main one again as the saved session has it (an imported model kept from
+   * an earlier visit, restored after the start): no save of its own when nothing else waits to be
+   * saved — a tab only opened must not count as a save, or the tab being worked in would find its
+   * session saved by another and set its work aside.
+   */
+  async restoreCharacter(name: string): Promise<void> {
+    const clean = serializeSession(this.sessionNow()) === this.savedText;
+    await this.setCharacter(name);
+    if (clean) this.savedText = serializeSession(this.sessionNow());
+  }
+
   /** Whether `name` is one of the bundled cast (assets/characters/index.json). */
   isBundled(name: string): boolean {
     return this.bundledNames.has(name);

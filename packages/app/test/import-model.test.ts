@@ -35,6 +35,7 @@ describe('readGltfJson', () => {
     ['GLB version 1', glb(asset, { version: 1 }), /GLB version 1 is not supported/],
     ['JSON chunk past the end', glb(asset).subarray(0, 24), /truncated|header says/],
     ['not glTF at all', text('PK\u0003\u0004zip'), /not a glTF model/],
+    ['a setup picked as a model', text('<?xml version="1.0"?>\n<sketchExpressSetup version="1"></sketchExpressSetup>'), /x\.glb: is a setup \(XML\), not a model: load it with Setup → Load XML…/],
     ['damaged JSON', text('{"asset": {"version": "2.0"'), /glTF JSON is damaged/],
     ['glTF 1.0', text('{"asset":{"version":"1.0"}}'), /glTF 1\.0 is not supported/],
     ['no asset', text('{}'), /no asset\.version/],

@@ -577,6 +577,7 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     const glb = readFileSync(ROCKETBOX);
     cases.push(['truncated', { name: 'truncated.glb', mimeType: 'model/gltf-binary', buffer: glb.subarray(0, glb.length >> 1) }, /truncated\.glb.*truncated/]);
     cases.push(['no-skin', { name: 'triangle.glb', mimeType: 'model/gltf-binary', buffer: glbWithoutSkin() }, /triangle\.glb.*no skin/]);
+    cases.push(['no-scene', { name: 'nothing.gltf', mimeType: 'model/gltf+json', buffer: Buffer.from('{"asset":{"version":"2.0"}}') }, /nothing\.gltf: has no scene \(no nodes, meshes or skin\): there is nothing to show or pose/]);
     const huge = join(tmp, 'huge.glb');
     writeFileSync(huge, '');
     truncateSync(huge, 101 * 2 ** 20); // sparse: 101 MiB
@@ -687,6 +688,19 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       await expect.poll(() => papi<string>('getCharacter'), { timeout: 30_000 }).toBe('Male_Adult_08');
       expect((await papi<typeof pose>('getPose')).canvases.upperLip.d).toEqual(pose.canvases.upperLip.d);
       expect(moved(await papi<Joints>('getJointPositions'), posed, Object.keys(posed))).toBeLessThan(1e-9);
+      // A second tab opened (and left alone) restores the import too, without saving: the first
+      // tab keeps saving (it found its session saved by the idle tab and set its work aside).
+      const q = await context.newPage();
+      await q.goto(server.url);
+      await q.waitForFunction(() => (window as any).sketchExpress);
+      await q.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+      await expect.poll(() => q.evaluate(() => (window as any).sketchExpress.getCharacter()), { timeout: 30_000 }).toBe('Male_Adult_08');
+      await q.waitForTimeout(1500); // (longer than the autosave's delay)
+      await drawOnCanvas(p, upper, (u) => [0.1 + 0.8 * u, 0.7 - 0.4 * Math.sin(Math.PI * u)]);
+      await papi('save');
+      const texts = (await papi<{ text: string }[]>('messages')).map((m) => m.text).join('\n');
+      expect(texts).not.toMatch(/saved from another tab/);
+      await q.close();
     } finally {
       await context.close();
     }

@@ -56,6 +56,12 @@ describe('model import never crashes on bad bytes', () => {
     const used = withJson((json) => { json.extensionsUsed = ['EXT_future_mesh']; });
     expect((await readModelBytes(used, 'used.glb')).joints.size).toBe(41);
   });
+
+  it('a vertex weighted to a joint its skin does not have (a damaged write) is said to be damaged, naming it, not a script error', async () => {
+    // JOINTS_0 of the skin mesh pointing past the skin's joints: the skin lists one joint only
+    const one = withJson((json) => { json.skins[0].joints = json.skins[0].joints.slice(0, 1); json.accessors[json.skins[0].inverseBindMatrices].count = 1; });
+    await expect(readModelBytes(one, 'one.glb')).rejects.toThrow(/^one\.glb: mesh of node "[^"]+": vertex \d+ is weighted to joint \d+ of its skin, which has 1 joints \(the file is damaged\)/);
+  });
 });
 
 /** ava.glb with its JSON chunk changed by `mutate`, re-packed (padded to 4 bytes), the binary chunk kept. */

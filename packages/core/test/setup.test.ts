@@ -59,6 +59,9 @@ describe('parseSetup', () => {
     ['malformed', `<sketchExpressSetup version="1"><canvas id="a"`, /malformed XML/],
     ['joint in two canvases', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="0" dy="0"><joint name="x"/></canvas>\n<canvas id="b" width="1" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 3: joint "x" is already in canvas "a" \(line 2\)/],
     ['bad mirror', `<sketchExpressSetup version="1">\n<canvas id="a" width="1" height="1" dx="0" dy="0" mirror="zz"><joint name="x"/></canvas></sketchExpressSetup>`, /mirror="zz" names no canvas/],
+    ['a drawing window of a billion pixels', `<sketchExpressSetup version="1">\n<drawingWindow width="1e9" height="1e9"/>\n<canvas id="a" width="1" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: width="1e9" is over 20000 px: no drawing window is that large/],
+    ['a canvas placed a trillion pixels away', `<sketchExpressSetup version="1">\n<canvas id="a" x="1e12" width="1" height="1" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 2: x="1e12" is over 20000 px from the drawing window's corner/],
+    ['a canvas outside the drawing window', `<sketchExpressSetup version="1">\n<drawingWindow width="600" height="760"/>\n<canvas id="browR" x="700" y="10" width="100" height="50" dx="0" dy="0"><joint name="x"/></canvas></sketchExpressSetup>`, /line 3: canvas "browR" \(x 700, y 10, 100 × 50 px\) lies outside the 600 × 760 px drawing window/],
     ['empty', ``, /no <sketchExpressSetup> root element|malformed/],
   ];
   for (const [what, xml, re] of bad) {

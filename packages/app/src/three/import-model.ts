@@ -71,7 +71,8 @@ export function readGltfJson(bytes: Uint8Array, fileName: string, { externalBuff
     if (20 + jsonLength > bytes.byteLength) fail(fileName, `the GLB is truncated inside its JSON chunk (${jsonLength} bytes declared)`);
     text = new TextDecoder().decode(bytes.subarray(20, 20 + jsonLength));
   } else {
-    const head = new TextDecoder().decode(bytes.subarray(0, Math.min(64, bytes.byteLength))).trimStart();
+    const head = new TextDecoder().decode(bytes.subarray(0, Math.min(256, bytes.byteLength))).trimStart();
+    if (/^(<\?xml[^>]*>\s*)?(<!--[\s\S]*?-->\s*)*<sketchExpressSetup\b/.test(head)) fail(fileName, 'is a setup (XML), not a model: load it with Setup → Load XML…');
     if (!head.startsWith('{')) fail(fileName, 'not a glTF model (a .glb starts with "glTF", a .gltf with "{")');
     text = new TextDecoder().decode(bytes);
   }
@@ -186,16 +187,20 @@ export async function importModel(data: ArrayBuffer | Uint8Array, fileName: stri
   } catch (e) {
     fail(fileName, `could not be read as glTF (${e instanceof Error ? e.message : String(e)})`);
   }
-  tagGltfMeshes(gltf);
+  // (a glTF with no scene — only buffers or materials — reads, but holds nothing to show)
+  if (!gltf.scene) fail(fileName, 'has no scene (no nodes, meshes or skin): there is nothing to show or pose');
   const root = gltf.scene;
   let joints: Error | null = null;
   try {
+    tagGltfMeshes(gltf);
     const { rig, suggestion } = inspectImportedRig(root, bytes.byteLength, fileName);
     // duplicate joint names, joints placed by position: said with the import
     notes.push(...suggestion.notes);
     return { fileName, byteLength: bytes.byteLength, root, rig, notes, suggestion: { ...suggestion, kind: 'joints', weak: [] } };
   } catch (e) {
-    if (!(e instanceof SketchExpressError)) throw e;
+    // A file whose parts do not fit together (a skin naming a node that is not there, after a
+    // damaged write) read, but breaks what walks it: said as damage, not as a script error.
+    if (!(e instanceof SketchExpressError)) fail(fileName, `is damaged: its parts do not fit together (${e instanceof Error ? e.message : String(e)}); the Khronos glTF validator (or sketch-express validate) says where`);
     joints = e;
   }
   // No usable facial bones: a head posed by its ARKit blendshapes, when it has them.

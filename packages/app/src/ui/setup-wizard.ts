@@ -541,7 +541,7 @@ export class SetupWizard {
     try {
       const session = await readValue('session') as { character?: unknown } | undefined;
       const name = typeof session?.character === 'string' ? session.character : '';
-      if (this.kept.has(name) && this.app.mainName !== name) await this.app.setCharacter(name);
+      if (this.kept.has(name) && this.app.mainName !== name) await this.app.restoreCharacter(name);
       // a character neither bundled nor kept (its import was cleared with the site's data, or the
       // cast changed): the strokes are on the one the app started with, and that is said
       else if (name && name !== this.app.mainName && !failed.has(name) && !this.app.isBundled(name)) {

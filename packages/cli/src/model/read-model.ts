@@ -36,7 +36,17 @@ export async function readModelBytes(bytes: Uint8Array, file: string): Promise<M
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable GLB (${(e as Error).message})`, { file });
   }
-  return describeDocument(document, file);
+  return describeDamaged(document, file);
+}
+
+/** describeDocument, a damaged file's script error (a skin naming a missing node, say) said as damage. */
+function describeDamaged(document: Document, file: string): Model {
+  try {
+    return describeDocument(document, file);
+  } catch (e) {
+    if (e instanceof SketchExpressError) throw e.message.startsWith(`${file}: `) ? e : new SketchExpressError(`${file}: ${e.message}`, { file });
+    throw new SketchExpressError(`${file}: the model is damaged: its parts do not fit together (${(e as Error).message}); sketch-express validate ${file} says where`, { file });
+  }
 }
 
 /**
@@ -72,7 +82,7 @@ export async function readModelGltf(text: string, file: string, read: (uri: stri
   } catch (e) {
     throw new SketchExpressError(`${file}: not a readable glTF (${(e as Error).message})`, { file });
   }
-  return describeDocument(document, file);
+  return describeDamaged(document, file);
 }
 
 const COMPONENT_BYTES: Record<number, number> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };

@@ -13,6 +13,8 @@ export interface ParseSetupOptions {
 export const MAX_SETUP_BYTES = 4 * 1024 * 1024;
 /** The largest length (d, collision distances, ray height) a setup may give, in model units. */
 const MAX_LENGTH = 1e6;
+/** The largest drawing window or canvas, and the farthest a canvas may sit (px): no screen is larger. */
+const MAX_PIXELS = 20000;
 
 /**
  * Parses the XML setup file. The parser never expands or fetches entities: a DOCTYPE is refused
@@ -137,6 +139,13 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
   function positive(a: Record<string, string>, key: string, line: number): number {
     const v = num(a, key, line);
     if (v <= 0) fail(`${key}="${a[key]}" must be positive`, line);
+    // (drawing-window pixels: a window of 1e9 px would be a 4e16-byte image)
+    if (v > MAX_PIXELS) fail(`${key}="${a[key]}" is over ${MAX_PIXELS} px: no drawing window is that large`, line);
+    return v;
+  }
+  function place(a: Record<string, string>, key: string, line: number, fallback: number): number {
+    const v = num(a, key, line, fallback);
+    if (Math.abs(v) > MAX_PIXELS) fail(`${key}="${a[key]}" is over ${MAX_PIXELS} px from the drawing window's corner: no drawing window is that large`, line);
     return v;
   }
   function nonNegative(a: Record<string, string>, key: string, line: number, fallback?: number | null): number | null {
@@ -188,8 +197,8 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
     return {
       id,
       label: a.label ?? id,
-      x: num(a, 'x', line, CANVAS_DEFAULTS.x),
-      y: num(a, 'y', line, CANVAS_DEFAULTS.y),
+      x: place(a, 'x', line, CANVAS_DEFAULTS.x),
+      y: place(a, 'y', line, CANVAS_DEFAULTS.y),
       width: positive(a, 'width', line),
       height: positive(a, 'height', line),
       dx: nonNegative(a, 'dx', line)!,
@@ -225,6 +234,13 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
       width: Math.max(...s.canvases.map((c) => c.x + c.width)),
       height: Math.max(...s.canvases.map((c) => c.y + c.height)),
     };
+  } else {
+    // A canvas wholly outside the drawing window could never be drawn on.
+    for (const c of s.canvases) {
+      if (c.x >= s.drawingWindow.width || c.y >= s.drawingWindow.height || c.x + c.width <= 0 || c.y + c.height <= 0) {
+        fail(`canvas "${c.id}" (x ${c.x}, y ${c.y}, ${c.width} × ${c.height} px) lies outside the ${s.drawingWindow.width} × ${s.drawingWindow.height} px drawing window, where no stroke can reach it`, canvasLines.get(c.id)!);
+      }
+    }
   }
   if (s.skinPoints && Object.keys(s.skinPoints).length !== jointLines.size) {
     const bone = [...jointLines].find(([name]) => !(name in s.skinPoints!))!;

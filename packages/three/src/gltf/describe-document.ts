@@ -199,7 +199,11 @@ export function vertexMatrices(node: Node, prim: Primitive): (vertex: number, ou
     e.fill(0);
     for (let k = 0; k < 4; k++) {
       if (wi[k] === 0) continue;
-      const je = jointMats[ji[k]].elements;
+      const m = jointMats[ji[k]];
+      if (!m) {
+        throw new SketchExpressError(`mesh of node "${node.getName()}": vertex ${vertex} is weighted to joint ${ji[k]} of its skin, which has ${jointMats.length} joints (the file is damaged)`);
+      }
+      const je = m.elements;
       for (let c = 0; c < 16; c++) e[c] += je[c] * wi[k];
     }
     return out;
