@@ -8,6 +8,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSetup } from '@sketch-express/core';
+import { patchStored } from './stored-record.ts';
 import { drawStroke } from './page-strokes.ts';
 // @ts-expect-error -- plain JS helper shared with the benchmark
 import { characterSource, chromiumAvailable, launchBrowser, startApp } from '../scripts/harness.js';
@@ -699,17 +700,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       await p.click('#save-pose');
       await call(p, 'save');
       await p.goto(server.url + 'not-the-app');
-      await p.evaluate(() => new Promise<void>((ok, fail) => {
-        const req = indexedDB.open('sketch-express', 1);
-        req.onsuccess = () => {
-          const tx = req.result.transaction('kv', 'readwrite');
-          const store = tx.objectStore('kv');
-          const get = store.get('session');
-          get.onsuccess = () => { store.put({ ...get.result, doc: 42 }, 'session'); };
-          tx.oncomplete = () => { req.result.close(); ok(); };
-          tx.onerror = () => fail(tx.error);
-        };
-      }));
+      await patchStored(p, 'session', { doc: 42 });
       await open(p);
       await expect.poll(() => call<Message[]>(p, 'messages').then((m) => m.find((x) => x.kind === 'error')?.text ?? ''))
         .toMatch(/^Part of the saved session could not be read \(the strokes and the timeline are not an object\); the rest is restored\./);
