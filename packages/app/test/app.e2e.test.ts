@@ -549,8 +549,11 @@ describe.skipIf(!!skip)('web app end to end', () => {
       req.onerror = () => fail(req.error);
     }));
     await open();
-    const messages = await api<{ kind: string; text: string }[]>('messages');
-    expect(messages.some((m) => m.kind === 'error' && /saved session could not be read.*set aside/.test(m.text))).toBe(true);
+    // Either the copy the page left on its way out is used and the damaged record set aside, or
+    // (that copy already in IndexedDB) the record is read without its damaged strokes and kept
+    // whole: both say so, and keep it.
+    await expect.poll(async () => (await api<{ kind: string; text: string }[]>('messages')).filter((m) => m.kind === 'error').map((m) => m.text).join('\n'))
+      .toMatch(/saved session could not be read.*(set aside as "corrupt-|kept as "corrupt-)/);
     expect((await api<CanvasInfo[]>('getCanvases')).length).toBeGreaterThan(0);
     await shot('09-corrupt-session');
   });
