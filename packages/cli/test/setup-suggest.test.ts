@@ -139,6 +139,38 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
     }
   });
 
+  it('Male_Adult_08.glb with its head primitives moved into a second skinned mesh (a head beside the body): the auto-setup names that mesh as the skin, and a stroke poses the rig as on the original', async () => {
+    const dir = tempDir();
+    const io = new NodeIO();
+    const doc = await io.read(RIGS[0]);
+    const root = doc.getRoot();
+    const node = root.listNodes().find((n) => n.getMesh() && n.getSkin())!;
+    const mesh = node.getMesh()!;
+    const head = doc.createMesh('head_mesh');
+    for (const p of mesh.listPrimitives().slice(1)) { mesh.removePrimitive(p); head.addPrimitive(p); }
+    root.listScenes()[0].addChild(doc.createNode('Head_skinned').setMesh(head).setSkin(node.getSkin()));
+    writeFileSync(join(dir, 'two.glb'), await io.writeBinary(doc));
+    const r = await runCli(['setup', 'suggest', 'two.glb', '--out', 'two.xml'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(r.stderr).toMatch(/warning: the skin is "head_mesh", the mesh the facial joints move, not "[^"]+", the largest/);
+    expect(readFileSync(join(dir, 'two.xml'), 'utf8')).toContain('<skin mesh="head_mesh"/>');
+    const one = await runCli(['setup', 'suggest', RIGS[0], '--out', 'one.xml'], dir);
+    expect(one.stderr).not.toMatch(/the skin is/);
+    const smile = { strokes: [{ canvas: 'upperLip', points: [[0, 40], [100, 120], [200, 140], [300, 120], [400, 40]] }] };
+    writeFileSync(join(dir, 'smile.json'), JSON.stringify(smile));
+    const solved = async (model: string, setup: string) => JSON.parse((await runCli(['solve', '--model', model, '--setup', setup, '--strokes', 'smile.json', '--json'], dir)).stdout).joints as Record<string, { rest: number[]; posed: number[] }>;
+    const a = await solved('two.glb', 'two.xml');
+    const b = await solved(RIGS[0], 'one.xml');
+    let worst = 0;
+    let dz = 0;
+    for (const [k, j] of Object.entries(b)) {
+      for (let i = 0; i < 3; i++) worst = Math.max(worst, Math.abs((a[k].posed[i] - a[k].rest[i]) - (j.posed[i] - j.rest[i])));
+      dz = Math.max(dz, Math.abs(a[k].posed[2] - a[k].rest[2]));
+    }
+    expect(worst, 'as on the single-mesh original').toBeLessThan(1e-6);
+    expect(dz, 'Z-tangent moves the joints in depth (they stayed flat with the body taken for the skin)').toBeGreaterThan(1e-3);
+  });
+
   it('a model without facial joints exits 1 with a clear message', async () => {
     const dir = tempDir();
     const doc = new Document();

@@ -152,6 +152,25 @@ describe('suggestSetup', () => {
     expect(assigned.length).toBeGreaterThanOrEqual(9);
   });
 
+  it('the skin: of two skinned meshes, the one the facial joints move is named in the setup when it is not the largest', () => {
+    const joints = [j('head', 0, 0.1, 0, null), j('lips.R', -0.025, 0.07), j('lip.T.R', -0.01, 0.075), j('lip.T.L', 0.01, 0.075), j('lips.L', 0.025, 0.07), j('spine', 0, -0.3, 0, null)];
+    const skins: { name: string; triangles: number; weights: Record<string, number> }[] = [
+      { name: 'Body', triangles: 20000, weights: { spine: 9000, head: 400, 'lip.T.L': 2 } },
+      { name: 'Head', triangles: 6000, weights: { head: 3000, 'lips.R': 40, 'lip.T.R': 35, 'lip.T.L': 35, 'lips.L': 40 } },
+    ];
+    const two = suggestSetup({ joints, meshes: ['Body', 'Head'], skins });
+    expect(two.setup.skinMesh).toBe('Head');
+    expect(two.notes.join(' ')).toMatch(/the skin is "Head", the mesh the facial joints move, not "Body", the largest/);
+    expect(parseSetup(serializeSetup(two.setup)).skinMesh).toBe('Head');
+    // a tongue moved wholly by one of them is not the face
+    const tongue = suggestSetup({ joints, meshes: ['Body', 'Tongue'], skins: [{ ...skins[1], name: 'Skin', triangles: 9000 }, { name: 'Tongue', triangles: 7000, weights: { 'lips.L': 3500 } }] });
+    expect(tongue.setup.skinMesh).toBeNull();
+    // the largest is the one they move: nothing named (app and CLI take it anyway)
+    const one = suggestSetup({ joints, meshes: ['Body', 'Head'], skins: [{ ...skins[0], weights: { 'lips.R': 400, 'lip.T.R': 400, 'lip.T.L': 400, 'lips.L': 400 } }, skins[1]] });
+    expect(one.setup.skinMesh).toBeNull();
+    expect(suggestSetup({ joints, skins: [skins[0]] }).setup.skinMesh).toBeNull();
+  });
+
   it('a body rig without facial joints is refused with a clear message', () => {
     const body = [j('Hips', 0, 1, 0, null), j('Spine', 0, 1.2, 0, 'Hips'), j('Head', 0, 1.6, 0, 'Spine'), j('HeadTop_End', 0, 1.8, 0, 'Head')];
     expect(() => suggestSetup({ joints: body })).toThrow(SketchExpressError);

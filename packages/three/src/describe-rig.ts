@@ -12,6 +12,8 @@ export interface RigDescription {
   meshes: string[];
   /** World bounds at rest of the eye meshes (and mesh parts) by name: where the auto-setup finds the eyes. */
   meshBounds: Record<string, { min: Vec3; max: Vec3 }>;
+  /** The skinned glTF meshes, their triangles and joints' summed weights: which one the auto-setup takes for the skin. */
+  skins?: { name: string; triangles: number; weights: Record<string, number> }[];
   skinnedMeshes: SkinnedMesh[];
 }
 
@@ -77,7 +79,31 @@ export function describeRig(root: Object3D): RigDescription {
     for (const m of list) box.expandByObject(m, true);
     if (!box.isEmpty()) meshBounds[name] = { min: [box.min.x, box.min.y, box.min.z], max: [box.max.x, box.max.y, box.max.z] };
   }
-  return { joints, meshes, meshBounds, skinnedMeshes };
+  return { joints, meshes, meshBounds, skins: skinWeights(skinnedMeshes), skinnedMeshes };
+}
+
+/** Per glTF mesh (as named in `meshes`) of the skinned ones: its triangles and each joint's summed skin weight. */
+function skinWeights(list: SkinnedMesh[]): NonNullable<RigDescription['skins']> {
+  const out = new Map<string, { name: string; triangles: number; weights: Record<string, number> }>();
+  for (const sm of list) {
+    const name = meshName(sm);
+    const entry = out.get(name) ?? { name, triangles: 0, weights: {} };
+    out.set(name, entry);
+    const g = sm.geometry;
+    entry.triangles += (g.index?.count ?? g.getAttribute('position')?.count ?? 0) / 3;
+    const index = g.getAttribute('skinIndex');
+    const weight = g.getAttribute('skinWeight');
+    if (!index || !weight) continue;
+    const bones = sm.skeleton.bones.map((b) => (b ? gltfName(b) : ''));
+    for (let v = 0; v < index.count; v++) {
+      for (let k = 0; k < 4; k++) {
+        const w = weight.getComponent(v, k);
+        const bone = bones[index.getComponent(v, k)];
+        if (w > 0 && bone) entry.weights[bone] = (entry.weights[bone] ?? 0) + w;
+      }
+    }
+  }
+  return [...out.values()];
 }
 
 /**
@@ -93,7 +119,7 @@ export function inspectImportedRig(root: Object3D, byteLength: number, fileName:
     throw new SketchExpressError(`${fileName}: the model has no skin (no skinned mesh with joints), so there is nothing to pose`, { file: fileName });
   }
   try {
-    return { rig, suggestion: suggestSetup({ joints: rig.joints, meshes: rig.meshes, meshBounds: rig.meshBounds, name: `Auto-setup for ${fileName}` }) };
+    return { rig, suggestion: suggestSetup({ joints: rig.joints, meshes: rig.meshes, meshBounds: rig.meshBounds, skins: rig.skins, name: `Auto-setup for ${fileName}` }) };
   } catch (e) {
     throw new SketchExpressError(`${fileName}: ${(e as Error).message}`, { file: fileName });
   }

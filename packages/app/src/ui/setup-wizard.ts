@@ -508,6 +508,16 @@ export class SetupWizard {
     );
   }
 
+  /**
+   * The largest d the fields take (mm of glTF's metres): MAX_D_MM, or twice the face's size when
+   * that is larger — a rig built in centimetres reads a hundred times too large in metres, and its
+   * right d must still be enterable.
+   */
+  private maxDmm(): number {
+    const size = this.app.mainCharacter.solver.faceSize;
+    return Math.max(MAX_D_MM, Math.ceil(2 * 1000 * (Number.isFinite(size) ? size : 0)));
+  }
+
   private keepSetup(ch: Character): void {
     const r = this.kept.get(ch.entry.name);
     if (r) this.keep({ ...r, setup: serializeSetup(ch.setup) });
@@ -833,8 +843,8 @@ export class SetupWizard {
     const stopLabel = h('label', { class: 'field wide', title: 'A lower lip stops at the upper lip, an upper lid at the lower lid: its joints may touch that canvas\'s posed curve but never cross it' }, 'Stops at ');
     stopLabel.append(stop);
     settings.append(
-      num('wiz-dx', 'd x, mm', '0.1', (c, v) => { c.dx = v / 1000; }, () => [0, MAX_D_MM]),
-      num('wiz-dy', 'd y, mm', '0.1', (c, v) => { c.dy = v / 1000; }, () => [0, MAX_D_MM]),
+      num('wiz-dx', 'd x, mm', '0.1', (c, v) => { c.dx = v / 1000; }, () => [0, this.maxDmm()]),
+      num('wiz-dy', 'd y, mm', '0.1', (c, v) => { c.dy = v / 1000; }, () => [0, this.maxDmm()]),
       zl,
       check('wiz-collisions', 'Collisions', (c, v) => { c.collisions = v; }),
       check('wiz-self', 'Self-collision', (c, v) => { c.selfCollision = v; }),

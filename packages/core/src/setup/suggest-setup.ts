@@ -22,6 +22,13 @@ export interface SuggestSetupInput {
    * sit from an eyeball's centre, and upper from lower lid by their height against it.
    */
   meshBounds?: Record<string, { min: Vec3; max: Vec3 }>;
+  /**
+   * The skinned meshes (by the names in `meshes`), their triangles and, per joint name, the sum
+   * of the skin weights their vertices give it: the mesh most of the proposal's joints move is the
+   * skin, named in the setup when it is not the one of most triangles (a head as its own mesh
+   * beside the body, which app and CLI would otherwise take for the skin).
+   */
+  skins?: { name: string; triangles: number; weights: Record<string, number> }[];
   name?: string;
 }
 
@@ -376,6 +383,7 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     throw new SketchExpressError(`no usable facial joints: only ${jointCount} joint could be placed on a canvas (${assigned.map((a) => `"${a.joint}"`).join(', ') || 'none'})`);
   }
   const setup: Setup = { version: 1, name: input.name ?? 'Auto-setup', drawingWindow: { width: 600, height: 760 }, skinMesh: null, canvases };
+  const skinNote = chooseSkin(setup, input.skins);
   // Eye joints (eye.L, LeftEye, "Bip01 LEye"): one each side of the centre line, turned by the gaze.
   const eyes = joints.filter((j) => EYE.test(clean(j.name)));
   const left = eyes.filter((j) => sideOf(j.position) === 'L');
@@ -385,12 +393,29 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   for (const d of duplicates) {
     notes.push(`${d.count} nodes of the rig are named "${d.joint}": a setup names joints, so only the first is posed and the other${d.count > 2 ? 's stay' : ' stays'} at rest (rename them apart in your 3D tool to pose each)`);
   }
+  if (skinNote) notes.push(skinNote);
   const byPosition = assigned.filter((a) => a.by === 'position');
   if (byPosition.length) {
     const shown = byPosition.slice(0, 4).map((a) => `"${a.joint}"`).join(', ') + (byPosition.length > 4 ? ', …' : '');
     notes.push(`${byPosition.length} joint${byPosition.length > 1 ? 's were' : ' was'} assigned by position (${shown}): no name says which face part ${byPosition.length > 1 ? 'they move' : 'it moves'}, so review the canvases`);
   }
   return { setup, assigned, skipped, faceSize: size, duplicates, notes };
+}
+
+/**
+ * Names the skin in the setup when the mesh most of its joints move (each with at least a whole
+ * vertex's weight there: a tongue or teeth moved by the jaw alone is not the face) is not the one
+ * of most triangles, which app and CLI take when a setup names none; returns what to say, or null.
+ */
+function chooseSkin(setup: Setup, skins: SuggestSetupInput['skins']): string | null {
+  if (!skins || skins.length < 2) return null;
+  const joints = setup.canvases.flatMap((c) => c.jointNames);
+  const score = (k: (typeof skins)[number]) => joints.filter((j) => (k.weights[j] ?? 0) >= 1).length;
+  const largest = skins.reduce((a, b) => (b.triangles > a.triangles ? b : a));
+  const moved = skins.reduce((a, b) => (score(b) > score(a) ? b : a));
+  if (moved === largest || !(score(moved) > score(largest))) return null;
+  setup.skinMesh = moved.name;
+  return `the skin is "${moved.name}", the mesh the facial joints move, not "${largest.name}", the largest: the setup names it (<skin mesh="${moved.name}"/>)`;
 }
 
 /** How far from an eyeball's centre, in its radii, an unnamed joint is still taken for a lid. */

@@ -114,7 +114,7 @@ export function skinJoints(document: Document): { nodes: Map<string, Node>; dupl
  * (each joint node, so names shared by several come as often as they are), mesh names with their
  * parts, and the eye meshes' bounds.
  */
-export function describeModelRig(model: Model): { joints: RigJoint[]; meshes: string[]; meshBounds: Record<string, { min: Vec3; max: Vec3 }> } {
+export function describeModelRig(model: Model): { joints: RigJoint[]; meshes: string[]; meshBounds: Record<string, { min: Vec3; max: Vec3 }>; skins: { name: string; triangles: number; weights: Record<string, number> }[] } {
   const { nodes, duplicates } = skinJoints(model.document);
   const joints: RigJoint[] = [...model.joints].map(([name, position]) => ({ name, position, parent: model.jointParents.get(name) ?? null }));
   // the others of a shared name after the one a setup poses (suggestSetup keeps the first and says so)
@@ -141,7 +141,32 @@ export function describeModelRig(model: Model): { joints: RigJoint[]; meshes: st
     }
     meshBounds[m.name] = { min, max };
   }
-  return { joints, meshes: model.meshes.map((m) => m.name), meshBounds };
+  return { joints, meshes: model.meshes.map((m) => m.name), meshBounds, skins: skinWeightsOf(model) };
+}
+
+/** Per skinned mesh (whole, not its parts): its triangles and each joint's summed skin weight, as describeRig gives them in the app. */
+function skinWeightsOf(model: Model): { name: string; triangles: number; weights: Record<string, number> }[] {
+  const out: { name: string; triangles: number; weights: Record<string, number> }[] = [];
+  for (const m of model.meshes) {
+    const skin = m.node.getSkin();
+    if (!m.skinned || m.partOf || !skin) continue;
+    const weights: Record<string, number> = {};
+    const names = skin.listJoints().map((j) => j.getName());
+    const ji = [0, 0, 0, 0];
+    const wi = [0, 0, 0, 0];
+    for (const prim of m.node.getMesh()!.listPrimitives()) {
+      const j0 = prim.getAttribute('JOINTS_0');
+      const w0 = prim.getAttribute('WEIGHTS_0');
+      if (prim.getMode() !== 4 || !j0 || !w0) continue;
+      for (let v = 0; v < j0.getCount(); v++) {
+        j0.getElement(v, ji);
+        w0.getElement(v, wi);
+        for (let k = 0; k < 4; k++) if (wi[k] > 0 && names[ji[k]]) weights[names[ji[k]]] = (weights[names[ji[k]]] ?? 0) + wi[k];
+      }
+    }
+    out.push({ name: m.name, triangles: m.index.length / 3, weights });
+  }
+  return out;
 }
 
 function worldPrimitive(node: Node, prim: Primitive): MeshData {
