@@ -171,6 +171,21 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
     expect(dz, 'Z-tangent moves the joints in depth (they stayed flat with the body taken for the skin)').toBeGreaterThan(1e-3);
   });
 
+  it('Male_Adult_08.glb turned to look along −Z: setup suggest says where the face looks and what to do; the original gets no such warning', async () => {
+    const dir = tempDir();
+    const io = new NodeIO();
+    const doc = await io.read(RIGS[0]);
+    const scene = doc.getRoot().listScenes()[0];
+    const turn = doc.createNode('Turned').setRotation([0, 1, 0, 0]); // 180° about Y
+    for (const n of scene.listChildren()) { scene.removeChild(n); turn.addChild(n); }
+    scene.addChild(turn);
+    writeFileSync(join(dir, 'back.glb'), await io.writeBinary(doc));
+    const r = await runCli(['setup', 'suggest', 'back.glb', '--out', 'back.xml'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(r.stderr).toMatch(/warning: the face looks along −Z, has \+Y up, its left on −X .*rotate the model/);
+    expect((await runCli(['setup', 'suggest', RIGS[0], '--out', 'front.xml'], dir)).stderr).not.toMatch(/the face looks/);
+  });
+
   it('a model without facial joints exits 1 with a clear message', async () => {
     const dir = tempDir();
     const doc = new Document();

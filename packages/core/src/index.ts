@@ -28,6 +28,7 @@ export { startsInside } from './collision/starts-inside.ts';
 export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/parse-setup.ts';
 export { serializeSetup } from './setup/serialize-setup.ts';
 export { checkSetupScale } from './setup/check-setup-scale.ts';
+export { checkFaceOrientation } from './setup/check-face-orientation.ts';
 
 export { POSE_FORMAT, type Pose, type CanvasPose } from './pose/pose.ts';
 export { EDIT_POINT_MAX, EDIT_POINT_MIN, parsePose, serializePose, MAX_POSE_BYTES } from './pose/parse-pose.ts';
@@ -86,7 +87,7 @@ export {
   type AnimationSolver,
   type SampleAnimationOptions,
 } from './animation/sample-animation.ts';
-export { mirrorJointName, mirrorCanvas, findMissingJoints } from './setup/mirror-canvas.ts';
+export { jointSide, mirrorJointName, mirrorCanvas, findMissingJoints } from './setup/mirror-canvas.ts';
 export { curveHeightAt, restSide, clampToCurveSide, clampJointToCurveSide } from './collision/stop-at-curve.ts';
 export { ARKIT_SHAPES, MAX_CAPTURE_CHARS, MAX_CAPTURE_FRAMES, type FaceCapture } from './capture/face-capture.ts';
 export { parseFaceCapture, type ParseFaceCaptureOptions } from './capture/parse-face-capture.ts';

@@ -17,6 +17,15 @@ function swap(c: string): string {
   return c === 'L' ? 'R' : c === 'R' ? 'L' : c === 'l' ? 'r' : 'l';
 }
 
+/** The side a joint's name says it is on (the character's own left or right), or null when it has no side marker. */
+export function jointSide(name: string): 'L' | 'R' | null {
+  for (const [re] of PATTERNS) {
+    const m = re.exec(name);
+    if (m) return /l/i.test(m[0].replace(/right/i, '')) ? 'L' : 'R';
+  }
+  return null;
+}
+
 /** The name of the joint on the other side, or null when the name has no side marker. */
 export function mirrorJointName(name: string): string | null {
   for (const [re, f] of PATTERNS) {

@@ -1,4 +1,5 @@
 import { SketchExpressError } from '../errors.ts';
+import { checkFaceOrientation } from './check-face-orientation.ts';
 import type { Vec3 } from '../math.ts';
 import type { Canvas, JointLimit, Setup, ZMode } from './setup.ts';
 
@@ -394,6 +395,8 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     notes.push(`${d.count} nodes of the rig are named "${d.joint}": a setup names joints, so only the first is posed and the other${d.count > 2 ? 's stay' : ' stays'} at rest (rename them apart in your 3D tool to pose each)`);
   }
   if (skinNote) notes.push(skinNote);
+  const facing = checkFaceOrientation(candidates.map((c) => c.joint));
+  if (facing) notes.push(facing);
   const byPosition = assigned.filter((a) => a.by === 'position');
   if (byPosition.length) {
     const shown = byPosition.slice(0, 4).map((a) => `"${a.joint}"`).join(', ') + (byPosition.length > 4 ? ', …' : '');
