@@ -26,6 +26,11 @@ export function readJsonInput(input: string | unknown, fileName: string | undefi
   }
 }
 
+/** Whether text starts as a setup's XML (after an XML declaration and comments): a setup picked where a pose, an animation or a model goes. */
+export function looksLikeSetupXml(text: string): boolean {
+  return /^\s*(<\?xml[^>]*>\s*)?(<!--[\s\S]*?-->\s*)*<sketchExpressSetup\b/.test(text.slice(0, 512));
+}
+
 /** What a file that is not JSON looks like (a PNG, a GLB, a setup's XML, …), from its first characters; null for what may be JSON. */
 function binaryKind(text: string): string | null {
   const head = text.slice(0, 512);
@@ -38,7 +43,7 @@ function binaryKind(text: string): string | null {
   if (head.startsWith('RIFF')) return 'a RIFF file (a WAV sound?)';
   if (head.startsWith('%PDF')) return 'a PDF document';
   // (text, but not JSON: a setup picked where a pose or an animation goes)
-  if (/^\s*(<\?xml[^>]*>\s*)?(<!--[\s\S]*?-->\s*)*<sketchExpressSetup\b/.test(head)) return 'a setup (XML)';
+  if (looksLikeSetupXml(head)) return 'a setup (XML)';
   if (/^\s*<(\?xml|!DOCTYPE|[A-Za-z])/.test(head)) return 'an XML or HTML file';
   if (head.startsWith('PK\u0003\u0004')) return 'a ZIP archive';
   if (head.startsWith('\uFFFD\uFFFD\uFFFD') || head.startsWith('\xFF\xD8\xFF')) return 'a JPEG image or other binary data';

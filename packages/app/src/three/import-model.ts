@@ -2,7 +2,7 @@ import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 import { createBvhSurface, describeRig, gltfPrimitives, inspectImportedRig, MAX_IMPORT_BYTES, meshName, tagGltfMeshes, type RigDescription } from '@sketch-express/three';
-import { SketchExpressError, suggestBlendshapeSetup, type BlendshapeTemplate, type Setup } from '@sketch-express/core';
+import { looksLikeSetupXml, SketchExpressError, suggestBlendshapeSetup, type BlendshapeTemplate, type Setup } from '@sketch-express/core';
 import { arkitShapeCount, meshBlendshapeHead, morphsOf } from './mesh-blendshape-head.ts';
 import type { StashedMorphs } from './character.ts';
 
@@ -72,7 +72,7 @@ export function readGltfJson(bytes: Uint8Array, fileName: string, { externalBuff
     text = new TextDecoder().decode(bytes.subarray(20, 20 + jsonLength));
   } else {
     const head = new TextDecoder().decode(bytes.subarray(0, Math.min(256, bytes.byteLength))).trimStart();
-    if (/^(<\?xml[^>]*>\s*)?(<!--[\s\S]*?-->\s*)*<sketchExpressSetup\b/.test(head)) fail(fileName, 'is a setup (XML), not a model: load it with Setup → Load XML…');
+    if (looksLikeSetupXml(head)) fail(fileName, 'is a setup (XML), not a model: load it with Setup → Load XML…');
     if (!head.startsWith('{')) fail(fileName, 'not a glTF model (a .glb starts with "glTF", a .gltf with "{")');
     text = new TextDecoder().decode(bytes);
   }
