@@ -171,7 +171,7 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
     expect(dz, 'Z-tangent moves the joints in depth (they stayed flat with the body taken for the skin)').toBeGreaterThan(1e-3);
   });
 
-  it('Male_Adult_08.glb turned to look along −Z: setup suggest says where the face looks and what to do; the original gets no such warning', async () => {
+  it('Male_Adult_08.glb turned to look along −Z: setup suggest says where the face looked and that it is turned to the front, with the setup of the original; the original gets no such warning', async () => {
     const dir = tempDir();
     const io = new NodeIO();
     const doc = await io.read(RIGS[0]);
@@ -182,8 +182,10 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
     writeFileSync(join(dir, 'back.glb'), await io.writeBinary(doc));
     const r = await runCli(['setup', 'suggest', 'back.glb', '--out', 'back.xml'], dir);
     expect(r.code, r.stderr).toBe(0);
-    expect(r.stderr).toMatch(/warning: the face looks along −Z, has \+Y up, its left on −X .*rotate the model/);
+    expect(r.stderr).toMatch(/warning: the face looks along −Z, has \+Y up, its left on −X .*: it is shown, set up and solved turned to look along \+Z/);
     expect((await runCli(['setup', 'suggest', RIGS[0], '--out', 'front.xml'], dir)).stderr).not.toMatch(/the face looks/);
+    const [back, front] = ['back.xml', 'front.xml'].map((f) => readFileSync(join(dir, f), 'utf8').replace(/ name="[^"]*"/, ''));
+    expect(back).toBe(front);
   });
 
   it('a model without facial joints exits 1 with a clear message', async () => {

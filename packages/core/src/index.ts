@@ -28,7 +28,7 @@ export { startsInside } from './collision/starts-inside.ts';
 export { parseSetup, MAX_SETUP_BYTES, type ParseSetupOptions } from './setup/parse-setup.ts';
 export { serializeSetup } from './setup/serialize-setup.ts';
 export { checkSetupScale } from './setup/check-setup-scale.ts';
-export { checkFaceOrientation } from './setup/check-face-orientation.ts';
+export { checkFaceOrientation, faceOrientation, faceTurnNote, type FaceOrientation } from './setup/face-orientation.ts';
 
 export { POSE_FORMAT, type Pose, type CanvasPose } from './pose/pose.ts';
 export { EDIT_POINT_MAX, EDIT_POINT_MIN, parsePose, serializePose, MAX_POSE_BYTES } from './pose/parse-pose.ts';

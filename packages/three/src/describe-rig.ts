@@ -1,5 +1,5 @@
-import { Bone, Box3, Mesh, SkinnedMesh, Vector3, type Object3D } from 'three';
-import { SketchExpressError, suggestSetup, type RigJoint, type SetupSuggestion, type Vec3 } from '@sketch-express/core';
+import { Bone, Box3, Matrix4, Mesh, Quaternion, SkinnedMesh, Vector3, type Object3D } from 'three';
+import { faceOrientation, faceTurnNote, SketchExpressError, suggestSetup, type RigJoint, type SetupSuggestion, type Vec3 } from '@sketch-express/core';
 import { gltfName, gltfPrimitives, meshName, meshPartName } from './gltf-mesh.ts';
 
 export interface RigDescription {
@@ -110,16 +110,35 @@ function skinWeights(list: SkinnedMesh[]): NonNullable<RigDescription['skins']> 
  * Checks an imported model before it replaces anything in the session, and proposes a setup.
  * Throws SketchExpressError naming the file for: too large, no skin, no facial joints.
  */
+/**
+ * Turns a loaded glTF scene whose face does not look along +Z with +Y up (faceOrientation, from
+ * its joints at rest) to face the front, as the CLI turns the document (faceFront): the quarter
+ * turn on the loader's root group, which is not in the file, so joint translations read and
+ * written stay in the file's own frame. Returns the note to show, or null (nothing turned).
+ */
+export function faceRootFront(root: Object3D, joints: RigJoint[]): string | null {
+  const o = faceOrientation(joints);
+  if (!o?.turn) return null;
+  const m = o.turn;
+  root.quaternion.premultiply(new Quaternion().setFromRotationMatrix(new Matrix4().set(m[0], m[1], m[2], 0, m[3], m[4], m[5], 0, m[6], m[7], m[8], 0, 0, 0, 0, 1)));
+  root.updateMatrixWorld(true);
+  return faceTurnNote(o);
+}
+
 export function inspectImportedRig(root: Object3D, byteLength: number, fileName: string): { rig: RigDescription; suggestion: SetupSuggestion } {
   if (byteLength > MAX_IMPORT_BYTES) {
     throw new SketchExpressError(`${fileName}: ${(byteLength / 2 ** 20).toFixed(1)} MiB is over the ${MAX_IMPORT_BYTES / 2 ** 20} MiB limit`, { file: fileName });
   }
-  const rig = describeRig(root);
+  let rig = describeRig(root);
   if (rig.skinnedMeshes.length === 0 || rig.joints.length === 0) {
     throw new SketchExpressError(`${fileName}: the model has no skin (no skinned mesh with joints), so there is nothing to pose`, { file: fileName });
   }
+  const turned = faceRootFront(root, rig.joints);
+  if (turned) rig = describeRig(root);
   try {
-    return { rig, suggestion: suggestSetup({ joints: rig.joints, meshes: rig.meshes, meshBounds: rig.meshBounds, skins: rig.skins, name: `Auto-setup for ${fileName}` }) };
+    const suggestion = suggestSetup({ joints: rig.joints, meshes: rig.meshes, meshBounds: rig.meshBounds, skins: rig.skins, name: `Auto-setup for ${fileName}` });
+    if (turned) suggestion.notes.unshift(turned);
+    return { rig, suggestion };
   } catch (e) {
     throw new SketchExpressError(`${fileName}: ${(e as Error).message}`, { file: fileName });
   }

@@ -91,7 +91,7 @@ export async function exportAnimatedGlb(
   // the keys' gaze: weights channels of the eye shapes in the same clip, once the skin has all its
   // targets (skin points: already in the fitted channels)
   clip.channels.push(...addGazeToClip(gltf, setup, samples, name));
-  const out = await writeUncompressed(io, document);
+  const out = await writeUncompressed(io, document, gltf.turn);
   return { bytes: out, clip: clip.name, fps: samples.fps, samples: clip.samples, durationSec: clip.durationSec, channels: clip.channels, morphTargets };
 }
 
@@ -124,7 +124,7 @@ export async function exportPosedGlb(model: ModelSource, setup: Setup, solver: S
   } else {
     applySolvedPose(gltf, solver, pose.gaze);
   }
-  return { bytes: await writeUncompressed(io, document), clip: '', fps: 0, samples: 0, durationSec: 0, channels: moved, morphTargets, still: true };
+  return { bytes: await writeUncompressed(io, document, gltf.turn), clip: '', fps: 0, samples: 0, durationSec: 0, channels: moved, morphTargets, still: true };
 }
 
 /**

@@ -1,4 +1,5 @@
 import type { Document, WebIO } from '@gltf-transform/core';
+import type { DocumentTurn } from '@sketch-express/three/gltf';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 
 /**
@@ -15,8 +16,12 @@ export async function createWebIO(): Promise<WebIO> {
     .registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
 }
 
-/** A GLB of the document, meshopt compression dropped: no encoder ships with the app. */
-export function writeUncompressed(io: WebIO, document: Document): Promise<Uint8Array> {
+/**
+ * A GLB of the document, meshopt compression dropped: no encoder ships with the app. A document
+ * turned to face the front (describeDocument) is written in its own axes.
+ */
+export async function writeUncompressed(io: WebIO, document: Document, turn: DocumentTurn | null = null): Promise<Uint8Array> {
   for (const e of document.getRoot().listExtensionsUsed()) if (e.extensionName === 'EXT_meshopt_compression') e.dispose();
-  return io.writeBinary(document);
+  const { writeUnturned } = await import('@sketch-express/three/gltf');
+  return writeUnturned(turn, () => io.writeBinary(document));
 }

@@ -14,7 +14,7 @@ import { oneOf, outputFile, parseCommandArgs, positiveNumber, requireOption } fr
 import { readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadSetup } from '../load.ts';
 import { addAnimationClip, addFittedBlendshapeClip, addGazeToClip, addKeyMorphTargets, createModelSolver, posedPositions } from '@sketch-express/three/gltf';
-import { createIO, findSkinMesh } from '../model/read-model.ts';
+import { findSkinMesh, writeModel } from '../model/read-model.ts';
 import { transferHint } from './solve.ts';
 import { aboutModel, overModels } from '../over-models.ts';
 
@@ -161,7 +161,7 @@ async function animateOne(io: CliIO, file: string, out: string, sharedSetup: Set
   // targets (skin points: already in the fitted channels)
   const gazeNodes = addGazeToClip(model, setup, samples, clipName);
   // gltf-transform's size hint about the character's own sparse blendshapes is not for CLI users.
-  const bytes = await (await createIO()).writeBinary(model.document);
+  const bytes = await writeModel(model);
   await writeAtomic(io, out, bytes);
   return {
     model: file,

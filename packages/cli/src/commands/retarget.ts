@@ -3,7 +3,7 @@ import { parseCommandArgs, requireOption } from '../args.ts';
 import { UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
 import { applyPose, createModelSolver, fitBlendshapes, showGaze } from '@sketch-express/three/gltf';
-import { createIO } from '../model/read-model.ts';
+import { writeModel } from '../model/read-model.ts';
 import { aboutModel, overModels } from '../over-models.ts';
 import { transferHint, transferNotes } from './solve.ts';
 
@@ -42,7 +42,7 @@ export async function retargetCommand(argv: string[], io: CliIO): Promise<number
     solver.solve();
     applyPose(model, solver, fitBlendshapes(model, solver));
     if (pose.gaze) showGaze(model, setup, pose.gaze);
-    await writeAtomic(io, out, await (await createIO()).writeBinary(model.document));
+    await writeAtomic(io, out, await writeModel(model));
     return { model: file, out };
   }, (r) => `${r.model} → ${r.out}\n`);
 }

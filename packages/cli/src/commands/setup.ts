@@ -33,6 +33,7 @@ export async function setupCommand(argv: string[], io: CliIO): Promise<number> {
   } catch (e) {
     throw Object.assign(e as Error, { message: `${file}: ${(e as Error).message}` });
   }
+  if (model.turn) suggestion.notes.unshift(model.turn.note);
   const xml = serializeSetup(suggestion.setup);
   if (values.out) await writeAtomic(io, values.out, xml);
   if (values.json) {

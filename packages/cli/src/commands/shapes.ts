@@ -4,7 +4,7 @@ import { addKeyMorphTargets, createModelSolver } from '@sketch-express/three/glt
 import { oneOf, outputFile, parseCommandArgs, requireOption } from '../args.ts';
 import { readText, report, UsageError, writeAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup } from '../load.ts';
-import { createIO, findSkinMesh } from '../model/read-model.ts';
+import { findSkinMesh, writeModel } from '../model/read-model.ts';
 import { REPO_ROOT } from '../repo-root.ts';
 import { transferHint } from './solve.ts';
 import { aboutModel, overModels } from '../over-models.ts';
@@ -132,7 +132,7 @@ async function shapesOne(io: CliIO, modelFile: string, out: string, sharedSetup:
     return { name: pose.name, posed };
   });
   const report = addKeyMorphTargets(model, findSkinMesh(model, setup.skinMesh), solved, MOVE_TOLERANCE * solver.faceSize);
-  const bytes = await (await createIO()).writeBinary(model.document);
+  const bytes = await writeModel(model);
   await writeAtomic(io, out, bytes);
   return { model: modelFile, out, morphTargets: report.names, movedVertices: report.movedVertices, bytes: bytes.byteLength };
 }

@@ -4,7 +4,7 @@ import { oneOf, outputFile, parseCommandArgs, requireOption } from '../args.ts';
 import { report, UsageError, writeAllAtomic, type CliIO } from '../io.ts';
 import { loadModel, loadPose, loadSetup, loadStrokes } from '../load.ts';
 import { applyPose, createModelSolver, fitBlendshapes, showGaze, type FittedBlendshapes } from '@sketch-express/three/gltf';
-import { createIO } from '../model/read-model.ts';
+import { writeModel } from '../model/read-model.ts';
 
 export const SOLVE_USAGE = `sketch-express solve --model M.glb --setup S.xml (--strokes T.json | --pose P.json [--transfer])
     [--resample index|arclength] [--z tangent|normal|none] [--collisions on|off] [--limits on|off]
@@ -77,7 +77,7 @@ export async function solveCommand(argv: string[], io: CliIO): Promise<number> {
   if (values.out) {
     applyPose(model, solver, blendshapes);
     if (gaze && !showGaze(model, setup, gaze) && !values.json) io.stderr(`note: ${modelFile} has no eye blendshapes (eyeLook*) and ${setupFile} names no <eyes> joints; the gaze is kept in the pose only\n`);
-    outputs.push([values.out, await (await createIO()).writeBinary(model.document)]);
+    outputs.push([values.out, await writeModel(model)]);
   }
   if (values['pose-out']) outputs.push([values['pose-out'], serializePose(pose)]);
   await writeAllAtomic(io, outputs);

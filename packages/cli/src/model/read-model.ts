@@ -2,7 +2,7 @@ import { Document, Logger, NodeIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
 import { SketchExpressError } from '@sketch-express/core';
-import { describeDocument, gltfResources, type Model } from '@sketch-express/three/gltf';
+import { describeDocument, gltfResources, writeUnturned, type Model } from '@sketch-express/three/gltf';
 
 export { describeDocument, findSkinMesh, type Model, type ModelMesh } from '@sketch-express/three/gltf';
 
@@ -20,6 +20,12 @@ export async function createIO(): Promise<NodeIO> {
     .setLogger(new Logger(Logger.Verbosity.ERROR))
     .registerExtensions(ALL_EXTENSIONS)
     .registerDependencies({ 'meshopt.decoder': MeshoptDecoder, 'meshopt.encoder': MeshoptEncoder });
+}
+
+/** The model's document as a GLB, in the file's own axes (a face turned to the front for the engine is turned back). */
+export async function writeModel(model: Model): Promise<Uint8Array> {
+  const io = await createIO();
+  return writeUnturned(model.turn, () => io.writeBinary(model.document));
 }
 
 /** Reads a GLB from bytes (the size is checked first) and describes it for the engine. */

@@ -1,5 +1,5 @@
 import { SketchExpressError } from '../errors.ts';
-import { checkFaceOrientation } from './check-face-orientation.ts';
+import { checkFaceOrientation } from './face-orientation.ts';
 import type { Vec3 } from '../math.ts';
 import type { Canvas, JointLimit, Setup, ZMode } from './setup.ts';
 

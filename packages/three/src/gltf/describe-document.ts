@@ -3,6 +3,8 @@ import { Matrix3, Matrix4, Vector3 } from 'three';
 import { SketchExpressError, type RigJoint, type Vec3 } from '@sketch-express/core';
 import type { SurfaceMesh } from '../create-bvh-surface.ts';
 import { PART_SEPARATOR, partMaterials } from '../gltf-mesh.ts';
+import { faceFront, type DocumentTurn } from './face-front.ts';
+import { skinJoints } from './skin-joints.ts';
 
 export interface ModelMesh extends SurfaceMesh {
   /** Mesh name, or the node's name when the mesh has none. */
@@ -36,6 +38,11 @@ export interface Model {
   /** Parent node name of each joint (null at the top of the hierarchy). */
   jointParents: Map<string, string | null>;
   meshes: ModelMesh[];
+  /**
+   * How the document was turned to face the front (faceFront), or null: write it with
+   * writeUnturned so the file keeps its own axes.
+   */
+  turn: DocumentTurn | null;
 }
 
 /**
@@ -44,6 +51,7 @@ export interface Model {
  * others through their node's world matrix. Works on any glTF-Transform Document (Node or browser).
  */
 export function describeDocument(document: Document, file: string): Model {
+  const turn = faceFront(document);
   const root = document.getRoot();
   const joints = new Map<string, Vec3>();
   const jointParents = new Map<string, string | null>();
@@ -80,33 +88,7 @@ export function describeDocument(document: Document, file: string): Model {
       whole.primitives = parts.map((p, k) => ({ ...p, material: materials[k] }));
     }
   }
-  return { file, document, joints, jointParents, meshes };
-}
-
-/**
- * Every skin joint node by name, and the names several joint nodes share (with how many). Of
- * two joints of one name the first in the scene (depth first, children in order) is the one a
- * setup's name means: the one the app's character poses (it looks bones up by name in scene
- * order), so the CLI poses the same node.
- */
-export function skinJoints(document: Document): { nodes: Map<string, Node>; duplicates: { joint: string; count: number }[] } {
-  const root = document.getRoot();
-  const order = new Map<Node, number>();
-  (root.getDefaultScene() ?? root.listScenes()[0])?.traverse((n) => { if (!order.has(n)) order.set(n, order.size); });
-  const nodes = new Map<string, Node>();
-  const all = new Map<string, Set<Node>>();
-  const rank = (n: Node) => order.get(n) ?? Infinity;
-  for (const skin of root.listSkins()) {
-    for (const j of skin.listJoints()) {
-      const name = j.getName();
-      if (!all.has(name)) all.set(name, new Set());
-      all.get(name)!.add(j);
-      const had = nodes.get(name);
-      if (!had || rank(j) < rank(had)) nodes.set(name, j);
-    }
-  }
-  const duplicates = [...all].filter(([, set]) => set.size > 1).map(([joint, set]) => ({ joint, count: set.size }));
-  return { nodes, duplicates };
+  return { file, document, joints, jointParents, meshes, turn };
 }
 
 /**

@@ -1,6 +1,8 @@
 // glTF helpers over glTF-Transform Documents, shared by the CLI (Node) and the app (browser):
 // a separate entry point so the app's main bundle does not carry glTF-Transform.
-export { describeDocument, describeModelRig, findSkinMesh, skinJoints, vertexMatrices, withoutColliderParts, type Model, type ModelMesh } from './describe-document.ts';
+export { describeDocument, describeModelRig, findSkinMesh, vertexMatrices, withoutColliderParts, type Model, type ModelMesh } from './describe-document.ts';
+export { skinJoints } from './skin-joints.ts';
+export { faceFront, writeUnturned, type DocumentTurn } from './face-front.ts';
 export { poseModel, jointNodes } from './pose-model.ts';
 export { createModelSolver, noSkinError, type ModelSurfaceOptions } from './create-model-solver.ts';
 export { addAnimationClip, type AnimationClipReport } from './add-animation-clip.ts';

@@ -1,7 +1,8 @@
 import { Matrix4, Vector3 } from 'three';
 import type { Node } from '@gltf-transform/core';
 import type { Vec3 } from '@sketch-express/core';
-import { skinJoints, type Model } from './describe-document.ts';
+import type { Model } from './describe-document.ts';
+import { skinJoints } from './skin-joints.ts';
 
 /**
  * Moves joints of the model's document to posed world positions by changing their local
