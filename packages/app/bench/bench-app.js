@@ -23,11 +23,22 @@ function quantile(sorted, q) {
   return sorted[i];
 }
 
+/**
+ * Gzipped JS of the build: every chunk, and those index.html loads at start (the rest load on
+ * first use: the video encoder, glTF-Transform for exports).
+ */
 function bundleGzipBytes(dist) {
   const dir = join(dist, 'app-assets');
+  const html = readFileSync(join(dist, 'index.html'), 'utf8');
   let total = 0;
-  for (const f of readdirSync(dir)) if (f.endsWith('.js')) total += gzipSync(readFileSync(join(dir, f)), { level: 9 }).length;
-  return total;
+  let atStart = 0;
+  for (const f of readdirSync(dir)) {
+    if (!f.endsWith('.js')) continue;
+    const n = gzipSync(readFileSync(join(dir, f)), { level: 9 }).length;
+    total += n;
+    if (html.includes(`app-assets/${f}"`)) atStart += n;
+  }
+  return { total, atStart };
 }
 
 /** Pen strokes dispatched in the page on a 240 Hz clock over a canvas; the handler times, sorted. */
@@ -126,6 +137,7 @@ async function main() {
       blend = await pacedPen(page, c2);
       rmSync(dir, { recursive: true, force: true });
     }
+    const bundle = bundleGzipBytes(server.dist);
     const result = {
       handlerMs: { p50: quantile(samples, 0.5), p95: quantile(samples, 0.95), max: samples[samples.length - 1], events: samples.length },
       pacedHandlerMs: { p50: quantile(paced, 0.5), p95: quantile(paced, 0.95), max: paced[paced.length - 1], events: paced.length },
@@ -133,7 +145,8 @@ async function main() {
       inputHz: RATE_HZ,
       readyMs: { first: readyRuns[0], median: [...readyRuns].sort((a, b) => a - b)[1] },
       castMs: { first: castRuns[0], median: [...castRuns].sort((a, b) => a - b)[1] },
-      bundleGzipKB: bundleGzipBytes(server.dist) / 1024,
+      bundleGzipKB: bundle.total / 1024,
+      bundleAtStartGzipKB: bundle.atStart / 1024,
       characters: source.dev ? 'dev fixture (MakeHuman default rig)' : 'bundled cast',
     };
     if (json) console.log(JSON.stringify(result));
@@ -150,7 +163,7 @@ async function main() {
       }
       console.log(`  navigation → ready: first load ${result.readyMs.first.toFixed(0)} ms, median of 3 ${result.readyMs.median.toFixed(0)} ms   (target ≤ 2000 ms)`);
       console.log(`  navigation → whole cast in the retargeting view: first load ${result.castMs.first.toFixed(0)} ms, median of 3 ${result.castMs.median.toFixed(0)} ms`);
-      console.log(`  JS bundle, gzipped, models excluded: ${result.bundleGzipKB.toFixed(1)} kB   (target ≤ 400 kB)`);
+      console.log(`  JS bundle, gzipped, models excluded: ${result.bundleGzipKB.toFixed(1)} kB, every chunk   (target ≤ 400 kB); ${result.bundleAtStartGzipKB.toFixed(1)} kB of it loaded at start (the rest on first use: video and glTF export)`);
     }
   } finally {
     await chrome.close();
