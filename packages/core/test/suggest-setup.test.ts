@@ -62,6 +62,28 @@ describe('suggestSetup', () => {
     expect(setup.canvases.length).toBeGreaterThanOrEqual(5);
   });
 
+  it('no joint named head (Blender\'s generic "Bone.NNN"): the joint most joints hang from is the head, and says so; hands of five fingers are not', () => {
+    const named = (n: number) => `Bone.${String(n).padStart(3, '0')}`;
+    const joints = [
+      j(named(0), 0, 0, 0, null), j(named(1), 0, -0.4, 0, named(0)), // spine, hips
+      j(named(2), 0, 0.1, 0, named(0)), // the head
+      j(named(3), -0.04, 0.2, 0.1, named(2)), j(named(4), 0.04, 0.2, 0.1, named(2)), // brows
+      j(named(5), 0, 0.12, 0.1, named(2)), // nose
+      j(named(6), -0.02, 0.07, 0.1, named(2)), j(named(7), 0.02, 0.07, 0.1, named(2)), j(named(8), 0, 0.076, 0.1, named(2)),
+      j(named(9), 0, 0.0, 0.1, named(2)), // chin
+      j(named(10), 0.3, -0.3, 0, named(0)), // a hand with five fingers, lower down
+      ...[11, 12, 13, 14, 15].map((n) => j(named(n), 0.3 + 0.01 * n, -0.35, 0, named(10))),
+    ];
+    const s = suggestSetup({ joints });
+    const region = Object.fromEntries(s.assigned.map((a) => [a.joint, a.region]));
+    expect(region).toMatchObject({ [named(3)]: 'browR', [named(4)]: 'browL', [named(5)]: 'nose', [named(9)]: 'jaw' });
+    expect(Object.keys(region).some((n) => +n.slice(5) >= 10)).toBe(false); // nothing of the hand
+    expect(s.notes[0]).toBe('no joint is named "head": "Bone.002", the joint with the most joints hanging from it (7), is taken for the head, and the joints under it for the face');
+    // five joints under one joint is a hand or a foot, not a face: still refused
+    const hands = joints.filter((k) => !['3', '4'].includes(k.name.slice(-1)) || +k.name.slice(5) >= 10);
+    expect(() => suggestSetup({ joints: hands })).toThrow(/no usable facial joints/);
+  });
+
   it('skips coincident joints and joints sharing X on one canvas, saying why', () => {
     const joints = [j('head', 0, 0, 0, null), j('lip.T.L', 0.01, 0.07), j('lipUpper.L', 0.01, 0.07), j('mouth_a', 0, 0.07), j('mouth_b', 0.0001, 0.0705), j('lips.L', 0.03, 0.069)];
     const { skipped } = suggestSetup({ joints });

@@ -126,6 +126,26 @@ function regionLimit(r: FaceRegion, size: number): JointLimit {
   return { x: [round(x[0] * k), round(x[1] * k)], y: [round(y[0] * k), round(y[1] * k)], soft, spacing };
 }
 
+/**
+ * A head found by the rig's shape when no joint is named so (Blender's "Bone.034"): the joint
+ * with the most joints hanging from it directly, at least HUB_CHILDREN — a facial rig hangs its
+ * face from the head, where hands and feet hold five fingers or toes —, the higher of two.
+ */
+function hubJoint(joints: RigJoint[]): RigJoint | undefined {
+  const children = new Map<string, number>();
+  for (const j of joints) if (j.parent !== null) children.set(j.parent, (children.get(j.parent) ?? 0) + 1);
+  let best: RigJoint | undefined;
+  for (const j of joints) {
+    const n = children.get(j.name) ?? 0;
+    if (n < HUB_CHILDREN) continue;
+    const m = best ? children.get(best.name)! : 0;
+    if (!best || n > m || (n === m && j.position[1] > best.position[1])) best = j;
+  }
+  return best;
+}
+
+const HUB_CHILDREN = 6;
+
 /** Names that are never posed by strokes: eyeballs, tongue, teeth, ears, the head itself, end bones. */
 const NOT_FACIAL = /(^|[^a-z])(eye|eyeball|eye_?[lr]|[lr]_?eye)$|tongue|teeth|tooth|^(head|neck)|[._ ]end$|_end$|headtop|ear|temporalis|special|masseter/;
 
@@ -165,7 +185,8 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   }
   const joints = [...byName.values()];
   const duplicates = [...counts].filter(([, n]) => n > 1).map(([joint, count]) => ({ joint, count }));
-  const head = joints.find((j) => /(^|[^a-z])head$/.test(clean(j.name)));
+  const named = joints.find((j) => /(^|[^a-z])head$/.test(clean(j.name)));
+  const head = named ?? hubJoint(joints);
   const under = (j: RigJoint, root: RigJoint): boolean => {
     for (let p = j.parent; p; p = byName.get(p)?.parent ?? null) if (p === root.name) return true;
     return false;
@@ -395,6 +416,10 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     notes.push(`${d.count} nodes of the rig are named "${d.joint}": a setup names joints, so only the first is posed and the other${d.count > 2 ? 's stay' : ' stays'} at rest (rename them apart in your 3D tool to pose each)`);
   }
   if (skinNote) notes.push(skinNote);
+  if (head && !named) {
+    const n = joints.filter((j) => j.parent === head.name).length;
+    notes.push(`no joint is named "head": "${head.name}", the joint with the most joints hanging from it (${n}), is taken for the head, and the joints under it for the face`);
+  }
   const facing = checkFaceOrientation(candidates.map((c) => c.joint));
   if (facing) notes.push(facing);
   const byPosition = assigned.filter((a) => a.by === 'position');
