@@ -7,7 +7,7 @@ import { createModelSolver } from '@sketch-express/three/gltf';
 import { readModelBytes } from '../src/model/read-model.ts';
 import { REPO_ROOT } from '../src/repo-root.ts';
 import { runCli, tempDir } from './run-cli.ts';
-import { extremeFolds } from './extreme-folds.ts';
+import { extremeFolds, foldCounter } from './extreme-folds.ts';
 
 const cast = JSON.parse(readFileSync(join(REPO_ROOT, 'assets/characters/index.json'), 'utf8')) as { name: string; model: string; setup: string; description: string }[];
 
@@ -102,6 +102,21 @@ describe("the bundled setup's limits (a constraint layer on top of the rig)", ()
         for (const s of [on, off]) { s.loadPose(pose); s.solve(); }
         expect(on.limited.every((f) => f === 0), `${entry.name} ${id}`).toBe(true);
         for (let i = 0; i < on.positions.length; i++) expect(on.positions[i], `${entry.name} ${id}`).toBe(off.positions[i]);
+      }
+    }
+  });
+
+  it('a full blink and a wink, posed by bones, fold no skin triangle on any character (the eye corners of the cartoon Pip folded 162 and 87)', async () => {
+    for (const entry of cast) {
+      const { model, setup } = await load(entry);
+      const folded = foldCounter(model, setup);
+      const solver = createModelSolver(model, setup);
+      for (const id of ['blink', 'wink']) {
+        const file = join(REPO_ROOT, 'assets/poses', `${id}.json`);
+        solver.reset();
+        solver.loadPose(parsePose(readFileSync(file, 'utf8'), file));
+        solver.solve();
+        expect(folded(solver), `${entry.name} ${id}`).toBe(0);
       }
     }
   });

@@ -4,7 +4,8 @@ import { gunzipSync } from 'node:zlib';
 import sharp from 'sharp';
 import { openZip } from './wheel.js';
 import { MPFB, DATA, parseObj, parseTarget, addTarget, macroTargets, rigPoint, groupIndices } from './makehuman.js';
-import { JOINT_NAMES, placeJoints, mapDefWeights, smoothWeights, packWeights } from './rig.js';
+import { JOINT_NAMES, placeJoints, mapDefWeights, smoothWeights, limitLidFolds, packWeights } from './rig.js';
+import { CANVASES } from './setup.js';
 import { vertexNormals } from './geometry.js';
 import { fitSphere, makeEyeball } from './eyes.js';
 import { writeGlb } from './glb.js';
@@ -25,6 +26,9 @@ export const WEIGHT_GRADIENT_LIMIT = 95;
 // it: with (3 mm, 80 /m) a blink's lid margin follows its joints by 71–111 % (was 21–94 % with
 // (5 mm, 50 /m)), so the eye closes.
 export const WEIGHT_SMOOTHING = { sigma: 0.003, envelope: 80, limit: WEIGHT_GRADIENT_LIMIT };
+// A closing lid may squash a corner triangle to 1 − LID_FOLD_MARGIN of its height, never turn it
+// over (rig.js limitLidFolds).
+export const LID_FOLD_MARGIN = 0.9;
 
 const toLinear = (c) => c.map((v) => Math.pow(v, 2.2));
 
@@ -302,6 +306,21 @@ export async function buildCharacter(src, ch, masks) {
   const smooth = process.env.SKETCH_RAW_WEIGHTS // debugging aid: the unsmoothed DEF-derived weights
     ? { passes: 0, worst: NaN, bad: new Set() }
     : smoothWeights(W, skin.positions, skin.indices, { ...WEIGHT_SMOOTHING });
+  // A blink takes each upper lid joint down to the lower lid under it (its rest gap: 17–26 mm on
+  // Pip, 10–14 mm on Ava) while the lower lid rises up to its canvas's limit; at the eye corners the
+  // weights must let both close without folding the skin (rig.js limitLidFolds).
+  const lowerReach = CANVASES.find((c) => c.id === 'lowerLidL').limit.y[1];
+  const lids = ['L', 'R'].map((s) => {
+    const upper = [1, 2, 3].map((k) => `lid.T.${s}.00${k}`), lower = [1, 2, 3].map((k) => `lid.B.${s}.00${k}`);
+    const gap = (n) => {
+      const p = joints.get(n);
+      const under = lower.map((m) => joints.get(m)).reduce((a, b) => (Math.abs(b[0] - p[0]) < Math.abs(a[0] - p[0]) ? b : a));
+      return p[1] - under[1];
+    };
+    return { upper: upper.map((n) => JOINT_NAMES.indexOf(n)), lower: lower.map((n) => JOINT_NAMES.indexOf(n)), up: upper.map(gap), low: lowerReach };
+  });
+  const lidFolds = process.env.SKETCH_RAW_WEIGHTS ? { passes: 0, folding: 0, steep: 0, worst: NaN, gradient: smooth.worst }
+    : limitLidFolds(W, skin.positions, skin.indices, lids, { margin: LID_FOLD_MARGIN, limit: WEIGHT_GRADIENT_LIMIT });
   const packed = packWeights(W, nv);
   fixUnusedSlots(packed.joints, packed.weights);
 
@@ -390,7 +409,10 @@ export async function buildCharacter(src, ch, masks) {
   const info = {
     id: ch.id, name: ch.name, vertices: nv, triangles: skin.indices.length / 3, joints: JOINT_NAMES.length,
     mouthWidth, interpupillary: ipd, relativeMouthWidth: mouthWidth / ipd,
-    weightSmoothing: { passes: smooth.passes, maxGradientPerM: smooth.worst, unresolvedVertices: smooth.bad.size },
+    weightSmoothing: {
+      passes: smooth.passes, maxGradientPerM: Math.max(smooth.worst, lidFolds.gradient), unresolvedVertices: smooth.bad.size + lidFolds.steep + lidFolds.folding,
+      lidFoldPasses: lidFolds.passes, lidFoldWorst: lidFolds.worst,
+    },
   };
   const glb = await writeGlb({
     name: ch.name, jointNames: JOINT_NAMES, joints, meshes,

@@ -103,3 +103,22 @@ export function triangleGradient(positions, indices, t, w0, w1, w2) {
   const x = (c * d1 - b * d2) / det, y = (a * d2 - b * d1) / det;
   return len([x * e1[0] + y * e2[0], x * e1[1] + y * e2[1], x * e1[2] + y * e2[2]]);
 }
+
+/**
+ * The tangential gradient ∇w (per metre, a vector in the triangle's plane) of a per-vertex scalar
+ * over triangle t, into `out`; [0, 0, 0] on a degenerate triangle. Under a translation D of the
+ * weights w the triangle flips exactly when 1 + ∇w·D ≤ 0 (triangleGradient bounds |∇w| for any
+ * direction; this is for one known direction).
+ */
+export function triangleGradientVector(positions, indices, t, w0, w1, w2, out = [0, 0, 0]) {
+  const i = indices[3 * t], j = indices[3 * t + 1], k = indices[3 * t + 2];
+  const e1 = sub(vget(positions, j), vget(positions, i));
+  const e2 = sub(vget(positions, k), vget(positions, i));
+  const a = dot(e1, e1), b = dot(e1, e2), c = dot(e2, e2);
+  const det = a * c - b * b;
+  if (det <= 1e-30) { out[0] = out[1] = out[2] = 0; return out; }
+  const d1 = w1 - w0, d2 = w2 - w0;
+  const x = (c * d1 - b * d2) / det, y = (a * d2 - b * d1) / det;
+  for (let m = 0; m < 3; m++) out[m] = x * e1[m] + y * e2[m];
+  return out;
+}

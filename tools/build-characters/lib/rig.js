@@ -2,7 +2,7 @@
 // any MakeHuman shape), how the Rigify DEF weights are redistributed onto the joints, and the
 // smoothing that keeps every joint's weight field gentle enough for 10 mm translations.
 import { rigPoint } from './makehuman.js';
-import { closestPointOnMesh, triangleGradient } from './geometry.js';
+import { closestPointOnMesh, triangleGradient, triangleGradientVector } from './geometry.js';
 
 const SIDES = [['L', 1], ['R', -1]];
 
@@ -436,6 +436,69 @@ export function smoothWeights(W, positions, indices, { sigma = 0, envelope = 0, 
   }
   dbg('after', passes, 'passes: worst', st.worst.toFixed(1), 'bad', st.bad.size);
   return { ...st, passes };
+}
+
+/**
+ * A blink takes each upper lid joint down to the lower lid under it (up to 26 mm on the cartoon
+ * Pip, 14 mm on Ava) while the lower lid rises a few millimetres: more than the 10 mm the
+ * all-direction gradient limit is made for. Where the skin under an upper lid is joined to it — at
+ * the eye corners — that move folds the skin unless the lid weights rise upwards gently enough:
+ * with displacement (−Σ_j D_j·w_j + D_low·W_low)·ŷ (D_j: joint j's travel, W_low: the lower lid's
+ * summed weight), triangle t flips exactly when f = Σ_j D_j·∂w_j/∂y − D_low·∂W_low/∂y ≥ 1 (in-plane
+ * gradients; the moves are parallel, so this is exact). Each triangle with f over `margin` gets
+ * the least (L2) lowering of lid weights that brings it to 0.98·margin — the upper lid's on its
+ * upper vertices, the lower lid's on its lower ones; `head` takes the difference — alternating with
+ * contractSteep so the all-direction limit still holds. Only ever lowers lid weights, and only where
+ * skin below an upper lid is joined to it: over the eye opening there is no triangle, so the lid
+ * margin keeps its weights except near the corners.
+ * lids: [{ upper: joint indices, lower: joint indices, up: each upper joint's travel (m), low: the lower lid's (m) }].
+ */
+export function limitLidFolds(W, positions, indices, lids, { margin = 0.9, limit = 95, maxPasses = 400 } = {}) {
+  const nj = JOINT_NAMES.length;
+  const nt = indices.length / 3;
+  const a = [0, 0, 0], g = [0, 0, 0];
+  const sum = (v, js) => { let s = 0; for (const j of js) s += W[v * nj + j]; return s; };
+  let passes = 0, worst = 0, folding = 0, steep = 0, gradient = 0;
+  for (; passes < maxPasses; passes++) {
+    worst = 0; folding = 0;
+    for (let t = 0; t < nt; t++) {
+      const vs = [indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]];
+      for (const lid of lids) {
+        const u = vs.map((v) => sum(v, lid.upper)), l = vs.map((v) => sum(v, lid.lower));
+        if (u[0] === u[1] && u[1] === u[2] && l[0] === l[1] && l[1] === l[2]) continue; // lids' weights flat here
+        // ∂/∂y of each vertex's barycentric hat function: f = Σ_k a_k (Σ_j D_j w_jk − D_low l_k)
+        for (let k = 0; k < 3; k++) a[k] = triangleGradientVector(positions, indices, t, +(k === 0), +(k === 1), +(k === 2), g)[1];
+        let f = 0;
+        for (let k = 0; k < 3; k++) {
+          let F = -lid.low * l[k];
+          lid.upper.forEach((j, i) => { F += lid.up[i] * W[vs[k] * nj + j]; });
+          f += a[k] * F;
+        }
+        if (f > worst) worst = f;
+        if (f <= margin) continue;
+        folding++;
+        // the least (L2) lowering of lid weights that brings f to 0.98·margin: the upper lid's where
+        // a_k > 0 (up the slope), the lower lid's where a_k < 0
+        let n2 = 0;
+        for (let k = 0; k < 3; k++) {
+          if (a[k] > 0) lid.upper.forEach((j, i) => { if (W[vs[k] * nj + j] > 0) n2 += (a[k] * lid.up[i]) ** 2; });
+          else if (a[k] < 0) for (const j of lid.lower) if (W[vs[k] * nj + j] > 0) n2 += (a[k] * lid.low) ** 2;
+        }
+        if (!n2) continue;
+        const lambda = (f - 0.98 * margin) / n2;
+        vs.forEach((v, k) => {
+          const lower = (j, d) => { const w = W[v * nj + j], next = Math.max(0, w - d); W[v * nj + j] = next; W[v * nj] += w - next; };
+          if (a[k] > 0) lid.upper.forEach((j, i) => lower(j, lambda * a[k] * lid.up[i]));
+          else if (a[k] < 0) for (const j of lid.lower) lower(j, -lambda * a[k] * lid.low);
+        });
+      }
+    }
+    const st = weightSteepness(W, nj, positions, indices, limit);
+    steep = st.badTriangles.length; gradient = st.worst;
+    if (steep) contractSteep(W, nj, positions, indices, st.badTriangles, limit);
+    if (!folding && !steep) break;
+  }
+  return { passes, worst, folding, steep, gradient };
 }
 
 /** Dense weights → per-vertex (JOINTS_0, WEIGHTS_0) 4-tuples, heaviest first. */
