@@ -492,6 +492,22 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
       expect(b!.x + b!.width, id).toBeLessThanOrEqual(1024);
       expect(b!.width, id).toBeGreaterThan(20);
     }
+    // The selected canvas's label keeps clear of its move and resize grips (they hold its right corners).
+    const ids = await page.locator('#wiz-canvas-list option').evaluateAll((o) => o.map((e) => (e as HTMLOptionElement).value));
+    expect(ids.length).toBeGreaterThan(8);
+    for (const id of ids) {
+      await page.selectOption('#wiz-canvas-list', id);
+      const label = page.locator('.canvas-label.selected');
+      await expect.poll(() => label.count()).toBe(1);
+      const l = (await label.boundingBox())!;
+      const grips = page.locator('.canvas-frame.selected .frame-grip');
+      expect(await grips.count(), id).toBe(2);
+      for (let i = 0; i < 2; i++) {
+        const g = (await grips.nth(i).boundingBox())!;
+        const apart = g.x + g.width <= l.x || l.x + l.width <= g.x || g.y + g.height <= l.y || l.y + l.height <= g.y;
+        expect(apart, `${id}: a grip over the label`).toBe(true);
+      }
+    }
     // A message while the wizard is open sits in its column, in the flow: it covers no field.
     await page.selectOption('#wiz-canvas-list', 'upperLip');
     await page.click('#wiz-mirror'); // a centre canvas has no mirror twin: an error that stays

@@ -368,6 +368,10 @@ export class DrawingWindow {
     }
     for (const c of setup.canvases) {
       const el = this.labels.get(c.id)!;
+      // The setup wizard's selected canvas has its grips in its right corners: its label, in a
+      // left one, is cut short (…) where it would run under them.
+      const gripped = this.locked && c.id === this.model.selected;
+      el.style.maxWidth = gripped ? `${Math.max(24, c.width * this.scale - gripSize() - 2)}px` : '';
       // Label size in drawing-window units (its CSS size is fixed, the window scales).
       const w = el.offsetWidth / this.scale;
       const h = el.offsetHeight / this.scale;
@@ -385,13 +389,16 @@ export class DrawingWindow {
    * The inner corner of canvas `c` whose label box (w × h) lies farthest from the canvas's curve
    * (its edit points and the midpoints between them, or the neutral curve's): the label never
    * hides the stroke or an edit point to grab while another corner is free; when none is, the
-   * corner that hides the fewest. Top left on ties.
+   * corner that hides the fewest. Top left on ties. The canvas the setup wizard has selected keeps
+   * to its left corners: its move and resize grips hold the right ones.
    */
   private labelCornerFor(c: Canvas, w: number, h: number): number {
     const ep = this.model.editPoints(c.id) ?? this.model.neutral(c.id);
+    const gripped = this.locked && c.id === this.model.selected;
     let best = 0;
     let bestScore = -Infinity;
     for (let corner = 0; corner < 4; corner++) {
+      if (gripped && corner & 1) continue;
       const x0 = corner & 1 ? c.width - w : 0;
       const y0 = corner & 2 ? c.height - h : 0;
       let score = Infinity;
@@ -913,4 +920,9 @@ function centreDistance(c: Canvas, x: number, y: number): number {
 
 function clamp(v: number, lo: number, hi: number): number {
   return v < lo ? lo : v > hi ? hi : v;
+}
+
+/** The CSS size of a canvas frame's move and resize grips (style.css: larger for touch). */
+function gripSize(): number {
+  return matchMedia('(pointer: coarse)').matches ? 32 : 22;
 }
