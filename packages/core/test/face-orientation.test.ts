@@ -80,7 +80,7 @@ describe('faceOrientation', () => {
 
 describe('jointSide', () => {
   it('reads the side markers rigs use', () => {
-    expect(['brow.L', 'lip_R', 'LeftEye', 'eye_right', 'Bip01 L Eye', 'Bip01 LMouthCorner', 'oris03.L', 'nose'].map(jointSide))
-      .toEqual(['L', 'R', 'L', 'R', 'L', 'L', 'L', null]);
+    expect(['brow.L', 'lip_R', 'LeftEye', 'eye_right', 'Bip01 L Eye', 'Bip01 LMouthCorner', 'oris03.L', 'nose', 'lLipCorner', 'rEye', 'FACIAL_R_Eye', 'lowerJaw'].map(jointSide))
+      .toEqual(['L', 'R', 'L', 'R', 'L', 'L', 'L', null, 'L', 'R', 'R', null]);
   });
 });

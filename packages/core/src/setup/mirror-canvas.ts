@@ -4,13 +4,18 @@ import type { Canvas, Setup } from './setup.ts';
 /**
  * Side markers rigs use, tried in order: `.L`/`.R` (Blender, Rigify), `_L`/`_R`, `-L`/`-R`,
  * `Left`/`Right` anywhere, `L `/`R ` prefixes (3ds Max Biped, "Bip01 L Eye"), and a bare `L`/`R`
- * before a capital (Rocketbox "Bip01 LEyeBlinkTop"). Case is kept.
+ * before a capital (Rocketbox "Bip01 LEyeBlinkTop"), a lower-case `l`/`r` starting the name before
+ * a capital (Daz Genesis "lBrowInner", "rEye"), and `_L_`/`_R_` inside it (Unreal's
+ * "FACIAL_L_LipCorner", Character Creator's "CC_Base_L_Eye", VRoid's "J_Adj_L_FaceEye"). Case is
+ * kept.
  */
 const PATTERNS: [RegExp, (m: string) => string][] = [
   [/([._-])([LlRr])(?=$|[._-]\d*$|\.\d+$)/, (m) => m[0] + swap(m[1])],
+  [/_([LR])_/, (m) => `_${swap(m[1])}_`],
   [/(Left|Right|left|right|LEFT|RIGHT)/, (m) => ({ Left: 'Right', Right: 'Left', left: 'right', right: 'left', LEFT: 'RIGHT', RIGHT: 'LEFT' })[m]!],
   [/(^|\s)([LR]) /, (m) => m.replace(/[LR]/, (c) => swap(c))],
   [/(^|\s)([LR])(?=[A-Z])/, (m) => m.replace(/[LR]/, (c) => swap(c))],
+  [/^[lr](?=[A-Z])/, (m) => swap(m)],
 ];
 
 function swap(c: string): string {
