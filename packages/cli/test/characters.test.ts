@@ -144,7 +144,7 @@ describe("the bundled setup's limits (a constraint layer on top of the rig)", ()
   it(`fold far fewer skin triangles than the window alone at the extreme strokes of every canvas on ${cast[0].name}`, async () => {
     const { model, setup } = await load(cast[0]);
     const total = extremeFolds(model, setup);
-    // measured 2026-12-15: 881 with limits, 6,197 without
+    // measured 2026-12-25: 864 with limits, 6,136 without
     expect(total.off).toBeGreaterThan(3000);
     expect(total.on).toBeLessThan(0.25 * total.off);
   });

@@ -16,7 +16,8 @@ const ROWS = {
 // lets a lip corner travel 5 cm, far past where the skin folds. Upper lids stay free downwards
 // (they close on the eyeball and the lower lid) and keep no spacing, which spread them into the
 // eye corners. Over the 8 extreme strokes of every canvas on the cast (all edit points in one
-// corner or edge) this cut the folded (flipped) skin triangles from 35,138 to 9,278.
+// corner or edge) this cuts the folded (flipped) skin triangles from 34,780 to 5,491 (measured
+// 2026-12-25, with the lid weights that keep a full blink from folding).
 export const CANVASES = [
   { id: 'browR', label: 'Right brow', row: 'brow', joints: ['brow.T.R.001', 'brow.T.R.002', 'brow.T.R.003'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browL', limit: { x: [-0.006, 0.006], y: [-0.013, 0.016], soft: 0.25, spacing: 0.35 } },
   { id: 'browL', label: 'Left brow', row: 'brow', joints: ['brow.T.L.003', 'brow.T.L.002', 'brow.T.L.001'], dx: 0.008, dy: 0.012, z: 'tangent', mirror: 'browR', limit: { x: [-0.006, 0.006], y: [-0.013, 0.016], soft: 0.25, spacing: 0.35 } },
