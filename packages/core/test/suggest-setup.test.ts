@@ -44,6 +44,30 @@ describe('suggestSetup', () => {
     expect(parseSetup(serializeSetup(setup), { jointNames: joints.map((k) => k.name) })).toEqual(setup);
   });
 
+  it('Daz Genesis and Auto-Rig Pro face names land on the same canvases as Rigify\'s, mirrors and eyes included', () => {
+    const rigify = ['brow.T.R.001', 'brow.T.R.002', 'brow.T.L.001', 'brow.T.L.002', 'lid.T.R', 'lid.B.R', 'lid.T.L', 'lid.B.L', 'nose', 'cheek.T.R', 'cheek.T.L', 'lips.R', 'lip.T.R', 'lip.T.L', 'lips.L', 'lip.B.R', 'lip.B.L', 'chin', 'eye.L', 'eye.R'];
+    const at: Record<string, [number, number, number]> = {
+      'brow.T.R.001': [-0.03, 0.2, 0.1], 'brow.T.R.002': [-0.05, 0.2, 0.1], 'brow.T.L.001': [0.03, 0.2, 0.1], 'brow.T.L.002': [0.05, 0.2, 0.1],
+      'lid.T.R': [-0.04, 0.17, 0.1], 'lid.B.R': [-0.04, 0.16, 0.1], 'lid.T.L': [0.04, 0.17, 0.1], 'lid.B.L': [0.04, 0.16, 0.1],
+      nose: [0, 0.13, 0.12], 'cheek.T.R': [-0.05, 0.12, 0.1], 'cheek.T.L': [0.05, 0.12, 0.1],
+      'lips.R': [-0.025, 0.07, 0.1], 'lip.T.R': [-0.01, 0.075, 0.1], 'lip.T.L': [0.01, 0.075, 0.1], 'lips.L': [0.025, 0.07, 0.1],
+      'lip.B.R': [-0.01, 0.065, 0.1], 'lip.B.L': [0.01, 0.065, 0.1], chin: [0, 0.03, 0.1], 'eye.L': [0.04, 0.165, 0.08], 'eye.R': [-0.04, 0.165, 0.08],
+    };
+    const daz = ['rBrowInner', 'rBrowOuter', 'lBrowInner', 'lBrowOuter', 'rEyelidUpper', 'rEyelidLower', 'lEyelidUpper', 'lEyelidLower', 'Nose', 'rCheekUpper', 'lCheekUpper',
+      'rLipCorner', 'rLipUpperInner', 'lLipUpperInner', 'lLipCorner', 'rLipLowerInner', 'lLipLowerInner', 'Chin', 'lEye', 'rEye'];
+    const arp = ['c_eyebrow_01.r', 'c_eyebrow_02.r', 'c_eyebrow_01.l', 'c_eyebrow_02.l', 'c_eyelid_top.r', 'c_eyelid_bot.r', 'c_eyelid_top.l', 'c_eyelid_bot.l', 'c_nose_01.x', 'c_cheek_inflate.r', 'c_cheek_inflate.l',
+      'c_lips_smile.r', 'c_lips_top.r', 'c_lips_top.l', 'c_lips_smile.l', 'c_lips_bot.r', 'c_lips_bot.l', 'c_chin_01.x', 'c_eye.l', 'c_eye.r'];
+    const canvasesOf = (names: string[]) => {
+      const { setup } = suggestSetup({ joints: [j('head', 0, 0.1, 0, null), ...names.map((n, i) => j(n, ...at[rigify[i]]))], meshes: ['skin', 'eye.L', 'eye.R'] });
+      const back = new Map(names.map((n, i) => [n, rigify[i]]));
+      return { canvases: setup.canvases.map((c) => ({ id: c.id, joints: c.jointNames.map((n) => back.get(n)), mirror: c.mirror })), eyes: setup.eyes && [back.get(setup.eyes.left), back.get(setup.eyes.right)] };
+    };
+    const want = canvasesOf(rigify);
+    expect(want.eyes).toEqual(['eye.L', 'eye.R']);
+    expect(canvasesOf(daz)).toEqual(want);
+    expect(canvasesOf(arp)).toEqual(want);
+  });
+
   it('unknown names under the head go by position (bands chin → brow, side by X)', () => {
     const joints = [
       j('Head', 0, 0.1, 0, null),

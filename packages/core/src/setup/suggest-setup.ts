@@ -452,8 +452,9 @@ const LID_RADII = 1.4;
 /** An eye joint's name (after `clean`): eye or eyeball with a side marker before or after. */
 const EYE = /^((l|r|left|right)[._ -]?)?eye(ball)?([._ -]?(l|r|left|right))?$/;
 
+/** A joint name lower-cased without a rig's prefix (Biped's Bip01, Mixamo's, Rigify's DEF-/ORG-/MCH-, Auto-Rig Pro's c_). */
 function clean(name: string): string {
-  return name.toLowerCase().replace(/^(bip0?1|mixamorig\d*|def|org|mch)[ :_-]*/, '').replace(/^bip01 /, '');
+  return name.toLowerCase().replace(/^(bip0?1|mixamorig\d*|def|org|mch)[ :_-]*|^c_(?=[a-z])/, '').replace(/^bip01 /, '');
 }
 
 function dist(a: Vec3, b: Vec3): number {
