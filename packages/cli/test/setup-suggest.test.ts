@@ -188,6 +188,36 @@ describe.skipIf(!HAVE)('setup suggest on real third-party rigs', () => {
     expect(back).toBe(front);
   });
 
+  it('Male_Adult_08.glb with every joint renamed Bone.NNN (no name says anything): the head by its shape, the eyes, tongue and jaw pivot by their depth, the mouth by its corners — the canvases of the named rig', async () => {
+    const dir = tempDir();
+    const io = new NodeIO();
+    const doc = await io.read(RIGS[0]);
+    const original = new Map<string, string>();
+    let k = 0;
+    for (const skin of doc.getRoot().listSkins()) for (const node of skin.listJoints()) {
+      const generic = `Bone.${String(k++).padStart(3, '0')}`;
+      original.set(generic, node.getName());
+      node.setName(generic);
+    }
+    writeFileSync(join(dir, 'generic.glb'), await io.writeBinary(doc));
+    const r = await runCli(['setup', 'suggest', 'generic.glb', '--out', 'generic.xml'], dir);
+    expect(r.code, r.stderr).toBe(0);
+    expect(r.stderr).toMatch(/no joint is named "head": "Bone\.\d+", the joint with the most joints hanging from it \(24\)/);
+    const named = await runCli(['setup', 'suggest', RIGS[0], '--out', 'named.xml'], dir);
+    expect(named.code).toBe(0);
+    const [g, n] = ['generic.xml', 'named.xml'].map((f) => parseSetup(readFileSync(join(dir, f), 'utf8'), { fileName: f }));
+    const regionOf = (setup: typeof g, name: (j: string) => string) => new Map(setup.canvases.flatMap((c) => c.jointNames.map((j) => [name(j), c.id] as const)));
+    const got = regionOf(g, (j) => original.get(j)!);
+    const want = regionOf(n, (j) => j);
+    expect(g.eyes && [original.get(g.eyes.left), original.get(g.eyes.right)]).toEqual(['Bip01 LEye', 'Bip01 REye']);
+    expect(got.get('Bip01 MJaw')).toBe('jaw');
+    expect(got.has('Bip01 MTongue')).toBe(false);
+    for (const lip of ['Bip01 RMouthCorner', 'Bip01 RUpperlip', 'Bip01 MUpperLip', 'Bip01 LUpperlip', 'Bip01 LMouthCorner']) expect(got.get(lip), lip).toBe('upperLip');
+    for (const lip of ['Bip01 RMouthBottom', 'Bip01 MBottomLip', 'Bip01 LMouthBottom']) expect(got.get(lip), lip).toBe('lowerLip');
+    const same = [...want].filter(([j, c]) => got.get(j) === c).length;
+    expect(same, 'joints on the canvas the named rig gives them').toBeGreaterThanOrEqual(want.size - 1);
+  });
+
   it('a model without facial joints exits 1 with a clear message', async () => {
     const dir = tempDir();
     const doc = new Document();

@@ -108,6 +108,20 @@ describe('suggestSetup', () => {
     expect(() => suggestSetup({ joints: hands })).toThrow(/no usable facial joints/);
   });
 
+  it('unnamed joints that move no skin (helpers, the roots of chains) are skipped when the weights are known', () => {
+    const joints = [
+      j('Head', 0, 0.1, 0, null),
+      j('f_01', -0.04, 0.2, 0.1, 'Head'), j('f_02', 0.04, 0.2, 0.1, 'Head'), j('f_03', 0, 0.12, 0.1, 'Head'),
+      j('f_04', -0.02, 0.07, 0.1, 'Head'), j('f_05', 0.02, 0.07, 0.1, 'Head'), j('f_06', 0, 0.076, 0.1, 'Head'),
+      j('chain_root', 0.01, 0.09, 0.1, 'Head'), j('f_08', 0, 0.0, 0.1, 'Head'),
+    ];
+    const weights = Object.fromEntries(joints.map((k) => [k.name, k.name === 'chain_root' || k.name === 'Head' ? 0 : 12]));
+    const s = suggestSetup({ joints, skins: [{ name: 'skin', triangles: 1000, weights }] });
+    expect(s.skipped).toContainEqual({ joint: 'chain_root', reason: 'moves no vertex of the skin (a helper, or the root of a chain)' });
+    expect(s.assigned.map((a) => a.joint)).not.toContain('chain_root');
+    expect(suggestSetup({ joints }).assigned.map((a) => a.joint)).toContain('chain_root'); // weights unknown: kept
+  });
+
   it('skips coincident joints and joints sharing X on one canvas, saying why', () => {
     const joints = [j('head', 0, 0, 0, null), j('lip.T.L', 0.01, 0.07), j('lipUpper.L', 0.01, 0.07), j('mouth_a', 0, 0.07), j('mouth_b', 0.0001, 0.0705), j('lips.L', 0.03, 0.069)];
     const { skipped } = suggestSetup({ joints });

@@ -146,6 +146,86 @@ function hubJoint(joints: RigJoint[]): RigJoint | undefined {
 
 const HUB_CHILDREN = 6;
 
+/**
+ * Unnamed joints under the head that strokes should not pose, taken out of `candidates` (into
+ * `skipped`, saying why): those that move no vertex of any skin (helpers, the roots of chains),
+ * when the skins' weights are known, and those deep in the head — more than DEEP of the face's
+ * size behind the joints in front of them (within a sixth of its size across: the face curves) —: an eye, the
+ * tongue, a muscle's pivot. Of the deep ones, a pair either side of the face, level, in its upper
+ * half, is taken for the eyes (turned by the gaze), and the one on the centre line in its lower
+ * half that moves the most skin for the jaw, which a stroke opens (kept, for the jaw canvas).
+ */
+function sortUnnamed(
+  candidates: { joint: RigJoint; rule: (typeof RULES)[number] | null }[],
+  skins: SuggestSetupInput['skins'],
+  skipped: SetupSuggestion['skipped'],
+): { eyes?: [RigJoint, RigJoint]; jaw?: RigJoint } {
+  const weight = (n: string): number | null => (skins?.length ? skins.reduce((sum, s) => sum + (s.weights[n] ?? 0), 0) : null);
+  const drop = (c: (typeof candidates)[number], reason: string) => {
+    candidates.splice(candidates.indexOf(c), 1);
+    skipped.push({ joint: c.joint.name, reason });
+  };
+  for (const c of candidates.filter((k) => !k.rule && weight(k.joint.name) === 0)) drop(c, 'moves no vertex of the skin (a helper, or the root of a chain)');
+  if (candidates.length < 3) return {};
+  const ps = candidates.map((c) => c.joint.position);
+  const xs = ps.map((p) => p[0]).sort((a, b) => a - b);
+  const ys = ps.map((p) => p[1]).sort((a, b) => a - b);
+  const cx = xs[xs.length >> 1];
+  const size = Math.max(ys[ys.length - 1] - ys[0], xs[xs.length - 1] - xs[0], 1e-9);
+  const midY = (ys[0] + ys[ys.length - 1]) / 2;
+  const depth = (p: Vec3) => Math.max(...ps.filter((q) => Math.hypot(q[0] - p[0], q[1] - p[1]) < size / 6).map((q) => q[2])) - p[2];
+  const deep = candidates.filter((c) => !c.rule && depth(c.joint.position) > DEEP * size);
+  if (!deep.length) return {};
+  const out: { eyes?: [RigJoint, RigJoint]; jaw?: RigJoint } = {};
+  // the eyes: the widest level pair in the upper half
+  let pair: [RigJoint, RigJoint] | null = null;
+  for (const a of deep) for (const b of deep) {
+    const [l, r] = [a.joint, b.joint];
+    if (!(l.position[0] - cx > 0.1 * size && cx - r.position[0] > 0.1 * size && l.position[1] > midY)) continue;
+    if (Math.abs(l.position[1] - r.position[1]) > 0.03 * size || Math.abs(l.position[0] + r.position[0] - 2 * cx) > 0.05 * size) continue;
+    if (!pair || l.position[0] - r.position[0] > pair[0].position[0] - pair[1].position[0]) pair = [l, r];
+  }
+  const jaw = deep
+    .filter((c) => Math.abs(c.joint.position[0] - cx) < 0.05 * size && c.joint.position[1] < midY)
+    .sort((a, b) => (weight(b.joint.name) ?? 0) - (weight(a.joint.name) ?? 0))[0];
+  for (const c of deep) {
+    if (pair && (c.joint === pair[0] || c.joint === pair[1])) drop(c, 'an eye (deep in the head, a level pair at the lids\' height): turned by the gaze, not posed by strokes');
+    else if (c === jaw) out.jaw = c.joint;
+    else drop(c, `deep in the head (${Math.round((depth(c.joint.position) / size) * 100)}% of the face's size behind the joints in front of it): the tongue or a pivot, not posed by strokes (give it a canvas in the wizard if it moves the face)`);
+  }
+  if (pair) out.eyes = pair;
+  return out;
+}
+
+/**
+ * The mouth's corners among unnamed joints (see suggestSetup): the level pair (height within 3% of
+ * the face's size, mirrored about the centre line within 5%) under `belowY` with the most joints
+ * between them within MOUTH_BAND of their height, the wider of two; null without such a pair
+ * holding at least one joint between.
+ */
+function mouthCorners(joints: RigJoint[], cx: number, belowY: number, size: number): { y: number; halfWidth: number } | null {
+  let best: { y: number; halfWidth: number; between: number } | null = null;
+  for (const l of joints) for (const r of joints) {
+    const [a, b] = [l.position, r.position];
+    if (!(a[0] - cx > 0.05 * size && cx - b[0] > 0.05 * size && a[1] < belowY)) continue;
+    if (Math.abs(a[1] - b[1]) > 0.03 * size || Math.abs(a[0] + b[0] - 2 * cx) > 0.05 * size) continue;
+    const y = (a[1] + b[1]) / 2;
+    const between = joints.filter((k) => k.position[0] < a[0] && k.position[0] > b[0] && k !== l && k !== r && Math.abs(k.position[1] - y) <= MOUTH_BAND * size).length;
+    const halfWidth = (a[0] - b[0]) / 2;
+    if (between > 0 && (!best || between > best.between || (between === best.between && halfWidth > best.halfWidth))) best = { y, halfWidth, between };
+  }
+  return best && { y: best.y, halfWidth: best.halfWidth };
+}
+
+/** An eyeball's radius from its nearest lid joint (Ava's lids lie at 1.05–1.17 radii from its centre). */
+const LID_FIT = 1.1;
+
+/** How far above and below its corners the mouth's joints may sit (a share of the face's size). */
+const MOUTH_BAND = 0.1;
+
+/** How far behind the joints in front of it (a share of the face's size) an unnamed joint is deep in the head. */
+const DEEP = 0.12;
+
 /** Names that are never posed by strokes: eyeballs, tongue, teeth, ears, the head itself, end bones. */
 const NOT_FACIAL = /(^|[^a-z])(eye|eyeball|eye_?[lr]|[lr]_?eye)$|tongue|teeth|tooth|^(head|neck)|[._ ]end$|_end$|headtop|ear|temporalis|special|masseter/;
 
@@ -206,6 +286,7 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   if (candidates.length === 0) {
     throw new SketchExpressError('no usable facial joints: no joint is named like a face part (brow, lid, nose, cheek, lip, jaw…) or sits under a head joint');
   }
+  const found = sortUnnamed(candidates, input.skins, skipped);
 
   // Face frame from the candidates: centre line x = median, vertical extent chin → brow.
   const xs = candidates.map((c) => c.joint.position[0]).sort((a, b) => a - b);
@@ -238,8 +319,14 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   };
   const namedLips = candidates.filter((c) => c.rule?.[1] === 'lip');
   const lipJoints = namedLips.length ? namedLips : candidates.filter((c) => !c.rule && inLipBand(c));
-  const corners = lipJoints.length ? [...lipJoints].sort((a, b) => Math.abs(b.joint.position[0] - cx) - Math.abs(a.joint.position[0] - cx)).slice(0, 2) : [];
-  const cornerY = corners.length ? corners.reduce((s, c) => s + c.joint.position[1], 0) / corners.length : y0 + 0.25 * size;
+  // With no lip named, the mouth is where its corners are: of the level pairs either side of the
+  // face in its lower half, the one with the most joints between them at about their height
+  // (the lips' rows), the wider of two — not the chin's pair, nor a muscle's pair over the lip.
+  const mouth = namedLips.length ? null : mouthCorners(candidates.filter((c) => !c.rule).map((c) => c.joint), cx, y0 + 0.5 * (y1 - y0), size);
+  const corners = mouth ? [] : lipJoints.length ? [...lipJoints].sort((a, b) => Math.abs(b.joint.position[0] - cx) - Math.abs(a.joint.position[0] - cx)).slice(0, 2) : [];
+  const cornerY = mouth ? mouth.y : corners.length ? corners.reduce((s, c) => s + c.joint.position[1], 0) / corners.length : y0 + 0.25 * size;
+  /** In the mouth's band: within its corners, from a little under them to a little over. */
+  const inMouth = (p: Vec3) => !!mouth && Math.abs(p[0] - cx) <= 1.05 * mouth.halfWidth && p[1] >= mouth.y - MOUTH_BAND * size && p[1] <= mouth.y + MOUTH_BAND * size;
   const eyeY = (side: 'L' | 'R'): number | null => {
     const lids = candidates.filter((c) => c.rule?.[1] === 'lid' && sideOf(c.joint.position) === side).map((c) => c.joint.position[1]);
     return lids.length ? lids.reduce((a, b) => a + b, 0) / lids.length : null;
@@ -269,6 +356,14 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     const c: Vec3 = [(b.min[0] + b.max[0]) / 2, (b.min[1] + b.max[1]) / 2, (b.min[2] + b.max[2]) / 2];
     if (w > 3.2 * r) eyeballs.push({ centre: [b.min[0] + r, c[1], c[2]], radius: r }, { centre: [b.max[0] - r, c[1], c[2]], radius: r });
     else eyeballs.push({ centre: c, radius: r });
+  }
+  // No eye meshes, but eye joints found deep in the head: each an eyeball as far out as the
+  // nearest joint in front of it (a lid) over LID_FIT.
+  if (!eyeballs.length && found.eyes) {
+    for (const e of found.eyes) {
+      const near = Math.min(...candidates.filter((c) => c.joint !== e).map((c) => dist(c.joint.position, e.position)));
+      if (Number.isFinite(near) && near > 0) eyeballs.push({ centre: e.position, radius: near / LID_FIT });
+    }
   }
   const byEye = (p: Vec3): FaceRegion | null => {
     let eye: (typeof eyeballs)[number] | null = null;
@@ -306,6 +401,10 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
       else place(joint, 'jaw', 'name');
       continue;
     }
+    if (joint === found.jaw) {
+      place(joint, 'jaw', 'position');
+      continue;
+    }
     // Near an eyeball: its lid, or the brow over it. Else position bands, v = 0 at the chin, 1 at
     // the top of the brows (the lid band only when the eyes are not known).
     const v = (p[1] - y0) / (y1 - y0 || 1);
@@ -314,7 +413,9 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
     if (near) r = near;
     else if (v > 0.82) r = side === 'L' ? 'browL' : side === 'R' ? 'browR' : p[0] >= cx ? 'browL' : 'browR';
     else if (v > 0.62 && !eyeballs.length) r = `${v > 0.7 ? 'upper' : 'lower'}Lid${side === 'C' ? (p[0] >= cx ? 'L' : 'R') : side}` as FaceRegion;
-    else if (v > 0.42) r = side === 'C' || Math.abs(p[0] - cx) < 0.12 * size ? 'nose' : side === 'L' ? 'cheekL' : 'cheekR';
+    else if (mouth && inMouth(p)) r = p[1] >= cornerY - 0.01 * size ? 'upperLip' : 'lowerLip'; // (the corners on the upper lip)
+    else if (mouth && p[1] < mouth.y) r = 'jaw';
+    else if (v > 0.42 || (mouth && v > 0.12)) r = side === 'C' || Math.abs(p[0] - cx) < 0.12 * size ? 'nose' : side === 'L' ? 'cheekL' : 'cheekR';
     else if (v > 0.12) r = p[1] >= cornerY ? 'upperLip' : 'lowerLip';
     else r = 'jaw';
     place(joint, r, 'position');
@@ -411,6 +512,7 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   const left = eyes.filter((j) => sideOf(j.position) === 'L');
   const right = eyes.filter((j) => sideOf(j.position) === 'R');
   if (left.length === 1 && right.length === 1) setup.eyes = { left: left[0].name, right: right[0].name };
+  else if (found.eyes) setup.eyes = { left: found.eyes[0].name, right: found.eyes[1].name };
   const notes: string[] = [];
   for (const d of duplicates) {
     notes.push(`${d.count} nodes of the rig are named "${d.joint}": a setup names joints, so only the first is posed and the other${d.count > 2 ? 's stay' : ' stays'} at rest (rename them apart in your 3D tool to pose each)`);
