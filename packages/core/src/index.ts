@@ -17,7 +17,8 @@ export { castZTangent, castZNormal } from './mapping/cast-z-tangent.ts';
 
 export { computeBounds, createHit, createRay, RAY_FAR, RAY_NEAR, segmentHitsBox, setRay, type Ray, type Surface, type SurfaceHit } from './ray/surface.ts';
 export { createBruteForceSurface } from './ray/brute-force-surface.ts';
-export { looksLikeSetupXml, readJsonInput } from './json-input.ts';
+export { readJsonInput } from './json-input.ts';
+export { fileKind, JSON_KIND, looksLikeSetupXml } from './file-kind.ts';
 
 export { resolveCollision, isStrokeAllowedAfterCollision, type CollisionOptions } from './collision/resolve-collision.ts';
 

@@ -22,6 +22,11 @@ import { sphereHead, sphereMesh } from './sphere-mesh.ts';
 const LLF_HEADER = 'Timecode,BlendShapeCount,EyeBlinkLeft,JawOpen,MouthSmileLeft,HeadYaw';
 
 describe('parseFaceCapture', () => {
+  it('an animation, a model or binary data picked for a capture is named for what it is', () => {
+    expect(() => parseFaceCapture('{"version": 1, "keys": []}', { fileName: 'talk.json' })).toThrow('talk.json: this is JSON (an animation or a pose?), not a face capture (a CSV with a header such as Timecode,…,JawOpen,…)');
+    expect(() => parseFaceCapture('glTF\u0002\u0000', { fileName: 'ava.glb' })).toThrow('ava.glb: this is a GLB model, not a face capture');
+    expect(() => parseFaceCapture('RIFF\u0000\u0000WAVEfmt ', { fileName: 'line.wav' })).toThrow('line.wav: this is a RIFF file (a WAV sound?), not a face capture');
+  });
   it('Live Link Face: timecodes HH:MM:SS:FF.fff, the rate read where the frame number wraps, other columns ignored', () => {
     const rows = [];
     for (let f = 0; f < 90; f++) {

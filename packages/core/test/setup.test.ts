@@ -83,6 +83,12 @@ describe('parseSetup', () => {
       .toThrow(/^s\.xml: line 2: malformed XML: undefined entity "&nbsp;" \(a setup may use only &amp; &lt; &gt; &quot; &apos; and character references/);
   });
 
+  it('a model, a JSON file or binary data picked for the setup is named for what it is', () => {
+    expect(() => parseSetup('glTF\u0002\u0000\u0000\u0000', { fileName: 'ava.glb' })).toThrow('ava.glb: this is a GLB model, not a setup (XML starting <sketchExpressSetup version="1">)');
+    expect(() => parseSetup('{"strokes": []}', { fileName: 's.json' })).toThrow('s.json: this is JSON, not a setup (XML starting <sketchExpressSetup version="1">)');
+    expect(() => parseSetup('\u0000\u0001\u0002', { fileName: 'x.bin' })).toThrow('x.bin: this is binary data, not a setup');
+  });
+
   it('refuses huge input without parsing it', () => {
     expect(() => parseSetup('<a>' + ' '.repeat(5 * 1024 * 1024) + '</a>', { fileName: 'big.xml' })).toThrow(/big\.xml: setup is \d+ characters; the limit is/);
   });

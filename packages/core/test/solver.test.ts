@@ -175,6 +175,11 @@ describe('createSolver on a sphere head', () => {
     same.c.forEach((v, k) => expect(v).toBeCloseTo(small.getJointPosition('c')[k], 12));
   });
 
+  it('JSON that is no pose at all is said to be none, with its fields', () => {
+    expect(() => parsePose('{"hello": "world"}', 'hello.json')).toThrow('hello.json: this JSON is not a Sketch Express pose (it has none of "format": "sketch-express-pose", "version" and "canvases"; its fields: "hello")');
+    expect(() => parsePose('{"version": 2, "canvases": {}}', 'v2.json')).toThrow('v2.json: unsupported pose version 2, expected 1');
+  });
+
   it('a bad setupD is refused with the field named', () => {
     const bad = { version: 1, canvases: { mouth: { editPoints: [[0, 0], [0.5, 0.5], [1, 0]], d: [0.01, 0.01], setupD: [0.01, -1], z: 'none' } } };
     expect(() => parsePose(JSON.stringify(bad), 'bad.json')).toThrow(/bad\.json.*canvases\.mouth\.setupD is \[0\.01,-1\], expected \[dx, dy\]/);

@@ -1,4 +1,5 @@
 import { SketchExpressError, fileLabel } from '../errors.ts';
+import { fileKind, JSON_KIND } from '../file-kind.ts';
 import { ARKIT_SHAPES, MAX_CAPTURE_CHARS, MAX_CAPTURE_FRAMES, type FaceCapture } from './face-capture.ts';
 
 export interface ParseFaceCaptureOptions {
@@ -38,6 +39,8 @@ export function parseFaceCapture(text: string, options: ParseFaceCaptureOptions 
   let h = 0;
   while (h < lines.length && lines[h].trim() === '') h++;
   if (h === lines.length) fail('the capture is empty; expected a CSV header (Timecode or time, then blendshape columns such as JawOpen)');
+  const kind = fileKind(text);
+  if (kind) fail(`this is ${kind === JSON_KIND ? 'JSON (an animation or a pose?)' : kind}, not a face capture (a CSV with a header such as Timecode,…,JawOpen,…)`);
   const header = lines[h].replace(/^\uFEFF/, '');
   const sep = header.includes(',') ? ',' : header.includes(';') ? ';' : header.includes('\t') ? '\t' : ',';
   const names = header.split(sep).map((s) => s.trim().replace(/^"(.*)"$/, '$1'));

@@ -14,6 +14,9 @@ export function parsePose(input: string | unknown, fileName?: string): Pose {
   if (!isObject(data)) return fail('a pose must be a JSON object');
   if (data.format !== undefined && data.format !== POSE_FORMAT) fail(`format is ${JSON.stringify(data.format)}, expected "${POSE_FORMAT}"`);
   if (data.canvases === undefined && Array.isArray(data.keys)) fail(`this is an animation (it has "keys", no "canvases"), not a pose; expected "format": "${POSE_FORMAT}" and "canvases"`);
+  if (data.format === undefined && data.version === undefined && data.canvases === undefined) {
+    fail(`this JSON is not a Sketch Express pose (it has none of "format": "${POSE_FORMAT}", "version" and "canvases"${Object.keys(data).length ? `; its fields: ${Object.keys(data).slice(0, 5).map((k) => `"${k}"`).join(', ')}` : ''})`);
+  }
   if (data.version !== 1) fail(`unsupported pose version ${JSON.stringify(data.version)}, expected 1`);
   if (!isObject(data.canvases)) fail('"canvases" must be an object mapping canvas ids to {editPoints, d, z}');
   const canvases: Record<string, CanvasPose> = {};

@@ -1,5 +1,6 @@
 import { SaxesParser, type SaxesTag } from 'saxes';
 import { SketchExpressError, fileLabel } from '../errors.ts';
+import { fileKind } from '../file-kind.ts';
 import { CANVAS_DEFAULTS, Z_MODES, type Canvas, type JointLimit, type Setup, type ZMode } from './setup.ts';
 
 export interface ParseSetupOptions {
@@ -28,6 +29,8 @@ export function parseSetup(xml: string, options: ParseSetupOptions = {}): Setup 
   };
   if (typeof xml !== 'string') fail('setup must be text (XML)', null);
   if (xml.length > MAX_SETUP_BYTES) fail(`setup is ${xml.length} characters; the limit is ${MAX_SETUP_BYTES}`, null);
+  const kind = fileKind(xml);
+  if (kind && kind !== 'a setup (XML)' && kind !== 'an XML or HTML file') fail(`this is ${kind}, not a setup (XML starting <sketchExpressSetup version="1">)`, null);
 
   const parser = new SaxesParser({ position: true });
   let setup = null as Setup | null;
