@@ -41,7 +41,9 @@ export async function main(argv: string[], io: CliIO = processIO): Promise<numbe
   const [name, ...rest] = argv;
   const verbose = argv.includes('--verbose');
   if (!name || name === 'help' || name === '--help' || name === '-h') {
-    io.stdout(USAGE);
+    // asked for: the usage is the output; no command at all is bad usage, said on stderr
+    if (name) io.stdout(USAGE);
+    else io.stderr(USAGE);
     return name ? 0 : 2;
   }
   const command = COMMANDS[name];

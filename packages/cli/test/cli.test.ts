@@ -56,8 +56,13 @@ describe('usage errors exit 2', () => {
       expect(r.stdout + r.stderr).toMatch(re);
     });
   }
-  it('help exits 0', async () => {
-    expect((await runCli(['help'])).code).toBe(0);
+  it('help exits 0 with the usage on stdout; no command at all is bad usage (2), the usage on stderr', async () => {
+    const help = await runCli(['help']);
+    expect([help.code, help.stderr]).toEqual([0, '']);
+    expect(help.stdout).toMatch(/^Sketch Express: .*\n\nUsage:/);
+    const none = await runCli([]);
+    expect([none.code, none.stdout]).toEqual([2, '']);
+    expect(none.stderr).toBe(help.stdout);
     expect((await runCli(['solve', '--help'])).stdout).toMatch(/sketch-express solve --model/);
   });
 });
