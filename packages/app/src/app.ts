@@ -401,11 +401,21 @@ export class App {
     return null;
   }
 
-  private useCharacter(ch: Character): void {
+  private useCharacter(ch: Character, carry = false): void {
     this.live.clear();
+    // `carry` (the user picks another character): strokes drawn on a rig of another setup (other
+    // joints on a canvas, canvases it lacks) come along as the retargeting view showed them on
+    // this one, carried by the neutral curves. (Not when a saved session, an undo step or a
+    // setup edit brings the doc for this character itself.)
+    const prev = this.main;
+    const across = carry && prev && prev !== ch && !sameCanvases(prev.setup, ch.setup);
+    const carried = across ? this.carryPose(ch) : null;
+    // The animation likewise: its keys in this rig's terms, as a loaded file's are (timeline load).
+    if (across) this.carryAnimation(ch);
     // the doc's d follow the main character's setup (a head of another scale keeps the same look)
     if (this.main && this.main.entry.name !== ch.entry.name) rebaseDoc(this.doc, this.main.setup, ch.setup);
     this.main = ch;
+    if (carried) applyPoseToDoc(this.doc, ch.setup, carried);
     this.starterPoses.useCharacter(ch.entry.name);
     this.scheduleStarterThumbnails(ch);
     this.targets = this.entries.map((e) => this.characters.get(e.name)!).filter((c) => c !== ch);
@@ -499,12 +509,12 @@ export class App {
     this.scheduleSave(); // the zoom comes back after a reload
   }
 
-  async setCharacter(name: string): Promise<void> {
+  async setCharacter(name: string, carry = true): Promise<void> {
     if (this.timeline.exportingVideo) throw new SketchExpressError('a video is being exported: wait for it, or press Cancel, then change the character');
     if (!this.characters.has(name)) await this.castReady; // still joining?
     const ch = this.characters.get(name);
     if (!ch) throw new SketchExpressError(`unknown character "${name}"; there are ${[...this.characters.keys()].map((n) => `"${n}"`).join(', ')}`);
-    if (ch !== this.main) this.useCharacter(ch);
+    if (ch !== this.main) this.useCharacter(ch, carry);
     this.scheduleSave();
     await nextFrame();
   }
@@ -517,7 +527,7 @@ export class App {
    */
   async restoreCharacter(name: string): Promise<void> {
     const clean = serializeSession(this.sessionNow()) === this.savedText;
-    await this.setCharacter(name);
+    await this.setCharacter(name, false); // (the saved strokes are this character's own)
     if (clean) this.savedText = serializeSession(this.sessionNow());
   }
 
@@ -1020,7 +1030,7 @@ export class App {
     for (const c of this.main.setup.canvases) {
       const s = this.doc.canvases[c.id];
       const n = this.live.get(c.id) ?? s?.editPoints;
-      if (!s || !n) continue;
+      if (!s || !n || n.length !== 2 * c.jointNames.length) continue; // (another setup's stroke: at rest here)
       const editPoints: [number, number][] = [];
       for (let i = 0; i < n.length; i += 2) editPoints.push([n[i], n[i + 1]]);
       const d: [number, number] = [s.dx * this.doc.dScale.x, s.dy * this.doc.dScale.y];
@@ -1032,6 +1042,58 @@ export class App {
     }
     const gaze = this.currentGaze();
     return { format: 'sketch-express-pose', version: 1, name, canvases, ...(gaze ? { gaze: [gaze[0], gaze[1]] as Gaze } : {}) };
+  }
+
+  /** The main character's pose carried onto `to`'s rig (transferPose); null when it does not go (said). */
+  private carryPose(to: Character): Pose | null {
+    try {
+      return transferPose(this.getPose(), to.solver).pose;
+    } catch (e) {
+      this.messages.error(`The strokes could not be carried to ${to.entry.name}: ${(e as Error).message}; it starts at rest.`);
+      return null;
+    }
+  }
+
+  /** The animation's keys carried onto `to`'s rig (transferPose), as the retargeting view plays them there; unchanged when one does not go (said). */
+  private carryAnimation(to: Character): void {
+    const a = this.doc.animation;
+    if (!a?.keys.length) return;
+    try {
+      a.keys = a.keys.map((k, i) => {
+        try {
+          return Object.keys(k.pose.canvases).length ? { ...k, pose: { ...transferPose(k.pose, to.solver).pose, name: k.pose.name } } : k;
+        } catch (e) {
+          throw new SketchExpressError(`the key at ${k.timeSec.toFixed(2)} s (keys[${i}]): ${(e as Error).message}`);
+        }
+      });
+    } catch (e) {
+      this.messages.error(`The animation could not be carried to ${to.entry.name}: ${(e as Error).message}; its keys stay as they were made.`);
+    }
+  }
+
+  /**
+   * The pose drawn now as a key of the animation (the timeline's K): keys made on another rig
+   * (their canvases name other joints: keyed on a character of another setup, or loaded on one)
+   * hold that rig's edit-point counts, so the pose is carried into that rig's terms by its
+   * neutral curves, as the retargeting view carries it (transferPose) — the file keeps one count
+   * per canvas, and every character plays the keys fitted to its own rig.
+   */
+  private keyPose(pose: Pose): Pose {
+    const keys = this.doc.animation?.keys ?? [];
+    const made = keys.find((k) => Object.values(k.pose.canvases).some((c) => c.joints))?.pose;
+    if (!made) return pose;
+    const sameJoints = (a: readonly string[] | undefined, b: readonly string[]) => !!a && a.length === b.length && a.every((n, i) => n === b[i]);
+    const fits = (ch: Character) => Object.entries(made.canvases).every(([id, c]) => !c.joints || sameJoints(this.canvas(ch, id)?.jointNames, c.joints));
+    if (fits(this.main)) return pose;
+    const home = [...this.characters.values()].find(fits);
+    if (home) return { ...transferPose(pose, home.solver).pose, name: pose.name };
+    for (const [id, c] of Object.entries(pose.canvases)) {
+      const other = keys.find((k) => k.pose.canvases[id])?.pose.canvases[id];
+      if (other && other.editPoints.length !== c.editPoints.length) {
+        throw new SketchExpressError(`the animation's keys were made on a rig that is not loaded (its "${id}" has ${other.editPoints.length} edit points, ${this.main.entry.name}'s ${c.editPoints.length}); import that character again to key on it, or load the animation on this one`);
+      }
+    }
+    return pose;
   }
 
   /** Retargeting characters that failed to follow once (said once). */
@@ -1983,6 +2045,7 @@ export class App {
       },
       neutral: () => this.neutralOfCharacter(this.main),
       fitPose: (pose) => transferPose(pose, this.main.solver),
+      keyPose: (pose) => this.keyPose(pose),
       readCapture: (text, fileName, fps, options) => this.readCapture(text, fileName, fps, options),
       writeCapture: (animation) => this.writeCapture(animation),
       videoRenderer: (cast) => {
@@ -2256,4 +2319,14 @@ function unreadable(raw: unknown): string | null {
 function sameSession(a: unknown, b: unknown): boolean {
   const text = (v: unknown) => JSON.stringify(v && typeof v === 'object' ? { ...v, savedAt: 0 } : v);
   return text(a) === text(b);
+}
+
+/** Whether two setups have the same canvases with the same joints (the bundled cast's do): strokes mean the same on both. */
+function sameCanvases(a: Setup, b: Setup): boolean {
+  if (a === b) return true;
+  if (a.canvases.length !== b.canvases.length) return false;
+  return a.canvases.every((c) => {
+    const t = b.canvases.find((k) => k.id === c.id);
+    return !!t && t.jointNames.length === c.jointNames.length && t.jointNames.every((n, i) => n === c.jointNames[i]);
+  });
 }

@@ -585,6 +585,57 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     }
   });
 
+  it.skipIf(!!source?.dev || !existsSync(ROCKETBOX))('keys on two rigs: the pose and the animation come along when the main character changes, a key made there joins it, and the animation saves, reloads and loads', async () => {
+    const { context, p, papi, errors: perrors } = await fresh();
+    type Msg = { kind: string; text: string };
+    try {
+      await p.setInputFiles('#import-model', ROCKETBOX);
+      await expect.poll(() => papi<string>('getCharacter'), { timeout: 30_000 }).toBe('Male_Adult_08');
+      await p.click('#wiz-done');
+      await p.selectOption('#character', 'Ava');
+      await expect.poll(() => papi<string>('getCharacter')).toBe('Ava');
+      const lip = (await papi<{ id: string; rect: { x: number; y: number; width: number; height: number } }[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+      await drawStroke(p, lip, (u) => [0.05 + 0.9 * u, 0.15 + 0.55 * Math.sin(Math.PI * u)]);
+      await p.click('#tl-add');
+      // Male_Adult_08 (another setup: 5 joints on its upper lip, Ava 7) shows the smile in its tile; made main, it keeps it
+      const tile = await papi<Joints>('getJointPositions', 'Male_Adult_08');
+      await p.selectOption('#character', 'Male_Adult_08');
+      await expect.poll(() => papi<string>('getCharacter')).toBe('Male_Adult_08');
+      const main = await papi<Joints>('getJointPositions');
+      expect(maxError(main, tile, Object.keys(tile))).toBeLessThan(1e-6);
+      const carried = await papi<{ canvases: Record<string, { editPoints: number[][] }> }>('getPose');
+      expect(carried.canvases.upperLip.editPoints).toHaveLength(5);
+      // the animation came along too (its key in this rig's terms, as the tile played it), and a key
+      // on this rig at 1 s joins it as drawn
+      await papi('setTime', 1);
+      const lip2 = (await papi<{ id: string; rect: { x: number; y: number; width: number; height: number } }[]>('getCanvases')).find((c) => c.id === 'upperLip')!;
+      await drawStroke(p, lip2, (u) => [0.05 + 0.9 * u, 0.7 - 0.5 * Math.sin(Math.PI * u)]);
+      await p.click('#tl-add');
+      const anim = await papi<AnimationJson>('getAnimation');
+      expect(anim.keys.map((k) => k.time)).toEqual([0, 1]);
+      expect(anim.keys.map((k) => (k.pose as { canvases: Record<string, { editPoints: unknown[] }> }).canvases.upperLip.editPoints.length)).toEqual([5, 5]);
+      // played on this rig, the key at 1 s is the face just drawn, and the key at 0 s the smile its tile showed
+      const drawn = await papi<Joints>('getJointPositions');
+      await papi('setTime', 0);
+      expect(maxError(await papi<Joints>('getJointPositions'), tile, Object.keys(tile))).toBeLessThan(1e-6);
+      await papi('setTime', 1);
+      expect(maxError(await papi<Joints>('getJointPositions'), drawn, Object.keys(drawn))).toBeLessThan(1e-9);
+      // the file reads back, and a reload keeps the animation
+      const [download] = await Promise.all([p.waitForEvent('download'), p.getByRole('button', { name: 'Save', exact: true }).click()]);
+      expect(parseAnimation(readFileSync((await download.path())!, 'utf8'), download.suggestedFilename()).keys).toHaveLength(2);
+      await papi('save');
+      await p.reload();
+      await p.waitForFunction(() => (window as any).sketchExpress);
+      await p.evaluate(async () => { await (window as any).sketchExpress.ready; await (window as any).sketchExpress.castReady; });
+      await expect.poll(() => papi<string>('getCharacter'), { timeout: 30_000 }).toBe('Male_Adult_08');
+      expect((await papi<AnimationJson>('getAnimation')).keys.map((k) => k.time)).toEqual([0, 1]);
+      expect((await papi<Msg[]>('messages')).filter((m) => m.kind === 'error').map((m) => m.text)).toEqual([]);
+      expect(perrors).toEqual([]);
+    } finally {
+      await context.close();
+    }
+  });
+
   it.skipIf(!!source?.dev || !existsSync(ROCKETBOX))('+ ARKit 52 on an imported bone rig: the 52 face-tracking shapes, the same targets as `shapes --arkit`; refused on a character that has them', async () => {
     const { context, p, papi, errors: perrors } = await fresh();
     try {
@@ -629,6 +680,9 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await page.setInputFiles('#tl-upload', { name: 'talk.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(json)) });
     await page.waitForFunction(() => (window as any).sketchExpress.getAnimation().keys.length === 3);
     expect(await page.locator('#tl-interpolation').inputValue()).toBe('smooth');
+    // a file without a name is named after itself (the clip too), as `sketch-express animate` names it
+    expect(json.name ?? '').toBe('');
+    expect(await page.locator('#tl-name').inputValue()).toBe('talk');
     await api('setTime', 1);
     expect(maxError(await api<Joints>('getJointPositions'), keyB.main, Object.keys(keyB.main))).toBeLessThan(1e-9);
     // Smooth (Catmull–Rom) over smile–frown–smile: the tangent at the frown is flat, so at 0.5 s the

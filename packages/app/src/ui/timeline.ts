@@ -81,6 +81,12 @@ export interface TimelineHost {
   neutral(): NeutralCanvas;
   /** A pose (a key) fitted to the main setup by canvas id, made on this rig or another (transferPose). */
   fitPose(pose: Pose): PoseTransferReport & { pose: Pose };
+  /**
+   * The pose drawn now as a new key: in the terms of the rig the animation's keys were made on
+   * (one file holds one edit-point count per canvas), when that is not the main character's.
+   * Throws, saying why, when that rig is not loaded and the counts differ.
+   */
+  keyPose(pose: Pose): Pose;
   exportGlb(animation: TimelineAnimation, blendshapes: BlendshapeChoice): Promise<ExportGlbResult>;
   /**
    * Draws the 3D view (its camera, the main character as posed now) offscreen at a video's
@@ -295,7 +301,13 @@ export class Timeline {
   addKey(timeSec = this.timeSec): void {
     if (this.busyExporting()) return;
     const t = snapToFrame(timeSec, this.fps);
-    const pose = this.host.currentPose();
+    let pose: Pose;
+    try {
+      pose = this.host.keyPose(this.host.currentPose());
+    } catch (e) {
+      this.host.messages.error(`Could not add a key: ${(e as Error).message}.`);
+      return;
+    }
     const at = keyIndexAt(this.anim, t);
     const existed = at >= 0;
     // K again on the same face: nothing to replace, no undo step that changes nothing
@@ -346,7 +358,13 @@ export class Timeline {
   paste(timeSec = this.timeSec): void {
     if (!this.clipboard || this.busyExporting()) return;
     const t = snapToFrame(timeSec, this.fps);
-    const pose = this.clipboard;
+    let pose: Pose;
+    try {
+      pose = this.host.keyPose(this.clipboard); // (copied from another animation: in this one's terms)
+    } catch (e) {
+      this.host.messages.error(`Could not paste the key: ${(e as Error).message}.`);
+      return;
+    }
     // as for a moved key: a face the keys gave (the key just made, say) is no unkeyed drawing lost
     const shown = this.showsKeys();
     const existed = keyIndexAt(this.anim, t) >= 0;
@@ -502,6 +520,8 @@ export class Timeline {
    */
   load(input: unknown, fileName?: string): string {
     const a = parseAnimation(input, fileName);
+    // A file without a name is named after itself, as `sketch-express animate` names its clip.
+    if (!a.name && fileName) a.name = fileName.replace(/^.*[\\/]/, '').replace(/\.[^.]*$/, '').slice(0, 60);
     const transferred = new Set<string>();
     const skipped = new Set<string>();
     try {
@@ -612,10 +632,18 @@ export class Timeline {
       return 0;
     }
     const replaced = this.anim.keys.length - kept;
+    // in the terms of the rig the other keys were made on, when that is not this one
+    let fitted: typeof keys;
+    try {
+      fitted = kept ? keys.map((k) => ({ ...k, pose: this.host.keyPose(k.pose) })) : keys;
+    } catch (e) {
+      this.host.messages.error(`Lip sync failed: ${(e as Error).message}`);
+      return 0;
+    }
     const shown = this.showsKeys();
     this.host.editAnimation((an) => {
       an.keys = an.keys.filter((k) => outside(k.timeSec));
-      for (const k of keys) setKey(an, k.timeSec, k.pose);
+      for (const k of fitted) setKey(an, k.timeSec, k.pose);
     });
     this.selectedSec = NaN;
     if (keys[keys.length - 1].timeSec > this.lengthSec) this.lengthSec = keys[keys.length - 1].timeSec;
