@@ -881,6 +881,11 @@ export class App {
     // Mid-stroke, the stroke is not a step yet: undoing the one before it would lose that for good once the stroke ends.
     if (this.drawing.drawing || this.timeline.busyExporting()) return;
     this.endNudge();
+    const deleted = this.pendingLibraryUndo;
+    if (deleted) {
+      deleted.run();
+      return;
+    }
     const prev = this.history.undo((target) => this.historyState(target));
     if (!prev) return;
     this.restore(prev);
@@ -1232,11 +1237,28 @@ export class App {
     const fromKeyboard = document.activeElement instanceof HTMLElement && document.activeElement.closest('#library') !== null;
     this.renderLibrary();
     // the focus goes on to the next pose (the one before at the end; the name field when none is left)
-    if (fromKeyboard) (this.library.length ? this.libraryButton(this.library[Math.min(at, this.library.length - 1)], 'Delete') : $('pose-name'))?.focus();
+    // (its Apply, not its ✕: a second Enter must not delete another pose)
+    if (fromKeyboard) (this.library.length ? this.libraryButton(this.library[Math.min(at, this.library.length - 1)], 'Apply') : $('pose-name'))?.focus();
     this.scheduleSave();
-    this.messages.info(`Deleted pose "${entry.name}".`, {
-      label: 'Undo', run: () => { this.library.splice(Math.min(at, this.library.length), 0, entry); this.renderLibrary(); this.scheduleSave(); },
-    });
+    const bringBack = () => {
+      this.libraryUndo = null;
+      this.library.splice(Math.min(at, this.library.length), 0, entry);
+      this.renderLibrary();
+      this.scheduleSave();
+      this.refreshControls();
+    };
+    const close = this.messages.info(`Deleted pose "${entry.name}".`, { label: 'Undo', run: bringBack });
+    // Ctrl+Z (and the Undo button) bring it back too, until the next edit is undone or made
+    this.libraryUndo = { version: this.history.version, run: () => { close(); bringBack(); } };
+    this.refreshControls();
+  }
+
+  /** The pose just deleted from the library, brought back by the next Undo while nothing else was done or undone since (history.version). */
+  private libraryUndo: { version: number; run: () => void } | null = null;
+
+  /** The deleted library pose the next Undo brings back, if nothing was edited or undone since. */
+  private get pendingLibraryUndo(): { version: number; run: () => void } | null {
+    return this.libraryUndo && this.libraryUndo.version === this.history.version ? this.libraryUndo : null;
   }
 
   private download(pose: Pose, name: string): void {
@@ -1752,7 +1774,7 @@ export class App {
 
   private refreshControls(): void {
     this.gazePad?.refresh();
-    ($('undo') as HTMLButtonElement).disabled = !this.history.canUndo;
+    ($('undo') as HTMLButtonElement).disabled = !this.history.canUndo && !this.pendingLibraryUndo;
     ($('redo') as HTMLButtonElement).disabled = !this.history.canRedo;
     ($('canvas-select') as HTMLSelectElement).value = this.selected;
     ($('collisions-all') as HTMLInputElement).checked = this.doc.collisions;
@@ -1760,20 +1782,25 @@ export class App {
     const s = this.doc.canvases[this.selected];
     const c = this.canvas(this.main, this.selected);
     if (s && c) {
-      const max = Math.max(0.02, c.dx * 4, c.dy * 4, s.dx * 1.5, s.dy * 1.5);
       for (const axis of ['dx', 'dy'] as const) {
+        // each axis up to four times its setup's d (or the d it has, when larger: a loaded pose)
+        const max = Math.max(4 * c[axis], s[axis]) || 0.02;
         const input = $(axis) as HTMLInputElement;
         input.max = String(max);
         input.step = String(max / 400);
         input.value = String(s[axis]);
       }
       ($('z-mode') as HTMLSelectElement).value = s.z;
-      ($('collisions') as HTMLInputElement).checked = s.collisions;
+      // Off for all canvases, a canvas's own box has no effect: shown unavailable, and why.
+      const col = $('collisions') as HTMLInputElement;
+      col.checked = s.collisions;
+      col.disabled = !this.doc.collisions;
+      col.parentElement!.title = this.doc.collisions ? 'Stop this canvas\'s joints at the eyes, the teeth and the skin (its colliders)' : 'Collisions are off for all canvases (All canvases: Collisions)';
       const lim = $('limits') as HTMLInputElement;
       lim.checked = s.limits;
       // A canvas whose setup has no <limit> has nothing to switch.
-      lim.disabled = !c.limit;
-      lim.parentElement!.title = c.limit ? 'Hold this canvas\'s joints within its setup\'s limit (how far each may move from rest)' : 'This canvas\'s setup has no limit (set one in Setup)';
+      lim.disabled = !c.limit || !this.doc.limits;
+      lim.parentElement!.title = !c.limit ? 'This canvas\'s setup has no limit (set one in Setup)' : !this.doc.limits ? 'Limits are off for all canvases (All canvases: Limits)' : 'Hold this canvas\'s joints within its setup\'s limit (how far each may move from rest)';
       ($('clear-canvas') as HTMLButtonElement).disabled = !s.editPoints;
     }
     ($('dx-all') as HTMLInputElement).value = String(this.doc.dScale.x);

@@ -311,7 +311,11 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await page.locator('#canvas-select').selectOption(upper.id);
     const dx = page.locator('#dx');
     const max = Number(await dx.getAttribute('max'));
+    const dyMax = await page.locator('#dy').getAttribute('max');
     await dx.fill(String(max));
+    // at its end the slider's range stays (it grew by half at each drag to the end), and d y's is its own
+    expect(Number(await dx.getAttribute('max'))).toBe(max);
+    expect(await page.locator('#dy').getAttribute('max')).toBe(dyMax);
     const wide = await api<Joints>('getJointPositions');
     expect(Math.abs(wide[right][0])).toBeGreaterThan(Math.abs(joints[right][0]));
     // Collisions off for this canvas (the bundled lips rest on the teeth, which would decide depth).
@@ -343,6 +347,17 @@ describe.skipIf(!!skip)('web app end to end', () => {
     await page.locator('#limits-all').uncheck();
     const free = await api<Joints>('getJointPositions');
     expect(await limitedUpper()).toEqual([]);
+    // off for all, the selected canvas's own boxes do nothing: unavailable, saying why
+    await page.locator('#canvas-select').selectOption(upper.id);
+    expect(await page.locator('#limits').isDisabled()).toBe(true);
+    expect(await page.locator('#limits').locator('..').getAttribute('title')).toMatch(/off for all canvases/);
+    await page.locator('#collisions-all').uncheck();
+    expect(await page.locator('#collisions').isDisabled()).toBe(true);
+    await page.locator('#collisions-all').check();
+    expect(await page.locator('#collisions').isDisabled()).toBe(false);
+    await page.getByRole('button', { name: /undo/i }).click(); // (the two collision switches: one step back)
+    await page.getByRole('button', { name: /undo/i }).click();
+    expect(await api<Joints>('getJointPositions')).toEqual(free);
     expect(free[left][0] - held[left][0]).toBeGreaterThan(0.003); // it goes on right, mm further
     await shot('06d2-limits-off');
     await page.locator('#limits-all').check();
@@ -508,6 +523,18 @@ describe.skipIf(!!skip)('web app end to end', () => {
     expect(await page.locator('#library li[data-pose="Big smile"]').count()).toBe(0);
     await page.locator('.message button', { hasText: 'Undo' }).click();
     expect(await page.locator('#library li[data-pose="Big smile"]').count()).toBe(1);
+    // Ctrl+Z brings a deleted pose back too (not the pose applied before it); the keyboard's
+    // focus goes on to the next pose's Apply, so a second Enter deletes nothing
+    const face = await api('getPose');
+    await page.getByRole('button', { name: 'Delete pose: Big smile' }).focus();
+    await page.keyboard.press('Enter');
+    await expect.poll(() => page.locator('#library li[data-pose="Big smile"]').count()).toBe(0);
+    expect(await page.evaluate(() => document.activeElement?.getAttribute('aria-label') ?? document.activeElement?.id)).not.toMatch(/^Delete pose/);
+    await page.locator('#ink').focus();
+    await page.keyboard.press('Control+z');
+    await expect.poll(() => page.locator('#library li[data-pose="Big smile"]').count()).toBe(1);
+    expect(await api('getPose')).toEqual(face);
+    expect(await page.locator('.message', { hasText: 'Deleted pose "Big smile"' }).count()).toBe(0);
     await shot('07b-library');
   });
 

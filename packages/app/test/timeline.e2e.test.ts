@@ -212,8 +212,14 @@ describe.skipIf(!!skip)('timeline end to end', () => {
     await page.mouse.up();
     expect(await keyTimes()).toEqual([0, 1]);
     expect(await api<number>('getTime')).toBe(1);
+    // not shorter than the last key (1 s): the field shows the length kept, and says why
+    await page.fill('#tl-length', '0.5');
+    await page.press('#tl-length', 'Enter');
+    expect(await page.inputValue('#tl-length')).toBe('1');
+    expect((await api<{ text: string }[]>('messages')).some((m) => m.text === 'The timeline runs to 1.00 s, its last key: it cannot be shorter.')).toBe(true);
     await page.fill('#tl-length', '2');
     await page.press('#tl-length', 'Enter');
+    expect(await page.inputValue('#tl-length')).toBe('2');
     await api('setTime', 0.5);
     const mid = await allJoints();
     const j = corner();

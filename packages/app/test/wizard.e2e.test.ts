@@ -569,11 +569,13 @@ describe.skipIf(!!skip)('setup wizard end to end', () => {
     await page.setInputFiles('#wiz-load-input', file);
     await expect.poll(lastError).toMatch(/rocketbox-auto\.xml.*does not fit/);
     const text = await lastError();
-    for (const j of ['Bip01 MUpperLip', 'Bip01 LMouthCorner', 'Bip01 MJaw']) expect(text).toContain(j);
-    expect(await page.locator('#wiz-problems').textContent()).toContain('Bip01 MUpperLip');
+    // the message names a few and says how many more; the wizard's panel lists every one
+    expect(text).toMatch(/: 23 joints are missing \((".+", ){5}".+" and 17 more, listed in Setup\)/);
+    const panel = await page.locator('#wiz-problems').textContent();
+    for (const j of ['Bip01 MUpperLip', 'Bip01 LMouthCorner', 'Bip01 MJaw']) expect(panel).toContain(j);
     expect(await api<string>('getSetup')).toBe(setupBefore);
     const viaApi = await apiError('loadSetup', xml.makehuman_default_rig, 'makehuman-auto.xml');
-    expect(viaApi).toMatch(/makehuman-auto\.xml.*missing.*"oris05"/);
+    expect(viaApi).toMatch(/makehuman-auto\.xml.*joints are missing \(".+" and \d+ more, listed in Setup\)/);
     expect(await api<string>('getSetup')).toBe(setupBefore);
     await page.waitForTimeout(200);
     await shot('7-missing-joints');

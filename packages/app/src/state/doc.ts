@@ -141,10 +141,13 @@ function canvasDamage(id: string, c: CanvasState): string | null {
 export class History<T> {
   private past: T[] = [];
   private future: T[] = [];
+  /** Counts every push, undo and redo: a change of it means the history moved. */
+  version = 0;
   constructor(private readonly clone: (state: T) => T, private readonly limit = 200) {}
 
   /** Records `before` as the state to come back to. */
   push(before: T): void {
+    this.version++;
     this.past.push(this.clone(before));
     if (this.past.length > this.limit) this.past.shift();
     this.future.length = 0;
@@ -157,12 +160,14 @@ export class History<T> {
   undo(current: (target: T) => T): T | null {
     const prev = this.past.pop();
     if (prev === undefined) return null;
+    this.version++;
     this.future.push(this.clone(current(prev)));
     return prev;
   }
   redo(current: (target: T) => T): T | null {
     const next = this.future.pop();
     if (next === undefined) return null;
+    this.version++;
     this.past.push(this.clone(current(next)));
     return next;
   }

@@ -16,6 +16,9 @@ import { forgetImported, keepImported, listImported, readImportedBytes, type Imp
 import { readValue } from '../state/storage.ts';
 import { $, safeFileName, saveBlob } from './dom.ts';
 
+/** How many missing joints a message names (the wizard's panel lists every one). */
+const SHOWN_MISSING = 6;
+
 interface Rig { joints: RigJoint[]; meshes: string[] }
 
 const COLOR_SELECTED = 0xe0552b;
@@ -600,7 +603,10 @@ export class SetupWizard {
       const list = missing.map((m) => `${m.canvas}: ${m.joints.map((j) => `"${j}"`).join(', ')}`);
       this.problems = [`${fileName} does not fit ${ch.entry.name}; missing joints:`, ...list];
       if (this.open) this.render();
-      throw new SketchExpressError(`${fileName}: setup "${setup.name}" does not fit ${ch.entry.name}: ${n} joint${n > 1 ? 's are' : ' is'} missing (${list.join('; ')})`, { file: fileName });
+      // (the message names the first few; the wizard's panel lists them all)
+      const all = missing.flatMap((m) => m.joints.map((j) => `"${j}"`));
+      const named = all.length > SHOWN_MISSING ? `${all.slice(0, SHOWN_MISSING).join(', ')} and ${all.length - SHOWN_MISSING} more, listed in Setup` : list.join('; ');
+      throw new SketchExpressError(`${fileName}: setup "${setup.name}" does not fit ${ch.entry.name}: ${n} joint${n > 1 ? 's are' : ' is'} missing (${named})`, { file: fileName });
     }
     this.applying = true;
     try {

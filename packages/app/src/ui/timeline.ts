@@ -938,9 +938,16 @@ export class Timeline {
     length.setAttribute('aria-label', 'Timeline length in seconds');
     length.addEventListener('change', () => {
       const v = Number(length.value);
-      // (a value out of range is brought into it, and the field shows the value kept)
-      if (Number.isFinite(v) && v > 0 && length.value.trim() !== '') { this.lengthSec = Math.min(MAX_ANIMATION_SECONDS, Math.max(MIN_LENGTH_SEC, v)); this.render(); }
-      length.value = String(this.lengthSec);
+      // (a value out of range is brought into it, and the field shows the value kept: never
+      // shorter than the last key or the sound, which playback runs to)
+      if (Number.isFinite(v) && v > 0 && length.value.trim() !== '') {
+        const keys = this.anim.keys;
+        const least = Math.max(MIN_LENGTH_SEC, keys.length ? keys[keys.length - 1].timeSec : 0, this.audio.endSec);
+        this.lengthSec = Math.min(MAX_ANIMATION_SECONDS, Math.max(least, v));
+        if (v < least - 1e-9) this.host.messages.info(`The timeline runs to ${formatTime(least)} s, its ${keys.length && keys[keys.length - 1].timeSec >= this.audio.endSec ? 'last key' : 'sound\'s end'}: it cannot be shorter.`);
+        this.render();
+      }
+      length.value = String(Math.round(this.lengthSec * 100) / 100);
     });
     this.el.length = length;
     const lengthLabel = document.createElement('label');
