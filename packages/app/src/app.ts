@@ -2057,6 +2057,7 @@ export class App {
       },
       poseEditedSinceShown: () => this.poseDrawn,
       librarySize: () => this.library.length,
+      undo: () => this.undo(),
       keepUndoable: (playheadSec) => this.history.push({ doc: this.doc, character: this.main.entry.name, setup: this.main.setup, poseDrawn: true, playheadSec }),
       canShowPose: () => { this.endNudge(); return !(this.live.size || this.drawing.drawing || this.pending); },
       holdFace: () => {

@@ -135,7 +135,7 @@ describe.skipIf(!!skip)('robustness end to end', () => {
       const shown = await call<{ canvases: Record<string, unknown> }>(p, 'getPose');
       expect(Object.keys(shown.canvases), 'the animation shows: the brow was never keyed').not.toContain(brow.id);
       expect((await call<Message[]>(p, 'messages')).some((m) => /The drawing at 0\.00 s was not keyed.*Undo brings it back at 0\.00 s, then K keys it there/.test(m.text))).toBe(true);
-      await p.click('#undo');
+      await p.locator('.message', { hasText: 'was not keyed' }).getByRole('button', { name: 'Undo' }).click(); // (the note's own button)
       const back = await call<{ canvases: Record<string, { editPoints: number[][] }> }>(p, 'getPose');
       expect(back.canvases[brow.id]?.editPoints).toEqual(drawn.canvases[brow.id].editPoints);
       expect(await call<number>(p, 'getTime'), 'the playhead is back where the drawing was').toBe(0);

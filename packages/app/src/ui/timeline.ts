@@ -73,6 +73,8 @@ export interface TimelineHost {
   canShowPose(): boolean;
   /** Records the doc as it is now as an undo step whose undo also puts the playhead back at `playheadSec` (before showPose replaces an unkeyed drawing). */
   keepUndoable(playheadSec: number): void;
+  /** The app's Undo (Ctrl+Z), for a note's Undo button. */
+  undo(): void;
   /** Remembers the face as it is (strokes, gaze, whether they are the user's own); the function returned puts it back. */
   holdFace(): () => void;
   /** How many poses the pose library holds (+ my poses needs one). */
@@ -284,7 +286,7 @@ export class Timeline {
       try { here = this.sample(before); } catch { /* reported above */ }
       if (here && !isSamePose(this.host.currentPose(), here, this.host.neutral())) {
         this.host.keepUndoable(before);
-        this.host.messages.info(`The drawing at ${formatTime(before)} s was not keyed, so the animation's pose replaced it: Undo brings it back at ${formatTime(before)} s, then K keys it there.`);
+        this.host.messages.info(`The drawing at ${formatTime(before)} s was not keyed, so the animation's pose replaced it: Undo brings it back at ${formatTime(before)} s, then K keys it there.`, { label: 'Undo', run: () => this.host.undo() });
       }
     }
     const shown = pose ? this.host.showPose(pose, (neutral) => this.sample(t, neutral)) : this.anim.keys.length === 0;
