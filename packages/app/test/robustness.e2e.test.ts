@@ -693,6 +693,24 @@ describe.skipIf(!!skip)('robustness end to end', () => {
     });
   });
 
+  it('an error up for a while stays behind when the wizard opens (a fresh one goes along into it, and back out)', async () => {
+    await inFreshTab(async (p) => {
+      // (an animation file's error, then a pose file's: two topics, so the second does not replace the first)
+      await p.setInputFiles('#tl-upload', { name: 'old.json', mimeType: 'application/json', buffer: Buffer.from('{"hello": "world"}') });
+      const old = p.locator('.message.error', { hasText: 'old.json' });
+      await expect.poll(() => old.count()).toBe(1);
+      await old.evaluate((el) => { (el as HTMLElement).dataset.shown = String(Date.now() - 60_000); }); // (a minute ago)
+      await p.setInputFiles('#upload-pose', { name: 'fresh.json', mimeType: 'application/json', buffer: Buffer.from('[1, 2') });
+      await expect.poll(() => p.locator('.message.error', { hasText: 'fresh.json' }).count()).toBe(1);
+      expect(await old.count()).toBe(1);
+      await p.click('#setup-button');
+      await expect.poll(() => p.locator('#wiz-messages .message.error', { hasText: 'fresh.json' }).count()).toBe(1);
+      expect(await p.locator('.message.error', { hasText: 'old.json' }).count()).toBe(0);
+      await p.click('#wiz-done');
+      await expect.poll(() => p.locator('#status .message.error', { hasText: 'fresh.json' }).count()).toBe(1);
+    });
+  });
+
   it('a saved session whose strokes are not an object at all: the library comes back, the face at rest, the loss said', async () => {
     await inFreshTab(async (p) => {
       await drawStroke(p, await canvas(p, /upper.?lip/i), smile);

@@ -1,11 +1,15 @@
 /**
- * Short messages at the foot of the 3D view (of the screen where the page scrolls): info fades, errors stay until closed. The same
+ * Short messages at the foot of the 3D view (of the screen where the page scrolls): info fades, errors stay until closed
+ * (or, shown longer than STALE_MS, until the wizard opens or closes). The same
  * message again (undo after undo) is not stacked: the one showing comes to the front and its
  * time starts over; a new note replaces the plain notes showing (one with a button stays). A
  * message of a topic (the pose file read, the model imported) replaces those of its topic showing,
  * errors too: the good file read after three bad ones leaves one message, not four.
  */
 type Action = { label: string; run: () => void } | undefined;
+
+/** How long a message shows before it stays behind when the wizard opens or closes (ms). */
+const STALE_MS = 30_000;
 
 export class Messages {
   readonly log: { kind: 'info' | 'error'; text: string; time: number }[] = [];
@@ -22,6 +26,10 @@ export class Messages {
   dockIn(host: HTMLElement | null): void {
     const next = host ?? this.home;
     if (next === this.host) return;
+    // An error that has been up a while belongs to the screen being left: it does not follow the
+    // user into the next one (over the wizard's fields, or back over the 3D view).
+    const now = Date.now();
+    for (const m of [...this.host.children]) if (now - Number((m as HTMLElement).dataset.shown ?? now) > STALE_MS) m.remove();
     next.append(...this.host.children);
     this.host = next;
   }
@@ -40,6 +48,7 @@ export class Messages {
     if (topic) for (const m of [...this.host.children]) if ((m as HTMLElement).dataset.topic === topic) m.remove();
     const same = !action && [...this.host.children].find((m) => m.classList.contains(kind) && m.firstElementChild?.textContent === text && m.querySelectorAll('button').length === 1);
     if (same) {
+      (same as HTMLElement).dataset.shown = String(Date.now());
       this.host.append(same);
       if (kind === 'info') this.fade(same, 4000);
       return () => same.remove();
@@ -49,6 +58,7 @@ export class Messages {
     if (kind === 'info') for (const m of [...this.host.querySelectorAll(':scope > .info')]) if (m.querySelectorAll('button').length === 1) m.remove();
     const el = document.createElement('div');
     el.className = `message ${kind}`;
+    el.dataset.shown = String(Date.now());
     if (topic) el.dataset.topic = topic;
     el.setAttribute('role', kind === 'error' ? 'alert' : 'status');
     const span = document.createElement('span');
