@@ -181,6 +181,17 @@ describe('a rig exported facing away or lying Z-up is turned to the front, by th
         if (worst(t, rest.get(n)!) > 1e-4) moved++;
       }
       expect(moved, name).toBeGreaterThan(8);
+      // morph targets (mesh space) too: `shapes` writes the same deltas for the rig in either frame
+      const shaped = [FIXTURES + file, turned].map((m, k) => join(dir, `${name}.shapes${k}.glb`));
+      for (const [k, m] of [FIXTURES + file, turned].entries()) {
+        expect(await main(['shapes', '--model', m, '--setup', join(dir, `${file}.xml`), '--starters', '--transfer', '--out', shaped[k]], { stdout: () => {}, stderr: () => {}, cwd: dir })).toBe(0);
+      }
+      const targets = async (f: string): Promise<number[][]> => (await io.read(f)).getRoot().listMeshes().flatMap((m) => m.listPrimitives().flatMap((prim) => prim.listTargets().map((t) => Array.from(t.getAttribute('POSITION')!.getArray()! as ArrayLike<number>))));
+      const [ta, tb] = await Promise.all(shaped.map(targets));
+      expect(ta.length, name).toBeGreaterThan(10);
+      expect(tb.length, name).toBe(ta.length);
+      expect(Math.max(...ta.map((t, i) => worst(t, tb[i]))), `${name}: morph targets`).toBeLessThan(1e-6); // (float32 rounding where the rig stands)
+      expect(Math.max(...ta.map((t) => Math.max(...t.map(Math.abs)))), `${name}: the shapes move the skin`).toBeGreaterThan(1e-3);
     }
-  }, 120_000);
+  }, 180_000);
 });
