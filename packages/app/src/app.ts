@@ -669,7 +669,7 @@ export class App {
    */
   private editPointsFor(ch: Character, c: Canvas, n: ArrayLike<number>): Float64Array | null {
     const m = ch === this.main ? undefined : this.canvas(this.main, c.id);
-    const sameJoints = !m || (m.jointNames.length === c.jointNames.length && m.jointNames.every((j, i) => j === c.jointNames[i]));
+    const sameJoints = !m || sameJointNames(m.jointNames, c.jointNames);
     if (n.length === 2 * c.jointNames.length && sameJoints) return denormalise(n, c);
     if (!m || n.length !== 2 * m.jointNames.length) return null; // another setup's stroke: at rest here
     const source = normalise(this.main.solver.neutralEditPoints(m.id), m);
@@ -1087,8 +1087,7 @@ export class App {
     const keys = this.doc.animation?.keys ?? [];
     const made = keys.find((k) => Object.values(k.pose.canvases).some((c) => c.joints))?.pose;
     if (!made) return pose;
-    const sameJoints = (a: readonly string[] | undefined, b: readonly string[]) => !!a && a.length === b.length && a.every((n, i) => n === b[i]);
-    const fits = (ch: Character) => Object.entries(made.canvases).every(([id, c]) => !c.joints || sameJoints(this.canvas(ch, id)?.jointNames, c.joints));
+    const fits = (ch: Character) => Object.entries(made.canvases).every(([id, c]) => !c.joints || sameJointNames(this.canvas(ch, id)?.jointNames, c.joints));
     if (fits(this.main)) return pose;
     const home = [...this.characters.values()].find(fits);
     if (home) return { ...transferPose(pose, home.solver).pose, name: pose.name };
@@ -2015,7 +2014,7 @@ export class App {
     if (!shown || this.live.size || shown.doc !== this.docKey()) return null;
     if (!shown.poses.has(ch.entry.name)) {
       let pose: Pose | null = null;
-      const sameRig = ch.setup.canvases.every((c) => { const m = this.canvas(this.main, c.id); return !m || (m.jointNames.length === c.jointNames.length && m.jointNames.every((j, i) => j === c.jointNames[i])); });
+      const sameRig = ch.setup.canvases.every((c) => { const m = this.canvas(this.main, c.id); return !m || sameJointNames(m.jointNames, c.jointNames); });
       if (sameRig) {
         try { pose = shown.sampleFor(this.neutralOfCharacter(ch)); } catch { pose = null; /* keys that do not fit this character: the doc's strokes */ }
       }
@@ -2353,8 +2352,10 @@ function sameSession(a: unknown, b: unknown): boolean {
 function sameCanvases(a: Setup, b: Setup): boolean {
   if (a === b) return true;
   if (a.canvases.length !== b.canvases.length) return false;
-  return a.canvases.every((c) => {
-    const t = b.canvases.find((k) => k.id === c.id);
-    return !!t && t.jointNames.length === c.jointNames.length && t.jointNames.every((n, i) => n === c.jointNames[i]);
-  });
+  return a.canvases.every((c) => sameJointNames(b.canvases.find((k) => k.id === c.id)?.jointNames, c.jointNames));
+}
+
+/** Whether two canvases list the same joints in the same order (`a` absent: no). */
+function sameJointNames(a: readonly string[] | undefined, b: readonly string[]): boolean {
+  return !!a && a.length === b.length && a.every((n, i) => n === b[i]);
 }
