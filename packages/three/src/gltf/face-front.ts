@@ -37,7 +37,8 @@ export function faceFront(document: Document): DocumentTurn | null {
   const q = new Quaternion().setFromRotationMatrix(new Matrix4().set(m[0], m[1], m[2], 0, m[3], m[4], m[5], 0, m[6], m[7], m[8], 0, 0, 0, 0, 1));
   const root = document.getRoot();
   let wrapper: Node | null = null;
-  let kept: { scenes: [Scene, Node[]][]; orphans: Node[] } | null = null;
+  /** Each scene's top nodes as they were (the nodes in no scene come back parentless by themselves). */
+  let kept: [Scene, Node[]][] | null = null;
   const turn: DocumentTurn = {
     matrix: m,
     note: faceTurnNote(o),
@@ -49,13 +50,13 @@ export function faceFront(document: Document): DocumentTurn | null {
       wrapper = document.createNode('sketch-express:turn').setRotation([q.x, q.y, q.z, q.w]);
       for (const n of [...inScene, ...orphans]) wrapper.addChild(n);
       for (const [s] of scenes) s.addChild(wrapper);
-      kept = { scenes, orphans };
+      kept = scenes;
     },
     restore() {
       if (!wrapper || !kept) return;
       for (const n of wrapper.listChildren()) wrapper.removeChild(n);
       wrapper.dispose();
-      for (const [s, children] of kept.scenes) for (const n of children) s.addChild(n);
+      for (const [s, children] of kept) for (const n of children) s.addChild(n);
       wrapper = null;
       kept = null;
     },
