@@ -147,6 +147,18 @@ function hubJoint(joints: RigJoint[]): RigJoint | undefined {
 const HUB_CHILDREN = 6;
 
 /**
+ * The face frame of some joints: the centre line at their median x, their vertical extent (chin →
+ * brow), and the face's size (that extent or their width, whichever is larger).
+ */
+function faceFrame(ps: readonly Vec3[]): { cx: number; y0: number; y1: number; size: number } {
+  const xs = ps.map((p) => p[0]).sort((a, b) => a - b);
+  const ys = ps.map((p) => p[1]);
+  const y0 = Math.min(...ys);
+  const y1 = Math.max(...ys);
+  return { cx: xs[xs.length >> 1], y0, y1, size: Math.max(y1 - y0, xs[xs.length - 1] - xs[0], 1e-6) };
+}
+
+/**
  * Unnamed joints under the head that strokes should not pose, taken out of `candidates` (into
  * `skipped`, saying why): those that move no vertex of any skin (helpers, the roots of chains),
  * when the skins' weights are known, and those deep in the head — more than DEEP of the face's
@@ -168,11 +180,8 @@ function sortUnnamed(
   for (const c of candidates.filter((k) => !k.rule && weight(k.joint.name) === 0)) drop(c, 'moves no vertex of the skin (a helper, or the root of a chain)');
   if (candidates.length < 3) return {};
   const ps = candidates.map((c) => c.joint.position);
-  const xs = ps.map((p) => p[0]).sort((a, b) => a - b);
-  const ys = ps.map((p) => p[1]).sort((a, b) => a - b);
-  const cx = xs[xs.length >> 1];
-  const size = Math.max(ys[ys.length - 1] - ys[0], xs[xs.length - 1] - xs[0], 1e-9);
-  const midY = (ys[0] + ys[ys.length - 1]) / 2;
+  const { cx, y0, y1, size } = faceFrame(ps);
+  const midY = (y0 + y1) / 2;
   const depth = (p: Vec3) => Math.max(...ps.filter((q) => Math.hypot(q[0] - p[0], q[1] - p[1]) < size / 6).map((q) => q[2])) - p[2];
   const deep = candidates.filter((c) => !c.rule && depth(c.joint.position) > DEEP * size);
   if (!deep.length) return {};
@@ -288,13 +297,7 @@ export function suggestSetup(input: SuggestSetupInput): SetupSuggestion {
   }
   const found = sortUnnamed(candidates, input.skins, skipped);
 
-  // Face frame from the candidates: centre line x = median, vertical extent chin → brow.
-  const xs = candidates.map((c) => c.joint.position[0]).sort((a, b) => a - b);
-  const cx = xs[xs.length >> 1];
-  const ys = candidates.map((c) => c.joint.position[1]);
-  const y0 = Math.min(...ys);
-  const y1 = Math.max(...ys);
-  const size = Math.max(y1 - y0, xs[xs.length - 1] - xs[0], 1e-6);
+  const { cx, y0, y1, size } = faceFrame(candidates.map((c) => c.joint.position));
   const sideOf = (p: Vec3): 'L' | 'R' | 'C' => (p[0] - cx > 0.02 * size ? 'L' : p[0] - cx < -0.02 * size ? 'R' : 'C');
 
   const assigned: SetupSuggestion['assigned'] = [];
